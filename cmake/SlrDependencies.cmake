@@ -1,0 +1,37 @@
+# SPDX-License-Identifier: MIT
+# Finds every dependency (all Debian packages) and works around two Debian 12 packaging bugs.
+find_package(Threads REQUIRED)
+find_package(glm CONFIG REQUIRED)            # glm::glm
+find_package(xsimd CONFIG REQUIRED)          # xsimd (no namespace)
+find_package(nlohmann_json CONFIG REQUIRED)  # nlohmann_json::nlohmann_json
+find_package(CLI11 CONFIG REQUIRED)          # CLI11::CLI11
+find_package(tinyobjloader CONFIG REQUIRED)  # tinyobjloader::tinyobjloader
+find_package(OpenImageIO CONFIG REQUIRED)    # OpenImageIO::OpenImageIO
+
+# Debian bug 1: libxsimd-dev's target links "xtl", which its config never finds, so the link
+# line gets -lxtl and fails. xtl is needed only for XSIMD_ENABLE_XTL_COMPLEX, which we don't use.
+if(NOT TARGET xtl)
+  set_target_properties(xsimd PROPERTIES INTERFACE_LINK_LIBRARIES "")
+endif()
+
+# Debian bug 2: OpenImageIO::OpenImageIO lists /usr/include/opencv4, which exists only when
+# libopencv-core-dev is installed; CMake's generate step rejects a missing include directory.
+foreach(_prop INTERFACE_INCLUDE_DIRECTORIES INTERFACE_SYSTEM_INCLUDE_DIRECTORIES)
+  get_target_property(_dirs OpenImageIO::OpenImageIO ${_prop})
+  if(_dirs)
+    set(_keep "")
+    foreach(_d IN LISTS _dirs)
+      if(EXISTS "${_d}")
+        list(APPEND _keep "${_d}")
+      endif()
+    endforeach()
+    set_target_properties(OpenImageIO::OpenImageIO PROPERTIES ${_prop} "${_keep}")
+  endif()
+endforeach()
+
+if(SLR_BUILD_TESTS)
+  find_package(GTest CONFIG REQUIRED)        # GTest::gtest, GTest::gtest_main
+endif()
+if(SLR_BUILD_BENCHMARKS)
+  find_package(benchmark CONFIG REQUIRED)    # benchmark::benchmark
+endif()

@@ -1,0 +1,16 @@
+# SPDX-License-Identifier: MIT
+# slr_harness: scene I/O, image I/O and comparison, POV-Ray, fuzzer, report; and the `slr` CLI.
+add_library(slr_harness STATIC
+  cli.cpp
+  image_io.cpp
+  mesh_io.cpp
+  scene_io.cpp
+)
+add_library(slr::harness ALIAS slr_harness)
+target_link_libraries(slr_harness
+  PUBLIC slr_reference slr_simd
+  PRIVATE nlohmann_json::nlohmann_json CLI11::CLI11 tinyobjloader::tinyobjloader OpenImageIO::OpenImageIO)
+target_link_libraries(slr_harness PUBLIC nlohmann_json::nlohmann_json)
+
+add_executable(slr main.cpp)
+target_link_libraries(slr PRIVATE slr_harness)

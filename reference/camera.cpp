@@ -1,0 +1,31 @@
+// SPDX-License-Identifier: MIT
+// The camera's view and projection matrices.
+#include "reference/camera.h"
+
+#include <cmath>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+namespace slr {
+
+CameraTransform MakeCameraTransform(const Camera& camera, int width, int height) {
+    CameraTransform t;
+    t.width = width;
+    t.height = height;
+    t.eye = camera.eye;
+    t.forward = glm::normalize(camera.target - camera.eye);
+    t.perspective = camera.projection == Projection::kPerspective;
+    t.view = glm::lookAt(camera.eye, camera.target, camera.up);
+    const double aspect = double(width) / double(height);
+    if (t.perspective) {
+        t.projection = glm::perspective(glm::radians(camera.fovYDeg), aspect, camera.nearPlane,
+                                        camera.farPlane);
+    } else {
+        const double h = camera.height / 2, w = h * aspect;
+        t.projection = glm::ortho(-w, w, -h, h, camera.nearPlane, camera.farPlane);
+    }
+    t.viewProjection = t.projection * t.view;
+    return t;
+}
+
+}  // namespace slr

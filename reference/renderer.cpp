@@ -1,0 +1,117 @@
+// SPDX-License-Identifier: MIT
+// The reference renderer: vertex stage, scanline walk, span shading.
+#include "reference/renderer.h"
+
+#include "reference/scanline.h"
+
+namespace slr::ref {
+
+SampleVaryings RecoverVaryings(const std::array<double, kNumInterpolants>& values,
+                               Interpolation interpolation) {
+    const double q = values[kInterpQ];
+    const double scale = interpolation == Interpolation::kPerspective ? 1.0 / q : 1.0;
+    auto vec = [&](int first) {
+        return Vec3(values[kInterpVaryings + first], values[kInterpVaryings + first + 1],
+                    values[kInterpVaryings + first + 2]) * scale;
+    };
+    return {vec(kVaryingPosition), vec(kVaryingNormal), vec(kVaryingColour),
+            values[kInterpDepthQ] / q};
+}
+
+Vec3 ShadeSample(const SampleVaryings& s, const SpanSetup& span, const ShadingContext& ctx, int i,
+                 int j) {
+    if (ctx.shading == Shading::kGouraud) return s.colour;
+    Vec3 normal = span.faceNormal;
+    if (ctx.shading == Shading::kPhong) {
+        const double len = glm::length(s.normal);
+        // Opposite vertex normals can interpolate to zero: fall back to the face normal.
+        if (len > 0) normal = s.normal / len;
+    }
+    const Vec3 view = ctx.camera->ViewVector(s.position);
+    if (ctx.twoSided && glm::dot(normal, view) < 0) normal = -normal;
+    const Material& material = (*ctx.materials)[span.material];
+    if (!ctx.visibility) return Illuminate(ctx.lighting, material, s.position, normal, view);
+    std::vector<double> vis(ctx.lighting.lights->size());
+    ctx.visibility->Evaluate(s.position, normal, i, j, vis.data());
+    return Illuminate(ctx.lighting, material, s.position, normal, view, vis.data());
+}
+
+void ShadeSpan(const SpanSetup& span, const ShadingContext& ctx, Image& image,
+               std::vector<double>& zBuffer) {
+    std::array<double, kNumInterpolants> values = span.start;
+    for (int x = span.x0; x < span.x1; ++x) {
+        const std::size_t index = image.Index(x, span.y);
+        if (values[kInterpZWin] < zBuffer[index]) {
+            const SampleVaryings s = RecoverVaryings(values, ctx.interpolation);
+            const Vec3 colour = ShadeSample(s, span, ctx, x, span.y);
+            zBuffer[index] = values[kInterpZWin];
+            image.depth[index] = s.viewDepth;
+            image.triangle[index] = span.triangle;
+            for (int c = 0; c < 3; ++c) image.rgb[3 * index + c] = colour[c];
+        }
+        for (int k = 0; k < kNumInterpolants; ++k) values[k] += span.step[k];  // I(x+1) = I(x) + dI
+    }
+}
+
+void LightVertices(const WorldGeometry& world, const ShadingContext& ctx, std::vector<Vec3>* front,
+                   std::vector<Vec3>* back) {
+    front->resize(world.positions.size());
+    if (back) back->resize(world.positions.size());
+    for (std::size_t v = 0; v < world.positions.size(); ++v) {
+        const Vec3& p = world.positions[v];
+        const Vec3& n = world.normals[v];
+        const Vec3 view = ctx.camera->ViewVector(p);
+        const Material& material = (*ctx.materials)[world.vertexMaterial[v]];
+        (*front)[v] = Illuminate(ctx.lighting, material, p, n, view);
+        if (back) (*back)[v] = Illuminate(ctx.lighting, material, p, -n, view);
+    }
+}
+
+Image Render(const Scene& scene, RenderStats* stats, const LightVisibility* visibility) {
+    RenderStats local;
+    RenderStats& st = stats ? *stats : local;
+    const WorldGeometry world = BuildWorldGeometry(scene);
+    const CameraTransform camera = MakeCameraTransform(scene.camera, scene.width, scene.height);
+    const std::vector<LightSample> lights = ExpandLights(scene.lights);
+
+    ShadingContext ctx;
+    ctx.shading = scene.render.shading;
+    ctx.interpolation = scene.render.interpolation;
+    ctx.twoSided = scene.render.twoSided;
+    ctx.lighting = {scene.ambient, &lights, scene.render.specular};
+    ctx.materials = &scene.materials;
+    ctx.camera = &camera;
+    ctx.visibility = visibility;
+
+    std::vector<Vec3> front, back;
+    VertexColours colours;
+    if (ctx.shading == Shading::kGouraud) {
+        LightVertices(world, ctx, &front, ctx.twoSided ? &back : nullptr);
+        colours = {&front, ctx.twoSided ? &back : nullptr};
+    }
+    const std::vector<ScreenTriangle> triangles =
+        RunVertexStage(camera, world, scene.render.cull, colours, &st.vertex);
+    st.screenTriangles = triangles.size();
+    st.droppedDegenerate = world.droppedDegenerate;
+
+    Image image(scene.width, scene.height, scene.background);
+    std::vector<double> zBuffer(std::size_t(scene.width) * std::size_t(scene.height), 1.0);
+    for (std::size_t t = 0; t < triangles.size(); ++t) {
+        const ScreenTriangle& tri = triangles[t];
+        const auto& source = world.triangles[tri.source];
+        ScanlineWalker walker(tri, ctx.interpolation, scene.width, scene.height);
+        SpanSetup span;
+        span.triangle = static_cast<std::uint32_t>(t);
+        span.faceNormal = source.faceNormal;
+        span.material = source.material;
+        while (walker.Next(span)) {
+            ++st.spans;
+            st.samplesCovered += std::size_t(span.x1 - span.x0);
+            ShadeSpan(span, ctx, image, zBuffer);
+        }
+    }
+    for (auto id : image.triangle) st.samplesWritten += id != kNoTriangle;
+    return image;
+}
+
+}  // namespace slr::ref

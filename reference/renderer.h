@@ -1,0 +1,68 @@
+// SPDX-License-Identifier: MIT
+// The scalar, double-precision reference renderer.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include "reference/camera.h"
+#include "reference/image.h"
+#include "reference/lighting.h"
+#include "reference/span.h"
+#include "reference/vertex_stage.h"
+
+namespace slr::ref {
+
+// Per light sample visibility at a shaded point, in [0, 1]; the shadow techniques implement it.
+class LightVisibility {
+public:
+    virtual ~LightVisibility() = default;
+    // Fills vis[0 .. numLights) for the surface point p (world) seen at pixel (i, j).
+    virtual void Evaluate(const Vec3& p, const Vec3& normal, int i, int j, double* vis) const = 0;
+};
+
+// Everything ShadeSpan needs besides the span itself.
+struct ShadingContext {
+    Shading shading = Shading::kPhong;
+    Interpolation interpolation = Interpolation::kPerspective;
+    bool twoSided = true;
+    LightingModel lighting;
+    const std::vector<Material>* materials = nullptr;
+    const CameraTransform* camera = nullptr;
+    const LightVisibility* visibility = nullptr;  // null: every light fully visible
+};
+
+// The varyings of a sample recovered from interpolant values (divided by q in perspective mode).
+struct SampleVaryings {
+    Vec3 position, normal, colour;
+    double viewDepth;
+};
+SampleVaryings RecoverVaryings(const std::array<double, kNumInterpolants>& values,
+                               Interpolation interpolation);
+
+// The colour of one sample from its varyings: the per-pixel part of flat and Phong shading, or
+// the interpolated colour for Gouraud.
+Vec3 ShadeSample(const SampleVaryings& s, const SpanSetup& span, const ShadingContext& ctx, int i,
+                 int j);
+
+// Scope: depth-tests and shades samples x0 .. x1-1 of row y, walking the interpolants
+// incrementally; writes colour, view depth and triangle id where the test passes (strictly
+// nearer than zBuffer, which holds window depths, cleared to 1 = far).
+void ShadeSpan(const SpanSetup& span, const ShadingContext& ctx, Image& image,
+               std::vector<double>& zBuffer);
+
+struct RenderStats {
+    std::size_t screenTriangles = 0, spans = 0, samplesCovered = 0, samplesWritten = 0;
+    std::size_t droppedDegenerate = 0;
+    VertexStageStats vertex;
+};
+
+// Gouraud vertex colours: front lit with N, back with -N (only when two-sided).
+void LightVertices(const WorldGeometry& world, const ShadingContext& ctx, std::vector<Vec3>* front,
+                   std::vector<Vec3>* back);
+
+// Renders a validated scene.
+Image Render(const Scene& scene, RenderStats* stats = nullptr,
+             const LightVisibility* visibility = nullptr);
+
+}  // namespace slr::ref

@@ -1,0 +1,119 @@
+// SPDX-License-Identifier: MIT
+// The scene model: what a scene file (DESIGN.md, format v1) means, after validation.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+namespace slr {
+
+using Vec3 = glm::dvec3;
+using Vec4 = glm::dvec4;
+using Mat4 = glm::dmat4;
+
+// Limits that the loader enforces, so that no later stage has to guard against them.
+inline constexpr int kMaxImageSide = 16384;           // pixels, per side
+inline constexpr std::int64_t kMaxImagePixels = 64ll << 20;  // 64 Mpx (a 16-bit RGBA frame: 512 MiB)
+inline constexpr int kMaxAreaSamples = 64;            // per axis of an area light
+inline constexpr double kMaxSpecularExponent = 1e4;  // the textbook's range is 1..2000
+inline constexpr int kMaxSphereSegments = 4096;       // slices or stacks of a UV sphere
+
+enum class Projection { kPerspective, kOrthographic };
+
+// Scope: a pinhole or parallel camera; the look-at frame of GLM (right-handed, y up).
+struct Camera {
+    Projection projection = Projection::kPerspective;
+    Vec3 eye{0, 0, 5}, target{0, 0, 0}, up{0, 1, 0};
+    double fovYDeg = 45;  // perspective: vertical field of view
+    double height = 2;    // orthographic: view height in world units
+    double nearPlane = 0.1, farPlane = 100;
+};
+
+enum class LightType { kPoint, kDirectional, kArea };
+
+struct Light {
+    LightType type = LightType::kPoint;
+    Vec3 intensity{1, 1, 1};          // Ip, linear RGB
+    Vec3 position{0, 0, 0};           // point
+    Vec3 direction{0, -1, 0};         // directional: the direction the light travels
+    Vec3 center{0, 0, 0}, u{1, 0, 0}, v{0, 0, 1};  // area: a parallelogram
+    int samplesU = 1, samplesV = 1;   // area: grid of point lights
+    std::optional<double> attenuation;  // point and area: att = 1/(r + l); absent: att = 1
+};
+
+struct Material {
+    std::string name;
+    Vec3 ka{0, 0, 0}, kd{0, 0, 0}, ks{0, 0, 0};
+    double n = 1;  // specular exponent
+};
+
+enum class NormalMode { kFace, kAverage, kArea, kFile };
+
+// An indexed triangle mesh in object space. normals is empty or one per position.
+struct TriangleMesh {
+    std::vector<Vec3> positions;
+    std::vector<Vec3> normals;
+    std::vector<std::array<std::uint32_t, 3>> indices;
+};
+
+struct Object {
+    TriangleMesh mesh;
+    int material = 0;
+    NormalMode normals = NormalMode::kAverage;
+    Mat4 transform{1.0};
+    bool receiver = false;  // receives projected shadows
+    std::string label;      // e.g. "objects[2]" or the mesh path, for messages
+};
+
+enum class Shading { kFlat, kGouraud, kPhong };
+enum class SpecularModel { kPhong, kBlinn };
+enum class Interpolation { kScreen, kPerspective };
+enum class Cull { kNone, kBack };
+enum class ShadowMethod { kNone, kProjected, kMap, kVolume };
+
+struct ShadowSettings {
+    ShadowMethod method = ShadowMethod::kNone;
+    int mapSize = 2048;
+    double bias = 1e-3;  // map: depth bias in the light's normalised depth units
+    int pcf = 0;         // map: percentage-closer filter radius in texels, 0 = hard
+};
+
+struct RenderSettings {
+    Shading shading = Shading::kPhong;
+    SpecularModel specular = SpecularModel::kPhong;
+    Interpolation interpolation = Interpolation::kPerspective;
+    bool twoSided = true;  // as POV-Ray does
+    Cull cull = Cull::kNone;
+    ShadowSettings shadows;
+};
+
+struct Scene {
+    int width = 320, height = 240;
+    Vec3 background{0, 0, 0};
+    Camera camera;
+    Vec3 ambient{0, 0, 0};
+    std::vector<Light> lights;
+    std::vector<Material> materials;
+    std::vector<Object> objects;
+    RenderSettings render;
+};
+
+// A light as the shading sees it: an area light is expanded into its grid of point lights.
+struct LightSample {
+    bool directional = false;
+    Vec3 position{0, 0, 0};   // point lights
+    Vec3 toLight{0, 1, 0};    // directional lights: unit vector from the surface to the light
+    Vec3 intensity{0, 0, 0};
+    double attenuation = 0;   // l of att = 1/(r + l); 0 means no attenuation
+    int sourceLight = 0;      // index into Scene::lights
+};
+
+// Expands area lights into samples at the cell centres, intensity/(n*m) each (DESIGN.md).
+std::vector<LightSample> ExpandLights(const std::vector<Light>& lights);
+
+}  // namespace slr

@@ -1,0 +1,74 @@
+// SPDX-License-Identifier: MIT
+// The shared vertex stage: world triangles -> clipped, projected, snapped screen triangles.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "reference/camera.h"
+#include "reference/geometry.h"
+
+namespace slr {
+
+// Vertices are snapped to 1/256 pixel (8 subpixel bits). A screen coordinate in these units is a
+// "Fixed.8" number held in an int64; pixel i's sample lies at 256*i + 128.
+inline constexpr int kSubpixelBits = 8;
+inline constexpr std::int64_t kSubpixelScale = std::int64_t{1} << kSubpixelBits;
+
+// Guard band: triangles are clipped (in homogeneous space) to |x_ndc|, |y_ndc| <= kGuardBandNdc
+// where kGuardBandNdc = 2 * kGuardBandPixels / max(width, height); snapped coordinates then stay
+// within +-(2^20 + 2^13) pixels = +-2^28.1 subpixel units. The exact integer edge functions of
+// raster.h need |coordinate| < 2^29 (products of two 2^30 differences stay below 2^62).
+// Only triangles reaching outside the band are clipped, so on-screen triangles are never
+// altered; a clipped triangle's new vertices lie a million pixels off screen.
+inline constexpr double kGuardBandPixels = double(1 << 20);
+
+// World-linear attributes carried through clipping (linear in world space along any edge).
+enum Varying : int {
+    kVaryingPosition = 0,  // world position, 3
+    kVaryingNormal = 3,    // world vertex normal (unit at the vertices), 3
+    kVaryingColour = 6,    // Gouraud vertex colour, 3
+    kNumVaryings = 9,
+};
+
+struct ScreenVertex {
+    std::int64_t x = 0, y = 0;  // snapped position, Fixed.8 pixels, y down (row 0 at the top)
+    double zWin = 0;            // window depth in [0, 1]: near 0, far 1; screen-linear
+    double q = 1;               // 1 / w_clip; screen-linear; 1 for an orthographic camera
+    double viewDepth = 0;       // distance along the camera's forward axis
+    std::array<double, kNumVaryings> varyings{};
+};
+
+// Scope: one rasterisable triangle. Its vertices are ordered so that the edge functions of
+// raster.h are positive inside (twice the signed area, y down, is > 0); backFacing records the
+// original winding (counter-clockwise as seen = front, as in OpenGL).
+struct ScreenTriangle {
+    std::array<ScreenVertex, 3> v;
+    std::uint32_t source = 0;  // index into WorldGeometry::triangles
+    bool backFacing = false;
+};
+
+struct VertexStageStats {
+    std::size_t culledBack = 0, clippedNear = 0, clippedGuard = 0, degenerate = 0, outside = 0;
+};
+
+// Optional Gouraud colours per world vertex, lit with the vertex normal (front) and with its
+// negation (back, used for back-facing triangles when lighting is two-sided).
+struct VertexColours {
+    const std::vector<Vec3>* front = nullptr;
+    const std::vector<Vec3>* back = nullptr;
+};
+
+// Scope: does transform, near-plane and guard-band clipping in homogeneous space, perspective
+// division, viewport mapping, snapping, facing and culling, removal of zero-area and entirely
+// off-screen or beyond-far triangles. Does not: lighting (the caller passes vertex colours),
+// rasterisation. Deterministic: both renderers consume its output, so coverage is identical.
+std::vector<ScreenTriangle> RunVertexStage(const CameraTransform& camera, const WorldGeometry& world,
+                                           Cull cull, const VertexColours& colours,
+                                           VertexStageStats* stats = nullptr);
+
+// Snaps a screen coordinate in pixels to Fixed.8 (round half to even).
+std::int64_t SnapToSubpixel(double pixels);
+
+}  // namespace slr
