@@ -9,7 +9,7 @@ add_library(slr_harness STATIC
 add_library(slr::harness ALIAS slr_harness)
 target_link_libraries(slr_harness
   PUBLIC slr_reference slr_simd
-  PRIVATE nlohmann_json::nlohmann_json CLI11::CLI11 tinyobjloader::tinyobjloader OpenImageIO::OpenImageIO)
+  PRIVATE nlohmann_json::nlohmann_json CLI11::CLI11 tinyobjloader::tinyobjloader_double OpenImageIO::OpenImageIO)
 target_link_libraries(slr_harness PUBLIC nlohmann_json::nlohmann_json)
 
 add_executable(slr main.cpp)

@@ -468,7 +468,7 @@ json ParseJsonStrict(const std::string& text, const std::string& name) {
         json doc = json::parse(text, callback, /*allow_exceptions=*/true, /*ignore_comments=*/false);
         if (!duplicate.empty()) throw InputError(name + ": duplicate key '" + duplicate + "'");
         return doc;
-    } catch (const json::parse_error& e) {
+    } catch (const json::exception& e) {  // parse_error, or out_of_range on number overflow
         std::string msg = e.what();
         if (const auto p = msg.find("] "); p != std::string::npos) msg = msg.substr(p + 2);
         throw InputError(name + ": " + msg);

@@ -1,0 +1,57 @@
+// SPDX-License-Identifier: MIT
+// Small scenes built in code for tests, and an independent model of the camera's pixel rays.
+#pragma once
+
+#include <cmath>
+
+#include "reference/scene.h"
+
+namespace slr::test {
+
+// A material with the given coefficients (ks grey).
+inline Material MakeMaterial(Vec3 ka, Vec3 kd, double ks, double n) {
+    Material m;
+    m.name = "m";
+    m.ka = ka;
+    m.kd = kd;
+    m.ks = Vec3(ks);
+    m.n = n;
+    return m;
+}
+
+inline Object TrianglesObject(std::vector<Vec3> positions, std::vector<std::array<std::uint32_t, 3>> indices,
+                              NormalMode normals = NormalMode::kFace, std::vector<Vec3> vertexNormals = {}) {
+    Object o;
+    o.mesh.positions = std::move(positions);
+    o.mesh.indices = std::move(indices);
+    o.mesh.normals = std::move(vertexNormals);
+    o.normals = normals;
+    o.material = 0;
+    return o;
+}
+
+// The primary ray through screen point (sx, sy) in pixels (y down), built from the camera
+// definition the way POV-Ray does (POVRAY.md §2), not from the renderer's matrices.
+struct Ray {
+    Vec3 origin, direction;
+};
+inline Ray PixelRay(const Camera& c, int width, int height, double sx, double sy) {
+    const Vec3 f = glm::normalize(c.target - c.eye);
+    const Vec3 s = glm::normalize(glm::cross(f, c.up));
+    const Vec3 u = glm::cross(s, f);
+    const double x0 = sx / width - 0.5, y0 = 0.5 - sy / height;
+    const double aspect = double(width) / height;
+    if (c.projection == Projection::kPerspective) {
+        const double t = std::tan(c.fovYDeg * std::acos(-1.0) / 360.0);
+        return {c.eye, glm::normalize(f + x0 * s * (2 * t * aspect) + y0 * u * (2 * t))};
+    }
+    return {c.eye + x0 * s * (c.height * aspect) + y0 * u * c.height, f};
+}
+
+// Where the ray meets the plane dot(n, p) = d.
+inline Vec3 Intersect(const Ray& r, const Vec3& n, double d) {
+    const double t = (d - glm::dot(n, r.origin)) / glm::dot(n, r.direction);
+    return r.origin + t * r.direction;
+}
+
+}  // namespace slr::test
