@@ -15,6 +15,7 @@ option(SLR_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(SLR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SLR_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(SLR_BUILD_BENCHMARKS "Build the Google Benchmark suites" ON)
+option(SLR_BUILD_FUZZERS "Build the libFuzzer targets (clang only)" OFF)
 
 include(cmake/SlrDependencies.cmake)
 include(cmake/SlrCompileOptions.cmake)

@@ -21,7 +21,7 @@ inline constexpr int kMaxImageSide = 16384;           // pixels, per side
 inline constexpr std::int64_t kMaxImagePixels = 64ll << 20;  // 64 Mpx (a 16-bit RGBA frame: 512 MiB)
 inline constexpr int kMaxAreaSamples = 64;            // per axis of an area light
 inline constexpr double kMaxSpecularExponent = 1e4;  // the textbook's range is 1..2000
-inline constexpr int kMaxSphereSegments = 4096;       // slices or stacks of a UV sphere
+inline constexpr int kMaxSphereSegments = 2048;       // slices or stacks of a UV sphere
 
 enum class Projection { kPerspective, kOrthographic };
 

@@ -19,3 +19,19 @@ slr_add_test_binary(slr_tests_harness
   harness/scene_io_test.cpp
   harness/mesh_io_test.cpp
 )
+
+# libFuzzer targets (clang only: g++ has no -fsanitize=fuzzer). Configure a separate build with
+#   CXX=clang++ cmake -B build-fuzz -DSLR_BUILD_FUZZERS=ON -DSLR_SANITIZE=ON
+# and see scripts/fuzz-loader.sh.
+if(SLR_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "SLR_BUILD_FUZZERS needs clang (libFuzzer)")
+  endif()
+  foreach(fuzzer scene_loader_fuzzer mesh_reader_fuzzer)
+    add_executable(${fuzzer} fuzz/${fuzzer}.cpp)
+    target_link_libraries(${fuzzer} PRIVATE slr_harness)
+    target_compile_definitions(${fuzzer} PRIVATE SLR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    target_compile_options(${fuzzer} PRIVATE -fsanitize=fuzzer)
+    target_link_options(${fuzzer} PRIVATE -fsanitize=fuzzer)
+  endforeach()
+endif()

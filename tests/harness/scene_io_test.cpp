@@ -116,7 +116,7 @@ const BadCase kBadCases[] = {
      "objects[0]: needs exactly one of mesh | sphere | quad | triangles"},
     {"UnknownMaterial", [](json& j) { j["objects"][0]["material"] = "gold"; }, "objects[0].material: no material named 'gold'"},
     {"RadiusZero", [](json& j) { j["objects"][0]["sphere"]["radius"] = 0; }, "objects[0].sphere.radius: must be > 0"},
-    {"SlicesTwo", [](json& j) { j["objects"][0]["sphere"]["slices"] = 2; }, "objects[0].sphere.slices: must be in 3..4096"},
+    {"SlicesTwo", [](json& j) { j["objects"][0]["sphere"]["slices"] = 2; }, "objects[0].sphere.slices: must be in 3..2048"},
     {"QuadNotPlanar", [](json& j) { j["objects"][1]["quad"][3] = {5, 1, -5}; }, "objects[1].quad: corners are not coplanar"},
     {"QuadCollinear", [](json& j) { j["objects"][1]["quad"][1] = {0, 0, 0}; j["objects"][1]["quad"][2] = {5, 0, 5}; },
      "objects[1].quad: corners 0, 1, 2 are collinear"},

@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# One-step set-up on a fresh Debian 12 machine: installs the missing Debian packages (as root:
+# `apt-get update` once, then `apt-get install -y`), then configures and builds slr in build/.
+# Usage: scripts/setup.sh [extra cmake -D options]
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+
+packages=(cmake make g++ pkg-config
+  libglm-dev libxsimd-dev libgtest-dev libgmock-dev libbenchmark-dev
+  libopenimageio-dev openimageio-tools nlohmann-json3-dev libcli11-dev libtinyobjloader-dev
+  povray valgrind)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}"
+  if [ "$(id -u)" -ne 0 ]; then
+    echo "setup: these Debian packages are missing and installing them needs root: ${missing[*]}" >&2
+    exit 2
+  fi
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}" > /dev/null
+fi
+
+cmake -S "$root" -B "$root/build" -DCMAKE_BUILD_TYPE=RelWithDebInfo "$@" > /dev/null
+cmake --build "$root/build" -j"$(nproc)"
