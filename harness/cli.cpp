@@ -13,6 +13,8 @@
 #include "harness/image_io.h"
 #include "harness/scene_io.h"
 #include "reference/renderer.h"
+#include "simd/dispatch.h"
+#include "simd/renderer.h"
 
 namespace slr {
 namespace {
@@ -37,21 +39,42 @@ struct RenderOptions {
     SceneOverrides overrides;
 };
 
+simd::Target ParseTargetOption(const std::string& name) {
+    const auto target = simd::ParseTarget(name);
+    if (!target) throw InputError("--arch: '" + name + "' is not one of best | sse2 | sse4.2 | avx2 | avx512");
+    if (!simd::Info(*target).available)
+        throw InputError(std::string("--arch: this CPU cannot run the ") + simd::Info(*target).name + " target");
+    return *target;
+}
+
+int RunArchs() {
+    std::printf("%-8s %-10s %-10s %s\n", "target", "xsimd", "this CPU", "");
+    const simd::Target best = simd::BestTarget();
+    for (const auto& t : simd::Targets())
+        std::printf("%-8s %-10s %-10s %s\n", t.name, t.archName, t.available ? "runs" : "cannot run",
+                    t.target == best ? "(best: used by --arch best)" : "");
+    return kExitPass;
+}
+
 int RunRender(const RenderOptions& opt) {
     Scene scene = LoadSceneFile(opt.scene);
     ApplyOverrides(scene, opt.overrides);
     const auto t0 = std::chrono::steady_clock::now();
     Image image;
+    std::string what = opt.backend;
     if (opt.backend == "reference") {
-        ref::RenderStats stats;
-        image = ref::Render(scene, &stats);
+        image = ref::Render(scene);
+    } else if (opt.backend == "simd") {
+        const simd::Target target = ParseTargetOption(opt.arch);
+        what += std::string(" ") + simd::Info(target).name;
+        image = simd::Render(scene, target);
     } else {
         throw InputError("--backend: '" + opt.backend + "' is not one of reference | simd");
     }
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     WriteImage(image, opt.output, opt.srgb ? PngEncoding::kSrgb : PngEncoding::kLinear);
     std::fprintf(stderr, "slr: rendered %s (%dx%d, %s) in %.1f ms -> %s\n", opt.scene.c_str(),
-                 scene.width, scene.height, opt.backend.c_str(), ms, opt.output.c_str());
+                 scene.width, scene.height, what.c_str(), ms, opt.output.c_str());
     return kExitPass;
 }
 
@@ -71,6 +94,8 @@ int RunCommandLine(int argc, char** argv) {
     renderCmd->add_flag("--srgb", render.srgb, "encode PNG output as sRGB instead of linear");
     AddOverrideOptions(renderCmd, render.overrides);
 
+    CLI::App* archsCmd = app.add_subcommand("archs", "list the SIMD targets compiled in and which this CPU runs");
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -83,6 +108,7 @@ int RunCommandLine(int argc, char** argv) {
     }
     try {
         if (renderCmd->parsed()) return RunRender(render);
+        if (archsCmd->parsed()) return RunArchs();
     } catch (const InputError& e) {
         std::fprintf(stderr, "slr: %s\n", e.what());
         return kExitBadInput;

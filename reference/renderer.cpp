@@ -37,7 +37,7 @@ Vec3 ShadeSample(const SampleVaryings& s, const SpanSetup& span, const ShadingCo
 }
 
 void ShadeSpan(const SpanSetup& span, const ShadingContext& ctx, Image& image,
-               std::vector<double>& zBuffer) {
+               std::vector<double>& zBuffer, std::vector<SampleVaryings>* samples) {
     std::array<double, kNumInterpolants> values = span.start;
     for (int x = span.x0; x < span.x1; ++x) {
         const std::size_t index = image.Index(x, span.y);
@@ -48,6 +48,7 @@ void ShadeSpan(const SpanSetup& span, const ShadingContext& ctx, Image& image,
             image.depth[index] = s.viewDepth;
             image.triangle[index] = span.triangle;
             for (int c = 0; c < 3; ++c) image.rgb[3 * index + c] = colour[c];
+            if (samples) (*samples)[index] = s;
         }
         for (int k = 0; k < kNumInterpolants; ++k) values[k] += span.step[k];  // I(x+1) = I(x) + dI
     }
@@ -67,9 +68,11 @@ void LightVertices(const WorldGeometry& world, const ShadingContext& ctx, std::v
     }
 }
 
-Image Render(const Scene& scene, RenderStats* stats, const LightVisibility* visibility) {
-    RenderStats local;
-    RenderStats& st = stats ? *stats : local;
+Image Render(const Scene& scene, RenderOutputs* outputs, const LightVisibility* visibility) {
+    RenderOutputs local;
+    RenderOutputs& out = outputs ? *outputs : local;
+    RenderStats& st = out.stats;
+    st = RenderStats{};
     const WorldGeometry world = BuildWorldGeometry(scene);
     const CameraTransform camera = MakeCameraTransform(scene.camera, scene.width, scene.height);
     const std::vector<LightSample> lights = ExpandLights(scene.lights);
@@ -89,8 +92,13 @@ Image Render(const Scene& scene, RenderStats* stats, const LightVisibility* visi
         LightVertices(world, ctx, &front, ctx.twoSided ? &back : nullptr);
         colours = {&front, ctx.twoSided ? &back : nullptr};
     }
-    const std::vector<ScreenTriangle> triangles =
-        RunVertexStage(camera, world, scene.render.cull, colours, &st.vertex);
+    out.triangles = RunVertexStage(camera, world, scene.render.cull, colours, &st.vertex);
+    const std::vector<ScreenTriangle>& triangles = out.triangles;
+    std::vector<SampleVaryings>* samples = nullptr;
+    if (out.wantSamples) {
+        out.samples.assign(std::size_t(scene.width) * std::size_t(scene.height), SampleVaryings{});
+        samples = &out.samples;
+    }
     st.screenTriangles = triangles.size();
     st.droppedDegenerate = world.droppedDegenerate;
 
@@ -107,10 +115,10 @@ Image Render(const Scene& scene, RenderStats* stats, const LightVisibility* visi
         while (walker.Next(span)) {
             ++st.spans;
             st.samplesCovered += std::size_t(span.x1 - span.x0);
-            ShadeSpan(span, ctx, image, zBuffer);
+            ShadeSpan(span, ctx, image, zBuffer, samples);
         }
     }
-    for (auto id : image.triangle) st.samplesWritten += id != kNoTriangle;
+    for (auto id : image.triangle) st.pixelsCovered += id != kNoTriangle;
     return image;
 }
 

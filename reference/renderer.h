@@ -48,11 +48,14 @@ Vec3 ShadeSample(const SampleVaryings& s, const SpanSetup& span, const ShadingCo
 // Scope: depth-tests and shades samples x0 .. x1-1 of row y, walking the interpolants
 // incrementally; writes colour, view depth and triangle id where the test passes (strictly
 // nearer than zBuffer, which holds window depths, cleared to 1 = far).
+// samples, if given, receives the varyings of every sample that passes (the harness's record
+// of what the reference computed, for the SIMD error budget).
 void ShadeSpan(const SpanSetup& span, const ShadingContext& ctx, Image& image,
-               std::vector<double>& zBuffer);
+               std::vector<double>& zBuffer, std::vector<SampleVaryings>* samples = nullptr);
 
 struct RenderStats {
-    std::size_t screenTriangles = 0, spans = 0, samplesCovered = 0, samplesWritten = 0;
+    std::size_t screenTriangles = 0, spans = 0, samplesCovered = 0;
+    std::size_t pixelsCovered = 0;  // in the final image
     std::size_t droppedDegenerate = 0;
     VertexStageStats vertex;
 };
@@ -61,8 +64,16 @@ struct RenderStats {
 void LightVertices(const WorldGeometry& world, const ShadingContext& ctx, std::vector<Vec3>* front,
                    std::vector<Vec3>* back);
 
+// What a render can hand back besides the image.
+struct RenderOutputs {
+    RenderStats stats;
+    std::vector<ScreenTriangle> triangles;  // the vertex stage's output; Image::triangle indexes it
+    std::vector<SampleVaryings> samples;    // per pixel, where covered (only if wantSamples)
+    bool wantSamples = false;
+};
+
 // Renders a validated scene.
-Image Render(const Scene& scene, RenderStats* stats = nullptr,
+Image Render(const Scene& scene, RenderOutputs* outputs = nullptr,
              const LightVisibility* visibility = nullptr);
 
 }  // namespace slr::ref

@@ -1,3 +1,33 @@
 # SPDX-License-Identifier: MIT
-# slr_simd: placeholder until the SIMD renderer lands.
-add_library(slr_simd INTERFACE)
+# slr_simd: the float32 renderer around one xsimd span kernel compiled for four x86 targets.
+#
+# Global flags stay at the x86-64 baseline; each simd/arch/span_<target>.cpp gets its own ISA
+# flags, so the sse2 object is real SSE2 code (checked by the arch_objects test).
+add_library(slr_simd_arch OBJECT
+  arch/span_sse2.cpp
+  arch/span_sse4_2.cpp
+  arch/span_avx2.cpp
+  arch/span_avx512.cpp
+)
+target_link_libraries(slr_simd_arch PUBLIC slr_options xsimd)
+set_source_files_properties(arch/span_sse4_2.cpp PROPERTIES COMPILE_OPTIONS "-msse4.2")
+set_source_files_properties(arch/span_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
+set(_avx512_flags -mavx512f -mavx512cd -mavx512dq -mavx512bw -mfma)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # g++ 12: false positives from _mm512_undefined_* in avx512fintrin.h (TOOLCHAIN.md §1).
+  list(APPEND _avx512_flags -Wno-uninitialized -Wno-maybe-uninitialized)
+endif()
+set_source_files_properties(arch/span_avx512.cpp PROPERTIES COMPILE_OPTIONS "${_avx512_flags}")
+
+add_library(slr_simd STATIC
+  dispatch.cpp
+  error_budget.cpp
+  renderer.cpp
+  span_walker.cpp
+  $<TARGET_OBJECTS:slr_simd_arch>
+)
+add_library(slr::simd ALIAS slr_simd)
+target_link_libraries(slr_simd PUBLIC slr_reference xsimd)
+
+# The arch objects, for the build check in tests/.
+set(SLR_SIMD_ARCH_OBJECTS "$<TARGET_OBJECTS:slr_simd_arch>" PARENT_SCOPE)

@@ -35,3 +35,13 @@ if(SLR_BUILD_FUZZERS)
     target_link_options(${fuzzer} PRIVATE -fsanitize=fuzzer)
   endforeach()
 endif()
+
+slr_add_test_binary(slr_tests_simd
+  simd/agreement_test.cpp
+  simd/span_walker_test.cpp
+)
+
+# The sse2 and sse4.2 objects must be real SSE code (no VEX/EVEX encodings, so no SIGILL on a
+# CPU without AVX), and every arch object may define only the span kernel instantiations.
+add_test(NAME ArchObjects.NoLeaksBetweenTargets
+         COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-arch-objects.sh ${SLR_SIMD_ARCH_OBJECTS})

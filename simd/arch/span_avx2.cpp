@@ -1,0 +1,7 @@
+// SPDX-License-Identifier: MIT
+// The span kernel instantiated for xsimd::fma3<xsimd::avx2> (compile flags: simd/CMakeLists.txt).
+#include "simd/span_kernel_impl.h"
+
+namespace slr::simd {
+SLR_DECLARE_SPAN_KERNEL(, xsimd::fma3<xsimd::avx2>)
+}  // namespace slr::simd

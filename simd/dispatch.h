@@ -1,0 +1,34 @@
+// SPDX-License-Identifier: MIT
+// The SIMD targets compiled in, which this CPU runs, and the span kernel entry for each.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "simd/span_kernel.h"
+
+namespace slr::simd {
+
+enum class Target { kSse2, kSse42, kAvx2, kAvx512 };
+
+struct TargetInfo {
+    Target target;
+    const char* name;       // as on the command line: sse2, sse4.2, avx2, avx512
+    const char* archName;   // xsimd's: sse2, sse4.2, fma3+avx2, avx512bw
+    bool available;         // this CPU (CPUID) runs it
+};
+
+// Every compiled target, best first.
+const std::vector<TargetInfo>& Targets();
+// The best target this CPU runs.
+Target BestTarget();
+// "best" or a target name; nullopt for an unknown name.
+std::optional<Target> ParseTarget(const std::string& name);
+const TargetInfo& Info(Target target);
+
+using SpanFunction = void (*)(const KernelParams&, const TriangleConstants&, const SpanInput&, const FrameView&);
+// The kernel of one target; throws std::runtime_error if this CPU cannot run it.
+SpanFunction GetSpanFunction(Target target);
+
+}  // namespace slr::simd

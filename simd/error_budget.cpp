@@ -1,0 +1,297 @@
+// SPDX-License-Identifier: MIT
+// The float32 error bound of the SIMD renderer, evaluated per sample, and the frame comparison.
+#include "simd/error_budget.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "reference/raster.h"
+#include "reference/scanline.h"
+#include "simd/span_walker.h"
+
+namespace slr::simd {
+namespace {
+
+constexpr double u = kFloatUnitRoundoff;
+
+double PowUpper(double x, double n) {
+    // Spec of base x can be at most ~(1 + small)^n in float; cap so that a hopeless base error
+    // gives "anything up to the full highlight" rather than infinity.
+    return x <= 0 ? 0.0 : std::min(std::pow(x, n), 1.1);
+}
+
+}  // namespace
+
+ErrorBudget::ErrorBudget(const Scene& scene, const std::vector<ScreenTriangle>& triangles)
+    : scene_(scene),
+      screen_(triangles),
+      world_(BuildWorldGeometry(scene)),
+      camera_(MakeCameraTransform(scene.camera, scene.width, scene.height)),
+      lights_(ExpandLights(scene.lights)),
+      perspectiveInterpolation_(scene.render.interpolation == Interpolation::kPerspective &&
+                                camera_.perspective) {
+    lighting_ = {scene.ambient, &lights_, scene.render.specular};
+
+    // Gouraud: the bound of each world vertex's float colour, front and back lit.
+    std::vector<Vec3> vertexBoundFront, vertexBoundBack;
+    std::vector<char> vertexAmbiguous;
+    const bool gouraud = scene.render.shading == Shading::kGouraud;
+    if (gouraud) {
+        vertexBoundFront.resize(world_.positions.size());
+        vertexBoundBack.resize(world_.positions.size());
+        vertexAmbiguous.resize(world_.positions.size());
+        for (std::size_t v = 0; v < world_.positions.size(); ++v) {
+            const Vec3& p = world_.positions[v];
+            const Vec3& n = world_.normals[v];
+            const double pErr = u * glm::length(p);
+            double vErr = 2 * u;
+            if (camera_.perspective)
+                vErr = 2 * (pErr + u * (glm::length(camera_.eye) + glm::length(p))) / glm::length(camera_.eye - p) + 6 * u;
+            const Vec3 view = camera_.ViewVector(p);
+            const Material& m = scene.materials[std::size_t(world_.vertexMaterial[v])];
+            bool ambiguous = false;
+            vertexBoundFront[v] = LightingBound(p, n, view, pErr, 2 * u, vErr, m, &ambiguous);
+            vertexBoundBack[v] = LightingBound(p, -n, view, pErr, 2 * u, vErr, m, &ambiguous);
+            vertexAmbiguous[v] = ambiguous;
+        }
+    }
+
+    triangles_.resize(triangles.size());
+    for (std::size_t t = 0; t < triangles.size(); ++t) {
+        const ScreenTriangle& tri = triangles[t];
+        TriangleModel& tm = triangles_[t];
+        auto magnitude = [&](auto value) {  // M = |a0| + |a1 - a0| + |a2 - a0|
+            const double a0 = value(tri.v[0]);
+            return std::abs(a0) + std::abs(value(tri.v[1]) - a0) + std::abs(value(tri.v[2]) - a0);
+        };
+        auto weight = [&](const ScreenVertex& v) { return perspectiveInterpolation_ ? v.q : 1.0; };
+        tm.zError = kInterpolationRoundoffs * u * magnitude([](const ScreenVertex& v) { return v.zWin; });
+        tm.qMagnitude = magnitude([](const ScreenVertex& v) { return v.q; });
+        for (int k = 0; k < 3; ++k) {
+            tm.positionM[k] = magnitude([&](const ScreenVertex& v) { return v.varyings[kVaryingPosition + k] * weight(v); });
+            tm.normalM[k] = magnitude([&](const ScreenVertex& v) { return v.varyings[kVaryingNormal + k] * weight(v); });
+            tm.colourM[k] = magnitude([&](const ScreenVertex& v) { return v.varyings[kVaryingColour + k] * weight(v); });
+        }
+        if (gouraud) {
+            const auto& source = world_.triangles[tri.source];
+            for (auto v : source.v) {
+                const Vec3& b = tri.backFacing && scene.render.twoSided ? vertexBoundBack[v] : vertexBoundFront[v];
+                for (int c = 0; c < 3; ++c) tm.gouraudVertexBound[c] = std::max(tm.gouraudVertexBound[c], b[c]);
+                tm.gouraudAmbiguous |= vertexAmbiguous[v] != 0;
+            }
+        }
+    }
+}
+
+Vec3 ErrorBudget::LightingBound(const Vec3& p, const Vec3& n, const Vec3& v, double pErr, double nErr,
+                                double vErr, const Material& material, bool* ambiguous) const {
+    Vec3 bound = 2 * u * scene_.ambient * material.ka;
+    const double nDotV = glm::dot(n, v);
+    const double nvErr = nErr + vErr + 4 * u;
+    for (const LightSample& light : lights_) {
+        Vec3 toLight = light.toLight;
+        double lErr = 2 * u, att = 1, attErr = 0;
+        if (!light.directional) {
+            const Vec3 d = light.position - p;
+            const double r = glm::length(d);
+            if (r == 0) continue;
+            toLight = d / r;
+            const double dErr = pErr + u * (2 * glm::length(light.position) + glm::length(p));
+            lErr = std::min(2.0, 2 * dErr / r + 6 * u);
+            if (light.attenuation > 0) {
+                const double rErr = dErr + 6 * u * r;
+                att = 1 / (r + light.attenuation);
+                attErr = att * att * (rErr + u * (r + light.attenuation)) + u * att;
+            }
+        }
+        const double nDotL = glm::dot(n, toLight);
+        const double nlErr = nErr + lErr + 4 * u;
+        double base, baseErr;
+        if (scene_.render.specular == SpecularModel::kPhong) {
+            base = 2 * nDotL * nDotV - glm::dot(toLight, v);
+            baseErr = 2 * nlErr + 2 * nvErr + (lErr + vErr + 4 * u) + 9 * u;
+        } else {
+            const Vec3 h = toLight + v;
+            const double len = glm::length(h);
+            base = len > 0 ? glm::dot(n, h) / len : 0.0;
+            baseErr = len > 1e-6 ? nErr + 2 * (lErr + vErr + 2 * u) / len + 8 * u : 2.0;
+        }
+        const double spec = PowUpper(base, material.n);
+        const double specUpper = PowUpper(std::max(base, 0.0) + baseErr, material.n);
+        const double powRel = (4 * std::abs(material.n * std::log2(std::max(base, 1e-300))) + 40) * u;
+        // exp2 flushes results below float's smallest normal (2^-126) to 0.
+        const double specErr = std::min(specUpper - spec + powRel * spec + 0x1p-125, 1.1);
+        for (int c = 0; c < 3; ++c) {
+            const double ip = light.intensity[c], kd = material.kd[c], ks = material.ks[c];
+            if (std::abs(nDotL) <= nlErr) {
+                // Step 9: the light may be on or off; allow the whole term.
+                if (ip > 0 && (kd > 0 || ks > 0)) *ambiguous = true;
+                bound[c] += ip * (att + attErr) * (kd * (std::abs(nDotL) + nlErr) + ks * specUpper);
+            } else if (nDotL > 0) {
+                const double term = att * ip * (kd * nDotL + ks * spec);
+                bound[c] += ip * (attErr * (kd * nDotL + ks * spec) + att * (kd * nlErr + ks * specErr)) + 8 * u * term;
+            }
+        }
+    }
+    return bound;
+}
+
+SampleBudget ErrorBudget::Colour(std::uint32_t t, const ref::SampleVaryings& s) const {
+    const TriangleModel& tm = triangles_[t];
+    SampleBudget out;
+    const double q = camera_.perspective ? 1.0 / s.viewDepth : 1.0;
+    auto slotError = [&](double m, double value) {
+        if (!perspectiveInterpolation_) return kInterpolationRoundoffs * u * m;
+        return kInterpolationRoundoffs * u * m / q +
+               std::abs(value) * (kInterpolationRoundoffs * u * tm.qMagnitude / q + 2 * u);
+    };
+    if (scene_.render.shading == Shading::kGouraud) {
+        for (int c = 0; c < 3; ++c)
+            out.colour[c] = tm.gouraudVertexBound[c] + slotError(tm.colourM[c], s.colour[c]) + u * std::abs(s.colour[c]);
+        out.ambiguous = tm.gouraudAmbiguous;
+        return out;
+    }
+    const auto& source = world_.triangles[screen_[t].source];
+    const Material& material = scene_.materials[std::size_t(source.material)];
+    Vec3 pErrV;
+    for (int k = 0; k < 3; ++k) pErrV[k] = slotError(tm.positionM[k], s.position[k]);
+    const double pErr = glm::length(pErrV);
+
+    Vec3 n = source.faceNormal;
+    double nErr = 2 * u;
+    if (scene_.render.shading == Shading::kPhong) {
+        Vec3 niErrV;
+        for (int k = 0; k < 3; ++k) niErrV[k] = slotError(tm.normalM[k], s.normal[k]);
+        const double niErr = glm::length(niErrV), len = glm::length(s.normal);
+        if (len > 2 * niErr) {
+            n = s.normal / len;
+            nErr = 2 * niErr / len + 6 * u;
+        } else {
+            nErr = 2.0;  // the interpolated normal is lost in rounding: any direction
+            out.ambiguous = true;
+        }
+    }
+    Vec3 v = camera_.ViewVector(s.position);
+    double vErr = 2 * u;
+    if (camera_.perspective) {
+        const double dist = glm::length(camera_.eye - s.position);
+        vErr = 2 * (pErr + u * (glm::length(camera_.eye) + glm::length(s.position))) / dist + 6 * u;
+    }
+    bool ambiguous = false;
+    if (scene_.render.twoSided && glm::dot(n, v) < 0) n = -n;
+    Vec3 bound = LightingBound(s.position, n, v, pErr, nErr, vErr, material, &ambiguous);
+    if (scene_.render.twoSided && std::abs(glm::dot(n, v)) <= nErr + vErr + 4 * u) {
+        // Step 9: either side may be lit.
+        ambiguous = true;
+        const Vec3 here = ref::Illuminate(lighting_, material, s.position, n, v);
+        const Vec3 other = ref::Illuminate(lighting_, material, s.position, -n, v);
+        const Vec3 otherBound = LightingBound(s.position, -n, v, pErr, nErr, vErr, material, &ambiguous);
+        for (int c = 0; c < 3; ++c) bound[c] = std::max(bound[c], std::abs(other[c] - here[c]) + otherBound[c]);
+    }
+    out.ambiguous |= ambiguous;
+    for (int c = 0; c < 3; ++c) out.colour[c] = bound[c];
+    return out;
+}
+
+double ErrorBudget::ViewDepth(std::uint32_t t, double depth) const {
+    const TriangleModel& tm = triangles_[t];
+    if (camera_.perspective) {  // w = 1/q
+        const double q = 1.0 / depth;
+        return depth * (kInterpolationRoundoffs * u * tm.qMagnitude / q + u) + u * depth;
+    }
+    const ScreenTriangle& tri = screen_[t];
+    const double a0 = tri.v[0].viewDepth;
+    const double m = std::abs(a0) + std::abs(tri.v[1].viewDepth - a0) + std::abs(tri.v[2].viewDepth - a0);
+    return kInterpolationRoundoffs * u * m;
+}
+
+double ErrorBudget::ExactWindowDepth(std::uint32_t t, int i, int j) const {
+    ref::ScanlineWalker walker(screen_[t], Interpolation::kScreen, scene_.width, scene_.height);
+    return walker.DirectValue(kInterpZWin, i, j);
+}
+
+std::string Agreement::Summary() const {
+    std::ostringstream s;
+    s << covered << " covered pixels: " << colourFailures << " colour, " << coverageMismatches << " coverage, "
+      << depthMismatches << " depth, " << viewDepthFailures << " view-depth failures; ambiguous: "
+      << depthAmbiguous << " depth, " << colourAmbiguous << " colour; max |error| " << maxAbsError
+      << ", max error/bound " << maxErrorOverBound;
+    if (!failKind.empty())
+        s << "; first failure: " << failKind << " at (" << failX << "," << failY << ") channel " << failChannel
+          << " simd " << failSimd << " reference " << failReference << " bound " << failBound;
+    return s.str();
+}
+
+Agreement CompareToReference(const Scene& scene, const std::vector<ScreenTriangle>& triangles,
+                             const Image& reference, const std::vector<ref::SampleVaryings>& samples,
+                             const Image& simd) {
+    Agreement a;
+    const ErrorBudget budget(scene, triangles);
+    auto fail = [&](const char* kind, int i, int j, int c, double s, double r, double bound) {
+        if (!a.failKind.empty()) return;
+        a.failKind = kind;
+        a.failX = i, a.failY = j, a.failChannel = c;
+        a.failSimd = s, a.failReference = r, a.failBound = bound;
+    };
+    auto covers = [&](std::uint32_t t, int i, int j) {
+        return ref::SampleCovered(ref::SetupCoverage(triangles[t], scene.height), i, j);
+    };
+    for (int j = 0; j < scene.height; ++j) {
+        for (int i = 0; i < scene.width; ++i) {
+            ++a.pixels;
+            const std::size_t idx = reference.Index(i, j);
+            const std::uint32_t r = reference.triangle[idx], s = simd.triangle[idx];
+            if (r != kNoTriangle) ++a.covered;
+            if (s != kNoTriangle && !covers(s, i, j)) {
+                ++a.coverageMismatches;
+                fail("simd wrote a sample its triangle does not cover", i, j, -1, s, r, 0);
+                continue;
+            }
+            if (r != s) {
+                if (r == kNoTriangle || s == kNoTriangle) {
+                    // One depth test against the far clear value went the other way.
+                    const std::uint32_t t = r == kNoTriangle ? s : r;
+                    if (std::abs(budget.ExactWindowDepth(t, i, j) - 1.0) <= budget.WindowDepth(t)) {
+                        ++a.depthAmbiguous;
+                    } else {
+                        ++a.coverageMismatches;
+                        fail("coverage differs", i, j, -1, s, r, 0);
+                    }
+                } else {
+                    const double zr = budget.ExactWindowDepth(r, i, j), zs = budget.ExactWindowDepth(s, i, j);
+                    const double tol = budget.WindowDepth(r) + budget.WindowDepth(s);
+                    if (std::abs(zr - zs) <= tol) {
+                        ++a.depthAmbiguous;
+                    } else {
+                        ++a.depthMismatches;
+                        fail("depth test outcome differs", i, j, -1, zs, zr, tol);
+                    }
+                }
+                continue;
+            }
+            if (r == kNoTriangle) continue;
+            const SampleBudget b = budget.Colour(r, samples[idx]);
+            a.colourAmbiguous += b.ambiguous;
+            for (int c = 0; c < 3; ++c) {
+                const double sv = simd.rgb[3 * idx + c], rv = reference.rgb[3 * idx + c];
+                const double err = std::abs(sv - rv);
+                a.maxAbsError = std::max(a.maxAbsError, err);
+                if (b.colour[c] > 0) a.maxErrorOverBound = std::max(a.maxErrorOverBound, err / b.colour[c]);
+                if (!(err <= b.colour[c])) {
+                    ++a.colourFailures;
+                    fail("colour beyond its bound", i, j, c, sv, rv, b.colour[c]);
+                }
+            }
+            const double dr = reference.depth[idx], ds = simd.depth[idx];
+            const double dtol = budget.ViewDepth(r, dr);
+            if (!(std::abs(dr - ds) <= dtol)) {
+                ++a.viewDepthFailures;
+                fail("view depth beyond its bound", i, j, -1, ds, dr, dtol);
+            }
+        }
+    }
+    return a;
+}
+
+}  // namespace slr::simd

@@ -1,0 +1,123 @@
+// SPDX-License-Identifier: MIT
+// How far the float32 SIMD renderer may be from the double-precision reference, and the check.
+//
+// The bound is derived, not fitted: it follows the kernel's operation sequence
+// (simd/span_kernel_impl.h) and float32 rounding (unit roundoff u = 2^-24), evaluated per sample
+// with the reference's exact values at that sample. The derivation, step by step:
+//
+//  1. Barycentrics. b = fma(t, db, b0) with b0, db rounded once from exact integer edge
+//     functions (E / area2); inside the triangle |b0|, |t db|, |b| <= 1, so |db_err| <= 3u with
+//     FMA and 4u without (sse2/sse4.2 evaluate xsimd::fma as a multiply and an add).
+//  2. Slots. A = fma(b1, d1, fma(b2, d2, a0)) with a0, d1, d2 rounded once: with
+//     M = |a0| + |d1| + |d2|, |A_err| <= 4u (|d1| + |d2|) + 5u M <= kInterpolationRoundoffs u M.
+//  3. Perspective. w = 1/q (q itself a slot, division correctly rounded), A = slot * w:
+//     |A_err| <= 9u M_A / q + |A| (9u M_q / q + 2u).
+//  4. Unit vectors. normalize(x) = x * (1 / sqrt(x.x)): |err| <= 2 |x_err| / |x| + 6u
+//     (the dot product, sqrt, division and product roundings, 1.5u each at most).
+//     N (Phong) from the interpolated normal, L from light position - P, V from eye - P.
+//  5. Dot products of unit vectors: |err(a.b)| <= |a_err| + |b_err| + 4u.
+//     R.V = 2 (N.L)(N.V) - L.V: 2 err(N.L) + 2 err(N.V) + err(L.V) + 9u.
+//     N.H = N.(L+V) / |L+V|: err(N) + 2 (err(L) + err(V) + 2u) / |L+V| + 8u.
+//  6. pow(x, n) = exp2(n log2 x): the base error dx gives (x + dx)^n - x^n (n >= 1, convex),
+//     and exp2/log2 add a relative (4 |n log2 x| + 40) u (xsimd's exp2/log2 are within a few
+//     ulp; the 40 covers the 34 ulp measured for xsimd::pow in TOOLCHAIN.md), plus 2^-125
+//     absolute: results below float's smallest normal flush to zero.
+//  7. Attenuation 1/(r + l): att^2 (r_err + u (r + l)) + u att; r_err <= P_err + 6u r.
+//  8. Accumulation: each light's fma adds u of the running sum; inputs (ka Ia, kd, ks, Ip)
+//     are rounded once: 8u per term in all.
+//  9. Discontinuities: where |N.L| <= its error, the light may be on or off in either renderer,
+//     so its whole term is allowed; where two-sided lighting flips N and |N.V| <= its error,
+//     either side is allowed. Such samples are counted as ambiguous (and still checked against
+//     the widened bound).
+// 10. Gouraud: the vertex colours are lit in float (simd/renderer.cpp) with exact inputs
+//     rounded once; the pixel bound is the worst of the source triangle's vertex bounds plus
+//     step 2/3 for the interpolated colour.
+// 11. Depth: window depth z is a slot (step 2); two triangles whose exact depths at a sample
+//     differ by less than the sum of their bounds may win in either order: ambiguous, counted.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "reference/camera.h"
+#include "reference/geometry.h"
+#include "reference/image.h"
+#include "reference/renderer.h"
+#include "reference/vertex_stage.h"
+
+namespace slr::simd {
+
+inline constexpr double kFloatUnitRoundoff = 0x1p-24;
+inline constexpr double kInterpolationRoundoffs = 9;  // step 2
+
+struct SampleBudget {
+    Vec3 colour{0};          // bound on |simd - reference| per channel, linear units
+    bool ambiguous = false;  // a discontinuity lies within the error (step 9)
+};
+
+// Scope: the per-sample bound for one scene and one set of screen triangles.
+class ErrorBudget {
+public:
+    ErrorBudget(const Scene& scene, const std::vector<ScreenTriangle>& triangles);
+
+    // Bound for the sample of triangle `t` at which the reference computed `s`.
+    SampleBudget Colour(std::uint32_t t, const ref::SampleVaryings& s) const;
+    // Bound on |z_simd - z| of triangle t's window depth at any of its samples.
+    double WindowDepth(std::uint32_t t) const { return triangles_[t].zError; }
+    // Bound on the view depth error (EXR Z) at a sample of triangle t with view depth d.
+    double ViewDepth(std::uint32_t t, double depth) const;
+    // Exact window depth of triangle t at the centre of pixel (i, j): the plane through its
+    // snapped vertices.
+    double ExactWindowDepth(std::uint32_t t, int i, int j) const;
+
+private:
+    struct TriangleModel {
+        double zError = 0;
+        double qMagnitude = 0;  // M_q
+        std::array<double, 3> positionM{}, normalM{}, colourM{};  // M per component (premultiplied)
+        double gouraudVertexBound[3] = {0, 0, 0};  // worst vertex colour bound, per channel
+        bool gouraudAmbiguous = false;
+    };
+    Vec3 LightingBound(const Vec3& p, const Vec3& n, const Vec3& v, double pErr, double nErr, double vErr,
+                       const Material& material, bool* ambiguous) const;
+
+    const Scene& scene_;
+    const std::vector<ScreenTriangle>& screen_;
+    WorldGeometry world_;
+    CameraTransform camera_;
+    std::vector<LightSample> lights_;
+    ref::LightingModel lighting_;
+    bool perspectiveInterpolation_;
+    std::vector<TriangleModel> triangles_;
+};
+
+// The outcome of comparing a SIMD frame with the reference frame of the same scene.
+struct Agreement {
+    std::size_t pixels = 0, covered = 0;
+    std::size_t coverageMismatches = 0;  // covered in one, not in the other, beyond ambiguity
+    std::size_t depthAmbiguous = 0;      // different winners within the depth error
+    std::size_t depthMismatches = 0;     // different winners beyond it
+    std::size_t colourAmbiguous = 0;     // step 9 samples (checked with the widened bound)
+    std::size_t colourFailures = 0;      // a channel beyond its bound
+    std::size_t viewDepthFailures = 0;
+    double maxAbsError = 0;              // largest |simd - reference| over compared channels
+    double maxErrorOverBound = 0;        // largest |simd - reference| / bound
+    // The first failure, for messages and reducers.
+    int failX = -1, failY = -1, failChannel = -1;
+    double failSimd = 0, failReference = 0, failBound = 0;
+    std::string failKind;
+
+    bool Passed() const {
+        return coverageMismatches == 0 && depthMismatches == 0 && colourFailures == 0 && viewDepthFailures == 0;
+    }
+    std::string Summary() const;
+};
+
+// Compares the frames pixel by pixel. `samples` is the reference's per-pixel record (from
+// ref::Render's sample output); `triangles` the shared vertex stage's output both used.
+Agreement CompareToReference(const Scene& scene, const std::vector<ScreenTriangle>& triangles,
+                             const Image& reference, const std::vector<ref::SampleVaryings>& samples,
+                             const Image& simd);
+
+}  // namespace slr::simd

@@ -1,0 +1,115 @@
+// SPDX-License-Identifier: MIT
+// The SIMD span kernel's interface: safe to include from any translation unit.
+//
+// This header must not mention xsimd::batch<..., Arch> (that type exists only in TUs compiled
+// with the matching -m flags) and must not include GLM or other non-arch inline code, so that
+// the per-ISA objects in simd/arch/ export nothing but the kernel instantiations.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include <xsimd/xsimd.hpp>
+
+namespace slr::simd {
+
+// The targets compiled in, best first (xsimd's dispatcher needs decreasing versions).
+using DispatchArchs = xsimd::arch_list<xsimd::avx512bw, xsimd::fma3<xsimd::avx2>, xsimd::sse4_2, xsimd::sse2>;
+
+// Interpolant slots of TriangleConstants. In perspective interpolation the varyings (position,
+// normal, colour) are stored premultiplied by q = 1/w; z and q are always screen-linear.
+enum Slot : int {
+    kSlotZ = 0,      // window depth
+    kSlotQ = 1,      // 1/w
+    kSlotDepth = 2,  // view depth (orthographic cameras; a perspective camera uses 1/q)
+    kSlotPosition = 3,
+    kSlotNormal = 6,
+    kSlotColour = 9,
+    kNumSlots = 12,
+};
+
+enum class KernelShading : int { kFlat, kGouraud, kPhong };
+
+// Scope: one screen triangle, as the kernel interpolates it: a value at vertex 0 and its
+// differences to vertices 1 and 2, per slot; A(p) = a0 + b1(p) d1 + b2(p) d2 with barycentrics
+// b1, b2 from the exact integer edge functions.
+struct TriangleConstants {
+    float a0[kNumSlots];
+    float d1[kNumSlots];
+    float d2[kNumSlots];
+    float faceNormal[3];
+    std::uint32_t id = 0;
+    int material = 0;
+};
+
+// One row's covered samples [x0, x1) of a triangle, and the barycentrics of vertices 1 and 2 at
+// the centre of pixel x0 with their change per pixel.
+struct SpanInput {
+    int y = 0, x0 = 0, x1 = 0;
+    float b1 = 0, b2 = 0, db1 = 0, db2 = 0;
+};
+
+struct MaterialConstants {
+    float ambient[3];  // Ia * ka
+    float kd[3];
+    float ks[3];
+    float n;
+};
+
+// Light samples as structure-of-arrays: directional lights first, then point lights.
+struct LightTable {
+    int numDirectional = 0, numPoint = 0;
+    const float* x = nullptr;  // directional: unit vector to the light; point: position
+    const float* y = nullptr;
+    const float* z = nullptr;
+    const float* r = nullptr;  // intensity
+    const float* g = nullptr;
+    const float* b = nullptr;
+    const float* attenuation = nullptr;  // point: l of 1/(r + l), 0 = none
+};
+
+struct KernelParams {
+    KernelShading shading = KernelShading::kPhong;
+    bool perspectiveInterpolation = true;
+    bool perspectiveCamera = true;
+    bool blinn = false;
+    bool twoSided = true;
+    float eye[3] = {0, 0, 0};
+    float viewVector[3] = {0, 0, 1};  // orthographic V = -forward
+    LightTable lights;
+    const MaterialConstants* materials = nullptr;
+};
+
+// Planar float framebuffer rows. Every row has at least (batch size - 1) floats of padding
+// after the last pixel, so that a full batch starting at any pixel of the row stays inside it.
+struct FrameView {
+    float* r = nullptr;
+    float* g = nullptr;
+    float* b = nullptr;
+    float* z = nullptr;      // window depth, cleared to 1
+    float* depth = nullptr;  // view depth, cleared to +inf
+    std::uint32_t* id = nullptr;
+    std::ptrdiff_t stride = 0;  // elements per row
+};
+inline constexpr int kRowPadding = 16;
+
+// Scope: depth-tests, interpolates, shades and writes the samples of one span. The last batch
+// of a span runs the same body with the lanes past x1 masked off (no scalar tail). Does not:
+// coverage (the caller's spans are exact), clipping, vertex lighting.
+struct SpanKernel {
+    template <class Arch>
+    void operator()(Arch, const KernelParams& params, const TriangleConstants& tri,
+                    const SpanInput& span, const FrameView& frame) const;
+};
+
+#define SLR_DECLARE_SPAN_KERNEL(EXT, ARCH)                                                   \
+    EXT template void SpanKernel::operator()<ARCH>(ARCH, const KernelParams&,               \
+                                                   const TriangleConstants&, const SpanInput&, \
+                                                   const FrameView&) const;
+
+SLR_DECLARE_SPAN_KERNEL(extern, xsimd::avx512bw)
+SLR_DECLARE_SPAN_KERNEL(extern, xsimd::fma3<xsimd::avx2>)
+SLR_DECLARE_SPAN_KERNEL(extern, xsimd::sse4_2)
+SLR_DECLARE_SPAN_KERNEL(extern, xsimd::sse2)
+
+}  // namespace slr::simd

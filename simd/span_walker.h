@@ -1,0 +1,47 @@
+// SPDX-License-Identifier: MIT
+// The SIMD renderer's coverage: the raster rules by incremental integer edge stepping.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "reference/vertex_stage.h"
+
+namespace slr::simd {
+
+// Scope: the covered samples of one snapped triangle, row by row, and the exact edge function
+// values at each span's first sample. An implementation of DESIGN.md's raster rules that is
+// independent of reference/raster.cpp: instead of dividing per row, each edge keeps its span
+// bound as quotient and remainder and steps both from row to row (Bresenham's way), so that the
+// cross-check compares two different derivations of the same exact coverage.
+class SpanWalker {
+public:
+    SpanWalker(const ScreenTriangle& tri, int width, int height);
+
+    struct Span {
+        int y, x0, x1;
+        std::array<std::int64_t, 3> edgeAtX0;  // E_k at the centre of pixel x0 (>= threshold)
+    };
+    bool Next(Span& span);
+
+    std::int64_t Area2() const { return area2_; }
+    // Change of E_k per pixel step in x.
+    std::int64_t EdgeStepX(int k) const { return -edges_[k].dy * std::int64_t{256}; }
+
+private:
+    struct Edge {
+        std::int64_t dx, dy, x0, y0;
+        std::int64_t threshold;  // 0 on top-left edges, 1 elsewhere
+        std::int64_t c;          // E at x = 0 of the current row: dx (ys - y0) + dy x0
+        // Non-horizontal edges: the bound floor(num / den) kept as quotient and remainder.
+        std::int64_t quotient, remainder, den, stepQuotient, stepRemainder;
+    };
+    void StepRow();
+
+    std::array<Edge, 3> edges_{};
+    std::int64_t area2_ = 0;
+    int width_ = 0;
+    int row_ = 0, rowEnd_ = 0;
+};
+
+}  // namespace slr::simd

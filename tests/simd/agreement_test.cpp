@@ -1,0 +1,158 @@
+// SPDX-License-Identifier: MIT
+// The SIMD renderer against the reference, on every target: bundled scenes, randomized
+// triangles with edge values, and proof that the check fails when it should.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <random>
+
+#include "harness/scene_io.h"
+#include "reference/renderer.h"
+#include "simd/error_budget.h"
+#include "simd/renderer.h"
+#include "tests/common/scene_builders.h"
+#include "tests/simd/target_param.h"
+
+namespace slr::test {
+namespace {
+
+simd::Agreement Check(const Scene& scene, simd::Target target) {
+    ref::RenderOutputs out;
+    out.wantSamples = true;
+    const Image reference = ref::Render(scene, &out);
+    const Image simdImage = simd::Render(scene, target);
+    return simd::CompareToReference(scene, out.triangles, reference, out.samples, simdImage);
+}
+
+class BundledScenes : public TargetTest {};
+
+TEST_P(BundledScenes, AgreeWithinTheErrorBudget) {
+    int scenes = 0;
+    for (const auto& entry : std::filesystem::directory_iterator(std::string(SLR_SOURCE_DIR) + "/scenes")) {
+        if (entry.path().extension() != ".json") continue;
+        const Scene scene = LoadSceneFile(entry.path().string());
+        const simd::Agreement a = Check(scene, GetParam());
+        EXPECT_TRUE(a.Passed()) << entry.path().filename() << ": " << a.Summary();
+        EXPECT_GT(a.covered, 1000u);
+        RecordProperty(entry.path().stem().string(), a.Summary());
+        ++scenes;
+    }
+    EXPECT_GE(scenes, 6);
+}
+SLR_INSTANTIATE_FOR_ALL_TARGETS(BundledScenes);
+
+// A random triangle (or a few) under random lights and materials, biased to the edge values
+// the issue lists: spans of 1..2000 pixels, exponents 1..2000, grazing N.L, zero ks, large
+// intensities, both projections, every shading/interpolation/specular mode.
+Scene RandomScene(std::mt19937& rng) {
+    std::uniform_real_distribution<double> unit(0, 1), sym(-1, 1);
+    auto pick = [&](auto... v) {
+        const std::array<double, sizeof...(v)> a{double(v)...};
+        return a[std::uniform_int_distribution<std::size_t>(0, a.size() - 1)(rng)];
+    };
+    Scene s;
+    const bool longSpans = unit(rng) < 0.3;
+    s.width = longSpans ? 2000 : 64 + int(unit(rng) * 64);
+    s.height = longSpans ? 6 : 48 + int(unit(rng) * 48);
+    s.camera.projection = unit(rng) < 0.5 ? Projection::kPerspective : Projection::kOrthographic;
+    s.camera.eye = {sym(rng), sym(rng), 4 + 2 * unit(rng)};
+    s.camera.target = {0.2 * sym(rng), 0.2 * sym(rng), 0};
+    s.camera.fovYDeg = longSpans ? 3 : 30 + 40 * unit(rng);
+    s.camera.height = longSpans ? 0.03 : 3;
+    s.camera.nearPlane = 0.5;
+    s.camera.farPlane = 50;
+    s.ambient = {unit(rng) * 0.3, unit(rng) * 0.3, unit(rng) * 0.3};
+    const double ks = unit(rng) < 0.2 ? 0.0 : unit(rng);
+    s.materials = {MakeMaterial({unit(rng), unit(rng), unit(rng)}, {unit(rng), unit(rng), unit(rng)}, ks,
+                                pick(1, 2, 7, 40, 300, 1000, 2000))};
+    const int numLights = 1 + int(unit(rng) * 3);
+    for (int l = 0; l < numLights; ++l) {
+        Light light;
+        const double big = unit(rng) < 0.2 ? 100.0 : 1.0;
+        light.intensity = {big * unit(rng), big * unit(rng), big * unit(rng)};
+        const double kind = unit(rng);
+        if (kind < 0.3) {
+            light.type = LightType::kDirectional;
+            // Sometimes grazing: nearly in the plane z = 0 of the triangles below.
+            light.direction = {sym(rng), sym(rng), unit(rng) < 0.3 ? -1e-4 * unit(rng) : -unit(rng) - 0.1};
+        } else {
+            light.position = {2 * sym(rng), 2 * sym(rng), unit(rng) < 0.3 ? 1e-3 * sym(rng) : 3 * unit(rng)};
+            if (unit(rng) < 0.5) light.attenuation = 0.1 + 2 * unit(rng);
+        }
+        s.lights.push_back(light);
+    }
+    const int numTriangles = 1 + int(unit(rng) * 3);
+    std::vector<Vec3> positions, normals;
+    std::vector<std::array<std::uint32_t, 3>> indices;
+    const double extent = longSpans ? 0.05 : 1.5;
+    for (int t = 0; t < numTriangles; ++t) {
+        for (int k = 0; k < 3; ++k) {
+            positions.push_back({extent * sym(rng), extent * sym(rng), 0.5 * sym(rng)});
+            normals.push_back(glm::normalize(Vec3(0.5 * sym(rng), 0.5 * sym(rng), unit(rng) < 0.5 ? 1.0 : -1.0)));
+        }
+        const auto b = std::uint32_t(3 * t);
+        indices.push_back({b, b + 1, b + 2});
+    }
+    s.objects = {TrianglesObject(positions, indices, NormalMode::kFile, normals)};
+    s.render.shading = std::array{Shading::kFlat, Shading::kGouraud, Shading::kPhong}[rng() % 3];
+    s.render.interpolation = rng() % 2 ? Interpolation::kScreen : Interpolation::kPerspective;
+    s.render.specular = rng() % 2 ? SpecularModel::kPhong : SpecularModel::kBlinn;
+    s.render.twoSided = rng() % 4 != 0;
+    return s;
+}
+
+class RandomTriangles : public TargetTest {};
+
+TEST_P(RandomTriangles, AgreeWithinTheErrorBudget) {
+    std::mt19937 rng(1234);
+    std::size_t covered = 0, ambiguous = 0, depthAmbiguous = 0;
+    double worstRatio = 0;
+    for (int n = 0; n < 2000; ++n) {
+        const Scene scene = RandomScene(rng);
+        const simd::Agreement a = Check(scene, GetParam());
+        ASSERT_TRUE(a.Passed()) << "case " << n << ": " << a.Summary();
+        covered += a.covered;
+        ambiguous += a.colourAmbiguous;
+        depthAmbiguous += a.depthAmbiguous;
+        worstRatio = std::max(worstRatio, a.maxErrorOverBound);
+    }
+    EXPECT_GT(covered, 500000u);
+    RecordProperty("covered", int(covered));
+    RecordProperty("colour_ambiguous", int(ambiguous));
+    RecordProperty("depth_ambiguous", int(depthAmbiguous));
+    std::printf("[ %s ] covered %zu, ambiguous colour %zu depth %zu, worst error/bound %.3g\n",
+                simd::Info(GetParam()).name, covered, ambiguous, depthAmbiguous, worstRatio);
+}
+SLR_INSTANTIATE_FOR_ALL_TARGETS(RandomTriangles);
+
+// The check has teeth: a small perturbation beyond the bound, a sample written outside its
+// triangle, and a missing sample are each reported.
+TEST(Agreement, DetectsPerturbations) {
+    const Scene scene = LoadSceneFile(std::string(SLR_SOURCE_DIR) + "/scenes/lowpoly_phong.json");
+    ref::RenderOutputs out;
+    out.wantSamples = true;
+    const Image reference = ref::Render(scene, &out);
+    const Image good = simd::Render(scene, simd::BestTarget());
+    ASSERT_TRUE(simd::CompareToReference(scene, out.triangles, reference, out.samples, good).Passed());
+
+    const std::size_t centre = reference.Index(scene.width / 2, scene.height / 2);
+    ASSERT_NE(reference.triangle[centre], kNoTriangle);
+    const simd::ErrorBudget budget(scene, out.triangles);
+    const double bound = budget.Colour(reference.triangle[centre], out.samples[centre]).colour.x;
+    EXPECT_LT(bound, 1e-4);  // tight enough to matter at 16 bits
+
+    Image colour = good;
+    colour.rgb[3 * centre] = reference.rgb[3 * centre] + 1.5 * bound;
+    EXPECT_EQ(simd::CompareToReference(scene, out.triangles, reference, out.samples, colour).colourFailures, 1u);
+
+    Image missing = good;
+    missing.triangle[centre] = kNoTriangle;
+    EXPECT_EQ(simd::CompareToReference(scene, out.triangles, reference, out.samples, missing).coverageMismatches, 1u);
+
+    Image outside = good;
+    outside.triangle[reference.Index(0, 0)] = reference.triangle[centre];  // far from that triangle
+    EXPECT_EQ(simd::CompareToReference(scene, out.triangles, reference, out.samples, outside).coverageMismatches, 1u);
+}
+
+}  // namespace
+}  // namespace slr::test
