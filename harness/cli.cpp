@@ -41,7 +41,7 @@ struct RenderOptions {
 
 simd::Target ParseTargetOption(const std::string& name) {
     const auto target = simd::ParseTarget(name);
-    if (!target) throw InputError("--arch: '" + name + "' is not one of best | sse2 | sse4.2 | avx2 | avx512");
+    if (!target) throw InputError("--arch: '" + name + "' is not one of best | scalar | sse2 | sse4.2 | avx2 | avx512");
     if (!simd::Info(*target).available)
         throw InputError(std::string("--arch: this CPU cannot run the ") + simd::Info(*target).name + " target");
     return *target;
@@ -90,7 +90,7 @@ int RunCommandLine(int argc, char** argv) {
     renderCmd->add_option("-o,--output", render.output, "output image (.png: 16-bit linear, .exr: float RGBAZ)")
         ->required();
     renderCmd->add_option("--backend", render.backend, "reference | simd");
-    renderCmd->add_option("--arch", render.arch, "simd target: best | sse2 | sse4.2 | avx2 | avx512");
+    renderCmd->add_option("--arch", render.arch, "simd target: best | scalar | sse2 | sse4.2 | avx2 | avx512");
     renderCmd->add_flag("--srgb", render.srgb, "encode PNG output as sRGB instead of linear");
     AddOverrideOptions(renderCmd, render.overrides);
 

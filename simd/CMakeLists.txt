@@ -4,12 +4,14 @@
 # Global flags stay at the x86-64 baseline; each simd/arch/span_<target>.cpp gets its own ISA
 # flags, so the sse2 object is real SSE2 code (checked by the arch_objects test).
 add_library(slr_simd_arch OBJECT
+  arch/span_scalar.cpp
   arch/span_sse2.cpp
   arch/span_sse4_2.cpp
   arch/span_avx2.cpp
   arch/span_avx512.cpp
 )
 target_link_libraries(slr_simd_arch PUBLIC slr_options xsimd)
+set_source_files_properties(arch/span_scalar.cpp PROPERTIES COMPILE_OPTIONS "-fno-tree-vectorize;-fno-tree-slp-vectorize")
 set_source_files_properties(arch/span_sse4_2.cpp PROPERTIES COMPILE_OPTIONS "-msse4.2")
 set_source_files_properties(arch/span_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
 set(_avx512_flags -mavx512f -mavx512cd -mavx512dq -mavx512bw -mfma)

@@ -24,6 +24,7 @@ const std::vector<TargetInfo>& Targets() {
             {Target::kAvx2, "avx2", xsimd::fma3<xsimd::avx2>::name(), bool(cpu.fma3_avx2 && cpu.avx2)},
             {Target::kSse42, "sse4.2", xsimd::sse4_2::name(), bool(cpu.sse4_2)},
             {Target::kSse2, "sse2", xsimd::sse2::name(), true},
+            {Target::kScalar, "scalar", ScalarArch::name(), true},
         };
     }();
     return targets;
@@ -56,6 +57,7 @@ SpanFunction GetSpanFunction(Target target) {
         case Target::kAvx2: return &CallKernel<xsimd::fma3<xsimd::avx2>>;
         case Target::kSse42: return &CallKernel<xsimd::sse4_2>;
         case Target::kSse2: return &CallKernel<xsimd::sse2>;
+        case Target::kScalar: return &CallKernel<ScalarArch>;
     }
     throw std::logic_error("unknown SIMD target");
 }

@@ -10,16 +10,16 @@
 
 namespace slr::simd {
 
-enum class Target { kSse2, kSse42, kAvx2, kAvx512 };
+enum class Target { kScalar, kSse2, kSse42, kAvx2, kAvx512 };
 
 struct TargetInfo {
     Target target;
-    const char* name;       // as on the command line: sse2, sse4.2, avx2, avx512
+    const char* name;       // as on the command line: scalar, sse2, sse4.2, avx2, avx512
     const char* archName;   // xsimd's: sse2, sse4.2, fma3+avx2, avx512bw
     bool available;         // this CPU (CPUID) runs it
 };
 
-// Every compiled target, best first.
+// Every compiled target, best first (scalar, the one-lane build, last).
 const std::vector<TargetInfo>& Targets();
 // The best target this CPU runs.
 Target BestTarget();

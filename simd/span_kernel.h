@@ -13,6 +13,12 @@
 
 namespace slr::simd {
 
+// A one-lane build of the same kernel body with plain float arithmetic (simd/arch/span_scalar.cpp):
+// the baseline that the benchmarks divide by, and a target of its own.
+struct ScalarArch {
+    static constexpr const char* name() { return "scalar"; }
+};
+
 // The targets compiled in, best first (xsimd's dispatcher needs decreasing versions).
 using DispatchArchs = xsimd::arch_list<xsimd::avx512bw, xsimd::fma3<xsimd::avx2>, xsimd::sse4_2, xsimd::sse2>;
 
@@ -111,5 +117,6 @@ SLR_DECLARE_SPAN_KERNEL(extern, xsimd::avx512bw)
 SLR_DECLARE_SPAN_KERNEL(extern, xsimd::fma3<xsimd::avx2>)
 SLR_DECLARE_SPAN_KERNEL(extern, xsimd::sse4_2)
 SLR_DECLARE_SPAN_KERNEL(extern, xsimd::sse2)
+SLR_DECLARE_SPAN_KERNEL(extern, ScalarArch)
 
 }  // namespace slr::simd

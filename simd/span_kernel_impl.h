@@ -12,22 +12,41 @@
 namespace slr::simd {
 namespace detail {
 
+// The lane types and operations of a target. The primary template is xsimd's; the scalar
+// build (simd/arch/scalar_lanes.h) specialises it with a one-lane type of the same interface.
+template <class Arch>
+struct Lanes {
+    using F = xsimd::batch<float, Arch>;
+    using I = xsimd::batch<std::int32_t, Arch>;
+    using M = xsimd::batch_bool<float, Arch>;
+    static F Fma(const F& a, const F& b, const F& c) { return xsimd::fma(a, b, c); }
+    static F Fms(const F& a, const F& b, const F& c) { return xsimd::fms(a, b, c); }
+    static F Sqrt(const F& a) { return xsimd::sqrt(a); }
+    static F Exp2(const F& a) { return xsimd::exp2(a); }
+    static F Log2(const F& a) { return xsimd::log2(a); }
+    static F Select(const M& m, const F& a, const F& b) { return xsimd::select(m, a, b); }
+    static I SelectInt(const M& m, const I& a, const I& b) { return xsimd::select(xsimd::bool_cast(m), a, b); }
+    static bool None(const M& m) { return xsimd::none(m); }
+};
+
 template <class Arch>
 struct Vec3B {
-    using B = xsimd::batch<float, Arch>;
+    using B = typename Lanes<Arch>::F;
     B x, y, z;
 };
 
 template <class Arch>
-inline xsimd::batch<float, Arch> Dot(const Vec3B<Arch>& a, const Vec3B<Arch>& b) {
-    return xsimd::fma(a.x, b.x, xsimd::fma(a.y, b.y, a.z * b.z));
+inline typename Lanes<Arch>::F Dot(const Vec3B<Arch>& a, const Vec3B<Arch>& b) {
+    using L = Lanes<Arch>;
+    return L::Fma(a.x, b.x, L::Fma(a.y, b.y, a.z * b.z));
 }
 
 // 1/sqrt(x) to ~1 ulp: the approximate rsqrt instructions (12 bits on SSE/AVX) would dominate
 // the error budget, so this divides a correctly rounded sqrt.
 template <class Arch>
-inline xsimd::batch<float, Arch> InvSqrt(const xsimd::batch<float, Arch>& x) {
-    return xsimd::batch<float, Arch>(1.0f) / xsimd::sqrt(x);
+inline typename Lanes<Arch>::F InvSqrt(const typename Lanes<Arch>::F& x) {
+    using B = typename Lanes<Arch>::F;
+    return B(1.0f) / Lanes<Arch>::Sqrt(x);
 }
 
 template <class Arch>
@@ -38,19 +57,21 @@ inline Vec3B<Arch> Normalize(const Vec3B<Arch>& v) {
 
 // pow(x, n) for x > 0 as exp2(n * log2(x)); lanes with x <= 0 give 0.
 template <class Arch>
-inline xsimd::batch<float, Arch> PowPositive(const xsimd::batch<float, Arch>& x, float n) {
-    using B = xsimd::batch<float, Arch>;
+inline typename Lanes<Arch>::F PowPositive(const typename Lanes<Arch>::F& x, float n) {
+    using L = Lanes<Arch>;
+    using B = typename L::F;
     const auto positive = x > B(0.0f);
-    const B safe = xsimd::select(positive, x, B(1.0f));
-    return xsimd::select(positive, xsimd::exp2(B(n) * xsimd::log2(safe)), B(0.0f));
+    const B safe = L::Select(positive, x, B(1.0f));
+    return L::Select(positive, L::Exp2(B(n) * L::Log2(safe)), B(0.0f));
 }
 
 template <class Arch, KernelShading kShading, bool kPerspectiveInterpolation, bool kPerspectiveCamera,
           bool kBlinn>
 void ShadeSpanT(const KernelParams& params, const TriangleConstants& tri, const SpanInput& span,
                 const FrameView& frame) {
-    using B = xsimd::batch<float, Arch>;
-    using BI = xsimd::batch<std::int32_t, Arch>;
+    using L = Lanes<Arch>;
+    using B = typename L::F;
+    using BI = typename L::I;
     constexpr int kLanes = int(B::size);
     alignas(64) static constexpr float kIota[16] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15};
     static_assert(kLanes <= 16 && kLanes <= kRowPadding);
@@ -65,20 +86,20 @@ void ShadeSpanT(const KernelParams& params, const TriangleConstants& tri, const 
     const MaterialConstants& m = params.materials[tri.material];
     const LightTable& lights = params.lights;
     const int count = span.x1 - span.x0;
-    const B lane = B::load_aligned(kIota);
+    const B lane = B::load_unaligned(kIota);
 
     for (int k = 0; k < count; k += kLanes) {
         const B t = B(float(k)) + lane;
         const auto inSpan = t < B(float(count));
         // Barycentrics of vertices 1 and 2, then every slot as a0 + b1 d1 + b2 d2.
-        const B b1 = xsimd::fma(t, B(span.db1), B(span.b1));
-        const B b2 = xsimd::fma(t, B(span.db2), B(span.b2));
-        auto slot = [&](int s) { return xsimd::fma(b1, B(tri.d1[s]), xsimd::fma(b2, B(tri.d2[s]), B(tri.a0[s]))); };
+        const B b1 = L::Fma(t, B(span.db1), B(span.b1));
+        const B b2 = L::Fma(t, B(span.db2), B(span.b2));
+        auto slot = [&](int s) { return L::Fma(b1, B(tri.d1[s]), L::Fma(b2, B(tri.d2[s]), B(tri.a0[s]))); };
 
         const B z = slot(kSlotZ);
         const B zOld = B::load_unaligned(outZ + k);
         const auto pass = inSpan & (z < zOld);
-        if (xsimd::none(pass)) continue;
+        if (L::None(pass)) continue;
 
         B w(1.0f);
         if constexpr (kPerspectiveInterpolation || kPerspectiveCamera) w = B(1.0f) / slot(kSlotQ);
@@ -103,9 +124,9 @@ void ShadeSpanT(const KernelParams& params, const TriangleConstants& tri, const 
                 const Vec3B<Arch> ni{varying(kSlotNormal), varying(kSlotNormal + 1), varying(kSlotNormal + 2)};
                 const B len2 = Dot(ni, ni);
                 const auto degenerate = len2 == B(0.0f);  // opposite vertex normals: use the face
-                const B inv = InvSqrt<Arch>(xsimd::select(degenerate, B(1.0f), len2));
-                n = {xsimd::select(degenerate, face.x, ni.x * inv), xsimd::select(degenerate, face.y, ni.y * inv),
-                     xsimd::select(degenerate, face.z, ni.z * inv)};
+                const B inv = InvSqrt<Arch>(L::Select(degenerate, B(1.0f), len2));
+                n = {L::Select(degenerate, face.x, ni.x * inv), L::Select(degenerate, face.y, ni.y * inv),
+                     L::Select(degenerate, face.z, ni.z * inv)};
             }
             Vec3B<Arch> v;
             if constexpr (kPerspectiveCamera) {
@@ -116,8 +137,8 @@ void ShadeSpanT(const KernelParams& params, const TriangleConstants& tri, const 
             B nDotV = Dot(n, v);
             if (params.twoSided) {  // light the side facing the viewer
                 const auto away = nDotV < B(0.0f);
-                n = {xsimd::select(away, -n.x, n.x), xsimd::select(away, -n.y, n.y), xsimd::select(away, -n.z, n.z)};
-                nDotV = xsimd::select(away, -nDotV, nDotV);
+                n = {L::Select(away, -n.x, n.x), L::Select(away, -n.y, n.y), L::Select(away, -n.z, n.z)};
+                nDotV = L::Select(away, -nDotV, nDotV);
             }
             r = B(m.ambient[0]);
             g = B(m.ambient[1]);
@@ -137,32 +158,31 @@ void ShadeSpanT(const KernelParams& params, const TriangleConstants& tri, const 
                 }
                 const B nDotL = Dot(n, toLight);
                 const auto lit = nDotL > B(0.0f);
-                if (xsimd::none(lit & pass)) continue;
+                if (L::None(lit & pass)) continue;
                 B base;
                 if constexpr (kBlinn) {
                     const Vec3B<Arch> h{toLight.x + v.x, toLight.y + v.y, toLight.z + v.z};
                     const B h2 = Dot(h, h);
-                    base = xsimd::select(h2 > B(0.0f), Dot(n, h) * InvSqrt<Arch>(h2), B(0.0f));
+                    base = L::Select(h2 > B(0.0f), Dot(n, h) * InvSqrt<Arch>(h2), B(0.0f));
                 } else {
                     // R.V with R = 2N(N.L) - L.
-                    base = xsimd::fms(B(2.0f) * nDotL, nDotV, Dot(toLight, v));
+                    base = L::Fms(B(2.0f) * nDotL, nDotV, Dot(toLight, v));
                 }
                 const B spec = PowPositive<Arch>(base, m.n);
-                const B scale = xsimd::select(lit, attenuation, B(0.0f));
-                r = xsimd::fma(scale * B(lights.r[l]), xsimd::fma(B(m.kd[0]), nDotL, B(m.ks[0]) * spec), r);
-                g = xsimd::fma(scale * B(lights.g[l]), xsimd::fma(B(m.kd[1]), nDotL, B(m.ks[1]) * spec), g);
-                b = xsimd::fma(scale * B(lights.b[l]), xsimd::fma(B(m.kd[2]), nDotL, B(m.ks[2]) * spec), b);
+                const B scale = L::Select(lit, attenuation, B(0.0f));
+                r = L::Fma(scale * B(lights.r[l]), L::Fma(B(m.kd[0]), nDotL, B(m.ks[0]) * spec), r);
+                g = L::Fma(scale * B(lights.g[l]), L::Fma(B(m.kd[1]), nDotL, B(m.ks[1]) * spec), g);
+                b = L::Fma(scale * B(lights.b[l]), L::Fma(B(m.kd[2]), nDotL, B(m.ks[2]) * spec), b);
             }
         }
 
-        xsimd::select(pass, r, B::load_unaligned(outR + k)).store_unaligned(outR + k);
-        xsimd::select(pass, g, B::load_unaligned(outG + k)).store_unaligned(outG + k);
-        xsimd::select(pass, b, B::load_unaligned(outB + k)).store_unaligned(outB + k);
-        xsimd::select(pass, z, zOld).store_unaligned(outZ + k);
-        xsimd::select(pass, depth, B::load_unaligned(outDepth + k)).store_unaligned(outDepth + k);
+        L::Select(pass, r, B::load_unaligned(outR + k)).store_unaligned(outR + k);
+        L::Select(pass, g, B::load_unaligned(outG + k)).store_unaligned(outG + k);
+        L::Select(pass, b, B::load_unaligned(outB + k)).store_unaligned(outB + k);
+        L::Select(pass, z, zOld).store_unaligned(outZ + k);
+        L::Select(pass, depth, B::load_unaligned(outDepth + k)).store_unaligned(outDepth + k);
         const BI idOld = BI::load_unaligned(reinterpret_cast<const std::int32_t*>(outId + k));
-        const auto passI = xsimd::bool_cast(pass);
-        xsimd::select(passI, BI(std::int32_t(tri.id)), idOld).store_unaligned(reinterpret_cast<std::int32_t*>(outId + k));
+        L::SelectInt(pass, BI(std::int32_t(tri.id)), idOld).store_unaligned(reinterpret_cast<std::int32_t*>(outId + k));
     }
 }
 

@@ -31,7 +31,7 @@ inline std::string TargetName(const ::testing::TestParamInfo<simd::Target>& info
 
 #define SLR_INSTANTIATE_FOR_ALL_TARGETS(Suite)                                                       \
     INSTANTIATE_TEST_SUITE_P(Targets, Suite,                                                        \
-                             ::testing::Values(simd::Target::kSse2, simd::Target::kSse42,           \
+                             ::testing::Values(simd::Target::kScalar, simd::Target::kSse2, simd::Target::kSse42,\
                                                simd::Target::kAvx2, simd::Target::kAvx512),         \
                              ::slr::test::TargetName)
 
