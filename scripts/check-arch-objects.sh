@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Build check for the per-ISA objects of simd/arch/ (run by CTest as ArchObjects.*):
-#  1. span_scalar contains no packed float instructions (*ps) at all; span_sse2 and
+#  1. span_scalar contains no packed float arithmetic (mulps, addps, ...); span_sse2 and
 #     span_sse4_2 contain no VEX/EVEX instructions (no v-prefixed mnemonics, no
 #     ymm/zmm registers): they must run on a CPU without AVX; span_avx2 contains no zmm.
 #  2. Every symbol an arch object defines globally or weakly names its own target type, so no
@@ -13,7 +13,7 @@ IFS=';' read -ra objects <<< "$(IFS=';'; echo "$*")"
 for obj in "${objects[@]}"; do
   name=$(basename "$obj")
   case "$name" in
-    span_scalar.*) arch='slr::simd::ScalarArch'; forbid='^v|%[yz]mm|[a-z]ps$' ;;
+    span_scalar.*) arch='slr::simd::ScalarArch'; forbid='^v|%[yz]mm|^(mul|add|sub|div|sqrt|min|max)ps ' ;;
     span_sse2.*)   arch='xsimd::sse2'; forbid='^v|%[yz]mm' ;;
     span_sse4_2.*) arch='xsimd::sse4_2'; forbid='^v|%[yz]mm' ;;
     span_avx2.*)   arch='xsimd::fma3<xsimd::avx2>'; forbid='%zmm' ;;

@@ -12,6 +12,11 @@ void CallKernel(const KernelParams& p, const TriangleConstants& t, const SpanInp
     SpanKernel{}(Arch{}, p, t, s, f);
 }
 
+template <class Arch>
+void CallPow(const float* x, float n, float* out, int count) {
+    PowKernel{}(Arch{}, x, n, out, count);
+}
+
 }  // namespace
 
 const std::vector<TargetInfo>& Targets() {
@@ -58,6 +63,19 @@ SpanFunction GetSpanFunction(Target target) {
         case Target::kSse42: return &CallKernel<xsimd::sse4_2>;
         case Target::kSse2: return &CallKernel<xsimd::sse2>;
         case Target::kScalar: return &CallKernel<ScalarArch>;
+    }
+    throw std::logic_error("unknown SIMD target");
+}
+
+PowFunction GetPowFunction(Target target) {
+    if (!Info(target).available)
+        throw std::runtime_error(std::string("this CPU cannot run the ") + Info(target).name + " target");
+    switch (target) {
+        case Target::kAvx512: return &CallPow<xsimd::avx512bw>;
+        case Target::kAvx2: return &CallPow<xsimd::fma3<xsimd::avx2>>;
+        case Target::kSse42: return &CallPow<xsimd::sse4_2>;
+        case Target::kSse2: return &CallPow<xsimd::sse2>;
+        case Target::kScalar: return &CallPow<ScalarArch>;
     }
     throw std::logic_error("unknown SIMD target");
 }

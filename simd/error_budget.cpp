@@ -47,7 +47,8 @@ ErrorBudget::ErrorBudget(const Scene& scene, const std::vector<ScreenTriangle>& 
             const double pErr = u * glm::length(p);
             double vErr = 2 * u;
             if (camera_.perspective)
-                vErr = 2 * (pErr + u * (glm::length(camera_.eye) + glm::length(p))) / glm::length(camera_.eye - p) + 6 * u;
+                vErr = 2 * (pErr + u * (glm::length(camera_.eye) + glm::length(p))) / glm::length(camera_.eye - p) +
+                       kNormalizeRoundoffs * u;
             const Vec3 view = camera_.ViewVector(p);
             const Material& m = scene.materials[std::size_t(world_.vertexMaterial[v])];
             bool ambiguous = false;
@@ -98,9 +99,9 @@ Vec3 ErrorBudget::LightingBound(const Vec3& p, const Vec3& n, const Vec3& v, dou
             if (r == 0) continue;
             toLight = d / r;
             const double dErr = pErr + u * (2 * glm::length(light.position) + glm::length(p));
-            lErr = std::min(2.0, 2 * dErr / r + 6 * u);
+            lErr = std::min(2.0, 2 * dErr / r + kNormalizeRoundoffs * u);
             if (light.attenuation > 0) {
-                const double rErr = dErr + 6 * u * r;
+                const double rErr = dErr + kNormalizeRoundoffs * u * r;
                 att = 1 / (r + light.attenuation);
                 attErr = att * att * (rErr + u * (r + light.attenuation)) + u * att;
             }
@@ -115,11 +116,12 @@ Vec3 ErrorBudget::LightingBound(const Vec3& p, const Vec3& n, const Vec3& v, dou
             const Vec3 h = toLight + v;
             const double len = glm::length(h);
             base = len > 0 ? glm::dot(n, h) / len : 0.0;
-            baseErr = len > 1e-6 ? nErr + 2 * (lErr + vErr + 2 * u) / len + 8 * u : 2.0;
+            baseErr = len > 1e-6 ? nErr + 2 * (lErr + vErr + 2 * u) / len + 15 * u : 2.0;
         }
         const double spec = PowUpper(base, material.n);
         const double specUpper = PowUpper(std::max(base, 0.0) + baseErr, material.n);
-        const double powRel = (4 * std::abs(material.n * std::log2(std::max(base, 1e-300))) + 40) * u;
+        const double powRel =
+            (kPowSlope * std::abs(material.n * std::log2(std::max(base, 1e-300))) + kPowConstant) * u;
         // exp2 flushes results below float's smallest normal (2^-126) to 0.
         const double specErr = std::min(specUpper - spec + powRel * spec + 0x1p-125, 1.1);
         for (int c = 0; c < 3; ++c) {
@@ -166,7 +168,7 @@ SampleBudget ErrorBudget::Colour(std::uint32_t t, const ref::SampleVaryings& s) 
         const double niErr = glm::length(niErrV), len = glm::length(s.normal);
         if (len > 2 * niErr) {
             n = s.normal / len;
-            nErr = 2 * niErr / len + 6 * u;
+            nErr = 2 * niErr / len + kNormalizeRoundoffs * u;
         } else {
             nErr = 2.0;  // the interpolated normal is lost in rounding: any direction
             out.ambiguous = true;
@@ -176,7 +178,7 @@ SampleBudget ErrorBudget::Colour(std::uint32_t t, const ref::SampleVaryings& s) 
     double vErr = 2 * u;
     if (camera_.perspective) {
         const double dist = glm::length(camera_.eye - s.position);
-        vErr = 2 * (pErr + u * (glm::length(camera_.eye) + glm::length(s.position))) / dist + 6 * u;
+        vErr = 2 * (pErr + u * (glm::length(camera_.eye) + glm::length(s.position))) / dist + kNormalizeRoundoffs * u;
     }
     bool ambiguous = false;
     if (scene_.render.twoSided && glm::dot(n, v) < 0) n = -n;

@@ -12,16 +12,18 @@
 //     M = |a0| + |d1| + |d2|, |A_err| <= 4u (|d1| + |d2|) + 5u M <= kInterpolationRoundoffs u M.
 //  3. Perspective. w = 1/q (q itself a slot, division correctly rounded), A = slot * w:
 //     |A_err| <= 9u M_A / q + |A| (9u M_q / q + 2u).
-//  4. Unit vectors. normalize(x) = x * (1 / sqrt(x.x)): |err| <= 2 |x_err| / |x| + 6u
-//     (the dot product, sqrt, division and product roundings, 1.5u each at most).
-//     N (Phong) from the interpolated normal, L from light position - P, V from eye - P.
+//  4. Unit vectors. normalize(x) = x * invsqrt(x.x), invsqrt by the hardware estimate and one
+//     Newton step (<= 9u, span_kernel_impl.h), the dot product 3u (halved by the square root),
+//     the product u: |err| <= 2 |x_err| / |x| + kNormalizeRoundoffs u.
+//     N (Phong) from the interpolated normal, L from light position - P, V from eye - P;
+//     r = r^2 * invsqrt(r^2) has relative error <= kNormalizeRoundoffs u as well.
 //  5. Dot products of unit vectors: |err(a.b)| <= |a_err| + |b_err| + 4u.
 //     R.V = 2 (N.L)(N.V) - L.V: 2 err(N.L) + 2 err(N.V) + err(L.V) + 9u.
-//     N.H = N.(L+V) / |L+V|: err(N) + 2 (err(L) + err(V) + 2u) / |L+V| + 8u.
-//  6. pow(x, n) = exp2(n log2 x): the base error dx gives (x + dx)^n - x^n (n >= 1, convex),
-//     and exp2/log2 add a relative (4 |n log2 x| + 40) u (xsimd's exp2/log2 are within a few
-//     ulp; the 40 covers the 34 ulp measured for xsimd::pow in TOOLCHAIN.md), plus 2^-125
-//     absolute: results below float's smallest normal flush to zero.
+//     N.H = N.(L+V) * invsqrt(|L+V|^2): err(N) + 2 (err(L) + err(V) + 2u) / |L+V| + 15u.
+//  6. pow(x, n) = exp2(n log2 x) by the kernel's own log2 (|err| <= 6u |log2 x|) and exp2
+//     (relative 3.5u + ln 2 |y_err|): relative error <= (5 |n log2 x| + 6) u, asserted by
+//     tests/simd/pow_test.cpp on every target; the base error dx adds (x + dx)^n - x^n
+//     (n >= 1, convex); results below 2^-126 flush to 0 (2^-125 absolute).
 //  7. Attenuation 1/(r + l): att^2 (r_err + u (r + l)) + u att; r_err <= P_err + 6u r.
 //  8. Accumulation: each light's fma adds u of the running sum; inputs (ka Ia, kd, ks, Ip)
 //     are rounded once: 8u per term in all.
@@ -50,6 +52,9 @@ namespace slr::simd {
 
 inline constexpr double kFloatUnitRoundoff = 0x1p-24;
 inline constexpr double kInterpolationRoundoffs = 9;  // step 2
+inline constexpr double kNormalizeRoundoffs = 12;      // step 4
+// Step 6: pow's relative error is at most (kPowSlope |n log2 x| + kPowConstant) u.
+inline constexpr double kPowSlope = 5, kPowConstant = 6;
 
 struct SampleBudget {
     Vec3 colour{0};          // bound on |simd - reference| per channel, linear units

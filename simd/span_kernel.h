@@ -97,7 +97,7 @@ struct FrameView {
     std::uint32_t* id = nullptr;
     std::ptrdiff_t stride = 0;  // elements per row
 };
-inline constexpr int kRowPadding = 16;
+inline constexpr int kRowPadding = 16;  // >= the widest batch
 
 // Scope: depth-tests, interpolates, shades and writes the samples of one span. The last batch
 // of a span runs the same body with the lanes past x1 masked off (no scalar tail). Does not:
@@ -108,10 +108,17 @@ struct SpanKernel {
                     const SpanInput& span, const FrameView& frame) const;
 };
 
+// Test entry: the kernel's pow(x, n) on count values (count a multiple of the batch size).
+struct PowKernel {
+    template <class Arch>
+    void operator()(Arch, const float* x, float n, float* out, int count) const;
+};
+
 #define SLR_DECLARE_SPAN_KERNEL(EXT, ARCH)                                                   \
     EXT template void SpanKernel::operator()<ARCH>(ARCH, const KernelParams&,               \
                                                    const TriangleConstants&, const SpanInput&, \
-                                                   const FrameView&) const;
+                                                   const FrameView&) const;                  \
+    EXT template void PowKernel::operator()<ARCH>(ARCH, const float*, float, float*, int) const;
 
 SLR_DECLARE_SPAN_KERNEL(extern, xsimd::avx512bw)
 SLR_DECLARE_SPAN_KERNEL(extern, xsimd::fma3<xsimd::avx2>)

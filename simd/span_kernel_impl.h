@@ -7,6 +7,8 @@
 // the other.
 #pragma once
 
+#include <type_traits>
+
 #include "simd/span_kernel.h"
 
 namespace slr::simd {
@@ -19,14 +21,50 @@ struct Lanes {
     using F = xsimd::batch<float, Arch>;
     using I = xsimd::batch<std::int32_t, Arch>;
     using M = xsimd::batch_bool<float, Arch>;
-    static F Fma(const F& a, const F& b, const F& c) { return xsimd::fma(a, b, c); }
-    static F Fms(const F& a, const F& b, const F& c) { return xsimd::fms(a, b, c); }
-    static F Sqrt(const F& a) { return xsimd::sqrt(a); }
-    static F Exp2(const F& a) { return xsimd::exp2(a); }
-    static F Log2(const F& a) { return xsimd::log2(a); }
+    // xsimd 8.1 has no AVX-512 fma kernel: its generic a*b+c is not fused under
+    // -ffp-contract=off, so AVX-512 calls the intrinsics.
+    static constexpr bool kAvx512 = std::is_base_of<xsimd::avx512f, Arch>::value;
+    static F Fma(const F& a, const F& b, const F& c) {
+        if constexpr (kAvx512) return F(_mm512_fmadd_ps(a, b, c));
+        else return xsimd::fma(a, b, c);
+    }
+    static F Fms(const F& a, const F& b, const F& c) {
+        if constexpr (kAvx512) return F(_mm512_fmsub_ps(a, b, c));
+        else return xsimd::fms(a, b, c);
+    }
+    static F Fnma(const F& a, const F& b, const F& c) {
+        if constexpr (kAvx512) return F(_mm512_fnmadd_ps(a, b, c));
+        else return xsimd::fnma(a, b, c);
+    }
+    // 1/sqrt(x): the hardware estimate (rsqrt14 on AVX-512: 2^-14; rsqrtps elsewhere:
+    // 1.5 * 2^-12) and one Newton step y (3/2 - x y^2 / 2), which squares the relative error
+    // (to < 0.1u resp. 3.4u) and adds 4 roundings: <= 5u resp. 9u (error_budget.h step 4).
+    static F InvSqrt(const F& x) {
+        F y;
+        if constexpr (kAvx512) {
+            y = F(_mm512_rsqrt14_ps(x));
+        } else {
+            y = xsimd::rsqrt(x);
+        }
+        const F h = F(0.5f) * x * y;
+        return y * Fnma(h, y, F(1.5f));
+    }
+    static I AsInt(const F& x) { return xsimd::bitwise_cast<I>(x); }
+    static F AsFloat(const I& x) { return xsimd::bitwise_cast<F>(x); }
+    static I ToInt(const F& x) { return xsimd::to_int(x); }
+    static F ToFloat(const I& x) { return xsimd::to_float(x); }
     static F Select(const M& m, const F& a, const F& b) { return xsimd::select(m, a, b); }
-    static I SelectInt(const M& m, const I& a, const I& b) { return xsimd::select(xsimd::bool_cast(m), a, b); }
     static bool None(const M& m) { return xsimd::none(m); }
+    // Writes the lanes of m. AVX-512 has masked stores; elsewhere the row padding makes a
+    // read-modify-write of the full batch safe.
+    static void Store(float* p, const M& m, const F& v) {
+        if constexpr (kAvx512) _mm512_mask_storeu_ps(p, m, v);
+        else xsimd::select(m, v, F::load_unaligned(p)).store_unaligned(p);
+    }
+    static void StoreInt(std::int32_t* p, const M& m, const I& v) {
+        if constexpr (kAvx512) _mm512_mask_storeu_epi32(p, m, v);
+        else xsimd::select(xsimd::bool_cast(m), v, I::load_unaligned(p)).store_unaligned(p);
+    }
 };
 
 template <class Arch>
@@ -41,12 +79,9 @@ inline typename Lanes<Arch>::F Dot(const Vec3B<Arch>& a, const Vec3B<Arch>& b) {
     return L::Fma(a.x, b.x, L::Fma(a.y, b.y, a.z * b.z));
 }
 
-// 1/sqrt(x) to ~1 ulp: the approximate rsqrt instructions (12 bits on SSE/AVX) would dominate
-// the error budget, so this divides a correctly rounded sqrt.
 template <class Arch>
 inline typename Lanes<Arch>::F InvSqrt(const typename Lanes<Arch>::F& x) {
-    using B = typename Lanes<Arch>::F;
-    return B(1.0f) / Lanes<Arch>::Sqrt(x);
+    return Lanes<Arch>::InvSqrt(x);
 }
 
 template <class Arch>
@@ -55,14 +90,59 @@ inline Vec3B<Arch> Normalize(const Vec3B<Arch>& v) {
     return {v.x * inv, v.y * inv, v.z * inv};
 }
 
-// pow(x, n) for x > 0 as exp2(n * log2(x)); lanes with x <= 0 give 0.
+// log2(x) for positive normal x, with |error| <= 6u |log2 x| (error_budget.h step 6).
+// x = 2^e m with m in [sqrt(1/2), sqrt(2)); log2 m = (2/ln 2) atanh(t), t = (m-1)/(m+1),
+// |t| <= 0.172, by its series to t^9 (truncation t^10/11 < 0.03u relative).
+template <class Arch>
+inline typename Lanes<Arch>::F Log2Positive(const typename Lanes<Arch>::F& x) {
+    using L = Lanes<Arch>;
+    using B = typename L::F;
+    using BI = typename L::I;
+    const BI bits = L::AsInt(x);
+    const BI exponent = (bits >> 23) - BI(127);
+    B m = L::AsFloat((bits & BI(0x007FFFFF)) | BI(0x3F800000));  // [1, 2)
+    const auto high = m > B(1.41421356f);
+    m = L::Select(high, m * B(0.5f), m);
+    const B e = L::ToFloat(exponent) + L::Select(high, B(1.0f), B(0.0f));
+    const B t = (m - B(1.0f)) / (m + B(1.0f));  // m - 1 is exact (Sterbenz)
+    const B t2 = t * t;
+    constexpr float c1 = 2.8853900817779268f;  // 2/ln 2
+    constexpr float c3 = c1 / 3, c5 = c1 / 5, c7 = c1 / 7, c9 = c1 / 9;
+    const B p = L::Fma(t2, L::Fma(t2, L::Fma(t2, L::Fma(t2, B(c9), B(c7)), B(c5)), B(c3)), B(c1));
+    return L::Fma(p, t, e);
+}
+
+// 2^y for y <= ~0 (the spec exponent's range); relative error <= 3.5u + ln 2 |y_err|; results
+// below 2^-126 (y < -126) flush to 0. y = k + f, |f| <= 1/2, 2^f by Taylor to degree 7
+// (truncation (ln 2 / 2)^8 / 8! < 0.09u), times 2^k built in the exponent field (exact).
+template <class Arch>
+inline typename Lanes<Arch>::F Exp2NonPositive(const typename Lanes<Arch>::F& y) {
+    using L = Lanes<Arch>;
+    using B = typename L::F;
+    using BI = typename L::I;
+    // Round to nearest by adding and subtracting 1.5 * 2^23 (exact for |y| < 2^22; here
+    // y >= n log2(2^-126) >= -1.3e6).
+    const B k = (y + B(12582912.0f)) - B(12582912.0f);
+    const B f = y - k;  // exact
+    constexpr float c1 = 0.69314718055994531f, c2 = 0.24022650695910071f, c3 = 0.055504108664821580f,
+                    c4 = 0.0096181291076284772f, c5 = 0.0013333558146428443f, c6 = 1.5403530393381609e-4f,
+                    c7 = 1.5252733804059841e-5f;  // ln(2)^j / j!
+    const B p = L::Fma(f, L::Fma(f, L::Fma(f, L::Fma(f, L::Fma(f, L::Fma(f, L::Fma(f, B(c7), B(c6)), B(c5)), B(c4)),
+                                                        B(c3)), B(c2)), B(c1)), B(1.0f));
+    const auto tiny = k < B(-126.0f);
+    const B scale = L::AsFloat((L::ToInt(L::Select(tiny, B(0.0f), k)) + BI(127)) << 23);
+    return L::Select(tiny, B(0.0f), p * scale);
+}
+
+// pow(x, n) for n >= 1: 0 for x <= 0 and for x below float's normal range (x^n < 2^-126 then);
+// relative error <= (5 |n log2 x| + 6) u otherwise (error_budget.h step 6).
 template <class Arch>
 inline typename Lanes<Arch>::F PowPositive(const typename Lanes<Arch>::F& x, float n) {
     using L = Lanes<Arch>;
     using B = typename L::F;
-    const auto positive = x > B(0.0f);
-    const B safe = L::Select(positive, x, B(1.0f));
-    return L::Select(positive, L::Exp2(B(n) * L::Log2(safe)), B(0.0f));
+    const auto normal = x >= B(1.17549435e-38f);
+    const B safe = L::Select(normal, x, B(1.0f));
+    return L::Select(normal, Exp2NonPositive<Arch>(B(n) * Log2Positive<Arch>(safe)), B(0.0f));
 }
 
 template <class Arch, KernelShading kShading, bool kPerspectiveInterpolation, bool kPerspectiveCamera,
@@ -88,13 +168,26 @@ void ShadeSpanT(const KernelParams& params, const TriangleConstants& tri, const 
     const int count = span.x1 - span.x0;
     const B lane = B::load_unaligned(kIota);
 
+    // Gouraud keeps its few slot constants in registers (the stores through float pointers
+    // below could alias them, so the compiler would reload them every batch); Phong has too
+    // many live values for that, and broadcasts them from memory (measured faster).
+    constexpr bool kHoist = kShading == KernelShading::kGouraud;
+    B a0[kNumSlots], d1[kNumSlots], d2[kNumSlots];
+    if constexpr (kHoist)
+        for (int s = 0; s < kNumSlots; ++s) a0[s] = B(tri.a0[s]), d1[s] = B(tri.d1[s]), d2[s] = B(tri.d2[s]);
+    const B spanB1(span.b1), spanB2(span.b2), spanDb1(span.db1), spanDb2(span.db2);
+    const B end = B(float(count));
+
     for (int k = 0; k < count; k += kLanes) {
         const B t = B(float(k)) + lane;
-        const auto inSpan = t < B(float(count));
+        const auto inSpan = t < end;
         // Barycentrics of vertices 1 and 2, then every slot as a0 + b1 d1 + b2 d2.
-        const B b1 = L::Fma(t, B(span.db1), B(span.b1));
-        const B b2 = L::Fma(t, B(span.db2), B(span.b2));
-        auto slot = [&](int s) { return L::Fma(b1, B(tri.d1[s]), L::Fma(b2, B(tri.d2[s]), B(tri.a0[s]))); };
+        const B b1 = L::Fma(t, spanDb1, spanB1);
+        const B b2 = L::Fma(t, spanDb2, spanB2);
+        auto slot = [&](int s) {
+            if constexpr (kHoist) return L::Fma(b1, d1[s], L::Fma(b2, d2[s], a0[s]));
+            else return L::Fma(b1, B(tri.d1[s]), L::Fma(b2, B(tri.d2[s]), B(tri.a0[s])));
+        };
 
         const B z = slot(kSlotZ);
         const B zOld = B::load_unaligned(outZ + k);
@@ -169,20 +262,19 @@ void ShadeSpanT(const KernelParams& params, const TriangleConstants& tri, const 
                     base = L::Fms(B(2.0f) * nDotL, nDotV, Dot(toLight, v));
                 }
                 const B spec = PowPositive<Arch>(base, m.n);
-                const B scale = L::Select(lit, attenuation, B(0.0f));
-                r = L::Fma(scale * B(lights.r[l]), L::Fma(B(m.kd[0]), nDotL, B(m.ks[0]) * spec), r);
-                g = L::Fma(scale * B(lights.g[l]), L::Fma(B(m.kd[1]), nDotL, B(m.ks[1]) * spec), g);
-                b = L::Fma(scale * B(lights.b[l]), L::Fma(B(m.kd[2]), nDotL, B(m.ks[2]) * spec), b);
+                // Select rather than scale by 0: a light on the surface (r = 0) gives NaN lanes.
+                r = L::Select(lit, L::Fma(attenuation * B(lights.r[l]), L::Fma(B(m.kd[0]), nDotL, B(m.ks[0]) * spec), r), r);
+                g = L::Select(lit, L::Fma(attenuation * B(lights.g[l]), L::Fma(B(m.kd[1]), nDotL, B(m.ks[1]) * spec), g), g);
+                b = L::Select(lit, L::Fma(attenuation * B(lights.b[l]), L::Fma(B(m.kd[2]), nDotL, B(m.ks[2]) * spec), b), b);
             }
         }
 
-        L::Select(pass, r, B::load_unaligned(outR + k)).store_unaligned(outR + k);
-        L::Select(pass, g, B::load_unaligned(outG + k)).store_unaligned(outG + k);
-        L::Select(pass, b, B::load_unaligned(outB + k)).store_unaligned(outB + k);
-        L::Select(pass, z, zOld).store_unaligned(outZ + k);
-        L::Select(pass, depth, B::load_unaligned(outDepth + k)).store_unaligned(outDepth + k);
-        const BI idOld = BI::load_unaligned(reinterpret_cast<const std::int32_t*>(outId + k));
-        L::SelectInt(pass, BI(std::int32_t(tri.id)), idOld).store_unaligned(reinterpret_cast<std::int32_t*>(outId + k));
+        L::Store(outR + k, pass, r);
+        L::Store(outG + k, pass, g);
+        L::Store(outB + k, pass, b);
+        L::Store(outZ + k, pass, z);
+        L::Store(outDepth + k, pass, depth);
+        L::StoreInt(reinterpret_cast<std::int32_t*>(outId + k), pass, BI(std::int32_t(tri.id)));
     }
 }
 
@@ -205,6 +297,14 @@ void SelectInterpolation(const KernelParams& p, const TriangleConstants& t, cons
 }
 
 }  // namespace detail
+
+template <class Arch>
+void PowKernel::operator()(Arch, const float* x, float n, float* out, int count) const {
+    using B = typename detail::Lanes<Arch>::F;
+    constexpr int kLanes = int(B::size);
+    for (int i = 0; i + kLanes <= count; i += kLanes)
+        detail::PowPositive<Arch>(B::load_unaligned(x + i), n).store_unaligned(out + i);
+}
 
 template <class Arch>
 void SpanKernel::operator()(Arch, const KernelParams& params, const TriangleConstants& tri,

@@ -2,6 +2,7 @@
 // The span kernel built with one float lane and plain scalar arithmetic (no vectorisation:
 // -fno-tree-vectorize), from the same body as the SIMD targets.
 #include <cmath>
+#include <cstring>
 
 #include "simd/span_kernel_impl.h"
 
@@ -29,6 +30,7 @@ struct Float {
     friend Mask operator<(Float a, Float b) { return {a.v < b.v}; }
     friend Mask operator>(Float a, Float b) { return {a.v > b.v}; }
     friend Mask operator==(Float a, Float b) { return {a.v == b.v}; }
+    friend Mask operator>=(Float a, Float b) { return {a.v >= b.v}; }
 };
 struct Int {
     static constexpr std::size_t size = 1;
@@ -37,6 +39,12 @@ struct Int {
     Int(std::int32_t x) : v(x) {}
     static Int load_unaligned(const std::int32_t* p) { return {*p}; }
     void store_unaligned(std::int32_t* p) const { *p = v; }
+    friend Int operator+(Int a, Int b) { return {a.v + b.v}; }
+    friend Int operator-(Int a, Int b) { return {a.v - b.v}; }
+    friend Int operator&(Int a, Int b) { return {a.v & b.v}; }
+    friend Int operator|(Int a, Int b) { return {a.v | b.v}; }
+    friend Int operator>>(Int a, int s) { return {a.v >> s}; }
+    friend Int operator<<(Int a, int s) { return {std::int32_t(std::uint32_t(a.v) << s)}; }
 };
 
 }  // namespace
@@ -50,12 +58,28 @@ struct Lanes<ScalarArch> {
     // a*b + c with two roundings, as xsimd::fma on sse2 (the error budget covers both).
     static F Fma(F a, F b, F c) { return {a.v * b.v + c.v}; }
     static F Fms(F a, F b, F c) { return {a.v * b.v - c.v}; }
-    static F Sqrt(F a) { return {std::sqrt(a.v)}; }
-    static F Exp2(F a) { return {std::exp2(a.v)}; }
-    static F Log2(F a) { return {std::log2(a.v)}; }
+    static F Fnma(F a, F b, F c) { return {c.v - a.v * b.v}; }
+    static F InvSqrt(F a) { return {1.0f / std::sqrt(a.v)}; }
+    static I AsInt(F a) {
+        std::int32_t i;
+        std::memcpy(&i, &a.v, sizeof i);
+        return {i};
+    }
+    static F AsFloat(I a) {
+        float f;
+        std::memcpy(&f, &a.v, sizeof f);
+        return {f};
+    }
+    static I ToInt(F a) { return {std::int32_t(a.v)}; }
+    static F ToFloat(I a) { return {float(a.v)}; }
     static F Select(M m, F a, F b) { return m.v ? a : b; }
-    static I SelectInt(M m, I a, I b) { return m.v ? a : b; }
     static bool None(M m) { return !m.v; }
+    static void Store(float* p, M m, F v) {
+        if (m.v) *p = v.v;
+    }
+    static void StoreInt(std::int32_t* p, M m, I v) {
+        if (m.v) *p = v.v;
+    }
 };
 }  // namespace detail
 

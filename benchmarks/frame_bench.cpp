@@ -1,0 +1,71 @@
+// SPDX-License-Identifier: MIT
+// Whole frames of the PERFORMANCE.md workloads (the llvmpipe peer's, and the 1080p cow) per
+// target: vertex lighting, vertex stage, clear, spans. Counters: covered pixels and triangles
+// per second; the covered pixel count is asserted against the exact coverage.
+#include <benchmark/benchmark.h>
+
+#include <functional>
+#include <string>
+
+#include "benchmarks/workloads.h"
+#include "simd/renderer.h"
+
+namespace slr::bench {
+namespace {
+
+void BM_Frame(benchmark::State& state, Scene scene, simd::Target target, std::size_t expectedPixels) {
+    simd::Renderer renderer(scene, target);
+    simd::RenderStats stats;
+    for (auto _ : state) {
+        renderer.RenderFrame(&stats);
+        benchmark::ClobberMemory();
+    }
+    const Image img = renderer.ToImage();
+    std::size_t covered = 0;
+    for (auto id : img.triangle) covered += id != kNoTriangle;
+    if (covered != expectedPixels) {
+        state.SkipWithError(("covered " + std::to_string(covered) + " pixels, expected " +
+                             std::to_string(expectedPixels)).c_str());
+        return;
+    }
+    state.counters["px_per_s"] = benchmark::Counter(double(covered), benchmark::Counter::kIsIterationInvariantRate);
+    state.counters["tri_per_s"] =
+        benchmark::Counter(double(stats.screenTriangles), benchmark::Counter::kIsIterationInvariantRate);
+    state.counters["pixels"] = double(covered);
+    state.counters["triangles"] = double(stats.screenTriangles);
+}
+
+}  // namespace
+}  // namespace slr::bench
+
+int main(int argc, char** argv) {
+    using namespace slr;
+    using bench::Shader;
+    struct Workload {
+        std::string name;
+        std::function<Scene(Shader)> make;
+    };
+    const std::vector<Workload> workloads = {
+        {"quad", [](Shader s) { return bench::PeerQuad(s); }},
+        {"sphere2k", [](Shader s) { return bench::PeerSphere(32, 32, s); }},
+        {"sphere20k", [](Shader s) { return bench::PeerSphere(100, 100, s); }},
+        {"sphere100k", [](Shader s) { return bench::PeerSphere(224, 224, s); }},
+        {"cow1080p", [](Shader s) { return bench::Cow1080p(s, SLR_SOURCE_DIR); }},
+    };
+    for (const auto& w : workloads) {
+        const std::size_t expected = bench::ExactCoveredPixels(w.make(Shader::kGouraud));
+        for (Shader shader : {Shader::kGouraud, Shader::kPhong1, Shader::kPhong4}) {
+            for (const auto& t : simd::Targets()) {
+                if (!t.available) continue;
+                const std::string name = "BM_Frame/" + w.name + "/" + bench::Name(shader) + "/" + t.name;
+                benchmark::RegisterBenchmark(name.c_str(), bench::BM_Frame, w.make(shader), t.target, expected)
+                    ->Unit(benchmark::kMillisecond);
+            }
+        }
+    }
+    benchmark::Initialize(&argc, argv);
+    if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+    benchmark::RunSpecifiedBenchmarks();
+    benchmark::Shutdown();
+    return 0;
+}

@@ -1,0 +1,129 @@
+// SPDX-License-Identifier: MIT
+// Benchmark scenes.
+#include "benchmarks/workloads.h"
+
+#include <cmath>
+
+#include "harness/scene_io.h"
+#include "reference/geometry.h"
+#include "reference/raster.h"
+
+namespace slr::bench {
+namespace {
+
+const Vec3 kPeerLights[4] = {{2, 2, 3}, {-2, 1, 3}, {0, -2, 3}, {1, 0, 4}};
+
+Scene PeerBase(Shader shader) {
+    Scene s;
+    s.width = s.height = 1024;
+    s.camera.projection = Projection::kOrthographic;
+    s.camera.eye = {0, 0, 5};
+    s.camera.target = {0, 0, 0};
+    s.camera.height = 2;
+    s.camera.nearPlane = 1;
+    s.camera.farPlane = 10;
+    s.ambient = Vec3(1);
+    Material m;
+    m.name = "peer";
+    m.ka = Vec3(0.1);
+    m.kd = {0.7, 0.5, 0.3};
+    m.ks = Vec3(0.4);
+    m.n = 32;
+    s.materials = {m};
+    const int lights = shader == Shader::kPhong4 ? 4 : 1;
+    for (int l = 0; l < lights; ++l) {
+        Light light;
+        light.position = kPeerLights[l];
+        s.lights.push_back(light);
+    }
+    s.render.shading = shader == Shader::kGouraud ? Shading::kGouraud : Shading::kPhong;
+    s.render.specular = SpecularModel::kBlinn;
+    s.render.cull = Cull::kBack;
+    s.render.twoSided = false;
+    return s;
+}
+
+}  // namespace
+
+const char* Name(Shader s) {
+    switch (s) {
+        case Shader::kGouraud: return "gouraud";
+        case Shader::kPhong1: return "phong1";
+        case Shader::kPhong4: return "phong4";
+    }
+    return "?";
+}
+
+Scene PeerQuad(Shader shader) {
+    Scene s = PeerBase(shader);
+    Object o;
+    o.mesh.positions = {{-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}};
+    o.mesh.normals = {{-0.5, -0.5, 1}, {0.5, -0.5, 1}, {0.5, 0.5, 1}, {-0.5, 0.5, 1}};
+    o.mesh.indices = {{0, 1, 2}, {0, 2, 3}};
+    o.normals = NormalMode::kFile;
+    s.objects = {o};
+    return s;
+}
+
+Scene PeerSphere(int stacks, int slices, Shader shader) {
+    Scene s = PeerBase(shader);
+    s.camera.height = 2 / 0.98;
+    Object o;
+    const double pi = std::acos(-1.0);
+    for (int i = 0; i <= stacks; ++i) {
+        const double th = pi * i / stacks;
+        for (int j = 0; j <= slices; ++j) {
+            const double ph = 2 * pi * j / slices;
+            const Vec3 p(std::sin(th) * std::cos(ph), std::cos(th), std::sin(th) * std::sin(ph));
+            o.mesh.positions.push_back(p);
+            o.mesh.normals.push_back(p);
+        }
+    }
+    for (int i = 0; i < stacks; ++i) {
+        for (int j = 0; j < slices; ++j) {
+            const auto a = std::uint32_t(i * (slices + 1) + j), b = a + std::uint32_t(slices + 1);
+            o.mesh.indices.push_back({a, a + 1, b});
+            o.mesh.indices.push_back({b, a + 1, b + 1});
+        }
+    }
+    o.normals = NormalMode::kFile;
+    s.objects = {o};
+    return s;
+}
+
+Scene Cow1080p(Shader shader, const std::string& sourceDir) {
+    Scene s = LoadSceneFile(sourceDir + (shader == Shader::kGouraud ? "/scenes/cow_gouraud.json" : "/scenes/cow_phong.json"));
+    s.width = 1920;
+    s.height = 1080;
+    if (shader == Shader::kPhong4) {
+        s.lights.resize(1);
+        for (int l = 1; l < 4; ++l) {
+            Light light;
+            light.position = kPeerLights[l];
+            light.intensity = Vec3(0.3);
+            s.lights.push_back(light);
+        }
+    } else if (shader == Shader::kPhong1) {
+        s.lights.resize(1);
+    }
+    return s;
+}
+
+std::size_t ExactCoveredPixels(const Scene& scene) {
+    const WorldGeometry world = BuildWorldGeometry(scene);
+    const auto triangles = RunVertexStage(MakeCameraTransform(scene.camera, scene.width, scene.height), world,
+                                          scene.render.cull, {});
+    std::vector<char> covered(std::size_t(scene.width) * std::size_t(scene.height), 0);
+    for (const auto& t : triangles) {
+        const auto cov = ref::SetupCoverage(t, scene.height);
+        for (int j = cov.rowBegin; j < cov.rowEnd; ++j) {
+            const auto span = ref::CoveredSpan(cov, j, scene.width);
+            for (int i = span.begin; i < span.end; ++i) covered[std::size_t(j) * std::size_t(scene.width) + std::size_t(i)] = 1;
+        }
+    }
+    std::size_t n = 0;
+    for (char c : covered) n += std::size_t(c);
+    return n;
+}
+
+}  // namespace slr::bench

@@ -1,0 +1,29 @@
+// SPDX-License-Identifier: MIT
+// The performance workloads of ../shared/PERFORMANCE.md, as slr scenes: the llvmpipe peer's
+// full-screen quad and UV spheres (same tessellation, same lights and shading), and the cow.
+#pragma once
+
+#include <string>
+
+#include "reference/scene.h"
+
+namespace slr::bench {
+
+enum class Shader { kGouraud, kPhong1, kPhong4 };
+const char* Name(Shader s);
+
+// 1024x1024, orthographic, back faces culled, Blinn exponent 32, Ia*ka = 0.1, kd (.7,.5,.3),
+// ks .4, lights at (2,2,3) (-2,1,3) (0,-2,3) (1,0,4), as peers/llvmpipe/lpbench.cpp.
+Scene PeerQuad(Shader shader);
+// The peer's sphere(stacks, slices): (stacks+1)(slices+1) vertices with a duplicated seam and
+// 2*stacks*slices triangles including the degenerate ones at the poles (slr drops those),
+// radius 1 scaled to fill 0.98 of the viewport.
+Scene PeerSphere(int stacks, int slices, Shader shader);
+// scenes/cow_{gouraud,phong}.json at 1920x1080 (Phong-4 adds the peer's other lights).
+Scene Cow1080p(Shader shader, const std::string& sourceDir);
+
+// Distinct pixels covered by the scene's exact coverage (reference/raster.h), for asserting
+// that a benchmark shaded what it should.
+std::size_t ExactCoveredPixels(const Scene& scene);
+
+}  // namespace slr::bench
