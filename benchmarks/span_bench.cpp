@@ -22,7 +22,7 @@ struct SpanFixture {
     simd::MaterialConstants material{{0.1f, 0.1f, 0.1f}, {0.7f, 0.5f, 0.3f}, {0.4f, 0.4f, 0.4f}, 32.0f};
     std::vector<float> light = {2, 2, 3, 1, 1, 1, 0};  // x y z r g b attenuation
     simd::TriangleConstants tri{};
-    std::vector<float> r, g, b, z, depth;
+    std::vector<float> r, g, b, z;
     std::vector<std::uint32_t> id;
     simd::FrameView frame;
 
@@ -37,14 +37,14 @@ struct SpanFixture {
         params.materials = &material;
         // Along the span b1 runs 0..1: the position crosses the unit quad, the normal tilts
         // from (-.5,-.5,1) to (.5,.5,1), the Gouraud colour ramps.
-        const float a0[simd::kNumSlots] = {0.5f, 1, 0, -1, -1, 0, -0.5f, -0.5f, 1, 0.2f, 0.1f, 0.05f};
-        const float d1[simd::kNumSlots] = {0, 0, 0, 2, 2, 0, 1, 1, 0, 0.6f, 0.5f, 0.4f};
+        const float a0[simd::kNumSlots] = {0.5f, 1, -1, -1, 0, -0.5f, -0.5f, 1, 0.2f, 0.1f, 0.05f};
+        const float d1[simd::kNumSlots] = {0, 0, 2, 2, 0, 1, 1, 0, 0.6f, 0.5f, 0.4f};
         for (int s = 0; s < simd::kNumSlots; ++s) tri.a0[s] = a0[s], tri.d1[s] = d1[s], tri.d2[s] = 0;
         tri.faceNormal[2] = 1;
         const std::size_t size = std::size_t(length) + simd::kRowPadding + 16;
-        r.assign(size, 0), g.assign(size, 0), b.assign(size, 0), z.assign(size, 1), depth.assign(size, 0);
+        r.assign(size, 0), g.assign(size, 0), b.assign(size, 0), z.assign(size, 1);
         id.assign(size, 0);
-        frame = {r.data(), g.data(), b.data(), z.data(), depth.data(), id.data(), std::ptrdiff_t(size)};
+        frame = {r.data(), g.data(), b.data(), z.data(), id.data(), std::ptrdiff_t(size)};
     }
 };
 
@@ -63,7 +63,7 @@ void BM_Span(benchmark::State& state, simd::Target target, KernelShading shading
         }
         f.tri.a0[simd::kSlotZ] = 0.5f - 1e-4f * float(step++);
         f.tri.id = std::uint32_t(step);
-        kernel(f.params, f.tri, span, f.frame);
+        kernel(f.params, f.tri, &span, 1, f.frame);
         benchmark::DoNotOptimize(f.r.data());
         benchmark::ClobberMemory();
     }

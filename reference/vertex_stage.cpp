@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 namespace slr {
 namespace {
@@ -45,124 +46,196 @@ std::int64_t Area2(const ScreenVertex& a, const ScreenVertex& b, const ScreenVer
     return (b.x - a.x) * (c.y - a.y) - (c.x - a.x) * (b.y - a.y);
 }
 
+// Near plane of GL clip space: z >= -w.
+double NearDistance(const Vec4& c) { return c.z + c.w; }
+
+class VertexStage {
+public:
+    VertexStage(const CameraTransform& camera, const WorldGeometry& world, Cull cull,
+                const VertexColours& colours, VertexStageStats& stats)
+        : camera_(camera),
+          world_(world),
+          cull_(cull),
+          colours_(colours),
+          stats_(stats),
+          guard_(2.0 * kGuardBandPixels / double(std::max(camera.width, camera.height))) {}
+
+    ScreenGeometry Run() {
+        // Transform every vertex once; project those that need no clipping.
+        const std::size_t n = world_.positions.size();
+        clip_.resize(n);
+        frontIndex_.assign(n, kNone);
+        backIndex_.assign(n, kNone);
+        for (std::size_t i = 0; i < n; ++i) {
+            clip_[i] = MakeClipVertex(i);
+            if (Inside(clip_[i].clip)) frontIndex_[i] = Append(Project(clip_[i], false));
+        }
+        out_.triangles.reserve(world_.triangles.size());
+        for (std::size_t t = 0; t < world_.triangles.size(); ++t) {
+            const auto& tri = world_.triangles[t];
+            if (frontIndex_[tri.v[0]] != kNone && frontIndex_[tri.v[1]] != kNone && frontIndex_[tri.v[2]] != kNone)
+                EmitFast(t);
+            else
+                EmitClipped(t);
+        }
+        return std::move(out_);
+    }
+
+private:
+    static constexpr std::uint32_t kNone = 0xFFFFFFFFu;
+
+    ClipVertex MakeClipVertex(std::size_t i) const {
+        const Vec3& p = world_.positions[i];
+        ClipVertex v;
+        v.clip = camera_.viewProjection * Vec4(p, 1.0);
+        v.viewDepth = glm::dot(p - camera_.eye, camera_.forward);
+        v.varyings.fill(0.0);
+        for (int k = 0; k < 3; ++k) {
+            v.varyings[kVaryingPosition + k] = p[k];
+            v.varyings[kVaryingNormal + k] = world_.normals[i][k];
+            if (colours_.front) v.varyings[kVaryingColour + k] = (*colours_.front)[i][k];
+            if (colours_.back) v.varyings[kVaryingBackColour + k] = (*colours_.back)[i][k];
+        }
+        return v;
+    }
+
+    bool Inside(const Vec4& c) const {
+        return NearDistance(c) >= 0 && std::abs(c.x) <= guard_ * c.w && std::abs(c.y) <= guard_ * c.w;
+    }
+
+    ScreenVertex Project(const ClipVertex& c, bool back) const {
+        ScreenVertex s;
+        const double invW = 1.0 / c.clip.w;
+        const double xNdc = c.clip.x * invW, yNdc = c.clip.y * invW, zNdc = c.clip.z * invW;
+        s.x = SnapToSubpixel((xNdc * 0.5 + 0.5) * camera_.width);
+        s.y = SnapToSubpixel((0.5 - yNdc * 0.5) * camera_.height);
+        s.zWin = zNdc * 0.5 + 0.5;
+        s.q = invW;
+        s.viewDepth = c.viewDepth;
+        std::copy_n(c.varyings.begin(), kNumVaryings, s.varyings.begin());
+        if (back) std::copy_n(c.varyings.begin() + kVaryingBackColour, 3, s.varyings.begin() + kVaryingColour);
+        return s;
+    }
+
+    std::uint32_t Append(const ScreenVertex& v) {
+        out_.vertices.push_back(v);
+        return std::uint32_t(out_.vertices.size() - 1);
+    }
+
+    // Index of world vertex i's projection lit for the given side.
+    std::uint32_t Projected(std::uint32_t i, bool back) {
+        if (!back) return frontIndex_[i];
+        if (backIndex_[i] == kNone) backIndex_[i] = Append(Project(clip_[i], true));
+        return backIndex_[i];
+    }
+
+    // Facing, culling, orientation, off-screen test; appends the triangle if it survives.
+    void Finish(std::array<std::uint32_t, 3> idx, std::uint32_t source,
+                const std::function<std::uint32_t(std::size_t, bool)>* reindex) {
+        const std::int64_t area2 = Area2(out_.vertices[idx[0]], out_.vertices[idx[1]], out_.vertices[idx[2]]);
+        if (area2 == 0) {
+            ++stats_.degenerate;
+            return;
+        }
+        // With y down, a triangle that is counter-clockwise as seen has area2 < 0.
+        const bool backFacing = area2 > 0;
+        if (cull_ == Cull::kBack && backFacing) {
+            ++stats_.culledBack;
+            return;
+        }
+        if (backFacing && colours_.back && reindex)
+            for (std::size_t k = 0; k < 3; ++k) idx[k] = (*reindex)(k, true);
+        if (!backFacing) std::swap(idx[1], idx[2]);  // make area2 > 0
+
+        // Entirely off screen (no sample row or column inside) or beyond the far plane.
+        const ScreenVertex& a = out_.vertices[idx[0]];
+        const ScreenVertex& b = out_.vertices[idx[1]];
+        const ScreenVertex& c = out_.vertices[idx[2]];
+        const std::int64_t minX = std::min({a.x, b.x, c.x}), maxX = std::max({a.x, b.x, c.x});
+        const std::int64_t minY = std::min({a.y, b.y, c.y}), maxY = std::max({a.y, b.y, c.y});
+        const std::int64_t half = kSubpixelScale / 2;
+        if (maxX < half || maxY < half || minX > (camera_.width - 1) * kSubpixelScale + half ||
+            minY > (camera_.height - 1) * kSubpixelScale + half ||
+            (a.zWin >= 1.0 && b.zWin >= 1.0 && c.zWin >= 1.0)) {
+            ++stats_.outside;
+            return;
+        }
+        out_.triangles.push_back({idx, source, backFacing});
+    }
+
+    void EmitFast(std::size_t t) {
+        const auto& tri = world_.triangles[t];
+        const std::array<std::uint32_t, 3> idx = {frontIndex_[tri.v[0]], frontIndex_[tri.v[1]], frontIndex_[tri.v[2]]};
+        const std::function<std::uint32_t(std::size_t, bool)> reindex = [&](std::size_t k, bool back) {
+            return Projected(tri.v[k], back);
+        };
+        Finish(idx, std::uint32_t(t), &reindex);
+    }
+
+    void EmitClipped(std::size_t t) {
+        const auto& tri = world_.triangles[t];
+        Polygon poly = {clip_[tri.v[0]], clip_[tri.v[1]], clip_[tri.v[2]]};
+        if (std::any_of(poly.begin(), poly.end(), [](const ClipVertex& v) { return NearDistance(v.clip) < 0; })) {
+            poly = ClipAgainst(poly, NearDistance);
+            ++stats_.clippedNear;
+            if (poly.size() < 3) return;
+        }
+        auto outsideGuard = [&](const ClipVertex& v) {
+            return std::abs(v.clip.x) > guard_ * v.clip.w || std::abs(v.clip.y) > guard_ * v.clip.w;
+        };
+        if (std::any_of(poly.begin(), poly.end(), outsideGuard)) {
+            const double g = guard_;
+            poly = ClipAgainst(poly, [g](const Vec4& c) { return g * c.w - c.x; });
+            poly = ClipAgainst(poly, [g](const Vec4& c) { return g * c.w + c.x; });
+            poly = ClipAgainst(poly, [g](const Vec4& c) { return g * c.w - c.y; });
+            poly = ClipAgainst(poly, [g](const Vec4& c) { return g * c.w + c.y; });
+            ++stats_.clippedGuard;
+            if (poly.size() < 3) return;
+        }
+        // The polygon's own vertices, front-lit, and back-lit copies on demand.
+        std::vector<std::uint32_t> front(poly.size()), back(poly.size(), kNone);
+        for (std::size_t i = 0; i < poly.size(); ++i) front[i] = Append(Project(poly[i], false));
+        for (std::size_t k = 1; k + 1 < poly.size(); ++k) {  // fan of the convex polygon
+            const std::array<std::size_t, 3> corner = {0, k, k + 1};
+            const std::function<std::uint32_t(std::size_t, bool)> reindex = [&](std::size_t c, bool) {
+                const std::size_t i = corner[c];
+                if (back[i] == kNone) back[i] = Append(Project(poly[i], true));
+                return back[i];
+            };
+            Finish({front[0], front[k], front[k + 1]}, std::uint32_t(t), &reindex);
+        }
+    }
+
+    const CameraTransform& camera_;
+    const WorldGeometry& world_;
+    Cull cull_;
+    VertexColours colours_;
+    VertexStageStats& stats_;
+    double guard_;
+    std::vector<ClipVertex> clip_;
+    std::vector<std::uint32_t> frontIndex_, backIndex_;
+    ScreenGeometry out_;
+};
+
 }  // namespace
 
 std::int64_t SnapToSubpixel(double pixels) {
     return static_cast<std::int64_t>(std::nearbyint(pixels * double(kSubpixelScale)));
 }
 
+ScreenGeometry RunVertexStageIndexed(const CameraTransform& camera, const WorldGeometry& world, Cull cull,
+                                     const VertexColours& colours, VertexStageStats* stats) {
+    VertexStageStats local;
+    return VertexStage(camera, world, cull, colours, stats ? *stats : local).Run();
+}
+
 std::vector<ScreenTriangle> RunVertexStage(const CameraTransform& camera, const WorldGeometry& world,
                                            Cull cull, const VertexColours& colours,
                                            VertexStageStats* stats) {
-    VertexStageStats local;
-    VertexStageStats& st = stats ? *stats : local;
-    const int width = camera.width, height = camera.height;
-    const double guard = 2.0 * kGuardBandPixels / double(std::max(width, height));
-
-    // Transform every vertex once.
-    std::vector<ClipVertex> vertices(world.positions.size());
-    for (std::size_t i = 0; i < world.positions.size(); ++i) {
-        const Vec3& p = world.positions[i];
-        ClipVertex& v = vertices[i];
-        v.clip = camera.viewProjection * Vec4(p, 1.0);
-        v.viewDepth = glm::dot(p - camera.eye, camera.forward);
-        v.varyings.fill(0.0);
-        for (int k = 0; k < 3; ++k) {
-            v.varyings[kVaryingPosition + k] = p[k];
-            v.varyings[kVaryingNormal + k] = world.normals[i][k];
-            if (colours.front) v.varyings[kVaryingColour + k] = (*colours.front)[i][k];
-            if (colours.back) v.varyings[kVaryingBackColour + k] = (*colours.back)[i][k];
-        }
-    }
-
+    const ScreenGeometry g = RunVertexStageIndexed(camera, world, cull, colours, stats);
     std::vector<ScreenTriangle> out;
-    out.reserve(world.triangles.size());
-    for (std::size_t t = 0; t < world.triangles.size(); ++t) {
-        const auto& tri = world.triangles[t];
-        Polygon poly = {vertices[tri.v[0]], vertices[tri.v[1]], vertices[tri.v[2]]};
-
-        // Near plane of GL clip space: z >= -w.
-        auto nearDistance = [](const Vec4& c) { return c.z + c.w; };
-        if (std::any_of(poly.begin(), poly.end(),
-                        [&](const ClipVertex& v) { return nearDistance(v.clip) < 0; })) {
-            poly = ClipAgainst(poly, nearDistance);
-            ++st.clippedNear;
-            if (poly.size() < 3) continue;
-        }
-        auto outsideGuard = [&](const ClipVertex& v) {
-            return std::abs(v.clip.x) > guard * v.clip.w || std::abs(v.clip.y) > guard * v.clip.w;
-        };
-        if (std::any_of(poly.begin(), poly.end(), outsideGuard)) {
-            poly = ClipAgainst(poly, [&](const Vec4& c) { return guard * c.w - c.x; });
-            poly = ClipAgainst(poly, [&](const Vec4& c) { return guard * c.w + c.x; });
-            poly = ClipAgainst(poly, [&](const Vec4& c) { return guard * c.w - c.y; });
-            poly = ClipAgainst(poly, [&](const Vec4& c) { return guard * c.w + c.y; });
-            ++st.clippedGuard;
-            if (poly.size() < 3) continue;
-        }
-
-        // Project and snap.
-        struct Projected {
-            ScreenVertex front, back;
-        };
-        std::vector<Projected> projected;
-        projected.reserve(poly.size());
-        for (const ClipVertex& c : poly) {
-            ScreenVertex s;
-            const double invW = 1.0 / c.clip.w;
-            const double xNdc = c.clip.x * invW, yNdc = c.clip.y * invW, zNdc = c.clip.z * invW;
-            s.x = SnapToSubpixel((xNdc * 0.5 + 0.5) * width);
-            s.y = SnapToSubpixel((0.5 - yNdc * 0.5) * height);
-            s.zWin = zNdc * 0.5 + 0.5;
-            s.q = invW;
-            s.viewDepth = c.viewDepth;
-            std::copy_n(c.varyings.begin(), kNumVaryings, s.varyings.begin());
-            ScreenVertex b = s;
-            std::copy_n(c.varyings.begin() + kVaryingBackColour, 3,
-                        b.varyings.begin() + kVaryingColour);
-            projected.push_back({s, b});
-        }
-
-        // Fan triangulation of the clipped convex polygon.
-        for (std::size_t k = 1; k + 1 < projected.size(); ++k) {
-            ScreenTriangle st3;
-            st3.source = static_cast<std::uint32_t>(t);
-            const std::int64_t area2 =
-                Area2(projected[0].front, projected[k].front, projected[k + 1].front);
-            if (area2 == 0) {
-                ++st.degenerate;
-                continue;
-            }
-            // With y down, a triangle that is counter-clockwise as seen has area2 < 0.
-            st3.backFacing = area2 > 0;
-            if (cull == Cull::kBack && st3.backFacing) {
-                ++st.culledBack;
-                continue;
-            }
-            const bool useBack = st3.backFacing && colours.back;
-            auto pick = [&](std::size_t i) { return useBack ? projected[i].back : projected[i].front; };
-            st3.v = {pick(0), pick(k), pick(k + 1)};
-            if (!st3.backFacing) std::swap(st3.v[1], st3.v[2]);  // make area2 > 0
-
-            // Entirely off screen (no sample row or column inside) or beyond the far plane.
-            std::int64_t minX = st3.v[0].x, maxX = minX, minY = st3.v[0].y, maxY = minY;
-            bool allBeyondFar = true;
-            for (const auto& v : st3.v) {
-                minX = std::min(minX, v.x);
-                maxX = std::max(maxX, v.x);
-                minY = std::min(minY, v.y);
-                maxY = std::max(maxY, v.y);
-                allBeyondFar &= v.zWin >= 1.0;
-            }
-            const std::int64_t half = kSubpixelScale / 2;
-            if (maxX < half || maxY < half || minX > (width - 1) * kSubpixelScale + half ||
-                minY > (height - 1) * kSubpixelScale + half || allBeyondFar) {
-                ++st.outside;
-                continue;
-            }
-            out.push_back(st3);
-        }
-    }
+    out.reserve(g.size());
+    for (std::size_t i = 0; i < g.size(); ++i) out.push_back(g.Get(i));
     return out;
 }
 

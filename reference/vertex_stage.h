@@ -60,10 +60,34 @@ struct VertexColours {
     const std::vector<Vec3>* back = nullptr;
 };
 
+// The vertex stage's output in indexed form: triangles refer to projected vertices (shared by
+// the unclipped triangles of a mesh; clipping appends its own vertices).
+struct ScreenGeometry {
+    struct Triangle {
+        std::array<std::uint32_t, 3> v;  // ordered as ScreenTriangle's
+        std::uint32_t source = 0;
+        bool backFacing = false;
+    };
+    std::vector<ScreenVertex> vertices;
+    std::vector<Triangle> triangles;
+
+    std::size_t size() const { return triangles.size(); }
+    ScreenTriangle Get(std::size_t i) const {
+        const Triangle& t = triangles[i];
+        return {{vertices[t.v[0]], vertices[t.v[1]], vertices[t.v[2]]}, t.source, t.backFacing};
+    }
+};
+
 // Scope: does transform, near-plane and guard-band clipping in homogeneous space, perspective
 // division, viewport mapping, snapping, facing and culling, removal of zero-area and entirely
 // off-screen or beyond-far triangles. Does not: lighting (the caller passes vertex colours),
 // rasterisation. Deterministic: both renderers consume its output, so coverage is identical.
+// Vertices inside the near plane and the guard band are projected once; only triangles that
+// reach outside them go through the clipper.
+ScreenGeometry RunVertexStageIndexed(const CameraTransform& camera, const WorldGeometry& world, Cull cull,
+                                     const VertexColours& colours, VertexStageStats* stats = nullptr);
+
+// The same triangles, each with its own copy of its vertices.
 std::vector<ScreenTriangle> RunVertexStage(const CameraTransform& camera, const WorldGeometry& world,
                                            Cull cull, const VertexColours& colours,
                                            VertexStageStats* stats = nullptr);

@@ -8,8 +8,8 @@ namespace slr::simd {
 namespace {
 
 template <class Arch>
-void CallKernel(const KernelParams& p, const TriangleConstants& t, const SpanInput& s, const FrameView& f) {
-    SpanKernel{}(Arch{}, p, t, s, f);
+void CallKernel(const KernelParams& p, const TriangleConstants& t, const SpanInput* s, int n, const FrameView& f) {
+    SpanKernel{}(Arch{}, p, t, s, n, f);
 }
 
 template <class Arch>

@@ -27,7 +27,8 @@ Target BestTarget();
 std::optional<Target> ParseTarget(const std::string& name);
 const TargetInfo& Info(Target target);
 
-using SpanFunction = void (*)(const KernelParams&, const TriangleConstants&, const SpanInput&, const FrameView&);
+using SpanFunction = void (*)(const KernelParams&, const TriangleConstants&, const SpanInput*, int numSpans,
+                             const FrameView&);
 // The kernel of one target; throws std::runtime_error if this CPU cannot run it.
 SpanFunction GetSpanFunction(Target target);
 

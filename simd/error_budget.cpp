@@ -197,15 +197,13 @@ SampleBudget ErrorBudget::Colour(std::uint32_t t, const ref::SampleVaryings& s) 
 }
 
 double ErrorBudget::ViewDepth(std::uint32_t t, double depth) const {
-    const TriangleModel& tm = triangles_[t];
-    if (camera_.perspective) {  // w = 1/q
-        const double q = 1.0 / depth;
-        return depth * (kInterpolationRoundoffs * u * tm.qMagnitude / q + u) + u * depth;
-    }
-    const ScreenTriangle& tri = screen_[t];
-    const double a0 = tri.v[0].viewDepth;
-    const double m = std::abs(a0) + std::abs(tri.v[1].viewDepth - a0) + std::abs(tri.v[2].viewDepth - a0);
-    return kInterpolationRoundoffs * u * m;
+    // Step 12: the SIMD view depth comes from its window depth z (error zError):
+    // perspective d = B / (z_ndc - A) with B = -2fn/(f-n), so |d_err| <= 2 d^2 z_err / |B|;
+    // orthographic d = n + (f - n) z, so |d_err| <= (f - n) z_err.
+    const double n = scene_.camera.nearPlane, f = scene_.camera.farPlane;
+    const double zErr = triangles_[t].zError;
+    if (camera_.perspective) return 2 * depth * depth * zErr / (2 * f * n / (f - n)) + 4 * u * depth;
+    return (f - n) * zErr + 4 * u * depth;
 }
 
 double ErrorBudget::ExactWindowDepth(std::uint32_t t, int i, int j) const {

@@ -36,6 +36,8 @@
 //     step 2/3 for the interpolated colour.
 // 11. Depth: window depth z is a slot (step 2); two triangles whose exact depths at a sample
 //     differ by less than the sum of their bounds may win in either order: ambiguous, counted.
+// 12. View depth (EXR Z) is derived from the stored window depth, inverting the projection's
+//     depth mapping (ViewDepth).
 #pragma once
 
 #include <cstdint>

@@ -2,15 +2,15 @@
 // Per-scene and per-frame set-up around the span kernel.
 #include "simd/renderer.h"
 
+#include <algorithm>
+#include <climits>
 #include <cmath>
-#include <limits>
+#include <cstdint>
 
 #include "simd/span_walker.h"
 
 namespace slr::simd {
 namespace {
-
-std::ptrdiff_t RowStride(int width) { return (std::ptrdiff_t(width) + 15) / 16 * 16 + kRowPadding; }
 
 // The textbook model in float arithmetic, for Gouraud's vertex colours (error: error_budget.h).
 glm::vec3 IlluminateFloat(const KernelParams& params, const MaterialConstants& m, const glm::vec3& p,
@@ -37,7 +37,13 @@ glm::vec3 IlluminateFloat(const KernelParams& params, const MaterialConstants& m
         } else {
             base = 2.0f * nl * glm::dot(n, v) - glm::dot(toLight, v);
         }
-        const float spec = base > 0.0f ? std::pow(base, m.n) : 0.0f;
+        // exp2(n log2 x) as the span kernel computes it, flushed below 2^-126: powf's subnormal
+        // results take a slow path that made Gouraud frames of fine meshes 10x slower.
+        float spec = 0.0f;
+        if (base > 0.0f) {
+            const float y = m.n * std::log2(base);
+            spec = y < -126.0f ? 0.0f : std::exp2(y);
+        }
         const glm::vec3 ip(lights.r[l], lights.g[l], lights.b[l]);
         const glm::vec3 kd(m.kd[0], m.kd[1], m.kd[2]), ks(m.ks[0], m.ks[1], m.ks[2]);
         c += att * ip * (kd * nl + ks * spec);
@@ -102,14 +108,21 @@ Renderer::Renderer(const Scene& scene, Target target)
         params_.viewVector[k] = float(-camera_.forward[k]);
     }
 
-    stride_ = RowStride(scene.width);
-    const std::size_t size = std::size_t(stride_) * std::size_t(scene.height) + kRowPadding;
-    r_.resize(size);
-    g_.resize(size);
-    b_.resize(size);
-    z_.resize(size);
-    depth_.resize(size);
-    id_.resize(size);
+    const std::size_t pixels = std::size_t(scene.width) * std::size_t(scene.height);
+    r_.resize(pixels);
+    g_.resize(pixels);
+    b_.resize(pixels);
+    z_.resize(pixels);
+    id_.resize(pixels);
+    const std::size_t tile = std::size_t(kTileStride) * kTileSize + kRowPadding;
+    tileR_.resize(tile);
+    tileG_.resize(tile);
+    tileB_.resize(tile);
+    tileZ_.resize(tile);
+    tileId_.resize(tile);
+    spans_.resize(kTileSize);
+    tilesX_ = (scene.width + kTileSize - 1) / kTileSize;
+    tilesY_ = (scene.height + kTileSize - 1) / kTileSize;
 }
 
 void Renderer::LightVertices(std::vector<Vec3>& front, std::vector<Vec3>* back) const {
@@ -128,86 +141,144 @@ void Renderer::LightVertices(std::vector<Vec3>& front, std::vector<Vec3>* back) 
 }
 
 void Renderer::RenderFrame(RenderStats* stats) {
-    RenderStats local;
-    RenderStats& st = stats ? *stats : local;
-    st = RenderStats{};
+    stats_ = RenderStats{};
     VertexColours colours;
     if (params_.shading == KernelShading::kGouraud) {
         LightVertices(front_, params_.twoSided ? &back_ : nullptr);
         colours = {&front_, params_.twoSided ? &back_ : nullptr};
     }
-    triangles_ = RunVertexStage(camera_, world_, scene_.render.cull, colours, &st.vertex);
-    st.screenTriangles = triangles_.size();
+    geometry_ = RunVertexStageIndexed(camera_, world_, scene_.render.cull, colours, &stats_.vertex);
+    stats_.screenTriangles = geometry_.size();
+    SetUpTriangles();
+    Bin();
+    for (int ty = 0; ty < tilesY_; ++ty)
+        for (int tx = 0; tx < tilesX_; ++tx) DrawTile(tx, ty);
+    if (stats) *stats = stats_;
+}
 
-    const Vec3& bg = scene_.background;
-    std::fill(r_.begin(), r_.end(), float(bg.x));
-    std::fill(g_.begin(), g_.end(), float(bg.y));
-    std::fill(b_.begin(), b_.end(), float(bg.z));
-    std::fill(z_.begin(), z_.end(), 1.0f);
-    std::fill(depth_.begin(), depth_.end(), std::numeric_limits<float>::infinity());
-    std::fill(id_.begin(), id_.end(), kNoTriangle);
-    const FrameView frame{r_.data(), g_.data(), b_.data(), z_.data(), depth_.data(), id_.data(), stride_};
-
+void Renderer::SetUpTriangles() {
     const bool perspective = params_.perspectiveInterpolation && camera_.perspective;
-    for (std::size_t t = 0; t < triangles_.size(); ++t) {
-        const ScreenTriangle& tri = triangles_[t];
+    constants_.resize(geometry_.size());
+    tileBounds_.resize(geometry_.size());
+    const std::int64_t half = kSubpixelScale / 2;
+    for (std::size_t t = 0; t < geometry_.size(); ++t) {
+        const auto& tri = geometry_.triangles[t];
         const auto& source = world_.triangles[tri.source];
-        TriangleConstants tc;
+        TriangleConstants& tc = constants_[t];
         tc.id = std::uint32_t(t);
         tc.material = source.material;
         for (int k = 0; k < 3; ++k) tc.faceNormal[k] = float(source.faceNormal[k]);
         // Per-vertex slot values in double; the kernel gets a0 and the differences in float.
-        double values[3][kNumSlots] = {};
+        double values[3][kNumSlots];
+        std::int64_t minX = INT64_MAX, maxX = INT64_MIN, minY = INT64_MAX, maxY = INT64_MIN;
         for (int v = 0; v < 3; ++v) {
-            const ScreenVertex& sv = tri.v[v];
+            const ScreenVertex& sv = geometry_.vertices[tri.v[v]];
             const double weight = perspective ? sv.q : 1.0;
             values[v][kSlotZ] = sv.zWin;
             values[v][kSlotQ] = sv.q;
-            values[v][kSlotDepth] = sv.viewDepth;
             for (int k = 0; k < 3; ++k) {
                 values[v][kSlotPosition + k] = sv.varyings[kVaryingPosition + k] * weight;
                 values[v][kSlotNormal + k] = sv.varyings[kVaryingNormal + k] * weight;
                 values[v][kSlotColour + k] = sv.varyings[kVaryingColour + k] * weight;
             }
+            minX = std::min(minX, sv.x), maxX = std::max(maxX, sv.x);
+            minY = std::min(minY, sv.y), maxY = std::max(maxY, sv.y);
         }
         for (int s = 0; s < kNumSlots; ++s) {
             tc.a0[s] = float(values[0][s]);
             tc.d1[s] = float(values[1][s] - values[0][s]);
             tc.d2[s] = float(values[2][s] - values[0][s]);
         }
+        // Pixels whose samples may be covered: ceil((min - 128) / 256) .. floor((max - 128) / 256).
+        auto first = [&](std::int64_t v) { return std::clamp<std::int64_t>((v - half + kSubpixelScale - 1) >> 8, 0, INT32_MAX); };
+        auto last = [&](std::int64_t v) { return std::clamp<std::int64_t>((v - half) >> 8, -1, INT32_MAX); };
+        const std::int64_t px0 = first(minX), px1 = std::min<std::int64_t>(last(maxX), scene_.width - 1);
+        const std::int64_t py0 = first(minY), py1 = std::min<std::int64_t>(last(maxY), scene_.height - 1);
+        if (px0 > px1 || py0 > py1) {
+            tileBounds_[t] = {0, 0, 0, 0};
+            continue;
+        }
+        tileBounds_[t] = {int(px0 / kTileSize), int(px1 / kTileSize) + 1, int(py0 / kTileSize), int(py1 / kTileSize) + 1};
+    }
+}
 
-        SpanWalker walker(tri, scene_.width, scene_.height);
+void Renderer::Bin() {
+    // Counting sort of (tile, triangle) pairs, keeping submission order within each tile.
+    binStart_.assign(std::size_t(tilesX_) * std::size_t(tilesY_) + 1, 0);
+    for (const auto& b : tileBounds_)
+        for (int ty = b[2]; ty < b[3]; ++ty)
+            for (int tx = b[0]; tx < b[1]; ++tx) ++binStart_[std::size_t(ty) * std::size_t(tilesX_) + std::size_t(tx) + 1];
+    for (std::size_t i = 1; i < binStart_.size(); ++i) binStart_[i] += binStart_[i - 1];
+    binTriangles_.resize(binStart_.back());
+    std::vector<std::uint32_t> fill(binStart_.begin(), binStart_.end() - 1);
+    for (std::size_t t = 0; t < tileBounds_.size(); ++t) {
+        const auto& b = tileBounds_[t];
+        for (int ty = b[2]; ty < b[3]; ++ty)
+            for (int tx = b[0]; tx < b[1]; ++tx)
+                binTriangles_[fill[std::size_t(ty) * std::size_t(tilesX_) + std::size_t(tx)]++] = std::uint32_t(t);
+    }
+    stats_.tileTriangles = binTriangles_.size();
+}
+
+void Renderer::DrawTile(int tileX, int tileY) {
+    const int x0 = tileX * kTileSize, y0 = tileY * kTileSize;
+    const int x1 = std::min(x0 + kTileSize, scene_.width), y1 = std::min(y0 + kTileSize, scene_.height);
+    const std::size_t bin = std::size_t(tileY) * std::size_t(tilesX_) + std::size_t(tileX);
+    const int rows = y1 - y0, cols = x1 - x0;
+    for (int j = 0; j < rows; ++j) {
+        std::fill_n(tileZ_.begin() + j * kTileStride, cols, 1.0f);
+        std::fill_n(tileId_.begin() + j * kTileStride, cols, kNoTriangle);
+    }
+    const FrameView frame{tileR_.data(), tileG_.data(), tileB_.data(), tileZ_.data(), tileId_.data(), kTileStride};
+    for (std::uint32_t i = binStart_[bin]; i < binStart_[bin + 1]; ++i) {
+        const std::uint32_t t = binTriangles_[i];
+        const ScreenTriangle tri = geometry_.Get(t);
+        SpanWalker walker(tri, x0, x1, y0, y1);
         // Barycentrics: b1 = E_2 / A (edge 2 is opposite vertex 1), b2 = E_0 / A.
         const double invArea = 1.0 / double(walker.Area2());
         const float db1 = float(double(walker.EdgeStepX(2)) * invArea);
         const float db2 = float(double(walker.EdgeStepX(0)) * invArea);
         SpanWalker::Span span;
+        int numSpans = 0;
         while (walker.Next(span)) {
-            const SpanInput input{span.y,
-                                  span.x0,
-                                  span.x1,
-                                  float(double(span.edgeAtX0[2]) * invArea),
-                                  float(double(span.edgeAtX0[0]) * invArea),
-                                  db1,
-                                  db2};
-            kernel_(params_, tc, input, frame);
-            ++st.spans;
-            st.samplesCovered += std::size_t(span.x1 - span.x0);
+            spans_[std::size_t(numSpans++)] = {span.y - y0, span.x0 - x0, span.x1 - x0,
+                                               float(double(span.edgeAtX0[2]) * invArea),
+                                               float(double(span.edgeAtX0[0]) * invArea), db1, db2};
+            stats_.samplesCovered += std::size_t(span.x1 - span.x0);
         }
+        if (numSpans == 0) continue;
+        kernel_(params_, constants_[t], spans_.data(), numSpans, frame);
+        stats_.spans += std::size_t(numSpans);
+    }
+    // Resolve: the tile into the frame, background where nothing was drawn.
+    const float bg[3] = {float(scene_.background.x), float(scene_.background.y), float(scene_.background.z)};
+    for (int j = 0; j < rows; ++j) {
+        const std::size_t out = std::size_t(y0 + j) * std::size_t(scene_.width) + std::size_t(x0);
+        const std::ptrdiff_t in = j * kTileStride;
+        for (int i = 0; i < cols; ++i) {
+            const bool covered = tileId_[std::size_t(in + i)] != kNoTriangle;
+            r_[out + std::size_t(i)] = covered ? tileR_[std::size_t(in + i)] : bg[0];
+            g_[out + std::size_t(i)] = covered ? tileG_[std::size_t(in + i)] : bg[1];
+            b_[out + std::size_t(i)] = covered ? tileB_[std::size_t(in + i)] : bg[2];
+        }
+        std::copy_n(tileZ_.begin() + in, cols, z_.begin() + std::ptrdiff_t(out));
+        std::copy_n(tileId_.begin() + in, cols, id_.begin() + std::ptrdiff_t(out));
     }
 }
 
 Image Renderer::ToImage() const {
     Image img(scene_.width, scene_.height, scene_.background);
-    for (int j = 0; j < scene_.height; ++j) {
-        for (int i = 0; i < scene_.width; ++i) {
-            const std::size_t src = std::size_t(j * stride_ + i), dst = img.Index(i, j);
-            img.rgb[3 * dst] = r_[src];
-            img.rgb[3 * dst + 1] = g_[src];
-            img.rgb[3 * dst + 2] = b_[src];
-            img.depth[dst] = depth_[src];
-            img.triangle[dst] = id_[src];
-        }
+    const double n = scene_.camera.nearPlane, f = scene_.camera.farPlane;
+    // View depth from window depth: perspective z_ndc = A + B/d, orthographic d = n + (f-n) z.
+    const double a = (f + n) / (f - n), b = -2 * f * n / (f - n);
+    for (std::size_t i = 0; i < id_.size(); ++i) {
+        img.rgb[3 * i] = r_[i];
+        img.rgb[3 * i + 1] = g_[i];
+        img.rgb[3 * i + 2] = b_[i];
+        img.triangle[i] = id_[i];
+        if (id_[i] == kNoTriangle) continue;
+        const double z = z_[i];
+        img.depth[i] = camera_.perspective ? b / ((2 * z - 1) - a) : n + (f - n) * z;
     }
     return img;
 }

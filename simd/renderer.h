@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// The float32 SIMD renderer: shared vertex stage, exact edge stepping, the xsimd span kernel.
+// The float32 SIMD renderer: shared vertex stage, binning into tiles, exact edge stepping, the
+// xsimd span kernel on cache-resident tile buffers.
 #pragma once
 
 #include <cstdint>
@@ -14,27 +15,37 @@
 namespace slr::simd {
 
 struct RenderStats {
-    std::size_t screenTriangles = 0, spans = 0, samplesCovered = 0;
+    std::size_t screenTriangles = 0, spans = 0, samplesCovered = 0, tileTriangles = 0;
     VertexStageStats vertex;
 };
 
+// Tiles are kTileSize x kTileSize pixels: their five float/uint32 planes (80 KiB) stay in L2
+// while every triangle that touches the tile is drawn, in submission order.
+inline constexpr int kTileSize = 64;
+
 // Scope: renders one scene repeatedly (a benchmark renders many frames): the constructor does
 // the per-scene work (tessellated world geometry, light tables, materials); RenderFrame does
-// the per-frame work (vertex lighting for Gouraud, the vertex stage, clear, spans). Does not:
-// shadows (yet). The kernel target is fixed at construction: dispatch happens once.
+// the per-frame work (vertex lighting for Gouraud, the vertex stage, triangle set-up, binning,
+// per tile: clear, spans, resolve into the frame). Does not: shadows (yet). The kernel target
+// is fixed at construction: dispatch happens once.
 class Renderer {
 public:
     Renderer(const Scene& scene, Target target);
 
     void RenderFrame(RenderStats* stats = nullptr);
+    // The frame as an Image; view depth derived from the window depth (error_budget.h).
     Image ToImage() const;
     // Gouraud vertex colours (float arithmetic), per world vertex; front and back lit.
     void LightVertices(std::vector<Vec3>& front, std::vector<Vec3>* back) const;
 
-    const std::vector<ScreenTriangle>& Triangles() const { return triangles_; }
+    const ScreenGeometry& Geometry() const { return geometry_; }
     Target target() const { return target_; }
 
 private:
+    void SetUpTriangles();
+    void Bin();
+    void DrawTile(int tileX, int tileY);
+
     const Scene& scene_;
     Target target_;
     SpanFunction kernel_;
@@ -43,12 +54,24 @@ private:
     KernelParams params_;
     std::vector<float> lightData_;  // SoA backing store of params_.lights
     std::vector<MaterialConstants> materials_;
-    std::vector<ScreenTriangle> triangles_;
     std::vector<Vec3> front_, back_;
 
-    std::ptrdiff_t stride_ = 0;
-    std::vector<float> r_, g_, b_, z_, depth_;
+    // Per frame.
+    ScreenGeometry geometry_;
+    std::vector<TriangleConstants> constants_;
+    std::vector<std::array<int, 4>> tileBounds_;  // per triangle: tile x0, x1, y0, y1 (exclusive)
+    std::vector<std::uint32_t> binStart_, binTriangles_;  // CSR: triangles of tile t
+    RenderStats stats_;
+
+    // Output planes, row-major, width x height.
+    std::vector<float> r_, g_, b_, z_;
     std::vector<std::uint32_t> id_;
+    // One tile's working planes, with row padding for the kernel's full batches.
+    static constexpr std::ptrdiff_t kTileStride = kTileSize + 2 * kRowPadding;
+    std::vector<float> tileR_, tileG_, tileB_, tileZ_;
+    std::vector<std::uint32_t> tileId_;
+    std::vector<SpanInput> spans_;  // one triangle's spans in the current tile
+    int tilesX_ = 0, tilesY_ = 0;
 };
 
 // Convenience: one frame.

@@ -27,11 +27,10 @@ using DispatchArchs = xsimd::arch_list<xsimd::avx512bw, xsimd::fma3<xsimd::avx2>
 enum Slot : int {
     kSlotZ = 0,      // window depth
     kSlotQ = 1,      // 1/w
-    kSlotDepth = 2,  // view depth (orthographic cameras; a perspective camera uses 1/q)
-    kSlotPosition = 3,
-    kSlotNormal = 6,
-    kSlotColour = 9,
-    kNumSlots = 12,
+    kSlotPosition = 2,
+    kSlotNormal = 5,
+    kSlotColour = 8,
+    kNumSlots = 11,
 };
 
 enum class KernelShading : int { kFlat, kGouraud, kPhong };
@@ -92,8 +91,7 @@ struct FrameView {
     float* r = nullptr;
     float* g = nullptr;
     float* b = nullptr;
-    float* z = nullptr;      // window depth, cleared to 1
-    float* depth = nullptr;  // view depth, cleared to +inf
+    float* z = nullptr;  // window depth, cleared to 1 (view depth is derived from it on output)
     std::uint32_t* id = nullptr;
     std::ptrdiff_t stride = 0;  // elements per row
 };
@@ -102,10 +100,12 @@ inline constexpr int kRowPadding = 16;  // >= the widest batch
 // Scope: depth-tests, interpolates, shades and writes the samples of one span. The last batch
 // of a span runs the same body with the lanes past x1 masked off (no scalar tail). Does not:
 // coverage (the caller's spans are exact), clipping, vertex lighting.
+// Takes all the spans of one triangle in a tile at once, so that the per-triangle set-up
+// (constants into registers, mode dispatch) is paid once, not per row.
 struct SpanKernel {
     template <class Arch>
     void operator()(Arch, const KernelParams& params, const TriangleConstants& tri,
-                    const SpanInput& span, const FrameView& frame) const;
+                    const SpanInput* spans, int numSpans, const FrameView& frame) const;
 };
 
 // Test entry: the kernel's pow(x, n) on count values (count a multiple of the batch size).
@@ -116,8 +116,8 @@ struct PowKernel {
 
 #define SLR_DECLARE_SPAN_KERNEL(EXT, ARCH)                                                   \
     EXT template void SpanKernel::operator()<ARCH>(ARCH, const KernelParams&,               \
-                                                   const TriangleConstants&, const SpanInput&, \
-                                                   const FrameView&) const;                  \
+                                                   const TriangleConstants&, const SpanInput*, \
+                                                   int, const FrameView&) const;             \
     EXT template void PowKernel::operator()<ARCH>(ARCH, const float*, float, float*, int) const;
 
 SLR_DECLARE_SPAN_KERNEL(extern, xsimd::avx512bw)

@@ -147,8 +147,8 @@ inline typename Lanes<Arch>::F PowPositive(const typename Lanes<Arch>::F& x, flo
 
 template <class Arch, KernelShading kShading, bool kPerspectiveInterpolation, bool kPerspectiveCamera,
           bool kBlinn>
-void ShadeSpanT(const KernelParams& params, const TriangleConstants& tri, const SpanInput& span,
-                const FrameView& frame) {
+void ShadeSpansT(const KernelParams& params, const TriangleConstants& tri, const SpanInput* spans, int numSpans,
+                 const FrameView& frame) {
     using L = Lanes<Arch>;
     using B = typename L::F;
     using BI = typename L::I;
@@ -156,25 +156,37 @@ void ShadeSpanT(const KernelParams& params, const TriangleConstants& tri, const 
     alignas(64) static constexpr float kIota[16] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15};
     static_assert(kLanes <= 16 && kLanes <= kRowPadding);
 
+    const MaterialConstants& m = params.materials[tri.material];
+    const LightTable& lights = params.lights;
+    const B lane = B::load_unaligned(kIota);
+
+    // The slots this shading reads, kept in registers across the triangle's spans (the stores
+    // through float pointers below could alias them in memory, so the compiler would reload
+    // them every batch otherwise).
+    constexpr int kFirstVarying = kShading == KernelShading::kGouraud ? kSlotColour : kSlotPosition;
+    constexpr int kLastVarying = kShading == KernelShading::kPhong ? kSlotNormal + 3
+                                 : kShading == KernelShading::kFlat ? kSlotPosition + 3
+                                                                    : kSlotColour + 3;
+    // Phong's many other live values leave no registers for this: it broadcasts from memory
+    // (measured faster).
+    constexpr bool kHold = kShading == KernelShading::kGouraud;
+    B a0[kNumSlots], d1[kNumSlots], d2[kNumSlots];
+    auto hold = [&](int s) { a0[s] = B(tri.a0[s]), d1[s] = B(tri.d1[s]), d2[s] = B(tri.d2[s]); };
+    if constexpr (kHold) {
+        hold(kSlotZ);
+        if constexpr (kPerspectiveInterpolation) hold(kSlotQ);
+        for (int s = kFirstVarying; s < kLastVarying; ++s) hold(s);
+    }
+
+    for (int si = 0; si < numSpans; ++si) {
+    const SpanInput& span = spans[si];
     const std::ptrdiff_t row = span.y * frame.stride + span.x0;
     float* const outR = frame.r + row;
     float* const outG = frame.g + row;
     float* const outB = frame.b + row;
     float* const outZ = frame.z + row;
-    float* const outDepth = frame.depth + row;
     std::uint32_t* const outId = frame.id + row;
-    const MaterialConstants& m = params.materials[tri.material];
-    const LightTable& lights = params.lights;
     const int count = span.x1 - span.x0;
-    const B lane = B::load_unaligned(kIota);
-
-    // Gouraud keeps its few slot constants in registers (the stores through float pointers
-    // below could alias them, so the compiler would reload them every batch); Phong has too
-    // many live values for that, and broadcasts them from memory (measured faster).
-    constexpr bool kHoist = kShading == KernelShading::kGouraud;
-    B a0[kNumSlots], d1[kNumSlots], d2[kNumSlots];
-    if constexpr (kHoist)
-        for (int s = 0; s < kNumSlots; ++s) a0[s] = B(tri.a0[s]), d1[s] = B(tri.d1[s]), d2[s] = B(tri.d2[s]);
     const B spanB1(span.b1), spanB2(span.b2), spanDb1(span.db1), spanDb2(span.db2);
     const B end = B(float(count));
 
@@ -185,7 +197,7 @@ void ShadeSpanT(const KernelParams& params, const TriangleConstants& tri, const 
         const B b1 = L::Fma(t, spanDb1, spanB1);
         const B b2 = L::Fma(t, spanDb2, spanB2);
         auto slot = [&](int s) {
-            if constexpr (kHoist) return L::Fma(b1, d1[s], L::Fma(b2, d2[s], a0[s]));
+            if constexpr (kHold) return L::Fma(b1, d1[s], L::Fma(b2, d2[s], a0[s]));
             else return L::Fma(b1, B(tri.d1[s]), L::Fma(b2, B(tri.d2[s]), B(tri.a0[s])));
         };
 
@@ -195,10 +207,7 @@ void ShadeSpanT(const KernelParams& params, const TriangleConstants& tri, const 
         if (L::None(pass)) continue;
 
         B w(1.0f);
-        if constexpr (kPerspectiveInterpolation || kPerspectiveCamera) w = B(1.0f) / slot(kSlotQ);
-        B depth;
-        if constexpr (kPerspectiveCamera) depth = w;
-        else depth = slot(kSlotDepth);
+        if constexpr (kPerspectiveInterpolation) w = B(1.0f) / slot(kSlotQ);
         auto varying = [&](int s) {
             if constexpr (kPerspectiveInterpolation) return slot(s) * w;
             else return slot(s);
@@ -273,26 +282,27 @@ void ShadeSpanT(const KernelParams& params, const TriangleConstants& tri, const 
         L::Store(outG + k, pass, g);
         L::Store(outB + k, pass, b);
         L::Store(outZ + k, pass, z);
-        L::Store(outDepth + k, pass, depth);
         L::StoreInt(reinterpret_cast<std::int32_t*>(outId + k), pass, BI(std::int32_t(tri.id)));
+    }
     }
 }
 
 template <class Arch, KernelShading kShading, bool kPerspectiveInterpolation, bool kPerspectiveCamera>
-void SelectSpecular(const KernelParams& p, const TriangleConstants& t, const SpanInput& s, const FrameView& f) {
+void SelectSpecular(const KernelParams& p, const TriangleConstants& t, const SpanInput* s, int n, const FrameView& f) {
     if (kShading == KernelShading::kGouraud || !p.blinn)
-        ShadeSpanT<Arch, kShading, kPerspectiveInterpolation, kPerspectiveCamera, false>(p, t, s, f);
+        ShadeSpansT<Arch, kShading, kPerspectiveInterpolation, kPerspectiveCamera, false>(p, t, s, n, f);
     else
-        ShadeSpanT<Arch, kShading, kPerspectiveInterpolation, kPerspectiveCamera, true>(p, t, s, f);
+        ShadeSpansT<Arch, kShading, kPerspectiveInterpolation, kPerspectiveCamera, true>(p, t, s, n, f);
 }
 
 template <class Arch, KernelShading kShading>
-void SelectInterpolation(const KernelParams& p, const TriangleConstants& t, const SpanInput& s, const FrameView& f) {
+void SelectInterpolation(const KernelParams& p, const TriangleConstants& t, const SpanInput* s, int n,
+                         const FrameView& f) {
     if (p.perspectiveCamera) {
-        if (p.perspectiveInterpolation) SelectSpecular<Arch, kShading, true, true>(p, t, s, f);
-        else SelectSpecular<Arch, kShading, false, true>(p, t, s, f);
+        if (p.perspectiveInterpolation) SelectSpecular<Arch, kShading, true, true>(p, t, s, n, f);
+        else SelectSpecular<Arch, kShading, false, true>(p, t, s, n, f);
     } else {  // q = 1 everywhere: perspective interpolation is screen interpolation
-        SelectSpecular<Arch, kShading, false, false>(p, t, s, f);
+        SelectSpecular<Arch, kShading, false, false>(p, t, s, n, f);
     }
 }
 
@@ -308,16 +318,16 @@ void PowKernel::operator()(Arch, const float* x, float n, float* out, int count)
 
 template <class Arch>
 void SpanKernel::operator()(Arch, const KernelParams& params, const TriangleConstants& tri,
-                            const SpanInput& span, const FrameView& frame) const {
+                            const SpanInput* spans, int numSpans, const FrameView& frame) const {
     switch (params.shading) {
         case KernelShading::kFlat:
-            detail::SelectInterpolation<Arch, KernelShading::kFlat>(params, tri, span, frame);
+            detail::SelectInterpolation<Arch, KernelShading::kFlat>(params, tri, spans, numSpans, frame);
             break;
         case KernelShading::kGouraud:
-            detail::SelectInterpolation<Arch, KernelShading::kGouraud>(params, tri, span, frame);
+            detail::SelectInterpolation<Arch, KernelShading::kGouraud>(params, tri, spans, numSpans, frame);
             break;
         case KernelShading::kPhong:
-            detail::SelectInterpolation<Arch, KernelShading::kPhong>(params, tri, span, frame);
+            detail::SelectInterpolation<Arch, KernelShading::kPhong>(params, tri, spans, numSpans, frame);
             break;
     }
 }

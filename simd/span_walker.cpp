@@ -21,7 +21,7 @@ void FloorDivMod(std::int64_t a, std::int64_t b, std::int64_t& q, std::int64_t& 
 
 }  // namespace
 
-SpanWalker::SpanWalker(const ScreenTriangle& tri, int width, int height) : width_(width) {
+SpanWalker::SpanWalker(const ScreenTriangle& tri, int x0, int x1, int y0, int y1) : xMin_(x0), xMax_(x1 - 1) {
     std::int64_t minY = tri.v[0].y, maxY = tri.v[0].y;
     for (const auto& v : tri.v) {
         minY = std::min(minY, v.y);
@@ -34,8 +34,8 @@ SpanWalker::SpanWalker(const ScreenTriangle& tri, int width, int height) : width
     FloorDivMod(minY - kHalf + kOne - 1, kOne, first, rem);
     std::int64_t last;
     FloorDivMod(maxY - kHalf, kOne, last, rem);
-    row_ = int(std::clamp<std::int64_t>(first, 0, height));
-    rowEnd_ = int(std::clamp<std::int64_t>(last + 1, 0, height));
+    row_ = int(std::clamp<std::int64_t>(first, y0, y1));
+    rowEnd_ = int(std::clamp<std::int64_t>(last + 1, y0, y1));
 
     const std::int64_t ys = std::int64_t(row_) * kOne + kHalf;
     for (int k = 0; k < 3; ++k) {
@@ -77,7 +77,7 @@ void SpanWalker::StepRow() {
 
 bool SpanWalker::Next(Span& span) {
     for (; row_ < rowEnd_; StepRow()) {
-        std::int64_t lo = 0, hi = width_ - 1;
+        std::int64_t lo = xMin_, hi = xMax_;
         bool empty = false;
         for (const Edge& e : edges_) {
             if (e.dy == 0) empty |= e.c < e.threshold;  // constant along the row

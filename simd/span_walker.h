@@ -16,7 +16,9 @@ namespace slr::simd {
 // cross-check compares two different derivations of the same exact coverage.
 class SpanWalker {
 public:
-    SpanWalker(const ScreenTriangle& tri, int width, int height);
+    SpanWalker(const ScreenTriangle& tri, int width, int height) : SpanWalker(tri, 0, width, 0, height) {}
+    // Only the samples of pixels [x0, x1) x [y0, y1) (a tile).
+    SpanWalker(const ScreenTriangle& tri, int x0, int x1, int y0, int y1);
 
     struct Span {
         int y, x0, x1;
@@ -40,7 +42,7 @@ private:
 
     std::array<Edge, 3> edges_{};
     std::int64_t area2_ = 0;
-    int width_ = 0;
+    int xMin_ = 0, xMax_ = 0;  // inclusive pixel bounds
     int row_ = 0, rowEnd_ = 0;
 };
 
