@@ -13,8 +13,9 @@
 namespace slr::bench {
 namespace {
 
-void BM_Frame(benchmark::State& state, Scene scene, simd::Target target, std::size_t expectedPixels) {
-    simd::Renderer renderer(scene, target);
+void BM_Frame(benchmark::State& state, Scene scene, simd::Target target, simd::FrameFormat format,
+              std::size_t expectedPixels) {
+    simd::Renderer renderer(scene, target, format);
     simd::RenderStats stats;
     for (auto _ : state) {
         renderer.RenderFrame(&stats);
@@ -55,12 +56,20 @@ int main(int argc, char** argv) {
     for (const auto& w : workloads) {
         const std::size_t expected = bench::ExactCoveredPixels(w.make(Shader::kGouraud));
         for (Shader shader : {Shader::kGouraud, Shader::kPhong1, Shader::kPhong4}) {
+            // RGBA8 + depth, the peer's output, on every target; the float frame the cross-check
+            // reads (20 bytes per pixel) on the best one.
             for (const auto& t : simd::Targets()) {
                 if (!t.available) continue;
-                const std::string name = "BM_Frame/" + w.name + "/" + bench::Name(shader) + "/" + t.name;
-                benchmark::RegisterBenchmark(name.c_str(), bench::BM_Frame, w.make(shader), t.target, expected)
+                const std::string name = "BM_Frame/" + w.name + "/" + bench::Name(shader) + "/" + t.name + "/rgba8";
+                benchmark::RegisterBenchmark(name.c_str(), bench::BM_Frame, w.make(shader), t.target,
+                                             simd::FrameFormat::kRgba8, expected)
                     ->Unit(benchmark::kMillisecond);
             }
+            const std::string name = "BM_Frame/" + w.name + "/" + bench::Name(shader) + "/" +
+                                     simd::Info(simd::BestTarget()).name + "/float";
+            benchmark::RegisterBenchmark(name.c_str(), bench::BM_Frame, w.make(shader), simd::BestTarget(),
+                                         simd::FrameFormat::kFloat, expected)
+                ->Unit(benchmark::kMillisecond);
         }
     }
     benchmark::Initialize(&argc, argv);

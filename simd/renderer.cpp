@@ -9,6 +9,8 @@
 
 #include "simd/span_walker.h"
 
+#include <emmintrin.h>  // SSE2: the x86-64 baseline
+
 namespace slr::simd {
 namespace {
 
@@ -53,12 +55,13 @@ glm::vec3 IlluminateFloat(const KernelParams& params, const MaterialConstants& m
 
 }  // namespace
 
-Renderer::Renderer(const Scene& scene, Target target)
+Renderer::Renderer(const Scene& scene, Target target, FrameFormat format)
     : scene_(scene),
       target_(target),
       kernel_(GetSpanFunction(target)),
       world_(BuildWorldGeometry(scene)),
-      camera_(MakeCameraTransform(scene.camera, scene.width, scene.height)) {
+      camera_(MakeCameraTransform(scene.camera, scene.width, scene.height)),
+      format_(format) {
     const std::vector<LightSample> samples = ExpandLights(scene.lights);
     const std::size_t n = samples.size();
     lightData_.assign(7 * n, 0.0f);
@@ -108,12 +111,17 @@ Renderer::Renderer(const Scene& scene, Target target)
         params_.viewVector[k] = float(-camera_.forward[k]);
     }
 
-    const std::size_t pixels = std::size_t(scene.width) * std::size_t(scene.height);
-    r_.resize(pixels);
-    g_.resize(pixels);
-    b_.resize(pixels);
-    z_.resize(pixels);
-    id_.resize(pixels);
+    frameStride_ = (std::size_t(scene.width) + 15) / 16 * 16;
+    const std::size_t pixels = frameStride_ * std::size_t(scene.height);
+    z_.Resize(pixels);
+    if (format_ == FrameFormat::kFloat) {
+        r_.Resize(pixels);
+        g_.Resize(pixels);
+        b_.Resize(pixels);
+        id_.Resize(pixels);
+    } else {
+        rgba_.Resize(pixels);
+    }
     const std::size_t tile = std::size_t(kTileStride) * kTileSize + kRowPadding;
     tileR_.resize(tile);
     tileG_.resize(tile);
@@ -250,19 +258,68 @@ void Renderer::DrawTile(int tileX, int tileY) {
         kernel_(params_, constants_[t], spans_.data(), numSpans, frame);
         stats_.spans += std::size_t(numSpans);
     }
-    // Resolve: the tile into the frame, background where nothing was drawn.
-    const float bg[3] = {float(scene_.background.x), float(scene_.background.y), float(scene_.background.z)};
+    Resolve(x0, y0, cols, rows);
+}
+
+// The tile into the frame, background where nothing was drawn. Non-temporal stores (SSE2, the
+// baseline) write the frame without reading its cache lines first: the frame is far larger
+// than the caches, and this halves its memory traffic.
+void Renderer::Resolve(int x0, int y0, int cols, int rows) {
+    const float bgf[3] = {float(scene_.background.x), float(scene_.background.y), float(scene_.background.z)};
+    auto to8 = [](float v) { return std::uint32_t(std::clamp(v, 0.0f, 1.0f) * 255.0f + 0.5f); };
+    const std::uint32_t bg8 = to8(bgf[0]) | to8(bgf[1]) << 8 | to8(bgf[2]) << 16 | 0xFF000000u;
+    const __m128i none = _mm_set1_epi32(-1);
     for (int j = 0; j < rows; ++j) {
-        const std::size_t out = std::size_t(y0 + j) * std::size_t(scene_.width) + std::size_t(x0);
-        const std::ptrdiff_t in = j * kTileStride;
-        for (int i = 0; i < cols; ++i) {
-            const bool covered = tileId_[std::size_t(in + i)] != kNoTriangle;
-            r_[out + std::size_t(i)] = covered ? tileR_[std::size_t(in + i)] : bg[0];
-            g_[out + std::size_t(i)] = covered ? tileG_[std::size_t(in + i)] : bg[1];
-            b_[out + std::size_t(i)] = covered ? tileB_[std::size_t(in + i)] : bg[2];
+        const std::size_t out = std::size_t(y0 + j) * frameStride_ + std::size_t(x0);
+        const std::size_t in = std::size_t(j * kTileStride);
+        int i = 0;
+        if (format_ == FrameFormat::kFloat) {
+            for (; i + 4 <= cols; i += 4) {
+                const __m128i id = _mm_loadu_si128(reinterpret_cast<const __m128i*>(&tileId_[in + std::size_t(i)]));
+                const __m128 uncovered = _mm_castsi128_ps(_mm_cmpeq_epi32(id, none));
+                auto blend = [&](const std::vector<float>& tile, float bg) {
+                    const __m128 v = _mm_loadu_ps(&tile[in + std::size_t(i)]);
+                    return _mm_or_ps(_mm_and_ps(uncovered, _mm_set1_ps(bg)), _mm_andnot_ps(uncovered, v));
+                };
+                _mm_stream_ps(&r_[out + std::size_t(i)], blend(tileR_, bgf[0]));
+                _mm_stream_ps(&g_[out + std::size_t(i)], blend(tileG_, bgf[1]));
+                _mm_stream_ps(&b_[out + std::size_t(i)], blend(tileB_, bgf[2]));
+                _mm_stream_ps(&z_[out + std::size_t(i)], _mm_loadu_ps(&tileZ_[in + std::size_t(i)]));
+                _mm_stream_si128(reinterpret_cast<__m128i*>(&id_[out + std::size_t(i)]), id);
+            }
+            for (; i < cols; ++i) {  // the image's right edge, when its width is not a multiple of 4
+                const bool covered = tileId_[in + std::size_t(i)] != kNoTriangle;
+                r_[out + std::size_t(i)] = covered ? tileR_[in + std::size_t(i)] : bgf[0];
+                g_[out + std::size_t(i)] = covered ? tileG_[in + std::size_t(i)] : bgf[1];
+                b_[out + std::size_t(i)] = covered ? tileB_[in + std::size_t(i)] : bgf[2];
+                z_[out + std::size_t(i)] = tileZ_[in + std::size_t(i)];
+                id_[out + std::size_t(i)] = tileId_[in + std::size_t(i)];
+            }
+        } else {
+            const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f), scale = _mm_set1_ps(255.0f);
+            auto channel = [&](const std::vector<float>& tile) {  // clip, scale, round (v >= 0)
+                const __m128 v = _mm_min_ps(_mm_max_ps(_mm_loadu_ps(&tile[in + std::size_t(i)]), zero), one);
+                return _mm_cvttps_epi32(_mm_add_ps(_mm_mul_ps(v, scale), _mm_set1_ps(0.5f)));
+            };
+            for (; i + 4 <= cols; i += 4) {
+                const __m128i id = _mm_loadu_si128(reinterpret_cast<const __m128i*>(&tileId_[in + std::size_t(i)]));
+                const __m128i uncovered = _mm_cmpeq_epi32(id, none);
+                const __m128i rgba = _mm_or_si128(
+                    _mm_or_si128(channel(tileR_), _mm_slli_epi32(channel(tileG_), 8)),
+                    _mm_or_si128(_mm_slli_epi32(channel(tileB_), 16), _mm_set1_epi32(int(0xFF000000u))));
+                const __m128i pixel = _mm_or_si128(_mm_and_si128(uncovered, _mm_set1_epi32(int(bg8))),
+                                                   _mm_andnot_si128(uncovered, rgba));
+                _mm_stream_si128(reinterpret_cast<__m128i*>(&rgba_[out + std::size_t(i)]), pixel);
+                _mm_stream_ps(&z_[out + std::size_t(i)], _mm_loadu_ps(&tileZ_[in + std::size_t(i)]));
+            }
+            for (; i < cols; ++i) {
+                const bool covered = tileId_[in + std::size_t(i)] != kNoTriangle;
+                rgba_[out + std::size_t(i)] = covered ? (to8(tileR_[in + std::size_t(i)]) | to8(tileG_[in + std::size_t(i)]) << 8 |
+                                                         to8(tileB_[in + std::size_t(i)]) << 16 | 0xFF000000u)
+                                                      : bg8;
+                z_[out + std::size_t(i)] = tileZ_[in + std::size_t(i)];
+            }
         }
-        std::copy_n(tileZ_.begin() + in, cols, z_.begin() + std::ptrdiff_t(out));
-        std::copy_n(tileId_.begin() + in, cols, id_.begin() + std::ptrdiff_t(out));
     }
 }
 
@@ -271,14 +328,25 @@ Image Renderer::ToImage() const {
     const double n = scene_.camera.nearPlane, f = scene_.camera.farPlane;
     // View depth from window depth: perspective z_ndc = A + B/d, orthographic d = n + (f-n) z.
     const double a = (f + n) / (f - n), b = -2 * f * n / (f - n);
-    for (std::size_t i = 0; i < id_.size(); ++i) {
-        img.rgb[3 * i] = r_[i];
-        img.rgb[3 * i + 1] = g_[i];
-        img.rgb[3 * i + 2] = b_[i];
-        img.triangle[i] = id_[i];
-        if (id_[i] == kNoTriangle) continue;
-        const double z = z_[i];
-        img.depth[i] = camera_.perspective ? b / ((2 * z - 1) - a) : n + (f - n) * z;
+    for (int j = 0; j < scene_.height; ++j) {
+        for (int i = 0; i < scene_.width; ++i) {
+            const std::size_t src = std::size_t(j) * frameStride_ + std::size_t(i), dst = img.Index(i, j);
+            bool covered;
+            if (format_ == FrameFormat::kFloat) {
+                img.rgb[3 * dst] = r_[src];
+                img.rgb[3 * dst + 1] = g_[src];
+                img.rgb[3 * dst + 2] = b_[src];
+                img.triangle[dst] = id_[src];
+                covered = id_[src] != kNoTriangle;
+            } else {  // no triangle ids in a display frame: coverage only, as triangle 0
+                covered = z_[src] < 1.0f;
+                for (int c = 0; c < 3; ++c) img.rgb[3 * dst + std::size_t(c)] = double((rgba_[src] >> (8 * c)) & 0xFF) / 255.0;
+                img.triangle[dst] = covered ? 0 : kNoTriangle;
+            }
+            if (!covered) continue;
+            const double z = z_[src];
+            img.depth[dst] = camera_.perspective ? b / ((2 * z - 1) - a) : n + (f - n) * z;
+        }
     }
     return img;
 }

@@ -4,6 +4,8 @@
 #pragma once
 
 #include <cstdint>
+#include <cstdlib>
+#include <memory>
 #include <vector>
 
 #include "reference/camera.h"
@@ -19,6 +21,34 @@ struct RenderStats {
     VertexStageStats vertex;
 };
 
+// What a frame is resolved into. kFloat keeps everything the cross-check compares (float RGB,
+// window depth, triangle ids); kRgba8 is a display frame like an OpenGL one (RGBA8, coverage in
+// alpha, plus float depth), which is what the llvmpipe peer writes and so what the frame
+// benchmarks compare against.
+enum class FrameFormat { kFloat, kRgba8 };
+
+// A 64-byte-aligned plane, so that tile rows (64 px apart) start on cache lines.
+template <class T>
+class AlignedPlane {
+public:
+    void Resize(std::size_t n) {
+        data_.reset(static_cast<T*>(std::aligned_alloc(64, (n * sizeof(T) + 63) / 64 * 64)));
+        size_ = n;
+    }
+    T* data() { return data_.get(); }
+    const T* data() const { return data_.get(); }
+    T& operator[](std::size_t i) { return data_.get()[i]; }
+    const T& operator[](std::size_t i) const { return data_.get()[i]; }
+    std::size_t size() const { return size_; }
+
+private:
+    struct Free {
+        void operator()(T* p) const { std::free(p); }
+    };
+    std::unique_ptr<T, Free> data_;
+    std::size_t size_ = 0;
+};
+
 // Tiles are kTileSize x kTileSize pixels: their five float/uint32 planes (80 KiB) stay in L2
 // while every triangle that touches the tile is drawn, in submission order.
 inline constexpr int kTileSize = 64;
@@ -30,7 +60,7 @@ inline constexpr int kTileSize = 64;
 // is fixed at construction: dispatch happens once.
 class Renderer {
 public:
-    Renderer(const Scene& scene, Target target);
+    Renderer(const Scene& scene, Target target, FrameFormat format = FrameFormat::kFloat);
 
     void RenderFrame(RenderStats* stats = nullptr);
     // The frame as an Image; view depth derived from the window depth (error_budget.h).
@@ -45,6 +75,7 @@ private:
     void SetUpTriangles();
     void Bin();
     void DrawTile(int tileX, int tileY);
+    void Resolve(int x0, int y0, int cols, int rows);
 
     const Scene& scene_;
     Target target_;
@@ -63,9 +94,11 @@ private:
     std::vector<std::uint32_t> binStart_, binTriangles_;  // CSR: triangles of tile t
     RenderStats stats_;
 
-    // Output planes, row-major, width x height.
-    std::vector<float> r_, g_, b_, z_;
-    std::vector<std::uint32_t> id_;
+    // Output planes, row-major, frameStride_ elements per row (a multiple of 16).
+    FrameFormat format_;
+    std::size_t frameStride_ = 0;
+    AlignedPlane<float> r_, g_, b_, z_;
+    AlignedPlane<std::uint32_t> id_, rgba_;
     // One tile's working planes, with row padding for the kernel's full batches.
     static constexpr std::ptrdiff_t kTileStride = kTileSize + 2 * kRowPadding;
     std::vector<float> tileR_, tileG_, tileB_, tileZ_;
