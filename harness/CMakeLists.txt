@@ -2,11 +2,16 @@
 # slr_harness: scene I/O, image I/O and comparison, POV-Ray, fuzzer, report; and the `slr` CLI.
 add_library(slr_harness STATIC
   cli.cpp
+  crosscheck.cpp
+  image_compare.cpp
   image_io.cpp
   mesh_io.cpp
+  povray.cpp
+  report.cpp
   scene_io.cpp
 )
 add_library(slr::harness ALIAS slr_harness)
+target_compile_definitions(slr_harness PRIVATE SLR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(slr_harness
   PUBLIC slr_reference slr_simd
   PRIVATE nlohmann_json::nlohmann_json CLI11::CLI11 tinyobjloader::tinyobjloader_double OpenImageIO::OpenImageIO)

@@ -9,8 +9,11 @@
 
 #include <CLI/CLI.hpp>
 
+#include "harness/crosscheck.h"
 #include "harness/errors.h"
+#include "harness/image_compare.h"
 #include "harness/image_io.h"
+#include "harness/povray.h"
 #include "harness/scene_io.h"
 #include "reference/renderer.h"
 #include "simd/dispatch.h"
@@ -20,6 +23,7 @@ namespace slr {
 namespace {
 
 constexpr int kExitPass = 0;
+constexpr int kExitFail = 1;
 constexpr int kExitBadInput = 2;
 
 void AddOverrideOptions(CLI::App* cmd, SceneOverrides& o) {
@@ -54,6 +58,65 @@ int RunArchs() {
         std::printf("%-8s %-10s %-10s %s\n", t.name, t.archName, t.available ? "runs" : "cannot run",
                     t.target == best ? "(best: used by --arch best)" : "");
     return kExitPass;
+}
+
+struct PovOptions {
+    std::string scene, output, pov, executable = "povray";
+    double timeout = 300;
+    SceneOverrides overrides;
+};
+
+int RunPov(const PovOptions& opt) {
+    Scene scene = LoadSceneFile(opt.scene);
+    ApplyOverrides(scene, opt.overrides);
+    for (const auto& why : PovIncompatibilities(scene))
+        std::fprintf(stderr, "slr: warning: %s (the images will differ there)\n", why.c_str());
+    std::string pov;
+    const auto t0 = std::chrono::steady_clock::now();
+    // Export first, so that --pov is written even if POV-Ray then fails.
+    if (!opt.pov.empty()) {
+        const std::string text = ExportPov(scene, NeedsPerChannelRenders(scene) ? 0 : -1);
+        std::FILE* f = std::fopen(opt.pov.c_str(), "w");
+        if (!f) throw InputError(opt.pov + ": cannot write the file");
+        std::fwrite(text.data(), 1, text.size(), f);
+        std::fclose(f);
+    }
+    PovRunOptions run;
+    run.executable = opt.executable;
+    run.timeoutSeconds = opt.timeout;
+    const RgbImage img = RenderWithPovRay(scene, run, &pov);
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    WriteRgbImage(img, opt.output, PngEncoding::kLinear);
+    std::fprintf(stderr, "slr: POV-Ray rendered %s (%dx%d) in %.0f ms -> %s\n", opt.scene.c_str(), scene.width,
+                 scene.height, ms, opt.output.c_str());
+    return kExitPass;
+}
+
+struct CompareCliOptions {
+    std::string a, b, metric = "maxabs", diff;
+    double threshold = 2.0 / 65535, percent = 0;
+    int radius = 1;
+};
+
+int RunCompare(const CompareCliOptions& opt) {
+    CompareSpec spec;
+    if (!ParseMetric(opt.metric, &spec.metric))
+        throw InputError("--metric: '" + opt.metric + "' is not one of exact | maxabs | percent | edge");
+    if (!(opt.threshold >= 0)) throw InputError("--threshold: must be >= 0");
+    if (!(opt.percent >= 0 && opt.percent <= 100)) throw InputError("--percent: must be in 0..100");
+    if (opt.radius < 0 || opt.radius > 16) throw InputError("--radius: must be in 0..16");
+    spec.threshold = opt.threshold;
+    spec.percent = opt.percent;
+    spec.radius = opt.radius;
+    const RgbImage a = ReadRgbImage(opt.a), b = ReadRgbImage(opt.b);
+    if (a.width != b.width || a.height != b.height)
+        throw InputError(opt.b + ": " + std::to_string(b.width) + "x" + std::to_string(b.height) + " differs from " + opt.a +
+                         "'s " + std::to_string(a.width) + "x" + std::to_string(a.height));
+    RgbImage diff;
+    const CompareResult r = CompareImages(a, b, spec, nullptr, &diff);
+    if (!opt.diff.empty()) WritePreviewPng(diff, opt.diff, false);
+    std::printf("%s\n", r.Summary().c_str());
+    return r.passed ? kExitPass : kExitFail;
 }
 
 int RunRender(const RenderOptions& opt) {
@@ -94,6 +157,34 @@ int RunCommandLine(int argc, char** argv) {
     renderCmd->add_flag("--srgb", render.srgb, "encode PNG output as sRGB instead of linear");
     AddOverrideOptions(renderCmd, render.overrides);
 
+    PovOptions pov;
+    CLI::App* povCmd = app.add_subcommand("povray", "export a scene to POV-Ray and render it there (16-bit linear PNG)");
+    povCmd->add_option("scene", pov.scene, "scene file (JSON, format v1)")->required();
+    povCmd->add_option("-o,--output", pov.output, "output image (.png)")->required();
+    povCmd->add_option("--pov", pov.pov, "also write the exported .pov file here");
+    povCmd->add_option("--timeout", pov.timeout, "seconds before POV-Ray is killed (default 300)");
+    povCmd->add_option("--povray-bin", pov.executable, "the POV-Ray executable (default: povray on PATH)");
+    AddOverrideOptions(povCmd, pov.overrides);
+
+    CrosscheckOptions cross;
+    CLI::App* crossCmd = app.add_subcommand("crosscheck", "the main job: every renderer on every scene, compared, with a report");
+    crossCmd->add_option("scenes", cross.scenes, "scene files (default: the bundled scenes/ suite)");
+    crossCmd->add_option("--report", cross.reportDir, "report directory (default: report)");
+    bool noPov = false;
+    crossCmd->add_flag("--no-povray", noPov, "skip the POV-Ray comparisons");
+    crossCmd->add_option("--povray-bin", cross.pov.executable, "the POV-Ray executable (default: povray on PATH)");
+    crossCmd->add_option("--pov-timeout", cross.pov.timeoutSeconds, "seconds before a POV-Ray render is killed");
+
+    CompareCliOptions cmp;
+    CLI::App* compareCmd = app.add_subcommand("compare", "compare two images with a named metric");
+    compareCmd->add_option("a", cmp.a, "reference image")->required();
+    compareCmd->add_option("b", cmp.b, "image under test")->required();
+    compareCmd->add_option("--metric", cmp.metric, "exact | maxabs | percent | edge (default maxabs)");
+    compareCmd->add_option("--threshold", cmp.threshold, "per-channel threshold in linear units (default 2/65535)");
+    compareCmd->add_option("--percent", cmp.percent, "percent metric: allowed percentage of pixels over the threshold");
+    compareCmd->add_option("--radius", cmp.radius, "edge metric: neighbourhood radius in pixels (default 1)");
+    compareCmd->add_option("--diff", cmp.diff, "write the error heat map here (.png), always on failure if given");
+
     CLI::App* archsCmd = app.add_subcommand("archs", "list the SIMD targets compiled in and which this CPU runs");
 
     try {
@@ -109,6 +200,12 @@ int RunCommandLine(int argc, char** argv) {
     try {
         if (renderCmd->parsed()) return RunRender(render);
         if (archsCmd->parsed()) return RunArchs();
+        if (povCmd->parsed()) return RunPov(pov);
+        if (crossCmd->parsed()) {
+            cross.povray = !noPov;
+            return RunCrosscheck(cross);
+        }
+        if (compareCmd->parsed()) return RunCompare(cmp);
     } catch (const InputError& e) {
         std::fprintf(stderr, "slr: %s\n", e.what());
         return kExitBadInput;

@@ -65,6 +65,18 @@ void WriteRgbImage(const RgbImage& image, const std::string& path, PngEncoding e
     }
 }
 
+void WritePreviewPng(const RgbImage& image, const std::string& path, bool fromLinear) {
+    std::vector<std::uint8_t> px(image.rgb.size());
+    for (std::size_t i = 0; i < px.size(); ++i) {
+        double v = std::clamp(double(image.rgb[i]), 0.0, 1.0);
+        if (fromLinear) v = LinearToSrgb(v);
+        px[i] = std::uint8_t(std::floor(v * 255 + 0.5));
+    }
+    OIIO::ImageSpec spec(image.width, image.height, 3, OIIO::TypeDesc::UINT8);
+    spec.attribute("oiio:ColorSpace", "sRGB");
+    Write(spec, px.data(), OIIO::TypeDesc::UINT8, path);
+}
+
 void WriteImage(const Image& image, const std::string& path, PngEncoding encoding) {
     const std::string ext = Extension(path);
     if (ext == ".png") {

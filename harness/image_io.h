@@ -24,6 +24,9 @@ struct RgbImage {
 RgbImage ReadRgbImage(const std::string& path);
 void WriteRgbImage(const RgbImage& image, const std::string& path, PngEncoding encoding);
 RgbImage ToRgb(const Image& image);
+// An 8-bit PNG for people to look at: sRGB-encoded from linear (renders), or as it is
+// (heat maps, whose values are already display colours).
+void WritePreviewPng(const RgbImage& image, const std::string& path, bool fromLinear);
 
 // The sRGB transfer function (IEC 61966-2-1) of a linear value in [0, 1].
 double LinearToSrgb(double v);

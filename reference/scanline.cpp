@@ -28,11 +28,13 @@ ScanlineWalker::ScanlineWalker(const ScreenTriangle& tri, Interpolation interpol
     : coverage_(SetupCoverage(tri, height)), width_(width), row_(coverage_.rowBegin) {
     for (int k = 0; k < 3; ++k) vertexValues_[k] = VertexInterpolants(tri.v[k], interpolation);
 
-    // The plane of each interpolant over the snapped vertex positions (pixel units).
-    origin_ = {Pixels(tri.v[0].x), Pixels(tri.v[0].y)};
-    const double dX1 = Pixels(tri.v[1].x - tri.v[0].x), dY1 = Pixels(tri.v[1].y - tri.v[0].y);
-    const double dX2 = Pixels(tri.v[2].x - tri.v[0].x), dY2 = Pixels(tri.v[2].y - tri.v[0].y);
-    const double area2 = dX1 * dY2 - dX2 * dY1;  // > 0 by the vertex stage's ordering
+    // The plane of each interpolant over the vertices' interpolation positions (vertex_stage.h).
+    std::array<std::array<double, 2>, 3> p;
+    for (int k = 0; k < 3; ++k) p[k] = InterpolationPoint(tri.v[k], tri.snappedInterpolation);
+    origin_ = p[0];
+    const double dX1 = p[1][0] - p[0][0], dY1 = p[1][1] - p[0][1];
+    const double dX2 = p[2][0] - p[0][0], dY2 = p[2][1] - p[0][1];
+    const double area2 = dX1 * dY2 - dX2 * dY1;  // > 0: same orientation as the snapped triangle
     for (int k = 0; k < kNumInterpolants; ++k) {
         const double d1 = vertexValues_[1][k] - vertexValues_[0][k];
         const double d2 = vertexValues_[2][k] - vertexValues_[0][k];
@@ -40,26 +42,26 @@ ScanlineWalker::ScanlineWalker(const ScreenTriangle& tri, Interpolation interpol
         dy_[k] = (d2 * dX1 - d1 * dX2) / area2;
     }
 
-    // Left edges go upwards (dy < 0) in this orientation; together they span every row.
+    // Left edges of the snapped triangle go upwards (dy < 0); together they span every row.
+    // Each is walked incrementally: its crossing x_a with the row's sample line moves by
+    // dx/dy per row, and the interpolants at the crossing by dI/dy + (dx/dy) dI/dx.
     for (int k = 0; k < 3; ++k) {
         const ScreenVertex& bottom = tri.v[k];
         const ScreenVertex& top = tri.v[(k + 1) % 3];
         if (top.y >= bottom.y) continue;
         EdgeWalker& e = left_[numLeft_++];
-        const std::array<double, kNumInterpolants>& vb = vertexValues_[k];
-        const std::array<double, kNumInterpolants>& vt = vertexValues_[(k + 1) % 3];
         const double xb = Pixels(bottom.x), yb = Pixels(bottom.y);
         const double xt = Pixels(top.x), yt = Pixels(top.y);
         // Rows whose sample line y = j + 1/2 lies within [yt, yb], clamped to the triangle's.
         e.firstRow = std::max(coverage_.rowBegin, int(std::ceil(yt - 0.5)));
         e.lastRow = std::min(coverage_.rowEnd - 1, int(std::floor(yb - 0.5)));
         e.dxPerRow = (xt - xb) / (yt - yb);
-        for (int i = 0; i < kNumInterpolants; ++i) e.dValuePerRow[i] = (vt[i] - vb[i]) / (yt - yb);
+        for (int i = 0; i < kNumInterpolants; ++i) e.dValuePerRow[i] = dy_[i] + e.dxPerRow * dx_[i];
         // The first row is evaluated directly; later rows are stepped by Advance.
-        const double t = (e.firstRow + 0.5 - yb) / (yt - yb);  // 0 at the bottom, 1 at the top
         e.row = e.firstRow;
-        e.x = xb + t * (xt - xb);
-        for (int i = 0; i < kNumInterpolants; ++i) e.value[i] = vb[i] + t * (vt[i] - vb[i]);
+        e.x = xb + (e.firstRow + 0.5 - yb) * e.dxPerRow;
+        for (int i = 0; i < kNumInterpolants; ++i)
+            e.value[i] = vertexValues_[0][i] + dx_[i] * (e.x - origin_[0]) + dy_[i] * (e.firstRow + 0.5 - origin_[1]);
     }
 }
 

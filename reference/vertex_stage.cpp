@@ -107,8 +107,10 @@ private:
         ScreenVertex s;
         const double invW = 1.0 / c.clip.w;
         const double xNdc = c.clip.x * invW, yNdc = c.clip.y * invW, zNdc = c.clip.z * invW;
-        s.x = SnapToSubpixel((xNdc * 0.5 + 0.5) * camera_.width);
-        s.y = SnapToSubpixel((0.5 - yNdc * 0.5) * camera_.height);
+        s.sx = (xNdc * 0.5 + 0.5) * camera_.width;
+        s.sy = (0.5 - yNdc * 0.5) * camera_.height;
+        s.x = SnapToSubpixel(s.sx);
+        s.y = SnapToSubpixel(s.sy);
         s.zWin = zNdc * 0.5 + 0.5;
         s.q = invW;
         s.viewDepth = c.viewDepth;
@@ -160,7 +162,19 @@ private:
             ++stats_.outside;
             return;
         }
-        out_.triangles.push_back({idx, source, backFacing});
+        // Interpolate over the exact positions unless snapping matters to this triangle's shape:
+        // it moves each vertex by at most 1/512 px per axis, which shifts barycentrics by at most
+        // 0.0028 px / altitude; for altitudes below kMinExactAltitude (or a flipped orientation)
+        // the snapped positions are used, so that samples stay within barycentric 1.01 of the
+        // interpolation triangle (error_budget.h step 1 relies on it).
+        const double exactArea2 = (b.sx - a.sx) * (c.sy - a.sy) - (c.sx - a.sx) * (b.sy - a.sy);
+        const double snappedArea2 = double(area2 < 0 ? -area2 : area2) / double(kSubpixelScale * kSubpixelScale);
+        auto length = [](const ScreenVertex& p, const ScreenVertex& q) {
+            return std::hypot(double(p.x - q.x), double(p.y - q.y)) / double(kSubpixelScale);
+        };
+        const double longest = std::max({length(a, b), length(b, c), length(c, a)});
+        const bool snapped = !(exactArea2 > 0) || snappedArea2 / longest < kMinExactAltitude;
+        out_.triangles.push_back({idx, source, backFacing, snapped});
     }
 
     void EmitFast(std::size_t t) {

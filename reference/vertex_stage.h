@@ -34,6 +34,7 @@ enum Varying : int {
 
 struct ScreenVertex {
     std::int64_t x = 0, y = 0;  // snapped position, Fixed.8 pixels, y down (row 0 at the top)
+    double sx = 0, sy = 0;      // the exact projection in pixels, before snapping
     double zWin = 0;            // window depth in [0, 1]: near 0, far 1; screen-linear
     double q = 1;               // 1 / w_clip; screen-linear; 1 for an orthographic camera
     double viewDepth = 0;       // distance along the camera's forward axis
@@ -43,11 +44,24 @@ struct ScreenVertex {
 // Scope: one rasterisable triangle. Its vertices are ordered so that the edge functions of
 // raster.h are positive inside (twice the signed area, y down, is > 0); backFacing records the
 // original winding (counter-clockwise as seen = front, as in OpenGL).
+// Snapping decides coverage; attributes are interpolated over the exact projected positions
+// (sx, sy), so that a sample's interpolated world position is the ray's hit on the triangle (as
+// a ray tracer finds it) instead of a point shifted by up to 1/512 pixel. Where snapping flips
+// or collapses a (sliver) triangle's orientation, the snapped positions are used instead.
 struct ScreenTriangle {
     std::array<ScreenVertex, 3> v;
     std::uint32_t source = 0;  // index into WorldGeometry::triangles
     bool backFacing = false;
+    bool snappedInterpolation = false;
 };
+
+inline constexpr double kMinExactAltitude = 0.3;  // pixels; 0.0028 / 0.3 < 0.01
+
+// Where vertex v sits for attribute interpolation, in pixels.
+inline std::array<double, 2> InterpolationPoint(const ScreenVertex& v, bool snapped) {
+    if (snapped) return {double(v.x) / double(kSubpixelScale), double(v.y) / double(kSubpixelScale)};
+    return {v.sx, v.sy};
+}
 
 struct VertexStageStats {
     std::size_t culledBack = 0, clippedNear = 0, clippedGuard = 0, degenerate = 0, outside = 0;
@@ -67,6 +81,7 @@ struct ScreenGeometry {
         std::array<std::uint32_t, 3> v;  // ordered as ScreenTriangle's
         std::uint32_t source = 0;
         bool backFacing = false;
+        bool snappedInterpolation = false;
     };
     std::vector<ScreenVertex> vertices;
     std::vector<Triangle> triangles;
@@ -74,7 +89,7 @@ struct ScreenGeometry {
     std::size_t size() const { return triangles.size(); }
     ScreenTriangle Get(std::size_t i) const {
         const Triangle& t = triangles[i];
-        return {{vertices[t.v[0]], vertices[t.v[1]], vertices[t.v[2]]}, t.source, t.backFacing};
+        return {{vertices[t.v[0]], vertices[t.v[1]], vertices[t.v[2]]}, t.source, t.backFacing, t.snappedInterpolation};
     }
 };
 

@@ -225,8 +225,12 @@ std::string Agreement::Summary() const {
 
 Agreement CompareToReference(const Scene& scene, const std::vector<ScreenTriangle>& triangles,
                              const Image& reference, const std::vector<ref::SampleVaryings>& samples,
-                             const Image& simd) {
+                             const Image& simd, std::vector<double>* ratio) {
     Agreement a;
+    if (ratio) ratio->assign(std::size_t(scene.width) * std::size_t(scene.height), 0.0);
+    auto mark = [&](std::size_t idx, double value) {
+        if (ratio) (*ratio)[idx] = std::max((*ratio)[idx], value);
+    };
     const ErrorBudget budget(scene, triangles);
     auto fail = [&](const char* kind, int i, int j, int c, double s, double r, double bound) {
         if (!a.failKind.empty()) return;
@@ -245,6 +249,7 @@ Agreement CompareToReference(const Scene& scene, const std::vector<ScreenTriangl
             if (r != kNoTriangle) ++a.covered;
             if (s != kNoTriangle && !covers(s, i, j)) {
                 ++a.coverageMismatches;
+                mark(idx, 2);
                 fail("simd wrote a sample its triangle does not cover", i, j, -1, s, r, 0);
                 continue;
             }
@@ -256,6 +261,7 @@ Agreement CompareToReference(const Scene& scene, const std::vector<ScreenTriangl
                         ++a.depthAmbiguous;
                     } else {
                         ++a.coverageMismatches;
+                        mark(idx, 2);
                         fail("coverage differs", i, j, -1, s, r, 0);
                     }
                 } else {
@@ -265,6 +271,7 @@ Agreement CompareToReference(const Scene& scene, const std::vector<ScreenTriangl
                         ++a.depthAmbiguous;
                     } else {
                         ++a.depthMismatches;
+                        mark(idx, 2);
                         fail("depth test outcome differs", i, j, -1, zs, zr, tol);
                     }
                 }
@@ -278,6 +285,7 @@ Agreement CompareToReference(const Scene& scene, const std::vector<ScreenTriangl
                 const double err = std::abs(sv - rv);
                 a.maxAbsError = std::max(a.maxAbsError, err);
                 if (b.colour[c] > 0) a.maxErrorOverBound = std::max(a.maxErrorOverBound, err / b.colour[c]);
+                mark(idx, b.colour[c] > 0 ? err / b.colour[c] : (err > 0 ? 2.0 : 0.0));
                 if (!(err <= b.colour[c])) {
                     ++a.colourFailures;
                     fail("colour beyond its bound", i, j, c, sv, rv, b.colour[c]);

@@ -5,13 +5,14 @@
 // (simd/span_kernel_impl.h) and float32 rounding (unit roundoff u = 2^-24), evaluated per sample
 // with the reference's exact values at that sample. The derivation, step by step:
 //
-//  1. Barycentrics. b = fma(t, db, b0) with b0, db rounded once from exact integer edge
-//     functions (E / area2); inside the triangle |b0|, |t db|, |b| <= 1, so |db_err| <= 3u with
-//     FMA and 4u without (sse2/sse4.2 evaluate xsimd::fma as a multiply and an add).
+//  1. Barycentrics. b = fma(t, db, b0) with b0, db computed in double over the interpolation
+//     positions and rounded once; at covered samples |b0|, |t db|, |b| <= 1.01 (vertex_stage.h,
+//     kMinExactAltitude), so |b_err| <= 3.03u with FMA and 4.04u without (sse2/sse4.2 evaluate
+//     xsimd::fma as a multiply and an add).
 //  2. Slots. A = fma(b1, d1, fma(b2, d2, a0)) with a0, d1, d2 rounded once: with
-//     M = |a0| + |d1| + |d2|, |A_err| <= 4u (|d1| + |d2|) + 5u M <= kInterpolationRoundoffs u M.
+//     M = |a0| + |d1| + |d2|, |A_err| <= 4.04u (|d1| + |d2|) + 5.05u M <= kInterpolationRoundoffs u M.
 //  3. Perspective. w = 1/q (q itself a slot, division correctly rounded), A = slot * w:
-//     |A_err| <= 9u M_A / q + |A| (9u M_q / q + 2u).
+//     |A_err| <= 10u M_A / q + |A| (10u M_q / q + 2u).
 //  4. Unit vectors. normalize(x) = x * invsqrt(x.x), invsqrt by the hardware estimate and one
 //     Newton step (<= 9u, span_kernel_impl.h), the dot product 3u (halved by the square root),
 //     the product u: |err| <= 2 |x_err| / |x| + kNormalizeRoundoffs u.
@@ -53,7 +54,7 @@
 namespace slr::simd {
 
 inline constexpr double kFloatUnitRoundoff = 0x1p-24;
-inline constexpr double kInterpolationRoundoffs = 9;  // step 2
+inline constexpr double kInterpolationRoundoffs = 10;  // step 2 (9.09, rounded up)
 inline constexpr double kNormalizeRoundoffs = 12;      // step 4
 // Step 6: pow's relative error is at most (kPowSlope |n log2 x| + kPowConstant) u.
 inline constexpr double kPowSlope = 5, kPowConstant = 6;
@@ -123,8 +124,10 @@ struct Agreement {
 
 // Compares the frames pixel by pixel. `samples` is the reference's per-pixel record (from
 // ref::Render's sample output); `triangles` the shared vertex stage's output both used.
+// ratio, if given, receives per pixel the largest |simd - reference| / bound over its channels
+// (2 where coverage or the depth outcome differs beyond ambiguity), for the report's heat map.
 Agreement CompareToReference(const Scene& scene, const std::vector<ScreenTriangle>& triangles,
                              const Image& reference, const std::vector<ref::SampleVaryings>& samples,
-                             const Image& simd);
+                             const Image& simd, std::vector<double>* ratio = nullptr);
 
 }  // namespace slr::simd

@@ -242,16 +242,22 @@ void Renderer::DrawTile(int tileX, int tileY) {
         const std::uint32_t t = binTriangles_[i];
         const ScreenTriangle tri = geometry_.Get(t);
         SpanWalker walker(tri, x0, x1, y0, y1);
-        // Barycentrics: b1 = E_2 / A (edge 2 is opposite vertex 1), b2 = E_0 / A.
-        const double invArea = 1.0 / double(walker.Area2());
-        const float db1 = float(double(walker.EdgeStepX(2)) * invArea);
-        const float db2 = float(double(walker.EdgeStepX(0)) * invArea);
+        // Barycentrics of vertices 1 and 2 over the interpolation positions (vertex_stage.h),
+        // in double at each span start, their per-pixel steps rounded once.
+        std::array<std::array<double, 2>, 3> p;
+        for (int k = 0; k < 3; ++k) p[k] = InterpolationPoint(tri.v[k], tri.snappedInterpolation);
+        const double ex1 = p[1][0] - p[0][0], ey1 = p[1][1] - p[0][1];
+        const double ex2 = p[2][0] - p[0][0], ey2 = p[2][1] - p[0][1];
+        const double invArea = 1.0 / (ex1 * ey2 - ex2 * ey1);
+        const float db1 = float(ey2 * invArea), db2 = float(-ey1 * invArea);
+        auto b1At = [&](double x, double y) { return ((x - p[0][0]) * ey2 - (y - p[0][1]) * ex2) * invArea; };
+        auto b2At = [&](double x, double y) { return (ex1 * (y - p[0][1]) - ey1 * (x - p[0][0])) * invArea; };
         SpanWalker::Span span;
         int numSpans = 0;
         while (walker.Next(span)) {
-            spans_[std::size_t(numSpans++)] = {span.y - y0, span.x0 - x0, span.x1 - x0,
-                                               float(double(span.edgeAtX0[2]) * invArea),
-                                               float(double(span.edgeAtX0[0]) * invArea), db1, db2};
+            const double sx = span.x0 + 0.5, sy = span.y + 0.5;
+            spans_[std::size_t(numSpans++)] = {span.y - y0,        span.x0 - x0,       span.x1 - x0,
+                                               float(b1At(sx, sy)), float(b2At(sx, sy)), db1, db2};
             stats_.samplesCovered += std::size_t(span.x1 - span.x0);
         }
         if (numSpans == 0) continue;

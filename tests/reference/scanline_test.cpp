@@ -116,10 +116,10 @@ TEST(Interpolation, PerspectiveCorrectPositionsLieOnTheTriangle) {
             for (int k = 0; k < kNumInterpolants; ++k) v[k] += span.step[k];
         }
     }
-    // Snapping moves the projected vertices by up to 1/512 pixel, which moves the interpolated
-    // point within the plane by up to that much in screen terms: here a pixel spans < 0.1
-    // world units, so < 0.1/512 * sqrt(2) * 2 (both vertices of an edge) = 5.6e-4.
-    EXPECT_LT(worst, 5.6e-4);
+    // Attributes are interpolated over the exact projected positions, so the recovered point is
+    // the ray's hit up to double rounding: positions of magnitude < 5 carry ~100 roundings of
+    // 1.1e-16 (projection, plane set-up, the incremental walk over < 100 steps): < 1e-12.
+    EXPECT_LT(worst, 1e-12);
 }
 
 }  // namespace

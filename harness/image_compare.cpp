@@ -1,0 +1,167 @@
+// SPDX-License-Identifier: MIT
+// Image comparison metrics and evidence images.
+#include "harness/image_compare.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+
+namespace slr {
+namespace {
+
+OIIO::ImageBuf Wrap(const RgbImage& img) {
+    OIIO::ImageSpec spec(img.width, img.height, 3, OIIO::TypeDesc::FLOAT);
+    return OIIO::ImageBuf(spec, const_cast<float*>(img.rgb.data()));
+}
+
+// Black -> red -> yellow -> white for t in [0, 1].
+void Ramp(double t, float* rgb) {
+    t = std::clamp(t, 0.0, 1.0);
+    rgb[0] = float(std::min(1.0, 3 * t));
+    rgb[1] = float(std::clamp(3 * t - 1, 0.0, 1.0));
+    rgb[2] = float(std::clamp(3 * t - 2, 0.0, 1.0));
+}
+
+}  // namespace
+
+const char* Name(Metric m) {
+    switch (m) {
+        case Metric::kExact: return "exact";
+        case Metric::kMaxAbs: return "maxabs";
+        case Metric::kPercentOver: return "percent";
+        case Metric::kEdge: return "edge";
+    }
+    return "?";
+}
+
+bool ParseMetric(const std::string& name, Metric* out) {
+    for (Metric m : {Metric::kExact, Metric::kMaxAbs, Metric::kPercentOver, Metric::kEdge})
+        if (name == Name(m)) return *out = m, true;
+    return false;
+}
+
+std::string CompareResult::Summary() const {
+    std::ostringstream s;
+    s << "metric=" << metric << " threshold=" << threshold << " " << (passed ? "PASS" : "FAIL") << ": " << failing
+      << " failing of " << pixels << " pixels (" << over << " over threshold, " << edgeMatched
+      << " passed by the edge rule); max " << maxError << " at (" << maxX << "," << maxY << ") channel " << maxChannel
+      << ", mean " << meanError << ", rms " << rmsError << ", PSNR " << psnr << " dB";
+    return s.str();
+}
+
+CompareResult CompareImages(const RgbImage& a, const RgbImage& b, const CompareSpec& spec,
+                            const std::vector<std::uint8_t>* edgeMask, RgbImage* errorMap) {
+    CompareResult r;
+    r.metric = Name(spec.metric);
+    r.threshold = spec.threshold;
+    r.pixels = std::size_t(a.width) * std::size_t(a.height);
+    if (a.width != b.width || a.height != b.height) {
+        r.failing = r.pixels;
+        return r;
+    }
+    // The summary statistics are OpenImageIO's.
+    const OIIO::ImageBuf ba = Wrap(a), bb = Wrap(b);
+    const auto stats = OIIO::ImageBufAlgo::compare(ba, bb, float(spec.threshold), float(spec.threshold));
+    r.maxError = stats.maxerror;
+    r.meanError = stats.meanerror;
+    r.rmsError = stats.rms_error;
+    r.psnr = stats.PSNR;
+    r.maxX = stats.maxx;
+    r.maxY = stats.maxy;
+    r.maxChannel = stats.maxc;
+
+    if (errorMap) {
+        errorMap->width = a.width;
+        errorMap->height = a.height;
+        errorMap->rgb.assign(a.rgb.size(), 0.0f);
+    }
+    auto near = [&](int i, int j, int c, double value) {  // a's value within the radius matches
+        for (int dj = -spec.radius; dj <= spec.radius; ++dj)
+            for (int di = -spec.radius; di <= spec.radius; ++di) {
+                const int x = i + di, y = j + dj;
+                if (x < 0 || y < 0 || x >= a.width || y >= a.height) continue;
+                if (std::abs(double(a.At(x, y, c)) - value) <= spec.threshold) return true;
+            }
+        return false;
+    };
+    for (int j = 0; j < a.height; ++j) {
+        for (int i = 0; i < a.width; ++i) {
+            double worst = 0;
+            for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(double(a.At(i, j, c)) - double(b.At(i, j, c))));
+            const bool over = spec.metric == Metric::kExact ? worst > 0 : worst > spec.threshold;
+            bool edgeOk = false;
+            if (over) {
+                ++r.over;
+                if (spec.metric == Metric::kEdge &&
+                    (!edgeMask || (*edgeMask)[std::size_t(j) * std::size_t(a.width) + std::size_t(i)])) {
+                    edgeOk = true;
+                    for (int c = 0; c < 3 && edgeOk; ++c) edgeOk = near(i, j, c, b.At(i, j, c));
+                }
+                if (edgeOk) ++r.edgeMatched;
+            }
+            if (errorMap && worst > 0) {
+                float* px = &errorMap->rgb[(std::size_t(j) * std::size_t(a.width) + std::size_t(i)) * 3];
+                if (edgeOk) {
+                    px[2] = 1.0f;
+                } else {
+                    // log scale: 1 LSB -> 0.25, 4096 LSB -> 1.
+                    Ramp(0.25 + 0.75 * std::log2(std::max(worst * 65535, 1.0)) / 12.0, px);
+                }
+            }
+        }
+    }
+    switch (spec.metric) {
+        case Metric::kExact:
+        case Metric::kMaxAbs: r.failing = r.over; break;
+        case Metric::kPercentOver: r.failing = 100.0 * double(r.over) / double(r.pixels) > spec.percent ? r.over : 0; break;
+        case Metric::kEdge: r.failing = r.over - r.edgeMatched; break;
+    }
+    r.passed = r.failing == 0;
+    return r;
+}
+
+RgbImage Quantize16(const Image& image) {
+    RgbImage out = ToRgb(image);
+    for (std::size_t i = 0; i < out.rgb.size(); ++i)
+        out.rgb[i] = float(std::floor(std::clamp(image.rgb[i], 0.0, 1.0) * 65535 + 0.5) / 65535);
+    return out;
+}
+
+std::vector<std::uint8_t> SilhouetteMask(const Image& image, const std::vector<int>& objectOf, int radius,
+                                         bool internalEdges) {
+    const int w = image.width, h = image.height;
+    auto key = [&](int i, int j) -> long long {
+        const std::uint32_t t = image.triangle[image.Index(i, j)];
+        if (t == kNoTriangle) return -1;
+        return internalEdges ? (long long)t : (long long)objectOf[t];
+    };
+    std::vector<std::uint8_t> edge(std::size_t(w) * std::size_t(h), 0);
+    for (int j = 0; j < h; ++j)
+        for (int i = 0; i < w; ++i) {
+            const long long k = key(i, j);
+            bool differs = false;
+            for (int dj = -radius; dj <= radius && !differs; ++dj)
+                for (int di = -radius; di <= radius && !differs; ++di) {
+                    const int x = i + di, y = j + dj;
+                    if (x < 0 || y < 0 || x >= w || y >= h) continue;
+                    differs = key(x, y) != k;
+                }
+            edge[image.Index(i, j)] = differs;
+        }
+    return edge;
+}
+
+RgbImage RatioMap(int width, int height, const std::vector<double>& ratio) {
+    RgbImage out;
+    out.width = width;
+    out.height = height;
+    out.rgb.assign(std::size_t(width) * std::size_t(height) * 3, 0.0f);
+    for (std::size_t i = 0; i < ratio.size(); ++i)
+        if (ratio[i] > 0) Ramp(ratio[i] / 2, &out.rgb[3 * i]);
+    return out;
+}
+
+}  // namespace slr
