@@ -14,6 +14,8 @@
 #include "harness/report.h"
 #include "harness/scene_io.h"
 #include "reference/geometry.h"
+#include "reference/raster.h"
+#include "reference/scanline.h"
 #include "reference/renderer.h"
 #include "simd/error_budget.h"
 #include "simd/renderer.h"
@@ -30,7 +32,118 @@ double Ms(std::chrono::steady_clock::time_point t0) {
 // < 1 LSB), and POV-Ray computes colours and vertices in float32 (< 1 LSB more here).
 constexpr double kPovThreshold = 2.0 / 65535;
 
+// Edge pixels for the POV-Ray comparison: a pixel whose 3x3 neighbourhood shows another
+// triangle or the background. Coverage is decided on vertices snapped by up to 1/512 px while
+// POV-Ray intersects the exact (float32) triangles, so a sample within that distance of an edge
+// may land on either side: it may match the reference's own shading of any triangle of the
+// neighbourhood at that sample (its planes extended), or the background, or a blend of them.
+EdgeRanges PovEdgeRanges(const Scene& scene, const std::vector<ScreenTriangle>& triangles, const Image& reference) {
+    const WorldGeometry world = BuildWorldGeometry(scene);
+    const CameraTransform camera = MakeCameraTransform(scene.camera, scene.width, scene.height);
+    const auto lights = ExpandLights(scene.lights);
+    ref::ShadingContext ctx;
+    ctx.shading = scene.render.shading;
+    ctx.interpolation = scene.render.interpolation;
+    ctx.twoSided = scene.render.twoSided;
+    ctx.lighting = {scene.ambient, &lights, scene.render.specular};
+    ctx.materials = &scene.materials;
+    ctx.camera = &camera;
+    // (Gouraud: the screen triangles carry the reference's vertex colours.)
+    EdgeRanges e;
+    e.width = scene.width;
+    e.height = scene.height;
+    e.range.assign(std::size_t(scene.width) * std::size_t(scene.height) * 6, 0.0f);
+    for (int j = 0; j < scene.height; ++j) {
+        for (int i = 0; i < scene.width; ++i) {
+            const std::uint32_t own = reference.triangle[reference.Index(i, j)];
+            std::vector<std::uint32_t> others;
+            for (int dj = -1; dj <= 1; ++dj)
+                for (int di = -1; di <= 1; ++di) {
+                    const int x = i + di, y = j + dj;
+                    if (x < 0 || y < 0 || x >= scene.width || y >= scene.height) continue;
+                    const std::uint32_t t = reference.triangle[reference.Index(x, y)];
+                    if (t != own && std::find(others.begin(), others.end(), t) == others.end()) others.push_back(t);
+                }
+            float* r = &e.range[e.Index(i, j)];
+            if (others.empty()) {  // interior: not an edge pixel (lo > hi)
+                r[0] = r[1] = r[2] = 1;
+                r[3] = r[4] = r[5] = 0;
+                continue;
+            }
+            Vec3 lo = reference.Colour(i, j), hi = lo;
+            for (std::uint32_t t : others) {
+                Vec3 c = scene.background;
+                if (t != kNoTriangle) {
+                    const ScreenTriangle& tri = triangles[t];
+                    c = ref::ShadeTriangleAt(tri, world.triangles[tri.source], ctx, scene.width, scene.height, i, j);
+                }
+                lo = glm::min(lo, c);
+                hi = glm::max(hi, c);
+            }
+            for (int c = 0; c < 3; ++c) {
+                r[c] = float(std::floor(std::clamp(lo[c], 0.0, 1.0) * 65535 + 0.5) / 65535);
+                r[3 + c] = float(std::floor(std::clamp(hi[c], 0.0, 1.0) * 65535 + 0.5) / 65535);
+            }
+        }
+    }
+    return e;
+}
+
+// For edge pixels that match no neighbour: widen their range with every other triangle that
+// covers the sample at nearly the winner's depth (1e-3 relative: POV-Ray's float32 vertices
+// can pick the other of two surfaces meeting there, e.g. the back face at a silhouette).
+void AddDepthTies(const Scene& scene, const std::vector<ScreenTriangle>& triangles, const Image& reference,
+                  const std::vector<std::array<int, 2>>& pixels, EdgeRanges& edges) {
+    const WorldGeometry world = BuildWorldGeometry(scene);
+    const CameraTransform camera = MakeCameraTransform(scene.camera, scene.width, scene.height);
+    const auto lights = ExpandLights(scene.lights);
+    ref::ShadingContext ctx;
+    ctx.shading = scene.render.shading;
+    ctx.interpolation = scene.render.interpolation;
+    ctx.twoSided = scene.render.twoSided;
+    ctx.lighting = {scene.ambient, &lights, scene.render.specular};
+    ctx.materials = &scene.materials;
+    ctx.camera = &camera;
+    for (const auto& [i, j] : pixels) {
+        if (!edges.IsEdge(i, j)) continue;
+        const std::uint32_t own = reference.triangle[reference.Index(i, j)];
+        if (own == kNoTriangle) continue;
+        const double depth = reference.depth[reference.Index(i, j)];
+        float* r = &edges.range[edges.Index(i, j)];
+        for (std::uint32_t t = 0; t < triangles.size(); ++t) {
+            if (t == own || !ref::SampleCovered(ref::SetupCoverage(triangles[t], scene.height), i, j)) continue;
+            const ref::ScanlineWalker walker(triangles[t], Interpolation::kPerspective, scene.width, scene.height);
+            const double d = walker.DirectValue(kInterpDepthQ, i, j) / walker.DirectValue(kInterpQ, i, j);
+            if (std::abs(d - depth) > 1e-3 * depth) continue;
+            const Vec3 c = ref::ShadeTriangleAt(triangles[t], world.triangles[triangles[t].source], ctx, scene.width,
+                                                scene.height, i, j);
+            for (int k = 0; k < 3; ++k) {
+                const float q = float(std::floor(std::clamp(c[k], 0.0, 1.0) * 65535 + 0.5) / 65535);
+                r[k] = std::min(r[k], q);
+                r[3 + k] = std::max(r[3 + k], q);
+            }
+        }
+    }
+}
+
 }  // namespace
+
+PovAgreement CompareWithPovRay(const Scene& scene, const Image& reference, const std::vector<ScreenTriangle>& triangles,
+                               const PovRunOptions& options) {
+    PovAgreement pa;
+    pa.pov = RenderWithPovRay(scene, options, &pa.povText);
+    CompareSpec spec;
+    spec.metric = Metric::kEdge;
+    spec.threshold = kPovThreshold;
+    EdgeRanges edges = PovEdgeRanges(scene, triangles, reference);
+    const RgbImage quantized = Quantize16(reference);
+    pa.result = CompareImages(quantized, pa.pov, spec, &edges, &pa.diff);
+    if (pa.result.edgeUnmatched > 0) {  // a second look at the unmatched edge pixels only
+        AddDepthTies(scene, triangles, reference, pa.result.failingPixels, edges);
+        pa.result = CompareImages(quantized, pa.pov, spec, &edges, &pa.diff);
+    }
+    return pa;
+}
 
 std::vector<std::string> BundledScenes() {
     std::filesystem::path dir = "scenes";
@@ -106,27 +219,15 @@ int RunCrosscheck(const CrosscheckOptions& options) {
                 sr.povStatus = "skipped: " + why.front();
             } else {
                 t0 = std::chrono::steady_clock::now();
-                std::string povText;
-                const RgbImage pov = RenderWithPovRay(scene, options.pov, &povText);
+                const PovAgreement pa = CompareWithPovRay(scene, reference, out.triangles, options.pov);
                 sr.povMs = Ms(t0);
-                std::ofstream(options.reportDir + "/" + sr.name + ".pov") << povText;
+                std::ofstream(options.reportDir + "/" + sr.name + ".pov") << pa.povText;
                 sr.povImage = sr.name + "_povray.png";
-                WritePreviewPng(pov, options.reportDir + "/" + sr.povImage, true);
-                // Edge pixels: silhouettes; for Gouraud also internal triangle edges, where
-                // POV-Ray's mesh2 vertex-texture weights deviate (README, known differences).
-                const WorldGeometry world = BuildWorldGeometry(scene);
-                std::vector<int> objectOf(out.triangles.size());
-                for (std::size_t t = 0; t < out.triangles.size(); ++t)
-                    objectOf[t] = world.triangles[out.triangles[t].source].object;
-                const bool gouraud = scene.render.shading == Shading::kGouraud;
-                const auto mask = SilhouetteMask(reference, objectOf, 1, gouraud);
-                CompareSpec spec;
-                spec.metric = Metric::kEdge;
-                spec.threshold = kPovThreshold;
-                spec.radius = 1;
-                RgbImage diff;
-                sr.pov = CompareImages(Quantize16(reference), pov, spec, &mask, &diff);
-                sr.povEdgeRule = gouraud ? "silhouettes and internal triangle edges (Gouraud)" : "silhouettes";
+                WritePreviewPng(pa.pov, options.reportDir + "/" + sr.povImage, true);
+                sr.pov = pa.result;
+                RgbImage diff = pa.diff;
+                sr.povEdgeRule = "pixels next to another triangle or the background; they may match the reference's "
+                                 "shading of any of those triangles at the sample (either side of the edge)";
                 sr.povDiffImage = sr.name + "_povray_diff.png";
                 WritePreviewPng(diff, options.reportDir + "/" + sr.povDiffImage, false);
                 sr.povStatus = sr.pov.passed ? "pass" : "FAIL";

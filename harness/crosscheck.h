@@ -5,7 +5,9 @@
 #include <string>
 #include <vector>
 
+#include "harness/image_compare.h"
 #include "harness/povray.h"
+#include "reference/vertex_stage.h"
 
 namespace slr {
 
@@ -17,6 +19,17 @@ struct CrosscheckOptions {
     double fuzzSeconds = 20;  // the short fuzz campaign; 0 skips it
     unsigned fuzzSeed = 1;
 };
+
+// The POV-Ray comparison of one scene: the reference (16-bit) against POV-Ray's render, edge
+// pixels (next to another triangle or the background) allowed either side of the edge.
+struct PovAgreement {
+    CompareResult result;
+    RgbImage pov, diff;
+    std::string povText;
+};
+// reference and triangles: the reference renderer's image of the scene and its vertex stage output.
+PovAgreement CompareWithPovRay(const Scene& scene, const Image& reference, const std::vector<ScreenTriangle>& triangles,
+                               const PovRunOptions& options);
 
 // Returns the exit status: 0 all passed, 1 something failed. Progress goes to stderr.
 int RunCrosscheck(const CrosscheckOptions& options);

@@ -46,14 +46,23 @@ bool ParseMetric(const std::string& name, Metric* out) {
 std::string CompareResult::Summary() const {
     std::ostringstream s;
     s << "metric=" << metric << " threshold=" << threshold << " " << (passed ? "PASS" : "FAIL") << ": " << failing
-      << " failing of " << pixels << " pixels (" << over << " over threshold, " << edgeMatched
-      << " passed by the edge rule); max " << maxError << " at (" << maxX << "," << maxY << ") channel " << maxChannel
+      << " failing of " << pixels << " pixels (" << over << " over threshold";
+    if (edgePixels > 0)
+        s << "; " << edgePixels << " edge pixels: " << edgeMatched << " matched either side, " << edgeUnmatched
+          << " unmatched";
+    else if (edgeMatched > 0)
+        s << ", " << edgeMatched << " passed by the edge rule";
+    s << "); max " << maxError << " at (" << maxX << "," << maxY << ") channel " << maxChannel
       << ", mean " << meanError << ", rms " << rmsError << ", PSNR " << psnr << " dB";
+    if (!passed && !firstFailing.empty()) {
+        s << "; failing pixels:";
+        for (const auto& p : firstFailing) s << " (" << p[0] << "," << p[1] << ")";
+    }
     return s.str();
 }
 
 CompareResult CompareImages(const RgbImage& a, const RgbImage& b, const CompareSpec& spec,
-                            const std::vector<std::uint8_t>* edgeMask, RgbImage* errorMap) {
+                            const EdgeRanges* edges, RgbImage* errorMap) {
     CompareResult r;
     r.metric = Name(spec.metric);
     r.threshold = spec.threshold;
@@ -78,29 +87,44 @@ CompareResult CompareImages(const RgbImage& a, const RgbImage& b, const CompareS
         errorMap->height = a.height;
         errorMap->rgb.assign(a.rgb.size(), 0.0f);
     }
-    auto near = [&](int i, int j, int c, double value) {  // a's value within the radius matches
+    // The edge rule: the value lies within the range of a's values in the neighbourhood (either
+    // side of the edge, or a blend of them), widened by the threshold.
+    auto near = [&](int i, int j, int c, double value) {
+        if (edges) {
+            const std::size_t k = edges->Index(i, j);
+            return value >= edges->range[k + std::size_t(c)] - spec.threshold &&
+                   value <= edges->range[k + 3 + std::size_t(c)] + spec.threshold;
+        }
+        double lo = 1e300, hi = -1e300;
         for (int dj = -spec.radius; dj <= spec.radius; ++dj)
             for (int di = -spec.radius; di <= spec.radius; ++di) {
                 const int x = i + di, y = j + dj;
                 if (x < 0 || y < 0 || x >= a.width || y >= a.height) continue;
-                if (std::abs(double(a.At(x, y, c)) - value) <= spec.threshold) return true;
+                lo = std::min(lo, double(a.At(x, y, c)));
+                hi = std::max(hi, double(a.At(x, y, c)));
             }
-        return false;
+        return value >= lo - spec.threshold && value <= hi + spec.threshold;
     };
     for (int j = 0; j < a.height; ++j) {
         for (int i = 0; i < a.width; ++i) {
             double worst = 0;
             for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(double(a.At(i, j, c)) - double(b.At(i, j, c))));
             const bool over = spec.metric == Metric::kExact ? worst > 0 : worst > spec.threshold;
+            const bool isEdge = spec.metric == Metric::kEdge && (!edges || edges->IsEdge(i, j));
+            r.edgePixels += isEdge && edges;
             bool edgeOk = false;
             if (over) {
                 ++r.over;
-                if (spec.metric == Metric::kEdge &&
-                    (!edgeMask || (*edgeMask)[std::size_t(j) * std::size_t(a.width) + std::size_t(i)])) {
+                if (isEdge) {
                     edgeOk = true;
                     for (int c = 0; c < 3 && edgeOk; ++c) edgeOk = near(i, j, c, b.At(i, j, c));
                 }
                 if (edgeOk) ++r.edgeMatched;
+                if (isEdge && !edgeOk && edges) ++r.edgeUnmatched;
+                const bool fails = spec.metric == Metric::kEdge ? !edgeOk && !(isEdge && edges)
+                                                                : spec.metric != Metric::kPercentOver;
+                if (fails && r.firstFailing.size() < 8) r.firstFailing.push_back({i, j});
+                if ((fails || (isEdge && !edgeOk)) && r.failingPixels.size() < (1u << 20)) r.failingPixels.push_back({i, j});
             }
             if (errorMap && worst > 0) {
                 float* px = &errorMap->rgb[(std::size_t(j) * std::size_t(a.width) + std::size_t(i)) * 3];
@@ -117,7 +141,7 @@ CompareResult CompareImages(const RgbImage& a, const RgbImage& b, const CompareS
         case Metric::kExact:
         case Metric::kMaxAbs: r.failing = r.over; break;
         case Metric::kPercentOver: r.failing = 100.0 * double(r.over) / double(r.pixels) > spec.percent ? r.over : 0; break;
-        case Metric::kEdge: r.failing = r.over - r.edgeMatched; break;
+        case Metric::kEdge: r.failing = r.over - r.edgeMatched - r.edgeUnmatched; break;
     }
     r.passed = r.failing == 0;
     return r;
@@ -128,30 +152,6 @@ RgbImage Quantize16(const Image& image) {
     for (std::size_t i = 0; i < out.rgb.size(); ++i)
         out.rgb[i] = float(std::floor(std::clamp(image.rgb[i], 0.0, 1.0) * 65535 + 0.5) / 65535);
     return out;
-}
-
-std::vector<std::uint8_t> SilhouetteMask(const Image& image, const std::vector<int>& objectOf, int radius,
-                                         bool internalEdges) {
-    const int w = image.width, h = image.height;
-    auto key = [&](int i, int j) -> long long {
-        const std::uint32_t t = image.triangle[image.Index(i, j)];
-        if (t == kNoTriangle) return -1;
-        return internalEdges ? (long long)t : (long long)objectOf[t];
-    };
-    std::vector<std::uint8_t> edge(std::size_t(w) * std::size_t(h), 0);
-    for (int j = 0; j < h; ++j)
-        for (int i = 0; i < w; ++i) {
-            const long long k = key(i, j);
-            bool differs = false;
-            for (int dj = -radius; dj <= radius && !differs; ++dj)
-                for (int di = -radius; di <= radius && !differs; ++di) {
-                    const int x = i + di, y = j + dj;
-                    if (x < 0 || y < 0 || x >= w || y >= h) continue;
-                    differs = key(x, y) != k;
-                }
-            edge[image.Index(i, j)] = differs;
-        }
-    return edge;
 }
 
 RgbImage RatioMap(int width, int height, const std::vector<double>& ratio) {

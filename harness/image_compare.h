@@ -2,6 +2,7 @@
 // Named image comparisons (built on OpenImageIO's), with evidence images on failure.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -14,11 +15,12 @@ namespace slr {
 // exact:     every channel equal.
 // maxabs:    max |a - b| <= threshold.
 // percent:   at most `percent` % of pixels have a channel with |a - b| > threshold.
-// edge:      position-tolerant (as dEQP's verifier): a pixel over the threshold still passes if
-//            it lies within `radius` pixels of an edge (a silhouette or shadow boundary, given
-//            as a mask; without a mask every pixel may) and its value matches, within the
-//            threshold, a's value at some pixel within `radius` (either side of the edge).
-//            Those pixels are counted and reported, never hidden.
+// edge:      position-tolerant (as dEQP's verifier). With edge ranges given: every interior
+//            pixel must be within the threshold; an edge pixel over it is matched when its
+//            value lies in the pixel's range (either side of the edge, or a blend), else it
+//            is unmatched; edge pixels are counted by kind and reported, never hidden, but
+//            only interior pixels decide. Without edge ranges every pixel is an edge pixel
+//            whose range is a's values within `radius`, and every pixel must match.
 enum class Metric { kExact, kMaxAbs, kPercentOver, kEdge };
 const char* Name(Metric m);
 bool ParseMetric(const std::string& name, Metric* out);
@@ -38,24 +40,34 @@ struct CompareResult {
     std::size_t over = 0;         // pixels with a channel over the threshold
     std::size_t edgeMatched = 0;  // of those, passed by the edge rule
     std::size_t failing = 0;      // pixels that fail the metric
+    std::size_t edgePixels = 0, edgeUnmatched = 0;  // kEdge with ranges: edge pixels, and those
+                                                    // over the threshold matching neither side
     double maxError = 0, meanError = 0, rmsError = 0, psnr = 0;
     int maxX = 0, maxY = 0, maxChannel = 0;
+    std::vector<std::array<int, 2>> firstFailing;  // up to 8 failing pixels, in scan order
+    std::vector<std::array<int, 2>> failingPixels;  // all of them and the unmatched edge pixels (<= 2^20)
     std::string Summary() const;  // one line
 };
 
-// a is the reference. edgeMask: one byte per pixel, non-zero near an edge (kEdge only).
+// Edge pixels and what each may match: per pixel a [lo, hi] range per channel (6 floats:
+// lo r g b, hi r g b); a pixel is an edge pixel where lo <= hi.
+struct EdgeRanges {
+    int width = 0, height = 0;
+    std::vector<float> range;
+    bool IsEdge(int i, int j) const { return range[Index(i, j)] <= range[Index(i, j) + 3]; }
+    std::size_t Index(int i, int j) const { return (std::size_t(j) * std::size_t(width) + std::size_t(i)) * 6; }
+};
+
+// a is the reference. For kEdge, edges (if given) says which pixels are edge pixels and what
+// they may match; without it every pixel may match the range of a's values within the radius.
 // errorMap, if given, receives a heat map of max |a - b| per pixel (black = equal; dark red =
-// 1 LSB; through yellow to white at 1/16 = 4096 LSB, log scale; blue = passed by the edge rule).
+// 1 LSB; through yellow to white at 4096 LSB, log scale; blue = passed by the edge rule).
 CompareResult CompareImages(const RgbImage& a, const RgbImage& b, const CompareSpec& spec,
-                            const std::vector<std::uint8_t>* edgeMask = nullptr, RgbImage* errorMap = nullptr);
+                            const EdgeRanges* edges = nullptr, RgbImage* errorMap = nullptr);
 
 // A frame as the 16-bit PNG it would be written to: clipped to [0, 1], rounded as POV-Ray does.
 RgbImage Quantize16(const Image& image);
 
-// Pixels within `radius` of a silhouette: a neighbour shows a different object (or none).
-// objectOf maps a triangle id to its object; with internalEdges, any different triangle counts.
-std::vector<std::uint8_t> SilhouetteMask(const Image& image, const std::vector<int>& objectOf, int radius,
-                                         bool internalEdges);
 
 // Heat map of a per-pixel ratio (e.g. error / bound): black 0, red 1/2, yellow 1, white >= 2.
 RgbImage RatioMap(int width, int height, const std::vector<double>& ratio);

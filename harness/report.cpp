@@ -96,8 +96,10 @@ void WriteReport(const Report& report, const std::string& dir) {
                                           std::to_string(a.colourAmbiguous + a.depthAmbiguous));
         }
         h << Cell(s.povStatus, s.povStatus == "pass" || s.povStatus == "FAIL"
-                                   ? std::to_string(s.pov.failing) + " failing, " + std::to_string(s.pov.edgeMatched) +
-                                         " edge pixels, max " + Fixed(s.pov.maxError * 65535, 4) + " LSB"
+                                   ? std::to_string(s.pov.failing) + " failing interior; edge pixels " +
+                                         std::to_string(s.pov.edgePixels) + ": " + std::to_string(s.pov.edgeMatched) +
+                                         " matched either side, " + std::to_string(s.pov.edgeUnmatched) +
+                                         " unmatched; max " + Fixed(s.pov.maxError * 65535, 4) + " LSB"
                                    : "");
         h << "<td><small>reference " << Fixed(s.referenceMs, 4);
         for (const auto& t : s.targets)

@@ -54,6 +54,17 @@ void ShadeSpan(const SpanSetup& span, const ShadingContext& ctx, Image& image,
     }
 }
 
+Vec3 ShadeTriangleAt(const ScreenTriangle& tri, const WorldGeometry::Triangle& source, const ShadingContext& ctx,
+                     int width, int height, int i, int j) {
+    const ScanlineWalker walker(tri, ctx.interpolation, width, height);
+    std::array<double, kNumInterpolants> values;
+    for (int k = 0; k < kNumInterpolants; ++k) values[k] = walker.DirectValue(k, i, j);
+    SpanSetup span;
+    span.faceNormal = source.faceNormal;
+    span.material = source.material;
+    return ShadeSample(RecoverVaryings(values, ctx.interpolation), span, ctx, i, j);
+}
+
 void LightVertices(const WorldGeometry& world, const ShadingContext& ctx, std::vector<Vec3>* front,
                    std::vector<Vec3>* back) {
     front->resize(world.positions.size());

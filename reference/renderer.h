@@ -53,6 +53,12 @@ Vec3 ShadeSample(const SampleVaryings& s, const SpanSetup& span, const ShadingCo
 void ShadeSpan(const SpanSetup& span, const ShadingContext& ctx, Image& image,
                std::vector<double>& zBuffer, std::vector<SampleVaryings>* samples = nullptr);
 
+// The reference's colour of triangle `tri` at the centre of pixel (i, j), whether or not the
+// triangle covers that sample (its interpolants' planes extended): the "other side of the edge"
+// that position-tolerant comparisons accept.
+Vec3 ShadeTriangleAt(const ScreenTriangle& tri, const WorldGeometry::Triangle& source, const ShadingContext& ctx,
+                     int width, int height, int i, int j);
+
 struct RenderStats {
     std::size_t screenTriangles = 0, spans = 0, samplesCovered = 0;
     std::size_t pixelsCovered = 0;  // in the final image
