@@ -1,15 +1,9 @@
 #!/usr/bin/env bash
-# The main job: set-up (packages, build), then the cross-check of the bundled scenes with its
-# report in report/ (open report/index.html). Extra arguments go to `slr crosscheck`.
+# The main job: set-up (packages, build), then `slr crosscheck` on the bundled scenes: the
+# reference, every SIMD target this CPU runs and POV-Ray, compared, plus a short fuzz campaign;
+# report in report/index.html. Extra arguments go to `slr crosscheck` (see --help).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/scripts/setup.sh"
 cd "$root"
-if build/harness/slr crosscheck --help > /dev/null 2>&1; then
-  exec build/harness/slr crosscheck --report report "$@"
-fi
-# Until the cross-check lands: render every bundled scene with the reference renderer.
-mkdir -p report
-for scene in scenes/*.json; do
-  build/harness/slr render "$scene" -o "report/$(basename "$scene" .json).png" --srgb
-done
+exec build/harness/slr crosscheck --report report "$@"

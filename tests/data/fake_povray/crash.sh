@@ -1,0 +1,3 @@
+#!/bin/sh
+# A POV-Ray stand-in that crashes.
+kill -SEGV $$

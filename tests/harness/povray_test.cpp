@@ -1,0 +1,213 @@
+// SPDX-License-Identifier: MIT
+// POV-Ray: the runner's failure modes, and one scene per ../shared/POVRAY.md rule whose POV-Ray
+// render must match the reference on interior pixels within 2/65535.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "harness/crosscheck.h"
+#include "harness/errors.h"
+#include "harness/povray.h"
+#include "reference/renderer.h"
+#include "reference/geometry.h"
+#include "tests/common/scene_builders.h"
+
+namespace slr::test {
+namespace {
+
+std::string Fake(const std::string& name) { return std::string(SLR_SOURCE_DIR) + "/tests/data/fake_povray/" + name; }
+
+std::size_t TempDirs() {
+    std::size_t n = 0;
+    for (const auto& e : std::filesystem::directory_iterator(std::filesystem::temp_directory_path()))
+        n += e.path().filename().string().rfind("slr-povray-", 0) == 0;
+    return n;
+}
+
+std::string RunError(const PovRunOptions& options) {
+    const std::size_t before = TempDirs();
+    try {
+        RunPovRay("// nothing\n", 8, 8, options);
+    } catch (const InputError& e) {
+        EXPECT_EQ(TempDirs(), before) << "the private directory was left behind";
+        const std::string msg = e.what();
+        EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+        return msg;
+    }
+    ADD_FAILURE() << "no error";
+    return {};
+}
+
+TEST(PovRayRunner, MissingBinary) {
+    PovRunOptions o;
+    o.executable = "/nonexistent/povray";
+    EXPECT_EQ(RunError(o), "povray: '/nonexistent/povray' not found (install Debian's povray package)");
+}
+
+TEST(PovRayRunner, ParseErrorNamesTheReason) {
+    PovRunOptions o;
+    o.executable = Fake("parse_error.sh");
+    EXPECT_EQ(RunError(o), "povray: failed (exit 1): Parse Error: Expected object or directive, undeclared identifier found instead");
+}
+
+TEST(PovRayRunner, TimeoutKillsIt) {
+    PovRunOptions o;
+    o.executable = Fake("hang.sh");
+    o.timeoutSeconds = 0.3;
+    const auto t0 = std::chrono::steady_clock::now();
+    EXPECT_EQ(RunError(o), "povray: timed out after 0.29999999999999999 s (killed)");
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 5.0);
+}
+
+TEST(PovRayRunner, CrashAndMissingOutput) {
+    PovRunOptions o;
+    o.executable = Fake("crash.sh");
+    EXPECT_EQ(RunError(o), "povray: crashed (signal 11)");
+    o.executable = Fake("no_output.sh");
+    EXPECT_NE(RunError(o).find("povray: finished without writing an image"), std::string::npos);
+}
+
+// A small scene seen by a perspective camera: a tilted quad (two triangles), a sphere, lights.
+Scene RuleScene() {
+    Scene s;
+    s.width = 64;
+    s.height = 48;
+    s.camera.eye = {0.4, 1.2, 4.5};
+    s.camera.target = {0, 0, 0};
+    s.camera.fovYDeg = 45;
+    s.ambient = {0.3, 0.25, 0.2};
+    s.materials = {MakeMaterial({0.1, 0.12, 0.2}, {0.6, 0.5, 0.4}, 0.5, 25)};
+    Object ground = TrianglesObject({{-3, -1, -3}, {-3, -1, 3}, {3, -1, 3}, {3, -1, -3}}, {{0, 1, 2}, {0, 2, 3}},
+                                    NormalMode::kAverage);
+    Object ball;
+    ball.mesh = TessellateSphere({0.2, 0, 0}, 0.9, 24, 12);
+    s.objects = {ground, ball};
+    Light l;
+    l.position = {2, 3, 3};
+    l.intensity = {0.8, 0.8, 0.7};
+    s.lights = {l};
+    return s;
+}
+
+void ExpectAgreement(const Scene& scene, const char* rule) {
+    ref::RenderOutputs out;
+    const Image reference = ref::Render(scene, &out);
+    const PovAgreement a = CompareWithPovRay(scene, reference, out.triangles, {});
+    EXPECT_TRUE(a.result.passed) << rule << ": " << a.result.Summary();
+    // Interior pixels decide, so there must be plenty of them.
+    EXPECT_GT(a.result.pixels - a.result.edgePixels, a.result.pixels / 2) << rule;
+}
+
+TEST(PovRayExport, PhongHighlightAmbientAndCamera) { ExpectAgreement(RuleScene(), "phong"); }
+
+TEST(PovRayExport, BlinnHighlight) {
+    Scene s = RuleScene();
+    s.render.specular = SpecularModel::kBlinn;
+    ExpectAgreement(s, "blinn");
+}
+
+TEST(PovRayExport, OrthographicCamera) {
+    Scene s = RuleScene();
+    s.camera.projection = Projection::kOrthographic;
+    s.camera.height = 3;
+    ExpectAgreement(s, "orthographic");
+}
+
+TEST(PovRayExport, AttenuationAsFade) {
+    Scene s = RuleScene();
+    s.lights[0].attenuation = 1.5;
+    s.lights[0].intensity = Vec3(3);
+    ExpectAgreement(s, "attenuation");
+}
+
+TEST(PovRayExport, DirectionalLightAsParallel) {
+    Scene s = RuleScene();
+    s.lights[0].type = LightType::kDirectional;
+    s.lights[0].direction = {-1, -2, -0.5};
+    ExpectAgreement(s, "directional");
+}
+
+TEST(PovRayExport, AreaLightAsPointGrid) {
+    Scene s = RuleScene();
+    s.lights[0].type = LightType::kArea;
+    s.lights[0].center = {1, 3, 2};
+    s.lights[0].u = {1, 0, 0};
+    s.lights[0].v = {0, 0, 1};
+    s.lights[0].samplesU = 3;  // not a power of two: POV-Ray's own area_light would weight unevenly
+    s.lights[0].samplesV = 2;
+    ExpectAgreement(s, "area");
+}
+
+TEST(PovRayExport, RgbSpecularTakesThreeRenders) {
+    Scene s = RuleScene();
+    s.materials[0].ks = {0.8, 0.3, 0.1};
+    EXPECT_TRUE(NeedsPerChannelRenders(s));
+    ExpectAgreement(s, "rgb ks");
+}
+
+TEST(PovRayExport, FlatAndGouraud) {
+    Scene s = RuleScene();
+    s.render.shading = Shading::kFlat;
+    ExpectAgreement(s, "flat");
+    s.render.shading = Shading::kGouraud;
+    ExpectAgreement(s, "gouraud");
+}
+
+TEST(PovRayExport, ZeroKdUnderAmbientIsRejected) {
+    Scene s = RuleScene();
+    s.materials[0].kd = {0, 0.5, 0.4};
+    EXPECT_FALSE(PovIncompatibilities(s).empty());
+    EXPECT_THROW(ExportPov(s), InputError);
+}
+
+TEST(PovRayExport, TheCheckHasTeeth) {
+    // The same scene with the light moved in the reference only must fail.
+    Scene s = RuleScene();
+    ref::RenderOutputs out;
+    Scene moved = s;
+    moved.lights[0].position.x += 0.05;
+    const Image reference = ref::Render(moved, &out);
+    const PovAgreement a = CompareWithPovRay(s, reference, out.triangles, {});
+    EXPECT_FALSE(a.result.passed) << a.result.Summary();
+}
+
+TEST(CrosscheckReport, IsValidHtmlWhoseImagesExist) {
+    const std::string dir = (std::filesystem::temp_directory_path() / "slr-report-test").string();
+    std::filesystem::remove_all(dir);
+    CrosscheckOptions o;
+    o.scenes = {std::string(SLR_SOURCE_DIR) + "/scenes/lowpoly_flat.json"};
+    o.reportDir = dir;
+    EXPECT_EQ(RunCrosscheck(o), 0);
+    std::ifstream in(dir + "/index.html");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    const std::string html = ss.str();
+    EXPECT_EQ(html.rfind("<!DOCTYPE html>", 0), 0u);
+    EXPECT_NE(html.find("</html>"), std::string::npos);
+    // Every referenced image exists; tags balance for the structural elements.
+    std::size_t pos = 0, images = 0;
+    while ((pos = html.find("src=\"", pos)) != std::string::npos) {
+        pos += 5;
+        const std::string file = html.substr(pos, html.find('"', pos) - pos);
+        EXPECT_TRUE(std::filesystem::exists(dir + "/" + file)) << file;
+        ++images;
+    }
+    EXPECT_GE(images, 4u);
+    for (const char* tag : {"table", "tr", "pre", "figure"}) {
+        std::size_t open = 0, close = 0, p = 0;
+        const std::string o1 = std::string("<") + tag + ">", o2 = std::string("<") + tag + " ", c = std::string("</") + tag + ">";
+        while ((p = html.find(o1, p)) != std::string::npos) ++open, ++p;
+        p = 0;
+        while ((p = html.find(o2, p)) != std::string::npos) ++open, ++p;
+        p = 0;
+        while ((p = html.find(c, p)) != std::string::npos) ++close, ++p;
+        EXPECT_EQ(open, close) << tag;
+    }
+    std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace slr::test
