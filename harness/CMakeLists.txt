@@ -3,6 +3,7 @@
 add_library(slr_harness STATIC
   cli.cpp
   crosscheck.cpp
+  fuzz.cpp
   image_compare.cpp
   image_io.cpp
   mesh_io.cpp

@@ -5,12 +5,15 @@
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
 #include "harness/crosscheck.h"
 #include "harness/errors.h"
+#include "harness/fuzz.h"
 #include "harness/image_compare.h"
 #include "harness/image_io.h"
 #include "harness/povray.h"
@@ -119,6 +122,57 @@ int RunCompare(const CompareCliOptions& opt) {
     return r.passed ? kExitPass : kExitFail;
 }
 
+struct FuzzCliOptions {
+    std::uint64_t seed = 1;
+    std::optional<std::uint64_t> cases;
+    std::optional<double> seconds;
+    std::string arch, shard = "0/1", out = "out/fuzz", replay;
+    int maxTriangles = 8;
+    bool noReduce = false;
+};
+
+std::vector<simd::Target> TargetsOption(const std::string& arch) {
+    if (arch.empty()) return {};
+    return {ParseTargetOption(arch)};
+}
+
+int RunFuzzCommand(const FuzzCliOptions& opt) {
+    const std::vector<simd::Target> targets = TargetsOption(opt.arch);
+    if (!opt.replay.empty()) {
+        const Scene scene = LoadSceneFile(opt.replay);
+        std::vector<simd::Target> all = targets;
+        if (all.empty())
+            for (const auto& t : simd::Targets())
+                if (t.available) all.push_back(t.target);
+        FuzzStats stats;
+        const FuzzFailure f = CheckCase(scene, all, {}, &stats);
+        if (!f.Failed()) {
+            std::printf("%s: passes every oracle\n", opt.replay.c_str());
+            return kExitPass;
+        }
+        std::printf("%s: %s: %s\n", opt.replay.c_str(), f.Signature().c_str(), f.detail.c_str());
+        return kExitFail;
+    }
+    FuzzOptions o;
+    o.seed = opt.seed;
+    o.cases = opt.cases;
+    o.seconds = opt.seconds;
+    if (!o.cases && !o.seconds) throw InputError("fuzz: give --cases N or --seconds T (or --replay FILE)");
+    o.targets = targets;
+    int shard = 0, shards = 1;
+    if (std::sscanf(opt.shard.c_str(), "%d/%d", &shard, &shards) != 2 || shards < 1 || shard < 0 || shard >= shards)
+        throw InputError("--shard: expected I/N with 0 <= I < N, got '" + opt.shard + "'");
+    o.shard = shard;
+    o.shards = shards;
+    o.outDir = opt.out;
+    if (opt.maxTriangles < 1 || opt.maxTriangles > 1000) throw InputError("--max-triangles: must be in 1..1000");
+    o.maxTriangles = opt.maxTriangles;
+    o.reduce = !opt.noReduce;
+    const FuzzReport r = RunFuzz(o);
+    for (const auto& line : r.SummaryLines()) std::printf("%s\n", line.c_str());
+    return r.stats.failures == 0 ? kExitPass : kExitFail;
+}
+
 int RunRender(const RenderOptions& opt) {
     Scene scene = LoadSceneFile(opt.scene);
     ApplyOverrides(scene, opt.overrides);
@@ -185,6 +239,18 @@ int RunCommandLine(int argc, char** argv) {
     compareCmd->add_option("--radius", cmp.radius, "edge metric: neighbourhood radius in pixels (default 1)");
     compareCmd->add_option("--diff", cmp.diff, "write the error heat map here (.png), always on failure if given");
 
+    FuzzCliOptions fuzz;
+    CLI::App* fuzzCmd = app.add_subcommand("fuzz", "differential fuzzing of the SIMD renderer against the reference");
+    fuzzCmd->add_option("--seed", fuzz.seed, "campaign seed (case i of seed S is always the same scene)");
+    fuzzCmd->add_option("--cases", fuzz.cases, "number of cases (of this shard)");
+    fuzzCmd->add_option("--seconds", fuzz.seconds, "time budget");
+    fuzzCmd->add_option("--arch", fuzz.arch, "one SIMD target (default: every target this CPU runs)");
+    fuzzCmd->add_option("--shard", fuzz.shard, "I/N: run cases i with i % N == I (split a campaign across machines)");
+    fuzzCmd->add_option("--out", fuzz.out, "directory for failing cases (default out/fuzz)");
+    fuzzCmd->add_option("--max-triangles", fuzz.maxTriangles, "triangles per case, at most (default 8)");
+    fuzzCmd->add_flag("--no-reduce", fuzz.noReduce, "keep failing cases as generated");
+    fuzzCmd->add_option("--replay", fuzz.replay, "run every oracle on this scene file and stop");
+
     CLI::App* archsCmd = app.add_subcommand("archs", "list the SIMD targets compiled in and which this CPU runs");
 
     try {
@@ -206,6 +272,7 @@ int RunCommandLine(int argc, char** argv) {
             return RunCrosscheck(cross);
         }
         if (compareCmd->parsed()) return RunCompare(cmp);
+        if (fuzzCmd->parsed()) return RunFuzzCommand(fuzz);
     } catch (const InputError& e) {
         std::fprintf(stderr, "slr: %s\n", e.what());
         return kExitBadInput;

@@ -88,6 +88,10 @@ ErrorBudget::ErrorBudget(const Scene& scene, const std::vector<ScreenTriangle>& 
 Vec3 ErrorBudget::LightingBound(const Vec3& p, const Vec3& n, const Vec3& v, double pErr, double nErr,
                                 double vErr, const Material& material, bool* ambiguous) const {
     Vec3 bound = 2 * u * scene_.ambient * material.ka;
+    // Step 8: every light's fma rounds the running sum, which only grows (all terms >= 0), so
+    // each lit light adds u of the final colour.
+    Vec3 total = scene_.ambient * material.ka;
+    int accumulated = 0;
     const double nDotV = glm::dot(n, v);
     const double nvErr = nErr + vErr + 4 * u;
     for (const LightSample& light : lights_) {
@@ -124,18 +128,23 @@ Vec3 ErrorBudget::LightingBound(const Vec3& p, const Vec3& n, const Vec3& v, dou
             (kPowSlope * std::abs(material.n * std::log2(std::max(base, 1e-300))) + kPowConstant) * u;
         // exp2 flushes results below float's smallest normal (2^-126) to 0.
         const double specErr = std::min(specUpper - spec + powRel * spec + 0x1p-125, 1.1);
+        if (nDotL > 0 || std::abs(nDotL) <= nlErr) ++accumulated;
         for (int c = 0; c < 3; ++c) {
             const double ip = light.intensity[c], kd = material.kd[c], ks = material.ks[c];
             if (std::abs(nDotL) <= nlErr) {
                 // Step 9: the light may be on or off; allow the whole term.
                 if (ip > 0 && (kd > 0 || ks > 0)) *ambiguous = true;
-                bound[c] += ip * (att + attErr) * (kd * (std::abs(nDotL) + nlErr) + ks * specUpper);
+                const double whole = ip * (att + attErr) * (kd * (std::abs(nDotL) + nlErr) + ks * specUpper);
+                bound[c] += whole;
+                total[c] += whole;
             } else if (nDotL > 0) {
                 const double term = att * ip * (kd * nDotL + ks * spec);
                 bound[c] += ip * (attErr * (kd * nDotL + ks * spec) + att * (kd * nlErr + ks * specErr)) + 8 * u * term;
+                total[c] += term;
             }
         }
     }
+    for (int c = 0; c < 3; ++c) bound[c] += accumulated * u * total[c];
     return bound;
 }
 

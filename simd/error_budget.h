@@ -26,8 +26,9 @@
 //     tests/simd/pow_test.cpp on every target; the base error dx adds (x + dx)^n - x^n
 //     (n >= 1, convex); results below 2^-126 flush to 0 (2^-125 absolute).
 //  7. Attenuation 1/(r + l): att^2 (r_err + u (r + l)) + u att; r_err <= P_err + 6u r.
-//  8. Accumulation: each light's fma adds u of the running sum; inputs (ka Ia, kd, ks, Ip)
-//     are rounded once: 8u per term in all.
+//  8. Accumulation: each lit light's fma rounds the running sum, which only grows (every term
+//     is >= 0), so it adds u of the final colour; inputs (ka Ia, kd, ks, Ip) are rounded once:
+//     8u of the term itself.
 //  9. Discontinuities: where |N.L| <= its error, the light may be on or off in either renderer,
 //     so its whole term is allowed; where two-sided lighting flips N and |N.V| <= its error,
 //     either side is allowed. Such samples are counted as ambiguous (and still checked against

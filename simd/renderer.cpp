@@ -55,6 +55,12 @@ glm::vec3 IlluminateFloat(const KernelParams& params, const MaterialConstants& m
 
 }  // namespace
 
+Renderer::Renderer(const Scene& scene, Target target, FrameFormat format, const Faults& faults)
+    : Renderer(scene, target, format) {
+    if (faults.kernel) kernel_ = faults.kernel;
+    invertedTieBreak_ = faults.invertedTieBreak;
+}
+
 Renderer::Renderer(const Scene& scene, Target target, FrameFormat format)
     : scene_(scene),
       target_(target),
@@ -241,7 +247,7 @@ void Renderer::DrawTile(int tileX, int tileY) {
     for (std::uint32_t i = binStart_[bin]; i < binStart_[bin + 1]; ++i) {
         const std::uint32_t t = binTriangles_[i];
         const ScreenTriangle tri = geometry_.Get(t);
-        SpanWalker walker(tri, x0, x1, y0, y1);
+        SpanWalker walker(tri, x0, x1, y0, y1, invertedTieBreak_);
         // Barycentrics of vertices 1 and 2 over the interpolation positions (vertex_stage.h),
         // in double at each span start, their per-pixel steps rounded once.
         std::array<std::array<double, 2>, 3> p;
@@ -355,6 +361,12 @@ Image Renderer::ToImage() const {
         }
     }
     return img;
+}
+
+Image Render(const Scene& scene, Target target, const Renderer::Faults& faults) {
+    Renderer renderer(scene, target, FrameFormat::kFloat, faults);
+    renderer.RenderFrame();
+    return renderer.ToImage();
 }
 
 Image Render(const Scene& scene, Target target, RenderStats* stats) {

@@ -62,6 +62,14 @@ class Renderer {
 public:
     Renderer(const Scene& scene, Target target, FrameFormat format = FrameFormat::kFloat);
 
+    // Test hooks for the fuzzer's proof: another kernel entry (a FaultySpanKernel), and the span
+    // walker's inverted tie-break.
+    struct Faults {
+        SpanFunction kernel = nullptr;
+        bool invertedTieBreak = false;
+    };
+    Renderer(const Scene& scene, Target target, FrameFormat format, const Faults& faults);
+
     void RenderFrame(RenderStats* stats = nullptr);
     // The frame as an Image; view depth derived from the window depth (error_budget.h).
     Image ToImage() const;
@@ -80,6 +88,7 @@ private:
     const Scene& scene_;
     Target target_;
     SpanFunction kernel_;
+    bool invertedTieBreak_ = false;
     WorldGeometry world_;
     CameraTransform camera_;
     KernelParams params_;
@@ -109,5 +118,6 @@ private:
 
 // Convenience: one frame.
 Image Render(const Scene& scene, Target target, RenderStats* stats = nullptr);
+Image Render(const Scene& scene, Target target, const Renderer::Faults& faults);
 
 }  // namespace slr::simd

@@ -108,6 +108,24 @@ struct SpanKernel {
                     const SpanInput* spans, int numSpans, const FrameView& frame) const;
 };
 
+// Faults the fuzzer's tests plant in a test-only build of the kernel (tests/fuzz/), to prove that
+// the fuzzer finds them. Production code instantiates the kernel with none of them.
+enum KernelFault : unsigned {
+    kFaultNone = 0,
+    kFaultDropAttenuation = 1,  // point-light attenuation ignored
+    kFaultSpanEnd = 2,          // one sample past the span's end written
+    kFaultNoRenormalize = 4,    // Phong's interpolated normal used without normalising
+    kFaultLaneMask = 8,         // the last lane of every batch never written
+};
+
+// The kernel with planted faults (test-only instantiations, see tests/fuzz/faulty_kernel.cpp).
+template <unsigned kFaults>
+struct FaultySpanKernel {
+    template <class Arch>
+    void operator()(Arch, const KernelParams& params, const TriangleConstants& tri,
+                    const SpanInput* spans, int numSpans, const FrameView& frame) const;
+};
+
 // Test entry: the kernel's pow(x, n) on count values (count a multiple of the batch size).
 struct PowKernel {
     template <class Arch>

@@ -146,7 +146,7 @@ inline typename Lanes<Arch>::F PowPositive(const typename Lanes<Arch>::F& x, flo
 }
 
 template <class Arch, KernelShading kShading, bool kPerspectiveInterpolation, bool kPerspectiveCamera,
-          bool kBlinn>
+          bool kBlinn, unsigned kFaults>
 void ShadeSpansT(const KernelParams& params, const TriangleConstants& tri, const SpanInput* spans, int numSpans,
                  const FrameView& frame) {
     using L = Lanes<Arch>;
@@ -186,13 +186,14 @@ void ShadeSpansT(const KernelParams& params, const TriangleConstants& tri, const
     float* const outB = frame.b + row;
     float* const outZ = frame.z + row;
     std::uint32_t* const outId = frame.id + row;
-    const int count = span.x1 - span.x0;
+    const int count = span.x1 - span.x0 + ((kFaults & kFaultSpanEnd) ? 1 : 0);
     const B spanB1(span.b1), spanB2(span.b2), spanDb1(span.db1), spanDb2(span.db2);
     const B end = B(float(count));
 
     for (int k = 0; k < count; k += kLanes) {
         const B t = B(float(k)) + lane;
-        const auto inSpan = t < end;
+        auto inSpan = t < end;
+        if constexpr ((kFaults & kFaultLaneMask) != 0) inSpan = inSpan & (lane < B(float(kLanes - 1)));
         // Barycentrics of vertices 1 and 2, then every slot as a0 + b1 d1 + b2 d2.
         const B b1 = L::Fma(t, spanDb1, spanB1);
         const B b2 = L::Fma(t, spanDb2, spanB2);
@@ -226,7 +227,8 @@ void ShadeSpansT(const KernelParams& params, const TriangleConstants& tri, const
                 const Vec3B<Arch> ni{varying(kSlotNormal), varying(kSlotNormal + 1), varying(kSlotNormal + 2)};
                 const B len2 = Dot(ni, ni);
                 const auto degenerate = len2 == B(0.0f);  // opposite vertex normals: use the face
-                const B inv = InvSqrt<Arch>(L::Select(degenerate, B(1.0f), len2));
+                B inv = InvSqrt<Arch>(L::Select(degenerate, B(1.0f), len2));
+                if constexpr ((kFaults & kFaultNoRenormalize) != 0) inv = B(1.0f);
                 n = {L::Select(degenerate, face.x, ni.x * inv), L::Select(degenerate, face.y, ni.y * inv),
                      L::Select(degenerate, face.z, ni.z * inv)};
             }
@@ -256,7 +258,8 @@ void ShadeSpansT(const KernelParams& params, const TriangleConstants& tri, const
                     const B r2 = Dot(d, d);
                     const B invR = InvSqrt<Arch>(r2);
                     toLight = {d.x * invR, d.y * invR, d.z * invR};
-                    if (lights.attenuation[l] > 0) attenuation = B(1.0f) / (r2 * invR + B(lights.attenuation[l]));
+                    if (lights.attenuation[l] > 0 && (kFaults & kFaultDropAttenuation) == 0)
+                        attenuation = B(1.0f) / (r2 * invR + B(lights.attenuation[l]));
                 }
                 const B nDotL = Dot(n, toLight);
                 const auto lit = nDotL > B(0.0f);
@@ -287,22 +290,38 @@ void ShadeSpansT(const KernelParams& params, const TriangleConstants& tri, const
     }
 }
 
-template <class Arch, KernelShading kShading, bool kPerspectiveInterpolation, bool kPerspectiveCamera>
+template <class Arch, KernelShading kShading, bool kPerspectiveInterpolation, bool kPerspectiveCamera, unsigned kFaults>
 void SelectSpecular(const KernelParams& p, const TriangleConstants& t, const SpanInput* s, int n, const FrameView& f) {
     if (kShading == KernelShading::kGouraud || !p.blinn)
-        ShadeSpansT<Arch, kShading, kPerspectiveInterpolation, kPerspectiveCamera, false>(p, t, s, n, f);
+        ShadeSpansT<Arch, kShading, kPerspectiveInterpolation, kPerspectiveCamera, false, kFaults>(p, t, s, n, f);
     else
-        ShadeSpansT<Arch, kShading, kPerspectiveInterpolation, kPerspectiveCamera, true>(p, t, s, n, f);
+        ShadeSpansT<Arch, kShading, kPerspectiveInterpolation, kPerspectiveCamera, true, kFaults>(p, t, s, n, f);
 }
 
-template <class Arch, KernelShading kShading>
+template <class Arch, KernelShading kShading, unsigned kFaults>
 void SelectInterpolation(const KernelParams& p, const TriangleConstants& t, const SpanInput* s, int n,
                          const FrameView& f) {
     if (p.perspectiveCamera) {
-        if (p.perspectiveInterpolation) SelectSpecular<Arch, kShading, true, true>(p, t, s, n, f);
-        else SelectSpecular<Arch, kShading, false, true>(p, t, s, n, f);
+        if (p.perspectiveInterpolation) SelectSpecular<Arch, kShading, true, true, kFaults>(p, t, s, n, f);
+        else SelectSpecular<Arch, kShading, false, true, kFaults>(p, t, s, n, f);
     } else {  // q = 1 everywhere: perspective interpolation is screen interpolation
-        SelectSpecular<Arch, kShading, false, false>(p, t, s, n, f);
+        SelectSpecular<Arch, kShading, false, false, kFaults>(p, t, s, n, f);
+    }
+}
+
+template <class Arch, unsigned kFaults>
+void Shade(const KernelParams& params, const TriangleConstants& tri, const SpanInput* spans, int numSpans,
+           const FrameView& frame) {
+    switch (params.shading) {
+        case KernelShading::kFlat:
+            SelectInterpolation<Arch, KernelShading::kFlat, kFaults>(params, tri, spans, numSpans, frame);
+            break;
+        case KernelShading::kGouraud:
+            SelectInterpolation<Arch, KernelShading::kGouraud, kFaults>(params, tri, spans, numSpans, frame);
+            break;
+        case KernelShading::kPhong:
+            SelectInterpolation<Arch, KernelShading::kPhong, kFaults>(params, tri, spans, numSpans, frame);
+            break;
     }
 }
 
@@ -319,17 +338,14 @@ void PowKernel::operator()(Arch, const float* x, float n, float* out, int count)
 template <class Arch>
 void SpanKernel::operator()(Arch, const KernelParams& params, const TriangleConstants& tri,
                             const SpanInput* spans, int numSpans, const FrameView& frame) const {
-    switch (params.shading) {
-        case KernelShading::kFlat:
-            detail::SelectInterpolation<Arch, KernelShading::kFlat>(params, tri, spans, numSpans, frame);
-            break;
-        case KernelShading::kGouraud:
-            detail::SelectInterpolation<Arch, KernelShading::kGouraud>(params, tri, spans, numSpans, frame);
-            break;
-        case KernelShading::kPhong:
-            detail::SelectInterpolation<Arch, KernelShading::kPhong>(params, tri, spans, numSpans, frame);
-            break;
-    }
+    detail::Shade<Arch, kFaultNone>(params, tri, spans, numSpans, frame);
+}
+
+template <unsigned kFaults>
+template <class Arch>
+void FaultySpanKernel<kFaults>::operator()(Arch, const KernelParams& params, const TriangleConstants& tri,
+                                           const SpanInput* spans, int numSpans, const FrameView& frame) const {
+    detail::Shade<Arch, kFaults>(params, tri, spans, numSpans, frame);
 }
 
 }  // namespace slr::simd

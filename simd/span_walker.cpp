@@ -21,7 +21,8 @@ void FloorDivMod(std::int64_t a, std::int64_t b, std::int64_t& q, std::int64_t& 
 
 }  // namespace
 
-SpanWalker::SpanWalker(const ScreenTriangle& tri, int x0, int x1, int y0, int y1) : xMin_(x0), xMax_(x1 - 1) {
+SpanWalker::SpanWalker(const ScreenTriangle& tri, int x0, int x1, int y0, int y1, bool invertedTieBreak)
+    : xMin_(x0), xMax_(x1 - 1) {
     std::int64_t minY = tri.v[0].y, maxY = tri.v[0].y;
     for (const auto& v : tri.v) {
         minY = std::min(minY, v.y);
@@ -47,7 +48,7 @@ SpanWalker::SpanWalker(const ScreenTriangle& tri, int x0, int x1, int y0, int y1
         e.x0 = a.x;
         e.y0 = a.y;
         const bool topLeft = (e.dy == 0 && e.dx > 0) || e.dy < 0;
-        e.threshold = topLeft ? 0 : 1;
+        e.threshold = topLeft != invertedTieBreak ? 0 : 1;
         e.c = e.dx * (ys - e.y0) + e.dy * e.x0;
         if (e.dy == 0) continue;
         // Right edge (dy > 0):  i <= floor((c - 128 dy - t) / (256 dy)).

@@ -17,8 +17,9 @@ namespace slr::simd {
 class SpanWalker {
 public:
     SpanWalker(const ScreenTriangle& tri, int width, int height) : SpanWalker(tri, 0, width, 0, height) {}
-    // Only the samples of pixels [x0, x1) x [y0, y1) (a tile).
-    SpanWalker(const ScreenTriangle& tri, int x0, int x1, int y0, int y1);
+    // Only the samples of pixels [x0, x1) x [y0, y1) (a tile). invertedTieBreak plants a
+    // fault for the fuzzer's tests: samples on an edge go to the right/bottom triangle.
+    SpanWalker(const ScreenTriangle& tri, int x0, int x1, int y0, int y1, bool invertedTieBreak = false);
 
     struct Span {
         int y, x0, x1;

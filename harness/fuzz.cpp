@@ -1,0 +1,553 @@
+// SPDX-License-Identifier: MIT
+// Differential fuzzing of the SIMD renderer against the reference, with reduction.
+#include "harness/fuzz.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <nlohmann/json.hpp>
+
+#include "harness/errors.h"
+#include "harness/scene_io.h"
+#include "reference/geometry.h"
+#include "reference/renderer.h"
+#include "reference/scanline.h"
+#include "simd/error_budget.h"
+#include "simd/renderer.h"
+
+namespace slr {
+namespace {
+
+std::uint64_t SplitMix(std::uint64_t x) {
+    x += 0x9E3779B97F4A7C15ull;
+    x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+    x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+    return x ^ (x >> 31);
+}
+
+class Random {
+public:
+    explicit Random(std::uint64_t seed) : rng_(seed) {}
+    double Uniform(double lo = 0, double hi = 1) { return std::uniform_real_distribution<double>(lo, hi)(rng_); }
+    int Int(int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng_); }
+    bool Chance(double p) { return Uniform() < p; }
+    Vec3 InBox(double r) { return {Uniform(-r, r), Uniform(-r, r), Uniform(-r, r)}; }
+    Vec3 Unit() {
+        for (;;) {
+            const Vec3 v = InBox(1);
+            const double l = glm::length(v);
+            if (l > 0.1 && l <= 1) return v / l;
+        }
+    }
+    // Log-uniform in [lo, hi], with a third of the draws at either extreme.
+    double Exponent(double lo, double hi) {
+        const double k = Uniform();
+        if (k < 0.17) return lo;
+        if (k < 0.34) return hi;
+        return std::exp(Uniform(std::log(lo), std::log(hi)));
+    }
+
+private:
+    std::mt19937_64 rng_;
+};
+
+// A world point that the camera projects onto screen position (sx, sy) pixels at NDC depth z.
+Vec3 Unproject(const CameraTransform& cam, double sx, double sy, double zNdc) {
+    const Vec4 ndc(2 * sx / cam.width - 1, 1 - 2 * sy / cam.height, zNdc, 1);
+    const Vec4 w = glm::inverse(cam.viewProjection) * ndc;
+    return Vec3(w) / w.w;
+}
+
+// Screen coordinates biased toward the raster rules' hard cases.
+double HardScreenCoordinate(Random& r, int pixels) {
+    const int i = r.Int(-2, pixels + 1);
+    switch (r.Int(0, 4)) {
+        case 0: return i + 0.5;                           // a pixel centre (sample point)
+        case 1: return double(i);                         // a pixel corner
+        case 2: return i + r.Int(0, 255) / 256.0;         // on the 1/256 snapping grid
+        case 3: return i + (r.Int(0, 255) + 0.5) / 256.0;  // halfway between grid points
+        default: return r.Uniform(-2, pixels + 2);
+    }
+}
+
+Object TrianglesOf(std::vector<Vec3> positions, std::vector<std::array<std::uint32_t, 3>> indices, Random& r,
+                   int material) {
+    Object o;
+    o.mesh.positions = std::move(positions);
+    o.mesh.indices = std::move(indices);
+    o.material = material;
+    const int mode = r.Int(0, 3);
+    if (mode == 0) {
+        o.normals = NormalMode::kFace;
+    } else if (mode == 1) {
+        o.normals = NormalMode::kAverage;
+    } else {  // file normals: perturbed, sometimes strongly (opposite normals interpolate to ~0)
+        o.normals = NormalMode::kFile;
+        for (std::size_t i = 0; i < o.mesh.positions.size(); ++i)
+            o.mesh.normals.push_back(r.Chance(0.1) ? r.Unit() : glm::normalize(Vec3(0, 0, 1) + 0.6 * r.InBox(1)));
+    }
+    return o;
+}
+
+bool IsValid(const Scene& scene) {
+    try {
+        ParseScene(SceneToJson(scene), ".");
+        return true;
+    } catch (const InputError&) {
+        return false;
+    }
+}
+
+}  // namespace
+
+Scene GenerateFuzzCase(std::uint64_t seed, std::uint64_t index, int maxTriangles) {
+    for (std::uint64_t attempt = 0;; ++attempt) {
+        Random r(SplitMix(SplitMix(seed) ^ SplitMix(index * 1000003 + attempt)));
+        Scene s;
+        s.width = r.Chance(0.8) ? 64 : r.Int(8, 64);
+        s.height = r.Chance(0.8) ? 64 : r.Int(8, 64);
+        s.background = {r.Uniform(0, 0.1), r.Uniform(0, 0.1), r.Uniform(0, 0.1)};
+        Camera& c = s.camera;
+        c.projection = r.Chance(0.6) ? Projection::kPerspective : Projection::kOrthographic;
+        c.eye = r.Unit() * r.Uniform(2.5, 6);
+        c.target = r.InBox(0.3);
+        c.up = std::abs(glm::normalize(c.target - c.eye).y) > 0.95 ? Vec3(0, 0, 1) : Vec3(0, 1, 0);
+        c.fovYDeg = r.Uniform(20, 80);
+        c.height = r.Uniform(1, 4);
+        c.nearPlane = r.Chance(0.3) ? r.Uniform(1.5, 3) : r.Uniform(0.1, 1);  // sometimes through the scene
+        c.farPlane = r.Uniform(15, 60);
+        s.ambient = {r.Uniform(0, 0.3), r.Uniform(0, 0.3), r.Uniform(0, 0.3)};
+
+        const int numMaterials = r.Int(1, 3);
+        for (int m = 0; m < numMaterials; ++m) {
+            Material mat;
+            mat.name = "m" + std::to_string(m);
+            mat.ka = {r.Uniform(), r.Uniform(), r.Uniform()};
+            mat.kd = {r.Uniform(), r.Uniform(), r.Uniform()};
+            const double k = r.Chance(0.2) ? 0.0 : r.Uniform();
+            mat.ks = r.Chance(0.15) ? Vec3(r.Uniform(), r.Uniform(), r.Uniform()) : Vec3(k);
+            mat.n = r.Exponent(1, 2000);
+            s.materials.push_back(mat);
+        }
+
+        const CameraTransform cam = MakeCameraTransform(c, s.width, s.height);
+        const int budget = r.Int(1, maxTriangles);
+        int used = 0;
+        while (used < budget) {
+            const int material = r.Int(0, numMaterials - 1);
+            std::vector<Vec3> p;
+            std::vector<std::array<std::uint32_t, 3>> idx;
+            const int kind = r.Int(0, 7);
+            const int room = budget - used;
+            if (kind == 0) {  // a triangle in the scene box
+                p = {r.InBox(1.5), r.InBox(1.5), r.InBox(1.5)};
+                idx = {{0, 1, 2}};
+            } else if (kind == 1 && room >= 2) {  // a fan: shared edges around a centre
+                const int n = std::min(room, r.Int(2, 6));
+                const Vec3 centre = r.InBox(1), axis = r.Unit();
+                const Vec3 t1 = glm::normalize(glm::cross(axis, r.Unit())), t2 = glm::cross(axis, t1);
+                p.push_back(centre);
+                const double radius = r.Uniform(0.2, 1.5);
+                for (int k = 0; k <= n; ++k) {
+                    const double a = 2 * std::acos(-1.0) * k / (n + 1);
+                    p.push_back(centre + radius * (std::cos(a) * t1 + std::sin(a) * t2) + 0.1 * r.InBox(1));
+                }
+                for (int k = 0; k < n; ++k) idx.push_back({0, std::uint32_t(k + 1), std::uint32_t(k + 2)});
+            } else if (kind == 2) {  // vertices at hard screen positions (sample points, grid)
+                for (int k = 0; k < 3; ++k)
+                    p.push_back(Unproject(cam, HardScreenCoordinate(r, s.width), HardScreenCoordinate(r, s.height),
+                                          r.Uniform(-0.9, 0.99)));
+                idx = {{0, 1, 2}};
+            } else if (kind == 3) {  // a sliver
+                const Vec3 a = r.InBox(1.5), b = r.InBox(1.5);
+                p = {a, b, 0.5 * (a + b) + r.Uniform(1e-4, 1e-2) * r.Unit()};
+                idx = {{0, 1, 2}};
+            } else if (kind == 4) {  // huge: far off screen, across the near plane
+                p = {r.InBox(500), r.InBox(500), r.InBox(1)};
+                idx = {{0, 1, 2}};
+            } else if (kind == 5) {  // tiny: about a pixel or less
+                const Vec3 a = r.InBox(1);
+                p = {a, a + 0.01 * r.InBox(1), a + 0.01 * r.InBox(1)};
+                idx = {{0, 1, 2}};
+            } else if (kind == 6 && room >= 2) {  // coincident or coplanar overlap: depth ties
+                const Vec3 a = r.InBox(1.2), b = r.InBox(1.2), cc = r.InBox(1.2);
+                p = {a, b, cc, a, b, r.Chance(0.5) ? cc : (a + b + cc) / 3.0 + 0.5 * (cc - a)};
+                idx = {{0, 1, 2}, {3, 4, 5}};
+            } else {  // a small grid strip (shared edges, both diagonals)
+                const int n = std::max(1, std::min(room / 2, 3));
+                const Vec3 o = r.InBox(1), du = 0.6 * r.Unit(), dv = 0.6 * r.Unit();
+                for (int k = 0; k <= n; ++k) {
+                    p.push_back(o + double(k) * du);
+                    p.push_back(o + double(k) * du + dv);
+                }
+                for (int k = 0; k < n; ++k) {
+                    const auto a = std::uint32_t(2 * k), b = a + 1, cc = a + 2, d = a + 3;
+                    idx.push_back({a, cc, b});
+                    idx.push_back({b, cc, d});
+                }
+            }
+            used += int(idx.size());
+            s.objects.push_back(TrianglesOf(std::move(p), std::move(idx), r, material));
+        }
+
+        // Lights, sometimes grazing the first triangle's plane.
+        const WorldGeometry world = BuildWorldGeometry(s);
+        const Vec3 face = world.triangles.empty() ? Vec3(0, 0, 1) : world.triangles[0].faceNormal;
+        const int numLights = r.Int(1, 3);
+        for (int l = 0; l < numLights; ++l) {
+            Light light;
+            light.intensity = Vec3(r.Chance(0.15) ? 20.0 : 1.0) * Vec3(r.Uniform(), r.Uniform(), r.Uniform());
+            const double kind = r.Uniform();
+            if (kind < 0.3) {
+                light.type = LightType::kDirectional;
+                Vec3 d = r.Unit();
+                if (r.Chance(0.3)) d = glm::normalize(glm::cross(face, r.Unit()) + 1e-4 * r.Uniform(-1, 1) * face);
+                light.direction = d;
+            } else if (kind < 0.85) {
+                light.position = r.Unit() * r.Uniform(1, 5);
+                if (r.Chance(0.5)) light.attenuation = r.Uniform(0.1, 3);
+            } else {
+                light.type = LightType::kArea;
+                light.center = r.Unit() * r.Uniform(2, 5);
+                light.u = 0.5 * r.Unit();
+                light.v = 0.5 * r.Unit();
+                light.samplesU = r.Int(1, 3);
+                light.samplesV = r.Int(1, 3);
+                if (r.Chance(0.3)) light.attenuation = r.Uniform(0.5, 3);
+            }
+            s.lights.push_back(light);
+        }
+
+        RenderSettings& rs = s.render;
+        rs.shading = std::array{Shading::kFlat, Shading::kGouraud, Shading::kPhong}[std::size_t(r.Int(0, 2))];
+        rs.interpolation = r.Chance(0.5) ? Interpolation::kPerspective : Interpolation::kScreen;
+        rs.specular = r.Chance(0.5) ? SpecularModel::kPhong : SpecularModel::kBlinn;
+        rs.twoSided = r.Chance(0.75);
+        rs.cull = r.Chance(0.2) ? Cull::kBack : Cull::kNone;
+        if (IsValid(s)) return s;
+    }
+}
+
+namespace {
+
+std::string PixelDetail(const simd::Agreement& a) {
+    std::ostringstream d;
+    d << "pixel (" << a.failX << "," << a.failY << ")";
+    if (a.failChannel >= 0) d << " channel " << a.failChannel;
+    d << ": simd " << a.failSimd << ", reference " << a.failReference << ", bound " << a.failBound;
+    return d.str();
+}
+
+// Objects whose normals do not depend on their neighbours within the object (so that
+// splitting or reordering them changes no normal).
+bool LocalNormals(const Object& o) { return o.normals == NormalMode::kFile || o.normals == NormalMode::kFace; }
+
+// Metamorphic bound for the double-precision reference under a translation of everything by
+// t = (0.5, -0.25, 0.75): positions move by their rounding, < 16 * 2^-53 * (|t| + 10) < 2e-14;
+// a colour's sensitivity to position is below ~5e4 (n <= 2000 times gradients of 1/r over
+// distances >= 0.1 and intensities <= 20): < 1e-9.
+constexpr double kTranslationBound = 1e-9;
+
+FuzzFailure Metamorphic(const Scene& scene, const Image& reference, const ref::RenderOutputs& out, int which,
+                        FuzzStats* stats) {
+    FuzzFailure f;
+    f.target = "reference";
+    if (which == 0) {
+        // A scene split into two objects renders identically (same triangles, same order).
+        Scene split = scene;
+        split.objects.clear();
+        bool didSplit = false;
+        for (const Object& o : scene.objects) {
+            if (!didSplit && LocalNormals(o) && o.mesh.indices.size() >= 2 && o.transform == Mat4(1.0)) {
+                Object a = o, b = o;
+                const std::size_t half = o.mesh.indices.size() / 2;
+                a.mesh.indices.assign(o.mesh.indices.begin(), o.mesh.indices.begin() + std::ptrdiff_t(half));
+                b.mesh.indices.assign(o.mesh.indices.begin() + std::ptrdiff_t(half), o.mesh.indices.end());
+                split.objects.push_back(a);
+                split.objects.push_back(b);
+                didSplit = true;
+            } else {
+                split.objects.push_back(o);
+            }
+        }
+        if (!didSplit) return f;
+        const Image img = ref::Render(split);
+        for (std::size_t i = 0; i < img.rgb.size(); ++i)
+            if (img.rgb[i] != reference.rgb[i] || img.triangle[i / 3] != reference.triangle[i / 3]) {
+                f.kind = "split objects render differently";
+                f.detail = "pixel index " + std::to_string(i / 3);
+                return f;
+            }
+    } else if (which == 1) {
+        // Reversing the triangle order changes nothing but the winners of depth ties.
+        Scene reversed = scene;
+        std::reverse(reversed.objects.begin(), reversed.objects.end());
+        for (Object& o : reversed.objects)
+            if (LocalNormals(o)) std::reverse(o.mesh.indices.begin(), o.mesh.indices.end());
+        ref::RenderOutputs rout;
+        const Image img = ref::Render(reversed, &rout);
+        for (int j = 0; j < scene.height; ++j)
+            for (int i = 0; i < scene.width; ++i) {
+                const std::size_t k = reference.Index(i, j);
+                const bool c1 = reference.triangle[k] != kNoTriangle, c2 = img.triangle[k] != kNoTriangle;
+                if (c1 != c2) {
+                    f.kind = "reordered triangles change coverage";
+                    f.detail = "pixel (" + std::to_string(i) + "," + std::to_string(j) + ")";
+                    return f;
+                }
+                if (!c1) continue;
+                const double d1 = reference.depth[k], d2 = img.depth[k];
+                if (std::abs(d1 - d2) > 1e-9 * d1 || glm::length(reference.Colour(i, j) - img.Colour(i, j)) > 1e-9) {
+                    // A tie: the two winners' exact window depths at the sample coincide.
+                    const double z1 = ref::ScanlineWalker(out.triangles[reference.triangle[k]], Interpolation::kScreen,
+                                                          scene.width, scene.height).DirectValue(kInterpZWin, i, j);
+                    const double z2 = ref::ScanlineWalker(rout.triangles[img.triangle[k]], Interpolation::kScreen,
+                                                          scene.width, scene.height).DirectValue(kInterpZWin, i, j);
+                    if (std::abs(z1 - z2) <= 1e-12) {
+                        if (stats) ++stats->metamorphicAmbiguous;
+                        continue;
+                    }
+                    f.kind = "reordered triangles change a non-tied pixel";
+                    f.detail = "pixel (" + std::to_string(i) + "," + std::to_string(j) + ")";
+                    return f;
+                }
+            }
+    } else {
+        // Moving the camera, the lights and the scene together changes only rounding.
+        const Vec3 t(0.5, -0.25, 0.75);
+        Scene moved = scene;
+        moved.camera.eye += t;
+        moved.camera.target += t;
+        for (Light& l : moved.lights) l.position += t, l.center += t;
+        for (Object& o : moved.objects) o.transform = glm::translate(Mat4(1.0), t) * o.transform;
+        ref::RenderOutputs mout;
+        const Image img = ref::Render(moved, &mout);
+        // Coverage follows the snapped vertices: if any vertex snapped differently, skip.
+        bool sameSnap = mout.triangles.size() == out.triangles.size();
+        for (std::size_t i = 0; sameSnap && i < out.triangles.size(); ++i)
+            for (int k = 0; k < 3; ++k)
+                sameSnap &= out.triangles[i].v[k].x == mout.triangles[i].v[k].x &&
+                            out.triangles[i].v[k].y == mout.triangles[i].v[k].y;
+        if (!sameSnap) {
+            if (stats) ++stats->metamorphicAmbiguous;
+            return f;
+        }
+        for (std::size_t k = 0; k < img.triangle.size(); ++k) {
+            if (img.triangle[k] != reference.triangle[k]) {
+                // Same snapped triangles: only a depth tie can change the winner.
+                if (stats) ++stats->metamorphicAmbiguous;
+                continue;
+            }
+            for (int c = 0; c < 3; ++c)
+                if (std::abs(img.rgb[3 * k + c] - reference.rgb[3 * k + c]) > kTranslationBound) {
+                    f.kind = "translated scene differs beyond rounding";
+                    f.detail = "pixel index " + std::to_string(k) + " channel " + std::to_string(c);
+                    return f;
+                }
+        }
+    }
+    return f;
+}
+
+}  // namespace
+
+FuzzFailure CheckCase(const Scene& scene, const std::vector<simd::Target>& targets, const SimdRenderFn& render,
+                      FuzzStats* stats) {
+    ref::RenderOutputs out;
+    out.wantSamples = true;
+    const Image reference = ref::Render(scene, &out);
+    for (simd::Target t : targets) {
+        const Image img = render ? render(scene, t) : simd::Render(scene, t);
+        const simd::Agreement a = simd::CompareToReference(scene, out.triangles, reference, out.samples, img);
+        if (stats) {
+            stats->covered += a.covered;
+            stats->colourAmbiguous += a.colourAmbiguous;
+            stats->depthAmbiguous += a.depthAmbiguous;
+            double& worst = stats->maxErrorOverBound[simd::Info(t).name];
+            worst = std::max(worst, a.maxErrorOverBound);
+        }
+        if (!a.Passed()) return {a.failKind, simd::Info(t).name, PixelDetail(a)};
+    }
+    // One metamorphic check per case, in rotation (each runs on a third of the cases).
+    static thread_local unsigned rotation = 0;
+    return Metamorphic(scene, reference, out, int(rotation++ % 3), stats);
+}
+
+Scene ReduceCase(const Scene& scene, const FuzzFailure& failure, const std::vector<simd::Target>& targets,
+                 const SimdRenderFn& render, int* stepsOut) {
+    Scene cur = scene;
+    int steps = 0;
+    auto stillFails = [&](const Scene& candidate) {
+        if (!IsValid(candidate)) return false;
+        return CheckCase(candidate, targets, render).Signature() == failure.Signature();
+    };
+    auto attempt = [&](const Scene& candidate) {
+        if (steps >= 2000 || !stillFails(candidate)) return false;
+        cur = candidate;
+        ++steps;
+        return true;
+    };
+    for (bool progress = true; progress;) {
+        progress = false;
+        for (std::size_t o = 0; cur.objects.size() > 1 && o < cur.objects.size(); ++o) {
+            Scene c = cur;
+            c.objects.erase(c.objects.begin() + std::ptrdiff_t(o));
+            if (attempt(c)) progress = true, --o;
+        }
+        for (std::size_t l = 0; cur.lights.size() > 1 && l < cur.lights.size(); ++l) {
+            Scene c = cur;
+            c.lights.erase(c.lights.begin() + std::ptrdiff_t(l));
+            if (attempt(c)) progress = true, --l;
+        }
+        for (std::size_t o = 0; o < cur.objects.size(); ++o) {  // triangles: halves, then single ones
+            for (std::size_t chunk = std::max<std::size_t>(1, cur.objects[o].mesh.indices.size() / 2); chunk >= 1; chunk /= 2) {
+                for (std::size_t start = 0; cur.objects[o].mesh.indices.size() > 1 &&
+                                            start < cur.objects[o].mesh.indices.size();) {
+                    Scene c = cur;
+                    auto& idx = c.objects[o].mesh.indices;
+                    idx.erase(idx.begin() + std::ptrdiff_t(start),
+                              idx.begin() + std::ptrdiff_t(std::min(idx.size(), start + chunk)));
+                    if (!idx.empty() && attempt(c)) progress = true;
+                    else start += chunk;
+                }
+                if (chunk == 1) break;
+            }
+        }
+        for (Light& l : cur.lights) {  // an area light becomes one point light
+            if (l.type != LightType::kArea || (l.samplesU == 1 && l.samplesV == 1)) continue;
+            Scene c = cur;
+            Light& cl = c.lights[std::size_t(&l - cur.lights.data())];
+            cl.samplesU = cl.samplesV = 1;
+            if (attempt(c)) progress = true;
+        }
+        if (cur.width > 8 || cur.height > 8) {  // a smaller image, same view
+            Scene c = cur;
+            c.width = std::max(8, cur.width / 2);
+            c.height = std::max(8, cur.height / 2);
+            if (attempt(c)) progress = true;
+        }
+        for (int digits : {1, 2, 3}) {  // round every coordinate
+            Scene c = cur;
+            const double scale = std::pow(10.0, digits);
+            auto round = [&](Vec3& v) { v = glm::round(v * scale) / scale; };
+            for (Object& o : c.objects)
+                for (Vec3& p : o.mesh.positions) round(p);
+            for (Light& l : c.lights) round(l.position), round(l.center);
+            round(c.camera.eye);
+            round(c.camera.target);
+            if (SceneToJson(c).dump() != SceneToJson(cur).dump() && attempt(c)) {
+                progress = true;
+                break;
+            }
+        }
+    }
+    // Drop unused vertices.
+    for (Object& o : cur.objects) {
+        std::vector<std::uint32_t> remap(o.mesh.positions.size(), UINT32_MAX);
+        std::vector<Vec3> p, n;
+        for (auto& t : o.mesh.indices)
+            for (auto& v : t) {
+                if (remap[v] == UINT32_MAX) {
+                    remap[v] = std::uint32_t(p.size());
+                    p.push_back(o.mesh.positions[v]);
+                    if (!o.mesh.normals.empty()) n.push_back(o.mesh.normals[v]);
+                }
+                v = remap[v];
+            }
+        o.mesh.positions = p;
+        o.mesh.normals = n;
+    }
+    if (stepsOut) *stepsOut = steps;
+    return cur;
+}
+
+std::vector<std::string> FuzzReport::SummaryLines() const {
+    std::vector<std::string> lines;
+    std::ostringstream s;
+    s << stats.cases << " cases in " << seconds << " s (" << (seconds > 0 ? double(stats.cases) / seconds : 0)
+      << " cases/s), " << stats.failures << " failing, " << stats.covered << " covered samples compared";
+    lines.push_back(s.str());
+    std::ostringstream amb;
+    amb << "ambiguous (counted, checked with the widened bound or skipped as ties): " << stats.colourAmbiguous
+        << " colour, " << stats.depthAmbiguous << " depth, " << stats.metamorphicAmbiguous << " metamorphic";
+    lines.push_back(amb.str());
+    for (const auto& [target, worst] : stats.maxErrorOverBound) {
+        std::ostringstream t;
+        t << "  " << target << ": max |simd - reference| / bound = " << worst << (worst <= 1 ? " (within)" : " (BEYOND)");
+        lines.push_back(t.str());
+    }
+    for (const auto& [sig, b] : buckets) {
+        std::ostringstream f;
+        f << "failure '" << sig << "': " << b.count << " case(s); first in " << b.firstCaseDir;
+        if (!b.reducedScene.empty())
+            f << "; reduced to " << b.reducedTriangles << " triangle(s), " << b.reducedLights << " light(s): " << b.command;
+        lines.push_back(f.str());
+    }
+    return lines;
+}
+
+FuzzReport RunFuzz(const FuzzOptions& options) {
+    FuzzReport report;
+    std::vector<simd::Target> targets = options.targets;
+    if (targets.empty())
+        for (const auto& t : simd::Targets())
+            if (t.available) targets.push_back(t.target);
+    const auto start = std::chrono::steady_clock::now();
+    auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+    double lastProgress = 0;
+    std::uint64_t index = std::uint64_t(options.shard);
+    for (;; index += std::uint64_t(options.shards)) {
+        if (options.cases && report.stats.cases >= *options.cases) break;
+        if (options.seconds && elapsed() >= *options.seconds) break;
+        const Scene scene = GenerateFuzzCase(options.seed, index, options.maxTriangles);
+        const FuzzFailure failure = CheckCase(scene, targets, options.render, &report.stats);
+        ++report.stats.cases;
+        if (failure.Failed()) {
+            ++report.stats.failures;
+            // Written to disk before anything else happens.
+            std::string bucketName = failure.Signature();
+            for (char& ch : bucketName)
+                if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+            const std::string dir = options.outDir + "/" + bucketName + "/case-" + std::to_string(options.seed) + "-" +
+                                    std::to_string(index);
+            std::filesystem::create_directories(dir);
+            SaveSceneFile(scene, dir + "/scene.json");
+            std::ofstream(dir + "/failure.txt") << failure.Signature() << "\n" << failure.detail << "\nseed "
+                                                << options.seed << " case " << index << "\n";
+            FuzzReport::Bucket& b = report.buckets[failure.Signature()];
+            if (b.count++ == 0) {
+                b.firstCaseDir = dir;
+                if (options.reduce) {
+                    int steps = 0;
+                    const Scene reduced = ReduceCase(scene, failure, targets, options.render, &steps);
+                    b.reducedScene = dir + "/reduced.json";
+                    SaveSceneFile(reduced, b.reducedScene);
+                    for (const auto& o : reduced.objects) b.reducedTriangles += o.mesh.indices.size();
+                    b.reducedLights = reduced.lights.size();
+                    b.command = "slr fuzz --replay " + b.reducedScene + " --arch " +
+                                (failure.target == "reference" ? std::string("best") : failure.target);
+                    std::ofstream(dir + "/repro.txt") << b.command << "\n";
+                }
+            }
+        }
+        if (options.progress && elapsed() - lastProgress >= 1.0) {
+            lastProgress = elapsed();
+            std::fprintf(stderr, "\rfuzz: %zu cases (%.0f/s), %zu failing, max err/bound:", report.stats.cases,
+                         double(report.stats.cases) / lastProgress, report.stats.failures);
+            for (const auto& [t, w] : report.stats.maxErrorOverBound) std::fprintf(stderr, " %s %.3f", t.c_str(), w);
+            std::fflush(stderr);
+        }
+    }
+    if (options.progress) std::fprintf(stderr, "\n");
+    report.seconds = elapsed();
+    return report;
+}
+
+}  // namespace slr

@@ -1,0 +1,77 @@
+// SPDX-License-Identifier: MIT
+// `slr fuzz`: seeded random scenes, the SIMD renderer against the reference (and metamorphic
+// checks), failing cases written to disk at once and reduced to the smallest scene that fails.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "reference/image.h"
+#include "reference/scene.h"
+#include "simd/dispatch.h"
+
+namespace slr {
+
+// Case `index` of campaign `seed`: always the same scene. 64x64 (or smaller), 1..maxTriangles
+// triangles, biased toward the hard cases (see fuzz.cpp).
+Scene GenerateFuzzCase(std::uint64_t seed, std::uint64_t index, int maxTriangles = 8);
+
+// What one case's oracles found: empty kind = passed.
+struct FuzzFailure {
+    std::string kind;     // e.g. "colour beyond its bound", "split objects differ"
+    std::string target;   // SIMD target, or "reference" for metamorphic checks
+    std::string detail;   // pixel, channel, both values, bound
+    std::string Signature() const { return kind + " / " + target; }
+    bool Failed() const { return !kind.empty(); }
+};
+
+// The SIMD renderer under test; the fuzzer's tests substitute one with planted faults.
+using SimdRenderFn = std::function<Image(const Scene&, simd::Target)>;
+
+struct FuzzStats {
+    std::size_t cases = 0, failures = 0, covered = 0, colourAmbiguous = 0, depthAmbiguous = 0,
+                metamorphicAmbiguous = 0;
+    std::map<std::string, double> maxErrorOverBound;  // per target
+};
+
+// Runs every oracle on one scene for the given targets; the first failure, or none.
+FuzzFailure CheckCase(const Scene& scene, const std::vector<simd::Target>& targets, const SimdRenderFn& render,
+                      FuzzStats* stats = nullptr);
+
+// Greedy reduction: drops objects, lights, triangles; shrinks the image; rounds coordinates;
+// keeps a step only if the scene stays valid and fails with the same signature.
+Scene ReduceCase(const Scene& scene, const FuzzFailure& failure, const std::vector<simd::Target>& targets,
+                 const SimdRenderFn& render, int* steps = nullptr);
+
+struct FuzzOptions {
+    std::uint64_t seed = 1;
+    std::optional<std::uint64_t> cases;
+    std::optional<double> seconds;
+    std::vector<simd::Target> targets;  // empty: every target this CPU runs
+    int shard = 0, shards = 1;          // case i belongs to shard i % shards
+    std::string outDir = "out/fuzz";
+    int maxTriangles = 8;
+    bool reduce = true;
+    bool progress = true;
+    SimdRenderFn render;  // empty: the real SIMD renderer
+};
+
+struct FuzzReport {
+    FuzzStats stats;
+    double seconds = 0;
+    struct Bucket {
+        std::size_t count = 0;
+        std::string firstCaseDir, reducedScene, command;
+        std::size_t reducedTriangles = 0, reducedLights = 0;
+    };
+    std::map<std::string, Bucket> buckets;  // by failure signature
+    std::vector<std::string> SummaryLines() const;
+};
+
+FuzzReport RunFuzz(const FuzzOptions& options);
+
+}  // namespace slr
