@@ -9,3 +9,6 @@ target_link_libraries(slr_bench_span PRIVATE slr_simd benchmark::benchmark)
 add_executable(slr_bench_frame frame_bench.cpp)
 target_link_libraries(slr_bench_frame PRIVATE slr_bench_workloads benchmark::benchmark)
 target_compile_definitions(slr_bench_frame PRIVATE SLR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(slr_bench_fuzz fuzz_bench.cpp)
+target_link_libraries(slr_bench_fuzz PRIVATE slr_harness benchmark::benchmark)

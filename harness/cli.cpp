@@ -145,7 +145,7 @@ int RunFuzzCommand(const FuzzCliOptions& opt) {
             for (const auto& t : simd::Targets())
                 if (t.available) all.push_back(t.target);
         FuzzStats stats;
-        const FuzzFailure f = CheckCase(scene, all, {}, &stats);
+        const FuzzFailure f = CheckCase(scene, all, {}, Metamorphic::kAll, &stats);
         if (!f.Failed()) {
             std::printf("%s: passes every oracle\n", opt.replay.c_str());
             return kExitPass;

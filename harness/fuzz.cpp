@@ -250,13 +250,16 @@ std::string PixelDetail(const simd::Agreement& a) {
 bool LocalNormals(const Object& o) { return o.normals == NormalMode::kFile || o.normals == NormalMode::kFace; }
 
 // Metamorphic bound for the double-precision reference under a translation of everything by
-// t = (0.5, -0.25, 0.75): positions move by their rounding, < 16 * 2^-53 * (|t| + 10) < 2e-14;
-// a colour's sensitivity to position is below ~5e4 (n <= 2000 times gradients of 1/r over
-// distances >= 0.1 and intensities <= 20): < 1e-9.
+// t = (0.5, -0.25, 0.75), for scenes whose world coordinates stay within 10 units and whose
+// triangles need no clipping (others are skipped and counted: clipping at the near plane lets
+// perspective division amplify rounding by the triangle's depth ratio). Positions then move by
+// their rounding, < 16 * 2^-53 * (|t| + 10) < 2e-14; a colour's relative sensitivity to position
+// is below ~5e4 (n <= 2000 times gradients of 1/r over distances >= 0.1): < 1e-9 relative.
 constexpr double kTranslationBound = 1e-9;
+constexpr double kTranslationMaxCoordinate = 10;
 
-FuzzFailure Metamorphic(const Scene& scene, const Image& reference, const ref::RenderOutputs& out, int which,
-                        FuzzStats* stats) {
+FuzzFailure MetamorphicCheck(const Scene& scene, const Image& reference, const ref::RenderOutputs& out, int which,
+                             FuzzStats* stats) {
     FuzzFailure f;
     f.target = "reference";
     if (which == 0) {
@@ -321,6 +324,15 @@ FuzzFailure Metamorphic(const Scene& scene, const Image& reference, const ref::R
             }
     } else {
         // Moving the camera, the lights and the scene together changes only rounding.
+        const WorldGeometry world = BuildWorldGeometry(scene);
+        bool applies = out.stats.vertex.clippedNear == 0 && out.stats.vertex.clippedGuard == 0;
+        for (const Vec3& p : world.positions)
+            applies &= std::abs(p.x) <= kTranslationMaxCoordinate && std::abs(p.y) <= kTranslationMaxCoordinate &&
+                       std::abs(p.z) <= kTranslationMaxCoordinate;
+        if (!applies) {
+            if (stats) ++stats->metamorphicSkipped;
+            return f;
+        }
         const Vec3 t(0.5, -0.25, 0.75);
         Scene moved = scene;
         moved.camera.eye += t;
@@ -346,7 +358,8 @@ FuzzFailure Metamorphic(const Scene& scene, const Image& reference, const ref::R
                 continue;
             }
             for (int c = 0; c < 3; ++c)
-                if (std::abs(img.rgb[3 * k + c] - reference.rgb[3 * k + c]) > kTranslationBound) {
+                if (std::abs(img.rgb[3 * k + c] - reference.rgb[3 * k + c]) >
+                    kTranslationBound * std::max(1.0, std::abs(reference.rgb[3 * k + c]))) {
                     f.kind = "translated scene differs beyond rounding";
                     f.detail = "pixel index " + std::to_string(k) + " channel " + std::to_string(c);
                     return f;
@@ -359,7 +372,7 @@ FuzzFailure Metamorphic(const Scene& scene, const Image& reference, const ref::R
 }  // namespace
 
 FuzzFailure CheckCase(const Scene& scene, const std::vector<simd::Target>& targets, const SimdRenderFn& render,
-                      FuzzStats* stats) {
+                      Metamorphic metamorphic, FuzzStats* stats) {
     ref::RenderOutputs out;
     out.wantSamples = true;
     const Image reference = ref::Render(scene, &out);
@@ -375,9 +388,13 @@ FuzzFailure CheckCase(const Scene& scene, const std::vector<simd::Target>& targe
         }
         if (!a.Passed()) return {a.failKind, simd::Info(t).name, PixelDetail(a)};
     }
-    // One metamorphic check per case, in rotation (each runs on a third of the cases).
-    static thread_local unsigned rotation = 0;
-    return Metamorphic(scene, reference, out, int(rotation++ % 3), stats);
+    for (int which = 0; which < 3; ++which) {
+        if (metamorphic != Metamorphic::kAll && int(metamorphic) != which) continue;
+        FuzzFailure f = MetamorphicCheck(scene, reference, out, which, stats);
+        f.check = metamorphic;
+        if (f.Failed()) return f;
+    }
+    return {};
 }
 
 Scene ReduceCase(const Scene& scene, const FuzzFailure& failure, const std::vector<simd::Target>& targets,
@@ -386,7 +403,7 @@ Scene ReduceCase(const Scene& scene, const FuzzFailure& failure, const std::vect
     int steps = 0;
     auto stillFails = [&](const Scene& candidate) {
         if (!IsValid(candidate)) return false;
-        return CheckCase(candidate, targets, render).Signature() == failure.Signature();
+        return CheckCase(candidate, targets, render, failure.check).Signature() == failure.Signature();
     };
     auto attempt = [&](const Scene& candidate) {
         if (steps >= 2000 || !stillFails(candidate)) return false;
@@ -476,7 +493,9 @@ std::vector<std::string> FuzzReport::SummaryLines() const {
     lines.push_back(s.str());
     std::ostringstream amb;
     amb << "ambiguous (counted, checked with the widened bound or skipped as ties): " << stats.colourAmbiguous
-        << " colour, " << stats.depthAmbiguous << " depth, " << stats.metamorphicAmbiguous << " metamorphic";
+        << " colour, " << stats.depthAmbiguous << " depth, " << stats.metamorphicAmbiguous
+        << " metamorphic; translation check not applicable (clipping or coordinates beyond 10): "
+        << stats.metamorphicSkipped << " cases";
     lines.push_back(amb.str());
     for (const auto& [target, worst] : stats.maxErrorOverBound) {
         std::ostringstream t;
@@ -507,7 +526,8 @@ FuzzReport RunFuzz(const FuzzOptions& options) {
         if (options.cases && report.stats.cases >= *options.cases) break;
         if (options.seconds && elapsed() >= *options.seconds) break;
         const Scene scene = GenerateFuzzCase(options.seed, index, options.maxTriangles);
-        const FuzzFailure failure = CheckCase(scene, targets, options.render, &report.stats);
+        const FuzzFailure failure =
+            CheckCase(scene, targets, options.render, Metamorphic(index % 3), &report.stats);
         ++report.stats.cases;
         if (failure.Failed()) {
             ++report.stats.failures;

@@ -20,11 +20,15 @@ namespace slr {
 // triangles, biased toward the hard cases (see fuzz.cpp).
 Scene GenerateFuzzCase(std::uint64_t seed, std::uint64_t index, int maxTriangles = 8);
 
+// The metamorphic checks; a campaign runs one per case in rotation (case index % 3).
+enum class Metamorphic { kSplit = 0, kReorder = 1, kTranslate = 2, kAll = 3 };
+
 // What one case's oracles found: empty kind = passed.
 struct FuzzFailure {
     std::string kind;     // e.g. "colour beyond its bound", "split objects differ"
     std::string target;   // SIMD target, or "reference" for metamorphic checks
     std::string detail;   // pixel, channel, both values, bound
+    Metamorphic check = Metamorphic::kAll;  // the metamorphic check that ran
     std::string Signature() const { return kind + " / " + target; }
     bool Failed() const { return !kind.empty(); }
 };
@@ -34,13 +38,13 @@ using SimdRenderFn = std::function<Image(const Scene&, simd::Target)>;
 
 struct FuzzStats {
     std::size_t cases = 0, failures = 0, covered = 0, colourAmbiguous = 0, depthAmbiguous = 0,
-                metamorphicAmbiguous = 0;
+                metamorphicAmbiguous = 0, metamorphicSkipped = 0;
     std::map<std::string, double> maxErrorOverBound;  // per target
 };
 
 // Runs every oracle on one scene for the given targets; the first failure, or none.
 FuzzFailure CheckCase(const Scene& scene, const std::vector<simd::Target>& targets, const SimdRenderFn& render,
-                      FuzzStats* stats = nullptr);
+                      Metamorphic metamorphic, FuzzStats* stats = nullptr);
 
 // Greedy reduction: drops objects, lights, triangles; shrinks the image; rounds coordinates;
 // keeps a step only if the scene stays valid and fails with the same signature.

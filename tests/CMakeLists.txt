@@ -47,3 +47,8 @@ slr_add_test_binary(slr_tests_simd
 # CPU without AVX), and every arch object may define only the span kernel instantiations.
 add_test(NAME ArchObjects.NoLeaksBetweenTargets
          COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-arch-objects.sh ${SLR_SIMD_ARCH_OBJECTS})
+
+slr_add_test_binary(slr_tests_crosscheck
+  crosscheck/fuzz_test.cpp
+  fuzz/faulty_kernel.cpp
+)

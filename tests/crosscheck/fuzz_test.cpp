@@ -1,0 +1,109 @@
+// SPDX-License-Identifier: MIT
+// The fuzzer's proof: planted faults are found within a bounded number of cases and reduced to
+// at most 3 triangles and 1 light; generation is reproducible; sharding splits without overlap.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
+#include "harness/fuzz.h"
+#include "harness/scene_io.h"
+#include "simd/renderer.h"
+#include "tests/fuzz/faulty_kernel.h"
+
+namespace slr::test {
+namespace {
+
+struct PlantedFault {
+    const char* name;
+    unsigned kernelFault;
+    bool invertedTieBreak;
+};
+
+void PrintTo(const PlantedFault& f, std::ostream* os) { *os << f.name; }
+
+class FuzzFindsPlantedFault : public ::testing::TestWithParam<PlantedFault> {};
+
+TEST_P(FuzzFindsPlantedFault, AndReducesIt) {
+    const PlantedFault fault = GetParam();
+    simd::Renderer::Faults faults;
+    faults.kernel = fault.kernelFault ? FaultyKernel(fault.kernelFault) : nullptr;
+    faults.invertedTieBreak = fault.invertedTieBreak;
+    FuzzOptions o;
+    o.seed = 7;
+    o.cases = 3000;  // the bound: every fault is found far sooner (see the count below)
+    o.targets = {simd::Target::kSse2};
+    o.outDir = (std::filesystem::temp_directory_path() / (std::string("slr-fuzz-test-") + fault.name)).string();
+    std::filesystem::remove_all(o.outDir);
+    o.progress = false;
+    o.render = [&](const Scene& scene, simd::Target target) { return simd::Render(scene, target, faults); };
+    // Stop at the first failure: run in chunks of cases until one fails.
+    FuzzReport report;
+    std::uint64_t runUntil = 0;
+    for (std::uint64_t chunk = 25; runUntil < *o.cases && report.stats.failures == 0; chunk *= 2) {
+        runUntil = std::min<std::uint64_t>(*o.cases, runUntil + chunk);
+        o.cases = runUntil;
+        report = RunFuzz(o);
+        o.cases = 3000;
+    }
+    ASSERT_GT(report.stats.failures, 0u) << fault.name << " was not found in " << report.stats.cases << " cases";
+    ASSERT_FALSE(report.buckets.empty());
+    const auto& bucket = report.buckets.begin()->second;
+    ASSERT_FALSE(bucket.reducedScene.empty());
+    EXPECT_LE(bucket.reducedTriangles, 3u) << fault.name;
+    EXPECT_LE(bucket.reducedLights, 1u) << fault.name;
+    // The reduced case is on disk, loads, and still fails with the faulty renderer.
+    const Scene reduced = LoadSceneFile(bucket.reducedScene);
+    EXPECT_TRUE(CheckCase(reduced, o.targets, o.render, Metamorphic::kAll).Failed());
+    EXPECT_TRUE(std::filesystem::exists(bucket.firstCaseDir + "/scene.json"));
+    EXPECT_TRUE(std::filesystem::exists(bucket.firstCaseDir + "/repro.txt"));
+    std::printf("[ %s ] found after %zu cases: '%s', reduced to %zu triangle(s), %zu light(s)\n", fault.name,
+                report.stats.cases, report.buckets.begin()->first.c_str(), bucket.reducedTriangles, bucket.reducedLights);
+    std::filesystem::remove_all(o.outDir);
+}
+
+INSTANTIATE_TEST_SUITE_P(Faults, FuzzFindsPlantedFault,
+                         ::testing::Values(PlantedFault{"TieBreak", 0, true},
+                                           PlantedFault{"DroppedAttenuation", simd::kFaultDropAttenuation, false},
+                                           PlantedFault{"SpanEndOffByOne", simd::kFaultSpanEnd, false},
+                                           PlantedFault{"MissingRenormalisation", simd::kFaultNoRenormalize, false},
+                                           PlantedFault{"WrongLaneMask", simd::kFaultLaneMask, false}),
+                         [](const auto& param) { return std::string(param.param.name); });
+
+TEST(FuzzGeneration, CasesAreReproducibleAndValid) {
+    for (std::uint64_t i = 0; i < 50; ++i) {
+        const Scene a = GenerateFuzzCase(3, i), b = GenerateFuzzCase(3, i);
+        EXPECT_EQ(SceneToJson(a).dump(), SceneToJson(b).dump());
+        EXPECT_NO_THROW(ParseScene(SceneToJson(a), "."));
+    }
+    EXPECT_NE(SceneToJson(GenerateFuzzCase(3, 0)).dump(), SceneToJson(GenerateFuzzCase(4, 0)).dump());
+}
+
+TEST(FuzzGeneration, ShardsPartitionTheCases) {
+    // Shard I of N runs cases I, I+N, ...: the union of the shards is the unsharded campaign.
+    std::vector<std::string> whole, sharded;
+    for (std::uint64_t i = 0; i < 12; ++i) whole.push_back(SceneToJson(GenerateFuzzCase(5, i)).dump());
+    for (int shard = 0; shard < 3; ++shard)
+        for (std::uint64_t i = std::uint64_t(shard); i < 12; i += 3) sharded.push_back(SceneToJson(GenerateFuzzCase(5, i)).dump());
+    std::sort(whole.begin(), whole.end());
+    std::sort(sharded.begin(), sharded.end());
+    EXPECT_EQ(whole, sharded);
+}
+
+TEST(FuzzSmoke, FixedSeedsPassOnEveryTarget) {
+    for (std::uint64_t seed : {1u, 2u}) {
+        FuzzOptions o;
+        o.seed = seed;
+        o.cases = 300;
+        o.progress = false;
+        o.outDir = (std::filesystem::temp_directory_path() / "slr-fuzz-smoke").string();
+        const FuzzReport r = RunFuzz(o);
+        EXPECT_EQ(r.stats.failures, 0u) << r.SummaryLines().back();
+        EXPECT_GT(r.stats.covered, 100000u);
+        for (const auto& [t, worst] : r.stats.maxErrorOverBound) EXPECT_LE(worst, 1.0) << t;
+    }
+}
+
+}  // namespace
+}  // namespace slr::test

@@ -1,0 +1,12 @@
+// SPDX-License-Identifier: MIT
+// Test-only entry points of the span kernel with planted faults.
+#pragma once
+
+#include "simd/dispatch.h"
+
+namespace slr::test {
+
+// The sse2 kernel with one planted fault (a simd::KernelFault), or null for an unknown one.
+simd::SpanFunction FaultyKernel(unsigned fault);
+
+}  // namespace slr::test
