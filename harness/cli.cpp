@@ -228,6 +228,8 @@ int RunCommandLine(int argc, char** argv) {
     crossCmd->add_flag("--no-povray", noPov, "skip the POV-Ray comparisons");
     crossCmd->add_option("--povray-bin", cross.pov.executable, "the POV-Ray executable (default: povray on PATH)");
     crossCmd->add_option("--pov-timeout", cross.pov.timeoutSeconds, "seconds before a POV-Ray render is killed");
+    crossCmd->add_option("--fuzz-seconds", cross.fuzzSeconds, "length of the fuzz campaign (default 20, 0 skips it)");
+    crossCmd->add_option("--fuzz-seed", cross.fuzzSeed, "seed of the fuzz campaign (default 1)");
 
     CompareCliOptions cmp;
     CLI::App* compareCmd = app.add_subcommand("compare", "compare two images with a named metric");

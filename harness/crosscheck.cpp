@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "harness/errors.h"
+#include "harness/fuzz.h"
 #include "harness/image_compare.h"
 #include "harness/report.h"
 #include "harness/scene_io.h"
@@ -239,6 +240,29 @@ int RunCrosscheck(const CrosscheckOptions& options) {
         }
         report.scenes.push_back(sr);
         WriteReport(report, options.reportDir);  // after every scene: a stopped run keeps its results
+    }
+    if (options.fuzzSeconds > 0) {
+        std::fprintf(stderr, "fuzz: %.0f s campaign, seed %llu\n", options.fuzzSeconds,
+                     static_cast<unsigned long long>(options.fuzzSeed));
+        FuzzOptions fo;
+        fo.seed = options.fuzzSeed;
+        fo.seconds = options.fuzzSeconds;
+        fo.outDir = options.reportDir + "/fuzz";
+        const FuzzReport fr = RunFuzz(fo);
+        ReportSection sec;
+        sec.title = "Fuzz campaign (slr fuzz --seed " + std::to_string(options.fuzzSeed) + ", " +
+                    std::to_string(int(options.fuzzSeconds)) + " s)";
+        sec.passed = fr.stats.failures == 0;
+        sec.lines = fr.SummaryLines();
+        for (const auto& [sig, b] : fr.buckets) {
+            const std::string rel = std::filesystem::relative(b.reducedScene.empty() ? b.firstCaseDir + "/scene.json"
+                                                                                     : b.reducedScene,
+                                                              options.reportDir)
+                                        .string();
+            sec.links.push_back({sig + ": " + (b.reducedScene.empty() ? "case" : "reduced case") + " (" + b.command + ")", rel});
+        }
+        for (const auto& l : sec.lines) std::fprintf(stderr, "  %s\n", l.c_str());
+        report.sections.push_back(sec);
     }
     WriteReport(report, options.reportDir);
     const bool passed = report.Passed();

@@ -2,6 +2,7 @@
 // `slr crosscheck`, the main job: every renderer on every scene, compared, with an HTML report.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 

@@ -180,6 +180,7 @@ TEST(CrosscheckReport, IsValidHtmlWhoseImagesExist) {
     CrosscheckOptions o;
     o.scenes = {std::string(SLR_SOURCE_DIR) + "/scenes/lowpoly_flat.json"};
     o.reportDir = dir;
+    o.fuzzSeconds = 2;
     EXPECT_EQ(RunCrosscheck(o), 0);
     std::ifstream in(dir + "/index.html");
     std::stringstream ss;
@@ -187,6 +188,7 @@ TEST(CrosscheckReport, IsValidHtmlWhoseImagesExist) {
     const std::string html = ss.str();
     EXPECT_EQ(html.rfind("<!DOCTYPE html>", 0), 0u);
     EXPECT_NE(html.find("</html>"), std::string::npos);
+    EXPECT_NE(html.find("Fuzz campaign"), std::string::npos);
     // Every referenced image exists; tags balance for the structural elements.
     std::size_t pos = 0, images = 0;
     while ((pos = html.find("src=\"", pos)) != std::string::npos) {
