@@ -14,8 +14,9 @@ namespace slr::bench {
 namespace {
 
 void BM_Frame(benchmark::State& state, Scene scene, simd::Target target, simd::FrameFormat format,
-              std::size_t expectedPixels) {
+              std::size_t expectedPixels, int threads) {
     simd::Renderer renderer(scene, target, format);
+    renderer.SetThreads(threads);
     simd::RenderStats stats;
     for (auto _ : state) {
         renderer.RenderFrame(&stats);
@@ -62,14 +63,24 @@ int main(int argc, char** argv) {
                 if (!t.available) continue;
                 const std::string name = "BM_Frame/" + w.name + "/" + bench::Name(shader) + "/" + t.name + "/rgba8";
                 benchmark::RegisterBenchmark(name.c_str(), bench::BM_Frame, w.make(shader), t.target,
-                                             simd::FrameFormat::kRgba8, expected)
+                                             simd::FrameFormat::kRgba8, expected, 1)
                     ->Unit(benchmark::kMillisecond);
             }
             const std::string name = "BM_Frame/" + w.name + "/" + bench::Name(shader) + "/" +
                                      simd::Info(simd::BestTarget()).name + "/float";
             benchmark::RegisterBenchmark(name.c_str(), bench::BM_Frame, w.make(shader), simd::BestTarget(),
-                                         simd::FrameFormat::kFloat, expected)
+                                         simd::FrameFormat::kFloat, expected, 1)
                 ->Unit(benchmark::kMillisecond);
+            if (w.name == "cow1080p") {  // multi-core: the same frame on two threads (UseRealTime)
+                benchmark::RegisterBenchmark((name + "/threads:2").c_str(), bench::BM_Frame, w.make(shader),
+                                             simd::BestTarget(), simd::FrameFormat::kFloat, expected, 2)
+                    ->Unit(benchmark::kMillisecond)
+                    ->UseRealTime();
+                benchmark::RegisterBenchmark((name + "/threads:1").c_str(), bench::BM_Frame, w.make(shader),
+                                             simd::BestTarget(), simd::FrameFormat::kFloat, expected, 1)
+                    ->Unit(benchmark::kMillisecond)
+                    ->UseRealTime();
+            }
         }
     }
     benchmark::Initialize(&argc, argv);

@@ -11,42 +11,12 @@
 
 #include "simd/dispatch.h"
 #include "simd/span_kernel.h"
+#include "benchmarks/span_fixture.h"
 
 namespace slr::bench {
 namespace {
 
 using simd::KernelShading;
-
-struct SpanFixture {
-    simd::KernelParams params;
-    simd::MaterialConstants material{{0.1f, 0.1f, 0.1f}, {0.7f, 0.5f, 0.3f}, {0.4f, 0.4f, 0.4f}, 32.0f};
-    std::vector<float> light = {2, 2, 3, 1, 1, 1, 0};  // x y z r g b attenuation
-    simd::TriangleConstants tri{};
-    std::vector<float> r, g, b, z;
-    std::vector<std::uint32_t> id;
-    simd::FrameView frame;
-
-    SpanFixture(KernelShading shading, int length) {
-        params.shading = shading;
-        params.perspectiveCamera = true;  // V = normalize(eye - P), as the peer's shader
-        params.perspectiveInterpolation = false;
-        params.blinn = true;
-        params.twoSided = false;
-        params.eye[0] = 0, params.eye[1] = 0, params.eye[2] = 5;
-        params.lights = {0, 1, &light[0], &light[1], &light[2], &light[3], &light[4], &light[5], &light[6]};
-        params.materials = &material;
-        // Along the span b1 runs 0..1: the position crosses the unit quad, the normal tilts
-        // from (-.5,-.5,1) to (.5,.5,1), the Gouraud colour ramps.
-        const float a0[simd::kNumSlots] = {0.5f, 1, -1, -1, 0, -0.5f, -0.5f, 1, 0.2f, 0.1f, 0.05f};
-        const float d1[simd::kNumSlots] = {0, 0, 2, 2, 0, 1, 1, 0, 0.6f, 0.5f, 0.4f};
-        for (int s = 0; s < simd::kNumSlots; ++s) tri.a0[s] = a0[s], tri.d1[s] = d1[s], tri.d2[s] = 0;
-        tri.faceNormal[2] = 1;
-        const std::size_t size = std::size_t(length) + simd::kRowPadding + 16;
-        r.assign(size, 0), g.assign(size, 0), b.assign(size, 0), z.assign(size, 1);
-        id.assign(size, 0);
-        frame = {r.data(), g.data(), b.data(), z.data(), id.data(), std::ptrdiff_t(size)};
-    }
-};
 
 void BM_Span(benchmark::State& state, simd::Target target, KernelShading shading) {
     const int length = int(state.range(0));

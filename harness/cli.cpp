@@ -43,6 +43,7 @@ void AddOverrideOptions(CLI::App* cmd, SceneOverrides& o) {
 struct RenderOptions {
     std::string scene, output, backend = "reference", arch = "best";
     bool srgb = false;
+    int threads = 1;
     SceneOverrides overrides;
 };
 
@@ -184,7 +185,11 @@ int RunRender(const RenderOptions& opt) {
     } else if (opt.backend == "simd") {
         const simd::Target target = ParseTargetOption(opt.arch);
         what += std::string(" ") + simd::Info(target).name;
-        image = simd::Render(scene, target);
+        if (opt.threads < 1 || opt.threads > 256) throw InputError("--threads: must be in 1..256");
+        simd::Renderer renderer(scene, target);
+        renderer.SetThreads(opt.threads);
+        renderer.RenderFrame();
+        image = renderer.ToImage();
     } else {
         throw InputError("--backend: '" + opt.backend + "' is not one of reference | simd");
     }
@@ -209,6 +214,7 @@ int RunCommandLine(int argc, char** argv) {
     renderCmd->add_option("--backend", render.backend, "reference | simd");
     renderCmd->add_option("--arch", render.arch, "simd target: best | scalar | sse2 | sse4.2 | avx2 | avx512");
     renderCmd->add_flag("--srgb", render.srgb, "encode PNG output as sRGB instead of linear");
+    renderCmd->add_option("--threads", render.threads, "simd: threads drawing tiles (default 1; same image for any)");
     AddOverrideOptions(renderCmd, render.overrides);
 
     PovOptions pov;

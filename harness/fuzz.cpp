@@ -2,6 +2,8 @@
 // Differential fuzzing of the SIMD renderer against the reference, with reduction.
 #include "harness/fuzz.h"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -521,6 +523,7 @@ FuzzReport RunFuzz(const FuzzOptions& options) {
     const auto start = std::chrono::steady_clock::now();
     auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
     double lastProgress = 0;
+    const bool tty = isatty(2) != 0;  // a terminal gets one updating line, a log file one per second
     std::uint64_t index = std::uint64_t(options.shard);
     for (;; index += std::uint64_t(options.shards)) {
         if (options.cases && report.stats.cases >= *options.cases) break;
@@ -559,13 +562,14 @@ FuzzReport RunFuzz(const FuzzOptions& options) {
         }
         if (options.progress && elapsed() - lastProgress >= 1.0) {
             lastProgress = elapsed();
-            std::fprintf(stderr, "\rfuzz: %zu cases (%.0f/s), %zu failing, max err/bound:", report.stats.cases,
+            std::fprintf(stderr, "%sfuzz: %zu cases (%.0f/s), %zu failing, max err/bound:", tty ? "\r" : "", report.stats.cases,
                          double(report.stats.cases) / lastProgress, report.stats.failures);
             for (const auto& [t, w] : report.stats.maxErrorOverBound) std::fprintf(stderr, " %s %.3f", t.c_str(), w);
+            if (!tty) std::fprintf(stderr, "\n");
             std::fflush(stderr);
         }
     }
-    if (options.progress) std::fprintf(stderr, "\n");
+    if (options.progress && tty) std::fprintf(stderr, "\n");
     report.seconds = elapsed();
     return report;
 }

@@ -29,7 +29,7 @@ add_library(slr_simd STATIC
   $<TARGET_OBJECTS:slr_simd_arch>
 )
 add_library(slr::simd ALIAS slr_simd)
-target_link_libraries(slr_simd PUBLIC slr_reference xsimd)
+target_link_libraries(slr_simd PUBLIC slr_reference xsimd Threads::Threads)
 
 # The arch objects, for the build check in tests/.
 set(SLR_SIMD_ARCH_OBJECTS "$<TARGET_OBJECTS:slr_simd_arch>" PARENT_SCOPE)

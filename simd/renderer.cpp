@@ -3,6 +3,9 @@
 #include "simd/renderer.h"
 
 #include <algorithm>
+#include <atomic>
+#include <functional>
+#include <thread>
 #include <climits>
 #include <cmath>
 #include <cstdint>
@@ -129,12 +132,7 @@ Renderer::Renderer(const Scene& scene, Target target, FrameFormat format)
         rgba_.Resize(pixels);
     }
     const std::size_t tile = std::size_t(kTileStride) * kTileSize + kRowPadding;
-    tileR_.resize(tile);
-    tileG_.resize(tile);
-    tileB_.resize(tile);
-    tileZ_.resize(tile);
-    tileId_.resize(tile);
-    spans_.resize(kTileSize);
+    SetThreads(1);
     tilesX_ = (scene.width + kTileSize - 1) / kTileSize;
     tilesY_ = (scene.height + kTileSize - 1) / kTileSize;
 }
@@ -165,8 +163,19 @@ void Renderer::RenderFrame(RenderStats* stats) {
     stats_.screenTriangles = geometry_.size();
     SetUpTriangles();
     Bin();
-    for (int ty = 0; ty < tilesY_; ++ty)
-        for (int tx = 0; tx < tilesX_; ++tx) DrawTile(tx, ty);
+    // Tiles are independent (each holds its own triangles, in submission order), so any number
+    // of threads gives the same frame, bit for bit; they take tiles from a shared counter.
+    for (TileScratch& s : scratch_) s.numSpans = s.samplesCovered = 0;
+    std::atomic<int> next{0};
+    const int tiles = tilesX_ * tilesY_;
+    auto work = [&](TileScratch& s) {
+        for (int t; (t = next.fetch_add(1, std::memory_order_relaxed)) < tiles;) DrawTile(t % tilesX_, t / tilesX_, s);
+    };
+    std::vector<std::thread> pool;
+    for (int i = 1; i < threads_; ++i) pool.emplace_back(work, std::ref(scratch_[std::size_t(i)]));
+    work(scratch_[0]);
+    for (auto& t : pool) t.join();
+    for (const TileScratch& s : scratch_) stats_.spans += s.numSpans, stats_.samplesCovered += s.samplesCovered;
     if (stats) *stats = stats_;
 }
 
@@ -234,16 +243,30 @@ void Renderer::Bin() {
     stats_.tileTriangles = binTriangles_.size();
 }
 
-void Renderer::DrawTile(int tileX, int tileY) {
+void Renderer::SetThreads(int threads) {
+    threads_ = std::max(1, threads);
+    scratch_.resize(std::size_t(threads_));
+    const std::size_t tile = std::size_t(kTileStride) * kTileSize + kRowPadding;
+    for (TileScratch& s : scratch_) {
+        s.r.resize(tile);
+        s.g.resize(tile);
+        s.b.resize(tile);
+        s.z.resize(tile);
+        s.id.resize(tile);
+        s.spans.resize(kTileSize);
+    }
+}
+
+void Renderer::DrawTile(int tileX, int tileY, TileScratch& s) {
     const int x0 = tileX * kTileSize, y0 = tileY * kTileSize;
     const int x1 = std::min(x0 + kTileSize, scene_.width), y1 = std::min(y0 + kTileSize, scene_.height);
     const std::size_t bin = std::size_t(tileY) * std::size_t(tilesX_) + std::size_t(tileX);
     const int rows = y1 - y0, cols = x1 - x0;
     for (int j = 0; j < rows; ++j) {
-        std::fill_n(tileZ_.begin() + j * kTileStride, cols, 1.0f);
-        std::fill_n(tileId_.begin() + j * kTileStride, cols, kNoTriangle);
+        std::fill_n(s.z.begin() + j * kTileStride, cols, 1.0f);
+        std::fill_n(s.id.begin() + j * kTileStride, cols, kNoTriangle);
     }
-    const FrameView frame{tileR_.data(), tileG_.data(), tileB_.data(), tileZ_.data(), tileId_.data(), kTileStride};
+    const FrameView frame{s.r.data(), s.g.data(), s.b.data(), s.z.data(), s.id.data(), kTileStride};
     for (std::uint32_t i = binStart_[bin]; i < binStart_[bin + 1]; ++i) {
         const std::uint32_t t = binTriangles_[i];
         const ScreenTriangle tri = geometry_.Get(t);
@@ -262,21 +285,21 @@ void Renderer::DrawTile(int tileX, int tileY) {
         int numSpans = 0;
         while (walker.Next(span)) {
             const double sx = span.x0 + 0.5, sy = span.y + 0.5;
-            spans_[std::size_t(numSpans++)] = {span.y - y0,        span.x0 - x0,       span.x1 - x0,
+            s.spans[std::size_t(numSpans++)] = {span.y - y0,        span.x0 - x0,       span.x1 - x0,
                                                float(b1At(sx, sy)), float(b2At(sx, sy)), db1, db2};
-            stats_.samplesCovered += std::size_t(span.x1 - span.x0);
+            s.samplesCovered += std::size_t(span.x1 - span.x0);
         }
         if (numSpans == 0) continue;
-        kernel_(params_, constants_[t], spans_.data(), numSpans, frame);
-        stats_.spans += std::size_t(numSpans);
+        kernel_(params_, constants_[t], s.spans.data(), numSpans, frame);
+        s.numSpans += std::size_t(numSpans);
     }
-    Resolve(x0, y0, cols, rows);
+    Resolve(x0, y0, cols, rows, s);
 }
 
 // The tile into the frame, background where nothing was drawn. Non-temporal stores (SSE2, the
 // baseline) write the frame without reading its cache lines first: the frame is far larger
 // than the caches, and this halves its memory traffic.
-void Renderer::Resolve(int x0, int y0, int cols, int rows) {
+void Renderer::Resolve(int x0, int y0, int cols, int rows, const TileScratch& s) {
     const float bgf[3] = {float(scene_.background.x), float(scene_.background.y), float(scene_.background.z)};
     auto to8 = [](float v) { return std::uint32_t(std::clamp(v, 0.0f, 1.0f) * 255.0f + 0.5f); };
     const std::uint32_t bg8 = to8(bgf[0]) | to8(bgf[1]) << 8 | to8(bgf[2]) << 16 | 0xFF000000u;
@@ -287,25 +310,25 @@ void Renderer::Resolve(int x0, int y0, int cols, int rows) {
         int i = 0;
         if (format_ == FrameFormat::kFloat) {
             for (; i + 4 <= cols; i += 4) {
-                const __m128i id = _mm_loadu_si128(reinterpret_cast<const __m128i*>(&tileId_[in + std::size_t(i)]));
+                const __m128i id = _mm_loadu_si128(reinterpret_cast<const __m128i*>(&s.id[in + std::size_t(i)]));
                 const __m128 uncovered = _mm_castsi128_ps(_mm_cmpeq_epi32(id, none));
-                auto blend = [&](const std::vector<float>& tile, float bg) {
+                auto blend = [&](const std::vector<float>& tile, float bg) {  // NOLINT
                     const __m128 v = _mm_loadu_ps(&tile[in + std::size_t(i)]);
                     return _mm_or_ps(_mm_and_ps(uncovered, _mm_set1_ps(bg)), _mm_andnot_ps(uncovered, v));
                 };
-                _mm_stream_ps(&r_[out + std::size_t(i)], blend(tileR_, bgf[0]));
-                _mm_stream_ps(&g_[out + std::size_t(i)], blend(tileG_, bgf[1]));
-                _mm_stream_ps(&b_[out + std::size_t(i)], blend(tileB_, bgf[2]));
-                _mm_stream_ps(&z_[out + std::size_t(i)], _mm_loadu_ps(&tileZ_[in + std::size_t(i)]));
+                _mm_stream_ps(&r_[out + std::size_t(i)], blend(s.r, bgf[0]));
+                _mm_stream_ps(&g_[out + std::size_t(i)], blend(s.g, bgf[1]));
+                _mm_stream_ps(&b_[out + std::size_t(i)], blend(s.b, bgf[2]));
+                _mm_stream_ps(&z_[out + std::size_t(i)], _mm_loadu_ps(&s.z[in + std::size_t(i)]));
                 _mm_stream_si128(reinterpret_cast<__m128i*>(&id_[out + std::size_t(i)]), id);
             }
             for (; i < cols; ++i) {  // the image's right edge, when its width is not a multiple of 4
-                const bool covered = tileId_[in + std::size_t(i)] != kNoTriangle;
-                r_[out + std::size_t(i)] = covered ? tileR_[in + std::size_t(i)] : bgf[0];
-                g_[out + std::size_t(i)] = covered ? tileG_[in + std::size_t(i)] : bgf[1];
-                b_[out + std::size_t(i)] = covered ? tileB_[in + std::size_t(i)] : bgf[2];
-                z_[out + std::size_t(i)] = tileZ_[in + std::size_t(i)];
-                id_[out + std::size_t(i)] = tileId_[in + std::size_t(i)];
+                const bool covered = s.id[in + std::size_t(i)] != kNoTriangle;
+                r_[out + std::size_t(i)] = covered ? s.r[in + std::size_t(i)] : bgf[0];
+                g_[out + std::size_t(i)] = covered ? s.g[in + std::size_t(i)] : bgf[1];
+                b_[out + std::size_t(i)] = covered ? s.b[in + std::size_t(i)] : bgf[2];
+                z_[out + std::size_t(i)] = s.z[in + std::size_t(i)];
+                id_[out + std::size_t(i)] = s.id[in + std::size_t(i)];
             }
         } else {
             const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f), scale = _mm_set1_ps(255.0f);
@@ -314,22 +337,22 @@ void Renderer::Resolve(int x0, int y0, int cols, int rows) {
                 return _mm_cvttps_epi32(_mm_add_ps(_mm_mul_ps(v, scale), _mm_set1_ps(0.5f)));
             };
             for (; i + 4 <= cols; i += 4) {
-                const __m128i id = _mm_loadu_si128(reinterpret_cast<const __m128i*>(&tileId_[in + std::size_t(i)]));
+                const __m128i id = _mm_loadu_si128(reinterpret_cast<const __m128i*>(&s.id[in + std::size_t(i)]));
                 const __m128i uncovered = _mm_cmpeq_epi32(id, none);
                 const __m128i rgba = _mm_or_si128(
-                    _mm_or_si128(channel(tileR_), _mm_slli_epi32(channel(tileG_), 8)),
-                    _mm_or_si128(_mm_slli_epi32(channel(tileB_), 16), _mm_set1_epi32(int(0xFF000000u))));
+                    _mm_or_si128(channel(s.r), _mm_slli_epi32(channel(s.g), 8)),
+                    _mm_or_si128(_mm_slli_epi32(channel(s.b), 16), _mm_set1_epi32(int(0xFF000000u))));
                 const __m128i pixel = _mm_or_si128(_mm_and_si128(uncovered, _mm_set1_epi32(int(bg8))),
                                                    _mm_andnot_si128(uncovered, rgba));
                 _mm_stream_si128(reinterpret_cast<__m128i*>(&rgba_[out + std::size_t(i)]), pixel);
-                _mm_stream_ps(&z_[out + std::size_t(i)], _mm_loadu_ps(&tileZ_[in + std::size_t(i)]));
+                _mm_stream_ps(&z_[out + std::size_t(i)], _mm_loadu_ps(&s.z[in + std::size_t(i)]));
             }
             for (; i < cols; ++i) {
-                const bool covered = tileId_[in + std::size_t(i)] != kNoTriangle;
-                rgba_[out + std::size_t(i)] = covered ? (to8(tileR_[in + std::size_t(i)]) | to8(tileG_[in + std::size_t(i)]) << 8 |
-                                                         to8(tileB_[in + std::size_t(i)]) << 16 | 0xFF000000u)
+                const bool covered = s.id[in + std::size_t(i)] != kNoTriangle;
+                rgba_[out + std::size_t(i)] = covered ? (to8(s.r[in + std::size_t(i)]) | to8(s.g[in + std::size_t(i)]) << 8 |
+                                                         to8(s.b[in + std::size_t(i)]) << 16 | 0xFF000000u)
                                                       : bg8;
-                z_[out + std::size_t(i)] = tileZ_[in + std::size_t(i)];
+                z_[out + std::size_t(i)] = s.z[in + std::size_t(i)];
             }
         }
     }

@@ -71,6 +71,9 @@ public:
     Renderer(const Scene& scene, Target target, FrameFormat format, const Faults& faults);
 
     void RenderFrame(RenderStats* stats = nullptr);
+    // Tiles drawn by this many threads (the front end stays on the calling thread); the frame
+    // is identical for any count.
+    void SetThreads(int threads);
     // The frame as an Image; view depth derived from the window depth (error_budget.h).
     Image ToImage() const;
     // Gouraud vertex colours (float arithmetic), per world vertex; front and back lit.
@@ -82,8 +85,16 @@ public:
 private:
     void SetUpTriangles();
     void Bin();
-    void DrawTile(int tileX, int tileY);
-    void Resolve(int x0, int y0, int cols, int rows);
+    // One thread's working planes for a tile, with row padding for the kernel's full batches.
+    static constexpr std::ptrdiff_t kTileStride = kTileSize + 2 * kRowPadding;
+    struct TileScratch {
+        std::vector<float> r, g, b, z;
+        std::vector<std::uint32_t> id;
+        std::vector<SpanInput> spans;  // one triangle's spans in the current tile
+        std::size_t numSpans = 0, samplesCovered = 0;
+    };
+    void DrawTile(int tileX, int tileY, TileScratch& scratch);
+    void Resolve(int x0, int y0, int cols, int rows, const TileScratch& scratch);
 
     const Scene& scene_;
     Target target_;
@@ -108,11 +119,8 @@ private:
     std::size_t frameStride_ = 0;
     AlignedPlane<float> r_, g_, b_, z_;
     AlignedPlane<std::uint32_t> id_, rgba_;
-    // One tile's working planes, with row padding for the kernel's full batches.
-    static constexpr std::ptrdiff_t kTileStride = kTileSize + 2 * kRowPadding;
-    std::vector<float> tileR_, tileG_, tileB_, tileZ_;
-    std::vector<std::uint32_t> tileId_;
-    std::vector<SpanInput> spans_;  // one triangle's spans in the current tile
+    std::vector<TileScratch> scratch_;  // one per thread
+    int threads_ = 1;
     int tilesX_ = 0, tilesY_ = 0;
 };
 

@@ -125,6 +125,24 @@ TEST_P(RandomTriangles, AgreeWithinTheErrorBudget) {
 }
 SLR_INSTANTIATE_FOR_ALL_TARGETS(RandomTriangles);
 
+TEST(Threads, AnyThreadCountGivesTheSameFrame) {
+    Scene scene = LoadSceneFile(std::string(SLR_SOURCE_DIR) + "/scenes/ground_lights.json");
+    scene.width = 500;  // several tile columns and rows, a partial tile at the edges
+    scene.height = 300;
+    simd::Renderer one(scene, simd::BestTarget());
+    one.RenderFrame();
+    const Image a = one.ToImage();
+    for (int threads : {2, 3, 7}) {
+        simd::Renderer many(scene, simd::BestTarget());
+        many.SetThreads(threads);
+        many.RenderFrame();
+        const Image b = many.ToImage();
+        EXPECT_EQ(a.rgb, b.rgb) << threads << " threads";
+        EXPECT_EQ(a.triangle, b.triangle) << threads << " threads";
+        EXPECT_EQ(a.depth, b.depth) << threads << " threads";
+    }
+}
+
 // The check has teeth: a small perturbation beyond the bound, a sample written outside its
 // triangle, and a missing sample are each reported.
 TEST(Agreement, DetectsPerturbations) {
