@@ -42,13 +42,7 @@ EdgeRanges PovEdgeRanges(const Scene& scene, const std::vector<ScreenTriangle>& 
     const WorldGeometry world = BuildWorldGeometry(scene);
     const CameraTransform camera = MakeCameraTransform(scene.camera, scene.width, scene.height);
     const auto lights = ExpandLights(scene.lights);
-    ref::ShadingContext ctx;
-    ctx.shading = scene.render.shading;
-    ctx.interpolation = scene.render.interpolation;
-    ctx.twoSided = scene.render.twoSided;
-    ctx.lighting = {scene.ambient, &lights, scene.render.specular};
-    ctx.materials = &scene.materials;
-    ctx.camera = &camera;
+    const ref::ShadingContext ctx = ref::MakeShadingContext(scene, camera, lights);
     // (Gouraud: the screen triangles carry the reference's vertex colours.)
     EdgeRanges e;
     e.width = scene.width;
@@ -98,13 +92,7 @@ void AddDepthTies(const Scene& scene, const std::vector<ScreenTriangle>& triangl
     const WorldGeometry world = BuildWorldGeometry(scene);
     const CameraTransform camera = MakeCameraTransform(scene.camera, scene.width, scene.height);
     const auto lights = ExpandLights(scene.lights);
-    ref::ShadingContext ctx;
-    ctx.shading = scene.render.shading;
-    ctx.interpolation = scene.render.interpolation;
-    ctx.twoSided = scene.render.twoSided;
-    ctx.lighting = {scene.ambient, &lights, scene.render.specular};
-    ctx.materials = &scene.materials;
-    ctx.camera = &camera;
+    const ref::ShadingContext ctx = ref::MakeShadingContext(scene, camera, lights);
     for (const auto& [i, j] : pixels) {
         if (!edges.IsEdge(i, j)) continue;
         const std::uint32_t own = reference.triangle[reference.Index(i, j)];

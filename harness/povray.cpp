@@ -147,11 +147,7 @@ std::string ExportPov(const Scene& scene, int channel) {
     std::vector<Vec3> front, back;
     if (gouraud) {
         const auto lights = ExpandLights(scene.lights);
-        ref::ShadingContext ctx;
-        ctx.lighting = {scene.ambient, &lights, scene.render.specular};
-        ctx.materials = &scene.materials;
-        ctx.camera = &cam;
-        ref::LightVertices(world, ctx, &front, &back);
+        ref::LightVertices(world, ref::MakeShadingContext(scene, cam, lights), &front, &back);
     }
 
     // One mesh2 per object, world space.

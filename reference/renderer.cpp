@@ -6,6 +6,18 @@
 
 namespace slr::ref {
 
+ShadingContext MakeShadingContext(const Scene& scene, const CameraTransform& camera,
+                                  const std::vector<LightSample>& lights) {
+    ShadingContext ctx;
+    ctx.shading = scene.render.shading;
+    ctx.interpolation = scene.render.interpolation;
+    ctx.twoSided = scene.render.twoSided;
+    ctx.lighting = {scene.ambient, &lights, scene.render.specular};
+    ctx.materials = &scene.materials;
+    ctx.camera = &camera;
+    return ctx;
+}
+
 SampleVaryings RecoverVaryings(const std::array<double, kNumInterpolants>& values,
                                Interpolation interpolation) {
     const double q = values[kInterpQ];
@@ -88,13 +100,7 @@ Image Render(const Scene& scene, RenderOutputs* outputs, const LightVisibility* 
     const CameraTransform camera = MakeCameraTransform(scene.camera, scene.width, scene.height);
     const std::vector<LightSample> lights = ExpandLights(scene.lights);
 
-    ShadingContext ctx;
-    ctx.shading = scene.render.shading;
-    ctx.interpolation = scene.render.interpolation;
-    ctx.twoSided = scene.render.twoSided;
-    ctx.lighting = {scene.ambient, &lights, scene.render.specular};
-    ctx.materials = &scene.materials;
-    ctx.camera = &camera;
+    ShadingContext ctx = MakeShadingContext(scene, camera, lights);
     ctx.visibility = visibility;
 
     std::vector<Vec3> front, back;

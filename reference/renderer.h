@@ -32,6 +32,11 @@ struct ShadingContext {
     const LightVisibility* visibility = nullptr;  // null: every light fully visible
 };
 
+// The shading context of a scene for this camera and light samples (which it points to: they
+// must outlive it).
+ShadingContext MakeShadingContext(const Scene& scene, const CameraTransform& camera,
+                                  const std::vector<LightSample>& lights);
+
 // The varyings of a sample recovered from interpolant values (divided by q in perspective mode).
 struct SampleVaryings {
     Vec3 position, normal, colour;
