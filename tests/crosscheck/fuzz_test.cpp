@@ -91,6 +91,23 @@ TEST(FuzzGeneration, ShardsPartitionTheCases) {
     EXPECT_EQ(whole, sharded);
 }
 
+// Cases the fuzzer found, kept as regression tests (tests/data/fuzz_regressions/*.json):
+//  accumulation_rounding (seed 1, case 241): the budget missed that each light's fma rounds the running sum
+//  (here dominated by the ambient term), not just the light's own term (error_budget.h step 8).
+TEST(FuzzRegressions, FoundCasesPassEveryOracle) {
+    std::vector<simd::Target> targets;
+    for (const auto& t : simd::Targets())
+        if (t.available) targets.push_back(t.target);
+    int n = 0;
+    for (const auto& e : std::filesystem::directory_iterator(std::string(SLR_SOURCE_DIR) + "/tests/data/fuzz_regressions")) {
+        const Scene scene = LoadSceneFile(e.path().string());
+        const FuzzFailure f = CheckCase(scene, targets, {}, Metamorphic::kAll);
+        EXPECT_FALSE(f.Failed()) << e.path().filename() << ": " << f.Signature() << " " << f.detail;
+        ++n;
+    }
+    EXPECT_GE(n, 1);
+}
+
 TEST(FuzzSmoke, FixedSeedsPassOnEveryTarget) {
     for (std::uint64_t seed : {1u, 2u}) {
         FuzzOptions o;
