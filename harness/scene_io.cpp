@@ -477,6 +477,28 @@ json ParseJsonStrict(const std::string& text, const std::string& name) {
 
 }  // namespace
 
+// Combinations of shadows and the rest of the scene that cannot work, with the reason.
+void CheckShadows(const Scene& scene, const std::string& where) {
+    const ShadowSettings& sh = scene.render.shadows;
+    if (sh.method == ShadowMethod::kNone) return;
+    if (scene.render.shading == Shading::kGouraud)
+        Fail(where, std::string("'") + Name(sh.method) +
+                        "' needs flat or phong shading (Gouraud interpolates whole vertex intensities, so a light's "
+                        "visibility has no term to scale)");
+    if (sh.method == ShadowMethod::kProjected &&
+        std::none_of(scene.objects.begin(), scene.objects.end(), [](const Object& o) { return o.receiver; }))
+        Fail(where, "'projected' needs at least one quad with \"receiver\": true");
+    if (sh.method == ShadowMethod::kMap) {
+        // Memory: one map face per directional sample, six (a cube) per point sample.
+        std::uint64_t faces = 0;
+        for (const Light& l : scene.lights)
+            faces += l.type == LightType::kDirectional ? 1 : 6 * std::uint64_t(l.samplesU) * std::uint64_t(l.samplesV);
+        const std::uint64_t texels = faces * std::uint64_t(sh.mapSize) * std::uint64_t(sh.mapSize);
+        if (texels > (std::uint64_t{1} << 28))
+            Fail("render.shadows.map_size", std::to_string(faces) + " map faces of " + std::to_string(sh.mapSize) + "^2 texels exceed the limit of 2^28 texels (1 GiB); lower map_size or the light samples");
+    }
+}
+
 Scene ParseScene(const json& doc, const std::string& baseDir) {
     if (!doc.is_object()) Fail("(top level)", std::string("expected an object, found ") + doc.type_name());
     CheckKeys(doc, "", {"version", "image", "background", "camera", "ambient", "lights", "materials",
@@ -509,9 +531,7 @@ Scene ParseScene(const json& doc, const std::string& baseDir) {
             Fail(At("objects", i), "the scene exceeds the limit of " + std::to_string(kMaxSceneTriangles) + " triangles");
     }
     if (const json* r = Find(doc, "render")) ParseRender(*r, scene.render);
-    if (scene.render.shadows.method == ShadowMethod::kProjected &&
-        std::none_of(scene.objects.begin(), scene.objects.end(), [](const Object& o) { return o.receiver; }))
-        Fail("render.shadows.method", "'projected' needs at least one quad with \"receiver\": true");
+    CheckShadows(scene, "render.shadows.method");
     return scene;
 }
 
@@ -628,17 +648,13 @@ void ApplyOverrides(Scene& scene, const SceneOverrides& o) {
     if (o.interpolation)
         scene.render.interpolation = Choice(json(*o.interpolation), "--interpolation", kInterpolations);
     if (o.cull) scene.render.cull = Choice(json(*o.cull), "--cull", kCulls);
-    if (o.shadows) {
-        scene.render.shadows.method = Choice(json(*o.shadows), "--shadows", kShadowMethods);
-        if (scene.render.shadows.method == ShadowMethod::kProjected &&
-            std::none_of(scene.objects.begin(), scene.objects.end(), [](const Object& ob) { return ob.receiver; }))
-            Fail("--shadows", "'projected' needs at least one quad with \"receiver\": true");
-    }
+    if (o.shadows) scene.render.shadows.method = Choice(json(*o.shadows), "--shadows", kShadowMethods);
     if (o.twoSided) scene.render.twoSided = *o.twoSided;
     if (o.width) scene.width = Integer(json(*o.width), "--width", 1, kMaxImageSide);
     if (o.height) scene.height = Integer(json(*o.height), "--height", 1, kMaxImageSide);
     if (std::int64_t(scene.width) * scene.height > kMaxImagePixels)
         Fail("--width/--height", "width*height exceeds the limit of " + std::to_string(kMaxImagePixels) + " pixels");
+    CheckShadows(scene, o.shadows ? "--shadows" : "render.shadows.method");
 }
 
 const char* Name(Shading v) { return NameOf(v, kShadings); }

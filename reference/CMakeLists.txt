@@ -7,6 +7,7 @@ add_library(slr_reference STATIC
   raster.cpp
   renderer.cpp
   scanline.cpp
+  shadows.cpp
   vertex_stage.cpp
 )
 add_library(slr::reference ALIAS slr_reference)

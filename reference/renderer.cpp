@@ -3,6 +3,7 @@
 #include "reference/renderer.h"
 
 #include "reference/scanline.h"
+#include "reference/shadows.h"
 
 namespace slr::ref {
 
@@ -44,7 +45,7 @@ Vec3 ShadeSample(const SampleVaryings& s, const SpanSetup& span, const ShadingCo
     const Material& material = (*ctx.materials)[span.material];
     if (!ctx.visibility) return Illuminate(ctx.lighting, material, s.position, normal, view);
     std::vector<double> vis(ctx.lighting.lights->size());
-    ctx.visibility->Evaluate(s.position, normal, i, j, vis.data());
+    ctx.visibility->Evaluate({s.position, normal, span.source, span.receiver, i, j}, vis.data());
     return Illuminate(ctx.lighting, material, s.position, normal, view, vis.data());
 }
 
@@ -74,6 +75,8 @@ Vec3 ShadeTriangleAt(const ScreenTriangle& tri, const WorldGeometry::Triangle& s
     SpanSetup span;
     span.faceNormal = source.faceNormal;
     span.material = source.material;
+    span.source = tri.source;
+    span.receiver = source.receiver;
     return ShadeSample(RecoverVaryings(values, ctx.interpolation), span, ctx, i, j);
 }
 
@@ -101,7 +104,8 @@ Image Render(const Scene& scene, RenderOutputs* outputs, const LightVisibility* 
     const std::vector<LightSample> lights = ExpandLights(scene.lights);
 
     ShadingContext ctx = MakeShadingContext(scene, camera, lights);
-    ctx.visibility = visibility;
+    out.shadows = ShadowModel::Create(scene, world, lights);
+    ctx.visibility = visibility ? visibility : out.shadows.get();
 
     std::vector<Vec3> front, back;
     VertexColours colours;
@@ -129,6 +133,8 @@ Image Render(const Scene& scene, RenderOutputs* outputs, const LightVisibility* 
         span.triangle = static_cast<std::uint32_t>(t);
         span.faceNormal = source.faceNormal;
         span.material = source.material;
+        span.source = tri.source;
+        span.receiver = source.receiver;
         while (walker.Next(span)) {
             ++st.spans;
             st.samplesCovered += std::size_t(span.x1 - span.x0);

@@ -3,6 +3,8 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "reference/camera.h"
@@ -13,13 +15,23 @@
 
 namespace slr::ref {
 
+// A surface point asking which light samples reach it.
+struct ShadowQuery {
+    Vec3 position{0};              // world
+    Vec3 normal{0, 0, 1};          // the shading normal (after any two-sided flip)
+    std::uint32_t sourceTriangle;  // WorldGeometry triangle it lies on
+    bool receiver = false;         // on a receiver quad (projected shadows)
+    int i = 0, j = 0;              // pixel
+};
+
 // Per light sample visibility at a shaded point, in [0, 1]; the shadow techniques implement it.
 class LightVisibility {
 public:
     virtual ~LightVisibility() = default;
-    // Fills vis[0 .. numLights) for the surface point p (world) seen at pixel (i, j).
-    virtual void Evaluate(const Vec3& p, const Vec3& normal, int i, int j, double* vis) const = 0;
+    // Fills vis[0 .. numLights) for the query.
+    virtual void Evaluate(const ShadowQuery& query, double* vis) const = 0;
 };
+class ShadowModel;
 
 // Everything ShadeSpan needs besides the span itself.
 struct ShadingContext {
@@ -81,9 +93,10 @@ struct RenderOutputs {
     std::vector<ScreenTriangle> triangles;  // the vertex stage's output; Image::triangle indexes it
     std::vector<SampleVaryings> samples;    // per pixel, where covered (only if wantSamples)
     bool wantSamples = false;
+    std::shared_ptr<const ShadowModel> shadows;  // the scene's shadow model, if it has shadows
 };
 
-// Renders a validated scene.
+// Renders a validated scene, with its shadows (render.shadows) unless `visibility` overrides them.
 Image Render(const Scene& scene, RenderOutputs* outputs = nullptr,
              const LightVisibility* visibility = nullptr);
 

@@ -30,6 +30,8 @@ struct SpanSetup {
     std::uint32_t triangle = kNoTriangle;  // the id written where the depth test passes
     Vec3 faceNormal{0, 0, 1};              // world space, for flat shading
     int material = 0;
+    std::uint32_t source = 0;              // WorldGeometry triangle
+    bool receiver = false;                 // on a receiver quad
 };
 
 }  // namespace slr

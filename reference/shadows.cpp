@@ -1,0 +1,267 @@
+// SPDX-License-Identifier: MIT
+// Exact segment tests, shadow maps, and the shadow model of a scene.
+#include "reference/shadows.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "reference/raster.h"
+#include "reference/scanline.h"
+#include "reference/vertex_stage.h"
+
+namespace slr::ref {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Distance-like closeness of point q (in the triangle's plane) to the boundary of triangle abc.
+double BoundaryDistance(const Vec3& q, const Vec3& a, const Vec3& b, const Vec3& c) {
+    auto edge = [&](const Vec3& p0, const Vec3& p1) {
+        const Vec3 e = p1 - p0;
+        const double len2 = glm::dot(e, e);
+        const double t = std::clamp(glm::dot(q - p0, e) / len2, 0.0, 1.0);
+        return glm::length(q - (p0 + t * e));
+    };
+    return std::min({edge(a, b), edge(b, c), edge(c, a)});
+}
+
+}  // namespace
+
+TriangleBvh::TriangleBvh(const WorldGeometry& world, std::vector<std::uint32_t> triangles)
+    : world_(world), tris_(std::move(triangles)) {
+    nodes_.reserve(2 * tris_.size() + 1);
+    if (!tris_.empty()) Build(0, std::uint32_t(tris_.size()), 0);
+}
+
+std::uint32_t TriangleBvh::Build(std::uint32_t first, std::uint32_t count, int depth) {
+    const auto index = std::uint32_t(nodes_.size());
+    nodes_.emplace_back();
+    Vec3 lo(kInf), hi(-kInf);
+    for (std::uint32_t k = first; k < first + count; ++k)
+        for (auto v : world_.triangles[tris_[k]].v) lo = glm::min(lo, world_.positions[v]), hi = glm::max(hi, world_.positions[v]);
+    nodes_[index].lo = lo;
+    nodes_[index].hi = hi;
+    if (count <= 4 || depth > 40) {
+        nodes_[index].first = first;
+        nodes_[index].count = count;
+        return index;
+    }
+    // Median split along the longest axis of the centroids.
+    const Vec3 extent = hi - lo;
+    const int axis = extent.x > extent.y ? (extent.x > extent.z ? 0 : 2) : (extent.y > extent.z ? 1 : 2);
+    auto centroid = [&](std::uint32_t t) {
+        const auto& tr = world_.triangles[t];
+        return world_.positions[tr.v[0]][axis] + world_.positions[tr.v[1]][axis] + world_.positions[tr.v[2]][axis];
+    };
+    const std::uint32_t mid = first + count / 2;
+    std::nth_element(tris_.begin() + first, tris_.begin() + mid, tris_.begin() + first + count,
+                     [&](std::uint32_t a, std::uint32_t b) { return centroid(a) < centroid(b); });
+    const std::uint32_t left = Build(first, mid - first, depth + 1);
+    const std::uint32_t right = Build(mid, first + count - mid, depth + 1);
+    nodes_[index].left = left;
+    nodes_[index].right = right;
+    return index;
+}
+
+bool TriangleBvh::Occluded(const Vec3& origin, const Vec3& dir, double tMin, double tMax, double tolerance,
+                           bool* ambiguous) const {
+    bool hit = false, robustHit = false, nearMiss = false;
+    std::vector<std::uint32_t> stack;
+    if (!nodes_.empty()) stack.push_back(0);
+    // Without an ambiguity question the first hit ends the search; with one, a robust hit does.
+    while (!stack.empty() && !(hit && (!ambiguous || robustHit))) {
+        const Node& node = nodes_[stack.back()];
+        stack.pop_back();
+        double t0 = tMin, t1 = tMax;
+        bool inside = true;
+        for (int k = 0; k < 3 && inside; ++k) {  // slab test, widened by the tolerance
+            const double lo = node.lo[k] - tolerance, hi = node.hi[k] + tolerance;
+            if (dir[k] == 0) {
+                inside = origin[k] >= lo && origin[k] <= hi;
+            } else {
+                double ta = (lo - origin[k]) / dir[k], tb = (hi - origin[k]) / dir[k];
+                if (ta > tb) std::swap(ta, tb);
+                t0 = std::max(t0, ta);
+                t1 = std::min(t1, tb);
+                inside = t0 <= t1;
+            }
+        }
+        if (!inside) continue;
+        if (node.count == 0) {
+            stack.push_back(node.left);
+            stack.push_back(node.right);
+            continue;
+        }
+        for (std::uint32_t k = node.first; k < node.first + node.count; ++k) {
+            const auto& tr = world_.triangles[tris_[k]];
+            const Vec3& a = world_.positions[tr.v[0]];
+            const Vec3& b = world_.positions[tr.v[1]];
+            const Vec3& c = world_.positions[tr.v[2]];
+            // Moller-Trumbore, inclusive edges.
+            const Vec3 e1 = b - a, e2 = c - a, p = glm::cross(dir, e2);
+            const double det = glm::dot(e1, p);
+            if (det == 0) continue;
+            const Vec3 s = origin - a;
+            const double u = glm::dot(s, p) / det;
+            const Vec3 q = glm::cross(s, e1);
+            const double v = glm::dot(dir, q) / det;
+            const double t = glm::dot(e2, q) / det;
+            if (!(t > tMin && t < tMax)) continue;
+            const bool inTriangle = u >= 0 && v >= 0 && u + v <= 1;
+            hit |= inTriangle;
+            if (ambiguous) {
+                const double d = BoundaryDistance(origin + t * dir, a, b, c);
+                if (inTriangle && d > tolerance) robustHit = true;
+                if (!inTriangle && d <= tolerance) nearMiss = true;
+            }
+        }
+    }
+    if (ambiguous) *ambiguous = hit ? !robustHit : nearMiss;
+    return hit;
+}
+
+int CubeFace(const Vec3& d) {
+    const Vec3 a = glm::abs(d);
+    if (a.x >= a.y && a.x >= a.z) return d.x >= 0 ? 0 : 1;
+    if (a.y >= a.z) return d.y >= 0 ? 2 : 3;
+    return d.z >= 0 ? 4 : 5;
+}
+
+ShadowMap BuildShadowMap(const WorldGeometry& world, const LightSample& light, int size) {
+    ShadowMap map;
+    map.size = size;
+    Vec3 lo(kInf), hi(-kInf);
+    for (const auto& p : world.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
+    const Vec3 centre = world.positions.empty() ? Vec3(0) : 0.5 * (lo + hi);
+    const double radius = world.positions.empty() ? 1.0 : std::max(1e-6, glm::length(hi - lo) / 2);
+    std::vector<Camera> cameras;
+    if (light.directional) {
+        Camera c;
+        c.projection = Projection::kOrthographic;
+        c.eye = centre + light.toLight * (2 * radius + 1);
+        c.target = centre;
+        c.up = std::abs(light.toLight.y) > 0.9 ? Vec3(1, 0, 0) : Vec3(0, 1, 0);
+        c.height = 2 * radius;
+        c.nearPlane = 0;
+        c.farPlane = 4 * radius + 2;
+        cameras.push_back(c);
+    } else {
+        map.cube = true;
+        const double reach = glm::length(light.position - centre) + radius;
+        const Vec3 axes[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+        const Vec3 ups[6] = {{0, -1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}, {0, -1, 0}, {0, -1, 0}};
+        for (int f = 0; f < 6; ++f) {
+            Camera c;
+            c.eye = light.position;
+            c.target = light.position + axes[f];
+            c.up = ups[f];
+            c.fovYDeg = 90;
+            c.nearPlane = std::max(1e-4 * reach, 1e-6);
+            c.farPlane = 2 * reach + 1;
+            cameras.push_back(c);
+        }
+    }
+    for (const Camera& c : cameras) {
+        ShadowMapFace face;
+        face.camera = MakeCameraTransform(c, size, size);
+        face.depth.assign(std::size_t(size) * std::size_t(size), std::numeric_limits<float>::infinity());
+        const ScreenGeometry g = RunVertexStageIndexed(face.camera, world, Cull::kNone, {});
+        for (std::size_t t = 0; t < g.size(); ++t) {
+            const ScreenTriangle tri = g.Get(t);
+            const ScanlineWalker walker(tri, Interpolation::kPerspective, size, size);
+            const TriangleCoverage cov = SetupCoverage(tri, size);
+            for (int j = cov.rowBegin; j < cov.rowEnd; ++j) {
+                const Span s = CoveredSpan(cov, j, size);
+                for (int i = s.begin; i < s.end; ++i) {
+                    const double d = walker.DirectValue(kInterpDepthQ, i, j) / walker.DirectValue(kInterpQ, i, j);
+                    float& texel = face.depth[std::size_t(j) * std::size_t(size) + std::size_t(i)];
+                    texel = std::min(texel, float(d));
+                }
+            }
+        }
+        map.faces.push_back(std::move(face));
+    }
+    return map;
+}
+
+std::unique_ptr<ShadowModel> ShadowModel::Create(const Scene& scene, const WorldGeometry& world,
+                                                 const std::vector<LightSample>& lights) {
+    const ShadowSettings& s = scene.render.shadows;
+    if (s.method == ShadowMethod::kNone) return nullptr;
+    std::unique_ptr<ShadowModel> m(new ShadowModel());
+    m->method_ = s.method;
+    m->world_ = world;
+    m->lights_ = lights;
+    m->bias_ = s.bias;
+    m->pcf_ = s.pcf;
+    Vec3 lo(kInf), hi(-kInf);
+    for (const auto& p : world.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
+    m->sceneRadius_ = world.positions.empty() ? 1.0 : std::max(1e-6, glm::length(hi - lo) / 2);
+    if (s.method == ShadowMethod::kMap) {
+        for (const LightSample& l : lights) m->maps_.push_back(BuildShadowMap(m->world_, l, s.mapSize));
+    } else {
+        std::vector<std::uint32_t> occluders;
+        for (std::uint32_t t = 0; t < m->world_.triangles.size(); ++t)
+            if (s.method == ShadowMethod::kVolume || !m->world_.triangles[t].receiver) occluders.push_back(t);
+        m->occluders_ = std::make_unique<TriangleBvh>(m->world_, std::move(occluders));
+    }
+    return m;
+}
+
+void ShadowModel::Evaluate(const ShadowQuery& query, double* vis) const {
+    EvaluateWithAmbiguity(query, 0.0, vis, nullptr);
+}
+
+double ShadowModel::MapLookup(const ShadowMap& map, const Vec3& p, const Vec3& lightPos, double tolerance,
+                              double* ambiguity) const {
+    const ShadowMapFace& face = map.faces[map.cube ? std::size_t(CubeFace(p - lightPos)) : 0];
+    const Vec4 clip = face.camera.viewProjection * Vec4(p, 1.0);
+    if (!(clip.w > 0)) return 1.0;
+    const double sx = (clip.x / clip.w * 0.5 + 0.5) * map.size, sy = (0.5 - clip.y / clip.w * 0.5) * map.size;
+    const double depth = glm::dot(p - face.camera.eye, face.camera.forward);
+    // The texel whose centre is nearest, and its neighbours within the PCF radius.
+    const int ci = int(std::floor(sx)), cj = int(std::floor(sy));
+    // How near the lookup came to a texel boundary (in texels) or to the compare flipping.
+    const double fx = sx - std::floor(sx), fy = sy - std::floor(sy);
+    const bool nearTexelEdge = std::min({fx, 1 - fx, fy, 1 - fy}) <= tolerance * map.size;
+    int lit = 0, uncertain = 0, taps = 0;
+    for (int dj = -pcf_; dj <= pcf_; ++dj) {
+        for (int di = -pcf_; di <= pcf_; ++di) {
+            const int i = std::clamp(ci + di, 0, map.size - 1), j = std::clamp(cj + dj, 0, map.size - 1);
+            const double stored = face.depth[std::size_t(j) * std::size_t(map.size) + std::size_t(i)];
+            ++taps;
+            const bool tapLit = depth - bias_ <= stored;
+            lit += tapLit;
+            if (nearTexelEdge || std::abs(depth - bias_ - stored) <= tolerance * (std::abs(depth) + std::abs(stored) + 1))
+                ++uncertain;
+        }
+    }
+    if (ambiguity) *ambiguity = double(uncertain) / taps;
+    return double(lit) / taps;
+}
+
+void ShadowModel::EvaluateWithAmbiguity(const ShadowQuery& query, double tolerance, double* vis,
+                                        double* ambiguity) const {
+    for (std::size_t l = 0; l < lights_.size(); ++l) {
+        const LightSample& light = lights_[l];
+        vis[l] = 1.0;
+        if (ambiguity) ambiguity[l] = 0.0;
+        if (method_ == ShadowMethod::kProjected && !query.receiver) continue;  // only receivers get them
+        if (method_ == ShadowMethod::kMap) {
+            vis[l] = MapLookup(maps_[l], query.position, light.position, tolerance, ambiguity ? &ambiguity[l] : nullptr);
+            continue;
+        }
+        // The segment to the light sample (a directional light: beyond every object). Hits at
+        // t <= 1e-9 are the surface the point lies on.
+        const Vec3 dir = light.directional ? light.toLight * (4 * sceneRadius_ + glm::length(query.position) + 1)
+                                           : light.position - query.position;
+        bool uncertain = false;
+        const bool blocked =
+            occluders_->Occluded(query.position, dir, 1e-9, 1 - 1e-9, tolerance, ambiguity ? &uncertain : nullptr);
+        vis[l] = blocked ? 0.0 : 1.0;
+        if (ambiguity) ambiguity[l] = uncertain ? 1.0 : 0.0;
+    }
+}
+
+}  // namespace slr::ref

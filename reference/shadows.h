@@ -1,0 +1,99 @@
+// SPDX-License-Identifier: MIT
+// Shadows in the reference: per light sample, the visibility of a surface point, decided the
+// obviously-right way for each method of render.shadows (DESIGN.md).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "reference/camera.h"
+#include "reference/geometry.h"
+#include "reference/renderer.h"
+
+namespace slr::ref {
+
+// Scope: segment queries against world triangles, exact in double (Moller-Trumbore with
+// inclusive edges, so that a segment through an edge shared by two occluder triangles is
+// blocked). Also says whether the decision is within `tolerance` (world units, at the
+// crossings) of flipping: blocked, but every hit is within it of its triangle's boundary; or
+// clear, but some triangle is missed by less than it.
+class TriangleBvh {
+public:
+    // world must outlive the tree.
+    TriangleBvh(const WorldGeometry& world, std::vector<std::uint32_t> triangles);
+    // Does origin + t dir hit a triangle for some t in (tMin, tMax)?
+    bool Occluded(const Vec3& origin, const Vec3& dir, double tMin, double tMax, double tolerance = 0,
+                  bool* ambiguous = nullptr) const;
+
+private:
+    struct Node {
+        Vec3 lo, hi;
+        std::uint32_t first = 0, count = 0;  // leaf: triangles [first, first + count)
+        std::uint32_t left = 0, right = 0;   // inner node: children
+    };
+    std::uint32_t Build(std::uint32_t first, std::uint32_t count, int depth);
+
+    const WorldGeometry& world_;
+    std::vector<std::uint32_t> tris_;
+    std::vector<Node> nodes_;
+};
+
+// A shadow map: depths from a light's camera, the nearest surface's view depth per texel
+// centre, rasterised with the raster rules of DESIGN.md (the same vertex stage and exact
+// coverage as the camera's image). Shared by both renderers: the rule is that they look up the
+// same map (stored as float), each in its own precision.
+struct ShadowMapFace {
+    CameraTransform camera;  // size x size
+    std::vector<float> depth;  // +inf where no surface
+};
+struct ShadowMap {
+    int size = 0;
+    std::vector<ShadowMapFace> faces;  // 1 (directional, orthographic) or 6 (point: a cube)
+    bool cube = false;
+};
+
+// Builds the map of one light sample for the scene's geometry.
+ShadowMap BuildShadowMap(const WorldGeometry& world, const LightSample& light, int size);
+
+// The cube face a direction from a point light falls on (+x, -x, +y, -y, +z, -z).
+int CubeFace(const Vec3& d);
+
+// Scope: LightVisibility for render.shadows.method. Does: volume (exact: the segment from the
+// point to the light sample meets no triangle), projected (the same test against the
+// non-receiver triangles, applied to receiver surfaces only), map (lookup with bias and PCF).
+// Soft shadows come from area lights being their sample grids. Does not: Gouraud (per-light
+// terms are not interpolated; the loader rejects the combination).
+class ShadowModel : public LightVisibility {
+public:
+    // Null when the scene has no shadows.
+    static std::unique_ptr<ShadowModel> Create(const Scene& scene, const WorldGeometry& world,
+                                               const std::vector<LightSample>& lights);
+
+    void Evaluate(const ShadowQuery& query, double* vis) const override;
+    // Visibility and, per light sample, whether it is within float32 reach of flipping
+    // (tolerance: a world distance for segment tests; a fraction of a texel and a relative
+    // depth for map lookups). ambiguity receives for each sample the fraction of its
+    // visibility that is uncertain.
+    void EvaluateWithAmbiguity(const ShadowQuery& query, double tolerance, double* vis, double* ambiguity) const;
+
+    const std::vector<ShadowMap>& Maps() const { return maps_; }
+    ShadowMethod method() const { return method_; }
+    double bias() const { return bias_; }
+    int pcf() const { return pcf_; }
+
+private:
+    ShadowModel() = default;
+    double MapLookup(const ShadowMap& map, const Vec3& p, const Vec3& lightPos, double tolerance,
+                     double* ambiguity) const;
+
+    ShadowMethod method_ = ShadowMethod::kNone;
+    WorldGeometry world_;  // copies: the model outlives the render that made it
+    std::vector<LightSample> lights_;
+    std::unique_ptr<TriangleBvh> occluders_;
+    std::vector<ShadowMap> maps_;
+    double bias_ = 0, sceneRadius_ = 1;
+    int pcf_ = 0;
+};
+
+}  // namespace slr::ref
