@@ -155,6 +155,13 @@ const BadCase kBadCases[] = {
     {"MapSizeWithVolume", [](json& j) { j["render"]["shadows"]["method"] = "volume"; },
      "render.shadows.bias: unknown key"},
     {"PcfRange", [](json& j) { j["render"]["shadows"]["pcf"] = 17; }, "render.shadows.pcf: must be in 0..16"},
+    {"ShadowsWithGouraud", [](json& j) { j["render"]["shading"] = "gouraud"; },
+     "render.shadows.method: 'map' needs flat or phong shading (Gouraud interpolates whole vertex intensities, so a "
+     "light's visibility has no term to scale)"},
+    {"ShadowMapTooLarge", [](json& j) { j["render"]["shadows"]["map_size"] = 16384; },
+     // 6 faces (point light) + 1 (directional) + 2x2 area samples x 6 = 31.
+     "render.shadows.map_size: 31 map faces of 16384^2 texels exceed the limit of 2^28 texels (1 GiB); lower map_size or "
+     "the light samples"},
     {"ProjectedWithoutReceiver", [](json& j) {
          j["objects"][1].erase("receiver");
          j["render"]["shadows"] = {{"method", "projected"}};
@@ -233,10 +240,10 @@ TEST(SceneFile, MalformedCorpusFilesAllFailCleanly) {
 TEST(Overrides, ApplyAndValidate) {
     Scene s = ParseScene(ValidScene(), ".");
     SceneOverrides o;
-    o.shading = "gouraud";
+    o.shading = "flat";
     o.width = 100;
     ApplyOverrides(s, o);
-    EXPECT_EQ(s.render.shading, Shading::kGouraud);
+    EXPECT_EQ(s.render.shading, Shading::kFlat);
     EXPECT_EQ(s.width, 100);
     o.shading = "wrong";
     try {
@@ -244,6 +251,13 @@ TEST(Overrides, ApplyAndValidate) {
         FAIL();
     } catch (const InputError& e) {
         EXPECT_EQ(std::string(e.what()), "--shading: 'wrong' is not one of flat | gouraud | phong");
+    }
+    o.shading = "gouraud";  // the scene has shadow maps: Gouraud has no per-light term to shadow
+    try {
+        ApplyOverrides(s, o);
+        FAIL();
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("'map' needs flat or phong shading"), std::string::npos) << e.what();
     }
 }
 
