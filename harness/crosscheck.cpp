@@ -190,7 +190,7 @@ int RunCrosscheck(const CrosscheckOptions& options) {
                 const Image simdImage = simd::Render(scene, t.target);
                 tr.ms = Ms(t0);
                 std::vector<double> ratio;
-                tr.agreement = simd::CompareToReference(scene, out.triangles, reference, out.samples, simdImage, &ratio);
+                tr.agreement = simd::CompareToReference(scene, out.triangles, reference, out.samples, simdImage, &ratio, out.shadows);
                 tr.passed = tr.agreement.Passed();
                 tr.status = tr.passed ? "pass" : "FAIL";
                 tr.ratioImage = sr.name + "_budget_" + t.name + ".png";

@@ -380,7 +380,7 @@ FuzzFailure CheckCase(const Scene& scene, const std::vector<simd::Target>& targe
     const Image reference = ref::Render(scene, &out);
     for (simd::Target t : targets) {
         const Image img = render ? render(scene, t) : simd::Render(scene, t);
-        const simd::Agreement a = simd::CompareToReference(scene, out.triangles, reference, out.samples, img);
+        const simd::Agreement a = simd::CompareToReference(scene, out.triangles, reference, out.samples, img, nullptr, out.shadows);
         if (stats) {
             stats->covered += a.covered;
             stats->colourAmbiguous += a.colourAmbiguous;

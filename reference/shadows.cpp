@@ -26,6 +26,30 @@ double BoundaryDistance(const Vec3& q, const Vec3& a, const Vec3& b, const Vec3&
     return std::min({edge(a, b), edge(b, c), edge(c, a)});
 }
 
+// The distance from p to triangle abc (closest point by region: Ericson, Real-Time Collision
+// Detection 5.1.5).
+double PointTriangleDistance(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+    const Vec3 ab = b - a, ac = c - a, ap = p - a;
+    const double d1 = glm::dot(ab, ap), d2 = glm::dot(ac, ap);
+    if (d1 <= 0 && d2 <= 0) return glm::length(ap);
+    const Vec3 bp = p - b;
+    const double d3 = glm::dot(ab, bp), d4 = glm::dot(ac, bp);
+    if (d3 >= 0 && d4 <= d3) return glm::length(bp);
+    const double vc = d1 * d4 - d3 * d2;
+    if (vc <= 0 && d1 >= 0 && d3 <= 0) return glm::length(p - (a + d1 / (d1 - d3) * ab));
+    const Vec3 cp = p - c;
+    const double d5 = glm::dot(ab, cp), d6 = glm::dot(ac, cp);
+    if (d6 >= 0 && d5 <= d6) return glm::length(cp);
+    const double vb = d5 * d2 - d1 * d6;
+    if (vb <= 0 && d2 >= 0 && d6 <= 0) return glm::length(p - (a + d2 / (d2 - d6) * ac));
+    const double va = d3 * d6 - d5 * d4;
+    if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0)
+        return glm::length(p - (b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b)));
+    const double denom = va + vb + vc;
+    if (!(denom > 0)) return BoundaryDistance(p, a, b, c);  // degenerate triangle: its edges
+    return glm::length(p - (a + ab * (vb / denom) + ac * (vc / denom)));
+}
+
 }  // namespace
 
 TriangleBvh::TriangleBvh(const WorldGeometry& world, std::vector<std::uint32_t> triangles)
@@ -39,7 +63,8 @@ std::uint32_t TriangleBvh::Build(std::uint32_t first, std::uint32_t count, int d
     nodes_.emplace_back();
     Vec3 lo(kInf), hi(-kInf);
     for (std::uint32_t k = first; k < first + count; ++k)
-        for (auto v : world_.triangles[tris_[k]].v) lo = glm::min(lo, world_.positions[v]), hi = glm::max(hi, world_.positions[v]);
+        for (auto v : world_.triangles[tris_[k]].v)
+            lo = glm::min(lo, world_.positions[v]), hi = glm::max(hi, world_.positions[v]);
     nodes_[index].lo = lo;
     nodes_[index].hi = hi;
     if (count <= 4 || depth > 40) {
@@ -49,10 +74,12 @@ std::uint32_t TriangleBvh::Build(std::uint32_t first, std::uint32_t count, int d
     }
     // Median split along the longest axis of the centroids.
     const Vec3 extent = hi - lo;
-    const int axis = extent.x > extent.y ? (extent.x > extent.z ? 0 : 2) : (extent.y > extent.z ? 1 : 2);
+    const int axis =
+        extent.x > extent.y ? (extent.x > extent.z ? 0 : 2) : (extent.y > extent.z ? 1 : 2);
     auto centroid = [&](std::uint32_t t) {
         const auto& tr = world_.triangles[t];
-        return world_.positions[tr.v[0]][axis] + world_.positions[tr.v[1]][axis] + world_.positions[tr.v[2]][axis];
+        return world_.positions[tr.v[0]][axis] + world_.positions[tr.v[1]][axis] +
+               world_.positions[tr.v[2]][axis];
     };
     const std::uint32_t mid = first + count / 2;
     std::nth_element(tris_.begin() + first, tris_.begin() + mid, tris_.begin() + first + count,
@@ -64,8 +91,8 @@ std::uint32_t TriangleBvh::Build(std::uint32_t first, std::uint32_t count, int d
     return index;
 }
 
-bool TriangleBvh::Occluded(const Vec3& origin, const Vec3& dir, double tMin, double tMax, double tolerance,
-                           bool* ambiguous) const {
+bool TriangleBvh::Occluded(const Vec3& origin, const Vec3& dir, double tMin, double tMax,
+                           double tolerance, bool* ambiguous) const {
     bool hit = false, robustHit = false, nearMiss = false;
     std::vector<std::uint32_t> stack;
     if (!nodes_.empty()) stack.push_back(0);
@@ -121,6 +148,31 @@ bool TriangleBvh::Occluded(const Vec3& origin, const Vec3& dir, double tMin, dou
     return hit;
 }
 
+bool TriangleBvh::NearPoint(const Vec3& p, double radius, std::uint32_t exclude) const {
+    std::vector<std::uint32_t> stack;
+    if (!nodes_.empty()) stack.push_back(0);
+    while (!stack.empty()) {
+        const Node& node = nodes_[stack.back()];
+        stack.pop_back();
+        if (glm::any(glm::lessThan(p, node.lo - radius)) ||
+            glm::any(glm::greaterThan(p, node.hi + radius)))
+            continue;
+        if (node.count == 0) {
+            stack.push_back(node.left);
+            stack.push_back(node.right);
+            continue;
+        }
+        for (std::uint32_t k = node.first; k < node.first + node.count; ++k) {
+            if (tris_[k] == exclude) continue;
+            const auto& tr = world_.triangles[tris_[k]];
+            if (PointTriangleDistance(p, world_.positions[tr.v[0]], world_.positions[tr.v[1]],
+                                      world_.positions[tr.v[2]]) <= radius)
+                return true;
+        }
+    }
+    return false;
+}
+
 int CubeFace(const Vec3& d) {
     const Vec3 a = glm::abs(d);
     if (a.x >= a.y && a.x >= a.z) return d.x >= 0 ? 0 : 1;
@@ -165,7 +217,8 @@ ShadowMap BuildShadowMap(const WorldGeometry& world, const LightSample& light, i
     for (const Camera& c : cameras) {
         ShadowMapFace face;
         face.camera = MakeCameraTransform(c, size, size);
-        face.depth.assign(std::size_t(size) * std::size_t(size), std::numeric_limits<float>::infinity());
+        face.depth.assign(std::size_t(size) * std::size_t(size),
+                          std::numeric_limits<float>::infinity());
         const ScreenGeometry g = RunVertexStageIndexed(face.camera, world, Cull::kNone, {});
         for (std::size_t t = 0; t < g.size(); ++t) {
             const ScreenTriangle tri = g.Get(t);
@@ -174,7 +227,8 @@ ShadowMap BuildShadowMap(const WorldGeometry& world, const LightSample& light, i
             for (int j = cov.rowBegin; j < cov.rowEnd; ++j) {
                 const Span s = CoveredSpan(cov, j, size);
                 for (int i = s.begin; i < s.end; ++i) {
-                    const double d = walker.DirectValue(kInterpDepthQ, i, j) / walker.DirectValue(kInterpQ, i, j);
+                    const double d = walker.DirectValue(kInterpDepthQ, i, j) /
+                                     walker.DirectValue(kInterpQ, i, j);
                     float& texel = face.depth[std::size_t(j) * std::size_t(size) + std::size_t(i)];
                     texel = std::min(texel, float(d));
                 }
@@ -199,11 +253,13 @@ std::unique_ptr<ShadowModel> ShadowModel::Create(const Scene& scene, const World
     for (const auto& p : world.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
     m->sceneRadius_ = world.positions.empty() ? 1.0 : std::max(1e-6, glm::length(hi - lo) / 2);
     if (s.method == ShadowMethod::kMap) {
-        for (const LightSample& l : lights) m->maps_.push_back(BuildShadowMap(m->world_, l, s.mapSize));
+        for (const LightSample& l : lights)
+            m->maps_.push_back(BuildShadowMap(m->world_, l, s.mapSize));
     } else {
         std::vector<std::uint32_t> occluders;
         for (std::uint32_t t = 0; t < m->world_.triangles.size(); ++t)
-            if (s.method == ShadowMethod::kVolume || !m->world_.triangles[t].receiver) occluders.push_back(t);
+            if (s.method == ShadowMethod::kVolume || !m->world_.triangles[t].receiver)
+                occluders.push_back(t);
         m->occluders_ = std::make_unique<TriangleBvh>(m->world_, std::move(occluders));
     }
     return m;
@@ -213,12 +269,13 @@ void ShadowModel::Evaluate(const ShadowQuery& query, double* vis) const {
     EvaluateWithAmbiguity(query, 0.0, vis, nullptr);
 }
 
-double ShadowModel::MapLookup(const ShadowMap& map, const Vec3& p, const Vec3& lightPos, double tolerance,
-                              double* ambiguity) const {
+double ShadowModel::MapLookup(const ShadowMap& map, const Vec3& p, const Vec3& lightPos,
+                              double tolerance, double* ambiguity) const {
     const ShadowMapFace& face = map.faces[map.cube ? std::size_t(CubeFace(p - lightPos)) : 0];
     const Vec4 clip = face.camera.viewProjection * Vec4(p, 1.0);
     if (!(clip.w > 0)) return 1.0;
-    const double sx = (clip.x / clip.w * 0.5 + 0.5) * map.size, sy = (0.5 - clip.y / clip.w * 0.5) * map.size;
+    const double sx = (clip.x / clip.w * 0.5 + 0.5) * map.size,
+                 sy = (0.5 - clip.y / clip.w * 0.5) * map.size;
     const double depth = glm::dot(p - face.camera.eye, face.camera.forward);
     // The texel whose centre is nearest, and its neighbours within the PCF radius.
     const int ci = int(std::floor(sx)), cj = int(std::floor(sy));
@@ -228,12 +285,15 @@ double ShadowModel::MapLookup(const ShadowMap& map, const Vec3& p, const Vec3& l
     int lit = 0, uncertain = 0, taps = 0;
     for (int dj = -pcf_; dj <= pcf_; ++dj) {
         for (int di = -pcf_; di <= pcf_; ++di) {
-            const int i = std::clamp(ci + di, 0, map.size - 1), j = std::clamp(cj + dj, 0, map.size - 1);
-            const double stored = face.depth[std::size_t(j) * std::size_t(map.size) + std::size_t(i)];
+            const int i = std::clamp(ci + di, 0, map.size - 1),
+                      j = std::clamp(cj + dj, 0, map.size - 1);
+            const double stored =
+                face.depth[std::size_t(j) * std::size_t(map.size) + std::size_t(i)];
             ++taps;
             const bool tapLit = depth - bias_ <= stored;
             lit += tapLit;
-            if (nearTexelEdge || std::abs(depth - bias_ - stored) <= tolerance * (std::abs(depth) + std::abs(stored) + 1))
+            if (nearTexelEdge || std::abs(depth - bias_ - stored) <=
+                                     tolerance * (std::abs(depth) + std::abs(stored) + 1))
                 ++uncertain;
         }
     }
@@ -247,19 +307,27 @@ void ShadowModel::EvaluateWithAmbiguity(const ShadowQuery& query, double toleran
         const LightSample& light = lights_[l];
         vis[l] = 1.0;
         if (ambiguity) ambiguity[l] = 0.0;
-        if (method_ == ShadowMethod::kProjected && !query.receiver) continue;  // only receivers get them
+        if (method_ == ShadowMethod::kProjected && !query.receiver)
+            continue;  // only receivers get them
         if (method_ == ShadowMethod::kMap) {
-            vis[l] = MapLookup(maps_[l], query.position, light.position, tolerance, ambiguity ? &ambiguity[l] : nullptr);
+            vis[l] = MapLookup(maps_[l], query.position, light.position, tolerance,
+                               ambiguity ? &ambiguity[l] : nullptr);
             continue;
         }
         // The segment to the light sample (a directional light: beyond every object). Hits at
         // t <= 1e-9 are the surface the point lies on.
-        const Vec3 dir = light.directional ? light.toLight * (4 * sceneRadius_ + glm::length(query.position) + 1)
-                                           : light.position - query.position;
+        const Vec3 dir = light.directional
+                             ? light.toLight * (4 * sceneRadius_ + glm::length(query.position) + 1)
+                             : light.position - query.position;
         bool uncertain = false;
-        const bool blocked =
-            occluders_->Occluded(query.position, dir, 1e-9, 1 - 1e-9, tolerance, ambiguity ? &uncertain : nullptr);
+        const bool blocked = occluders_->Occluded(query.position, dir, 1e-9, 1 - 1e-9, tolerance,
+                                                  ambiguity ? &uncertain : nullptr);
         vis[l] = blocked ? 0.0 : 1.0;
+        // Volumes: stencil counting compares depths at the point, so another surface within the
+        // tolerance of it (a neighbour across an edge, a touching object) may count either way.
+        if (ambiguity && method_ == ShadowMethod::kVolume && !(blocked && !uncertain) &&
+            occluders_->NearPoint(query.position, tolerance, query.sourceTriangle))
+            uncertain = true;
         if (ambiguity) ambiguity[l] = uncertain ? 1.0 : 0.0;
     }
 }

@@ -19,14 +19,17 @@ namespace slr::ref {
 // crossings) of flipping: blocked, but every hit is within it of its triangle's boundary; or
 // clear, but some triangle is missed by less than it.
 class TriangleBvh {
-public:
+  public:
     // world must outlive the tree.
     TriangleBvh(const WorldGeometry& world, std::vector<std::uint32_t> triangles);
     // Does origin + t dir hit a triangle for some t in (tMin, tMax)?
-    bool Occluded(const Vec3& origin, const Vec3& dir, double tMin, double tMax, double tolerance = 0,
-                  bool* ambiguous = nullptr) const;
+    bool Occluded(const Vec3& origin, const Vec3& dir, double tMin, double tMax,
+                  double tolerance = 0, bool* ambiguous = nullptr) const;
+    // Is a triangle other than `exclude` within `radius` of p? (A point that close to another
+    // surface is on the boundary of that triangle's shadow volume, within float reach.)
+    bool NearPoint(const Vec3& p, double radius, std::uint32_t exclude) const;
 
-private:
+  private:
     struct Node {
         Vec3 lo, hi;
         std::uint32_t first = 0, count = 0;  // leaf: triangles [first, first + count)
@@ -44,7 +47,7 @@ private:
 // coverage as the camera's image). Shared by both renderers: the rule is that they look up the
 // same map (stored as float), each in its own precision.
 struct ShadowMapFace {
-    CameraTransform camera;  // size x size
+    CameraTransform camera;    // size x size
     std::vector<float> depth;  // +inf where no surface
 };
 struct ShadowMap {
@@ -65,7 +68,7 @@ int CubeFace(const Vec3& d);
 // Soft shadows come from area lights being their sample grids. Does not: Gouraud (per-light
 // terms are not interpolated; the loader rejects the combination).
 class ShadowModel : public LightVisibility {
-public:
+  public:
     // Null when the scene has no shadows.
     static std::unique_ptr<ShadowModel> Create(const Scene& scene, const WorldGeometry& world,
                                                const std::vector<LightSample>& lights);
@@ -75,14 +78,15 @@ public:
     // (tolerance: a world distance for segment tests; a fraction of a texel and a relative
     // depth for map lookups). ambiguity receives for each sample the fraction of its
     // visibility that is uncertain.
-    void EvaluateWithAmbiguity(const ShadowQuery& query, double tolerance, double* vis, double* ambiguity) const;
+    void EvaluateWithAmbiguity(const ShadowQuery& query, double tolerance, double* vis,
+                               double* ambiguity) const;
 
     const std::vector<ShadowMap>& Maps() const { return maps_; }
     ShadowMethod method() const { return method_; }
     double bias() const { return bias_; }
     int pcf() const { return pcf_; }
 
-private:
+  private:
     ShadowModel() = default;
     double MapLookup(const ShadowMap& map, const Vec3& p, const Vec3& lightPos, double tolerance,
                      double* ambiguity) const;

@@ -52,8 +52,9 @@ double NearDistance(const Vec4& c) { return c.z + c.w; }
 class VertexStage {
 public:
     VertexStage(const CameraTransform& camera, const WorldGeometry& world, Cull cull,
-                const VertexColours& colours, VertexStageStats& stats)
-        : camera_(camera),
+                const VertexColours& colours, VertexStageStats& stats, bool rejectBeyondFar)
+        : rejectBeyondFar_(rejectBeyondFar),
+          camera_(camera),
           world_(world),
           cull_(cull),
           colours_(colours),
@@ -158,7 +159,7 @@ private:
         const std::int64_t half = kSubpixelScale / 2;
         if (maxX < half || maxY < half || minX > (camera_.width - 1) * kSubpixelScale + half ||
             minY > (camera_.height - 1) * kSubpixelScale + half ||
-            (a.zWin >= 1.0 && b.zWin >= 1.0 && c.zWin >= 1.0)) {
+            (rejectBeyondFar_ && a.zWin >= 1.0 && b.zWin >= 1.0 && c.zWin >= 1.0)) {
             ++stats_.outside;
             return;
         }
@@ -220,6 +221,7 @@ private:
         }
     }
 
+    bool rejectBeyondFar_;
     const CameraTransform& camera_;
     const WorldGeometry& world_;
     Cull cull_;
@@ -238,9 +240,9 @@ std::int64_t SnapToSubpixel(double pixels) {
 }
 
 ScreenGeometry RunVertexStageIndexed(const CameraTransform& camera, const WorldGeometry& world, Cull cull,
-                                     const VertexColours& colours, VertexStageStats* stats) {
+                                     const VertexColours& colours, VertexStageStats* stats, bool rejectBeyondFar) {
     VertexStageStats local;
-    return VertexStage(camera, world, cull, colours, stats ? *stats : local).Run();
+    return VertexStage(camera, world, cull, colours, stats ? *stats : local, rejectBeyondFar).Run();
 }
 
 std::vector<ScreenTriangle> RunVertexStage(const CameraTransform& camera, const WorldGeometry& world,

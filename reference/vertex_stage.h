@@ -99,8 +99,11 @@ struct ScreenGeometry {
 // rasterisation. Deterministic: both renderers consume its output, so coverage is identical.
 // Vertices inside the near plane and the guard band are projected once; only triangles that
 // reach outside them go through the clipper.
+// rejectBeyondFar = false keeps triangles entirely beyond the far plane (shadow volumes: their
+// far caps must still be counted).
 ScreenGeometry RunVertexStageIndexed(const CameraTransform& camera, const WorldGeometry& world, Cull cull,
-                                     const VertexColours& colours, VertexStageStats* stats = nullptr);
+                                     const VertexColours& colours, VertexStageStats* stats = nullptr,
+                                     bool rejectBeyondFar = true);
 
 // The same triangles, each with its own copy of its vertices.
 std::vector<ScreenTriangle> RunVertexStage(const CameraTransform& camera, const WorldGeometry& world,

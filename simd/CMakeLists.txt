@@ -25,6 +25,7 @@ add_library(slr_simd STATIC
   dispatch.cpp
   error_budget.cpp
   renderer.cpp
+  shadows.cpp
   span_walker.cpp
   $<TARGET_OBJECTS:slr_simd_arch>
 )

@@ -8,6 +8,7 @@
 
 #include "reference/raster.h"
 #include "reference/scanline.h"
+#include "simd/shadows.h"
 #include "simd/span_walker.h"
 
 namespace slr::simd {
@@ -23,15 +24,23 @@ double PowUpper(double x, double n) {
 
 }  // namespace
 
-ErrorBudget::ErrorBudget(const Scene& scene, const std::vector<ScreenTriangle>& triangles)
+ErrorBudget::ErrorBudget(const Scene& scene, const std::vector<ScreenTriangle>& triangles,
+                         std::shared_ptr<const ref::ShadowModel> shadows)
     : scene_(scene),
       screen_(triangles),
       world_(BuildWorldGeometry(scene)),
       camera_(MakeCameraTransform(scene.camera, scene.width, scene.height)),
       lights_(ExpandLights(scene.lights)),
       perspectiveInterpolation_(scene.render.interpolation == Interpolation::kPerspective &&
-                                camera_.perspective) {
+                                camera_.perspective),
+      shadows_(std::move(shadows)) {
     lighting_ = {scene.ambient, &lights_, scene.render.specular};
+    if (scene.render.shadows.method == ShadowMethod::kVolume) {
+        // Step 13: a volume face's depth is a slot over window depths <= the deepest volume
+        // vertex's, so M <= |z0| + |z1 - z0| + |z2 - z0| <= 5 zMax.
+        volumeZError_ =
+            kInterpolationRoundoffs * u * 5 * MaxVolumeWindowDepth(scene, world_, lights_);
+    }
 
     // Gouraud: the bound of each world vertex's float colour, front and back lit.
     std::vector<Vec3> vertexBoundFront, vertexBoundBack;
@@ -47,7 +56,8 @@ ErrorBudget::ErrorBudget(const Scene& scene, const std::vector<ScreenTriangle>& 
             const double pErr = u * glm::length(p);
             double vErr = 2 * u;
             if (camera_.perspective)
-                vErr = 2 * (pErr + u * (glm::length(camera_.eye) + glm::length(p))) / glm::length(camera_.eye - p) +
+                vErr = 2 * (pErr + u * (glm::length(camera_.eye) + glm::length(p))) /
+                           glm::length(camera_.eye - p) +
                        kNormalizeRoundoffs * u;
             const Vec3 view = camera_.ViewVector(p);
             const Material& m = scene.materials[std::size_t(world_.vertexMaterial[v])];
@@ -67,26 +77,34 @@ ErrorBudget::ErrorBudget(const Scene& scene, const std::vector<ScreenTriangle>& 
             return std::abs(a0) + std::abs(value(tri.v[1]) - a0) + std::abs(value(tri.v[2]) - a0);
         };
         auto weight = [&](const ScreenVertex& v) { return perspectiveInterpolation_ ? v.q : 1.0; };
-        tm.zError = kInterpolationRoundoffs * u * magnitude([](const ScreenVertex& v) { return v.zWin; });
+        tm.zError =
+            kInterpolationRoundoffs * u * magnitude([](const ScreenVertex& v) { return v.zWin; });
         tm.qMagnitude = magnitude([](const ScreenVertex& v) { return v.q; });
         for (int k = 0; k < 3; ++k) {
-            tm.positionM[k] = magnitude([&](const ScreenVertex& v) { return v.varyings[kVaryingPosition + k] * weight(v); });
-            tm.normalM[k] = magnitude([&](const ScreenVertex& v) { return v.varyings[kVaryingNormal + k] * weight(v); });
-            tm.colourM[k] = magnitude([&](const ScreenVertex& v) { return v.varyings[kVaryingColour + k] * weight(v); });
+            tm.positionM[k] = magnitude([&](const ScreenVertex& v) {
+                return v.varyings[kVaryingPosition + k] * weight(v);
+            });
+            tm.normalM[k] = magnitude(
+                [&](const ScreenVertex& v) { return v.varyings[kVaryingNormal + k] * weight(v); });
+            tm.colourM[k] = magnitude(
+                [&](const ScreenVertex& v) { return v.varyings[kVaryingColour + k] * weight(v); });
         }
         if (gouraud) {
             const auto& source = world_.triangles[tri.source];
             for (auto v : source.v) {
-                const Vec3& b = tri.backFacing && scene.render.twoSided ? vertexBoundBack[v] : vertexBoundFront[v];
-                for (int c = 0; c < 3; ++c) tm.gouraudVertexBound[c] = std::max(tm.gouraudVertexBound[c], b[c]);
+                const Vec3& b = tri.backFacing && scene.render.twoSided ? vertexBoundBack[v]
+                                                                        : vertexBoundFront[v];
+                for (int c = 0; c < 3; ++c)
+                    tm.gouraudVertexBound[c] = std::max(tm.gouraudVertexBound[c], b[c]);
                 tm.gouraudAmbiguous |= vertexAmbiguous[v] != 0;
             }
         }
     }
 }
 
-Vec3 ErrorBudget::LightingBound(const Vec3& p, const Vec3& n, const Vec3& v, double pErr, double nErr,
-                                double vErr, const Material& material, bool* ambiguous) const {
+Vec3 ErrorBudget::LightingBound(const Vec3& p, const Vec3& n, const Vec3& v, double pErr,
+                                double nErr, double vErr, const Material& material, bool* ambiguous,
+                                const double* vis, const double* visAmbiguity) const {
     Vec3 bound = 2 * u * scene_.ambient * material.ka;
     // Step 8: every light's fma rounds the running sum, which only grows (all terms >= 0), so
     // each lit light adds u of the final colour.
@@ -94,7 +112,10 @@ Vec3 ErrorBudget::LightingBound(const Vec3& p, const Vec3& n, const Vec3& v, dou
     int accumulated = 0;
     const double nDotV = glm::dot(n, v);
     const double nvErr = nErr + vErr + 4 * u;
-    for (const LightSample& light : lights_) {
+    for (std::size_t li = 0; li < lights_.size(); ++li) {
+        const LightSample& light = lights_[li];
+        const double visible = vis ? vis[li] : 1.0,
+                     uncertain = visAmbiguity ? visAmbiguity[li] : 0.0;
         Vec3 toLight = light.toLight;
         double lErr = 2 * u, att = 1, attErr = 0;
         if (!light.directional) {
@@ -125,7 +146,8 @@ Vec3 ErrorBudget::LightingBound(const Vec3& p, const Vec3& n, const Vec3& v, dou
         const double spec = PowUpper(base, material.n);
         const double specUpper = PowUpper(std::max(base, 0.0) + baseErr, material.n);
         const double powRel =
-            (kPowSlope * std::abs(material.n * std::log2(std::max(base, 1e-300))) + kPowConstant) * u;
+            (kPowSlope * std::abs(material.n * std::log2(std::max(base, 1e-300))) + kPowConstant) *
+            u;
         // exp2 flushes results below float's smallest normal (2^-126) to 0.
         const double specErr = std::min(specUpper - spec + powRel * spec + 0x1p-125, 1.1);
         if (nDotL > 0 || std::abs(nDotL) <= nlErr) ++accumulated;
@@ -134,13 +156,18 @@ Vec3 ErrorBudget::LightingBound(const Vec3& p, const Vec3& n, const Vec3& v, dou
             if (std::abs(nDotL) <= nlErr) {
                 // Step 9: the light may be on or off; allow the whole term.
                 if (ip > 0 && (kd > 0 || ks > 0)) *ambiguous = true;
-                const double whole = ip * (att + attErr) * (kd * (std::abs(nDotL) + nlErr) + ks * specUpper);
+                const double whole =
+                    ip * (att + attErr) * (kd * (std::abs(nDotL) + nlErr) + ks * specUpper);
                 bound[c] += whole;
                 total[c] += whole;
             } else if (nDotL > 0) {
+                // Step 13: the term scaled by the visibility, plus its uncertain fraction whole.
                 const double term = att * ip * (kd * nDotL + ks * spec);
-                bound[c] += ip * (attErr * (kd * nDotL + ks * spec) + att * (kd * nlErr + ks * specErr)) + 8 * u * term;
-                total[c] += term;
+                const double termErr =
+                    ip * (attErr * (kd * nDotL + ks * spec) + att * (kd * nlErr + ks * specErr)) +
+                    8 * u * term;
+                bound[c] += visible * termErr + uncertain * (term + termErr);
+                total[c] += visible * term + uncertain * term;
             }
         }
     }
@@ -148,7 +175,8 @@ Vec3 ErrorBudget::LightingBound(const Vec3& p, const Vec3& n, const Vec3& v, dou
     return bound;
 }
 
-SampleBudget ErrorBudget::Colour(std::uint32_t t, const ref::SampleVaryings& s) const {
+SampleBudget ErrorBudget::Colour(std::uint32_t t, const ref::SampleVaryings& s, int i,
+                                 int j) const {
     const TriangleModel& tm = triangles_[t];
     SampleBudget out;
     const double q = camera_.perspective ? 1.0 / s.viewDepth : 1.0;
@@ -159,7 +187,8 @@ SampleBudget ErrorBudget::Colour(std::uint32_t t, const ref::SampleVaryings& s) 
     };
     if (scene_.render.shading == Shading::kGouraud) {
         for (int c = 0; c < 3; ++c)
-            out.colour[c] = tm.gouraudVertexBound[c] + slotError(tm.colourM[c], s.colour[c]) + u * std::abs(s.colour[c]);
+            out.colour[c] = tm.gouraudVertexBound[c] + slotError(tm.colourM[c], s.colour[c]) +
+                            u * std::abs(s.colour[c]);
         out.ambiguous = tm.gouraudAmbiguous;
         return out;
     }
@@ -187,32 +216,69 @@ SampleBudget ErrorBudget::Colour(std::uint32_t t, const ref::SampleVaryings& s) 
     double vErr = 2 * u;
     if (camera_.perspective) {
         const double dist = glm::length(camera_.eye - s.position);
-        vErr = 2 * (pErr + u * (glm::length(camera_.eye) + glm::length(s.position))) / dist + kNormalizeRoundoffs * u;
+        vErr = 2 * (pErr + u * (glm::length(camera_.eye) + glm::length(s.position))) / dist +
+               kNormalizeRoundoffs * u;
     }
     bool ambiguous = false;
     if (scene_.render.twoSided && glm::dot(n, v) < 0) n = -n;
-    Vec3 bound = LightingBound(s.position, n, v, pErr, nErr, vErr, material, &ambiguous);
+    std::vector<double> vis, visAmbiguity;
+    if (shadows_) {
+        // Step 13's tolerance: a world distance for segment tests, a relative one for maps.
+        double tolerance = kMapTolerance;
+        if (shadows_->method() != ShadowMethod::kMap) {
+            const double footprint = camera_.perspective
+                                         ? s.viewDepth * 2 *
+                                               std::tan(glm::radians(scene_.camera.fovYDeg) / 2) /
+                                               scene_.height
+                                         : scene_.camera.height / scene_.height;
+            tolerance =
+                kShadowSnapPixels * footprint / std::max(std::abs(glm::dot(n, v)), 1e-3) + 2 * pErr;
+            if (shadows_->method() == ShadowMethod::kVolume) {
+                // Stencil counting compares a volume face's float depth with the scene's: both
+                // errors, as a distance along the view ray.
+                const double spread =
+                    ViewDepthSpread(s.viewDepth, triangles_[t].zError + volumeZError_);
+                tolerance += camera_.perspective
+                                 ? spread * glm::length(s.position - camera_.eye) / s.viewDepth
+                                 : spread;
+            }
+        }
+        vis.resize(lights_.size());
+        visAmbiguity.resize(lights_.size());
+        shadows_->EvaluateWithAmbiguity({s.position, n, screen_[t].source, source.receiver, i, j},
+                                        tolerance, vis.data(), visAmbiguity.data());
+        for (double a : visAmbiguity) out.shadowAmbiguous |= a > 0;
+    }
+    Vec3 bound =
+        LightingBound(s.position, n, v, pErr, nErr, vErr, material, &ambiguous,
+                      shadows_ ? vis.data() : nullptr, shadows_ ? visAmbiguity.data() : nullptr);
     if (scene_.render.twoSided && std::abs(glm::dot(n, v)) <= nErr + vErr + 4 * u) {
         // Step 9: either side may be lit.
         ambiguous = true;
         const Vec3 here = ref::Illuminate(lighting_, material, s.position, n, v);
         const Vec3 other = ref::Illuminate(lighting_, material, s.position, -n, v);
-        const Vec3 otherBound = LightingBound(s.position, -n, v, pErr, nErr, vErr, material, &ambiguous);
-        for (int c = 0; c < 3; ++c) bound[c] = std::max(bound[c], std::abs(other[c] - here[c]) + otherBound[c]);
+        const Vec3 otherBound = LightingBound(s.position, -n, v, pErr, nErr, vErr, material,
+                                              &ambiguous, shadows_ ? vis.data() : nullptr,
+                                              shadows_ ? visAmbiguity.data() : nullptr);
+        for (int c = 0; c < 3; ++c)
+            bound[c] = std::max(bound[c], std::abs(other[c] - here[c]) + otherBound[c]);
     }
     out.ambiguous |= ambiguous;
     for (int c = 0; c < 3; ++c) out.colour[c] = bound[c];
     return out;
 }
 
-double ErrorBudget::ViewDepth(std::uint32_t t, double depth) const {
-    // Step 12: the SIMD view depth comes from its window depth z (error zError):
-    // perspective d = B / (z_ndc - A) with B = -2fn/(f-n), so |d_err| <= 2 d^2 z_err / |B|;
+double ErrorBudget::ViewDepthSpread(double depth, double zErr) const {
+    // Perspective d = B / (z_ndc - A) with B = -2fn/(f-n), so |d_err| <= 2 d^2 z_err / |B|;
     // orthographic d = n + (f - n) z, so |d_err| <= (f - n) z_err.
     const double n = scene_.camera.nearPlane, f = scene_.camera.farPlane;
-    const double zErr = triangles_[t].zError;
-    if (camera_.perspective) return 2 * depth * depth * zErr / (2 * f * n / (f - n)) + 4 * u * depth;
-    return (f - n) * zErr + 4 * u * depth;
+    if (camera_.perspective) return 2 * depth * depth * zErr / (2 * f * n / (f - n));
+    return (f - n) * zErr;
+}
+
+double ErrorBudget::ViewDepth(std::uint32_t t, double depth) const {
+    // Step 12: the SIMD view depth comes from its window depth z (error zError).
+    return ViewDepthSpread(depth, triangles_[t].zError) + 4 * u * depth;
 }
 
 double ErrorBudget::ExactWindowDepth(std::uint32_t t, int i, int j) const {
@@ -222,25 +288,29 @@ double ErrorBudget::ExactWindowDepth(std::uint32_t t, int i, int j) const {
 
 std::string Agreement::Summary() const {
     std::ostringstream s;
-    s << covered << " covered pixels: " << colourFailures << " colour, " << coverageMismatches << " coverage, "
-      << depthMismatches << " depth, " << viewDepthFailures << " view-depth failures; ambiguous: "
-      << depthAmbiguous << " depth, " << colourAmbiguous << " colour; max |error| " << maxAbsError
+    s << covered << " covered pixels: " << colourFailures << " colour, " << coverageMismatches
+      << " coverage, " << depthMismatches << " depth, " << viewDepthFailures
+      << " view-depth failures; ambiguous: " << depthAmbiguous << " depth, " << colourAmbiguous
+      << " colour, " << shadowAmbiguous << " shadow; max |error| " << maxAbsError
       << ", max error/bound " << maxErrorOverBound;
     if (!failKind.empty())
-        s << "; first failure: " << failKind << " at (" << failX << "," << failY << ") channel " << failChannel
-          << " simd " << failSimd << " reference " << failReference << " bound " << failBound;
+        s << "; first failure: " << failKind << " at (" << failX << "," << failY << ") channel "
+          << failChannel << " simd " << failSimd << " reference " << failReference << " bound "
+          << failBound;
     return s.str();
 }
 
 Agreement CompareToReference(const Scene& scene, const std::vector<ScreenTriangle>& triangles,
-                             const Image& reference, const std::vector<ref::SampleVaryings>& samples,
-                             const Image& simd, std::vector<double>* ratio) {
+                             const Image& reference,
+                             const std::vector<ref::SampleVaryings>& samples, const Image& simd,
+                             std::vector<double>* ratio,
+                             std::shared_ptr<const ref::ShadowModel> shadows) {
     Agreement a;
     if (ratio) ratio->assign(std::size_t(scene.width) * std::size_t(scene.height), 0.0);
     auto mark = [&](std::size_t idx, double value) {
         if (ratio) (*ratio)[idx] = std::max((*ratio)[idx], value);
     };
-    const ErrorBudget budget(scene, triangles);
+    const ErrorBudget budget(scene, triangles, std::move(shadows));
     auto fail = [&](const char* kind, int i, int j, int c, double s, double r, double bound) {
         if (!a.failKind.empty()) return;
         a.failKind = kind;
@@ -274,7 +344,8 @@ Agreement CompareToReference(const Scene& scene, const std::vector<ScreenTriangl
                         fail("coverage differs", i, j, -1, s, r, 0);
                     }
                 } else {
-                    const double zr = budget.ExactWindowDepth(r, i, j), zs = budget.ExactWindowDepth(s, i, j);
+                    const double zr = budget.ExactWindowDepth(r, i, j),
+                                 zs = budget.ExactWindowDepth(s, i, j);
                     const double tol = budget.WindowDepth(r) + budget.WindowDepth(s);
                     if (std::abs(zr - zs) <= tol) {
                         ++a.depthAmbiguous;
@@ -287,13 +358,15 @@ Agreement CompareToReference(const Scene& scene, const std::vector<ScreenTriangl
                 continue;
             }
             if (r == kNoTriangle) continue;
-            const SampleBudget b = budget.Colour(r, samples[idx]);
+            const SampleBudget b = budget.Colour(r, samples[idx], i, j);
             a.colourAmbiguous += b.ambiguous;
+            a.shadowAmbiguous += b.shadowAmbiguous;
             for (int c = 0; c < 3; ++c) {
                 const double sv = simd.rgb[3 * idx + c], rv = reference.rgb[3 * idx + c];
                 const double err = std::abs(sv - rv);
                 a.maxAbsError = std::max(a.maxAbsError, err);
-                if (b.colour[c] > 0) a.maxErrorOverBound = std::max(a.maxErrorOverBound, err / b.colour[c]);
+                if (b.colour[c] > 0)
+                    a.maxErrorOverBound = std::max(a.maxErrorOverBound, err / b.colour[c]);
                 mark(idx, b.colour[c] > 0 ? err / b.colour[c] : (err > 0 ? 2.0 : 0.0));
                 if (!(err <= b.colour[c])) {
                     ++a.colourFailures;

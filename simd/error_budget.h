@@ -10,7 +10,8 @@
 //     kMinExactAltitude), so |b_err| <= 3.03u with FMA and 4.04u without (sse2/sse4.2 evaluate
 //     xsimd::fma as a multiply and an add).
 //  2. Slots. A = fma(b1, d1, fma(b2, d2, a0)) with a0, d1, d2 rounded once: with
-//     M = |a0| + |d1| + |d2|, |A_err| <= 4.04u (|d1| + |d2|) + 5.05u M <= kInterpolationRoundoffs u M.
+//     M = |a0| + |d1| + |d2|, |A_err| <= 4.04u (|d1| + |d2|) + 5.05u M <= kInterpolationRoundoffs u
+//     M.
 //  3. Perspective. w = 1/q (q itself a slot, division correctly rounded), A = slot * w:
 //     |A_err| <= 10u M_A / q + |A| (10u M_q / q + 2u).
 //  4. Unit vectors. normalize(x) = x * invsqrt(x.x), invsqrt by the hardware estimate and one
@@ -40,9 +41,21 @@
 //     differ by less than the sum of their bounds may win in either order: ambiguous, counted.
 // 12. View depth (EXR Z) is derived from the stored window depth, inverting the projection's
 //     depth mapping (ViewDepth).
+// 13. Shadows: each light's term is scaled by the reference's visibility at the sample; where
+//     the reference finds that visibility within float32 reach of flipping (ref::ShadowModel::
+//     EvaluateWithAmbiguity, with the tolerance below), the whole term is allowed for that
+//     fraction: ambiguous, counted. Segment methods (volume, projected): the SIMD renderer
+//     rasterises volume faces and projected polygons over vertices snapped by <= 1/512 px, so a
+//     shadow boundary moves by <= 1/256 px on screen: kShadowSnapPixels pixel footprints at the
+//     sample, divided by |N.V| for a receiver seen at a slant, plus the position error. Volumes
+//     also compare depths: the scene's and a volume face's window-depth errors (a slot over
+//     window depths up to the deepest volume vertex's) as a distance along the view ray; a
+//     point that close to another triangle may count as in its volume or not (NearPoint). Maps:
+//     the lookup's texel coordinate and depth are float32 (64u relative, kMapTolerance).
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -50,6 +63,7 @@
 #include "reference/geometry.h"
 #include "reference/image.h"
 #include "reference/renderer.h"
+#include "reference/shadows.h"
 #include "reference/vertex_stage.h"
 
 namespace slr::simd {
@@ -59,37 +73,46 @@ inline constexpr double kInterpolationRoundoffs = 10;  // step 2 (9.09, rounded 
 inline constexpr double kNormalizeRoundoffs = 12;      // step 4
 // Step 6: pow's relative error is at most (kPowSlope |n log2 x| + kPowConstant) u.
 inline constexpr double kPowSlope = 5, kPowConstant = 6;
+inline constexpr double kShadowSnapPixels =
+    2.0 / 256;  // step 13 (twice the 1/256: both renderers' margins)
+inline constexpr double kMapTolerance = 64 * 0x1p-24;  // step 13
 
 struct SampleBudget {
-    Vec3 colour{0};          // bound on |simd - reference| per channel, linear units
-    bool ambiguous = false;  // a discontinuity lies within the error (step 9)
+    Vec3 colour{0};                // bound on |simd - reference| per channel, linear units
+    bool ambiguous = false;        // a discontinuity lies within the error (step 9)
+    bool shadowAmbiguous = false;  // a light's visibility lies within the error (step 13)
 };
 
 // Scope: the per-sample bound for one scene and one set of screen triangles.
 class ErrorBudget {
-public:
-    ErrorBudget(const Scene& scene, const std::vector<ScreenTriangle>& triangles);
+  public:
+    // shadows: the reference's shadow model (ref::RenderOutputs::shadows), for scenes with them.
+    ErrorBudget(const Scene& scene, const std::vector<ScreenTriangle>& triangles,
+                std::shared_ptr<const ref::ShadowModel> shadows = nullptr);
 
-    // Bound for the sample of triangle `t` at which the reference computed `s`.
-    SampleBudget Colour(std::uint32_t t, const ref::SampleVaryings& s) const;
+    // Bound for the sample of triangle `t` at pixel (i, j), where the reference computed `s`.
+    SampleBudget Colour(std::uint32_t t, const ref::SampleVaryings& s, int i = 0, int j = 0) const;
     // Bound on |z_simd - z| of triangle t's window depth at any of its samples.
     double WindowDepth(std::uint32_t t) const { return triangles_[t].zError; }
     // Bound on the view depth error (EXR Z) at a sample of triangle t with view depth d.
     double ViewDepth(std::uint32_t t, double depth) const;
+    double ViewDepthSpread(double depth, double windowDepthError) const;  // step 12
     // Exact window depth of triangle t at the centre of pixel (i, j): the plane through its
     // snapped vertices.
     double ExactWindowDepth(std::uint32_t t, int i, int j) const;
 
-private:
+  private:
     struct TriangleModel {
         double zError = 0;
-        double qMagnitude = 0;  // M_q
+        double qMagnitude = 0;                                    // M_q
         std::array<double, 3> positionM{}, normalM{}, colourM{};  // M per component (premultiplied)
         double gouraudVertexBound[3] = {0, 0, 0};  // worst vertex colour bound, per channel
         bool gouraudAmbiguous = false;
     };
-    Vec3 LightingBound(const Vec3& p, const Vec3& n, const Vec3& v, double pErr, double nErr, double vErr,
-                       const Material& material, bool* ambiguous) const;
+    // vis and visAmbiguity: per light sample (null: all visible, certain).
+    Vec3 LightingBound(const Vec3& p, const Vec3& n, const Vec3& v, double pErr, double nErr,
+                       double vErr, const Material& material, bool* ambiguous,
+                       const double* vis = nullptr, const double* visAmbiguity = nullptr) const;
 
     const Scene& scene_;
     const std::vector<ScreenTriangle>& screen_;
@@ -99,6 +122,8 @@ private:
     ref::LightingModel lighting_;
     bool perspectiveInterpolation_;
     std::vector<TriangleModel> triangles_;
+    std::shared_ptr<const ref::ShadowModel> shadows_;
+    double volumeZError_ = 0;  // window-depth error of a shadow-volume face (step 13)
 };
 
 // The outcome of comparing a SIMD frame with the reference frame of the same scene.
@@ -108,17 +133,19 @@ struct Agreement {
     std::size_t depthAmbiguous = 0;      // different winners within the depth error
     std::size_t depthMismatches = 0;     // different winners beyond it
     std::size_t colourAmbiguous = 0;     // step 9 samples (checked with the widened bound)
+    std::size_t shadowAmbiguous = 0;     // step 13 samples (likewise)
     std::size_t colourFailures = 0;      // a channel beyond its bound
     std::size_t viewDepthFailures = 0;
-    double maxAbsError = 0;              // largest |simd - reference| over compared channels
-    double maxErrorOverBound = 0;        // largest |simd - reference| / bound
+    double maxAbsError = 0;        // largest |simd - reference| over compared channels
+    double maxErrorOverBound = 0;  // largest |simd - reference| / bound
     // The first failure, for messages and reducers.
     int failX = -1, failY = -1, failChannel = -1;
     double failSimd = 0, failReference = 0, failBound = 0;
     std::string failKind;
 
     bool Passed() const {
-        return coverageMismatches == 0 && depthMismatches == 0 && colourFailures == 0 && viewDepthFailures == 0;
+        return coverageMismatches == 0 && depthMismatches == 0 && colourFailures == 0 &&
+               viewDepthFailures == 0;
     }
     std::string Summary() const;
 };
@@ -128,7 +155,9 @@ struct Agreement {
 // ratio, if given, receives per pixel the largest |simd - reference| / bound over its channels
 // (2 where coverage or the depth outcome differs beyond ambiguity), for the report's heat map.
 Agreement CompareToReference(const Scene& scene, const std::vector<ScreenTriangle>& triangles,
-                             const Image& reference, const std::vector<ref::SampleVaryings>& samples,
-                             const Image& simd, std::vector<double>* ratio = nullptr);
+                             const Image& reference,
+                             const std::vector<ref::SampleVaryings>& samples, const Image& simd,
+                             std::vector<double>* ratio = nullptr,
+                             std::shared_ptr<const ref::ShadowModel> shadows = nullptr);
 
 }  // namespace slr::simd

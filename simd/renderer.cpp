@@ -4,22 +4,21 @@
 
 #include <algorithm>
 #include <atomic>
-#include <functional>
-#include <thread>
 #include <climits>
 #include <cmath>
 #include <cstdint>
+#include <functional>
+#include <thread>
 
 #include "simd/span_walker.h"
-
 #include <emmintrin.h>  // SSE2: the x86-64 baseline
 
 namespace slr::simd {
 namespace {
 
 // The textbook model in float arithmetic, for Gouraud's vertex colours (error: error_budget.h).
-glm::vec3 IlluminateFloat(const KernelParams& params, const MaterialConstants& m, const glm::vec3& p,
-                          const glm::vec3& n, const glm::vec3& v) {
+glm::vec3 IlluminateFloat(const KernelParams& params, const MaterialConstants& m,
+                          const glm::vec3& p, const glm::vec3& n, const glm::vec3& v) {
     const LightTable& lights = params.lights;
     glm::vec3 c(m.ambient[0], m.ambient[1], m.ambient[2]);
     for (int l = 0; l < lights.numDirectional + lights.numPoint; ++l) {
@@ -58,6 +57,49 @@ glm::vec3 IlluminateFloat(const KernelParams& params, const MaterialConstants& m
 
 }  // namespace
 
+Bins BinTriangles(const ScreenGeometry& g, int width, int height, int tilesX, int tilesY) {
+    // The tiles each triangle's covered-sample bounding box touches.
+    const std::int64_t half = kSubpixelScale / 2;
+    auto first = [&](std::int64_t v) {
+        return std::clamp<std::int64_t>((v - half + kSubpixelScale - 1) >> 8, 0, INT32_MAX);
+    };
+    auto last = [&](std::int64_t v) {
+        return std::clamp<std::int64_t>((v - half) >> 8, -1, INT32_MAX);
+    };
+    std::vector<std::array<int, 4>> bounds(g.size(), {0, 0, 0, 0});
+    for (std::size_t t = 0; t < g.size(); ++t) {
+        std::int64_t minX = INT64_MAX, maxX = INT64_MIN, minY = INT64_MAX, maxY = INT64_MIN;
+        for (auto v : g.triangles[t].v) {
+            const ScreenVertex& sv = g.vertices[v];
+            minX = std::min(minX, sv.x), maxX = std::max(maxX, sv.x);
+            minY = std::min(minY, sv.y), maxY = std::max(maxY, sv.y);
+        }
+        const std::int64_t px0 = first(minX), px1 = std::min<std::int64_t>(last(maxX), width - 1);
+        const std::int64_t py0 = first(minY), py1 = std::min<std::int64_t>(last(maxY), height - 1);
+        if (px0 > px1 || py0 > py1) continue;
+        bounds[t] = {int(px0 / kTileSize), int(px1 / kTileSize) + 1, int(py0 / kTileSize),
+                     int(py1 / kTileSize) + 1};
+    }
+    // Counting sort of (tile, triangle) pairs, keeping submission order within each tile.
+    Bins bins;
+    bins.start.assign(std::size_t(tilesX) * std::size_t(tilesY) + 1, 0);
+    for (const auto& b : bounds)
+        for (int ty = b[2]; ty < b[3]; ++ty)
+            for (int tx = b[0]; tx < b[1]; ++tx)
+                ++bins.start[std::size_t(ty) * std::size_t(tilesX) + std::size_t(tx) + 1];
+    for (std::size_t i = 1; i < bins.start.size(); ++i) bins.start[i] += bins.start[i - 1];
+    bins.tris.resize(bins.start.back());
+    std::vector<std::uint32_t> fill(bins.start.begin(), bins.start.end() - 1);
+    for (std::size_t t = 0; t < bounds.size(); ++t) {
+        const auto& b = bounds[t];
+        for (int ty = b[2]; ty < b[3]; ++ty)
+            for (int tx = b[0]; tx < b[1]; ++tx)
+                bins.tris[fill[std::size_t(ty) * std::size_t(tilesX) + std::size_t(tx)]++] =
+                    std::uint32_t(t);
+    }
+    return bins;
+}
+
 Renderer::Renderer(const Scene& scene, Target target, FrameFormat format, const Faults& faults)
     : Renderer(scene, target, format) {
     if (faults.kernel) kernel_ = faults.kernel;
@@ -77,9 +119,11 @@ Renderer::Renderer(const Scene& scene, Target target, FrameFormat format)
     float* cols[7];
     for (int k = 0; k < 7; ++k) cols[k] = lightData_.data() + k * n;
     std::size_t slot = 0;
+    std::vector<LightSample> kernelOrder;   // the order of the kernel's light table
     for (int pass = 0; pass < 2; ++pass) {  // directional lights first
         for (const LightSample& s : samples) {
             if (s.directional != (pass == 0)) continue;
+            kernelOrder.push_back(s);
             const Vec3 xyz = s.directional ? s.toLight : s.position;
             for (int k = 0; k < 3; ++k) cols[k][slot] = float(xyz[k]);
             for (int k = 0; k < 3; ++k) cols[3 + k][slot] = float(s.intensity[k]);
@@ -131,7 +175,23 @@ Renderer::Renderer(const Scene& scene, Target target, FrameFormat format)
     } else {
         rgba_.Resize(pixels);
     }
-    const std::size_t tile = std::size_t(kTileStride) * kTileSize + kRowPadding;
+    if (scene.render.shadows.method != ShadowMethod::kNone) {
+        shadows_ = std::make_unique<ShadowGeometry>(scene, world_, kernelOrder);
+        switch (scene.render.shadows.method) {
+            case ShadowMethod::kMap:
+                params_.shadows = KernelShadows::kMaps;
+                params_.maps = shadows_->maps;
+                break;
+            case ShadowMethod::kProjected:
+                params_.receiversOnly = true;
+                [[fallthrough]];
+            case ShadowMethod::kVolume:
+                params_.shadows = KernelShadows::kPlanes;
+                break;
+            case ShadowMethod::kNone:
+                break;
+        }
+    }
     SetThreads(1);
     tilesX_ = (scene.width + kTileSize - 1) / kTileSize;
     tilesY_ = (scene.height + kTileSize - 1) / kTileSize;
@@ -163,37 +223,51 @@ void Renderer::RenderFrame(RenderStats* stats) {
     stats_.screenTriangles = geometry_.size();
     SetUpTriangles();
     Bin();
+    if (shadows_ && (shadows_->method == ShadowMethod::kVolume ||
+                     shadows_->method == ShadowMethod::kProjected)) {
+        const auto& worlds =
+            shadows_->method == ShadowMethod::kVolume ? shadows_->volumes : shadows_->projected;
+        shadowScreen_.resize(worlds.size());
+        shadowBins_.resize(worlds.size());
+        for (std::size_t l = 0; l < worlds.size(); ++l) {
+            // Volumes keep their parts beyond the far plane: z-fail counts them.
+            shadowScreen_[l] = RunVertexStageIndexed(camera_, worlds[l], Cull::kNone, {}, nullptr,
+                                                     shadows_->method != ShadowMethod::kVolume);
+            shadowBins_[l] =
+                BinTriangles(shadowScreen_[l], scene_.width, scene_.height, tilesX_, tilesY_);
+        }
+    }
     // Tiles are independent (each holds its own triangles, in submission order), so any number
     // of threads gives the same frame, bit for bit; they take tiles from a shared counter.
     for (TileScratch& s : scratch_) s.numSpans = s.samplesCovered = 0;
     std::atomic<int> next{0};
     const int tiles = tilesX_ * tilesY_;
     auto work = [&](TileScratch& s) {
-        for (int t; (t = next.fetch_add(1, std::memory_order_relaxed)) < tiles;) DrawTile(t % tilesX_, t / tilesX_, s);
+        for (int t; (t = next.fetch_add(1, std::memory_order_relaxed)) < tiles;)
+            DrawTile(t % tilesX_, t / tilesX_, s);
     };
     std::vector<std::thread> pool;
     for (int i = 1; i < threads_; ++i) pool.emplace_back(work, std::ref(scratch_[std::size_t(i)]));
     work(scratch_[0]);
     for (auto& t : pool) t.join();
-    for (const TileScratch& s : scratch_) stats_.spans += s.numSpans, stats_.samplesCovered += s.samplesCovered;
+    for (const TileScratch& s : scratch_)
+        stats_.spans += s.numSpans, stats_.samplesCovered += s.samplesCovered;
     if (stats) *stats = stats_;
 }
 
 void Renderer::SetUpTriangles() {
     const bool perspective = params_.perspectiveInterpolation && camera_.perspective;
     constants_.resize(geometry_.size());
-    tileBounds_.resize(geometry_.size());
-    const std::int64_t half = kSubpixelScale / 2;
     for (std::size_t t = 0; t < geometry_.size(); ++t) {
         const auto& tri = geometry_.triangles[t];
         const auto& source = world_.triangles[tri.source];
         TriangleConstants& tc = constants_[t];
         tc.id = std::uint32_t(t);
         tc.material = source.material;
+        tc.receiver = source.receiver;
         for (int k = 0; k < 3; ++k) tc.faceNormal[k] = float(source.faceNormal[k]);
         // Per-vertex slot values in double; the kernel gets a0 and the differences in float.
         double values[3][kNumSlots];
-        std::int64_t minX = INT64_MAX, maxX = INT64_MIN, minY = INT64_MAX, maxY = INT64_MIN;
         for (int v = 0; v < 3; ++v) {
             const ScreenVertex& sv = geometry_.vertices[tri.v[v]];
             const double weight = perspective ? sv.q : 1.0;
@@ -204,43 +278,18 @@ void Renderer::SetUpTriangles() {
                 values[v][kSlotNormal + k] = sv.varyings[kVaryingNormal + k] * weight;
                 values[v][kSlotColour + k] = sv.varyings[kVaryingColour + k] * weight;
             }
-            minX = std::min(minX, sv.x), maxX = std::max(maxX, sv.x);
-            minY = std::min(minY, sv.y), maxY = std::max(maxY, sv.y);
         }
         for (int s = 0; s < kNumSlots; ++s) {
             tc.a0[s] = float(values[0][s]);
             tc.d1[s] = float(values[1][s] - values[0][s]);
             tc.d2[s] = float(values[2][s] - values[0][s]);
         }
-        // Pixels whose samples may be covered: ceil((min - 128) / 256) .. floor((max - 128) / 256).
-        auto first = [&](std::int64_t v) { return std::clamp<std::int64_t>((v - half + kSubpixelScale - 1) >> 8, 0, INT32_MAX); };
-        auto last = [&](std::int64_t v) { return std::clamp<std::int64_t>((v - half) >> 8, -1, INT32_MAX); };
-        const std::int64_t px0 = first(minX), px1 = std::min<std::int64_t>(last(maxX), scene_.width - 1);
-        const std::int64_t py0 = first(minY), py1 = std::min<std::int64_t>(last(maxY), scene_.height - 1);
-        if (px0 > px1 || py0 > py1) {
-            tileBounds_[t] = {0, 0, 0, 0};
-            continue;
-        }
-        tileBounds_[t] = {int(px0 / kTileSize), int(px1 / kTileSize) + 1, int(py0 / kTileSize), int(py1 / kTileSize) + 1};
     }
 }
 
 void Renderer::Bin() {
-    // Counting sort of (tile, triangle) pairs, keeping submission order within each tile.
-    binStart_.assign(std::size_t(tilesX_) * std::size_t(tilesY_) + 1, 0);
-    for (const auto& b : tileBounds_)
-        for (int ty = b[2]; ty < b[3]; ++ty)
-            for (int tx = b[0]; tx < b[1]; ++tx) ++binStart_[std::size_t(ty) * std::size_t(tilesX_) + std::size_t(tx) + 1];
-    for (std::size_t i = 1; i < binStart_.size(); ++i) binStart_[i] += binStart_[i - 1];
-    binTriangles_.resize(binStart_.back());
-    std::vector<std::uint32_t> fill(binStart_.begin(), binStart_.end() - 1);
-    for (std::size_t t = 0; t < tileBounds_.size(); ++t) {
-        const auto& b = tileBounds_[t];
-        for (int ty = b[2]; ty < b[3]; ++ty)
-            for (int tx = b[0]; tx < b[1]; ++tx)
-                binTriangles_[fill[std::size_t(ty) * std::size_t(tilesX_) + std::size_t(tx)]++] = std::uint32_t(t);
-    }
-    stats_.tileTriangles = binTriangles_.size();
+    bins_ = BinTriangles(geometry_, scene_.width, scene_.height, tilesX_, tilesY_);
+    stats_.tileTriangles = bins_.tris.size();
 }
 
 void Renderer::SetThreads(int threads) {
@@ -254,12 +303,116 @@ void Renderer::SetThreads(int threads) {
         s.z.resize(tile);
         s.id.resize(tile);
         s.spans.resize(kTileSize);
+        std::size_t planes = 0;
+        if (shadows_ && shadows_->method == ShadowMethod::kVolume)
+            planes = shadows_->volumes.size();
+        if (shadows_ && shadows_->method == ShadowMethod::kProjected)
+            planes = shadows_->projected.size() * std::size_t(shadows_->numPlanes);
+        s.vis.assign(planes, std::vector<float>(tile, 1.0f));
+        s.visPtr.clear();
+        for (const auto& v : s.vis) s.visPtr.push_back(v.data());
+        s.stencil.assign(shadows_ && shadows_->method == ShadowMethod::kVolume ? tile : 0, 0);
+    }
+}
+
+int Renderer::TileSpans(const ScreenTriangle& tri, int x0, int x1, int y0, int y1,
+                        bool invertedTieBreak, TileScratch& s) const {
+    SpanWalker walker(tri, x0, x1, y0, y1, invertedTieBreak);
+    // Barycentrics of vertices 1 and 2 over the interpolation positions (vertex_stage.h), in
+    // double at each span start, their per-pixel steps rounded once.
+    std::array<std::array<double, 2>, 3> p;
+    for (int k = 0; k < 3; ++k) p[k] = InterpolationPoint(tri.v[k], tri.snappedInterpolation);
+    const double ex1 = p[1][0] - p[0][0], ey1 = p[1][1] - p[0][1];
+    const double ex2 = p[2][0] - p[0][0], ey2 = p[2][1] - p[0][1];
+    const double invArea = 1.0 / (ex1 * ey2 - ex2 * ey1);
+    const float db1 = float(ey2 * invArea), db2 = float(-ey1 * invArea);
+    auto b1At = [&](double x, double y) {
+        return ((x - p[0][0]) * ey2 - (y - p[0][1]) * ex2) * invArea;
+    };
+    auto b2At = [&](double x, double y) {
+        return (ex1 * (y - p[0][1]) - ey1 * (x - p[0][0])) * invArea;
+    };
+    SpanWalker::Span span;
+    int n = 0;
+    while (walker.Next(span)) {
+        const double sx = span.x0 + 0.5, sy = span.y + 0.5;
+        s.spans[std::size_t(n++)] = {
+            span.y - y0,         span.x0 - x0, span.x1 - x0, float(b1At(sx, sy)),
+            float(b2At(sx, sy)), db1,          db2};
+    }
+    return n;
+}
+
+// Z-fail stencil counting (Carmack's reverse) of every light sample's shadow volumes against
+// the tile's depth after the depth-only pass: a volume face behind the visible surface counts
+// +1 if it faces away from the camera, -1 if towards it; a sample is lit where the sum is 0.
+// A triangle's own volume does not count at its own samples (it bounds them).
+void Renderer::StencilVolumes(std::size_t bin, int x0, int x1, int y0, int y1,
+                              TileScratch& s) const {
+    const std::size_t lights = shadowScreen_.size();
+    for (std::size_t l = 0; l < lights; ++l) {
+        std::fill(s.stencil.begin(), s.stencil.end(), std::int16_t(0));
+        const Bins& bins = shadowBins_[l];
+        for (std::uint32_t k = bins.start[bin]; k < bins.start[bin + 1]; ++k) {
+            const std::uint32_t v = bins.tris[k];
+            const ScreenTriangle tri = shadowScreen_[l].Get(v);
+            const std::uint32_t occluder = shadows_->occluder[l][tri.source];
+            const int n = TileSpans(tri, x0, x1, y0, y1, false, s);
+            const float a0 = float(tri.v[0].zWin), d1 = float(tri.v[1].zWin - tri.v[0].zWin),
+                        d2 = float(tri.v[2].zWin - tri.v[0].zWin);
+            const std::int16_t step = tri.backFacing ? 1 : -1;
+            for (int si = 0; si < n; ++si) {
+                const SpanInput& sp = s.spans[std::size_t(si)];
+                const std::size_t rowStart = std::size_t(sp.y) * std::size_t(kTileStride);
+                for (int x = sp.x0; x < sp.x1; ++x) {
+                    const std::size_t idx = rowStart + std::size_t(x);
+                    const std::uint32_t winner = s.id[idx];
+                    if (winner == kNoTriangle || geometry_.triangles[winner].source == occluder)
+                        continue;
+                    const float t = float(x - sp.x0);
+                    const float b1 = sp.b1 + t * sp.db1, b2 = sp.b2 + t * sp.db2;
+                    const float z = a0 + b1 * d1 + b2 * d2;
+                    if (z >= s.z[idx]) s.stencil[idx] = std::int16_t(s.stencil[idx] + step);
+                }
+            }
+        }
+        std::vector<float>& vis = s.vis[l];
+        for (int j = 0; j < y1 - y0; ++j)
+            for (int i = 0; i < x1 - x0; ++i) {
+                const std::size_t idx = std::size_t(j) * std::size_t(kTileStride) + std::size_t(i);
+                vis[idx] = s.stencil[idx] == 0 ? 1.0f : 0.0f;
+            }
+    }
+}
+
+// Projected shadows: per light sample and receiver plane, the samples covered by the occluders'
+// projections onto that plane are shadowed (each once: no double darkening).
+void Renderer::ProjectedMasks(std::size_t bin, int x0, int x1, int y0, int y1,
+                              TileScratch& s) const {
+    const std::size_t lights = shadowScreen_.size();
+    for (auto& plane : s.vis) std::fill(plane.begin(), plane.end(), 1.0f);
+    for (std::size_t l = 0; l < lights; ++l) {
+        const Bins& bins = shadowBins_[l];
+        for (std::uint32_t k = bins.start[bin]; k < bins.start[bin + 1]; ++k) {
+            const ScreenTriangle tri = shadowScreen_[l].Get(bins.tris[k]);
+            const int plane = shadows_->projectedPlane[l][tri.source];
+            std::vector<float>& vis = s.vis[std::size_t(plane) * lights + l];
+            const int n = TileSpans(tri, x0, x1, y0, y1, false, s);
+            for (int si = 0; si < n; ++si) {
+                const SpanInput& sp = s.spans[std::size_t(si)];
+                std::fill_n(
+                    vis.begin() + std::ptrdiff_t(std::size_t(sp.y) * std::size_t(kTileStride) +
+                                                 std::size_t(sp.x0)),
+                    sp.x1 - sp.x0, 0.0f);
+            }
+        }
     }
 }
 
 void Renderer::DrawTile(int tileX, int tileY, TileScratch& s) {
     const int x0 = tileX * kTileSize, y0 = tileY * kTileSize;
-    const int x1 = std::min(x0 + kTileSize, scene_.width), y1 = std::min(y0 + kTileSize, scene_.height);
+    const int x1 = std::min(x0 + kTileSize, scene_.width),
+              y1 = std::min(y0 + kTileSize, scene_.height);
     const std::size_t bin = std::size_t(tileY) * std::size_t(tilesX_) + std::size_t(tileX);
     const int rows = y1 - y0, cols = x1 - x0;
     for (int j = 0; j < rows; ++j) {
@@ -267,31 +420,37 @@ void Renderer::DrawTile(int tileX, int tileY, TileScratch& s) {
         std::fill_n(s.id.begin() + j * kTileStride, cols, kNoTriangle);
     }
     const FrameView frame{s.r.data(), s.g.data(), s.b.data(), s.z.data(), s.id.data(), kTileStride};
-    for (std::uint32_t i = binStart_[bin]; i < binStart_[bin + 1]; ++i) {
-        const std::uint32_t t = binTriangles_[i];
-        const ScreenTriangle tri = geometry_.Get(t);
-        SpanWalker walker(tri, x0, x1, y0, y1, invertedTieBreak_);
-        // Barycentrics of vertices 1 and 2 over the interpolation positions (vertex_stage.h),
-        // in double at each span start, their per-pixel steps rounded once.
-        std::array<std::array<double, 2>, 3> p;
-        for (int k = 0; k < 3; ++k) p[k] = InterpolationPoint(tri.v[k], tri.snappedInterpolation);
-        const double ex1 = p[1][0] - p[0][0], ey1 = p[1][1] - p[0][1];
-        const double ex2 = p[2][0] - p[0][0], ey2 = p[2][1] - p[0][1];
-        const double invArea = 1.0 / (ex1 * ey2 - ex2 * ey1);
-        const float db1 = float(ey2 * invArea), db2 = float(-ey1 * invArea);
-        auto b1At = [&](double x, double y) { return ((x - p[0][0]) * ey2 - (y - p[0][1]) * ex2) * invArea; };
-        auto b2At = [&](double x, double y) { return (ex1 * (y - p[0][1]) - ey1 * (x - p[0][0])) * invArea; };
-        SpanWalker::Span span;
-        int numSpans = 0;
-        while (walker.Next(span)) {
-            const double sx = span.x0 + 0.5, sy = span.y + 0.5;
-            s.spans[std::size_t(numSpans++)] = {span.y - y0,        span.x0 - x0,       span.x1 - x0,
-                                               float(b1At(sx, sy)), float(b2At(sx, sy)), db1, db2};
-            s.samplesCovered += std::size_t(span.x1 - span.x0);
+    KernelParams params = params_;
+    const std::size_t lights = shadowScreen_.size();
+    auto drawAll = [&](KernelPass pass) {
+        params.pass = pass;
+        for (std::uint32_t i = bins_.start[bin]; i < bins_.start[bin + 1]; ++i) {
+            const std::uint32_t t = bins_.tris[i];
+            const int n = TileSpans(geometry_.Get(t), x0, x1, y0, y1, invertedTieBreak_, s);
+            if (n == 0) continue;
+            if (shadows_ && shadows_->method == ShadowMethod::kProjected) {
+                const int plane =
+                    constants_[t].receiver ? shadows_->planeOf[geometry_.triangles[t].source] : -1;
+                params.visibility = plane >= 0 ? &s.visPtr[std::size_t(plane) * lights] : nullptr;
+            }
+            kernel_(params, constants_[t], s.spans.data(), n, frame);
+            if (pass != KernelPass::kDepthOnly) {
+                s.numSpans += std::size_t(n);
+                for (int k = 0; k < n; ++k)
+                    s.samplesCovered +=
+                        std::size_t(s.spans[std::size_t(k)].x1 - s.spans[std::size_t(k)].x0);
+            }
         }
-        if (numSpans == 0) continue;
-        kernel_(params_, constants_[t], s.spans.data(), numSpans, frame);
-        s.numSpans += std::size_t(numSpans);
+    };
+    const ShadowMethod method = shadows_ ? shadows_->method : ShadowMethod::kNone;
+    if (method == ShadowMethod::kVolume) {
+        drawAll(KernelPass::kDepthOnly);
+        StencilVolumes(bin, x0, x1, y0, y1, s);
+        params.visibility = s.visPtr.data();
+        drawAll(KernelPass::kShadeWinners);
+    } else {
+        if (method == ShadowMethod::kProjected) ProjectedMasks(bin, x0, x1, y0, y1, s);
+        drawAll(KernelPass::kShade);
     }
     Resolve(x0, y0, cols, rows, s);
 }
@@ -300,7 +459,8 @@ void Renderer::DrawTile(int tileX, int tileY, TileScratch& s) {
 // baseline) write the frame without reading its cache lines first: the frame is far larger
 // than the caches, and this halves its memory traffic.
 void Renderer::Resolve(int x0, int y0, int cols, int rows, const TileScratch& s) {
-    const float bgf[3] = {float(scene_.background.x), float(scene_.background.y), float(scene_.background.z)};
+    const float bgf[3] = {float(scene_.background.x), float(scene_.background.y),
+                          float(scene_.background.z)};
     auto to8 = [](float v) { return std::uint32_t(std::clamp(v, 0.0f, 1.0f) * 255.0f + 0.5f); };
     const std::uint32_t bg8 = to8(bgf[0]) | to8(bgf[1]) << 8 | to8(bgf[2]) << 16 | 0xFF000000u;
     const __m128i none = _mm_set1_epi32(-1);
@@ -310,11 +470,13 @@ void Renderer::Resolve(int x0, int y0, int cols, int rows, const TileScratch& s)
         int i = 0;
         if (format_ == FrameFormat::kFloat) {
             for (; i + 4 <= cols; i += 4) {
-                const __m128i id = _mm_loadu_si128(reinterpret_cast<const __m128i*>(&s.id[in + std::size_t(i)]));
+                const __m128i id =
+                    _mm_loadu_si128(reinterpret_cast<const __m128i*>(&s.id[in + std::size_t(i)]));
                 const __m128 uncovered = _mm_castsi128_ps(_mm_cmpeq_epi32(id, none));
                 auto blend = [&](const std::vector<float>& tile, float bg) {  // NOLINT
                     const __m128 v = _mm_loadu_ps(&tile[in + std::size_t(i)]);
-                    return _mm_or_ps(_mm_and_ps(uncovered, _mm_set1_ps(bg)), _mm_andnot_ps(uncovered, v));
+                    return _mm_or_ps(_mm_and_ps(uncovered, _mm_set1_ps(bg)),
+                                     _mm_andnot_ps(uncovered, v));
                 };
                 _mm_stream_ps(&r_[out + std::size_t(i)], blend(s.r, bgf[0]));
                 _mm_stream_ps(&g_[out + std::size_t(i)], blend(s.g, bgf[1]));
@@ -322,7 +484,8 @@ void Renderer::Resolve(int x0, int y0, int cols, int rows, const TileScratch& s)
                 _mm_stream_ps(&z_[out + std::size_t(i)], _mm_loadu_ps(&s.z[in + std::size_t(i)]));
                 _mm_stream_si128(reinterpret_cast<__m128i*>(&id_[out + std::size_t(i)]), id);
             }
-            for (; i < cols; ++i) {  // the image's right edge, when its width is not a multiple of 4
+            for (; i < cols;
+                 ++i) {  // the image's right edge, when its width is not a multiple of 4
                 const bool covered = s.id[in + std::size_t(i)] != kNoTriangle;
                 r_[out + std::size_t(i)] = covered ? s.r[in + std::size_t(i)] : bgf[0];
                 g_[out + std::size_t(i)] = covered ? s.g[in + std::size_t(i)] : bgf[1];
@@ -331,27 +494,33 @@ void Renderer::Resolve(int x0, int y0, int cols, int rows, const TileScratch& s)
                 id_[out + std::size_t(i)] = s.id[in + std::size_t(i)];
             }
         } else {
-            const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f), scale = _mm_set1_ps(255.0f);
+            const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f),
+                         scale = _mm_set1_ps(255.0f);
             auto channel = [&](const std::vector<float>& tile) {  // clip, scale, round (v >= 0)
-                const __m128 v = _mm_min_ps(_mm_max_ps(_mm_loadu_ps(&tile[in + std::size_t(i)]), zero), one);
+                const __m128 v =
+                    _mm_min_ps(_mm_max_ps(_mm_loadu_ps(&tile[in + std::size_t(i)]), zero), one);
                 return _mm_cvttps_epi32(_mm_add_ps(_mm_mul_ps(v, scale), _mm_set1_ps(0.5f)));
             };
             for (; i + 4 <= cols; i += 4) {
-                const __m128i id = _mm_loadu_si128(reinterpret_cast<const __m128i*>(&s.id[in + std::size_t(i)]));
+                const __m128i id =
+                    _mm_loadu_si128(reinterpret_cast<const __m128i*>(&s.id[in + std::size_t(i)]));
                 const __m128i uncovered = _mm_cmpeq_epi32(id, none);
-                const __m128i rgba = _mm_or_si128(
-                    _mm_or_si128(channel(s.r), _mm_slli_epi32(channel(s.g), 8)),
-                    _mm_or_si128(_mm_slli_epi32(channel(s.b), 16), _mm_set1_epi32(int(0xFF000000u))));
-                const __m128i pixel = _mm_or_si128(_mm_and_si128(uncovered, _mm_set1_epi32(int(bg8))),
-                                                   _mm_andnot_si128(uncovered, rgba));
+                const __m128i rgba =
+                    _mm_or_si128(_mm_or_si128(channel(s.r), _mm_slli_epi32(channel(s.g), 8)),
+                                 _mm_or_si128(_mm_slli_epi32(channel(s.b), 16),
+                                              _mm_set1_epi32(int(0xFF000000u))));
+                const __m128i pixel =
+                    _mm_or_si128(_mm_and_si128(uncovered, _mm_set1_epi32(int(bg8))),
+                                 _mm_andnot_si128(uncovered, rgba));
                 _mm_stream_si128(reinterpret_cast<__m128i*>(&rgba_[out + std::size_t(i)]), pixel);
                 _mm_stream_ps(&z_[out + std::size_t(i)], _mm_loadu_ps(&s.z[in + std::size_t(i)]));
             }
             for (; i < cols; ++i) {
                 const bool covered = s.id[in + std::size_t(i)] != kNoTriangle;
-                rgba_[out + std::size_t(i)] = covered ? (to8(s.r[in + std::size_t(i)]) | to8(s.g[in + std::size_t(i)]) << 8 |
-                                                         to8(s.b[in + std::size_t(i)]) << 16 | 0xFF000000u)
-                                                      : bg8;
+                rgba_[out + std::size_t(i)] =
+                    covered ? (to8(s.r[in + std::size_t(i)]) | to8(s.g[in + std::size_t(i)]) << 8 |
+                               to8(s.b[in + std::size_t(i)]) << 16 | 0xFF000000u)
+                            : bg8;
                 z_[out + std::size_t(i)] = s.z[in + std::size_t(i)];
             }
         }
@@ -365,7 +534,8 @@ Image Renderer::ToImage() const {
     const double a = (f + n) / (f - n), b = -2 * f * n / (f - n);
     for (int j = 0; j < scene_.height; ++j) {
         for (int i = 0; i < scene_.width; ++i) {
-            const std::size_t src = std::size_t(j) * frameStride_ + std::size_t(i), dst = img.Index(i, j);
+            const std::size_t src = std::size_t(j) * frameStride_ + std::size_t(i),
+                              dst = img.Index(i, j);
             bool covered;
             if (format_ == FrameFormat::kFloat) {
                 img.rgb[3 * dst] = r_[src];
@@ -375,7 +545,9 @@ Image Renderer::ToImage() const {
                 covered = id_[src] != kNoTriangle;
             } else {  // no triangle ids in a display frame: coverage only, as triangle 0
                 covered = z_[src] < 1.0f;
-                for (int c = 0; c < 3; ++c) img.rgb[3 * dst + std::size_t(c)] = double((rgba_[src] >> (8 * c)) & 0xFF) / 255.0;
+                for (int c = 0; c < 3; ++c)
+                    img.rgb[3 * dst + std::size_t(c)] =
+                        double((rgba_[src] >> (8 * c)) & 0xFF) / 255.0;
                 img.triangle[dst] = covered ? 0 : kNoTriangle;
             }
             if (!covered) continue;

@@ -12,6 +12,7 @@
 #include "reference/image.h"
 #include "reference/vertex_stage.h"
 #include "simd/dispatch.h"
+#include "simd/shadows.h"
 #include "simd/span_kernel.h"
 
 namespace slr::simd {
@@ -30,7 +31,7 @@ enum class FrameFormat { kFloat, kRgba8 };
 // A 64-byte-aligned plane, so that tile rows (64 px apart) start on cache lines.
 template <class T>
 class AlignedPlane {
-public:
+  public:
     void Resize(std::size_t n) {
         data_.reset(static_cast<T*>(std::aligned_alloc(64, (n * sizeof(T) + 63) / 64 * 64)));
         size_ = n;
@@ -41,12 +42,17 @@ public:
     const T& operator[](std::size_t i) const { return data_.get()[i]; }
     std::size_t size() const { return size_; }
 
-private:
+  private:
     struct Free {
         void operator()(T* p) const { std::free(p); }
     };
     std::unique_ptr<T, Free> data_;
     std::size_t size_ = 0;
+};
+
+// Triangles per tile, in submission order: tile t holds tris[start[t] .. start[t + 1]).
+struct Bins {
+    std::vector<std::uint32_t> start, tris;
 };
 
 // Tiles are kTileSize x kTileSize pixels: their five float/uint32 planes (80 KiB) stay in L2
@@ -59,7 +65,7 @@ inline constexpr int kTileSize = 64;
 // per tile: clear, spans, resolve into the frame). Does not: shadows (yet). The kernel target
 // is fixed at construction: dispatch happens once.
 class Renderer {
-public:
+  public:
     Renderer(const Scene& scene, Target target, FrameFormat format = FrameFormat::kFloat);
 
     // Test hooks for the fuzzer's proof: another kernel entry (a FaultySpanKernel), and the span
@@ -82,7 +88,7 @@ public:
     const ScreenGeometry& Geometry() const { return geometry_; }
     Target target() const { return target_; }
 
-private:
+  private:
     void SetUpTriangles();
     void Bin();
     // One thread's working planes for a tile, with row padding for the kernel's full batches.
@@ -92,8 +98,19 @@ private:
         std::vector<std::uint32_t> id;
         std::vector<SpanInput> spans;  // one triangle's spans in the current tile
         std::size_t numSpans = 0, samplesCovered = 0;
+        std::vector<std::vector<float>>
+            vis;  // shadow visibility planes (volume: per light; projected: per plane and light)
+        std::vector<const float*> visPtr;
+        std::vector<std::int16_t> stencil;
     };
     void DrawTile(int tileX, int tileY, TileScratch& scratch);
+    // The spans of tri within the tile, with barycentrics, into scratch.spans; their number.
+    int TileSpans(const ScreenTriangle& tri, int x0, int x1, int y0, int y1, bool invertedTieBreak,
+                  TileScratch& scratch) const;
+    void StencilVolumes(std::size_t bin, int x0, int x1, int y0, int y1,
+                        TileScratch& scratch) const;
+    void ProjectedMasks(std::size_t bin, int x0, int x1, int y0, int y1,
+                        TileScratch& scratch) const;
     void Resolve(int x0, int y0, int cols, int rows, const TileScratch& scratch);
 
     const Scene& scene_;
@@ -110,8 +127,11 @@ private:
     // Per frame.
     ScreenGeometry geometry_;
     std::vector<TriangleConstants> constants_;
-    std::vector<std::array<int, 4>> tileBounds_;  // per triangle: tile x0, x1, y0, y1 (exclusive)
-    std::vector<std::uint32_t> binStart_, binTriangles_;  // CSR: triangles of tile t
+    Bins bins_;
+    std::unique_ptr<ShadowGeometry> shadows_;
+    std::vector<ScreenGeometry>
+        shadowScreen_;  // per light sample: its volume or projected triangles
+    std::vector<Bins> shadowBins_;
     RenderStats stats_;
 
     // Output planes, row-major, frameStride_ elements per row (a multiple of 16).
@@ -123,6 +143,8 @@ private:
     int threads_ = 1;
     int tilesX_ = 0, tilesY_ = 0;
 };
+
+Bins BinTriangles(const ScreenGeometry& geometry, int width, int height, int tilesX, int tilesY);
 
 // Convenience: one frame.
 Image Render(const Scene& scene, Target target, RenderStats* stats = nullptr);

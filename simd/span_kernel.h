@@ -20,13 +20,14 @@ struct ScalarArch {
 };
 
 // The targets compiled in, best first (xsimd's dispatcher needs decreasing versions).
-using DispatchArchs = xsimd::arch_list<xsimd::avx512bw, xsimd::fma3<xsimd::avx2>, xsimd::sse4_2, xsimd::sse2>;
+using DispatchArchs =
+    xsimd::arch_list<xsimd::avx512bw, xsimd::fma3<xsimd::avx2>, xsimd::sse4_2, xsimd::sse2>;
 
 // Interpolant slots of TriangleConstants. In perspective interpolation the varyings (position,
 // normal, colour) are stored premultiplied by q = 1/w; z and q are always screen-linear.
 enum Slot : int {
-    kSlotZ = 0,      // window depth
-    kSlotQ = 1,      // 1/w
+    kSlotZ = 0,  // window depth
+    kSlotQ = 1,  // 1/w
     kSlotPosition = 2,
     kSlotNormal = 5,
     kSlotColour = 8,
@@ -45,6 +46,7 @@ struct TriangleConstants {
     float faceNormal[3];
     std::uint32_t id = 0;
     int material = 0;
+    bool receiver = false;
 };
 
 // One row's covered samples [x0, x1) of a triangle, and the barycentrics of vertices 1 and 2 at
@@ -73,8 +75,35 @@ struct LightTable {
     const float* attenuation = nullptr;  // point: l of 1/(r + l), 0 = none
 };
 
+// Shadows as the kernel sees them (DESIGN.md render.shadows):
+//  kPlanes: a visibility plane per light sample (1 lit, 0 shadowed), laid out like the frame,
+//           computed before shading (stencil shadow volumes, projected shadow masks);
+//  kMaps:   a shadow map per light sample, looked up per lane (with bias and PCF).
+enum class KernelShadows : int { kNone, kPlanes, kMaps };
+
+// What a pass over the spans does: the whole job; or, for stencil shadow volumes (which need
+// the scene's depth first), a depth-only pass, then shading of the winners it left.
+enum class KernelPass : int { kShade, kDepthOnly, kShadeWinners };
+
+struct ShadowMaps {
+    int size = 0;
+    float bias = 0;
+    int pcf = 0;
+    const float* depth = nullptr;       // all faces, size*size each
+    const float* faceMatrix = nullptr;  // per face 16 floats: rows X, Y, W, D of texel space
+    const int* firstFace = nullptr;     // per light sample: its first face
+    const int* cube = nullptr;  // per light sample: 1 for a cube (point light), 0 for one face
+    const float* lightPosition = nullptr;  // per light sample: xyz (cube face selection)
+};
+
 struct KernelParams {
     KernelShading shading = KernelShading::kPhong;
+    KernelShadows shadows = KernelShadows::kNone;
+    KernelPass pass = KernelPass::kShade;
+    const float* const* visibility =
+        nullptr;                 // kPlanes: per light sample, same stride as the frame
+    bool receiversOnly = false;  // kPlanes: projected shadows fall on receivers only
+    ShadowMaps maps;
     bool perspectiveInterpolation = true;
     bool perspectiveCamera = true;
     bool blinn = false;
@@ -132,10 +161,10 @@ struct PowKernel {
     void operator()(Arch, const float* x, float n, float* out, int count) const;
 };
 
-#define SLR_DECLARE_SPAN_KERNEL(EXT, ARCH)                                                   \
-    EXT template void SpanKernel::operator()<ARCH>(ARCH, const KernelParams&,               \
+#define SLR_DECLARE_SPAN_KERNEL(EXT, ARCH)                                                     \
+    EXT template void SpanKernel::operator()<ARCH>(ARCH, const KernelParams&,                  \
                                                    const TriangleConstants&, const SpanInput*, \
-                                                   int, const FrameView&) const;             \
+                                                   int, const FrameView&) const;               \
     EXT template void PowKernel::operator()<ARCH>(ARCH, const float*, float, float*, int) const;
 
 SLR_DECLARE_SPAN_KERNEL(extern, xsimd::avx512bw)

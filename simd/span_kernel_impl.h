@@ -25,16 +25,22 @@ struct Lanes {
     // -ffp-contract=off, so AVX-512 calls the intrinsics.
     static constexpr bool kAvx512 = std::is_base_of<xsimd::avx512f, Arch>::value;
     static F Fma(const F& a, const F& b, const F& c) {
-        if constexpr (kAvx512) return F(_mm512_fmadd_ps(a, b, c));
-        else return xsimd::fma(a, b, c);
+        if constexpr (kAvx512)
+            return F(_mm512_fmadd_ps(a, b, c));
+        else
+            return xsimd::fma(a, b, c);
     }
     static F Fms(const F& a, const F& b, const F& c) {
-        if constexpr (kAvx512) return F(_mm512_fmsub_ps(a, b, c));
-        else return xsimd::fms(a, b, c);
+        if constexpr (kAvx512)
+            return F(_mm512_fmsub_ps(a, b, c));
+        else
+            return xsimd::fms(a, b, c);
     }
     static F Fnma(const F& a, const F& b, const F& c) {
-        if constexpr (kAvx512) return F(_mm512_fnmadd_ps(a, b, c));
-        else return xsimd::fnma(a, b, c);
+        if constexpr (kAvx512)
+            return F(_mm512_fnmadd_ps(a, b, c));
+        else
+            return xsimd::fnma(a, b, c);
     }
     // 1/sqrt(x): the hardware estimate (rsqrt14 on AVX-512: 2^-14; rsqrtps elsewhere:
     // 1.5 * 2^-12) and one Newton step y (3/2 - x y^2 / 2), which squares the relative error
@@ -49,6 +55,12 @@ struct Lanes {
         const F h = F(0.5f) * x * y;
         return y * Fnma(h, y, F(1.5f));
     }
+    static F Gather(const float* base, const I& index) { return F::gather(base, index); }
+    static F Abs(const F& x) { return xsimd::abs(x); }
+    static I Min(const I& a, const I& b) { return xsimd::min(a, b); }
+    static I Max(const I& a, const I& b) { return xsimd::max(a, b); }
+    static I Floor(const F& x) { return xsimd::to_int(xsimd::floor(x)); }
+    static M IntEq(const I& a, const I& b) { return xsimd::bool_cast(a == b); }
     static I AsInt(const F& x) { return xsimd::bitwise_cast<I>(x); }
     static F AsFloat(const I& x) { return xsimd::bitwise_cast<F>(x); }
     static I ToInt(const F& x) { return xsimd::to_int(x); }
@@ -58,12 +70,16 @@ struct Lanes {
     // Writes the lanes of m. AVX-512 has masked stores; elsewhere the row padding makes a
     // read-modify-write of the full batch safe.
     static void Store(float* p, const M& m, const F& v) {
-        if constexpr (kAvx512) _mm512_mask_storeu_ps(p, m, v);
-        else xsimd::select(m, v, F::load_unaligned(p)).store_unaligned(p);
+        if constexpr (kAvx512)
+            _mm512_mask_storeu_ps(p, m, v);
+        else
+            xsimd::select(m, v, F::load_unaligned(p)).store_unaligned(p);
     }
     static void StoreInt(std::int32_t* p, const M& m, const I& v) {
-        if constexpr (kAvx512) _mm512_mask_storeu_epi32(p, m, v);
-        else xsimd::select(xsimd::bool_cast(m), v, I::load_unaligned(p)).store_unaligned(p);
+        if constexpr (kAvx512)
+            _mm512_mask_storeu_epi32(p, m, v);
+        else
+            xsimd::select(xsimd::bool_cast(m), v, I::load_unaligned(p)).store_unaligned(p);
     }
 };
 
@@ -124,11 +140,18 @@ inline typename Lanes<Arch>::F Exp2NonPositive(const typename Lanes<Arch>::F& y)
     // y >= n log2(2^-126) >= -1.3e6).
     const B k = (y + B(12582912.0f)) - B(12582912.0f);
     const B f = y - k;  // exact
-    constexpr float c1 = 0.69314718055994531f, c2 = 0.24022650695910071f, c3 = 0.055504108664821580f,
-                    c4 = 0.0096181291076284772f, c5 = 0.0013333558146428443f, c6 = 1.5403530393381609e-4f,
+    constexpr float c1 = 0.69314718055994531f, c2 = 0.24022650695910071f,
+                    c3 = 0.055504108664821580f, c4 = 0.0096181291076284772f,
+                    c5 = 0.0013333558146428443f, c6 = 1.5403530393381609e-4f,
                     c7 = 1.5252733804059841e-5f;  // ln(2)^j / j!
-    const B p = L::Fma(f, L::Fma(f, L::Fma(f, L::Fma(f, L::Fma(f, L::Fma(f, L::Fma(f, B(c7), B(c6)), B(c5)), B(c4)),
-                                                        B(c3)), B(c2)), B(c1)), B(1.0f));
+    const B p = L::Fma(
+        f,
+        L::Fma(
+            f,
+            L::Fma(f, L::Fma(f, L::Fma(f, L::Fma(f, L::Fma(f, B(c7), B(c6)), B(c5)), B(c4)), B(c3)),
+                   B(c2)),
+            B(c1)),
+        B(1.0f));
     const auto tiny = k < B(-126.0f);
     const B scale = L::AsFloat((L::ToInt(L::Select(tiny, B(0.0f), k)) + BI(127)) << 23);
     return L::Select(tiny, B(0.0f), p * scale);
@@ -145,26 +168,119 @@ inline typename Lanes<Arch>::F PowPositive(const typename Lanes<Arch>::F& x, flo
     return L::Select(normal, Exp2NonPositive<Arch>(B(n) * Log2Positive<Arch>(safe)), B(0.0f));
 }
 
-template <class Arch, KernelShading kShading, bool kPerspectiveInterpolation, bool kPerspectiveCamera,
-          bool kBlinn, unsigned kFaults>
-void ShadeSpansT(const KernelParams& params, const TriangleConstants& tri, const SpanInput* spans, int numSpans,
+// The fraction of the (2 pcf + 1)^2 shadow-map taps around P that see light sample l: P in
+// texel space by its face's matrix (X/W, Y/W; depth D), nearest texel, biased compare. A cube
+// map picks each lane's face by the major axis of P - light (as ref::CubeFace).
+template <class Arch>
+inline typename Lanes<Arch>::F MapVisibility(const ShadowMaps& maps, int l, const Vec3B<Arch>& p) {
+    using L = Lanes<Arch>;
+    using B = typename L::F;
+    using BI = typename L::I;
+    BI face(maps.firstFace[l]);
+    if (maps.cube[l]) {
+        const B dx = p.x - B(maps.lightPosition[3 * l]),
+                dy = p.y - B(maps.lightPosition[3 * l + 1]),
+                dz = p.z - B(maps.lightPosition[3 * l + 2]);
+        const B ax = L::Abs(dx), ay = L::Abs(dy), az = L::Abs(dz);
+        const auto xMajor = (ax >= ay) & (ax >= az), yMajor = (!xMajor) & (ay >= az);
+        const B local = L::Select(xMajor, L::Select(dx >= B(0.0f), B(0.0f), B(1.0f)),
+                                  L::Select(yMajor, L::Select(dy >= B(0.0f), B(2.0f), B(3.0f)),
+                                            L::Select(dz >= B(0.0f), B(4.0f), B(5.0f))));
+        face = face + L::ToInt(local);
+    }
+    const BI row = face * BI(16);
+    auto dot4 = [&](int r) {  // row r of each lane's face matrix times (P, 1)
+        const BI base = row + BI(4 * r);
+        return L::Fma(L::Gather(maps.faceMatrix, base), p.x,
+                      L::Fma(L::Gather(maps.faceMatrix, base + BI(1)), p.y,
+                             L::Fma(L::Gather(maps.faceMatrix, base + BI(2)), p.z,
+                                    L::Gather(maps.faceMatrix, base + BI(3)))));
+    };
+    const B w = dot4(2);
+    const B sx = dot4(0) / w, sy = dot4(1) / w, depth = dot4(3) - B(maps.bias);
+    const BI ci = L::Floor(sx), cj = L::Floor(sy);
+    const BI size(maps.size), last(maps.size - 1), zero(0);
+    const BI faceBase = face * BI(maps.size * maps.size);
+    B lit(0.0f);
+    for (int dj = -maps.pcf; dj <= maps.pcf; ++dj) {
+        for (int di = -maps.pcf; di <= maps.pcf; ++di) {
+            const BI i = L::Min(L::Max(ci + BI(di), zero), last),
+                     j = L::Min(L::Max(cj + BI(dj), zero), last);
+            const B stored = L::Gather(maps.depth, faceBase + j * size + i);
+            lit = lit + L::Select(depth <= stored, B(1.0f), B(0.0f));
+        }
+    }
+    const float taps = float((2 * maps.pcf + 1) * (2 * maps.pcf + 1));
+    // Behind the light's camera (w <= 0): not in this map, lit.
+    return L::Select(w > B(0.0f), lit * B(1.0f / taps), B(1.0f));
+}
+
+// How a shading pass finds each light's visibility, fixed per instantiation so that a frame
+// without shadows pays nothing for them.
+enum class Visibility : int {
+    kAlways,          // no shadows
+    kMaps,            // shadow-map lookup per lane
+    kPlanes,          // precomputed visibility planes; the z-test decides as usual
+    kPlanesOnWinners  // visibility planes after a depth-only pass: shade where this triangle won
+};
+
+// The depth-only pass (stencil shadow volumes need the scene's depth before shading): z and
+// the winning triangle's id, nothing else. z is screen-linear, so no perspective variants.
+template <class Arch>
+void DepthSpansT(const TriangleConstants& tri, const SpanInput* spans, int numSpans,
                  const FrameView& frame) {
     using L = Lanes<Arch>;
     using B = typename L::F;
     using BI = typename L::I;
     constexpr int kLanes = int(B::size);
-    alignas(64) static constexpr float kIota[16] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15};
+    alignas(64) static constexpr float kIota[16] = {0, 1, 2,  3,  4,  5,  6,  7,
+                                                    8, 9, 10, 11, 12, 13, 14, 15};
+    const B lane = B::load_unaligned(kIota);
+    const B a0(tri.a0[kSlotZ]), d1(tri.d1[kSlotZ]), d2(tri.d2[kSlotZ]);
+    const BI id(std::int32_t(tri.id));
+    for (int si = 0; si < numSpans; ++si) {
+        const SpanInput& span = spans[si];
+        const std::ptrdiff_t row = span.y * frame.stride + span.x0;
+        float* const outZ = frame.z + row;
+        auto* const outId = reinterpret_cast<std::int32_t*>(frame.id + row);
+        const int count = span.x1 - span.x0;
+        const B spanB1(span.b1), spanB2(span.b2), spanDb1(span.db1), spanDb2(span.db2),
+            end = B(float(count));
+        for (int k = 0; k < count; k += kLanes) {
+            const B t = B(float(k)) + lane;
+            const B z =
+                L::Fma(L::Fma(t, spanDb1, spanB1), d1, L::Fma(L::Fma(t, spanDb2, spanB2), d2, a0));
+            const auto pass = (t < end) & (z < B::load_unaligned(outZ + k));
+            if (L::None(pass)) continue;
+            L::Store(outZ + k, pass, z);
+            L::StoreInt(outId + k, pass, id);
+        }
+    }
+}
+
+template <class Arch, KernelShading kShading, bool kPerspectiveInterpolation,
+          bool kPerspectiveCamera, bool kBlinn, Visibility kVisibility, unsigned kFaults>
+void ShadeSpansT(const KernelParams& params, const TriangleConstants& tri, const SpanInput* spans,
+                 int numSpans, const FrameView& frame) {
+    using L = Lanes<Arch>;
+    using B = typename L::F;
+    using BI = typename L::I;
+    constexpr int kLanes = int(B::size);
+    alignas(64) static constexpr float kIota[16] = {0, 1, 2,  3,  4,  5,  6,  7,
+                                                    8, 9, 10, 11, 12, 13, 14, 15};
     static_assert(kLanes <= 16 && kLanes <= kRowPadding);
 
     const MaterialConstants& m = params.materials[tri.material];
     const LightTable& lights = params.lights;
     const B lane = B::load_unaligned(kIota);
+    // Projected shadows fall on receivers only; volume planes apply to every triangle.
+    [[maybe_unused]] const bool planesApply = tri.receiver || !params.receiversOnly;
 
     // The slots this shading reads, kept in registers across the triangle's spans (the stores
     // through float pointers below could alias them in memory, so the compiler would reload
     // them every batch otherwise).
     constexpr int kFirstVarying = kShading == KernelShading::kGouraud ? kSlotColour : kSlotPosition;
-    constexpr int kLastVarying = kShading == KernelShading::kPhong ? kSlotNormal + 3
+    constexpr int kLastVarying = kShading == KernelShading::kPhong  ? kSlotNormal + 3
                                  : kShading == KernelShading::kFlat ? kSlotPosition + 3
                                                                     : kSlotColour + 3;
     // Phong's many other live values leave no registers for this: it broadcasts from memory
@@ -179,148 +295,221 @@ void ShadeSpansT(const KernelParams& params, const TriangleConstants& tri, const
     }
 
     for (int si = 0; si < numSpans; ++si) {
-    const SpanInput& span = spans[si];
-    const std::ptrdiff_t row = span.y * frame.stride + span.x0;
-    float* const outR = frame.r + row;
-    float* const outG = frame.g + row;
-    float* const outB = frame.b + row;
-    float* const outZ = frame.z + row;
-    std::uint32_t* const outId = frame.id + row;
-    const int count = span.x1 - span.x0 + ((kFaults & kFaultSpanEnd) ? 1 : 0);
-    const B spanB1(span.b1), spanB2(span.b2), spanDb1(span.db1), spanDb2(span.db2);
-    const B end = B(float(count));
+        const SpanInput& span = spans[si];
+        const std::ptrdiff_t row = span.y * frame.stride + span.x0;
+        float* const outR = frame.r + row;
+        float* const outG = frame.g + row;
+        float* const outB = frame.b + row;
+        float* const outZ = frame.z + row;
+        std::uint32_t* const outId = frame.id + row;
+        const int count = span.x1 - span.x0 + ((kFaults & kFaultSpanEnd) ? 1 : 0);
+        const B spanB1(span.b1), spanB2(span.b2), spanDb1(span.db1), spanDb2(span.db2);
+        const B end = B(float(count));
 
-    for (int k = 0; k < count; k += kLanes) {
-        const B t = B(float(k)) + lane;
-        auto inSpan = t < end;
-        if constexpr ((kFaults & kFaultLaneMask) != 0) inSpan = inSpan & (lane < B(float(kLanes - 1)));
-        // Barycentrics of vertices 1 and 2, then every slot as a0 + b1 d1 + b2 d2.
-        const B b1 = L::Fma(t, spanDb1, spanB1);
-        const B b2 = L::Fma(t, spanDb2, spanB2);
-        auto slot = [&](int s) {
-            if constexpr (kHold) return L::Fma(b1, d1[s], L::Fma(b2, d2[s], a0[s]));
-            else return L::Fma(b1, B(tri.d1[s]), L::Fma(b2, B(tri.d2[s]), B(tri.a0[s])));
-        };
+        for (int k = 0; k < count; k += kLanes) {
+            const B t = B(float(k)) + lane;
+            auto inSpan = t < end;
+            if constexpr ((kFaults & kFaultLaneMask) != 0)
+                inSpan = inSpan & (lane < B(float(kLanes - 1)));
+            // Barycentrics of vertices 1 and 2, then every slot as a0 + b1 d1 + b2 d2.
+            const B b1 = L::Fma(t, spanDb1, spanB1);
+            const B b2 = L::Fma(t, spanDb2, spanB2);
+            auto slot = [&](int s) {
+                if constexpr (kHold)
+                    return L::Fma(b1, d1[s], L::Fma(b2, d2[s], a0[s]));
+                else
+                    return L::Fma(b1, B(tri.d1[s]), L::Fma(b2, B(tri.d2[s]), B(tri.a0[s])));
+            };
 
-        const B z = slot(kSlotZ);
-        const B zOld = B::load_unaligned(outZ + k);
-        const auto pass = inSpan & (z < zOld);
-        if (L::None(pass)) continue;
-
-        B w(1.0f);
-        if constexpr (kPerspectiveInterpolation) w = B(1.0f) / slot(kSlotQ);
-        auto varying = [&](int s) {
-            if constexpr (kPerspectiveInterpolation) return slot(s) * w;
-            else return slot(s);
-        };
-
-        B r, g, b;
-        if constexpr (kShading == KernelShading::kGouraud) {
-            r = varying(kSlotColour);
-            g = varying(kSlotColour + 1);
-            b = varying(kSlotColour + 2);
-        } else {
-            const Vec3B<Arch> p{varying(kSlotPosition), varying(kSlotPosition + 1), varying(kSlotPosition + 2)};
-            const Vec3B<Arch> face{B(tri.faceNormal[0]), B(tri.faceNormal[1]), B(tri.faceNormal[2])};
-            Vec3B<Arch> n = face;
-            if constexpr (kShading == KernelShading::kPhong) {
-                const Vec3B<Arch> ni{varying(kSlotNormal), varying(kSlotNormal + 1), varying(kSlotNormal + 2)};
-                const B len2 = Dot(ni, ni);
-                const auto degenerate = len2 == B(0.0f);  // opposite vertex normals: use the face
-                B inv = InvSqrt<Arch>(L::Select(degenerate, B(1.0f), len2));
-                if constexpr ((kFaults & kFaultNoRenormalize) != 0) inv = B(1.0f);
-                n = {L::Select(degenerate, face.x, ni.x * inv), L::Select(degenerate, face.y, ni.y * inv),
-                     L::Select(degenerate, face.z, ni.z * inv)};
-            }
-            Vec3B<Arch> v;
-            if constexpr (kPerspectiveCamera) {
-                v = Normalize<Arch>({B(params.eye[0]) - p.x, B(params.eye[1]) - p.y, B(params.eye[2]) - p.z});
+            const B z = slot(kSlotZ);
+            auto pass = inSpan;
+            if constexpr (kVisibility ==
+                          Visibility::kPlanesOnWinners) {  // the depth-only pass decided
+                const BI winner =
+                    BI::load_unaligned(reinterpret_cast<const std::int32_t*>(outId + k));
+                pass = pass & L::IntEq(winner, BI(std::int32_t(tri.id)));
             } else {
-                v = {B(params.viewVector[0]), B(params.viewVector[1]), B(params.viewVector[2])};
+                pass = pass & (z < B::load_unaligned(outZ + k));
             }
-            B nDotV = Dot(n, v);
-            if (params.twoSided) {  // light the side facing the viewer
-                const auto away = nDotV < B(0.0f);
-                n = {L::Select(away, -n.x, n.x), L::Select(away, -n.y, n.y), L::Select(away, -n.z, n.z)};
-                nDotV = L::Select(away, -nDotV, nDotV);
+            if (L::None(pass)) continue;
+
+            B w(1.0f);
+            if constexpr (kPerspectiveInterpolation) w = B(1.0f) / slot(kSlotQ);
+            auto varying = [&](int s) {
+                if constexpr (kPerspectiveInterpolation)
+                    return slot(s) * w;
+                else
+                    return slot(s);
+            };
+
+            B r, g, b;
+            if constexpr (kShading == KernelShading::kGouraud) {
+                r = varying(kSlotColour);
+                g = varying(kSlotColour + 1);
+                b = varying(kSlotColour + 2);
+            } else {
+                const Vec3B<Arch> p{varying(kSlotPosition), varying(kSlotPosition + 1),
+                                    varying(kSlotPosition + 2)};
+                const Vec3B<Arch> face{B(tri.faceNormal[0]), B(tri.faceNormal[1]),
+                                       B(tri.faceNormal[2])};
+                Vec3B<Arch> n = face;
+                if constexpr (kShading == KernelShading::kPhong) {
+                    const Vec3B<Arch> ni{varying(kSlotNormal), varying(kSlotNormal + 1),
+                                         varying(kSlotNormal + 2)};
+                    const B len2 = Dot(ni, ni);
+                    const auto degenerate =
+                        len2 == B(0.0f);  // opposite vertex normals: use the face
+                    B inv = InvSqrt<Arch>(L::Select(degenerate, B(1.0f), len2));
+                    if constexpr ((kFaults & kFaultNoRenormalize) != 0) inv = B(1.0f);
+                    n = {L::Select(degenerate, face.x, ni.x * inv),
+                         L::Select(degenerate, face.y, ni.y * inv),
+                         L::Select(degenerate, face.z, ni.z * inv)};
+                }
+                Vec3B<Arch> v;
+                if constexpr (kPerspectiveCamera) {
+                    v = Normalize<Arch>(
+                        {B(params.eye[0]) - p.x, B(params.eye[1]) - p.y, B(params.eye[2]) - p.z});
+                } else {
+                    v = {B(params.viewVector[0]), B(params.viewVector[1]), B(params.viewVector[2])};
+                }
+                B nDotV = Dot(n, v);
+                if (params.twoSided) {  // light the side facing the viewer
+                    const auto away = nDotV < B(0.0f);
+                    n = {L::Select(away, -n.x, n.x), L::Select(away, -n.y, n.y),
+                         L::Select(away, -n.z, n.z)};
+                    nDotV = L::Select(away, -nDotV, nDotV);
+                }
+                r = B(m.ambient[0]);
+                g = B(m.ambient[1]);
+                b = B(m.ambient[2]);
+                const int numLights = lights.numDirectional + lights.numPoint;
+                for (int l = 0; l < numLights; ++l) {
+                    Vec3B<Arch> toLight;
+                    B attenuation(1.0f);
+                    if (l < lights.numDirectional) {
+                        toLight = {B(lights.x[l]), B(lights.y[l]), B(lights.z[l])};
+                    } else {
+                        const Vec3B<Arch> d{B(lights.x[l]) - p.x, B(lights.y[l]) - p.y,
+                                            B(lights.z[l]) - p.z};
+                        const B r2 = Dot(d, d);
+                        const B invR = InvSqrt<Arch>(r2);
+                        toLight = {d.x * invR, d.y * invR, d.z * invR};
+                        if (lights.attenuation[l] > 0 && (kFaults & kFaultDropAttenuation) == 0)
+                            attenuation = B(1.0f) / (r2 * invR + B(lights.attenuation[l]));
+                    }
+                    const B nDotL = Dot(n, toLight);
+                    const auto lit = nDotL > B(0.0f);
+                    if (L::None(lit & pass)) continue;
+                    B base;
+                    if constexpr (kBlinn) {
+                        const Vec3B<Arch> h{toLight.x + v.x, toLight.y + v.y, toLight.z + v.z};
+                        const B h2 = Dot(h, h);
+                        base = L::Select(h2 > B(0.0f), Dot(n, h) * InvSqrt<Arch>(h2), B(0.0f));
+                    } else {
+                        // R.V with R = 2N(N.L) - L.
+                        base = L::Fms(B(2.0f) * nDotL, nDotV, Dot(toLight, v));
+                    }
+                    const B spec = PowPositive<Arch>(base, m.n);
+                    // Shadows scale the light's diffuse and specular terms by its visibility.
+                    if constexpr (kVisibility == Visibility::kMaps) {
+                        attenuation = attenuation * MapVisibility<Arch>(params.maps, l, p);
+                    } else if constexpr (kVisibility != Visibility::kAlways) {
+                        if (planesApply)
+                            attenuation =
+                                attenuation * B::load_unaligned(params.visibility[l] + row + k);
+                    }
+                    // Select rather than scale by 0: a light on the surface (r = 0) gives NaN
+                    // lanes.
+                    r = L::Select(lit,
+                                  L::Fma(attenuation * B(lights.r[l]),
+                                         L::Fma(B(m.kd[0]), nDotL, B(m.ks[0]) * spec), r),
+                                  r);
+                    g = L::Select(lit,
+                                  L::Fma(attenuation * B(lights.g[l]),
+                                         L::Fma(B(m.kd[1]), nDotL, B(m.ks[1]) * spec), g),
+                                  g);
+                    b = L::Select(lit,
+                                  L::Fma(attenuation * B(lights.b[l]),
+                                         L::Fma(B(m.kd[2]), nDotL, B(m.ks[2]) * spec), b),
+                                  b);
+                }
             }
-            r = B(m.ambient[0]);
-            g = B(m.ambient[1]);
-            b = B(m.ambient[2]);
-            const int numLights = lights.numDirectional + lights.numPoint;
-            for (int l = 0; l < numLights; ++l) {
-                Vec3B<Arch> toLight;
-                B attenuation(1.0f);
-                if (l < lights.numDirectional) {
-                    toLight = {B(lights.x[l]), B(lights.y[l]), B(lights.z[l])};
-                } else {
-                    const Vec3B<Arch> d{B(lights.x[l]) - p.x, B(lights.y[l]) - p.y, B(lights.z[l]) - p.z};
-                    const B r2 = Dot(d, d);
-                    const B invR = InvSqrt<Arch>(r2);
-                    toLight = {d.x * invR, d.y * invR, d.z * invR};
-                    if (lights.attenuation[l] > 0 && (kFaults & kFaultDropAttenuation) == 0)
-                        attenuation = B(1.0f) / (r2 * invR + B(lights.attenuation[l]));
-                }
-                const B nDotL = Dot(n, toLight);
-                const auto lit = nDotL > B(0.0f);
-                if (L::None(lit & pass)) continue;
-                B base;
-                if constexpr (kBlinn) {
-                    const Vec3B<Arch> h{toLight.x + v.x, toLight.y + v.y, toLight.z + v.z};
-                    const B h2 = Dot(h, h);
-                    base = L::Select(h2 > B(0.0f), Dot(n, h) * InvSqrt<Arch>(h2), B(0.0f));
-                } else {
-                    // R.V with R = 2N(N.L) - L.
-                    base = L::Fms(B(2.0f) * nDotL, nDotV, Dot(toLight, v));
-                }
-                const B spec = PowPositive<Arch>(base, m.n);
-                // Select rather than scale by 0: a light on the surface (r = 0) gives NaN lanes.
-                r = L::Select(lit, L::Fma(attenuation * B(lights.r[l]), L::Fma(B(m.kd[0]), nDotL, B(m.ks[0]) * spec), r), r);
-                g = L::Select(lit, L::Fma(attenuation * B(lights.g[l]), L::Fma(B(m.kd[1]), nDotL, B(m.ks[1]) * spec), g), g);
-                b = L::Select(lit, L::Fma(attenuation * B(lights.b[l]), L::Fma(B(m.kd[2]), nDotL, B(m.ks[2]) * spec), b), b);
+
+            L::Store(outR + k, pass, r);
+            L::Store(outG + k, pass, g);
+            L::Store(outB + k, pass, b);
+            if constexpr (kVisibility != Visibility::kPlanesOnWinners) {
+                L::Store(outZ + k, pass, z);
+                L::StoreInt(reinterpret_cast<std::int32_t*>(outId + k), pass,
+                            BI(std::int32_t(tri.id)));
             }
         }
-
-        L::Store(outR + k, pass, r);
-        L::Store(outG + k, pass, g);
-        L::Store(outB + k, pass, b);
-        L::Store(outZ + k, pass, z);
-        L::StoreInt(reinterpret_cast<std::int32_t*>(outId + k), pass, BI(std::int32_t(tri.id)));
-    }
     }
 }
 
-template <class Arch, KernelShading kShading, bool kPerspectiveInterpolation, bool kPerspectiveCamera, unsigned kFaults>
-void SelectSpecular(const KernelParams& p, const TriangleConstants& t, const SpanInput* s, int n, const FrameView& f) {
+template <class Arch, KernelShading kShading, bool kPerspectiveInterpolation,
+          bool kPerspectiveCamera, Visibility kVisibility, unsigned kFaults>
+void SelectSpecular(const KernelParams& p, const TriangleConstants& t, const SpanInput* s, int n,
+                    const FrameView& f) {
     if (kShading == KernelShading::kGouraud || !p.blinn)
-        ShadeSpansT<Arch, kShading, kPerspectiveInterpolation, kPerspectiveCamera, false, kFaults>(p, t, s, n, f);
+        ShadeSpansT<Arch, kShading, kPerspectiveInterpolation, kPerspectiveCamera, false,
+                    kVisibility, kFaults>(p, t, s, n, f);
     else
-        ShadeSpansT<Arch, kShading, kPerspectiveInterpolation, kPerspectiveCamera, true, kFaults>(p, t, s, n, f);
+        ShadeSpansT<Arch, kShading, kPerspectiveInterpolation, kPerspectiveCamera, true,
+                    kVisibility, kFaults>(p, t, s, n, f);
+}
+
+template <class Arch, KernelShading kShading, Visibility kVisibility, unsigned kFaults>
+void SelectInterpolation(const KernelParams& p, const TriangleConstants& t, const SpanInput* s,
+                         int n, const FrameView& f) {
+    if (p.perspectiveCamera) {
+        if (p.perspectiveInterpolation)
+            SelectSpecular<Arch, kShading, true, true, kVisibility, kFaults>(p, t, s, n, f);
+        else
+            SelectSpecular<Arch, kShading, false, true, kVisibility, kFaults>(p, t, s, n, f);
+    } else {  // q = 1 everywhere: perspective interpolation is screen interpolation
+        SelectSpecular<Arch, kShading, false, false, kVisibility, kFaults>(p, t, s, n, f);
+    }
 }
 
 template <class Arch, KernelShading kShading, unsigned kFaults>
-void SelectInterpolation(const KernelParams& p, const TriangleConstants& t, const SpanInput* s, int n,
-                         const FrameView& f) {
-    if (p.perspectiveCamera) {
-        if (p.perspectiveInterpolation) SelectSpecular<Arch, kShading, true, true, kFaults>(p, t, s, n, f);
-        else SelectSpecular<Arch, kShading, false, true, kFaults>(p, t, s, n, f);
-    } else {  // q = 1 everywhere: perspective interpolation is screen interpolation
-        SelectSpecular<Arch, kShading, false, false, kFaults>(p, t, s, n, f);
+void SelectVisibility(const KernelParams& p, const TriangleConstants& t, const SpanInput* s, int n,
+                      const FrameView& f) {
+    switch (p.shadows) {
+        case KernelShadows::kNone:
+            SelectInterpolation<Arch, kShading, Visibility::kAlways, kFaults>(p, t, s, n, f);
+            break;
+        case KernelShadows::kMaps:
+            SelectInterpolation<Arch, kShading, Visibility::kMaps, kFaults>(p, t, s, n, f);
+            break;
+        case KernelShadows::kPlanes:
+            if (p.pass == KernelPass::kShadeWinners)
+                SelectInterpolation<Arch, kShading, Visibility::kPlanesOnWinners, kFaults>(p, t, s,
+                                                                                           n, f);
+            else
+                SelectInterpolation<Arch, kShading, Visibility::kPlanes, kFaults>(p, t, s, n, f);
+            break;
     }
 }
 
 template <class Arch, unsigned kFaults>
-void Shade(const KernelParams& params, const TriangleConstants& tri, const SpanInput* spans, int numSpans,
-           const FrameView& frame) {
+void Shade(const KernelParams& params, const TriangleConstants& tri, const SpanInput* spans,
+           int numSpans, const FrameView& frame) {
+    if (params.pass == KernelPass::kDepthOnly)
+        return DepthSpansT<Arch>(tri, spans, numSpans, frame);
     switch (params.shading) {
         case KernelShading::kFlat:
-            SelectInterpolation<Arch, KernelShading::kFlat, kFaults>(params, tri, spans, numSpans, frame);
+            SelectVisibility<Arch, KernelShading::kFlat, kFaults>(params, tri, spans, numSpans,
+                                                                  frame);
             break;
-        case KernelShading::kGouraud:
-            SelectInterpolation<Arch, KernelShading::kGouraud, kFaults>(params, tri, spans, numSpans, frame);
+        case KernelShading::kGouraud:  // Gouraud has no shadows (the loader rejects them:
+                                       // DESIGN.md)
+            SelectInterpolation<Arch, KernelShading::kGouraud, Visibility::kAlways, kFaults>(
+                params, tri, spans, numSpans, frame);
             break;
         case KernelShading::kPhong:
-            SelectInterpolation<Arch, KernelShading::kPhong, kFaults>(params, tri, spans, numSpans, frame);
+            SelectVisibility<Arch, KernelShading::kPhong, kFaults>(params, tri, spans, numSpans,
+                                                                   frame);
             break;
     }
 }
@@ -343,8 +532,9 @@ void SpanKernel::operator()(Arch, const KernelParams& params, const TriangleCons
 
 template <unsigned kFaults>
 template <class Arch>
-void FaultySpanKernel<kFaults>::operator()(Arch, const KernelParams& params, const TriangleConstants& tri,
-                                           const SpanInput* spans, int numSpans, const FrameView& frame) const {
+void FaultySpanKernel<kFaults>::operator()(Arch, const KernelParams& params,
+                                           const TriangleConstants& tri, const SpanInput* spans,
+                                           int numSpans, const FrameView& frame) const {
     detail::Shade<Arch, kFaults>(params, tri, spans, numSpans, frame);
 }
 

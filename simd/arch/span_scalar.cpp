@@ -2,6 +2,7 @@
 // The span kernel built with one float lane and plain scalar arithmetic (no vectorisation:
 // -fno-tree-vectorize), from the same body as the SIMD targets.
 #include <cmath>
+#include <algorithm>
 #include <cstring>
 
 #include "simd/span_kernel_impl.h"
@@ -14,7 +15,9 @@ namespace {
 struct Mask {
     bool v;
     friend Mask operator&(Mask a, Mask b) { return {a.v && b.v}; }
+    friend Mask operator!(Mask a) { return {!a.v}; }
 };
+
 struct Float {
     static constexpr std::size_t size = 1;
     float v;
@@ -31,6 +34,7 @@ struct Float {
     friend Mask operator>(Float a, Float b) { return {a.v > b.v}; }
     friend Mask operator==(Float a, Float b) { return {a.v == b.v}; }
     friend Mask operator>=(Float a, Float b) { return {a.v >= b.v}; }
+    friend Mask operator<=(Float a, Float b) { return {a.v <= b.v}; }
 };
 struct Int {
     static constexpr std::size_t size = 1;
@@ -44,6 +48,7 @@ struct Int {
     friend Int operator&(Int a, Int b) { return {a.v & b.v}; }
     friend Int operator|(Int a, Int b) { return {a.v | b.v}; }
     friend Int operator>>(Int a, int s) { return {a.v >> s}; }
+    friend Int operator*(Int a, Int b) { return {a.v * b.v}; }
     friend Int operator<<(Int a, int s) { return {std::int32_t(std::uint32_t(a.v) << s)}; }
 };
 
@@ -73,6 +78,12 @@ struct Lanes<ScalarArch> {
     static I ToInt(F a) { return {std::int32_t(a.v)}; }
     static F ToFloat(I a) { return {float(a.v)}; }
     static F Select(M m, F a, F b) { return m.v ? a : b; }
+    static F Gather(const float* base, I index) { return {base[index.v]}; }
+    static F Abs(F x) { return {std::fabs(x.v)}; }
+    static I Min(I a, I b) { return {std::min(a.v, b.v)}; }
+    static I Max(I a, I b) { return {std::max(a.v, b.v)}; }
+    static I Floor(F x) { return {std::int32_t(std::floor(x.v))}; }
+    static M IntEq(I a, I b) { return {a.v == b.v}; }
     static bool None(M m) { return !m.v; }
     static void Store(float* p, M m, F v) {
         if (m.v) *p = v.v;

@@ -1,38 +1,67 @@
 // SPDX-License-Identifier: MIT
 // POV-Ray: the runner's failure modes, and one scene per ../shared/POVRAY.md rule whose POV-Ray
 // render must match the reference on interior pixels within 2/65535.
-#include <gtest/gtest.h>
+#include "harness/povray.h"
 
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
+#include <stdexcept>
+
+#include <gtest/gtest.h>
 
 #include "harness/crosscheck.h"
 #include "harness/errors.h"
-#include "harness/povray.h"
-#include "reference/renderer.h"
 #include "reference/geometry.h"
+#include "reference/renderer.h"
 #include "tests/common/scene_builders.h"
 
 namespace slr::test {
 namespace {
 
-std::string Fake(const std::string& name) { return std::string(SLR_SOURCE_DIR) + "/tests/data/fake_povray/" + name; }
-
-std::size_t TempDirs() {
-    std::size_t n = 0;
-    for (const auto& e : std::filesystem::directory_iterator(std::filesystem::temp_directory_path()))
-        n += e.path().filename().string().rfind("slr-povray-", 0) == 0;
-    return n;
+std::string Fake(const std::string& name) {
+    return std::string(SLR_SOURCE_DIR) + "/tests/data/fake_povray/" + name;
 }
 
+// The runner's private directories go under TMPDIR; each check gets its own TMPDIR, so that
+// other tests running in parallel (ctest -j) cannot change the count.
+class PrivateTmpDir {
+  public:
+    PrivateTmpDir() {
+        std::string pattern =
+            (std::filesystem::temp_directory_path() / "slr-povray-test-XXXXXX").string();
+        if (!mkdtemp(pattern.data())) throw std::runtime_error("mkdtemp failed");
+        path_ = pattern;
+        const char* old = std::getenv("TMPDIR");
+        if (old) old_ = old;
+        hadOld_ = old != nullptr;
+        setenv("TMPDIR", path_.c_str(), 1);
+    }
+    ~PrivateTmpDir() {
+        if (hadOld_)
+            setenv("TMPDIR", old_.c_str(), 1);
+        else
+            unsetenv("TMPDIR");
+        std::filesystem::remove_all(path_);
+    }
+    std::size_t Entries() const {
+        return std::size_t(std::distance(std::filesystem::directory_iterator(path_), {}));
+    }
+
+  private:
+    std::string path_, old_;
+    bool hadOld_ = false;
+};
+
 std::string RunError(const PovRunOptions& options) {
-    const std::size_t before = TempDirs();
+    const PrivateTmpDir tmp;
     try {
         RunPovRay("// nothing\n", 8, 8, options);
     } catch (const InputError& e) {
-        EXPECT_EQ(TempDirs(), before) << "the private directory was left behind";
+        EXPECT_EQ(tmp.Entries(), 0u) << "the private directory was left behind";
         const std::string msg = e.what();
         EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
         return msg;
@@ -44,13 +73,16 @@ std::string RunError(const PovRunOptions& options) {
 TEST(PovRayRunner, MissingBinary) {
     PovRunOptions o;
     o.executable = "/nonexistent/povray";
-    EXPECT_EQ(RunError(o), "povray: '/nonexistent/povray' not found (install Debian's povray package)");
+    EXPECT_EQ(RunError(o),
+              "povray: '/nonexistent/povray' not found (install Debian's povray package)");
 }
 
 TEST(PovRayRunner, ParseErrorNamesTheReason) {
     PovRunOptions o;
     o.executable = Fake("parse_error.sh");
-    EXPECT_EQ(RunError(o), "povray: failed (exit 1): Parse Error: Expected object or directive, undeclared identifier found instead");
+    EXPECT_EQ(RunError(o),
+              "povray: failed (exit 1): Parse Error: Expected object or directive, undeclared "
+              "identifier found instead");
 }
 
 TEST(PovRayRunner, TimeoutKillsIt) {
@@ -80,8 +112,8 @@ Scene RuleScene() {
     s.camera.fovYDeg = 45;
     s.ambient = {0.3, 0.25, 0.2};
     s.materials = {MakeMaterial({0.1, 0.12, 0.2}, {0.6, 0.5, 0.4}, 0.5, 25)};
-    Object ground = TrianglesObject({{-3, -1, -3}, {-3, -1, 3}, {3, -1, 3}, {3, -1, -3}}, {{0, 1, 2}, {0, 2, 3}},
-                                    NormalMode::kAverage);
+    Object ground = TrianglesObject({{-3, -1, -3}, {-3, -1, 3}, {3, -1, 3}, {3, -1, -3}},
+                                    {{0, 1, 2}, {0, 2, 3}}, NormalMode::kAverage);
     Object ball;
     ball.mesh = TessellateSphere({0.2, 0, 0}, 0.9, 24, 12);
     s.objects = {ground, ball};
@@ -200,7 +232,8 @@ TEST(CrosscheckReport, IsValidHtmlWhoseImagesExist) {
     EXPECT_GE(images, 4u);
     for (const char* tag : {"table", "tr", "pre", "figure"}) {
         std::size_t open = 0, close = 0, p = 0;
-        const std::string o1 = std::string("<") + tag + ">", o2 = std::string("<") + tag + " ", c = std::string("</") + tag + ">";
+        const std::string o1 = std::string("<") + tag + ">", o2 = std::string("<") + tag + " ",
+                          c = std::string("</") + tag + ">";
         while ((p = html.find(o1, p)) != std::string::npos) ++open, ++p;
         p = 0;
         while ((p = html.find(o2, p)) != std::string::npos) ++open, ++p;

@@ -21,7 +21,7 @@ simd::Agreement Check(const Scene& scene, simd::Target target) {
     out.wantSamples = true;
     const Image reference = ref::Render(scene, &out);
     const Image simdImage = simd::Render(scene, target);
-    return simd::CompareToReference(scene, out.triangles, reference, out.samples, simdImage);
+    return simd::CompareToReference(scene, out.triangles, reference, out.samples, simdImage, nullptr, out.shadows);
 }
 
 class BundledScenes : public TargetTest {};
