@@ -17,8 +17,8 @@ namespace slr::simd {
 namespace {
 
 // The textbook model in float arithmetic, for Gouraud's vertex colours (error: error_budget.h).
-glm::vec3 IlluminateFloat(const KernelParams& params, const MaterialConstants& m,
-                          const glm::vec3& p, const glm::vec3& n, const glm::vec3& v) {
+glm::vec3 IlluminateFloat(const KernelParams& params, const MaterialConstants& m, const glm::vec3& p,
+                          const glm::vec3& n, const glm::vec3& v) {
     const LightTable& lights = params.lights;
     glm::vec3 c(m.ambient[0], m.ambient[1], m.ambient[2]);
     for (int l = 0; l < lights.numDirectional + lights.numPoint; ++l) {
@@ -63,9 +63,7 @@ Bins BinTriangles(const ScreenGeometry& g, int width, int height, int tilesX, in
     auto first = [&](std::int64_t v) {
         return std::clamp<std::int64_t>((v - half + kSubpixelScale - 1) >> 8, 0, INT32_MAX);
     };
-    auto last = [&](std::int64_t v) {
-        return std::clamp<std::int64_t>((v - half) >> 8, -1, INT32_MAX);
-    };
+    auto last = [&](std::int64_t v) { return std::clamp<std::int64_t>((v - half) >> 8, -1, INT32_MAX); };
     std::vector<std::array<int, 4>> bounds(g.size(), {0, 0, 0, 0});
     for (std::size_t t = 0; t < g.size(); ++t) {
         std::int64_t minX = INT64_MAX, maxX = INT64_MIN, minY = INT64_MAX, maxY = INT64_MIN;
@@ -77,8 +75,7 @@ Bins BinTriangles(const ScreenGeometry& g, int width, int height, int tilesX, in
         const std::int64_t px0 = first(minX), px1 = std::min<std::int64_t>(last(maxX), width - 1);
         const std::int64_t py0 = first(minY), py1 = std::min<std::int64_t>(last(maxY), height - 1);
         if (px0 > px1 || py0 > py1) continue;
-        bounds[t] = {int(px0 / kTileSize), int(px1 / kTileSize) + 1, int(py0 / kTileSize),
-                     int(py1 / kTileSize) + 1};
+        bounds[t] = {int(px0 / kTileSize), int(px1 / kTileSize) + 1, int(py0 / kTileSize), int(py1 / kTileSize) + 1};
     }
     // Counting sort of (tile, triangle) pairs, keeping submission order within each tile.
     Bins bins;
@@ -94,8 +91,7 @@ Bins BinTriangles(const ScreenGeometry& g, int width, int height, int tilesX, in
         const auto& b = bounds[t];
         for (int ty = b[2]; ty < b[3]; ++ty)
             for (int tx = b[0]; tx < b[1]; ++tx)
-                bins.tris[fill[std::size_t(ty) * std::size_t(tilesX) + std::size_t(tx)]++] =
-                    std::uint32_t(t);
+                bins.tris[fill[std::size_t(ty) * std::size_t(tilesX) + std::size_t(tx)]++] = std::uint32_t(t);
     }
     return bins;
 }
@@ -223,18 +219,15 @@ void Renderer::RenderFrame(RenderStats* stats) {
     stats_.screenTriangles = geometry_.size();
     SetUpTriangles();
     Bin();
-    if (shadows_ && (shadows_->method == ShadowMethod::kVolume ||
-                     shadows_->method == ShadowMethod::kProjected)) {
-        const auto& worlds =
-            shadows_->method == ShadowMethod::kVolume ? shadows_->volumes : shadows_->projected;
+    if (shadows_ && (shadows_->method == ShadowMethod::kVolume || shadows_->method == ShadowMethod::kProjected)) {
+        const auto& worlds = shadows_->method == ShadowMethod::kVolume ? shadows_->volumes : shadows_->projected;
         shadowScreen_.resize(worlds.size());
         shadowBins_.resize(worlds.size());
         for (std::size_t l = 0; l < worlds.size(); ++l) {
             // Volumes keep their parts beyond the far plane: z-fail counts them.
             shadowScreen_[l] = RunVertexStageIndexed(camera_, worlds[l], Cull::kNone, {}, nullptr,
                                                      shadows_->method != ShadowMethod::kVolume);
-            shadowBins_[l] =
-                BinTriangles(shadowScreen_[l], scene_.width, scene_.height, tilesX_, tilesY_);
+            shadowBins_[l] = BinTriangles(shadowScreen_[l], scene_.width, scene_.height, tilesX_, tilesY_);
         }
     }
     // Tiles are independent (each holds its own triangles, in submission order), so any number
@@ -243,15 +236,13 @@ void Renderer::RenderFrame(RenderStats* stats) {
     std::atomic<int> next{0};
     const int tiles = tilesX_ * tilesY_;
     auto work = [&](TileScratch& s) {
-        for (int t; (t = next.fetch_add(1, std::memory_order_relaxed)) < tiles;)
-            DrawTile(t % tilesX_, t / tilesX_, s);
+        for (int t; (t = next.fetch_add(1, std::memory_order_relaxed)) < tiles;) DrawTile(t % tilesX_, t / tilesX_, s);
     };
     std::vector<std::thread> pool;
     for (int i = 1; i < threads_; ++i) pool.emplace_back(work, std::ref(scratch_[std::size_t(i)]));
     work(scratch_[0]);
     for (auto& t : pool) t.join();
-    for (const TileScratch& s : scratch_)
-        stats_.spans += s.numSpans, stats_.samplesCovered += s.samplesCovered;
+    for (const TileScratch& s : scratch_) stats_.spans += s.numSpans, stats_.samplesCovered += s.samplesCovered;
     if (stats) *stats = stats_;
 }
 
@@ -304,8 +295,7 @@ void Renderer::SetThreads(int threads) {
         s.id.resize(tile);
         s.spans.resize(kTileSize);
         std::size_t planes = 0;
-        if (shadows_ && shadows_->method == ShadowMethod::kVolume)
-            planes = shadows_->volumes.size();
+        if (shadows_ && shadows_->method == ShadowMethod::kVolume) planes = shadows_->volumes.size();
         if (shadows_ && shadows_->method == ShadowMethod::kProjected)
             planes = shadows_->projected.size() * std::size_t(shadows_->numPlanes);
         s.vis.assign(planes, std::vector<float>(tile, 1.0f));
@@ -315,8 +305,8 @@ void Renderer::SetThreads(int threads) {
     }
 }
 
-int Renderer::TileSpans(const ScreenTriangle& tri, int x0, int x1, int y0, int y1,
-                        bool invertedTieBreak, TileScratch& s) const {
+int Renderer::TileSpans(const ScreenTriangle& tri, int x0, int x1, int y0, int y1, bool invertedTieBreak,
+                        TileScratch& s) const {
     SpanWalker walker(tri, x0, x1, y0, y1, invertedTieBreak);
     // Barycentrics of vertices 1 and 2 over the interpolation positions (vertex_stage.h), in
     // double at each span start, their per-pixel steps rounded once.
@@ -326,19 +316,14 @@ int Renderer::TileSpans(const ScreenTriangle& tri, int x0, int x1, int y0, int y
     const double ex2 = p[2][0] - p[0][0], ey2 = p[2][1] - p[0][1];
     const double invArea = 1.0 / (ex1 * ey2 - ex2 * ey1);
     const float db1 = float(ey2 * invArea), db2 = float(-ey1 * invArea);
-    auto b1At = [&](double x, double y) {
-        return ((x - p[0][0]) * ey2 - (y - p[0][1]) * ex2) * invArea;
-    };
-    auto b2At = [&](double x, double y) {
-        return (ex1 * (y - p[0][1]) - ey1 * (x - p[0][0])) * invArea;
-    };
+    auto b1At = [&](double x, double y) { return ((x - p[0][0]) * ey2 - (y - p[0][1]) * ex2) * invArea; };
+    auto b2At = [&](double x, double y) { return (ex1 * (y - p[0][1]) - ey1 * (x - p[0][0])) * invArea; };
     SpanWalker::Span span;
     int n = 0;
     while (walker.Next(span)) {
         const double sx = span.x0 + 0.5, sy = span.y + 0.5;
-        s.spans[std::size_t(n++)] = {
-            span.y - y0,         span.x0 - x0, span.x1 - x0, float(b1At(sx, sy)),
-            float(b2At(sx, sy)), db1,          db2};
+        s.spans[std::size_t(n++)] = {span.y - y0,         span.x0 - x0, span.x1 - x0, float(b1At(sx, sy)),
+                                     float(b2At(sx, sy)), db1,          db2};
     }
     return n;
 }
@@ -346,9 +331,8 @@ int Renderer::TileSpans(const ScreenTriangle& tri, int x0, int x1, int y0, int y
 // Z-fail stencil counting (Carmack's reverse) of every light sample's shadow volumes against
 // the tile's depth after the depth-only pass: a volume face behind the visible surface counts
 // +1 if it faces away from the camera, -1 if towards it; a sample is lit where the sum is 0.
-// A triangle's own volume does not count at its own samples (it bounds them).
-void Renderer::StencilVolumes(std::size_t bin, int x0, int x1, int y0, int y1,
-                              TileScratch& s) const {
+// At a triangle's own samples its faces count by VolumeRole.
+void Renderer::StencilVolumes(std::size_t bin, int x0, int x1, int y0, int y1, TileScratch& s) const {
     const std::size_t lights = shadowScreen_.size();
     for (std::size_t l = 0; l < lights; ++l) {
         std::fill(s.stencil.begin(), s.stencil.end(), std::int16_t(0));
@@ -357,6 +341,7 @@ void Renderer::StencilVolumes(std::size_t bin, int x0, int x1, int y0, int y1,
             const std::uint32_t v = bins.tris[k];
             const ScreenTriangle tri = shadowScreen_[l].Get(v);
             const std::uint32_t occluder = shadows_->occluder[l][tri.source];
+            const VolumeRole role = shadows_->role[l][tri.source];
             const int n = TileSpans(tri, x0, x1, y0, y1, false, s);
             const float a0 = float(tri.v[0].zWin), d1 = float(tri.v[1].zWin - tri.v[0].zWin),
                         d2 = float(tri.v[2].zWin - tri.v[0].zWin);
@@ -367,12 +352,17 @@ void Renderer::StencilVolumes(std::size_t bin, int x0, int x1, int y0, int y1,
                 for (int x = sp.x0; x < sp.x1; ++x) {
                     const std::size_t idx = rowStart + std::size_t(x);
                     const std::uint32_t winner = s.id[idx];
-                    if (winner == kNoTriangle || geometry_.triangles[winner].source == occluder)
-                        continue;
-                    const float t = float(x - sp.x0);
-                    const float b1 = sp.b1 + t * sp.db1, b2 = sp.b2 + t * sp.db2;
-                    const float z = a0 + b1 * d1 + b2 * d2;
-                    if (z >= s.z[idx]) s.stencil[idx] = std::int16_t(s.stencil[idx] + step);
+                    if (winner == kNoTriangle) continue;
+                    bool behind;
+                    if (geometry_.triangles[winner].source == occluder && role != VolumeRole::kMeshOther) {
+                        if (role == VolumeRole::kTriangle) continue;  // no surface shadows itself
+                        behind = true;                                // the surface is this near cap
+                    } else {
+                        const float t = float(x - sp.x0);
+                        const float b1 = sp.b1 + t * sp.db1, b2 = sp.b2 + t * sp.db2;
+                        behind = a0 + b1 * d1 + b2 * d2 >= s.z[idx];
+                    }
+                    if (behind) s.stencil[idx] = std::int16_t(s.stencil[idx] + step);
                 }
             }
         }
@@ -387,8 +377,7 @@ void Renderer::StencilVolumes(std::size_t bin, int x0, int x1, int y0, int y1,
 
 // Projected shadows: per light sample and receiver plane, the samples covered by the occluders'
 // projections onto that plane are shadowed (each once: no double darkening).
-void Renderer::ProjectedMasks(std::size_t bin, int x0, int x1, int y0, int y1,
-                              TileScratch& s) const {
+void Renderer::ProjectedMasks(std::size_t bin, int x0, int x1, int y0, int y1, TileScratch& s) const {
     const std::size_t lights = shadowScreen_.size();
     for (auto& plane : s.vis) std::fill(plane.begin(), plane.end(), 1.0f);
     for (std::size_t l = 0; l < lights; ++l) {
@@ -401,8 +390,7 @@ void Renderer::ProjectedMasks(std::size_t bin, int x0, int x1, int y0, int y1,
             for (int si = 0; si < n; ++si) {
                 const SpanInput& sp = s.spans[std::size_t(si)];
                 std::fill_n(
-                    vis.begin() + std::ptrdiff_t(std::size_t(sp.y) * std::size_t(kTileStride) +
-                                                 std::size_t(sp.x0)),
+                    vis.begin() + std::ptrdiff_t(std::size_t(sp.y) * std::size_t(kTileStride) + std::size_t(sp.x0)),
                     sp.x1 - sp.x0, 0.0f);
             }
         }
@@ -411,8 +399,7 @@ void Renderer::ProjectedMasks(std::size_t bin, int x0, int x1, int y0, int y1,
 
 void Renderer::DrawTile(int tileX, int tileY, TileScratch& s) {
     const int x0 = tileX * kTileSize, y0 = tileY * kTileSize;
-    const int x1 = std::min(x0 + kTileSize, scene_.width),
-              y1 = std::min(y0 + kTileSize, scene_.height);
+    const int x1 = std::min(x0 + kTileSize, scene_.width), y1 = std::min(y0 + kTileSize, scene_.height);
     const std::size_t bin = std::size_t(tileY) * std::size_t(tilesX_) + std::size_t(tileX);
     const int rows = y1 - y0, cols = x1 - x0;
     for (int j = 0; j < rows; ++j) {
@@ -429,16 +416,14 @@ void Renderer::DrawTile(int tileX, int tileY, TileScratch& s) {
             const int n = TileSpans(geometry_.Get(t), x0, x1, y0, y1, invertedTieBreak_, s);
             if (n == 0) continue;
             if (shadows_ && shadows_->method == ShadowMethod::kProjected) {
-                const int plane =
-                    constants_[t].receiver ? shadows_->planeOf[geometry_.triangles[t].source] : -1;
+                const int plane = constants_[t].receiver ? shadows_->planeOf[geometry_.triangles[t].source] : -1;
                 params.visibility = plane >= 0 ? &s.visPtr[std::size_t(plane) * lights] : nullptr;
             }
             kernel_(params, constants_[t], s.spans.data(), n, frame);
             if (pass != KernelPass::kDepthOnly) {
                 s.numSpans += std::size_t(n);
                 for (int k = 0; k < n; ++k)
-                    s.samplesCovered +=
-                        std::size_t(s.spans[std::size_t(k)].x1 - s.spans[std::size_t(k)].x0);
+                    s.samplesCovered += std::size_t(s.spans[std::size_t(k)].x1 - s.spans[std::size_t(k)].x0);
             }
         }
     };
@@ -459,8 +444,7 @@ void Renderer::DrawTile(int tileX, int tileY, TileScratch& s) {
 // baseline) write the frame without reading its cache lines first: the frame is far larger
 // than the caches, and this halves its memory traffic.
 void Renderer::Resolve(int x0, int y0, int cols, int rows, const TileScratch& s) {
-    const float bgf[3] = {float(scene_.background.x), float(scene_.background.y),
-                          float(scene_.background.z)};
+    const float bgf[3] = {float(scene_.background.x), float(scene_.background.y), float(scene_.background.z)};
     auto to8 = [](float v) { return std::uint32_t(std::clamp(v, 0.0f, 1.0f) * 255.0f + 0.5f); };
     const std::uint32_t bg8 = to8(bgf[0]) | to8(bgf[1]) << 8 | to8(bgf[2]) << 16 | 0xFF000000u;
     const __m128i none = _mm_set1_epi32(-1);
@@ -470,13 +454,11 @@ void Renderer::Resolve(int x0, int y0, int cols, int rows, const TileScratch& s)
         int i = 0;
         if (format_ == FrameFormat::kFloat) {
             for (; i + 4 <= cols; i += 4) {
-                const __m128i id =
-                    _mm_loadu_si128(reinterpret_cast<const __m128i*>(&s.id[in + std::size_t(i)]));
+                const __m128i id = _mm_loadu_si128(reinterpret_cast<const __m128i*>(&s.id[in + std::size_t(i)]));
                 const __m128 uncovered = _mm_castsi128_ps(_mm_cmpeq_epi32(id, none));
                 auto blend = [&](const std::vector<float>& tile, float bg) {  // NOLINT
                     const __m128 v = _mm_loadu_ps(&tile[in + std::size_t(i)]);
-                    return _mm_or_ps(_mm_and_ps(uncovered, _mm_set1_ps(bg)),
-                                     _mm_andnot_ps(uncovered, v));
+                    return _mm_or_ps(_mm_and_ps(uncovered, _mm_set1_ps(bg)), _mm_andnot_ps(uncovered, v));
                 };
                 _mm_stream_ps(&r_[out + std::size_t(i)], blend(s.r, bgf[0]));
                 _mm_stream_ps(&g_[out + std::size_t(i)], blend(s.g, bgf[1]));
@@ -484,8 +466,7 @@ void Renderer::Resolve(int x0, int y0, int cols, int rows, const TileScratch& s)
                 _mm_stream_ps(&z_[out + std::size_t(i)], _mm_loadu_ps(&s.z[in + std::size_t(i)]));
                 _mm_stream_si128(reinterpret_cast<__m128i*>(&id_[out + std::size_t(i)]), id);
             }
-            for (; i < cols;
-                 ++i) {  // the image's right edge, when its width is not a multiple of 4
+            for (; i < cols; ++i) {  // the image's right edge, when its width is not a multiple of 4
                 const bool covered = s.id[in + std::size_t(i)] != kNoTriangle;
                 r_[out + std::size_t(i)] = covered ? s.r[in + std::size_t(i)] : bgf[0];
                 g_[out + std::size_t(i)] = covered ? s.g[in + std::size_t(i)] : bgf[1];
@@ -494,24 +475,19 @@ void Renderer::Resolve(int x0, int y0, int cols, int rows, const TileScratch& s)
                 id_[out + std::size_t(i)] = s.id[in + std::size_t(i)];
             }
         } else {
-            const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f),
-                         scale = _mm_set1_ps(255.0f);
+            const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f), scale = _mm_set1_ps(255.0f);
             auto channel = [&](const std::vector<float>& tile) {  // clip, scale, round (v >= 0)
-                const __m128 v =
-                    _mm_min_ps(_mm_max_ps(_mm_loadu_ps(&tile[in + std::size_t(i)]), zero), one);
+                const __m128 v = _mm_min_ps(_mm_max_ps(_mm_loadu_ps(&tile[in + std::size_t(i)]), zero), one);
                 return _mm_cvttps_epi32(_mm_add_ps(_mm_mul_ps(v, scale), _mm_set1_ps(0.5f)));
             };
             for (; i + 4 <= cols; i += 4) {
-                const __m128i id =
-                    _mm_loadu_si128(reinterpret_cast<const __m128i*>(&s.id[in + std::size_t(i)]));
+                const __m128i id = _mm_loadu_si128(reinterpret_cast<const __m128i*>(&s.id[in + std::size_t(i)]));
                 const __m128i uncovered = _mm_cmpeq_epi32(id, none);
                 const __m128i rgba =
                     _mm_or_si128(_mm_or_si128(channel(s.r), _mm_slli_epi32(channel(s.g), 8)),
-                                 _mm_or_si128(_mm_slli_epi32(channel(s.b), 16),
-                                              _mm_set1_epi32(int(0xFF000000u))));
+                                 _mm_or_si128(_mm_slli_epi32(channel(s.b), 16), _mm_set1_epi32(int(0xFF000000u))));
                 const __m128i pixel =
-                    _mm_or_si128(_mm_and_si128(uncovered, _mm_set1_epi32(int(bg8))),
-                                 _mm_andnot_si128(uncovered, rgba));
+                    _mm_or_si128(_mm_and_si128(uncovered, _mm_set1_epi32(int(bg8))), _mm_andnot_si128(uncovered, rgba));
                 _mm_stream_si128(reinterpret_cast<__m128i*>(&rgba_[out + std::size_t(i)]), pixel);
                 _mm_stream_ps(&z_[out + std::size_t(i)], _mm_loadu_ps(&s.z[in + std::size_t(i)]));
             }
@@ -534,8 +510,7 @@ Image Renderer::ToImage() const {
     const double a = (f + n) / (f - n), b = -2 * f * n / (f - n);
     for (int j = 0; j < scene_.height; ++j) {
         for (int i = 0; i < scene_.width; ++i) {
-            const std::size_t src = std::size_t(j) * frameStride_ + std::size_t(i),
-                              dst = img.Index(i, j);
+            const std::size_t src = std::size_t(j) * frameStride_ + std::size_t(i), dst = img.Index(i, j);
             bool covered;
             if (format_ == FrameFormat::kFloat) {
                 img.rgb[3 * dst] = r_[src];
@@ -546,8 +521,7 @@ Image Renderer::ToImage() const {
             } else {  // no triangle ids in a display frame: coverage only, as triangle 0
                 covered = z_[src] < 1.0f;
                 for (int c = 0; c < 3; ++c)
-                    img.rgb[3 * dst + std::size_t(c)] =
-                        double((rgba_[src] >> (8 * c)) & 0xFF) / 255.0;
+                    img.rgb[3 * dst + std::size_t(c)] = double((rgba_[src] >> (8 * c)) & 0xFF) / 255.0;
                 img.triangle[dst] = covered ? 0 : kNoTriangle;
             }
             if (!covered) continue;

@@ -31,7 +31,7 @@ enum class FrameFormat { kFloat, kRgba8 };
 // A 64-byte-aligned plane, so that tile rows (64 px apart) start on cache lines.
 template <class T>
 class AlignedPlane {
-  public:
+public:
     void Resize(std::size_t n) {
         data_.reset(static_cast<T*>(std::aligned_alloc(64, (n * sizeof(T) + 63) / 64 * 64)));
         size_ = n;
@@ -42,7 +42,7 @@ class AlignedPlane {
     const T& operator[](std::size_t i) const { return data_.get()[i]; }
     std::size_t size() const { return size_; }
 
-  private:
+private:
     struct Free {
         void operator()(T* p) const { std::free(p); }
     };
@@ -65,7 +65,7 @@ inline constexpr int kTileSize = 64;
 // per tile: clear, spans, resolve into the frame). Does not: shadows (yet). The kernel target
 // is fixed at construction: dispatch happens once.
 class Renderer {
-  public:
+public:
     Renderer(const Scene& scene, Target target, FrameFormat format = FrameFormat::kFloat);
 
     // Test hooks for the fuzzer's proof: another kernel entry (a FaultySpanKernel), and the span
@@ -88,7 +88,7 @@ class Renderer {
     const ScreenGeometry& Geometry() const { return geometry_; }
     Target target() const { return target_; }
 
-  private:
+private:
     void SetUpTriangles();
     void Bin();
     // One thread's working planes for a tile, with row padding for the kernel's full batches.
@@ -107,10 +107,8 @@ class Renderer {
     // The spans of tri within the tile, with barycentrics, into scratch.spans; their number.
     int TileSpans(const ScreenTriangle& tri, int x0, int x1, int y0, int y1, bool invertedTieBreak,
                   TileScratch& scratch) const;
-    void StencilVolumes(std::size_t bin, int x0, int x1, int y0, int y1,
-                        TileScratch& scratch) const;
-    void ProjectedMasks(std::size_t bin, int x0, int x1, int y0, int y1,
-                        TileScratch& scratch) const;
+    void StencilVolumes(std::size_t bin, int x0, int x1, int y0, int y1, TileScratch& scratch) const;
+    void ProjectedMasks(std::size_t bin, int x0, int x1, int y0, int y1, TileScratch& scratch) const;
     void Resolve(int x0, int y0, int cols, int rows, const TileScratch& scratch);
 
     const Scene& scene_;
@@ -129,8 +127,7 @@ class Renderer {
     std::vector<TriangleConstants> constants_;
     Bins bins_;
     std::unique_ptr<ShadowGeometry> shadows_;
-    std::vector<ScreenGeometry>
-        shadowScreen_;  // per light sample: its volume or projected triangles
+    std::vector<ScreenGeometry> shadowScreen_;  // per light sample: its volume or projected triangles
     std::vector<Bins> shadowBins_;
     RenderStats stats_;
 

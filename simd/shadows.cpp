@@ -2,8 +2,10 @@
 // Shadow volumes, projected shadow polygons and flattened shadow maps.
 #include "simd/shadows.h"
 
+#include <array>
 #include <cmath>
 #include <limits>
+#include <map>
 
 namespace slr::simd {
 namespace {
@@ -25,6 +27,59 @@ void AddTriangle(WorldGeometry& g, const Vec3& a, const Vec3& b, const Vec3& c, 
     if (tags) tags->push_back(tag);
 }
 
+// One light sample's shadow volumes being built.
+struct Volume {
+    WorldGeometry geometry;
+    std::vector<std::uint32_t> occluder;
+    std::vector<VolumeRole> role;
+    void Add(const Vec3& a, const Vec3& b, const Vec3& c, std::uint32_t source, VolumeRole r) {
+        const std::size_t before = geometry.triangles.size();
+        AddTriangle(geometry, a, b, c, source, &occluder);
+        if (geometry.triangles.size() > before) role.push_back(r);
+    }
+};
+
+// Which objects are closed meshes (every edge, by its end positions, shared by exactly two
+// triangles that traverse it in opposite directions), and each triangle's neighbours.
+struct MeshTopology {
+    explicit MeshTopology(const WorldGeometry& world) {
+        using Key = std::array<double, 6>;
+        auto key = [&](std::uint32_t from, std::uint32_t to) {
+            const Vec3& p = world.positions[from];
+            const Vec3& q = world.positions[to];
+            return Key{p.x, p.y, p.z, q.x, q.y, q.z};
+        };
+        int objects = 0;
+        for (const auto& t : world.triangles) objects = std::max(objects, t.object + 1);
+        closed.assign(std::size_t(objects), 1);
+        std::map<Key, std::uint32_t> edges;  // directed edge -> triangle * 3 + corner
+        for (std::uint32_t t = 0; t < world.triangles.size(); ++t) {
+            const auto& tri = world.triangles[t];
+            for (int k = 0; k < 3; ++k)
+                if (!edges.emplace(key(tri.v[k], tri.v[(k + 1) % 3]), t * 3 + std::uint32_t(k)).second)
+                    closed[std::size_t(tri.object)] = 0;  // an edge traversed twice the same way
+        }
+        neighbour.assign(3 * world.triangles.size(), kNone);
+        for (std::uint32_t t = 0; t < world.triangles.size(); ++t) {
+            const auto& tri = world.triangles[t];
+            for (int k = 0; k < 3; ++k) {
+                const auto it = edges.find(key(tri.v[(k + 1) % 3], tri.v[k]));
+                if (it == edges.end() || world.triangles[it->second / 3].object != tri.object) {
+                    closed[std::size_t(tri.object)] = 0;  // a boundary edge
+                    continue;
+                }
+                neighbour[3 * t + std::uint32_t(k)] = it->second / 3;
+            }
+        }
+    }
+    // The triangle across edge (corner k, corner k + 1) of triangle t, in a closed object.
+    std::uint32_t Neighbour(std::uint32_t t, int k) const { return neighbour[3 * t + std::uint32_t(k)]; }
+
+    static constexpr std::uint32_t kNone = ~0u;
+    std::vector<char> closed;  // per object
+    std::vector<std::uint32_t> neighbour;
+};
+
 // Sutherland-Hodgman against dot(n, p) >= d.
 std::vector<Vec3> ClipPolygon(const std::vector<Vec3>& in, const Vec3& n, double d) {
     std::vector<Vec3> out;
@@ -41,8 +96,7 @@ std::vector<Vec3> ClipPolygon(const std::vector<Vec3>& in, const Vec3& n, double
 }  // namespace
 
 VolumeExtrusion::VolumeExtrusion(const Scene& scene, const WorldGeometry& world)
-    : scale(scene.camera.projection == Projection::kPerspective ? kPerspectiveExtrusion
-                                                                : kOrthographicExtrusion) {
+    : scale(scene.camera.projection == Projection::kPerspective ? kPerspectiveExtrusion : kOrthographicExtrusion) {
     Vec3 lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity());
     for (const auto& p : world.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
     if (!world.positions.empty()) {
@@ -57,15 +111,12 @@ Vec3 VolumeExtrusion::Away(const Vec3& p, const LightSample& l) const {
     return p + reach * d;
 }
 
-double MaxVolumeWindowDepth(const Scene& scene, const WorldGeometry& world,
-                            const std::vector<LightSample>& lights) {
+double MaxVolumeWindowDepth(const Scene& scene, const WorldGeometry& world, const std::vector<LightSample>& lights) {
     const double n = scene.camera.nearPlane, f = scene.camera.farPlane;
-    if (scene.camera.projection == Projection::kPerspective)
-        return f / (f - n);  // the limit at infinity
+    if (scene.camera.projection == Projection::kPerspective) return f / (f - n);  // the limit at infinity
     // Orthographic: window depth (d - n) / (f - n) of the farthest extruded vertex.
     const VolumeExtrusion extrusion(scene, world);
-    const Vec3 eye = scene.camera.eye,
-               forward = glm::normalize(scene.camera.target - scene.camera.eye);
+    const Vec3 eye = scene.camera.eye, forward = glm::normalize(scene.camera.target - scene.camera.eye);
     double deepest = f;
     for (const LightSample& l : lights)
         for (const Vec3& p : world.positions)
@@ -73,36 +124,47 @@ double MaxVolumeWindowDepth(const Scene& scene, const WorldGeometry& world,
     return (deepest - n) / (f - n);
 }
 
-ShadowGeometry::ShadowGeometry(const Scene& scene, const WorldGeometry& world,
-                               const std::vector<LightSample>& lights)
+ShadowGeometry::ShadowGeometry(const Scene& scene, const WorldGeometry& world, const std::vector<LightSample>& lights)
     : method(scene.render.shadows.method) {
     if (method == ShadowMethod::kNone) return;
 
     if (method == ShadowMethod::kVolume) {
         const VolumeExtrusion extrusion(scene, world);
+        const MeshTopology topology(world);
         for (const LightSample& l : lights) {
-            WorldGeometry g;
-            std::vector<std::uint32_t> tags;
+            Volume v;
             for (std::uint32_t t = 0; t < world.triangles.size(); ++t) {
                 const auto& tri = world.triangles[t];
-                Vec3 a = world.positions[tri.v[0]], b = world.positions[tri.v[1]],
-                     c = world.positions[tri.v[2]];
+                const Vec3& a0 = world.positions[tri.v[0]];
+                const Vec3 toLight = l.directional ? l.toLight : l.position - a0;
+                const bool facesLight = glm::dot(tri.faceNormal, toLight) > 0;
+                const bool closed = topology.closed[std::size_t(tri.object)];
+                // A closed mesh: one volume, the light-facing triangles and their silhouette.
+                if (closed && !facesLight) continue;
+                Vec3 corner[3] = {a0, world.positions[tri.v[1]], world.positions[tri.v[2]]};
                 // Orient the near cap toward the light, so that every face points outwards.
-                const Vec3 toLight = l.directional ? l.toLight : l.position - a;
-                if (glm::dot(tri.faceNormal, toLight) < 0) std::swap(b, c);
-                const Vec3 a2 = extrusion.Away(a, l), b2 = extrusion.Away(b, l),
-                           c2 = extrusion.Away(c, l);
-                AddTriangle(g, a, b, c, t, &tags);     // near cap
-                AddTriangle(g, a2, c2, b2, t, &tags);  // far cap
-                for (auto [p, q, p2, q2] :
-                     {std::array<Vec3, 4>{a, b, a2, b2}, std::array<Vec3, 4>{b, c, b2, c2},
-                      std::array<Vec3, 4>{c, a, c2, a2}}) {
-                    AddTriangle(g, p, p2, q2, t, &tags);  // side quad (p, p', q', q)
-                    AddTriangle(g, p, q2, q, t, &tags);
+                if (!facesLight) std::swap(corner[1], corner[2]);
+                Vec3 far[3];
+                for (int k = 0; k < 3; ++k) far[k] = extrusion.Away(corner[k], l);
+                const VolumeRole cap = closed ? VolumeRole::kMeshNearCap : VolumeRole::kTriangle;
+                const VolumeRole rest = closed ? VolumeRole::kMeshOther : VolumeRole::kTriangle;
+                v.Add(corner[0], corner[1], corner[2], t, cap);  // near cap
+                v.Add(far[0], far[2], far[1], t, rest);          // far cap
+                for (int k = 0; k < 3; ++k) {
+                    const int k1 = (k + 1) % 3;
+                    if (closed) {
+                        const std::uint32_t n = topology.Neighbour(t, k);
+                        const auto& other = world.triangles[n];
+                        const Vec3 toLightN = l.directional ? l.toLight : l.position - world.positions[other.v[0]];
+                        if (glm::dot(other.faceNormal, toLightN) > 0) continue;  // not a silhouette edge
+                    }
+                    v.Add(corner[k], far[k], far[k1], t, rest);  // side quad (p, p', q', q)
+                    v.Add(corner[k], far[k1], corner[k1], t, rest);
                 }
             }
-            volumes.push_back(std::move(g));
-            occluder.push_back(std::move(tags));
+            volumes.push_back(std::move(v.geometry));
+            occluder.push_back(std::move(v.occluder));
+            role.push_back(std::move(v.role));
         }
     } else if (method == ShadowMethod::kProjected) {
         // Receiver planes, one per receiver object.
@@ -115,8 +177,7 @@ ShadowGeometry::ShadowGeometry(const Scene& scene, const WorldGeometry& world,
             int& k = objectPlane[std::size_t(tri.object)];
             if (k < 0) {
                 k = int(planes.size());
-                planes.push_back(
-                    {tri.faceNormal, glm::dot(tri.faceNormal, world.positions[tri.v[0]])});
+                planes.push_back({tri.faceNormal, glm::dot(tri.faceNormal, world.positions[tri.v[0]])});
             }
             planeOf[t] = k;
         }
@@ -128,13 +189,12 @@ ShadowGeometry::ShadowGeometry(const Scene& scene, const WorldGeometry& world,
                 Vec3 n = planes[std::size_t(k)].first;
                 double d = planes[std::size_t(k)].second;
                 // The side of the plane the light is on.
-                const double side =
-                    l.directional ? glm::dot(n, l.toLight) : glm::dot(n, l.position) - d;
+                const double side = l.directional ? glm::dot(n, l.toLight) : glm::dot(n, l.position) - d;
                 if (side == 0) continue;
                 if (side < 0) n = -n, d = -d;
                 if (l.directional && glm::dot(n, l.toLight) <= 0) continue;
-                const double lightHeight = l.directional ? std::numeric_limits<double>::infinity()
-                                                         : glm::dot(n, l.position) - d;
+                const double lightHeight =
+                    l.directional ? std::numeric_limits<double>::infinity() : glm::dot(n, l.position) - d;
                 for (std::uint32_t t = 0; t < world.triangles.size(); ++t) {
                     if (world.triangles[t].receiver) continue;
                     const auto& tri = world.triangles[t];

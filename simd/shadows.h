@@ -12,31 +12,41 @@
 
 namespace slr::simd {
 
+// How a shadow-volume face takes part in stencil counting at a pixel whose visible surface lies
+// on triangle S (the face's source triangle is T):
+//  kTriangle:    a face of T's own volume (an open mesh's triangle): skipped when T == S, since
+//                a surface does not shadow itself;
+//  kMeshNearCap: the near cap of a closed mesh's volume, which is T itself: counted as behind
+//                the surface when T == S (it is the surface), by depth otherwise;
+//  kMeshOther:   the rest of a closed mesh's volume: by depth.
+enum class VolumeRole : std::uint8_t { kTriangle, kMeshNearCap, kMeshOther };
+
 // Scope: per light sample (in the kernel's light order),
-//  volume:    the shadow volume of every triangle (the textbook's per-polygon volumes: near cap,
-//             far cap and three sides, outward, extruded to kExtrusion scene radii from the
-//             light): closed for any mesh, so z-fail counting is exact for open meshes too;
+//  volume:    for a closed mesh (MeshTopology), the textbook's volume: the light-facing
+//             triangles as the near cap, their extrusion as the far cap, and the silhouette
+//             edges (between a light-facing and a light-averted triangle) extruded as sides;
+//             for an open mesh, which has no inside, the volume of every triangle (near cap,
+//             far cap, three sides). Outward faces; z-fail counting is exact for both;
 //  projected: every non-receiver triangle projected from the light onto each receiver plane,
 //             clipped to the part between the plane and the light (no anti-shadows);
 //  map:       the maps of ref::BuildShadowMap (the rule: both renderers look up the same map),
 //             flattened for MapVisibility.
 // Does not: rasterise (the renderer does, per frame, through the shared vertex stage).
 class ShadowGeometry {
-  public:
-    ShadowGeometry(const Scene& scene, const WorldGeometry& world,
-                   const std::vector<LightSample>& lights);
+public:
+    ShadowGeometry(const Scene& scene, const WorldGeometry& world, const std::vector<LightSample>& lights);
 
     ShadowMethod method = ShadowMethod::kNone;
-    std::vector<WorldGeometry> volumes;  // per light sample
-    std::vector<std::vector<std::uint32_t>>
-        occluder;                          // per light sample, per volume triangle: its source
-    std::vector<WorldGeometry> projected;  // per light sample
-    std::vector<std::vector<int>> projectedPlane;  // per light sample, per triangle: receiver plane
-    std::vector<int> planeOf;                      // per world triangle: its receiver plane, or -1
+    std::vector<WorldGeometry> volumes;                // per light sample
+    std::vector<std::vector<std::uint32_t>> occluder;  // per light sample, per volume triangle: its source
+    std::vector<std::vector<VolumeRole>> role;         // per light sample, per volume triangle
+    std::vector<WorldGeometry> projected;              // per light sample
+    std::vector<std::vector<int>> projectedPlane;      // per light sample, per triangle: receiver plane
+    std::vector<int> planeOf;                          // per world triangle: its receiver plane, or -1
     int numPlanes = 0;
     ShadowMaps maps;  // kernel view of the storage below
 
-  private:
+private:
     std::vector<float> mapDepth_, faceMatrix_, lightPosition_;
     std::vector<int> firstFace_, cube_;
 };
@@ -60,7 +70,6 @@ struct VolumeExtrusion {
 };
 
 // The largest window depth of any shadow-volume vertex (for the z error of volume faces).
-double MaxVolumeWindowDepth(const Scene& scene, const WorldGeometry& world,
-                            const std::vector<LightSample>& lights);
+double MaxVolumeWindowDepth(const Scene& scene, const WorldGeometry& world, const std::vector<LightSample>& lights);
 
 }  // namespace slr::simd
