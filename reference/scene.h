@@ -79,7 +79,7 @@ enum class ShadowMethod { kNone, kProjected, kMap, kVolume };
 struct ShadowSettings {
     ShadowMethod method = ShadowMethod::kNone;
     int mapSize = 2048;
-    double bias = 1e-3;  // map: depth bias in the light's normalised depth units
+    double bias = 1e-3;  // map: world units along the light's view axis: lit if depth - bias <= stored
     int pcf = 0;         // map: percentage-closer filter radius in texels, 0 = hard
 };
 

@@ -331,9 +331,11 @@ int Renderer::TileSpans(const ScreenTriangle& tri, int x0, int x1, int y0, int y
 // Z-fail stencil counting (Carmack's reverse) of every light sample's shadow volumes against
 // the tile's depth after the depth-only pass: a volume face behind the visible surface counts
 // +1 if it faces away from the camera, -1 if towards it; a sample is lit where the sum is 0.
-// At a triangle's own samples its faces count by VolumeRole.
+// At a triangle's own samples its faces count by VolumeRole. Z-pass (SetStencilCounting)
+// counts the faces in front instead, with the opposite signs.
 void Renderer::StencilVolumes(std::size_t bin, int x0, int x1, int y0, int y1, TileScratch& s) const {
     const std::size_t lights = shadowScreen_.size();
+    const bool zPass = stencilCounting_ == StencilCounting::kZPass;
     for (std::size_t l = 0; l < lights; ++l) {
         std::fill(s.stencil.begin(), s.stencil.end(), std::int16_t(0));
         const Bins& bins = shadowBins_[l];
@@ -362,7 +364,7 @@ void Renderer::StencilVolumes(std::size_t bin, int x0, int x1, int y0, int y1, T
                         const float b1 = sp.b1 + t * sp.db1, b2 = sp.b2 + t * sp.db2;
                         behind = a0 + b1 * d1 + b2 * d2 >= s.z[idx];
                     }
-                    if (behind) s.stencil[idx] = std::int16_t(s.stencil[idx] + step);
+                    if (behind != zPass) s.stencil[idx] = std::int16_t(s.stencil[idx] + (zPass ? -step : step));
                 }
             }
         }

@@ -62,8 +62,9 @@ inline constexpr int kTileSize = 64;
 // Scope: renders one scene repeatedly (a benchmark renders many frames): the constructor does
 // the per-scene work (tessellated world geometry, light tables, materials); RenderFrame does
 // the per-frame work (vertex lighting for Gouraud, the vertex stage, triangle set-up, binning,
-// per tile: clear, spans, resolve into the frame). Does not: shadows (yet). The kernel target
-// is fixed at construction: dispatch happens once.
+// per tile: clear, spans, shadows (render.shadows: stencil volumes, projected masks, map
+// lookups in the kernel), resolve into the frame. The kernel target is fixed at construction:
+// dispatch happens once.
 class Renderer {
 public:
     Renderer(const Scene& scene, Target target, FrameFormat format = FrameFormat::kFloat);
@@ -75,6 +76,13 @@ public:
         bool invertedTieBreak = false;
     };
     Renderer(const Scene& scene, Target target, FrameFormat format, const Faults& faults);
+
+    // How shadow volumes are counted: z-fail (Carmack's reverse: faces behind the surface; right
+    // with the camera inside a volume; the default) or z-pass (faces in front of it: the
+    // textbook's first algorithm, wrong wherever the camera starts inside a volume). For tests
+    // and the pictures that show the difference.
+    enum class StencilCounting { kZFail, kZPass };
+    void SetStencilCounting(StencilCounting counting) { stencilCounting_ = counting; }
 
     void RenderFrame(RenderStats* stats = nullptr);
     // Tiles drawn by this many threads (the front end stays on the calling thread); the frame
@@ -115,6 +123,7 @@ private:
     Target target_;
     SpanFunction kernel_;
     bool invertedTieBreak_ = false;
+    StencilCounting stencilCounting_ = StencilCounting::kZFail;
     WorldGeometry world_;
     CameraTransform camera_;
     KernelParams params_;

@@ -40,6 +40,7 @@ endif()
 slr_add_test_binary(slr_tests_simd
   simd/agreement_test.cpp
   simd/pow_test.cpp
+  simd/shadows_test.cpp
   simd/span_walker_test.cpp
 )
 
