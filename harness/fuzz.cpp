@@ -233,6 +233,30 @@ Scene GenerateFuzzCase(std::uint64_t seed, std::uint64_t index, int maxTriangles
         rs.specular = r.Chance(0.5) ? SpecularModel::kPhong : SpecularModel::kBlinn;
         rs.twoSided = r.Chance(0.75);
         rs.cull = r.Chance(0.2) ? Cull::kBack : Cull::kNone;
+
+        // Shadows (not with Gouraud: DESIGN.md), on a receiver quad under the scene and
+        // among the triangles themselves.
+        if (rs.shading != Shading::kGouraud && r.Chance(0.4)) {
+            ShadowSettings& sh = rs.shadows;
+            sh.method = std::array{ShadowMethod::kProjected, ShadowMethod::kMap, ShadowMethod::kVolume}[std::size_t(r.Int(0, 2))];
+            if (sh.method == ShadowMethod::kMap) {
+                sh.mapSize = std::array{8, 32, 64, 256}[std::size_t(r.Int(0, 3))];
+                sh.bias = r.Chance(0.2) ? 0.0 : r.Exponent(1e-4, 0.2);
+                sh.pcf = r.Chance(0.6) ? 0 : r.Int(1, 2);
+            }
+            if (sh.method == ShadowMethod::kProjected || r.Chance(0.6)) {
+                const Vec3 n = r.Chance(0.5) ? Vec3(0, 1, 0) : r.Unit();
+                const Vec3 t1 = glm::normalize(glm::cross(n, r.Unit())), t2 = glm::cross(n, t1);
+                const Vec3 o = -r.Uniform(0.5, 2) * n + 0.3 * r.InBox(1);
+                const double e = r.Uniform(1.5, 4);
+                Object quad = TrianglesOf({o - e * t1 - e * t2, o + e * t1 - e * t2, o + e * t1 + e * t2, o - e * t1 + e * t2},
+                                          {{0, 1, 2}, {0, 2, 3}}, r, r.Int(0, numMaterials - 1));
+                quad.normals = NormalMode::kFace;
+                quad.mesh.normals.clear();
+                quad.receiver = true;
+                s.objects.push_back(std::move(quad));
+            }
+        }
         if (IsValid(s)) return s;
     }
 }
@@ -327,7 +351,10 @@ FuzzFailure MetamorphicCheck(const Scene& scene, const Image& reference, const r
     } else {
         // Moving the camera, the lights and the scene together changes only rounding.
         const WorldGeometry world = BuildWorldGeometry(scene);
-        bool applies = out.stats.vertex.clippedNear == 0 && out.stats.vertex.clippedGuard == 0;
+        // Shadow maps store float depths, whose rounding a translation changes: a lookup at
+        // its threshold may flip (the map comparison checks them against float reach instead).
+        bool applies = out.stats.vertex.clippedNear == 0 && out.stats.vertex.clippedGuard == 0 &&
+                       scene.render.shadows.method != ShadowMethod::kMap;
         for (const Vec3& p : world.positions)
             applies &= std::abs(p.x) <= kTranslationMaxCoordinate && std::abs(p.y) <= kTranslationMaxCoordinate &&
                        std::abs(p.z) <= kTranslationMaxCoordinate;
@@ -378,6 +405,10 @@ FuzzFailure CheckCase(const Scene& scene, const std::vector<simd::Target>& targe
     ref::RenderOutputs out;
     out.wantSamples = true;
     const Image reference = ref::Render(scene, &out);
+    if (stats && scene.render.shadows.method != ShadowMethod::kNone) {
+        const ShadowMethod m = scene.render.shadows.method;
+        ++stats->shadowCases[m == ShadowMethod::kProjected ? "projected" : m == ShadowMethod::kMap ? "map" : "volume"];
+    }
     for (simd::Target t : targets) {
         const Image img = render ? render(scene, t) : simd::Render(scene, t);
         const simd::Agreement a = simd::CompareToReference(scene, out.triangles, reference, out.samples, img, nullptr, out.shadows);
@@ -385,6 +416,7 @@ FuzzFailure CheckCase(const Scene& scene, const std::vector<simd::Target>& targe
             stats->covered += a.covered;
             stats->colourAmbiguous += a.colourAmbiguous;
             stats->depthAmbiguous += a.depthAmbiguous;
+            stats->shadowAmbiguous += a.shadowAmbiguous;
             double& worst = stats->maxErrorOverBound[simd::Info(t).name];
             worst = std::max(worst, a.maxErrorOverBound);
         }
@@ -495,10 +527,17 @@ std::vector<std::string> FuzzReport::SummaryLines() const {
     lines.push_back(s.str());
     std::ostringstream amb;
     amb << "ambiguous (counted, checked with the widened bound or skipped as ties): " << stats.colourAmbiguous
-        << " colour, " << stats.depthAmbiguous << " depth, " << stats.metamorphicAmbiguous
-        << " metamorphic; translation check not applicable (clipping or coordinates beyond 10): "
+        << " colour, " << stats.depthAmbiguous << " depth, " << stats.shadowAmbiguous << " shadow, "
+        << stats.metamorphicAmbiguous
+        << " metamorphic; translation check not applicable (clipping, coordinates beyond 10, shadow maps): "
         << stats.metamorphicSkipped << " cases";
     lines.push_back(amb.str());
+    if (!stats.shadowCases.empty()) {
+        std::ostringstream sh;
+        sh << "cases with shadows:";
+        for (const auto& [method, n] : stats.shadowCases) sh << " " << method << " " << n;
+        lines.push_back(sh.str());
+    }
     for (const auto& [target, worst] : stats.maxErrorOverBound) {
         std::ostringstream t;
         t << "  " << target << ": max |simd - reference| / bound = " << worst << (worst <= 1 ? " (within)" : " (BEYOND)");

@@ -17,7 +17,8 @@
 namespace slr {
 
 // Case `index` of campaign `seed`: always the same scene. 64x64 (or smaller), 1..maxTriangles
-// triangles, biased toward the hard cases (see fuzz.cpp).
+// triangles, biased toward the hard cases (see fuzz.cpp); 40% of Flat and Phong cases have
+// shadows (each method alike, usually with a receiver quad under the scene).
 Scene GenerateFuzzCase(std::uint64_t seed, std::uint64_t index, int maxTriangles = 8);
 
 // The metamorphic checks; a campaign runs one per case in rotation (case index % 3).
@@ -37,8 +38,9 @@ struct FuzzFailure {
 using SimdRenderFn = std::function<Image(const Scene&, simd::Target)>;
 
 struct FuzzStats {
-    std::size_t cases = 0, failures = 0, covered = 0, colourAmbiguous = 0, depthAmbiguous = 0,
+    std::size_t cases = 0, failures = 0, covered = 0, colourAmbiguous = 0, depthAmbiguous = 0, shadowAmbiguous = 0,
                 metamorphicAmbiguous = 0, metamorphicSkipped = 0;
+    std::map<std::string, std::size_t> shadowCases;  // by render.shadows.method
     std::map<std::string, double> maxErrorOverBound;  // per target
 };
 

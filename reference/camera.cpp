@@ -28,4 +28,18 @@ CameraTransform MakeCameraTransform(const Camera& camera, int width, int height)
     return t;
 }
 
+Vec3 CameraTransform::PointAtViewDepth(double sx, double sy, double d) const {
+    const Mat4 inverse = glm::inverse(viewProjection);
+    auto unproject = [&](double zNdc) {
+        const Vec4 w = inverse * Vec4(2 * sx / width - 1, 1 - 2 * sy / height, zNdc, 1);
+        return Vec3(w) / w.w;
+    };
+    if (perspective) {
+        const Vec3 dir = unproject(0) - eye;
+        return eye + dir * (d / glm::dot(dir, forward));
+    }
+    const Vec3 onNear = unproject(-1);
+    return onNear + forward * (d - glm::dot(onNear - eye, forward));
+}
+
 }  // namespace slr

@@ -17,6 +17,8 @@ struct CameraTransform {
     Vec3 ViewVector(const Vec3& p) const {
         return perspective ? glm::normalize(eye - p) : -forward;
     }
+    // The point on the ray through screen position (sx, sy) (pixels, y down) at view depth d.
+    Vec3 PointAtViewDepth(double sx, double sy, double d) const;
 };
 
 CameraTransform MakeCameraTransform(const Camera& camera, int width, int height);

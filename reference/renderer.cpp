@@ -31,6 +31,13 @@ SampleVaryings RecoverVaryings(const std::array<double, kNumInterpolants>& value
             values[kInterpDepthQ] / q};
 }
 
+Vec3 SurfacePoint(const SampleVaryings& s, Interpolation interpolation, const CameraTransform& camera, int i, int j) {
+    if (interpolation == Interpolation::kPerspective || !camera.perspective) return s.position;
+    // Screen interpolation under perspective: the view depth (d q / q, both affine in screen
+    // space) is exact, the position is not.
+    return camera.PointAtViewDepth(i + 0.5, j + 0.5, s.viewDepth);
+}
+
 Vec3 ShadeSample(const SampleVaryings& s, const SpanSetup& span, const ShadingContext& ctx, int i,
                  int j) {
     if (ctx.shading == Shading::kGouraud) return s.colour;
@@ -45,7 +52,8 @@ Vec3 ShadeSample(const SampleVaryings& s, const SpanSetup& span, const ShadingCo
     const Material& material = (*ctx.materials)[span.material];
     if (!ctx.visibility) return Illuminate(ctx.lighting, material, s.position, normal, view);
     std::vector<double> vis(ctx.lighting.lights->size());
-    ctx.visibility->Evaluate({s.position, normal, span.source, span.receiver, i, j}, vis.data());
+    const Vec3 surface = SurfacePoint(s, ctx.interpolation, *ctx.camera, i, j);
+    ctx.visibility->Evaluate({s.position, surface, normal, span.source, span.receiver, i, j}, vis.data());
     return Illuminate(ctx.lighting, material, s.position, normal, view, vis.data());
 }
 

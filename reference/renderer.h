@@ -17,7 +17,11 @@ namespace slr::ref {
 
 // A surface point asking which light samples reach it.
 struct ShadowQuery {
-    Vec3 position{0};              // world
+    Vec3 position{0};              // world: the shading position (shadow maps look up here)
+    // The surface's true point at the sample (stencil volumes and projected masks decide
+    // here): the shading position with perspective interpolation; with screen interpolation,
+    // whose affine positions leave the surface, the pixel ray's point at the sample's depth.
+    Vec3 surface{0};
     Vec3 normal{0, 0, 1};          // the shading normal (after any two-sided flip)
     std::uint32_t sourceTriangle;  // WorldGeometry triangle it lies on
     bool receiver = false;         // on a receiver quad (projected shadows)
@@ -56,6 +60,9 @@ struct SampleVaryings {
 };
 SampleVaryings RecoverVaryings(const std::array<double, kNumInterpolants>& values,
                                Interpolation interpolation);
+// The surface point of ShadowQuery for a sample at pixel (i, j).
+Vec3 SurfacePoint(const SampleVaryings& s, Interpolation interpolation, const CameraTransform& camera, int i, int j);
+
 
 // The colour of one sample from its varyings: the per-pixel part of flat and Phong shading, or
 // the interpolated colour for Gouraud.

@@ -26,6 +26,35 @@ double BoundaryDistance(const Vec3& q, const Vec3& a, const Vec3& b, const Vec3&
     return std::min({edge(a, b), edge(b, c), edge(c, a)});
 }
 
+// The distance between segments p0p1 and q0q1 (closest points: Ericson, Real-Time Collision
+// Detection 5.1.9).
+double SegmentDistance(const Vec3& p0, const Vec3& p1, const Vec3& q0, const Vec3& q1) {
+    const Vec3 d1 = p1 - p0, d2 = q1 - q0, r = p0 - q0;
+    const double a = glm::dot(d1, d1), e = glm::dot(d2, d2), f = glm::dot(d2, r);
+    double s = 0, t = 0;
+    if (a <= 0 && e <= 0) return glm::length(r);
+    if (a <= 0) {
+        t = std::clamp(f / e, 0.0, 1.0);
+    } else {
+        const double c = glm::dot(d1, r);
+        if (e <= 0) {
+            s = std::clamp(-c / a, 0.0, 1.0);
+        } else {
+            const double b = glm::dot(d1, d2), denom = a * e - b * b;
+            s = denom > 0 ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
+            t = (b * s + f) / e;
+            if (t < 0) {
+                t = 0;
+                s = std::clamp(-c / a, 0.0, 1.0);
+            } else if (t > 1) {
+                t = 1;
+                s = std::clamp((b - c) / a, 0.0, 1.0);
+            }
+        }
+    }
+    return glm::length((p0 + s * d1) - (q0 + t * d2));
+}
+
 // The distance from p to triangle abc (closest point by region: Ericson, Real-Time Collision
 // Detection 5.1.5).
 double PointTriangleDistance(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
@@ -74,12 +103,10 @@ std::uint32_t TriangleBvh::Build(std::uint32_t first, std::uint32_t count, int d
     }
     // Median split along the longest axis of the centroids.
     const Vec3 extent = hi - lo;
-    const int axis =
-        extent.x > extent.y ? (extent.x > extent.z ? 0 : 2) : (extent.y > extent.z ? 1 : 2);
+    const int axis = extent.x > extent.y ? (extent.x > extent.z ? 0 : 2) : (extent.y > extent.z ? 1 : 2);
     auto centroid = [&](std::uint32_t t) {
         const auto& tr = world_.triangles[t];
-        return world_.positions[tr.v[0]][axis] + world_.positions[tr.v[1]][axis] +
-               world_.positions[tr.v[2]][axis];
+        return world_.positions[tr.v[0]][axis] + world_.positions[tr.v[1]][axis] + world_.positions[tr.v[2]][axis];
     };
     const std::uint32_t mid = first + count / 2;
     std::nth_element(tris_.begin() + first, tris_.begin() + mid, tris_.begin() + first + count,
@@ -91,8 +118,8 @@ std::uint32_t TriangleBvh::Build(std::uint32_t first, std::uint32_t count, int d
     return index;
 }
 
-bool TriangleBvh::Occluded(const Vec3& origin, const Vec3& dir, double tMin, double tMax,
-                           double tolerance, bool* ambiguous) const {
+bool TriangleBvh::Occluded(const Vec3& origin, const Vec3& dir, double tMin, double tMax, double tolerance,
+                           bool* ambiguous, std::uint32_t exclude) const {
     bool hit = false, robustHit = false, nearMiss = false;
     std::vector<std::uint32_t> stack;
     if (!nodes_.empty()) stack.push_back(0);
@@ -121,6 +148,7 @@ bool TriangleBvh::Occluded(const Vec3& origin, const Vec3& dir, double tMin, dou
             continue;
         }
         for (std::uint32_t k = node.first; k < node.first + node.count; ++k) {
+            if (tris_[k] == exclude) continue;
             const auto& tr = world_.triangles[tris_[k]];
             const Vec3& a = world_.positions[tr.v[0]];
             const Vec3& b = world_.positions[tr.v[1]];
@@ -128,19 +156,29 @@ bool TriangleBvh::Occluded(const Vec3& origin, const Vec3& dir, double tMin, dou
             // Moller-Trumbore, inclusive edges.
             const Vec3 e1 = b - a, e2 = c - a, p = glm::cross(dir, e2);
             const double det = glm::dot(e1, p);
-            if (det == 0) continue;
-            const Vec3 s = origin - a;
-            const double u = glm::dot(s, p) / det;
-            const Vec3 q = glm::cross(s, e1);
-            const double v = glm::dot(dir, q) / det;
-            const double t = glm::dot(e2, q) / det;
-            if (!(t > tMin && t < tMax)) continue;
-            const bool inTriangle = u >= 0 && v >= 0 && u + v <= 1;
+            bool inRange = false, inTriangle = false;
+            if (det != 0) {
+                const Vec3 s = origin - a;
+                const double u = glm::dot(s, p) / det;
+                const Vec3 q = glm::cross(s, e1);
+                const double v = glm::dot(dir, q) / det;
+                const double t = glm::dot(e2, q) / det;
+                inRange = t > tMin && t < tMax;
+                inTriangle = inRange && u >= 0 && v >= 0 && u + v <= 1;
+            }
             hit |= inTriangle;
             if (ambiguous) {
-                const double d = BoundaryDistance(origin + t * dir, a, b, c);
-                if (inTriangle && d > tolerance) robustHit = true;
-                if (!inTriangle && d <= tolerance) nearMiss = true;
+                // Within the tolerance of flipping: the segment passes that close to an edge (then
+                // a point that close to the origin sees the edge's shadow boundary, the side of
+                // its volume, pass by), however the segment meets the triangle's plane.
+                const Vec3 from = origin + tMin * dir, to = origin + tMax * dir;
+                const double d = std::min({SegmentDistance(from, to, a, b), SegmentDistance(from, to, b, c),
+                                           SegmentDistance(from, to, c, a)});
+                // A robust hit also needs the origin beyond the tolerance of the triangle's
+                // plane (else the point may be on its other side, where the segment misses).
+                const double plane = std::abs(glm::dot(tr.faceNormal, origin - a));
+                if (inTriangle && d > tolerance && plane > tolerance) robustHit = true;
+                if (d <= tolerance) nearMiss = true;
             }
         }
     }
@@ -154,9 +192,7 @@ bool TriangleBvh::NearPoint(const Vec3& p, double radius, std::uint32_t exclude)
     while (!stack.empty()) {
         const Node& node = nodes_[stack.back()];
         stack.pop_back();
-        if (glm::any(glm::lessThan(p, node.lo - radius)) ||
-            glm::any(glm::greaterThan(p, node.hi + radius)))
-            continue;
+        if (glm::any(glm::lessThan(p, node.lo - radius)) || glm::any(glm::greaterThan(p, node.hi + radius))) continue;
         if (node.count == 0) {
             stack.push_back(node.left);
             stack.push_back(node.right);
@@ -217,8 +253,7 @@ ShadowMap BuildShadowMap(const WorldGeometry& world, const LightSample& light, i
     for (const Camera& c : cameras) {
         ShadowMapFace face;
         face.camera = MakeCameraTransform(c, size, size);
-        face.depth.assign(std::size_t(size) * std::size_t(size),
-                          std::numeric_limits<float>::infinity());
+        face.depth.assign(std::size_t(size) * std::size_t(size), std::numeric_limits<float>::infinity());
         const ScreenGeometry g = RunVertexStageIndexed(face.camera, world, Cull::kNone, {});
         for (std::size_t t = 0; t < g.size(); ++t) {
             const ScreenTriangle tri = g.Get(t);
@@ -227,8 +262,7 @@ ShadowMap BuildShadowMap(const WorldGeometry& world, const LightSample& light, i
             for (int j = cov.rowBegin; j < cov.rowEnd; ++j) {
                 const Span s = CoveredSpan(cov, j, size);
                 for (int i = s.begin; i < s.end; ++i) {
-                    const double d = walker.DirectValue(kInterpDepthQ, i, j) /
-                                     walker.DirectValue(kInterpQ, i, j);
+                    const double d = walker.DirectValue(kInterpDepthQ, i, j) / walker.DirectValue(kInterpQ, i, j);
                     float& texel = face.depth[std::size_t(j) * std::size_t(size) + std::size_t(i)];
                     texel = std::min(texel, float(d));
                 }
@@ -253,13 +287,11 @@ std::unique_ptr<ShadowModel> ShadowModel::Create(const Scene& scene, const World
     for (const auto& p : world.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
     m->sceneRadius_ = world.positions.empty() ? 1.0 : std::max(1e-6, glm::length(hi - lo) / 2);
     if (s.method == ShadowMethod::kMap) {
-        for (const LightSample& l : lights)
-            m->maps_.push_back(BuildShadowMap(m->world_, l, s.mapSize));
+        for (const LightSample& l : lights) m->maps_.push_back(BuildShadowMap(m->world_, l, s.mapSize));
     } else {
         std::vector<std::uint32_t> occluders;
         for (std::uint32_t t = 0; t < m->world_.triangles.size(); ++t)
-            if (s.method == ShadowMethod::kVolume || !m->world_.triangles[t].receiver)
-                occluders.push_back(t);
+            if (s.method == ShadowMethod::kVolume || !m->world_.triangles[t].receiver) occluders.push_back(t);
         m->occluders_ = std::make_unique<TriangleBvh>(m->world_, std::move(occluders));
     }
     return m;
@@ -269,64 +301,75 @@ void ShadowModel::Evaluate(const ShadowQuery& query, double* vis) const {
     EvaluateWithAmbiguity(query, 0.0, vis, nullptr);
 }
 
-double ShadowModel::MapLookup(const ShadowMap& map, const Vec3& p, const Vec3& lightPos,
-                              double tolerance, double* ambiguity) const {
-    const ShadowMapFace& face = map.faces[map.cube ? std::size_t(CubeFace(p - lightPos)) : 0];
+double ShadowModel::MapLookup(const ShadowMap& map, const Vec3& p, const Vec3& lightPos, double tolerance,
+                              double positionError, double* ambiguity) const {
+    const Vec3 toPoint = p - lightPos;
+    const ShadowMapFace& face = map.faces[map.cube ? std::size_t(CubeFace(toPoint)) : 0];
+    if (map.cube) {  // another face if the major axis is within reach of a tie
+        const Vec3 a = glm::abs(toPoint);
+        const double top = std::max({a.x, a.y, a.z}), reach = 2 * positionError + tolerance * top;
+        const int nearTop = (top - a.x <= reach) + (top - a.y <= reach) + (top - a.z <= reach);
+        if (nearTop > 1 && ambiguity) *ambiguity = 1;
+    }
     const Vec4 clip = face.camera.viewProjection * Vec4(p, 1.0);
     if (!(clip.w > 0)) return 1.0;
-    const double sx = (clip.x / clip.w * 0.5 + 0.5) * map.size,
-                 sy = (0.5 - clip.y / clip.w * 0.5) * map.size;
+    const double sx = (clip.x / clip.w * 0.5 + 0.5) * map.size, sy = (0.5 - clip.y / clip.w * 0.5) * map.size;
     const double depth = glm::dot(p - face.camera.eye, face.camera.forward);
     // The texel whose centre is nearest, and its neighbours within the PCF radius.
     const int ci = int(std::floor(sx)), cj = int(std::floor(sy));
     // How near the lookup came to a texel boundary (in texels) or to the compare flipping.
     const double fx = sx - std::floor(sx), fy = sy - std::floor(sy);
-    const bool nearTexelEdge = std::min({fx, 1 - fx, fy, 1 - fy}) <= tolerance * map.size;
+    // A position error e moves the texel coordinate by <= e size proj[0][0] / 2 per unit of NDC
+    // (orthographic), or by <= e size proj[0][0] / depth (a 90-degree cube face, |NDC| <= 1).
+    const double texelsPerUnit = face.camera.perspective ? map.size * face.camera.projection[0][0] / depth
+                                                         : map.size * face.camera.projection[0][0] / 2;
+    const bool nearTexelEdge =
+        std::min({fx, 1 - fx, fy, 1 - fy}) <= tolerance * map.size + positionError * texelsPerUnit;
     int lit = 0, uncertain = 0, taps = 0;
     for (int dj = -pcf_; dj <= pcf_; ++dj) {
         for (int di = -pcf_; di <= pcf_; ++di) {
-            const int i = std::clamp(ci + di, 0, map.size - 1),
-                      j = std::clamp(cj + dj, 0, map.size - 1);
-            const double stored =
-                face.depth[std::size_t(j) * std::size_t(map.size) + std::size_t(i)];
+            const int i = std::clamp(ci + di, 0, map.size - 1), j = std::clamp(cj + dj, 0, map.size - 1);
+            const double stored = face.depth[std::size_t(j) * std::size_t(map.size) + std::size_t(i)];
             ++taps;
             const bool tapLit = depth - bias_ <= stored;
             lit += tapLit;
-            if (nearTexelEdge || std::abs(depth - bias_ - stored) <=
-                                     tolerance * (std::abs(depth) + std::abs(stored) + 1))
+            if (nearTexelEdge ||
+                std::abs(depth - bias_ - stored) <=
+                    tolerance * (std::abs(depth) + std::abs(stored) + 1) + positionError)
                 ++uncertain;
         }
     }
-    if (ambiguity) *ambiguity = double(uncertain) / taps;
+    if (ambiguity) *ambiguity = std::max(*ambiguity, double(uncertain) / taps);
     return double(lit) / taps;
 }
 
-void ShadowModel::EvaluateWithAmbiguity(const ShadowQuery& query, double tolerance, double* vis,
-                                        double* ambiguity) const {
+void ShadowModel::EvaluateWithAmbiguity(const ShadowQuery& query, double tolerance, double* vis, double* ambiguity,
+                                        double positionError) const {
     for (std::size_t l = 0; l < lights_.size(); ++l) {
         const LightSample& light = lights_[l];
         vis[l] = 1.0;
         if (ambiguity) ambiguity[l] = 0.0;
-        if (method_ == ShadowMethod::kProjected && !query.receiver)
-            continue;  // only receivers get them
+        if (method_ == ShadowMethod::kProjected && !query.receiver) continue;  // only receivers get them
         if (method_ == ShadowMethod::kMap) {
-            vis[l] = MapLookup(maps_[l], query.position, light.position, tolerance,
-                               ambiguity ? &ambiguity[l] : nullptr);
+            vis[l] =
+                MapLookup(maps_[l], query.position, light.position, tolerance, positionError,
+                          ambiguity ? &ambiguity[l] : nullptr);
             continue;
         }
         // The segment to the light sample (a directional light: beyond every object). Hits at
-        // t <= 1e-9 are the surface the point lies on.
-        const Vec3 dir = light.directional
-                             ? light.toLight * (4 * sceneRadius_ + glm::length(query.position) + 1)
-                             : light.position - query.position;
+        // t <= 1e-9 are surfaces touching the point (neighbours across an edge).
+        const Vec3 dir = light.directional ? light.toLight * (4 * sceneRadius_ + glm::length(query.surface) + 1)
+                                           : light.position - query.surface;
         bool uncertain = false;
-        const bool blocked = occluders_->Occluded(query.position, dir, 1e-9, 1 - 1e-9, tolerance,
-                                                  ambiguity ? &uncertain : nullptr);
+        // The surface does not shadow itself (rounding may graze its own plane).
+        const bool blocked = occluders_->Occluded(query.surface, dir, 1e-9, 1 - 1e-9, tolerance,
+                                                  ambiguity ? &uncertain : nullptr, query.sourceTriangle);
         vis[l] = blocked ? 0.0 : 1.0;
-        // Volumes: stencil counting compares depths at the point, so another surface within the
-        // tolerance of it (a neighbour across an edge, a touching object) may count either way.
-        if (ambiguity && method_ == ShadowMethod::kVolume && !(blocked && !uncertain) &&
-            occluders_->NearPoint(query.position, tolerance, query.sourceTriangle))
+        // Another surface within the tolerance of the point (a neighbour across an edge, an
+        // object touching or piercing the receiver) bounds its shadow there: volumes compare
+        // depths at the point, projected polygons end where an occluder meets the receiver.
+        if (ambiguity && !(blocked && !uncertain) &&
+            occluders_->NearPoint(query.surface, tolerance, query.sourceTriangle))
             uncertain = true;
         if (ambiguity) ambiguity[l] = uncertain ? 1.0 : 0.0;
     }

@@ -15,21 +15,23 @@ namespace slr::ref {
 
 // Scope: segment queries against world triangles, exact in double (Moller-Trumbore with
 // inclusive edges, so that a segment through an edge shared by two occluder triangles is
-// blocked). Also says whether the decision is within `tolerance` (world units, at the
-// crossings) of flipping: blocked, but every hit is within it of its triangle's boundary; or
-// clear, but some triangle is missed by less than it.
+// blocked). Also says whether the decision is within `tolerance` (world units) of flipping:
+// the segment passes within it of some triangle's edge (blocked robustly only by a hit inside a
+// triangle whose edges all stay farther away). The shadow boundaries of the other methods are
+// those edges swept away from the light, so this is where a float renderer may differ.
 class TriangleBvh {
-  public:
+public:
     // world must outlive the tree.
     TriangleBvh(const WorldGeometry& world, std::vector<std::uint32_t> triangles);
     // Does origin + t dir hit a triangle for some t in (tMin, tMax)?
-    bool Occluded(const Vec3& origin, const Vec3& dir, double tMin, double tMax,
-                  double tolerance = 0, bool* ambiguous = nullptr) const;
+    // Triangle `exclude` (the surface the origin lies on) takes no part.
+    bool Occluded(const Vec3& origin, const Vec3& dir, double tMin, double tMax, double tolerance = 0,
+                  bool* ambiguous = nullptr, std::uint32_t exclude = ~0u) const;
     // Is a triangle other than `exclude` within `radius` of p? (A point that close to another
     // surface is on the boundary of that triangle's shadow volume, within float reach.)
     bool NearPoint(const Vec3& p, double radius, std::uint32_t exclude) const;
 
-  private:
+private:
     struct Node {
         Vec3 lo, hi;
         std::uint32_t first = 0, count = 0;  // leaf: triangles [first, first + count)
@@ -68,7 +70,7 @@ int CubeFace(const Vec3& d);
 // Soft shadows come from area lights being their sample grids. Does not: Gouraud (per-light
 // terms are not interpolated; the loader rejects the combination).
 class ShadowModel : public LightVisibility {
-  public:
+public:
     // Null when the scene has no shadows.
     static std::unique_ptr<ShadowModel> Create(const Scene& scene, const WorldGeometry& world,
                                                const std::vector<LightSample>& lights);
@@ -78,18 +80,20 @@ class ShadowModel : public LightVisibility {
     // (tolerance: a world distance for segment tests; a fraction of a texel and a relative
     // depth for map lookups). ambiguity receives for each sample the fraction of its
     // visibility that is uncertain.
-    void EvaluateWithAmbiguity(const ShadowQuery& query, double tolerance, double* vis,
-                               double* ambiguity) const;
+    // positionError: how far the other renderer's shading position may be from query.position
+    // (a map lookup there may pick another texel or flip its compare).
+    void EvaluateWithAmbiguity(const ShadowQuery& query, double tolerance, double* vis, double* ambiguity,
+                               double positionError = 0) const;
 
     const std::vector<ShadowMap>& Maps() const { return maps_; }
     ShadowMethod method() const { return method_; }
     double bias() const { return bias_; }
     int pcf() const { return pcf_; }
 
-  private:
+private:
     ShadowModel() = default;
     double MapLookup(const ShadowMap& map, const Vec3& p, const Vec3& lightPos, double tolerance,
-                     double* ambiguity) const;
+                     double positionError, double* ambiguity) const;
 
     ShadowMethod method_ = ShadowMethod::kNone;
     WorldGeometry world_;  // copies: the model outlives the render that made it

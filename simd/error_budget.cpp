@@ -245,8 +245,9 @@ SampleBudget ErrorBudget::Colour(std::uint32_t t, const ref::SampleVaryings& s, 
         }
         vis.resize(lights_.size());
         visAmbiguity.resize(lights_.size());
-        shadows_->EvaluateWithAmbiguity({s.position, n, screen_[t].source, source.receiver, i, j},
-                                        tolerance, vis.data(), visAmbiguity.data());
+        const Vec3 surface = ref::SurfacePoint(s, scene_.render.interpolation, camera_, i, j);
+        shadows_->EvaluateWithAmbiguity({s.position, surface, n, screen_[t].source, source.receiver, i, j},
+                                        tolerance, vis.data(), visAmbiguity.data(), pErr);
         for (double a : visAmbiguity) out.shadowAmbiguous |= a > 0;
     }
     Vec3 bound =

@@ -51,7 +51,10 @@
 //     also compare depths: the scene's and a volume face's window-depth errors (a slot over
 //     window depths up to the deepest volume vertex's) as a distance along the view ray; a
 //     point that close to another triangle may count as in its volume or not (NearPoint). Maps:
-//     the lookup's texel coordinate and depth are float32 (64u relative, kMapTolerance).
+//     the lookup's texel coordinate and depth are float32 (64u relative, kMapTolerance), and
+//     the kernel's shading position is off by the position error (steps 2-3), which moves the
+//     texel coordinate by its texels per world unit and the depth by itself; near a cube
+//     face's edge, the face may differ.
 #pragma once
 
 #include <cstdint>

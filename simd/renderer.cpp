@@ -331,6 +331,8 @@ int Renderer::TileSpans(const ScreenTriangle& tri, int x0, int x1, int y0, int y
 // Z-fail stencil counting (Carmack's reverse) of every light sample's shadow volumes against
 // the tile's depth after the depth-only pass: a volume face behind the visible surface counts
 // +1 if it faces away from the camera, -1 if towards it; a sample is lit where the sum is 0.
+// The facing is the snapped screen triangle's: the count is then the inside-ness of the snapped
+// (still closed) volume, even where snapping flips a sliver.
 // At a triangle's own samples its faces count by VolumeRole. Z-pass (SetStencilCounting)
 // counts the faces in front instead, with the opposite signs.
 void Renderer::StencilVolumes(std::size_t bin, int x0, int x1, int y0, int y1, TileScratch& s) const {

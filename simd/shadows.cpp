@@ -80,13 +80,14 @@ struct MeshTopology {
     std::vector<std::uint32_t> neighbour;
 };
 
-// Sutherland-Hodgman against dot(n, p) >= d.
-std::vector<Vec3> ClipPolygon(const std::vector<Vec3>& in, const Vec3& n, double d) {
-    std::vector<Vec3> out;
+// Sutherland-Hodgman against dot(plane, p) >= 0 in homogeneous coordinates (p.w >= 0), so that
+// points at infinity clip exactly.
+std::vector<Vec4> ClipPolygon(const std::vector<Vec4>& in, const Vec4& plane) {
+    std::vector<Vec4> out;
     for (std::size_t i = 0; i < in.size(); ++i) {
-        const Vec3& a = in[i];
-        const Vec3& b = in[(i + 1) % in.size()];
-        const double da = glm::dot(n, a) - d, db = glm::dot(n, b) - d;
+        const Vec4& a = in[i];
+        const Vec4& b = in[(i + 1) % in.size()];
+        const double da = glm::dot(plane, a), db = glm::dot(plane, b);
         if (da >= 0) out.push_back(a);
         if ((da >= 0) != (db >= 0)) out.push_back(a + (da / (da - db)) * (b - a));
     }
@@ -167,8 +168,15 @@ ShadowGeometry::ShadowGeometry(const Scene& scene, const WorldGeometry& world, c
             role.push_back(std::move(v.role));
         }
     } else if (method == ShadowMethod::kProjected) {
-        // Receiver planes, one per receiver object.
-        std::vector<std::pair<Vec3, double>> planes;
+        // Receiver planes, one per receiver object, with the receiver's bounding rectangle in
+        // the plane (the shadow polygons are clipped to it).
+        struct Plane {
+            Vec3 n;
+            double d;
+            Vec3 t1, t2;
+            double lo1 = std::numeric_limits<double>::infinity(), hi1 = -lo1, lo2 = lo1, hi2 = -lo1;
+        };
+        std::vector<Plane> planes;
         std::vector<int> objectPlane(scene.objects.size(), -1);
         planeOf.assign(world.triangles.size(), -1);
         for (std::size_t t = 0; t < world.triangles.size(); ++t) {
@@ -177,44 +185,65 @@ ShadowGeometry::ShadowGeometry(const Scene& scene, const WorldGeometry& world, c
             int& k = objectPlane[std::size_t(tri.object)];
             if (k < 0) {
                 k = int(planes.size());
-                planes.push_back({tri.faceNormal, glm::dot(tri.faceNormal, world.positions[tri.v[0]])});
+                Plane p{tri.faceNormal, glm::dot(tri.faceNormal, world.positions[tri.v[0]]), {}, {}};
+                const Vec3 other = std::abs(p.n.x) < 0.6 ? Vec3(1, 0, 0) : Vec3(0, 1, 0);
+                p.t1 = glm::normalize(glm::cross(p.n, other));
+                p.t2 = glm::cross(p.n, p.t1);
+                planes.push_back(p);
             }
             planeOf[t] = k;
+            Plane& p = planes[std::size_t(k)];
+            for (auto v : tri.v) {
+                const double a = glm::dot(p.t1, world.positions[v]), b = glm::dot(p.t2, world.positions[v]);
+                p.lo1 = std::min(p.lo1, a), p.hi1 = std::max(p.hi1, a);
+                p.lo2 = std::min(p.lo2, b), p.hi2 = std::max(p.hi2, b);
+            }
         }
         numPlanes = int(planes.size());
         for (const LightSample& l : lights) {
             WorldGeometry g;
             std::vector<std::uint32_t> tags;
             for (int k = 0; k < numPlanes; ++k) {
-                Vec3 n = planes[std::size_t(k)].first;
-                double d = planes[std::size_t(k)].second;
+                const Plane& plane = planes[std::size_t(k)];
+                Vec3 n = plane.n;
+                double d = plane.d;
                 // The side of the plane the light is on.
                 const double side = l.directional ? glm::dot(n, l.toLight) : glm::dot(n, l.position) - d;
                 if (side == 0) continue;
                 if (side < 0) n = -n, d = -d;
-                if (l.directional && glm::dot(n, l.toLight) <= 0) continue;
-                const double lightHeight =
-                    l.directional ? std::numeric_limits<double>::infinity() : glm::dot(n, l.position) - d;
+                const double lightHeight = l.directional ? 0 : glm::dot(n, l.position) - d;
+                // The receiver's rectangle, a little wider (the mask only applies on receivers).
+                const double m1 = 1e-3 * (plane.hi1 - plane.lo1) + 1e-9, m2 = 1e-3 * (plane.hi2 - plane.lo2) + 1e-9;
+                const Vec4 bounds[4] = {Vec4(plane.t1, -(plane.lo1 - m1)), Vec4(-plane.t1, plane.hi1 + m1),
+                                        Vec4(plane.t2, -(plane.lo2 - m2)), Vec4(-plane.t2, plane.hi2 + m2)};
                 for (std::uint32_t t = 0; t < world.triangles.size(); ++t) {
                     if (world.triangles[t].receiver) continue;
                     const auto& tri = world.triangles[t];
-                    std::vector<Vec3> poly = {world.positions[tri.v[0]], world.positions[tri.v[1]],
-                                              world.positions[tri.v[2]]};
+                    std::vector<Vec4> poly;
+                    for (auto v : tri.v) poly.emplace_back(world.positions[v], 1.0);
                     // Keep the part between the plane and the light.
-                    poly = ClipPolygon(poly, n, d);
-                    if (!l.directional && poly.size() >= 3)
-                        poly = ClipPolygon(poly, -n, -(d + lightHeight * (1 - 1e-9)));
+                    poly = ClipPolygon(poly, Vec4(n, -d));
+                    if (!l.directional) poly = ClipPolygon(poly, Vec4(-n, d + lightHeight));
                     if (poly.size() < 3) continue;
-                    for (Vec3& p : poly) {  // project from the light onto the plane
+                    // Project from the light onto the plane, homogeneously: a point at the
+                    // light's height goes to infinity (w = 0), and the rectangle bounds it.
+                    for (Vec4& p : poly) {
+                        const Vec3 x(p);
+                        const double h = glm::dot(n, x) - d;
                         if (l.directional) {
-                            p -= l.toLight * ((glm::dot(n, p) - d) / glm::dot(n, l.toLight));
+                            p = Vec4(x - l.toLight * (h / glm::dot(n, l.toLight)), 1.0);
                         } else {
-                            const double h = glm::dot(n, p) - d;
-                            p = l.position + (p - l.position) * (lightHeight / (lightHeight - h));
+                            p = Vec4(lightHeight * x - h * l.position, lightHeight - h);
                         }
                     }
-                    for (std::size_t i = 1; i + 1 < poly.size(); ++i)
-                        AddTriangle(g, poly[0], poly[i], poly[i + 1], std::uint32_t(k), &tags);
+                    for (const Vec4& b : bounds) poly = ClipPolygon(poly, b);
+                    if (poly.size() < 3) continue;
+                    std::vector<Vec3> flat;
+                    for (const Vec4& p : poly)
+                        if (p.w > 0) flat.push_back(Vec3(p) / p.w);
+                    if (flat.size() != poly.size()) continue;  // not bounded: numerically degenerate
+                    for (std::size_t i = 1; i + 1 < flat.size(); ++i)
+                        AddTriangle(g, flat[0], flat[i], flat[i + 1], std::uint32_t(k), &tags);
                 }
             }
             projected.push_back(std::move(g));

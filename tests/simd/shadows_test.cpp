@@ -260,7 +260,7 @@ TEST_P(StencilCounting, ZFailIsRightWithTheCameraInAVolumeZPassIsNot) {
     const std::vector<LightSample> lights = ExpandLights(scene.lights);
     const auto model = ref::ShadowModel::Create(scene, world, lights);
     std::vector<double> vis(lights.size());
-    model->Evaluate({scene.camera.eye, {0, 1, 0}, ~0u, false, 0, 0}, vis.data());
+    model->Evaluate({scene.camera.eye, scene.camera.eye, {0, 1, 0}, ~0u, false, 0, 0}, vis.data());
     ASSERT_EQ(vis[0], 0.0) << "the camera is not inside a shadow volume";
 
     ref::RenderOutputs out;
