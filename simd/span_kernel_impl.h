@@ -140,17 +140,13 @@ inline typename Lanes<Arch>::F Exp2NonPositive(const typename Lanes<Arch>::F& y)
     // y >= n log2(2^-126) >= -1.3e6).
     const B k = (y + B(12582912.0f)) - B(12582912.0f);
     const B f = y - k;  // exact
-    constexpr float c1 = 0.69314718055994531f, c2 = 0.24022650695910071f,
-                    c3 = 0.055504108664821580f, c4 = 0.0096181291076284772f,
-                    c5 = 0.0013333558146428443f, c6 = 1.5403530393381609e-4f,
+    constexpr float c1 = 0.69314718055994531f, c2 = 0.24022650695910071f, c3 = 0.055504108664821580f,
+                    c4 = 0.0096181291076284772f, c5 = 0.0013333558146428443f, c6 = 1.5403530393381609e-4f,
                     c7 = 1.5252733804059841e-5f;  // ln(2)^j / j!
     const B p = L::Fma(
         f,
-        L::Fma(
-            f,
-            L::Fma(f, L::Fma(f, L::Fma(f, L::Fma(f, L::Fma(f, B(c7), B(c6)), B(c5)), B(c4)), B(c3)),
-                   B(c2)),
-            B(c1)),
+        L::Fma(f, L::Fma(f, L::Fma(f, L::Fma(f, L::Fma(f, L::Fma(f, B(c7), B(c6)), B(c5)), B(c4)), B(c3)), B(c2)),
+               B(c1)),
         B(1.0f));
     const auto tiny = k < B(-126.0f);
     const B scale = L::AsFloat((L::ToInt(L::Select(tiny, B(0.0f), k)) + BI(127)) << 23);
@@ -178,23 +174,22 @@ inline typename Lanes<Arch>::F MapVisibility(const ShadowMaps& maps, int l, cons
     using BI = typename L::I;
     BI face(maps.firstFace[l]);
     if (maps.cube[l]) {
-        const B dx = p.x - B(maps.lightPosition[3 * l]),
-                dy = p.y - B(maps.lightPosition[3 * l + 1]),
+        const B dx = p.x - B(maps.lightPosition[3 * l]), dy = p.y - B(maps.lightPosition[3 * l + 1]),
                 dz = p.z - B(maps.lightPosition[3 * l + 2]);
         const B ax = L::Abs(dx), ay = L::Abs(dy), az = L::Abs(dz);
         const auto xMajor = (ax >= ay) & (ax >= az), yMajor = (!xMajor) & (ay >= az);
-        const B local = L::Select(xMajor, L::Select(dx >= B(0.0f), B(0.0f), B(1.0f)),
-                                  L::Select(yMajor, L::Select(dy >= B(0.0f), B(2.0f), B(3.0f)),
-                                            L::Select(dz >= B(0.0f), B(4.0f), B(5.0f))));
+        const B local = L::Select(
+            xMajor, L::Select(dx >= B(0.0f), B(0.0f), B(1.0f)),
+            L::Select(yMajor, L::Select(dy >= B(0.0f), B(2.0f), B(3.0f)), L::Select(dz >= B(0.0f), B(4.0f), B(5.0f))));
         face = face + L::ToInt(local);
     }
     const BI row = face * BI(16);
     auto dot4 = [&](int r) {  // row r of each lane's face matrix times (P, 1)
         const BI base = row + BI(4 * r);
-        return L::Fma(L::Gather(maps.faceMatrix, base), p.x,
-                      L::Fma(L::Gather(maps.faceMatrix, base + BI(1)), p.y,
-                             L::Fma(L::Gather(maps.faceMatrix, base + BI(2)), p.z,
-                                    L::Gather(maps.faceMatrix, base + BI(3)))));
+        return L::Fma(
+            L::Gather(maps.faceMatrix, base), p.x,
+            L::Fma(L::Gather(maps.faceMatrix, base + BI(1)), p.y,
+                   L::Fma(L::Gather(maps.faceMatrix, base + BI(2)), p.z, L::Gather(maps.faceMatrix, base + BI(3)))));
     };
     const B w = dot4(2);
     const B sx = dot4(0) / w, sy = dot4(1) / w, depth = dot4(3) - B(maps.bias);
@@ -204,8 +199,7 @@ inline typename Lanes<Arch>::F MapVisibility(const ShadowMaps& maps, int l, cons
     B lit(0.0f);
     for (int dj = -maps.pcf; dj <= maps.pcf; ++dj) {
         for (int di = -maps.pcf; di <= maps.pcf; ++di) {
-            const BI i = L::Min(L::Max(ci + BI(di), zero), last),
-                     j = L::Min(L::Max(cj + BI(dj), zero), last);
+            const BI i = L::Min(L::Max(ci + BI(di), zero), last), j = L::Min(L::Max(cj + BI(dj), zero), last);
             const B stored = L::Gather(maps.depth, faceBase + j * size + i);
             lit = lit + L::Select(depth <= stored, B(1.0f), B(0.0f));
         }
@@ -218,23 +212,20 @@ inline typename Lanes<Arch>::F MapVisibility(const ShadowMaps& maps, int l, cons
 // How a shading pass finds each light's visibility, fixed per instantiation so that a frame
 // without shadows pays nothing for them.
 enum class Visibility : int {
-    kAlways,          // no shadows
-    kMaps,            // shadow-map lookup per lane
-    kPlanes,          // precomputed visibility planes; the z-test decides as usual
-    kPlanesOnWinners  // visibility planes after a depth-only pass: shade where this triangle won
+    kAlways,  // no shadows
+    kMaps,    // shadow-map lookup per lane
+    kPlanes   // precomputed visibility planes (after a depth-only pass for volumes: shade winners)
 };
 
 // The depth-only pass (stencil shadow volumes need the scene's depth before shading): z and
 // the winning triangle's id, nothing else. z is screen-linear, so no perspective variants.
 template <class Arch>
-void DepthSpansT(const TriangleConstants& tri, const SpanInput* spans, int numSpans,
-                 const FrameView& frame) {
+void DepthSpansT(const TriangleConstants& tri, const SpanInput* spans, int numSpans, const FrameView& frame) {
     using L = Lanes<Arch>;
     using B = typename L::F;
     using BI = typename L::I;
     constexpr int kLanes = int(B::size);
-    alignas(64) static constexpr float kIota[16] = {0, 1, 2,  3,  4,  5,  6,  7,
-                                                    8, 9, 10, 11, 12, 13, 14, 15};
+    alignas(64) static constexpr float kIota[16] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15};
     const B lane = B::load_unaligned(kIota);
     const B a0(tri.a0[kSlotZ]), d1(tri.d1[kSlotZ]), d2(tri.d2[kSlotZ]);
     const BI id(std::int32_t(tri.id));
@@ -244,12 +235,10 @@ void DepthSpansT(const TriangleConstants& tri, const SpanInput* spans, int numSp
         float* const outZ = frame.z + row;
         auto* const outId = reinterpret_cast<std::int32_t*>(frame.id + row);
         const int count = span.x1 - span.x0;
-        const B spanB1(span.b1), spanB2(span.b2), spanDb1(span.db1), spanDb2(span.db2),
-            end = B(float(count));
+        const B spanB1(span.b1), spanB2(span.b2), spanDb1(span.db1), spanDb2(span.db2), end = B(float(count));
         for (int k = 0; k < count; k += kLanes) {
             const B t = B(float(k)) + lane;
-            const B z =
-                L::Fma(L::Fma(t, spanDb1, spanB1), d1, L::Fma(L::Fma(t, spanDb2, spanB2), d2, a0));
+            const B z = L::Fma(L::Fma(t, spanDb1, spanB1), d1, L::Fma(L::Fma(t, spanDb2, spanB2), d2, a0));
             const auto pass = (t < end) & (z < B::load_unaligned(outZ + k));
             if (L::None(pass)) continue;
             L::Store(outZ + k, pass, z);
@@ -258,16 +247,15 @@ void DepthSpansT(const TriangleConstants& tri, const SpanInput* spans, int numSp
     }
 }
 
-template <class Arch, KernelShading kShading, bool kPerspectiveInterpolation,
-          bool kPerspectiveCamera, bool kBlinn, Visibility kVisibility, unsigned kFaults>
-void ShadeSpansT(const KernelParams& params, const TriangleConstants& tri, const SpanInput* spans,
-                 int numSpans, const FrameView& frame) {
+template <class Arch, KernelShading kShading, bool kPerspectiveInterpolation, bool kPerspectiveCamera, bool kBlinn,
+          Visibility kVisibility, unsigned kFaults>
+void ShadeSpansT(const KernelParams& params, const TriangleConstants& tri, const SpanInput* spans, int numSpans,
+                 const FrameView& frame) {
     using L = Lanes<Arch>;
     using B = typename L::F;
     using BI = typename L::I;
     constexpr int kLanes = int(B::size);
-    alignas(64) static constexpr float kIota[16] = {0, 1, 2,  3,  4,  5,  6,  7,
-                                                    8, 9, 10, 11, 12, 13, 14, 15};
+    alignas(64) static constexpr float kIota[16] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15};
     static_assert(kLanes <= 16 && kLanes <= kRowPadding);
 
     const MaterialConstants& m = params.materials[tri.material];
@@ -275,6 +263,8 @@ void ShadeSpansT(const KernelParams& params, const TriangleConstants& tri, const
     const B lane = B::load_unaligned(kIota);
     // Projected shadows fall on receivers only; volume planes apply to every triangle.
     [[maybe_unused]] const bool planesApply = tri.receiver || !params.receiversOnly;
+    // Volumes shade after a depth-only pass: where this triangle won, without a second z-test.
+    [[maybe_unused]] const bool winnersOnly = params.pass == KernelPass::kShadeWinners;
 
     // The slots this shading reads, kept in registers across the triangle's spans (the stores
     // through float pointers below could alias them in memory, so the compiler would reload
@@ -309,8 +299,7 @@ void ShadeSpansT(const KernelParams& params, const TriangleConstants& tri, const
         for (int k = 0; k < count; k += kLanes) {
             const B t = B(float(k)) + lane;
             auto inSpan = t < end;
-            if constexpr ((kFaults & kFaultLaneMask) != 0)
-                inSpan = inSpan & (lane < B(float(kLanes - 1)));
+            if constexpr ((kFaults & kFaultLaneMask) != 0) inSpan = inSpan & (lane < B(float(kLanes - 1)));
             // Barycentrics of vertices 1 and 2, then every slot as a0 + b1 d1 + b2 d2.
             const B b1 = L::Fma(t, spanDb1, spanB1);
             const B b2 = L::Fma(t, spanDb2, spanB2);
@@ -323,10 +312,8 @@ void ShadeSpansT(const KernelParams& params, const TriangleConstants& tri, const
 
             const B z = slot(kSlotZ);
             auto pass = inSpan;
-            if constexpr (kVisibility ==
-                          Visibility::kPlanesOnWinners) {  // the depth-only pass decided
-                const BI winner =
-                    BI::load_unaligned(reinterpret_cast<const std::int32_t*>(outId + k));
+            if (kVisibility == Visibility::kPlanes && winnersOnly) {  // the depth-only pass decided
+                const BI winner = BI::load_unaligned(reinterpret_cast<const std::int32_t*>(outId + k));
                 pass = pass & L::IntEq(winner, BI(std::int32_t(tri.id)));
             } else {
                 pass = pass & (z < B::load_unaligned(outZ + k));
@@ -348,35 +335,28 @@ void ShadeSpansT(const KernelParams& params, const TriangleConstants& tri, const
                 g = varying(kSlotColour + 1);
                 b = varying(kSlotColour + 2);
             } else {
-                const Vec3B<Arch> p{varying(kSlotPosition), varying(kSlotPosition + 1),
-                                    varying(kSlotPosition + 2)};
-                const Vec3B<Arch> face{B(tri.faceNormal[0]), B(tri.faceNormal[1]),
-                                       B(tri.faceNormal[2])};
+                const Vec3B<Arch> p{varying(kSlotPosition), varying(kSlotPosition + 1), varying(kSlotPosition + 2)};
+                const Vec3B<Arch> face{B(tri.faceNormal[0]), B(tri.faceNormal[1]), B(tri.faceNormal[2])};
                 Vec3B<Arch> n = face;
                 if constexpr (kShading == KernelShading::kPhong) {
-                    const Vec3B<Arch> ni{varying(kSlotNormal), varying(kSlotNormal + 1),
-                                         varying(kSlotNormal + 2)};
+                    const Vec3B<Arch> ni{varying(kSlotNormal), varying(kSlotNormal + 1), varying(kSlotNormal + 2)};
                     const B len2 = Dot(ni, ni);
-                    const auto degenerate =
-                        len2 == B(0.0f);  // opposite vertex normals: use the face
+                    const auto degenerate = len2 == B(0.0f);  // opposite vertex normals: use the face
                     B inv = InvSqrt<Arch>(L::Select(degenerate, B(1.0f), len2));
                     if constexpr ((kFaults & kFaultNoRenormalize) != 0) inv = B(1.0f);
-                    n = {L::Select(degenerate, face.x, ni.x * inv),
-                         L::Select(degenerate, face.y, ni.y * inv),
+                    n = {L::Select(degenerate, face.x, ni.x * inv), L::Select(degenerate, face.y, ni.y * inv),
                          L::Select(degenerate, face.z, ni.z * inv)};
                 }
                 Vec3B<Arch> v;
                 if constexpr (kPerspectiveCamera) {
-                    v = Normalize<Arch>(
-                        {B(params.eye[0]) - p.x, B(params.eye[1]) - p.y, B(params.eye[2]) - p.z});
+                    v = Normalize<Arch>({B(params.eye[0]) - p.x, B(params.eye[1]) - p.y, B(params.eye[2]) - p.z});
                 } else {
                     v = {B(params.viewVector[0]), B(params.viewVector[1]), B(params.viewVector[2])};
                 }
                 B nDotV = Dot(n, v);
                 if (params.twoSided) {  // light the side facing the viewer
                     const auto away = nDotV < B(0.0f);
-                    n = {L::Select(away, -n.x, n.x), L::Select(away, -n.y, n.y),
-                         L::Select(away, -n.z, n.z)};
+                    n = {L::Select(away, -n.x, n.x), L::Select(away, -n.y, n.y), L::Select(away, -n.z, n.z)};
                     nDotV = L::Select(away, -nDotV, nDotV);
                 }
                 r = B(m.ambient[0]);
@@ -389,8 +369,7 @@ void ShadeSpansT(const KernelParams& params, const TriangleConstants& tri, const
                     if (l < lights.numDirectional) {
                         toLight = {B(lights.x[l]), B(lights.y[l]), B(lights.z[l])};
                     } else {
-                        const Vec3B<Arch> d{B(lights.x[l]) - p.x, B(lights.y[l]) - p.y,
-                                            B(lights.z[l]) - p.z};
+                        const Vec3B<Arch> d{B(lights.x[l]) - p.x, B(lights.y[l]) - p.y, B(lights.z[l]) - p.z};
                         const B r2 = Dot(d, d);
                         const B invR = InvSqrt<Arch>(r2);
                         toLight = {d.x * invR, d.y * invR, d.z * invR};
@@ -414,54 +393,44 @@ void ShadeSpansT(const KernelParams& params, const TriangleConstants& tri, const
                     if constexpr (kVisibility == Visibility::kMaps) {
                         attenuation = attenuation * MapVisibility<Arch>(params.maps, l, p);
                     } else if constexpr (kVisibility != Visibility::kAlways) {
-                        if (planesApply)
-                            attenuation =
-                                attenuation * B::load_unaligned(params.visibility[l] + row + k);
+                        if (planesApply) attenuation = attenuation * B::load_unaligned(params.visibility[l] + row + k);
                     }
                     // Select rather than scale by 0: a light on the surface (r = 0) gives NaN
                     // lanes.
-                    r = L::Select(lit,
-                                  L::Fma(attenuation * B(lights.r[l]),
-                                         L::Fma(B(m.kd[0]), nDotL, B(m.ks[0]) * spec), r),
-                                  r);
-                    g = L::Select(lit,
-                                  L::Fma(attenuation * B(lights.g[l]),
-                                         L::Fma(B(m.kd[1]), nDotL, B(m.ks[1]) * spec), g),
-                                  g);
-                    b = L::Select(lit,
-                                  L::Fma(attenuation * B(lights.b[l]),
-                                         L::Fma(B(m.kd[2]), nDotL, B(m.ks[2]) * spec), b),
-                                  b);
+                    r = L::Select(
+                        lit, L::Fma(attenuation * B(lights.r[l]), L::Fma(B(m.kd[0]), nDotL, B(m.ks[0]) * spec), r), r);
+                    g = L::Select(
+                        lit, L::Fma(attenuation * B(lights.g[l]), L::Fma(B(m.kd[1]), nDotL, B(m.ks[1]) * spec), g), g);
+                    b = L::Select(
+                        lit, L::Fma(attenuation * B(lights.b[l]), L::Fma(B(m.kd[2]), nDotL, B(m.ks[2]) * spec), b), b);
                 }
             }
 
             L::Store(outR + k, pass, r);
             L::Store(outG + k, pass, g);
             L::Store(outB + k, pass, b);
-            if constexpr (kVisibility != Visibility::kPlanesOnWinners) {
+            if (!(kVisibility == Visibility::kPlanes && winnersOnly)) {
                 L::Store(outZ + k, pass, z);
-                L::StoreInt(reinterpret_cast<std::int32_t*>(outId + k), pass,
-                            BI(std::int32_t(tri.id)));
+                L::StoreInt(reinterpret_cast<std::int32_t*>(outId + k), pass, BI(std::int32_t(tri.id)));
             }
         }
     }
 }
 
-template <class Arch, KernelShading kShading, bool kPerspectiveInterpolation,
-          bool kPerspectiveCamera, Visibility kVisibility, unsigned kFaults>
-void SelectSpecular(const KernelParams& p, const TriangleConstants& t, const SpanInput* s, int n,
-                    const FrameView& f) {
+template <class Arch, KernelShading kShading, bool kPerspectiveInterpolation, bool kPerspectiveCamera,
+          Visibility kVisibility, unsigned kFaults>
+void SelectSpecular(const KernelParams& p, const TriangleConstants& t, const SpanInput* s, int n, const FrameView& f) {
     if (kShading == KernelShading::kGouraud || !p.blinn)
-        ShadeSpansT<Arch, kShading, kPerspectiveInterpolation, kPerspectiveCamera, false,
-                    kVisibility, kFaults>(p, t, s, n, f);
+        ShadeSpansT<Arch, kShading, kPerspectiveInterpolation, kPerspectiveCamera, false, kVisibility, kFaults>(p, t, s,
+                                                                                                                n, f);
     else
-        ShadeSpansT<Arch, kShading, kPerspectiveInterpolation, kPerspectiveCamera, true,
-                    kVisibility, kFaults>(p, t, s, n, f);
+        ShadeSpansT<Arch, kShading, kPerspectiveInterpolation, kPerspectiveCamera, true, kVisibility, kFaults>(p, t, s,
+                                                                                                               n, f);
 }
 
 template <class Arch, KernelShading kShading, Visibility kVisibility, unsigned kFaults>
-void SelectInterpolation(const KernelParams& p, const TriangleConstants& t, const SpanInput* s,
-                         int n, const FrameView& f) {
+void SelectInterpolation(const KernelParams& p, const TriangleConstants& t, const SpanInput* s, int n,
+                         const FrameView& f) {
     if (p.perspectiveCamera) {
         if (p.perspectiveInterpolation)
             SelectSpecular<Arch, kShading, true, true, kVisibility, kFaults>(p, t, s, n, f);
@@ -483,33 +452,26 @@ void SelectVisibility(const KernelParams& p, const TriangleConstants& t, const S
             SelectInterpolation<Arch, kShading, Visibility::kMaps, kFaults>(p, t, s, n, f);
             break;
         case KernelShadows::kPlanes:
-            if (p.pass == KernelPass::kShadeWinners)
-                SelectInterpolation<Arch, kShading, Visibility::kPlanesOnWinners, kFaults>(p, t, s,
-                                                                                           n, f);
-            else
-                SelectInterpolation<Arch, kShading, Visibility::kPlanes, kFaults>(p, t, s, n, f);
+            SelectInterpolation<Arch, kShading, Visibility::kPlanes, kFaults>(p, t, s, n, f);
             break;
     }
 }
 
 template <class Arch, unsigned kFaults>
-void Shade(const KernelParams& params, const TriangleConstants& tri, const SpanInput* spans,
-           int numSpans, const FrameView& frame) {
-    if (params.pass == KernelPass::kDepthOnly)
-        return DepthSpansT<Arch>(tri, spans, numSpans, frame);
+void Shade(const KernelParams& params, const TriangleConstants& tri, const SpanInput* spans, int numSpans,
+           const FrameView& frame) {
+    if (params.pass == KernelPass::kDepthOnly) return DepthSpansT<Arch>(tri, spans, numSpans, frame);
     switch (params.shading) {
         case KernelShading::kFlat:
-            SelectVisibility<Arch, KernelShading::kFlat, kFaults>(params, tri, spans, numSpans,
-                                                                  frame);
+            SelectVisibility<Arch, KernelShading::kFlat, kFaults>(params, tri, spans, numSpans, frame);
             break;
         case KernelShading::kGouraud:  // Gouraud has no shadows (the loader rejects them:
                                        // DESIGN.md)
-            SelectInterpolation<Arch, KernelShading::kGouraud, Visibility::kAlways, kFaults>(
-                params, tri, spans, numSpans, frame);
+            SelectInterpolation<Arch, KernelShading::kGouraud, Visibility::kAlways, kFaults>(params, tri, spans,
+                                                                                             numSpans, frame);
             break;
         case KernelShading::kPhong:
-            SelectVisibility<Arch, KernelShading::kPhong, kFaults>(params, tri, spans, numSpans,
-                                                                   frame);
+            SelectVisibility<Arch, KernelShading::kPhong, kFaults>(params, tri, spans, numSpans, frame);
             break;
     }
 }
@@ -525,16 +487,15 @@ void PowKernel::operator()(Arch, const float* x, float n, float* out, int count)
 }
 
 template <class Arch>
-void SpanKernel::operator()(Arch, const KernelParams& params, const TriangleConstants& tri,
-                            const SpanInput* spans, int numSpans, const FrameView& frame) const {
+void SpanKernel::operator()(Arch, const KernelParams& params, const TriangleConstants& tri, const SpanInput* spans,
+                            int numSpans, const FrameView& frame) const {
     detail::Shade<Arch, kFaultNone>(params, tri, spans, numSpans, frame);
 }
 
 template <unsigned kFaults>
 template <class Arch>
-void FaultySpanKernel<kFaults>::operator()(Arch, const KernelParams& params,
-                                           const TriangleConstants& tri, const SpanInput* spans,
-                                           int numSpans, const FrameView& frame) const {
+void FaultySpanKernel<kFaults>::operator()(Arch, const KernelParams& params, const TriangleConstants& tri,
+                                           const SpanInput* spans, int numSpans, const FrameView& frame) const {
     detail::Shade<Arch, kFaults>(params, tri, spans, numSpans, frame);
 }
 
