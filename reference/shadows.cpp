@@ -119,12 +119,12 @@ std::uint32_t TriangleBvh::Build(std::uint32_t first, std::uint32_t count, int d
 }
 
 bool TriangleBvh::Occluded(const Vec3& origin, const Vec3& dir, double tMin, double tMax, double tolerance,
-                           bool* ambiguous, std::uint32_t exclude) const {
+                           bool* ambiguous, std::uint32_t exclude, bool everyBoundary) const {
     bool hit = false, robustHit = false, nearMiss = false;
     std::vector<std::uint32_t> stack;
     if (!nodes_.empty()) stack.push_back(0);
     // Without an ambiguity question the first hit ends the search; with one, a robust hit does.
-    while (!stack.empty() && !(hit && (!ambiguous || robustHit))) {
+    while (!stack.empty() && !(hit && (!ambiguous || (robustHit && !everyBoundary)))) {
         const Node& node = nodes_[stack.back()];
         stack.pop_back();
         double t0 = tMin, t1 = tMax;
@@ -182,7 +182,7 @@ bool TriangleBvh::Occluded(const Vec3& origin, const Vec3& dir, double tMin, dou
             }
         }
     }
-    if (ambiguous) *ambiguous = hit ? !robustHit : nearMiss;
+    if (ambiguous) *ambiguous = everyBoundary ? nearMiss || (hit && !robustHit) : hit ? !robustHit : nearMiss;
     return hit;
 }
 
@@ -362,13 +362,14 @@ void ShadowModel::EvaluateWithAmbiguity(const ShadowQuery& query, double toleran
                                            : light.position - query.surface;
         bool uncertain = false;
         // The surface does not shadow itself (rounding may graze its own plane).
+        const bool volume = method_ == ShadowMethod::kVolume;
         const bool blocked = occluders_->Occluded(query.surface, dir, 1e-9, 1 - 1e-9, tolerance,
-                                                  ambiguity ? &uncertain : nullptr, query.sourceTriangle);
+                                                  ambiguity ? &uncertain : nullptr, query.sourceTriangle, volume);
         vis[l] = blocked ? 0.0 : 1.0;
         // Another surface within the tolerance of the point (a neighbour across an edge, an
         // object touching or piercing the receiver) bounds its shadow there: volumes compare
         // depths at the point, projected polygons end where an occluder meets the receiver.
-        if (ambiguity && !(blocked && !uncertain) &&
+        if (ambiguity && !uncertain && (volume || !blocked) &&
             occluders_->NearPoint(query.surface, tolerance, query.sourceTriangle))
             uncertain = true;
         if (ambiguity) ambiguity[l] = uncertain ? 1.0 : 0.0;

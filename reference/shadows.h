@@ -24,9 +24,11 @@ public:
     // world must outlive the tree.
     TriangleBvh(const WorldGeometry& world, std::vector<std::uint32_t> triangles);
     // Does origin + t dir hit a triangle for some t in (tMin, tMax)?
-    // Triangle `exclude` (the surface the origin lies on) takes no part.
+    // Triangle `exclude` (the surface the origin lies on) takes no part. everyBoundary: the
+    // question is whether any shadow boundary passes within the tolerance, even where another
+    // triangle blocks robustly (stencil counts add, so one volume's error shifts the sum).
     bool Occluded(const Vec3& origin, const Vec3& dir, double tMin, double tMax, double tolerance = 0,
-                  bool* ambiguous = nullptr, std::uint32_t exclude = ~0u) const;
+                  bool* ambiguous = nullptr, std::uint32_t exclude = ~0u, bool everyBoundary = false) const;
     // Is a triangle other than `exclude` within `radius` of p? (A point that close to another
     // surface is on the boundary of that triangle's shadow volume, within float reach.)
     bool NearPoint(const Vec3& p, double radius, std::uint32_t exclude) const;

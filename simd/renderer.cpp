@@ -108,6 +108,13 @@ Renderer::Renderer(const Scene& scene, Target target, FrameFormat format)
       kernel_(GetSpanFunction(target)),
       world_(BuildWorldGeometry(scene)),
       camera_(MakeCameraTransform(scene.camera, scene.width, scene.height)),
+      maskCamera_(MakeCameraTransform(
+          [&] {
+              Camera c = scene.camera;
+              c.nearPlane *= 0.5;
+              return c;
+          }(),
+          scene.width, scene.height)),
       format_(format) {
     const std::vector<LightSample> samples = ExpandLights(scene.lights);
     const std::size_t n = samples.size();
@@ -224,9 +231,13 @@ void Renderer::RenderFrame(RenderStats* stats) {
         shadowScreen_.resize(worlds.size());
         shadowBins_.resize(worlds.size());
         for (std::size_t l = 0; l < worlds.size(); ++l) {
-            // Volumes keep their parts beyond the far plane: z-fail counts them.
-            shadowScreen_[l] = RunVertexStageIndexed(camera_, worlds[l], Cull::kNone, {}, nullptr,
-                                                     shadows_->method != ShadowMethod::kVolume);
+            // Volumes keep their parts beyond the far plane: z-fail counts them. Projected
+            // polygons lie in their receivers' planes: clipped at the camera's near plane they
+            // would end where their receivers end, up to rounding, so they are clipped nearer
+            // (maskCamera_: the same screen positions, other depths, which masks do not use).
+            const bool volume = shadows_->method == ShadowMethod::kVolume;
+            shadowScreen_[l] = RunVertexStageIndexed(volume ? camera_ : maskCamera_, worlds[l], Cull::kNone, {},
+                                                     nullptr, !volume);
             shadowBins_[l] = BinTriangles(shadowScreen_[l], scene_.width, scene_.height, tilesX_, tilesY_);
         }
     }

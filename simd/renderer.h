@@ -126,6 +126,7 @@ private:
     StencilCounting stencilCounting_ = StencilCounting::kZFail;
     WorldGeometry world_;
     CameraTransform camera_;
+    CameraTransform maskCamera_;  // camera_ with the near plane halved (projected shadow masks)
     KernelParams params_;
     std::vector<float> lightData_;  // SoA backing store of params_.lights
     std::vector<MaterialConstants> materials_;
