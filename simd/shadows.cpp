@@ -96,32 +96,51 @@ std::vector<Vec4> ClipPolygon(const std::vector<Vec4>& in, const Vec4& plane) {
 
 }  // namespace
 
-VolumeExtrusion::VolumeExtrusion(const Scene& scene, const WorldGeometry& world)
-    : scale(scene.camera.projection == Projection::kPerspective ? kPerspectiveExtrusion : kOrthographicExtrusion) {
-    Vec3 lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity());
-    for (const auto& p : world.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
-    if (!world.positions.empty()) {
-        centre = 0.5 * (lo + hi);
-        radius = std::max(1e-6, glm::length(hi - lo) / 2);
+VolumeExtrusion::VolumeExtrusion(const WorldGeometry& world, const LightSample& l) : light(l) {
+    if (world.positions.empty()) return;
+    if (l.directional) {
+        double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+        for (const Vec3& p : world.positions) {
+            const double along = glm::dot(p, l.toLight);
+            lo = std::min(lo, along), hi = std::max(hi, along);
+        }
+        reach = 2 * std::max(hi - lo, 1e-6);
+        return;
     }
+    double farthest = 1e-6, cMin = 1;
+    for (const Vec3& p : world.positions) farthest = std::max(farthest, glm::length(p - l.position));
+    for (const auto& tri : world.triangles) {
+        Vec3 d[3];
+        bool atLight = false;
+        for (int k = 0; k < 3; ++k) {
+            const Vec3 r = world.positions[tri.v[k]] - l.position;
+            atLight |= r == Vec3(0);
+            d[k] = atLight ? r : glm::normalize(r);
+        }
+        if (atLight) continue;  // the light on a vertex: that triangle's volume is flat
+        const Vec3 n = glm::cross(d[1] - d[0], d[2] - d[0]);
+        const double len = glm::length(n);
+        if (len > 0) cMin = std::min(cMin, std::abs(glm::dot(n, d[0])) / len);
+    }
+    reach = 2 * farthest / std::max(cMin, kMinCapCosine);
 }
 
-Vec3 VolumeExtrusion::Away(const Vec3& p, const LightSample& l) const {
-    const double reach = scale * (radius + glm::length(l.position - centre));
-    const Vec3 d = l.directional ? -l.toLight : glm::normalize(p - l.position);
-    return p + reach * d;
+Vec3 VolumeExtrusion::Away(const Vec3& p) const {
+    if (light.directional) return p - reach * light.toLight;
+    const Vec3 r = p - light.position;
+    return r == Vec3(0) ? p : light.position + reach * glm::normalize(r);
 }
 
 double MaxVolumeWindowDepth(const Scene& scene, const WorldGeometry& world, const std::vector<LightSample>& lights) {
     const double n = scene.camera.nearPlane, f = scene.camera.farPlane;
     if (scene.camera.projection == Projection::kPerspective) return f / (f - n);  // the limit at infinity
     // Orthographic: window depth (d - n) / (f - n) of the farthest extruded vertex.
-    const VolumeExtrusion extrusion(scene, world);
     const Vec3 eye = scene.camera.eye, forward = glm::normalize(scene.camera.target - scene.camera.eye);
     double deepest = f;
-    for (const LightSample& l : lights)
-        for (const Vec3& p : world.positions)
-            deepest = std::max(deepest, glm::dot(extrusion.Away(p, l) - eye, forward));
+    for (const LightSample& l : lights) {
+        const VolumeExtrusion extrusion(world, l);
+        for (const Vec3& p : world.positions) deepest = std::max(deepest, glm::dot(extrusion.Away(p) - eye, forward));
+    }
     return (deepest - n) / (f - n);
 }
 
@@ -130,9 +149,9 @@ ShadowGeometry::ShadowGeometry(const Scene& scene, const WorldGeometry& world, c
     if (method == ShadowMethod::kNone) return;
 
     if (method == ShadowMethod::kVolume) {
-        const VolumeExtrusion extrusion(scene, world);
         const MeshTopology topology(world);
         for (const LightSample& l : lights) {
+            const VolumeExtrusion extrusion(world, l);
             Volume v;
             for (std::uint32_t t = 0; t < world.triangles.size(); ++t) {
                 const auto& tri = world.triangles[t];
@@ -146,7 +165,7 @@ ShadowGeometry::ShadowGeometry(const Scene& scene, const WorldGeometry& world, c
                 // Orient the near cap toward the light, so that every face points outwards.
                 if (!facesLight) std::swap(corner[1], corner[2]);
                 Vec3 far[3];
-                for (int k = 0; k < 3; ++k) far[k] = extrusion.Away(corner[k], l);
+                for (int k = 0; k < 3; ++k) far[k] = extrusion.Away(corner[k]);
                 const VolumeRole cap = closed ? VolumeRole::kMeshNearCap : VolumeRole::kTriangle;
                 const VolumeRole rest = closed ? VolumeRole::kMeshOther : VolumeRole::kTriangle;
                 v.Add(corner[0], corner[1], corner[2], t, cap);  // near cap

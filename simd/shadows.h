@@ -51,22 +51,28 @@ private:
     std::vector<int> firstFace_, cube_;
 };
 
-// How far a shadow volume reaches beyond its occluder: the far cap must lie beyond every
-// surface, so each vertex moves away from the light by Scale (scene radius + the light's
-// distance from the scene's centre). A perspective camera sees far points at window depth
-// <= f/(f - n) however far they are, so the scale is large (a point light may sit within
-// 1e-4 rad of a triangle's plane); an orthographic one sees window depth grow with distance,
-// and float depth error with it (error_budget.h step 13), so 16 (a triangle subtending up to
-// 172 degrees at a point light).
-inline constexpr double kPerspectiveExtrusion = 1e4, kOrthographicExtrusion = 16;
+// How far a shadow volume reaches: its far cap must lie beyond every scene point inside the
+// volume, or z-fail misses the cap there. For a point light each occluder vertex moves along
+// its ray to distance R from the light; a far-cap triangle then lies in a plane at distance
+// R * c from the light, where c = |n . d| for its plane normal n and any of its vertex
+// directions d (c -> 0 as the light nears the triangle's plane), and every scene point lies
+// within D (the farthest scene vertex) of the light, so R = 2 D / c_min over all triangles
+// (factor 2: margin over the rounding of the cap's plane). c is clamped to kMinCapCosine: a
+// light within 1e-4 rad of a triangle's plane may see the cap fall short beyond 2e4 D.
+// A directional light moves every vertex by R along the light's direction; a cap is then its
+// triangle translated, so R = 2 x the scene's extent along that direction suffices.
+// Perspective cameras see window depth <= f / (f - n) however far a point is; orthographic
+// ones see it grow with R, and the float depth error with it (error_budget.h step 13,
+// MaxVolumeWindowDepth), so R is no larger than the scene needs.
+inline constexpr double kMinCapCosine = 1e-4;
 
 struct VolumeExtrusion {
-    VolumeExtrusion(const Scene& scene, const WorldGeometry& world);
-    // Vertex p of an occluder moved away from light sample l to the volume's far end.
-    Vec3 Away(const Vec3& p, const LightSample& l) const;
+    VolumeExtrusion(const WorldGeometry& world, const LightSample& light);
+    // Vertex p of an occluder moved away from the light sample to the volume's far end.
+    Vec3 Away(const Vec3& p) const;
 
-    Vec3 centre{0};
-    double radius = 1, scale = kPerspectiveExtrusion;
+    LightSample light;
+    double reach = 1;  // R
 };
 
 // The largest window depth of any shadow-volume vertex (for the z error of volume faces).
