@@ -7,6 +7,7 @@ add_library(slr_harness STATIC
   image_compare.cpp
   image_io.cpp
   mesh_io.cpp
+  pov_shadows.cpp
   povray.cpp
   report.cpp
   scene_io.cpp

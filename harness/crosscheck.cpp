@@ -12,6 +12,7 @@
 #include "harness/errors.h"
 #include "harness/fuzz.h"
 #include "harness/image_compare.h"
+#include "harness/pov_shadows.h"
 #include "harness/report.h"
 #include "harness/scene_io.h"
 #include "reference/geometry.h"
@@ -38,16 +39,36 @@ constexpr double kPovThreshold = 2.0 / 65535;
 // POV-Ray intersects the exact (float32) triangles, so a sample within that distance of an edge
 // may land on either side: it may match the reference's own shading of any triangle of the
 // neighbourhood at that sample (its planes extended), or the background, or a blend of them.
-EdgeRanges PovEdgeRanges(const Scene& scene, const std::vector<ScreenTriangle>& triangles, const Image& reference) {
+// Shadowed scenes: low and high give the darkest and brightest visibility POV-Ray may give
+// each sample (BoundedPovVisibility); a pixel whose own shading differs between them is a
+// shadow-edge pixel, allowed anything in between.
+struct ShadowBounds {
+    const ref::LightVisibility* low = nullptr;
+    const ref::LightVisibility* high = nullptr;
+};
+
+EdgeRanges PovEdgeRanges(const Scene& scene, const std::vector<ScreenTriangle>& triangles, const Image& reference,
+                         const ShadowBounds& shadows, std::size_t* shadowEdges) {
     const WorldGeometry world = BuildWorldGeometry(scene);
     const CameraTransform camera = MakeCameraTransform(scene.camera, scene.width, scene.height);
     const auto lights = ExpandLights(scene.lights);
-    const ref::ShadingContext ctx = ref::MakeShadingContext(scene, camera, lights);
+    ref::ShadingContext low = ref::MakeShadingContext(scene, camera, lights), high = low;
+    low.visibility = shadows.low;
+    high.visibility = shadows.high;
     // (Gouraud: the screen triangles carry the reference's vertex colours.)
     EdgeRanges e;
     e.width = scene.width;
     e.height = scene.height;
     e.range.assign(std::size_t(scene.width) * std::size_t(scene.height) * 6, 0.0f);
+    auto shade = [&](const ref::ShadingContext& ctx, std::uint32_t t, int i, int j) {
+        if (t == kNoTriangle) return scene.background;
+        const ScreenTriangle& tri = triangles[t];
+        return ref::ShadeTriangleAt(tri, world.triangles[tri.source], ctx, scene.width, scene.height, i, j);
+    };
+    auto shadeBounds = [&](std::uint32_t t, int i, int j, Vec3& lo, Vec3& hi) {
+        lo = glm::min(lo, shade(low, t, i, j));
+        hi = glm::max(hi, shade(shadows.high ? high : low, t, i, j));
+    };
     for (int j = 0; j < scene.height; ++j) {
         for (int i = 0; i < scene.width; ++i) {
             const std::uint32_t own = reference.triangle[reference.Index(i, j)];
@@ -59,22 +80,23 @@ EdgeRanges PovEdgeRanges(const Scene& scene, const std::vector<ScreenTriangle>& 
                     const std::uint32_t t = reference.triangle[reference.Index(x, y)];
                     if (t != own && std::find(others.begin(), others.end(), t) == others.end()) others.push_back(t);
                 }
+            Vec3 lo = reference.Colour(i, j), hi = lo;
+            if (shadows.low && own != kNoTriangle) {
+                // The same shading twice, only the uncertain light samples' visibility differing.
+                const Vec3 dark = shade(low, own, i, j), bright = shade(high, own, i, j);
+                if (dark != bright) {
+                    if (others.empty()) ++*shadowEdges, others.push_back(own);  // an edge pixel below
+                    lo = glm::min(lo, dark);
+                    hi = glm::max(hi, bright);
+                }
+            }
             float* r = &e.range[e.Index(i, j)];
             if (others.empty()) {  // interior: not an edge pixel (lo > hi)
                 r[0] = r[1] = r[2] = 1;
                 r[3] = r[4] = r[5] = 0;
                 continue;
             }
-            Vec3 lo = reference.Colour(i, j), hi = lo;
-            for (std::uint32_t t : others) {
-                Vec3 c = scene.background;
-                if (t != kNoTriangle) {
-                    const ScreenTriangle& tri = triangles[t];
-                    c = ref::ShadeTriangleAt(tri, world.triangles[tri.source], ctx, scene.width, scene.height, i, j);
-                }
-                lo = glm::min(lo, c);
-                hi = glm::max(hi, c);
-            }
+            for (std::uint32_t t : others) shadeBounds(t, i, j, lo, hi);
             for (int c = 0; c < 3; ++c) {
                 r[c] = float(std::floor(std::clamp(lo[c], 0.0, 1.0) * 65535 + 0.5) / 65535);
                 r[3 + c] = float(std::floor(std::clamp(hi[c], 0.0, 1.0) * 65535 + 0.5) / 65535);
@@ -88,11 +110,13 @@ EdgeRanges PovEdgeRanges(const Scene& scene, const std::vector<ScreenTriangle>& 
 // covers the sample at nearly the winner's depth (1e-3 relative: POV-Ray's float32 vertices
 // can pick the other of two surfaces meeting there, e.g. the back face at a silhouette).
 void AddDepthTies(const Scene& scene, const std::vector<ScreenTriangle>& triangles, const Image& reference,
-                  const std::vector<std::array<int, 2>>& pixels, EdgeRanges& edges) {
+                  const std::vector<std::array<int, 2>>& pixels, const ShadowBounds& shadows, EdgeRanges& edges) {
     const WorldGeometry world = BuildWorldGeometry(scene);
     const CameraTransform camera = MakeCameraTransform(scene.camera, scene.width, scene.height);
     const auto lights = ExpandLights(scene.lights);
-    const ref::ShadingContext ctx = ref::MakeShadingContext(scene, camera, lights);
+    ref::ShadingContext low = ref::MakeShadingContext(scene, camera, lights), high = low;
+    low.visibility = shadows.low;
+    high.visibility = shadows.high ? shadows.high : shadows.low;
     for (const auto& [i, j] : pixels) {
         if (!edges.IsEdge(i, j)) continue;
         const std::uint32_t own = reference.triangle[reference.Index(i, j)];
@@ -104,12 +128,14 @@ void AddDepthTies(const Scene& scene, const std::vector<ScreenTriangle>& triangl
             const ref::ScanlineWalker walker(triangles[t], Interpolation::kPerspective, scene.width, scene.height);
             const double d = walker.DirectValue(kInterpDepthQ, i, j) / walker.DirectValue(kInterpQ, i, j);
             if (std::abs(d - depth) > 1e-3 * depth) continue;
-            const Vec3 c = ref::ShadeTriangleAt(triangles[t], world.triangles[triangles[t].source], ctx, scene.width,
-                                                scene.height, i, j);
-            for (int k = 0; k < 3; ++k) {
-                const float q = float(std::floor(std::clamp(c[k], 0.0, 1.0) * 65535 + 0.5) / 65535);
-                r[k] = std::min(r[k], q);
-                r[3 + k] = std::max(r[3 + k], q);
+            for (const ref::ShadingContext* ctx : {&low, &high}) {
+                const Vec3 c = ref::ShadeTriangleAt(triangles[t], world.triangles[triangles[t].source], *ctx,
+                                                    scene.width, scene.height, i, j);
+                for (int k = 0; k < 3; ++k) {
+                    const float q = float(std::floor(std::clamp(c[k], 0.0, 1.0) * 65535 + 0.5) / 65535);
+                    r[k] = std::min(r[k], q);
+                    r[3 + k] = std::max(r[3 + k], q);
+                }
             }
         }
     }
@@ -124,11 +150,30 @@ PovAgreement CompareWithPovRay(const Scene& scene, const Image& reference, const
     CompareSpec spec;
     spec.metric = Metric::kEdge;
     spec.threshold = kPovThreshold;
-    EdgeRanges edges = PovEdgeRanges(scene, triangles, reference);
-    const RgbImage quantized = Quantize16(reference);
+    // With shadows, POV-Ray's are ray traced: compare with the reference shaded under POV-Ray's
+    // shadow rule (pov_shadows.h); how the scene's own method differs from that rule is the
+    // shadow-mask comparison's business (CompareShadowMasks).
+    const Image* compared = &reference;
+    const std::vector<ScreenTriangle>* tris = &triangles;
+    Image povRule;
+    ref::RenderOutputs povRuleOut;
+    std::unique_ptr<PovRayShadows> povShadows;
+    std::unique_ptr<BoundedPovVisibility> low, high;
+    ShadowBounds bounds;
+    if (scene.render.shadows.method != ShadowMethod::kNone && scene.render.shading != Shading::kGouraud) {
+        povShadows = std::make_unique<PovRayShadows>(BuildWorldGeometry(scene), ExpandLights(scene.lights));
+        povRule = ref::Render(scene, &povRuleOut, povShadows.get());
+        compared = &povRule;
+        tris = &povRuleOut.triangles;
+        low = std::make_unique<BoundedPovVisibility>(*povShadows, BoundedPovVisibility::kLow);
+        high = std::make_unique<BoundedPovVisibility>(*povShadows, BoundedPovVisibility::kHigh);
+        bounds = {low.get(), high.get()};
+    }
+    EdgeRanges edges = PovEdgeRanges(scene, *tris, *compared, bounds, &pa.shadowEdgePixels);
+    const RgbImage quantized = Quantize16(*compared);
     pa.result = CompareImages(quantized, pa.pov, spec, &edges, &pa.diff);
     if (pa.result.edgeUnmatched > 0) {  // a second look at the unmatched edge pixels only
-        AddDepthTies(scene, triangles, reference, pa.result.failingPixels, edges);
+        AddDepthTies(scene, *tris, *compared, pa.result.failingPixels, bounds, edges);
         pa.result = CompareImages(quantized, pa.pov, spec, &edges, &pa.diff);
     }
     return pa;
@@ -219,8 +264,20 @@ int RunCrosscheck(const CrosscheckOptions& options) {
                                  "shading of any of those triangles at the sample (either side of the edge)";
                 sr.povDiffImage = sr.name + "_povray_diff.png";
                 WritePreviewPng(diff, options.reportDir + "/" + sr.povDiffImage, false);
+                sr.povShadowEdges = pa.shadowEdgePixels;
+                if (scene.render.shadows.method != ShadowMethod::kNone)
+                    sr.povEdgeRule += "; and pixels within POV-Ray's float reach of a shadow boundary (either side)";
                 sr.povStatus = sr.pov.passed ? "pass" : "FAIL";
                 std::fprintf(stderr, "  POV-Ray %s, %.0f ms: %s\n", sr.povStatus.c_str(), sr.povMs, sr.pov.Summary().c_str());
+            }
+
+            // Shadows: the scene's method against POV-Ray's rule, sample by sample.
+            if (scene.render.shadows.method != ShadowMethod::kNone) {
+                const PovRayShadows povShadows(BuildWorldGeometry(scene), ExpandLights(scene.lights));
+                const ShadowMaskAgreement masks = CompareShadowMasks(scene, out, reference, povShadows);
+                sr.shadowMaskStatus = masks.Passed() ? "pass" : "FAIL";
+                sr.shadowMasks = masks.Summary();
+                std::fprintf(stderr, "  shadow masks %s: %s\n", sr.shadowMaskStatus.c_str(), sr.shadowMasks.c_str());
             }
         } catch (const InputError& e) {
             sr.error = e.what();

@@ -23,10 +23,13 @@ struct CrosscheckOptions {
 
 // The POV-Ray comparison of one scene: the reference (16-bit) against POV-Ray's render, edge
 // pixels (next to another triangle or the background) allowed either side of the edge.
+// With shadows, the reference is shaded under POV-Ray's shadow rule (harness/pov_shadows.h), and
+// pixels within POV-Ray's float reach of a shadow boundary are edge pixels too (counted apart).
 struct PovAgreement {
     CompareResult result;
     RgbImage pov, diff;
     std::string povText;
+    std::size_t shadowEdgePixels = 0;  // edge pixels for a shadow boundary alone
 };
 // reference and triangles: the reference renderer's image of the scene and its vertex stage output.
 PovAgreement CompareWithPovRay(const Scene& scene, const Image& reference, const std::vector<ScreenTriangle>& triangles,

@@ -75,6 +75,13 @@ bool SeesFront(const CameraTransform& cam, const WorldGeometry::Triangle& t, con
 
 }  // namespace
 
+Vec3 PovParallelLightPosition(const WorldGeometry& world, const LightSample& light) {
+    Vec3 centre;
+    double radius;
+    Bounds(world, centre, radius);
+    return centre + light.toLight * (4 * radius + 10);
+}
+
 std::vector<std::string> PovIncompatibilities(const Scene& scene) {
     std::vector<std::string> why;
     if (scene.render.interpolation == Interpolation::kScreen && scene.camera.projection == Projection::kPerspective &&
@@ -126,12 +133,9 @@ std::string ExportPov(const Scene& scene, int channel) {
     // Lights: point lights (attenuation 1/(r + l) as colour Ip/(2l), fade_distance l,
     // fade_power 1), parallel lights from beyond every object, area lights as their grids.
     if (!gouraud) {
-        Vec3 centre;
-        double radius;
-        Bounds(world, centre, radius);
         for (const LightSample& l : ExpandLights(scene.lights)) {
             if (l.directional) {
-                const Vec3 p = centre + l.toLight * (4 * radius + 10);
+                const Vec3 p = PovParallelLightPosition(world, l);
                 pov << "light_source { " << Vec(p) << " color rgb " << Vec(l.intensity) << " parallel point_at "
                     << Vec(p - l.toLight) << " }\n";
             } else if (l.attenuation > 0) {

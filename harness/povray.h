@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "harness/image_io.h"
+#include "reference/geometry.h"
 #include "reference/scene.h"
 
 namespace slr {
@@ -22,6 +23,10 @@ std::vector<std::string> PovIncompatibilities(const Scene& scene);
 // Throws InputError for a scene PovIncompatibilities rejects with a hard error (a zero kd
 // channel under a non-zero ka channel cannot be expressed).
 std::string ExportPov(const Scene& scene, int channel = -1);
+
+// Where the export puts a directional light: a parallel light_source beyond every object,
+// at the world's bounding-sphere centre + toLight (4 radius + 10).
+Vec3 PovParallelLightPosition(const WorldGeometry& world, const LightSample& light);
 
 // Whether a scene needs one render per channel (a non-grey ks somewhere).
 bool NeedsPerChannelRenders(const Scene& scene);

@@ -49,7 +49,7 @@ bool SceneReport::Passed() const {
     if (!error.empty()) return false;
     for (const auto& t : targets)
         if (t.status == "FAIL") return false;
-    return povStatus != "FAIL";
+    return povStatus != "FAIL" && shadowMaskStatus != "FAIL";
 }
 
 bool Report::Passed() const {
@@ -80,7 +80,7 @@ void WriteReport(const Report& report, const std::string& dir) {
     h << "<h2>Summary</h2>\n<table><tr><th>scene</th>";
     if (!report.scenes.empty())
         for (const auto& t : report.scenes.front().targets) h << "<th>simd " << Escape(t.target) << "</th>";
-    h << "<th>POV-Ray</th><th>times (ms)</th></tr>\n";
+    h << "<th>POV-Ray</th><th>shadows vs POV-Ray's</th><th>times (ms)</th></tr>\n";
     for (const auto& s : report.scenes) {
         h << "<tr><td><a href=\"#" << Escape(s.name) << "\">" << Escape(s.name) << "</a><br><small>" << s.width << "x"
           << s.height << ", " << s.triangles << " triangles</small></td>";
@@ -99,8 +99,10 @@ void WriteReport(const Report& report, const std::string& dir) {
                                    ? std::to_string(s.pov.failing) + " failing interior; edge pixels " +
                                          std::to_string(s.pov.edgePixels) + ": " + std::to_string(s.pov.edgeMatched) +
                                          " matched either side, " + std::to_string(s.pov.edgeUnmatched) +
-                                         " unmatched; max " + Fixed(s.pov.maxError * 65535, 4) + " LSB"
+                                         " unmatched (" + std::to_string(s.povShadowEdges) +
+                                         " for a shadow boundary); max " + Fixed(s.pov.maxError * 65535, 4) + " LSB"
                                    : "");
+        h << (s.shadowMaskStatus.empty() ? std::string("<td>-</td>") : Cell(s.shadowMaskStatus, s.shadowMasks));
         h << "<td><small>reference " << Fixed(s.referenceMs, 4);
         for (const auto& t : s.targets)
             if (t.ms > 0) h << "<br>" << Escape(t.target) << " " << Fixed(t.ms, 4);
@@ -135,6 +137,7 @@ void WriteReport(const Report& report, const std::string& dir) {
         for (const auto& t : s.targets) h << "simd " << Escape(t.target) << ": " << Escape(t.status) << ". " << Escape(t.agreement.Summary()) << "\n";
         h << "POV-Ray: " << Escape(s.povStatus);
         if (s.povStatus == "pass" || s.povStatus == "FAIL") h << ". Edge pixels: " << Escape(s.povEdgeRule) << ". " << Escape(s.pov.Summary());
+        if (!s.shadowMaskStatus.empty()) h << "\nShadow masks: " << Escape(s.shadowMaskStatus) << ". " << Escape(s.shadowMasks);
         h << "</pre>\n";
     }
     h << "</body></html>\n";

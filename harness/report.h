@@ -25,6 +25,9 @@ struct SceneReport {
     double referenceMs = 0, povMs = 0;
     std::string referenceImage, povImage, povDiffImage, povStatus, povEdgeRule;
     CompareResult pov;
+    std::size_t povShadowEdges = 0;  // POV-Ray edge pixels for a shadow boundary alone
+    // Shadowed scenes: the scene's method against POV-Ray's shadow rule (ShadowMaskAgreement).
+    std::string shadowMaskStatus, shadowMasks;  // status: "", "pass" or "FAIL"
     std::vector<TargetReport> targets;
 
     bool Passed() const;
