@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
-// The span kernel alone, per target and span length: Gouraud and Phong with one light (the
-// peer's shader), against the scalar one-lane build of the same kernel. Run with
+// The span kernel alone, per target and span length: Gouraud, Phong with one light (the
+// peer's shader) and Phong with one light and a shadow-map lookup, against the scalar one-lane
+// build of the same kernel. Run with
 // --benchmark_enable_random_interleaving=true --benchmark_repetitions=9 so that the targets
 // alternate in one process and their ratio is stable (PERFORMANCE.md).
 #include <benchmark/benchmark.h>
@@ -18,9 +19,9 @@ namespace {
 
 using simd::KernelShading;
 
-void BM_Span(benchmark::State& state, simd::Target target, KernelShading shading) {
+void BM_Span(benchmark::State& state, simd::Target target, KernelShading shading, bool shadowMap) {
     const int length = int(state.range(0));
-    SpanFixture f(shading, length);
+    SpanFixture f(shading, length, 1, shadowMap);
     const simd::SpanFunction kernel = simd::GetSpanFunction(target);
     const simd::SpanInput span{0, 0, length, 0.0f, 0.0f, 1.0f / float(length), 0.0f};
     int step = 0;
@@ -55,10 +56,16 @@ int main(int argc, char** argv) {
     using namespace slr;
     for (const auto& t : simd::Targets()) {
         if (!t.available) continue;
-        for (auto [shading, name] : {std::pair{simd::KernelShading::kGouraud, "gouraud"},
-                                     std::pair{simd::KernelShading::kPhong, "phong1"}}) {
-            benchmark::RegisterBenchmark((std::string("BM_Span/") + name + "/" + t.name).c_str(), bench::BM_Span,
-                                         t.target, shading)
+        struct Variant {
+            simd::KernelShading shading;
+            const char* name;
+            bool shadowMap;
+        };
+        for (const Variant& v : {Variant{simd::KernelShading::kGouraud, "gouraud", false},
+                                 Variant{simd::KernelShading::kPhong, "phong1", false},
+                                 Variant{simd::KernelShading::kPhong, "phong1map", true}}) {
+            benchmark::RegisterBenchmark((std::string("BM_Span/") + v.name + "/" + t.name).c_str(), bench::BM_Span,
+                                         t.target, v.shading, v.shadowMap)
                 ->RangeMultiplier(4)
                 ->Range(1, 4096);
         }

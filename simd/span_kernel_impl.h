@@ -55,7 +55,15 @@ struct Lanes {
         const F h = F(0.5f) * x * y;
         return y * Fnma(h, y, F(1.5f));
     }
-    static F Gather(const float* base, const I& index) { return F::gather(base, index); }
+    // xsimd 8.1 emulates the AVX2 float gather lane by lane (an insert per lane); the
+    // instruction is native there as on AVX-512.
+    static constexpr bool kAvx2 = std::is_base_of<xsimd::avx2, Arch>::value && !kAvx512;
+    static F Gather(const float* base, const I& index) {
+        if constexpr (kAvx2)
+            return F(_mm256_i32gather_ps(base, index, 4));
+        else
+            return F::gather(base, index);
+    }
     static F Abs(const F& x) { return xsimd::abs(x); }
     static I Min(const I& a, const I& b) { return xsimd::min(a, b); }
     static I Max(const I& a, const I& b) { return xsimd::max(a, b); }
@@ -168,11 +176,15 @@ inline typename Lanes<Arch>::F PowPositive(const typename Lanes<Arch>::F& x, flo
 // texel space by its face's matrix (X/W, Y/W; depth D), nearest texel, biased compare. A cube
 // map picks each lane's face by the major axis of P - light (as ref::CubeFace).
 template <class Arch>
-inline typename Lanes<Arch>::F MapVisibility(const ShadowMaps& maps, int l, const Vec3B<Arch>& p) {
+[[gnu::always_inline]] inline typename Lanes<Arch>::F MapVisibility(const ShadowMaps& maps, int l,
+                                                                     const Vec3B<Arch>& p) {
     using L = Lanes<Arch>;
     using B = typename L::F;
     using BI = typename L::I;
     BI face(maps.firstFace[l]);
+    // The face matrix's rows times (P, 1): w, the texel coordinates and the depth. Gathered per
+    // lane for a cube, whose lanes may see different faces; broadcast for a single face.
+    B w, sx, sy, depth;
     if (maps.cube[l]) {
         const B dx = p.x - B(maps.lightPosition[3 * l]), dy = p.y - B(maps.lightPosition[3 * l + 1]),
                 dz = p.z - B(maps.lightPosition[3 * l + 2]);
@@ -182,31 +194,36 @@ inline typename Lanes<Arch>::F MapVisibility(const ShadowMaps& maps, int l, cons
             xMajor, L::Select(dx >= B(0.0f), B(0.0f), B(1.0f)),
             L::Select(yMajor, L::Select(dy >= B(0.0f), B(2.0f), B(3.0f)), L::Select(dz >= B(0.0f), B(4.0f), B(5.0f))));
         face = face + L::ToInt(local);
+        const BI row = face * BI(16);
+        B e[16];
+        for (int k = 0; k < 16; ++k) e[k] = L::Gather(maps.faceMatrix, row + BI(k));
+        w = L::Fma(e[8], p.x, L::Fma(e[9], p.y, L::Fma(e[10], p.z, e[11])));
+        sx = L::Fma(e[0], p.x, L::Fma(e[1], p.y, L::Fma(e[2], p.z, e[3]))) / w;
+        sy = L::Fma(e[4], p.x, L::Fma(e[5], p.y, L::Fma(e[6], p.z, e[7]))) / w;
+        depth = L::Fma(e[12], p.x, L::Fma(e[13], p.y, L::Fma(e[14], p.z, e[15])));
+    } else {
+        const float* m = maps.faceMatrix + 16 * maps.firstFace[l];
+        w = L::Fma(B(m[8]), p.x, L::Fma(B(m[9]), p.y, L::Fma(B(m[10]), p.z, B(m[11]))));
+        sx = L::Fma(B(m[0]), p.x, L::Fma(B(m[1]), p.y, L::Fma(B(m[2]), p.z, B(m[3])))) / w;
+        sy = L::Fma(B(m[4]), p.x, L::Fma(B(m[5]), p.y, L::Fma(B(m[6]), p.z, B(m[7])))) / w;
+        depth = L::Fma(B(m[12]), p.x, L::Fma(B(m[13]), p.y, L::Fma(B(m[14]), p.z, B(m[15]))));
     }
-    const BI row = face * BI(16);
-    auto dot4 = [&](int r) {  // row r of each lane's face matrix times (P, 1)
-        const BI base = row + BI(4 * r);
-        return L::Fma(
-            L::Gather(maps.faceMatrix, base), p.x,
-            L::Fma(L::Gather(maps.faceMatrix, base + BI(1)), p.y,
-                   L::Fma(L::Gather(maps.faceMatrix, base + BI(2)), p.z, L::Gather(maps.faceMatrix, base + BI(3)))));
-    };
-    const B w = dot4(2);
-    const B sx = dot4(0) / w, sy = dot4(1) / w, depth = dot4(3) - B(maps.bias);
+    depth = depth - B(maps.bias);
     const BI ci = L::Floor(sx), cj = L::Floor(sy);
     const BI size(maps.size), last(maps.size - 1), zero(0);
     const BI faceBase = face * BI(maps.size * maps.size);
-    B lit(0.0f);
-    for (int dj = -maps.pcf; dj <= maps.pcf; ++dj) {
-        for (int di = -maps.pcf; di <= maps.pcf; ++di) {
-            const BI i = L::Min(L::Max(ci + BI(di), zero), last), j = L::Min(L::Max(cj + BI(dj), zero), last);
-            const B stored = L::Gather(maps.depth, faceBase + j * size + i);
-            lit = lit + L::Select(depth <= stored, B(1.0f), B(0.0f));
-        }
-    }
-    const float taps = float((2 * maps.pcf + 1) * (2 * maps.pcf + 1));
+    auto tapLit = [&](int di, int dj) {
+        const BI i = L::Min(L::Max(ci + BI(di), zero), last), j = L::Min(L::Max(cj + BI(dj), zero), last);
+        return depth <= L::Gather(maps.depth, faceBase + j * size + i);
+    };
     // Behind the light's camera (w <= 0): not in this map, lit.
-    return L::Select(w > B(0.0f), lit * B(1.0f / taps), B(1.0f));
+    const auto behind = !(w > B(0.0f));
+    if (maps.pcf == 0) return L::Select(behind | tapLit(0, 0), B(1.0f), B(0.0f));  // one tap: 0 or 1
+    B lit(0.0f);
+    for (int dj = -maps.pcf; dj <= maps.pcf; ++dj)
+        for (int di = -maps.pcf; di <= maps.pcf; ++di) lit = lit + L::Select(tapLit(di, dj), B(1.0f), B(0.0f));
+    const float taps = float((2 * maps.pcf + 1) * (2 * maps.pcf + 1));
+    return L::Select(behind, B(1.0f), lit * B(1.0f / taps));
 }
 
 // How a shading pass finds each light's visibility, fixed per instantiation so that a frame
@@ -260,6 +277,8 @@ void ShadeSpansT(const KernelParams& params, const TriangleConstants& tri, const
 
     const MaterialConstants& m = params.materials[tri.material];
     const LightTable& lights = params.lights;
+    // A local copy: the frame stores cannot alias it, so its fields stay in registers.
+    [[maybe_unused]] const ShadowMaps maps = params.maps;
     const B lane = B::load_unaligned(kIota);
     // Projected shadows fall on receivers only; volume planes apply to every triangle.
     [[maybe_unused]] const bool planesApply = tri.receiver || !params.receiversOnly;
@@ -391,7 +410,7 @@ void ShadeSpansT(const KernelParams& params, const TriangleConstants& tri, const
                     const B spec = PowPositive<Arch>(base, m.n);
                     // Shadows scale the light's diffuse and specular terms by its visibility.
                     if constexpr (kVisibility == Visibility::kMaps) {
-                        attenuation = attenuation * MapVisibility<Arch>(params.maps, l, p);
+                        attenuation = attenuation * MapVisibility<Arch>(maps, l, p);
                     } else if constexpr (kVisibility != Visibility::kAlways) {
                         if (planesApply) attenuation = attenuation * B::load_unaligned(params.visibility[l] + row + k);
                     }

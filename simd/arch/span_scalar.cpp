@@ -15,6 +15,7 @@ namespace {
 struct Mask {
     bool v;
     friend Mask operator&(Mask a, Mask b) { return {a.v && b.v}; }
+    friend Mask operator|(Mask a, Mask b) { return {a.v || b.v}; }
     friend Mask operator!(Mask a) { return {!a.v}; }
 };
 
