@@ -1,14 +1,19 @@
 // SPDX-License-Identifier: MIT
 // Whole frames of the PERFORMANCE.md workloads (the llvmpipe peer's, and the 1080p cow) per
-// target: vertex lighting, vertex stage, clear, spans. Counters: covered pixels and triangles
-// per second; the covered pixel count is asserted against the exact coverage.
+// target: vertex lighting, vertex stage, clear, spans, and with shadows their passes (map
+// lookups; volumes' depth, stencil and shading passes). Counters: covered pixels and triangles
+// per second; the covered pixel count is asserted against the exact coverage. Also the
+// per-scene shadow set-up, shared by every target: the shadow-map pass (ref::BuildShadowMap,
+// the rule that both renderers look up the same map) and the volumes' silhouette extrusion.
 #include <benchmark/benchmark.h>
 
 #include <functional>
 #include <string>
 
 #include "benchmarks/workloads.h"
+#include "reference/geometry.h"
 #include "simd/renderer.h"
+#include "simd/shadows.h"
 
 namespace slr::bench {
 namespace {
@@ -37,6 +42,22 @@ void BM_Frame(benchmark::State& state, Scene scene, simd::Target target, simd::F
     state.counters["triangles"] = double(stats.screenTriangles);
 }
 
+// The shadow set-up a renderer does once per scene: maps rendered from the light, or volumes
+// extruded from silhouettes. Counter: occluder triangles per second.
+void BM_ShadowSetUp(benchmark::State& state, Scene scene) {
+    const WorldGeometry world = BuildWorldGeometry(scene);
+    const std::vector<LightSample> lights = ExpandLights(scene.lights);
+    std::size_t volumeTriangles = 0;
+    for (auto _ : state) {
+        const simd::ShadowGeometry shadows(scene, world, lights);
+        volumeTriangles = shadows.volumes.empty() ? 0 : shadows.volumes[0].triangles.size();
+        benchmark::DoNotOptimize(&shadows);
+    }
+    state.counters["tri_per_s"] =
+        benchmark::Counter(double(world.triangles.size()), benchmark::Counter::kIsIterationInvariantRate);
+    state.counters["volume_triangles"] = double(volumeTriangles);
+}
+
 }  // namespace
 }  // namespace slr::bench
 
@@ -56,7 +77,13 @@ int main(int argc, char** argv) {
     };
     for (const auto& w : workloads) {
         const std::size_t expected = bench::ExactCoveredPixels(w.make(Shader::kGouraud));
-        for (Shader shader : {Shader::kGouraud, Shader::kPhong1, Shader::kPhong4}) {
+        for (Shader shader : {Shader::kPhong1Shadow, Shader::kPhong1Volume}) {
+            const std::string name = "BM_ShadowSetUp/" + w.name + "/" + bench::Name(shader);
+            benchmark::RegisterBenchmark(name.c_str(), bench::BM_ShadowSetUp, w.make(shader))
+                ->Unit(benchmark::kMillisecond);
+        }
+        for (Shader shader : {Shader::kGouraud, Shader::kPhong1, Shader::kPhong1Shadow, Shader::kPhong1Volume,
+                              Shader::kPhong4}) {
             // RGBA8 + depth, the peer's output, on every target; the float frame the cross-check
             // reads (20 bytes per pixel) on the best one.
             for (const auto& t : simd::Targets()) {
@@ -71,7 +98,8 @@ int main(int argc, char** argv) {
             benchmark::RegisterBenchmark(name.c_str(), bench::BM_Frame, w.make(shader), simd::BestTarget(),
                                          simd::FrameFormat::kFloat, expected, 1)
                 ->Unit(benchmark::kMillisecond);
-            if (w.name == "cow1080p") {  // multi-core: the same frame on two threads (UseRealTime)
+            if (w.name == "cow1080p" && shader != Shader::kPhong1Shadow && shader != Shader::kPhong1Volume) {
+                // multi-core: the same frame on two threads (UseRealTime)
                 benchmark::RegisterBenchmark((name + "/threads:2").c_str(), bench::BM_Frame, w.make(shader),
                                              simd::BestTarget(), simd::FrameFormat::kFloat, expected, 2)
                     ->Unit(benchmark::kMillisecond)

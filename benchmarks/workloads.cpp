@@ -13,6 +13,17 @@ namespace {
 
 const Vec3 kPeerLights[4] = {{2, 2, 3}, {-2, 1, 3}, {0, -2, 3}, {1, 0, 4}};
 
+void AddShadows(Scene& s, Shader shader) {
+    if (shader == Shader::kPhong1Shadow) {
+        s.render.shadows.method = ShadowMethod::kMap;
+        s.render.shadows.mapSize = 1024;
+        s.render.shadows.bias = 0.002;
+        s.render.shadows.pcf = 0;
+    } else if (shader == Shader::kPhong1Volume) {
+        s.render.shadows.method = ShadowMethod::kVolume;
+    }
+}
+
 Scene PeerBase(Shader shader) {
     Scene s;
     s.width = s.height = 1024;
@@ -40,6 +51,7 @@ Scene PeerBase(Shader shader) {
     s.render.specular = SpecularModel::kBlinn;
     s.render.cull = Cull::kBack;
     s.render.twoSided = false;
+    AddShadows(s, shader);
     return s;
 }
 
@@ -49,6 +61,8 @@ const char* Name(Shader s) {
     switch (s) {
         case Shader::kGouraud: return "gouraud";
         case Shader::kPhong1: return "phong1";
+        case Shader::kPhong1Shadow: return "phong1shadow";
+        case Shader::kPhong1Volume: return "phong1volume";
         case Shader::kPhong4: return "phong4";
     }
     return "?";
@@ -74,7 +88,11 @@ Scene PeerSphere(int stacks, int slices, Shader shader) {
         const double th = pi * i / stacks;
         for (int j = 0; j <= slices; ++j) {
             const double ph = 2 * pi * j / slices;
-            const Vec3 p(std::sin(th) * std::cos(ph), std::cos(th), std::sin(th) * std::sin(ph));
+            // The seam's and the poles' copies exactly equal, so that the mesh is closed by
+            // position (shadow volumes from its silhouette, simd/shadows.h).
+            const double r = i == 0 || i == stacks ? 0.0 : std::sin(th);
+            const double a = j == slices ? 0.0 : ph;
+            const Vec3 p(r * std::cos(a), std::cos(th), r * std::sin(a));
             o.mesh.positions.push_back(p);
             o.mesh.normals.push_back(p);
         }
@@ -103,9 +121,10 @@ Scene Cow1080p(Shader shader, const std::string& sourceDir) {
             light.intensity = Vec3(0.3);
             s.lights.push_back(light);
         }
-    } else if (shader == Shader::kPhong1) {
+    } else {
         s.lights.resize(1);
     }
+    AddShadows(s, shader);
     return s;
 }
 

@@ -9,7 +9,11 @@
 
 namespace slr::bench {
 
-enum class Shader { kGouraud, kPhong1, kPhong4 };
+// kPhong1Shadow: Phong-1 with a shadow map of the light (1024 texels a side, no PCF, bias
+// 0.002: the peer's lookup; slr's map is a cube, since the light is a point light, built when
+// the renderer is made, as the peer's texture is before its frames). kPhong1Volume: Phong-1
+// with stencil shadow volumes (depth pass, volume pass, shading of the winners, per frame).
+enum class Shader { kGouraud, kPhong1, kPhong1Shadow, kPhong1Volume, kPhong4 };
 const char* Name(Shader s);
 
 // 1024x1024, orthographic, back faces culled, Blinn exponent 32, Ia*ka = 0.1, kd (.7,.5,.3),

@@ -182,8 +182,7 @@ template <class Arch>
     using B = typename L::F;
     using BI = typename L::I;
     BI face(maps.firstFace[l]);
-    // The face matrix's rows times (P, 1): w, the texel coordinates and the depth. Gathered per
-    // lane for a cube, whose lanes may see different faces; broadcast for a single face.
+    // The face matrix's rows times (P, 1): w, the texel coordinates and the depth.
     B w, sx, sy, depth;
     if (maps.cube[l]) {
         const B dx = p.x - B(maps.lightPosition[3 * l]), dy = p.y - B(maps.lightPosition[3 * l + 1]),
@@ -194,13 +193,21 @@ template <class Arch>
             xMajor, L::Select(dx >= B(0.0f), B(0.0f), B(1.0f)),
             L::Select(yMajor, L::Select(dy >= B(0.0f), B(2.0f), B(3.0f)), L::Select(dz >= B(0.0f), B(4.0f), B(5.0f))));
         face = face + L::ToInt(local);
-        const BI row = face * BI(16);
-        B e[16];
-        for (int k = 0; k < 16; ++k) e[k] = L::Gather(maps.faceMatrix, row + BI(k));
-        w = L::Fma(e[8], p.x, L::Fma(e[9], p.y, L::Fma(e[10], p.z, e[11])));
-        sx = L::Fma(e[0], p.x, L::Fma(e[1], p.y, L::Fma(e[2], p.z, e[3]))) / w;
-        sy = L::Fma(e[4], p.x, L::Fma(e[5], p.y, L::Fma(e[6], p.z, e[7]))) / w;
-        depth = L::Fma(e[12], p.x, L::Fma(e[13], p.y, L::Fma(e[14], p.z, e[15])));
+        // Each face the lanes see (usually one or two), its rows broadcast and selected into
+        // its lanes: cheaper than gathering 16 entries per lane.
+        B x(0.0f), y(0.0f);
+        w = depth = B(0.0f);
+        for (int f = 0; f < 6; ++f) {
+            const auto on = local == B(float(f));
+            if (L::None(on)) continue;
+            const float* m = maps.faceMatrix + 16 * (maps.firstFace[l] + f);
+            x = L::Select(on, L::Fma(B(m[0]), p.x, L::Fma(B(m[1]), p.y, L::Fma(B(m[2]), p.z, B(m[3])))), x);
+            y = L::Select(on, L::Fma(B(m[4]), p.x, L::Fma(B(m[5]), p.y, L::Fma(B(m[6]), p.z, B(m[7])))), y);
+            w = L::Select(on, L::Fma(B(m[8]), p.x, L::Fma(B(m[9]), p.y, L::Fma(B(m[10]), p.z, B(m[11])))), w);
+            depth = L::Select(on, L::Fma(B(m[12]), p.x, L::Fma(B(m[13]), p.y, L::Fma(B(m[14]), p.z, B(m[15])))), depth);
+        }
+        sx = x / w;
+        sy = y / w;
     } else {
         const float* m = maps.faceMatrix + 16 * maps.firstFace[l];
         w = L::Fma(B(m[8]), p.x, L::Fma(B(m[9]), p.y, L::Fma(B(m[10]), p.z, B(m[11]))));
