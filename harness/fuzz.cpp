@@ -409,9 +409,12 @@ FuzzFailure CheckCase(const Scene& scene, const std::vector<simd::Target>& targe
         const ShadowMethod m = scene.render.shadows.method;
         ++stats->shadowCases[m == ShadowMethod::kProjected ? "projected" : m == ShadowMethod::kMap ? "map" : "volume"];
     }
+    // Shared by the targets: the bounds, and the SIMD renderer's shadow geometry.
+    simd::ReferenceBounds bounds(scene, out.triangles, out.shadows);
+    const auto shadowGeometry = render ? nullptr : simd::BuildShadowGeometry(scene);
     for (simd::Target t : targets) {
-        const Image img = render ? render(scene, t) : simd::Render(scene, t);
-        const simd::Agreement a = simd::CompareToReference(scene, out.triangles, reference, out.samples, img, nullptr, out.shadows);
+        const Image img = render ? render(scene, t) : simd::Render(scene, t, shadowGeometry);
+        const simd::Agreement a = simd::CompareToReference(scene, out.triangles, reference, out.samples, img, bounds);
         if (stats) {
             stats->covered += a.covered;
             stats->colourAmbiguous += a.colourAmbiguous;

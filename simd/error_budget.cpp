@@ -301,17 +301,39 @@ std::string Agreement::Summary() const {
     return s.str();
 }
 
+ReferenceBounds::ReferenceBounds(const Scene& scene, const std::vector<ScreenTriangle>& triangles,
+                                 std::shared_ptr<const ref::ShadowModel> shadows)
+    : budget_(scene, triangles, std::move(shadows)),
+      colour_(std::size_t(scene.width) * std::size_t(scene.height)),
+      known_(colour_.size(), 0) {}
+
+const SampleBudget& ReferenceBounds::Colour(std::size_t idx, std::uint32_t t, const ref::SampleVaryings& s, int i,
+                                            int j) {
+    if (!known_[idx]) {
+        colour_[idx] = budget_.Colour(t, s, i, j);
+        known_[idx] = 1;
+    }
+    return colour_[idx];
+}
+
 Agreement CompareToReference(const Scene& scene, const std::vector<ScreenTriangle>& triangles,
                              const Image& reference,
                              const std::vector<ref::SampleVaryings>& samples, const Image& simd,
                              std::vector<double>* ratio,
                              std::shared_ptr<const ref::ShadowModel> shadows) {
+    ReferenceBounds bounds(scene, triangles, std::move(shadows));
+    return CompareToReference(scene, triangles, reference, samples, simd, bounds, ratio);
+}
+
+Agreement CompareToReference(const Scene& scene, const std::vector<ScreenTriangle>& triangles,
+                             const Image& reference, const std::vector<ref::SampleVaryings>& samples,
+                             const Image& simd, ReferenceBounds& bounds, std::vector<double>* ratio) {
     Agreement a;
     if (ratio) ratio->assign(std::size_t(scene.width) * std::size_t(scene.height), 0.0);
     auto mark = [&](std::size_t idx, double value) {
         if (ratio) (*ratio)[idx] = std::max((*ratio)[idx], value);
     };
-    const ErrorBudget budget(scene, triangles, std::move(shadows));
+    const ErrorBudget& budget = bounds.Budget();
     auto fail = [&](const char* kind, int i, int j, int c, double s, double r, double bound) {
         if (!a.failKind.empty()) return;
         a.failKind = kind;
@@ -359,7 +381,7 @@ Agreement CompareToReference(const Scene& scene, const std::vector<ScreenTriangl
                 continue;
             }
             if (r == kNoTriangle) continue;
-            const SampleBudget b = budget.Colour(r, samples[idx], i, j);
+            const SampleBudget& b = bounds.Colour(idx, r, samples[idx], i, j);
             a.colourAmbiguous += b.ambiguous;
             a.shadowAmbiguous += b.shadowAmbiguous;
             for (int c = 0; c < 3; ++c) {

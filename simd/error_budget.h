@@ -153,6 +153,22 @@ struct Agreement {
     std::string Summary() const;
 };
 
+// The target-independent half of the comparison, built once per reference frame and shared by
+// every target's: the error budget and each covered sample's bound (computed on first use).
+class ReferenceBounds {
+public:
+    ReferenceBounds(const Scene& scene, const std::vector<ScreenTriangle>& triangles,
+                    std::shared_ptr<const ref::ShadowModel> shadows = nullptr);
+    const ErrorBudget& Budget() const { return budget_; }
+    // The bound of the reference's sample at pixel index idx = (i, j), lying on triangle t.
+    const SampleBudget& Colour(std::size_t idx, std::uint32_t t, const ref::SampleVaryings& s, int i, int j);
+
+private:
+    ErrorBudget budget_;
+    std::vector<SampleBudget> colour_;
+    std::vector<char> known_;
+};
+
 // Compares the frames pixel by pixel. `samples` is the reference's per-pixel record (from
 // ref::Render's sample output); `triangles` the shared vertex stage's output both used.
 // ratio, if given, receives per pixel the largest |simd - reference| / bound over its channels
@@ -162,5 +178,9 @@ Agreement CompareToReference(const Scene& scene, const std::vector<ScreenTriangl
                              const std::vector<ref::SampleVaryings>& samples, const Image& simd,
                              std::vector<double>* ratio = nullptr,
                              std::shared_ptr<const ref::ShadowModel> shadows = nullptr);
+// The same with the bounds shared across targets (bounds: of this reference frame).
+Agreement CompareToReference(const Scene& scene, const std::vector<ScreenTriangle>& triangles,
+                             const Image& reference, const std::vector<ref::SampleVaryings>& samples,
+                             const Image& simd, ReferenceBounds& bounds, std::vector<double>* ratio = nullptr);
 
 }  // namespace slr::simd

@@ -96,6 +96,21 @@ Bins BinTriangles(const ScreenGeometry& g, int width, int height, int tilesX, in
     return bins;
 }
 
+// The kernel's light table order: directional light samples first, then point ones.
+std::vector<LightSample> KernelLightOrder(const Scene& scene) {
+    const std::vector<LightSample> samples = ExpandLights(scene.lights);
+    std::vector<LightSample> order;
+    for (int pass = 0; pass < 2; ++pass)
+        for (const LightSample& s : samples)
+            if (s.directional == (pass == 0)) order.push_back(s);
+    return order;
+}
+
+std::shared_ptr<const ShadowGeometry> BuildShadowGeometry(const Scene& scene) {
+    if (scene.render.shadows.method == ShadowMethod::kNone) return nullptr;
+    return std::make_shared<const ShadowGeometry>(scene, BuildWorldGeometry(scene), KernelLightOrder(scene));
+}
+
 Renderer::Renderer(const Scene& scene, Target target, FrameFormat format, const Faults& faults)
     : Renderer(scene, target, format) {
     if (faults.kernel) kernel_ = faults.kernel;
@@ -103,6 +118,10 @@ Renderer::Renderer(const Scene& scene, Target target, FrameFormat format, const 
 }
 
 Renderer::Renderer(const Scene& scene, Target target, FrameFormat format)
+    : Renderer(scene, target, format, BuildShadowGeometry(scene)) {}
+
+Renderer::Renderer(const Scene& scene, Target target, FrameFormat format,
+                   std::shared_ptr<const ShadowGeometry> shadows)
     : scene_(scene),
       target_(target),
       kernel_(GetSpanFunction(target)),
@@ -116,25 +135,19 @@ Renderer::Renderer(const Scene& scene, Target target, FrameFormat format)
           }(),
           scene.width, scene.height)),
       format_(format) {
-    const std::vector<LightSample> samples = ExpandLights(scene.lights);
-    const std::size_t n = samples.size();
+    const std::vector<LightSample> kernelOrder = KernelLightOrder(scene);
+    const std::size_t n = kernelOrder.size();
     lightData_.assign(7 * n, 0.0f);
     float* cols[7];
     for (int k = 0; k < 7; ++k) cols[k] = lightData_.data() + k * n;
-    std::size_t slot = 0;
-    std::vector<LightSample> kernelOrder;   // the order of the kernel's light table
-    for (int pass = 0; pass < 2; ++pass) {  // directional lights first
-        for (const LightSample& s : samples) {
-            if (s.directional != (pass == 0)) continue;
-            kernelOrder.push_back(s);
-            const Vec3 xyz = s.directional ? s.toLight : s.position;
-            for (int k = 0; k < 3; ++k) cols[k][slot] = float(xyz[k]);
-            for (int k = 0; k < 3; ++k) cols[3 + k][slot] = float(s.intensity[k]);
-            cols[6][slot] = float(s.attenuation);
-            params_.lights.numDirectional += s.directional;
-            params_.lights.numPoint += !s.directional;
-            ++slot;
-        }
+    for (std::size_t slot = 0; slot < n; ++slot) {
+        const LightSample& s = kernelOrder[slot];
+        const Vec3 xyz = s.directional ? s.toLight : s.position;
+        for (int k = 0; k < 3; ++k) cols[k][slot] = float(xyz[k]);
+        for (int k = 0; k < 3; ++k) cols[3 + k][slot] = float(s.intensity[k]);
+        cols[6][slot] = float(s.attenuation);
+        params_.lights.numDirectional += s.directional;
+        params_.lights.numPoint += !s.directional;
     }
     params_.lights.x = cols[0];
     params_.lights.y = cols[1];
@@ -179,7 +192,7 @@ Renderer::Renderer(const Scene& scene, Target target, FrameFormat format)
         rgba_.Resize(pixels);
     }
     if (scene.render.shadows.method != ShadowMethod::kNone) {
-        shadows_ = std::make_unique<ShadowGeometry>(scene, world_, kernelOrder);
+        shadows_ = std::move(shadows);
         switch (scene.render.shadows.method) {
             case ShadowMethod::kMap:
                 params_.shadows = KernelShadows::kMaps;
@@ -549,6 +562,12 @@ Image Renderer::ToImage() const {
 
 Image Render(const Scene& scene, Target target, const Renderer::Faults& faults) {
     Renderer renderer(scene, target, FrameFormat::kFloat, faults);
+    renderer.RenderFrame();
+    return renderer.ToImage();
+}
+
+Image Render(const Scene& scene, Target target, std::shared_ptr<const ShadowGeometry> shadows) {
+    Renderer renderer(scene, target, FrameFormat::kFloat, std::move(shadows));
     renderer.RenderFrame();
     return renderer.ToImage();
 }

@@ -68,6 +68,9 @@ inline constexpr int kTileSize = 64;
 class Renderer {
 public:
     Renderer(const Scene& scene, Target target, FrameFormat format = FrameFormat::kFloat);
+    // With the scene's shadow geometry built once (BuildShadowGeometry) and shared by renderers
+    // of the same scene: it does not depend on the target. Null: the scene has no shadows.
+    Renderer(const Scene& scene, Target target, FrameFormat format, std::shared_ptr<const ShadowGeometry> shadows);
 
     // Test hooks for the fuzzer's proof: another kernel entry (a FaultySpanKernel), and the span
     // walker's inverted tie-break.
@@ -136,7 +139,7 @@ private:
     ScreenGeometry geometry_;
     std::vector<TriangleConstants> constants_;
     Bins bins_;
-    std::unique_ptr<ShadowGeometry> shadows_;
+    std::shared_ptr<const ShadowGeometry> shadows_;
     std::vector<ScreenGeometry> shadowScreen_;  // per light sample: its volume or projected triangles
     std::vector<Bins> shadowBins_;
     RenderStats stats_;
@@ -155,6 +158,9 @@ Bins BinTriangles(const ScreenGeometry& geometry, int width, int height, int til
 
 // Convenience: one frame.
 Image Render(const Scene& scene, Target target, RenderStats* stats = nullptr);
+// The scene's shadow geometry in the kernel's light order, or null when it has no shadows.
+std::shared_ptr<const ShadowGeometry> BuildShadowGeometry(const Scene& scene);
+Image Render(const Scene& scene, Target target, std::shared_ptr<const ShadowGeometry> shadows);
 Image Render(const Scene& scene, Target target, const Renderer::Faults& faults);
 
 }  // namespace slr::simd

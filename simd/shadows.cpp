@@ -270,8 +270,16 @@ ShadowGeometry::ShadowGeometry(const Scene& scene, const WorldGeometry& world, c
         }
     } else {  // maps
         const int size = scene.render.shadows.mapSize;
+        std::vector<ref::ShadowMap> built;
+        std::size_t texels = 0;
         for (const LightSample& l : lights) {
-            const ref::ShadowMap map = ref::BuildShadowMap(world, l, size);
+            built.push_back(ref::BuildShadowMap(world, l, size));
+            texels += built.back().faces.size() * std::size_t(size) * std::size_t(size);
+        }
+        mapDepth_.reserve(texels);  // one copy of each face, no regrowth
+        for (std::size_t li = 0; li < lights.size(); ++li) {
+            const LightSample& l = lights[li];
+            const ref::ShadowMap& map = built[li];
             firstFace_.push_back(int(faceMatrix_.size() / 16));
             cube_.push_back(map.cube ? 1 : 0);
             for (int k = 0; k < 3; ++k) lightPosition_.push_back(float(l.position[k]));
