@@ -21,6 +21,16 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
 endif()
 set_source_files_properties(arch/span_avx512.cpp PROPERTIES COMPILE_OPTIONS "${_avx512_flags}")
 
+# Sanitizer builds: the vector kernels keep AddressSanitizer (their loads and stores are what
+# could overrun a row) but drop UBSan, which doubles their compile time (7.3 vs 3.9 min for the
+# AVX-512 object) and has nothing to check in intrinsics; the scalar build of the same kernel
+# body keeps both, so the body's plain C++ arithmetic is still checked.
+if(SLR_SANITIZE)
+  foreach(_vector_kernel arch/span_sse2.cpp arch/span_sse4_2.cpp arch/span_avx2.cpp arch/span_avx512.cpp)
+    set_property(SOURCE ${_vector_kernel} APPEND PROPERTY COMPILE_OPTIONS -fno-sanitize=undefined)
+  endforeach()
+endif()
+
 add_library(slr_simd STATIC
   dispatch.cpp
   error_budget.cpp
