@@ -17,7 +17,9 @@ def load(paths):
                 continue
             name = b["run_name"] if "run_name" in b else b["name"]
             name = re.sub(r"/repeats:\d+", "", name)
-            t = b["real_time"] if name.endswith(("threads:1", "threads:2")) else b["cpu_time"]
+            # Thread runs by wall time (UseRealTime names end in /real_time): cpu_time is the
+            # calling thread's alone.
+            t = b["real_time"] if re.search(r"/threads:\d+(/real_time)?$", name) else b["cpu_time"]
             r = runs.setdefault(name, {"times": [], "unit": b["time_unit"], "counters": {}})
             r["times"].append(t)
             for k in ("px_per_s", "pixels", "triangles"):
@@ -144,13 +146,13 @@ def main():
             best = min(cands, key=lambda n: cur[n]["median"])
             ms = cur[best]["median"] * {"ms": 1, "us": 1e-3, "ns": 1e-6}[cur[best]["unit"]]
             lines.append(f"| {wl} | {sh} | {ms:.3f} ({best.split('/')[3]}) | {pms:.3f} | {pms / ms:.2f}x | {cur[best]['pixels']:.0f} / {pfr} |")
-    threads = [(n, cur[n]) for n in cur if n.endswith("/threads:2")]
+    threads = [(n, cur[n]) for n in cur if re.search(r"/threads:2(/real_time)?$", n)]
     if threads:
         lines += ["", "## Two threads vs one (real time)", ""]
         for n, r in threads:
-            one = cur.get(n[:-1] + "1")
+            one = cur.get(n.replace("/threads:2", "/threads:1"))
             if one:
-                lines.append(f"- {n[:-10]}: {one['median'] / r['median']:.2f}x")
+                lines.append(f"- {n.split('/threads:')[0]}: {one['median'] / r['median']:.2f}x")
     lines += ["", "## Regressions beyond the noise", ""] + ([f"- {x}" for x in regressions] or ["none"])
     # Plots.
     spans = {}

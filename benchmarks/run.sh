@@ -20,8 +20,11 @@ taskset -c "$cpu" "$bin/slr_bench_span" "${common[@]}" --benchmark_min_time=0.05
   --benchmark_filter='/(4|64|1024|4096)$' --benchmark_out="$out/span.json" > "$out/span.txt" 2>&1
 echo "== frames"
 taskset -c "$cpu" "$bin/slr_bench_frame" "${common[@]}" --benchmark_min_time=0.2 \
-  --benchmark_filter="${FRAME_FILTER:-(/(avx512|avx2|scalar)/rgba8|threads)}" --benchmark_out="$out/frame.json" \
+  --benchmark_filter="${FRAME_FILTER:-/(avx512|avx2|scalar)/rgba8}" --benchmark_out="$out/frame.json" \
   > "$out/frame.txt" 2>&1
+echo "== frames on two threads and one (cpus ${THREAD_CPUS:-0,1}: pinning to one core would serialise them)"
+taskset -c "${THREAD_CPUS:-0,1}" "$bin/slr_bench_frame" "${common[@]}" --benchmark_min_time=0.2 \
+  --benchmark_filter='/threads:' --benchmark_out="$out/threads.json" > "$out/threads.txt" 2>&1
 peer=${PEER:-$root/../shared/peers/llvmpipe/run.sh}
 peerArgs=()
 if [ -x "$peer" ] || [ -f "$peer" ]; then
@@ -35,4 +38,4 @@ fi
 baseline=${1:-$(ls -t "$root"/benchmarks/baselines/*.json 2>/dev/null | head -n 1 || true)}
 [ -n "$baseline" ] && [ ! -f "$baseline" ] && baseline="$root/benchmarks/baselines/$baseline.json"
 python3 "$root/benchmarks/compare.py" --out "$out" ${baseline:+--baseline "$baseline"} "${peerArgs[@]}" \
-  ${SAVE:+--save "$root/benchmarks/baselines/$SAVE.json"} "$out/span.json" "$out/frame.json"
+  ${SAVE:+--save "$root/benchmarks/baselines/$SAVE.json"} "$out/span.json" "$out/frame.json" "$out/threads.json"

@@ -121,7 +121,7 @@ Scene Cow1080p(Shader shader, const std::string& sourceDir) {
             light.intensity = Vec3(0.3);
             s.lights.push_back(light);
         }
-    } else {
+    } else if (shader != Shader::kGouraud) {  // Phong-1, with or without shadows
         s.lights.resize(1);
     }
     AddShadows(s, shader);
