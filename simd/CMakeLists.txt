@@ -21,13 +21,17 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
 endif()
 set_source_files_properties(arch/span_avx512.cpp PROPERTIES COMPILE_OPTIONS "${_avx512_flags}")
 
-# Sanitizer builds: the vector kernels keep AddressSanitizer (their loads and stores are what
-# could overrun a row) but drop UBSan, which doubles their compile time (7.3 vs 3.9 min for the
-# AVX-512 object) and has nothing to check in intrinsics; the scalar build of the same kernel
-# body keeps both, so the body's plain C++ arithmetic is still checked.
+# Sanitizer builds: the vector kernels keep AddressSanitizer's checks of heap loads and stores
+# (what could overrun a row) but drop its stack instrumentation, whose redzones around hundreds
+# of batch temporaries sent g++ 12's register allocator into minutes per object (AVX-512:
+# 272 s, 74% in IRA; 16 s without), and drop UBSan, which has nothing to check in intrinsics
+# and doubled their compile time. The scalar build of the same kernel body keeps everything,
+# so the body's plain C++ arithmetic and stack use are still checked.
+set(SLR_VECTOR_KERNEL_SANITIZE_OPTIONS -fno-sanitize=undefined --param=asan-stack=0
+    -fno-sanitize-address-use-after-scope CACHE INTERNAL "")
 if(SLR_SANITIZE)
   foreach(_vector_kernel arch/span_sse2.cpp arch/span_sse4_2.cpp arch/span_avx2.cpp arch/span_avx512.cpp)
-    set_property(SOURCE ${_vector_kernel} APPEND PROPERTY COMPILE_OPTIONS -fno-sanitize=undefined)
+    set_property(SOURCE ${_vector_kernel} APPEND PROPERTY COMPILE_OPTIONS ${SLR_VECTOR_KERNEL_SANITIZE_OPTIONS})
   endforeach()
 endif()
 

@@ -54,6 +54,6 @@ slr_add_test_binary(slr_tests_crosscheck
   crosscheck/fuzz_test.cpp
   fuzz/faulty_kernel.cpp
 )
-if(SLR_SANITIZE)  # a vector kernel build, as simd/CMakeLists.txt's (ASan kept, UBSan dropped)
-  set_property(SOURCE fuzz/faulty_kernel.cpp APPEND PROPERTY COMPILE_OPTIONS -fno-sanitize=undefined)
+if(SLR_SANITIZE)  # a vector kernel build: sanitized as simd/CMakeLists.txt's
+  set_property(SOURCE fuzz/faulty_kernel.cpp APPEND PROPERTY COMPILE_OPTIONS ${SLR_VECTOR_KERNEL_SANITIZE_OPTIONS})
 endif()
