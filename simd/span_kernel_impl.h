@@ -91,6 +91,103 @@ struct Lanes {
     }
 };
 
+// Two batches as one value: every operation is issued for both halves back to back. A Phong
+// batch is one dependency chain of ~200 cycles (barycentrics, normalisations, pow, colour) but
+// only ~50 cycles of work, and the out-of-order window cannot reach far enough into the next
+// iteration to overlap it; two halves in one instruction stream give it two chains at once.
+// The arithmetic per lane is unchanged, so results are bit-identical to single batches.
+template <class Arch>
+struct Twin {};
+
+template <class T>
+struct Pair {
+    static constexpr std::size_t size = 2 * T::size;
+    T lo, hi;
+    Pair() = default;
+    Pair(const T& both) : lo(both), hi(both) {}  // the same batch in both halves
+    Pair(const T& l, const T& h) : lo(l), hi(h) {}
+    template <class S, class = std::enable_if_t<std::is_arithmetic<S>::value>>
+    Pair(S x) : lo(x), hi(x) {}  // broadcast
+    template <class P>
+    static Pair load_unaligned(const P* p) {
+        return {T::load_unaligned(p), T::load_unaligned(p + T::size)};
+    }
+    template <class P>
+    void store_unaligned(P* p) const {
+        lo.store_unaligned(p);
+        hi.store_unaligned(p + T::size);
+    }
+};
+
+#define SLR_PAIR_BINARY(OP)                                                               \
+    template <class T>                                                                    \
+    inline auto operator OP(const Pair<T>& a, const Pair<T>& b) {                         \
+        return Pair<decltype(a.lo OP b.lo)>{a.lo OP b.lo, a.hi OP b.hi};                  \
+    }
+SLR_PAIR_BINARY(+)
+SLR_PAIR_BINARY(-)
+SLR_PAIR_BINARY(*)
+SLR_PAIR_BINARY(/)
+SLR_PAIR_BINARY(&)
+SLR_PAIR_BINARY(|)
+SLR_PAIR_BINARY(<)
+SLR_PAIR_BINARY(>)
+SLR_PAIR_BINARY(<=)
+SLR_PAIR_BINARY(>=)
+SLR_PAIR_BINARY(==)
+#undef SLR_PAIR_BINARY
+template <class T>
+inline Pair<T> operator-(const Pair<T>& a) {
+    return {-a.lo, -a.hi};
+}
+template <class T>
+inline auto operator!(const Pair<T>& a) {
+    return Pair<decltype(!a.lo)>{!a.lo, !a.hi};
+}
+template <class T>
+inline Pair<T> operator>>(const Pair<T>& a, int s) {
+    return {a.lo >> s, a.hi >> s};
+}
+template <class T>
+inline Pair<T> operator<<(const Pair<T>& a, int s) {
+    return {a.lo << s, a.hi << s};
+}
+
+template <class Arch>
+struct Lanes<Twin<Arch>> {
+    using H = Lanes<Arch>;
+    using F = Pair<typename H::F>;
+    using I = Pair<typename H::I>;
+    using M = Pair<typename H::M>;
+    static constexpr std::size_t kHalf = H::F::size;
+    static F Fma(const F& a, const F& b, const F& c) { return {H::Fma(a.lo, b.lo, c.lo), H::Fma(a.hi, b.hi, c.hi)}; }
+    static F Fms(const F& a, const F& b, const F& c) { return {H::Fms(a.lo, b.lo, c.lo), H::Fms(a.hi, b.hi, c.hi)}; }
+    static F Fnma(const F& a, const F& b, const F& c) {
+        return {H::Fnma(a.lo, b.lo, c.lo), H::Fnma(a.hi, b.hi, c.hi)};
+    }
+    static F InvSqrt(const F& x) { return {H::InvSqrt(x.lo), H::InvSqrt(x.hi)}; }
+    static F Gather(const float* base, const I& index) { return {H::Gather(base, index.lo), H::Gather(base, index.hi)}; }
+    static F Abs(const F& x) { return {H::Abs(x.lo), H::Abs(x.hi)}; }
+    static I Min(const I& a, const I& b) { return {H::Min(a.lo, b.lo), H::Min(a.hi, b.hi)}; }
+    static I Max(const I& a, const I& b) { return {H::Max(a.lo, b.lo), H::Max(a.hi, b.hi)}; }
+    static I Floor(const F& x) { return {H::Floor(x.lo), H::Floor(x.hi)}; }
+    static M IntEq(const I& a, const I& b) { return {H::IntEq(a.lo, b.lo), H::IntEq(a.hi, b.hi)}; }
+    static I AsInt(const F& x) { return {H::AsInt(x.lo), H::AsInt(x.hi)}; }
+    static F AsFloat(const I& x) { return {H::AsFloat(x.lo), H::AsFloat(x.hi)}; }
+    static I ToInt(const F& x) { return {H::ToInt(x.lo), H::ToInt(x.hi)}; }
+    static F ToFloat(const I& x) { return {H::ToFloat(x.lo), H::ToFloat(x.hi)}; }
+    static F Select(const M& m, const F& a, const F& b) { return {H::Select(m.lo, a.lo, b.lo), H::Select(m.hi, a.hi, b.hi)}; }
+    static bool None(const M& m) { return H::None(m.lo | m.hi); }
+    static void Store(float* p, const M& m, const F& v) {
+        H::Store(p, m.lo, v.lo);
+        H::Store(p + kHalf, m.hi, v.hi);
+    }
+    static void StoreInt(std::int32_t* p, const M& m, const I& v) {
+        H::StoreInt(p, m.lo, v.lo);
+        H::StoreInt(p + kHalf, m.hi, v.hi);
+    }
+};
+
 template <class Arch>
 struct Vec3B {
     using B = typename Lanes<Arch>::F;
@@ -98,18 +195,18 @@ struct Vec3B {
 };
 
 template <class Arch>
-inline typename Lanes<Arch>::F Dot(const Vec3B<Arch>& a, const Vec3B<Arch>& b) {
+[[gnu::always_inline]] inline typename Lanes<Arch>::F Dot(const Vec3B<Arch>& a, const Vec3B<Arch>& b) {
     using L = Lanes<Arch>;
     return L::Fma(a.x, b.x, L::Fma(a.y, b.y, a.z * b.z));
 }
 
 template <class Arch>
-inline typename Lanes<Arch>::F InvSqrt(const typename Lanes<Arch>::F& x) {
+[[gnu::always_inline]] inline typename Lanes<Arch>::F InvSqrt(const typename Lanes<Arch>::F& x) {
     return Lanes<Arch>::InvSqrt(x);
 }
 
 template <class Arch>
-inline Vec3B<Arch> Normalize(const Vec3B<Arch>& v) {
+[[gnu::always_inline]] inline Vec3B<Arch> Normalize(const Vec3B<Arch>& v) {
     const auto inv = InvSqrt<Arch>(Dot(v, v));
     return {v.x * inv, v.y * inv, v.z * inv};
 }
@@ -118,7 +215,7 @@ inline Vec3B<Arch> Normalize(const Vec3B<Arch>& v) {
 // x = 2^e m with m in [sqrt(1/2), sqrt(2)); log2 m = (2/ln 2) atanh(t), t = (m-1)/(m+1),
 // |t| <= 0.172, by its series to t^9 (truncation t^10/11 < 0.03u relative).
 template <class Arch>
-inline typename Lanes<Arch>::F Log2Positive(const typename Lanes<Arch>::F& x) {
+[[gnu::always_inline]] inline typename Lanes<Arch>::F Log2Positive(const typename Lanes<Arch>::F& x) {
     using L = Lanes<Arch>;
     using B = typename L::F;
     using BI = typename L::I;
@@ -140,7 +237,7 @@ inline typename Lanes<Arch>::F Log2Positive(const typename Lanes<Arch>::F& x) {
 // below 2^-126 (y < -126) flush to 0. y = k + f, |f| <= 1/2, 2^f by Taylor to degree 7
 // (truncation (ln 2 / 2)^8 / 8! < 0.09u), times 2^k built in the exponent field (exact).
 template <class Arch>
-inline typename Lanes<Arch>::F Exp2NonPositive(const typename Lanes<Arch>::F& y) {
+[[gnu::always_inline]] inline typename Lanes<Arch>::F Exp2NonPositive(const typename Lanes<Arch>::F& y) {
     using L = Lanes<Arch>;
     using B = typename L::F;
     using BI = typename L::I;
@@ -164,7 +261,7 @@ inline typename Lanes<Arch>::F Exp2NonPositive(const typename Lanes<Arch>::F& y)
 // pow(x, n) for n >= 1: 0 for x <= 0 and for x below float's normal range (x^n < 2^-126 then);
 // relative error <= (5 |n log2 x| + 6) u otherwise (error_budget.h step 6).
 template <class Arch>
-inline typename Lanes<Arch>::F PowPositive(const typename Lanes<Arch>::F& x, float n) {
+[[gnu::always_inline]] inline typename Lanes<Arch>::F PowPositive(const typename Lanes<Arch>::F& x, float n) {
     using L = Lanes<Arch>;
     using B = typename L::F;
     const auto normal = x >= B(1.17549435e-38f);
@@ -219,7 +316,7 @@ template <class Arch>
     const BI ci = L::Floor(sx), cj = L::Floor(sy);
     const BI size(maps.size), last(maps.size - 1), zero(0);
     const BI faceBase = face * BI(maps.size * maps.size);
-    auto tapLit = [&](int di, int dj) {
+    auto tapLit = [&](int di, int dj) __attribute__((always_inline)) {
         const BI i = L::Min(L::Max(ci + BI(di), zero), last), j = L::Min(L::Max(cj + BI(dj), zero), last);
         return depth <= L::Gather(maps.depth, faceBase + j * size + i);
     };
@@ -271,22 +368,32 @@ void DepthSpansT(const TriangleConstants& tri, const SpanInput* spans, int numSp
     }
 }
 
+// Which shadings run twin batches on a target (measured: benchmarks/span_bench.cpp).
+template <class Arch>
+constexpr bool TwinBatches(KernelShading shading) {
+    if constexpr (Lanes<Arch>::F::size == 1) return false;  // the scalar build stays plain
+    return shading != KernelShading::kGouraud;
+}
+
 template <class Arch, KernelShading kShading, bool kPerspectiveInterpolation, bool kPerspectiveCamera, bool kBlinn,
           Visibility kVisibility, unsigned kFaults>
 void ShadeSpansT(const KernelParams& params, const TriangleConstants& tri, const SpanInput* spans, int numSpans,
                  const FrameView& frame) {
-    using L = Lanes<Arch>;
-    using B = typename L::F;
-    using BI = typename L::I;
-    constexpr int kLanes = int(B::size);
-    alignas(64) static constexpr float kIota[16] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15};
-    static_assert(kLanes <= 16 && kLanes <= kRowPadding);
+    using Batch = typename Lanes<Arch>::F;  // a single batch (the lambda below has its own B)
+    constexpr int kBatchLanes = int(Batch::size);
+    alignas(64) static constexpr float kIota[32] = {0,  1,  2,  3,  4,  5,  6,  7,  8,  9,  10,
+                                                    11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21,
+                                                    22, 23, 24, 25, 26, 27, 28, 29, 30, 31};
+    static_assert(kBatchLanes <= 16 && kBatchLanes <= kRowPadding);
+    // Twin batches (two per step) where a batch's chain is long and the registers allow; a
+    // span's last batch or two go single unless both halves have live lanes, so short spans
+    // do no extra work. The halves read and write at most kLanes past the span (as one batch).
+    constexpr bool kTwin = TwinBatches<Arch>(kShading);
 
     const MaterialConstants& m = params.materials[tri.material];
     const LightTable& lights = params.lights;
     // A local copy: the frame stores cannot alias it, so its fields stay in registers.
     [[maybe_unused]] const ShadowMaps maps = params.maps;
-    const B lane = B::load_unaligned(kIota);
     // Projected shadows fall on receivers only; volume planes apply to every triangle.
     [[maybe_unused]] const bool planesApply = tri.receiver || !params.receiversOnly;
     // Volumes shade after a depth-only pass: where this triangle won, without a second z-test.
@@ -302,11 +409,12 @@ void ShadeSpansT(const KernelParams& params, const TriangleConstants& tri, const
     // Phong's many other live values leave no registers for this: it broadcasts from memory
     // (measured faster).
     constexpr bool kHold = kShading == KernelShading::kGouraud;
-    B a0[kNumSlots], d1[kNumSlots], d2[kNumSlots];
-    auto hold = [&](int s) { a0[s] = B(tri.a0[s]), d1[s] = B(tri.d1[s]), d2[s] = B(tri.d2[s]); };
+    Batch a0[kNumSlots], d1[kNumSlots], d2[kNumSlots];
+    auto hold = [&](int s) { a0[s] = Batch(tri.a0[s]), d1[s] = Batch(tri.d1[s]), d2[s] = Batch(tri.d2[s]); };
     if constexpr (kHold) {
         hold(kSlotZ);
         if constexpr (kPerspectiveInterpolation) hold(kSlotQ);
+#pragma GCC unroll 16
         for (int s = kFirstVarying; s < kLastVarying; ++s) hold(s);
     }
 
@@ -319,10 +427,19 @@ void ShadeSpansT(const KernelParams& params, const TriangleConstants& tri, const
         float* const outZ = frame.z + row;
         std::uint32_t* const outId = frame.id + row;
         const int count = span.x1 - span.x0 + ((kFaults & kFaultSpanEnd) ? 1 : 0);
-        const B spanB1(span.b1), spanB2(span.b2), spanDb1(span.db1), spanDb2(span.db2);
-        const B end = B(float(count));
+        // Locals, which the frame stores cannot alias (span's fields could be reloaded).
+        const float b1Start = span.b1, b2Start = span.b2, b1Step = span.db1, b2Step = span.db2;
 
-        for (int k = 0; k < count; k += kLanes) {
+        // One step of kLanes (Arch) or 2 kLanes (Twin<Arch>) samples from k.
+        auto batch = [&](auto laneTag, int k) __attribute__((always_inline)) {
+            using A = decltype(laneTag);  // Arch or Twin<Arch>
+            using L = Lanes<A>;
+            using B = typename L::F;
+            using BI = typename L::I;
+            constexpr int kLanes = int(B::size);
+            const B lane = B::load_unaligned(kIota);
+            const B spanB1(b1Start), spanB2(b2Start), spanDb1(b1Step), spanDb2(b2Step);
+            const B end = B(float(count));
             const B t = B(float(k)) + lane;
             auto inSpan = t < end;
             if constexpr ((kFaults & kFaultLaneMask) != 0) inSpan = inSpan & (lane < B(float(kLanes - 1)));
@@ -331,7 +448,7 @@ void ShadeSpansT(const KernelParams& params, const TriangleConstants& tri, const
             const B b2 = L::Fma(t, spanDb2, spanB2);
             auto slot = [&](int s) {
                 if constexpr (kHold)
-                    return L::Fma(b1, d1[s], L::Fma(b2, d2[s], a0[s]));
+                    return L::Fma(b1, B(d1[s]), L::Fma(b2, B(d2[s]), B(a0[s])));
                 else
                     return L::Fma(b1, B(tri.d1[s]), L::Fma(b2, B(tri.d2[s]), B(tri.a0[s])));
             };
@@ -344,7 +461,7 @@ void ShadeSpansT(const KernelParams& params, const TriangleConstants& tri, const
             } else {
                 pass = pass & (z < B::load_unaligned(outZ + k));
             }
-            if (L::None(pass)) continue;
+            if (L::None(pass)) return;
 
             B w(1.0f);
             if constexpr (kPerspectiveInterpolation) w = B(1.0f) / slot(kSlotQ);
@@ -361,21 +478,21 @@ void ShadeSpansT(const KernelParams& params, const TriangleConstants& tri, const
                 g = varying(kSlotColour + 1);
                 b = varying(kSlotColour + 2);
             } else {
-                const Vec3B<Arch> p{varying(kSlotPosition), varying(kSlotPosition + 1), varying(kSlotPosition + 2)};
-                const Vec3B<Arch> face{B(tri.faceNormal[0]), B(tri.faceNormal[1]), B(tri.faceNormal[2])};
-                Vec3B<Arch> n = face;
+                const Vec3B<A> p{varying(kSlotPosition), varying(kSlotPosition + 1), varying(kSlotPosition + 2)};
+                const Vec3B<A> face{B(tri.faceNormal[0]), B(tri.faceNormal[1]), B(tri.faceNormal[2])};
+                Vec3B<A> n = face;
                 if constexpr (kShading == KernelShading::kPhong) {
-                    const Vec3B<Arch> ni{varying(kSlotNormal), varying(kSlotNormal + 1), varying(kSlotNormal + 2)};
+                    const Vec3B<A> ni{varying(kSlotNormal), varying(kSlotNormal + 1), varying(kSlotNormal + 2)};
                     const B len2 = Dot(ni, ni);
                     const auto degenerate = len2 == B(0.0f);  // opposite vertex normals: use the face
-                    B inv = InvSqrt<Arch>(L::Select(degenerate, B(1.0f), len2));
+                    B inv = InvSqrt<A>(L::Select(degenerate, B(1.0f), len2));
                     if constexpr ((kFaults & kFaultNoRenormalize) != 0) inv = B(1.0f);
                     n = {L::Select(degenerate, face.x, ni.x * inv), L::Select(degenerate, face.y, ni.y * inv),
                          L::Select(degenerate, face.z, ni.z * inv)};
                 }
-                Vec3B<Arch> v;
+                Vec3B<A> v;
                 if constexpr (kPerspectiveCamera) {
-                    v = Normalize<Arch>({B(params.eye[0]) - p.x, B(params.eye[1]) - p.y, B(params.eye[2]) - p.z});
+                    v = Normalize<A>({B(params.eye[0]) - p.x, B(params.eye[1]) - p.y, B(params.eye[2]) - p.z});
                 } else {
                     v = {B(params.viewVector[0]), B(params.viewVector[1]), B(params.viewVector[2])};
                 }
@@ -390,14 +507,14 @@ void ShadeSpansT(const KernelParams& params, const TriangleConstants& tri, const
                 b = B(m.ambient[2]);
                 const int numLights = lights.numDirectional + lights.numPoint;
                 for (int l = 0; l < numLights; ++l) {
-                    Vec3B<Arch> toLight;
+                    Vec3B<A> toLight;
                     B attenuation(1.0f);
                     if (l < lights.numDirectional) {
                         toLight = {B(lights.x[l]), B(lights.y[l]), B(lights.z[l])};
                     } else {
-                        const Vec3B<Arch> d{B(lights.x[l]) - p.x, B(lights.y[l]) - p.y, B(lights.z[l]) - p.z};
+                        const Vec3B<A> d{B(lights.x[l]) - p.x, B(lights.y[l]) - p.y, B(lights.z[l]) - p.z};
                         const B r2 = Dot(d, d);
-                        const B invR = InvSqrt<Arch>(r2);
+                        const B invR = InvSqrt<A>(r2);
                         toLight = {d.x * invR, d.y * invR, d.z * invR};
                         if (lights.attenuation[l] > 0 && (kFaults & kFaultDropAttenuation) == 0)
                             attenuation = B(1.0f) / (r2 * invR + B(lights.attenuation[l]));
@@ -407,17 +524,17 @@ void ShadeSpansT(const KernelParams& params, const TriangleConstants& tri, const
                     if (L::None(lit & pass)) continue;
                     B base;
                     if constexpr (kBlinn) {
-                        const Vec3B<Arch> h{toLight.x + v.x, toLight.y + v.y, toLight.z + v.z};
+                        const Vec3B<A> h{toLight.x + v.x, toLight.y + v.y, toLight.z + v.z};
                         const B h2 = Dot(h, h);
-                        base = L::Select(h2 > B(0.0f), Dot(n, h) * InvSqrt<Arch>(h2), B(0.0f));
+                        base = L::Select(h2 > B(0.0f), Dot(n, h) * InvSqrt<A>(h2), B(0.0f));
                     } else {
                         // R.V with R = 2N(N.L) - L.
                         base = L::Fms(B(2.0f) * nDotL, nDotV, Dot(toLight, v));
                     }
-                    const B spec = PowPositive<Arch>(base, m.n);
+                    const B spec = PowPositive<A>(base, m.n);
                     // Shadows scale the light's diffuse and specular terms by its visibility.
                     if constexpr (kVisibility == Visibility::kMaps) {
-                        attenuation = attenuation * MapVisibility<Arch>(maps, l, p);
+                        attenuation = attenuation * MapVisibility<A>(maps, l, p);
                     } else if constexpr (kVisibility != Visibility::kAlways) {
                         if (planesApply) attenuation = attenuation * B::load_unaligned(params.visibility[l] + row + k);
                     }
@@ -439,7 +556,11 @@ void ShadeSpansT(const KernelParams& params, const TriangleConstants& tri, const
                 L::Store(outZ + k, pass, z);
                 L::StoreInt(reinterpret_cast<std::int32_t*>(outId + k), pass, BI(std::int32_t(tri.id)));
             }
-        }
+        };
+        int k = 0;
+        if constexpr (kTwin)
+            for (; k + kBatchLanes < count; k += 2 * kBatchLanes) batch(Twin<Arch>{}, k);
+        for (; k < count; k += kBatchLanes) batch(Arch{}, k);
     }
 }
 
