@@ -136,6 +136,8 @@ Scene GenerateFuzzCase(std::uint64_t seed, std::uint64_t index, int maxTriangles
             const double k = r.Chance(0.2) ? 0.0 : r.Uniform();
             mat.ks = r.Chance(0.15) ? Vec3(r.Uniform(), r.Uniform(), r.Uniform()) : Vec3(k);
             mat.n = r.Exponent(1, 2000);
+            // Integer exponents (the kernel's binary exponentiation) as often as others (exp2/log2).
+            if (r.Chance(0.5)) mat.n = std::round(mat.n);
             s.materials.push_back(mat);
         }
 

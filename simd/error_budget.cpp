@@ -145,10 +145,8 @@ Vec3 ErrorBudget::LightingBound(const Vec3& p, const Vec3& n, const Vec3& v, dou
         }
         const double spec = PowUpper(base, material.n);
         const double specUpper = PowUpper(std::max(base, 0.0) + baseErr, material.n);
-        const double powRel =
-            (kPowSlope * std::abs(material.n * std::log2(std::max(base, 1e-300))) + kPowConstant) *
-            u;
-        // exp2 flushes results below float's smallest normal (2^-126) to 0.
+        const double powRel = PowRelativeBound(base, float(material.n));
+        // Results below float's smallest normal (2^-126): within 2^-125 (step 6).
         const double specErr = std::min(specUpper - spec + powRel * spec + 0x1p-125, 1.1);
         if (nDotL > 0 || std::abs(nDotL) <= nlErr) ++accumulated;
         for (int c = 0; c < 3; ++c) {

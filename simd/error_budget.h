@@ -22,10 +22,14 @@
 //  5. Dot products of unit vectors: |err(a.b)| <= |a_err| + |b_err| + 4u.
 //     R.V = 2 (N.L)(N.V) - L.V: 2 err(N.L) + 2 err(N.V) + err(L.V) + 9u.
 //     N.H = N.(L+V) * invsqrt(|L+V|^2): err(N) + 2 (err(L) + err(V) + 2u) / |L+V| + 15u.
-//  6. pow(x, n) = exp2(n log2 x) by the kernel's own log2 (|err| <= 6u |log2 x|) and exp2
-//     (relative 3.5u + ln 2 |y_err|): relative error <= (5 |n log2 x| + 6) u, asserted by
-//     tests/simd/pow_test.cpp on every target; the base error dx adds (x + dx)^n - x^n
-//     (n >= 1, convex); results below 2^-126 flush to 0 (2^-125 absolute).
+//  6. pow(x, n), 0 for x <= 0. Integer n (PowIntegerExponent) by binary exponentiation: each
+//     product adds u to its factors' relative errors and x^n expands to n - 1 products, so
+//     the relative error is <= (1 + u)^(n-1) - 1 <= (n - 1) u (1 + n u). Other n by
+//     exp2(n log2 x) with the kernel's own log2 (|err| <= 6u |log2 x|) and exp2 (relative
+//     3.5u + ln 2 |y_err|): relative error <= (5 |n log2 x| + 6) u. Both asserted by
+//     tests/simd/pow_test.cpp on every target (PowRelativeBound); the base error dx adds
+//     (x + dx)^n - x^n (n >= 1, convex); results below 2^-126 are within 2^-125 absolute
+//     (flushed to 0 by exp2, gradual underflow in the products).
 //  7. Attenuation 1/(r + l): att^2 (r_err + u (r + l)) + u att; r_err <= P_err + 6u r.
 //  8. Accumulation: each lit light's fma rounds the running sum, which only grows (every term
 //     is >= 0), so it adds u of the final colour; inputs (ka Ia, kd, ks, Ip) are rounded once:
@@ -57,6 +61,8 @@
 //     face's edge, the face may differ.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -68,14 +74,20 @@
 #include "reference/renderer.h"
 #include "reference/shadows.h"
 #include "reference/vertex_stage.h"
+#include "simd/span_kernel.h"
 
 namespace slr::simd {
 
 inline constexpr double kFloatUnitRoundoff = 0x1p-24;
 inline constexpr double kInterpolationRoundoffs = 10;  // step 2 (9.09, rounded up)
 inline constexpr double kNormalizeRoundoffs = 12;      // step 4
-// Step 6: pow's relative error is at most (kPowSlope |n log2 x| + kPowConstant) u.
+// Step 6: pow's relative error at x > 0 (results >= 2^-126): (n - 1) u (1 + n u) for an integer
+// n, (kPowSlope |n log2 x| + kPowConstant) u for any other.
 inline constexpr double kPowSlope = 5, kPowConstant = 6;
+inline double PowRelativeBound(double x, float n) {
+    if (const unsigned e = PowIntegerExponent(n); e != 0) return (e - 1.0) * kFloatUnitRoundoff * (1 + e * kFloatUnitRoundoff);
+    return (kPowSlope * std::abs(double(n) * std::log2(std::max(x, 1e-300))) + kPowConstant) * kFloatUnitRoundoff;
+}
 inline constexpr double kShadowSnapPixels =
     2.0 / 256;  // step 13 (twice the 1/256: both renderers' margins)
 inline constexpr double kMapTolerance = 64 * 0x1p-24;  // step 13

@@ -155,6 +155,14 @@ struct FaultySpanKernel {
                     const SpanInput* spans, int numSpans, const FrameView& frame) const;
 };
 
+// The specular exponents the kernel's pow takes by binary exponentiation: the integers
+// 1..65535 (returned); 0 for any other n, which goes by exp2(n log2 x). The error budget
+// (step 6) makes the same choice. constexpr and always inlined: no out-of-line copy compiled
+// with one target's flags can be shared with another (TOOLCHAIN.md §2).
+[[gnu::always_inline]] constexpr unsigned PowIntegerExponent(float n) {
+    return n >= 1.0f && n <= 65535.0f && float(unsigned(n)) == n ? unsigned(n) : 0u;
+}
+
 // Test entry: the kernel's pow(x, n) on count values (count a multiple of the batch size).
 struct PowKernel {
     template <class Arch>

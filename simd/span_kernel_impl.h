@@ -258,12 +258,28 @@ template <class Arch>
     return L::Select(tiny, B(0.0f), p * scale);
 }
 
-// pow(x, n) for n >= 1: 0 for x <= 0 and for x below float's normal range (x^n < 2^-126 then);
-// relative error <= (5 |n log2 x| + 6) u otherwise (error_budget.h step 6).
+// pow(x, n) for n >= 1, 0 for x <= 0 (error_budget.h step 6). An integer n (the textbook's
+// exponents are) by binary exponentiation: floor(log2 n) squarings and popcount(n) - 1
+// products, a few multiplies in place of ~40 operations of exp2(n log2 x); relative error
+// <= (n - 1) u to first order (each product adds u to the relative errors of its factors, and
+// x^n expands to n - 1 products), and results below 2^-126 within 2^-125 (gradual underflow).
+// Any other n by exp2(n log2 x): 0 for x below float's normal range (x^n < 2^-126 then);
+// relative error <= (5 |n log2 x| + 6) u otherwise.
 template <class Arch>
 [[gnu::always_inline]] inline typename Lanes<Arch>::F PowPositive(const typename Lanes<Arch>::F& x, float n) {
     using L = Lanes<Arch>;
     using B = typename L::F;
+    if (const unsigned e = PowIntegerExponent(n); e != 0) {
+        B result = L::Select(x > B(0.0f), x, B(0.0f));  // the lowest set bit of e is x itself
+        unsigned rest = e;
+        while ((rest & 1u) == 0) rest >>= 1, result = result * result;
+        B square = result;
+        for (rest >>= 1; rest != 0; rest >>= 1) {
+            square = square * square;
+            if (rest & 1u) result = result * square;
+        }
+        return result;
+    }
     const auto normal = x >= B(1.17549435e-38f);
     const B safe = L::Select(normal, x, B(1.0f));
     return L::Select(normal, Exp2NonPositive<Arch>(B(n) * Log2Positive<Arch>(safe)), B(0.0f));

@@ -27,9 +27,10 @@ TEST_P(KernelPow, WithinTheStatedBound) {
     x.push_back(1e-39f);           // subnormal
     while (x.size() % 16) x.push_back(0.5f);
     std::vector<float> out(x.size());
-    const double u = simd::kFloatUnitRoundoff;
     double worst = 0;
-    for (float n : {1.0f, 1.5f, 2.0f, 5.0f, 32.0f, 100.0f, 777.0f, 2000.0f, 10000.0f}) {
+    // Integers (binary exponentiation: powers of two, odd, many set bits) and others (exp2/log2).
+    for (float n : {1.0f, 1.5f, 2.0f, 5.0f, 32.0f, 32.5f, 100.0f, 127.0f, 777.0f, 2000.0f, 2047.0f, 10000.0f,
+                    1234.56f}) {
         pow(x.data(), n, out.data(), int(x.size()));
         for (std::size_t i = 0; i < x.size(); ++i) {
             if (x[i] <= 0) {
@@ -42,8 +43,7 @@ TEST_P(KernelPow, WithinTheStatedBound) {
                 ASSERT_LE(std::abs(got - exact), 0x1p-125) << "x " << x[i] << " n " << n;
                 continue;
             }
-            const double y = std::abs(double(n) * std::log2(double(x[i])));
-            const double bound = (simd::kPowSlope * y + simd::kPowConstant) * u;
+            const double bound = simd::PowRelativeBound(double(x[i]), n);
             const double rel = std::abs(got - exact) / exact;
             worst = std::max(worst, rel / bound);
             ASSERT_LE(rel, bound) << "x " << x[i] << " n " << n << " got " << got << " exact " << exact;
