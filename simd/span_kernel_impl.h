@@ -55,11 +55,13 @@ struct Lanes {
         const F h = F(0.5f) * x * y;
         return y * Fnma(h, y, F(1.5f));
     }
-    // xsimd 8.1 emulates the AVX2 float gather lane by lane (an insert per lane); the
-    // instruction is native there as on AVX-512.
+    // xsimd 8.1 emulates the float gather lane by lane (an insert per lane) on AVX2 and
+    // AVX-512 alike; the instruction is native on both.
     static constexpr bool kAvx2 = std::is_base_of<xsimd::avx2, Arch>::value && !kAvx512;
     static F Gather(const float* base, const I& index) {
-        if constexpr (kAvx2)
+        if constexpr (kAvx512)
+            return F(_mm512_i32gather_ps(index, base, 4));
+        else if constexpr (kAvx2)
             return F(_mm256_i32gather_ps(base, index, 4));
         else
             return F::gather(base, index);
