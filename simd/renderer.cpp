@@ -322,7 +322,7 @@ void Renderer::SetThreads(int threads) {
         if (shadows_ && shadows_->method == ShadowMethod::kVolume) planes = shadows_->volumes.size();
         if (shadows_ && shadows_->method == ShadowMethod::kProjected)
             planes = shadows_->projected.size() * std::size_t(shadows_->numPlanes);
-        s.vis.assign(planes, std::vector<float>(tile, 1.0f));
+        s.vis.assign(planes, TilePlane<float>(tile, 1.0f));
         s.visPtr.clear();
         for (const auto& v : s.vis) s.visPtr.push_back(v.data());
         s.stencil.assign(shadows_ && shadows_->method == ShadowMethod::kVolume ? tile : 0, 0);
@@ -394,7 +394,7 @@ void Renderer::StencilVolumes(std::size_t bin, int x0, int x1, int y0, int y1, T
                 }
             }
         }
-        std::vector<float>& vis = s.vis[l];
+        TilePlane<float>& vis = s.vis[l];
         for (int j = 0; j < y1 - y0; ++j)
             for (int i = 0; i < x1 - x0; ++i) {
                 const std::size_t idx = std::size_t(j) * std::size_t(kTileStride) + std::size_t(i);
@@ -413,7 +413,7 @@ void Renderer::ProjectedMasks(std::size_t bin, int x0, int x1, int y0, int y1, T
         for (std::uint32_t k = bins.start[bin]; k < bins.start[bin + 1]; ++k) {
             const ScreenTriangle tri = shadowScreen_[l].Get(bins.tris[k]);
             const int plane = shadows_->projectedPlane[l][tri.source];
-            std::vector<float>& vis = s.vis[std::size_t(plane) * lights + l];
+            TilePlane<float>& vis = s.vis[std::size_t(plane) * lights + l];
             const int n = TileSpans(tri, x0, x1, y0, y1, false, s);
             for (int si = 0; si < n; ++si) {
                 const SpanInput& sp = s.spans[std::size_t(si)];
@@ -484,7 +484,7 @@ void Renderer::Resolve(int x0, int y0, int cols, int rows, const TileScratch& s)
             for (; i + 4 <= cols; i += 4) {
                 const __m128i id = _mm_loadu_si128(reinterpret_cast<const __m128i*>(&s.id[in + std::size_t(i)]));
                 const __m128 uncovered = _mm_castsi128_ps(_mm_cmpeq_epi32(id, none));
-                auto blend = [&](const std::vector<float>& tile, float bg) {  // NOLINT
+                auto blend = [&](const TilePlane<float>& tile, float bg) {  // NOLINT
                     const __m128 v = _mm_loadu_ps(&tile[in + std::size_t(i)]);
                     return _mm_or_ps(_mm_and_ps(uncovered, _mm_set1_ps(bg)), _mm_andnot_ps(uncovered, v));
                 };
@@ -504,7 +504,7 @@ void Renderer::Resolve(int x0, int y0, int cols, int rows, const TileScratch& s)
             }
         } else {
             const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f), scale = _mm_set1_ps(255.0f);
-            auto channel = [&](const std::vector<float>& tile) {  // clip, scale, round (v >= 0)
+            auto channel = [&](const TilePlane<float>& tile) {  // clip, scale, round (v >= 0)
                 const __m128 v = _mm_min_ps(_mm_max_ps(_mm_loadu_ps(&tile[in + std::size_t(i)]), zero), one);
                 return _mm_cvttps_epi32(_mm_add_ps(_mm_mul_ps(v, scale), _mm_set1_ps(0.5f)));
             };

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <memory>
+#include <new>
 #include <vector>
 
 #include "reference/camera.h"
@@ -49,6 +50,23 @@ private:
     std::unique_ptr<T, Free> data_;
     std::size_t size_ = 0;
 };
+
+// A std::vector allocator on 64-byte boundaries, for the tile planes: a kernel batch at a
+// 16-px offset then covers whole cache lines (malloc promises 16 bytes, so which AVX-512
+// accesses split across two lines would depend on allocation history).
+template <class T>
+struct CacheLineAllocator {
+    using value_type = T;
+    CacheLineAllocator() = default;
+    template <class U>
+    CacheLineAllocator(const CacheLineAllocator<U>&) {}
+    T* allocate(std::size_t n) { return static_cast<T*>(::operator new(n * sizeof(T), std::align_val_t(64))); }
+    void deallocate(T* p, std::size_t) { ::operator delete(p, std::align_val_t(64)); }
+    friend bool operator==(const CacheLineAllocator&, const CacheLineAllocator&) { return true; }
+    friend bool operator!=(const CacheLineAllocator&, const CacheLineAllocator&) { return false; }
+};
+template <class T>
+using TilePlane = std::vector<T, CacheLineAllocator<T>>;
 
 // Triangles per tile, in submission order: tile t holds tris[start[t] .. start[t + 1]).
 struct Bins {
@@ -105,14 +123,14 @@ private:
     // One thread's working planes for a tile, with row padding for the kernel's full batches.
     static constexpr std::ptrdiff_t kTileStride = kTileSize + 2 * kRowPadding;
     struct TileScratch {
-        std::vector<float> r, g, b, z;
-        std::vector<std::uint32_t> id;
+        TilePlane<float> r, g, b, z;
+        TilePlane<std::uint32_t> id;
         std::vector<SpanInput> spans;  // one triangle's spans in the current tile
         std::size_t numSpans = 0, samplesCovered = 0;
-        std::vector<std::vector<float>>
+        std::vector<TilePlane<float>>
             vis;  // shadow visibility planes (volume: per light; projected: per plane and light)
         std::vector<const float*> visPtr;
-        std::vector<std::int16_t> stencil;
+        TilePlane<std::int16_t> stencil;
     };
     void DrawTile(int tileX, int tileY, TileScratch& scratch);
     // The spans of tri within the tile, with barycentrics, into scratch.spans; their number.
