@@ -49,24 +49,44 @@ std::int64_t Area2(const ScreenVertex& a, const ScreenVertex& b, const ScreenVer
 // Near plane of GL clip space: z >= -w.
 double NearDistance(const Vec4& c) { return c.z + c.w; }
 
+}  // namespace
+
+struct VertexStageWorkspace::Buffers {
+    std::vector<ClipVertex> clip;
+    std::vector<std::uint32_t> frontIndex, backIndex;
+};
+
+VertexStageWorkspace::VertexStageWorkspace() : buffers(std::make_unique<Buffers>()) {}
+VertexStageWorkspace::~VertexStageWorkspace() = default;
+
+namespace {
+
 class VertexStage {
 public:
     VertexStage(const CameraTransform& camera, const WorldGeometry& world, Cull cull,
-                const VertexColours& colours, VertexStageStats& stats, bool rejectBeyondFar)
+                const VertexColours& colours, VertexStageStats& stats, bool rejectBeyondFar,
+                VertexStageWorkspace::Buffers& buffers, ScreenGeometry& out)
         : rejectBeyondFar_(rejectBeyondFar),
           camera_(camera),
           world_(world),
           cull_(cull),
           colours_(colours),
           stats_(stats),
-          guard_(2.0 * kGuardBandPixels / double(std::max(camera.width, camera.height))) {}
+          guard_(2.0 * kGuardBandPixels / double(std::max(camera.width, camera.height))),
+          clip_(buffers.clip),
+          frontIndex_(buffers.frontIndex),
+          backIndex_(buffers.backIndex),
+          out_(out) {}
 
-    ScreenGeometry Run() {
+    void Run() {
         // Transform every vertex once; project those that need no clipping.
         const std::size_t n = world_.positions.size();
         clip_.resize(n);
         frontIndex_.assign(n, kNone);
         backIndex_.assign(n, kNone);
+        out_.vertices.clear();
+        out_.triangles.clear();
+        out_.vertices.reserve(n);
         for (std::size_t i = 0; i < n; ++i) {
             clip_[i] = MakeClipVertex(i);
             if (Inside(clip_[i].clip)) frontIndex_[i] = Append(Project(clip_[i], false));
@@ -79,7 +99,6 @@ public:
             else
                 EmitClipped(t);
         }
-        return std::move(out_);
     }
 
 private:
@@ -228,9 +247,9 @@ private:
     VertexColours colours_;
     VertexStageStats& stats_;
     double guard_;
-    std::vector<ClipVertex> clip_;
-    std::vector<std::uint32_t> frontIndex_, backIndex_;
-    ScreenGeometry out_;
+    std::vector<ClipVertex>& clip_;
+    std::vector<std::uint32_t>&frontIndex_, &backIndex_;
+    ScreenGeometry& out_;
 };
 
 }  // namespace
@@ -241,8 +260,18 @@ std::int64_t SnapToSubpixel(double pixels) {
 
 ScreenGeometry RunVertexStageIndexed(const CameraTransform& camera, const WorldGeometry& world, Cull cull,
                                      const VertexColours& colours, VertexStageStats* stats, bool rejectBeyondFar) {
+    VertexStageWorkspace workspace;
+    ScreenGeometry out;
+    RunVertexStageIndexed(camera, world, cull, colours, workspace, out, stats, rejectBeyondFar);
+    return out;
+}
+
+void RunVertexStageIndexed(const CameraTransform& camera, const WorldGeometry& world, Cull cull,
+                           const VertexColours& colours, VertexStageWorkspace& workspace, ScreenGeometry& out,
+                           VertexStageStats* stats, bool rejectBeyondFar) {
     VertexStageStats local;
-    return VertexStage(camera, world, cull, colours, stats ? *stats : local, rejectBeyondFar).Run();
+    VertexStage(camera, world, cull, colours, stats ? *stats : local, rejectBeyondFar, *workspace.buffers, out)
+        .Run();
 }
 
 std::vector<ScreenTriangle> RunVertexStage(const CameraTransform& camera, const WorldGeometry& world,

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "reference/camera.h"
@@ -104,6 +105,20 @@ struct ScreenGeometry {
 ScreenGeometry RunVertexStageIndexed(const CameraTransform& camera, const WorldGeometry& world, Cull cull,
                                      const VertexColours& colours, VertexStageStats* stats = nullptr,
                                      bool rejectBeyondFar = true);
+
+// Scope: the vertex stage's working memory, for a caller that runs it every frame: with it and
+// the output kept from frame to frame, no frame allocates (and page-faults in) megabytes of
+// vertex arrays anew.
+struct VertexStageWorkspace {
+    VertexStageWorkspace();
+    ~VertexStageWorkspace();
+    struct Buffers;  // vertex_stage.cpp
+    std::unique_ptr<Buffers> buffers;
+};
+// The same, into out (its previous contents replaced, its capacity reused).
+void RunVertexStageIndexed(const CameraTransform& camera, const WorldGeometry& world, Cull cull,
+                           const VertexColours& colours, VertexStageWorkspace& workspace, ScreenGeometry& out,
+                           VertexStageStats* stats = nullptr, bool rejectBeyondFar = true);
 
 // The same triangles, each with its own copy of its vertices.
 std::vector<ScreenTriangle> RunVertexStage(const CameraTransform& camera, const WorldGeometry& world,

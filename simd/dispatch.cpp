@@ -17,6 +17,11 @@ void CallPow(const float* x, float n, float* out, int count) {
     PowKernel{}(Arch{}, x, n, out, count);
 }
 
+template <class Arch>
+void CallResolve(const ResolveInput& in) {
+    ResolveKernel{}(Arch{}, in);
+}
+
 }  // namespace
 
 const std::vector<TargetInfo>& Targets() {
@@ -63,6 +68,19 @@ SpanFunction GetSpanFunction(Target target) {
         case Target::kSse42: return &CallKernel<xsimd::sse4_2>;
         case Target::kSse2: return &CallKernel<xsimd::sse2>;
         case Target::kScalar: return &CallKernel<ScalarArch>;
+    }
+    throw std::logic_error("unknown SIMD target");
+}
+
+ResolveFunction GetResolveFunction(Target target) {
+    if (!Info(target).available)
+        throw std::runtime_error(std::string("this CPU cannot run the ") + Info(target).name + " target");
+    switch (target) {
+        case Target::kAvx512: return &CallResolve<xsimd::avx512bw>;
+        case Target::kAvx2: return &CallResolve<xsimd::fma3<xsimd::avx2>>;
+        case Target::kSse42: return &CallResolve<xsimd::sse4_2>;
+        case Target::kSse2: return &CallResolve<xsimd::sse2>;
+        case Target::kScalar: return &CallResolve<ScalarArch>;
     }
     throw std::logic_error("unknown SIMD target");
 }

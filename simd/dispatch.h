@@ -32,6 +32,10 @@ using SpanFunction = void (*)(const KernelParams&, const TriangleConstants&, con
 // The kernel of one target; throws std::runtime_error if this CPU cannot run it.
 SpanFunction GetSpanFunction(Target target);
 
+// A tile into the frame on one target (ResolveKernel); throws as GetSpanFunction.
+using ResolveFunction = void (*)(const ResolveInput&);
+ResolveFunction GetResolveFunction(Target target);
+
 // The kernel's pow(x, n) on one target (count a multiple of 16), for tests.
 using PowFunction = void (*)(const float* x, float n, float* out, int count);
 PowFunction GetPowFunction(Target target);

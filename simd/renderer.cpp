@@ -11,7 +11,6 @@
 #include <thread>
 
 #include "simd/span_walker.h"
-#include <emmintrin.h>  // SSE2: the x86-64 baseline
 
 namespace slr::simd {
 namespace {
@@ -58,13 +57,20 @@ glm::vec3 IlluminateFloat(const KernelParams& params, const MaterialConstants& m
 }  // namespace
 
 Bins BinTriangles(const ScreenGeometry& g, int width, int height, int tilesX, int tilesY) {
+    Bins bins;
+    BinTriangles(g, width, height, tilesX, tilesY, bins);
+    return bins;
+}
+
+void BinTriangles(const ScreenGeometry& g, int width, int height, int tilesX, int tilesY, Bins& bins) {
     // The tiles each triangle's covered-sample bounding box touches.
     const std::int64_t half = kSubpixelScale / 2;
     auto first = [&](std::int64_t v) {
         return std::clamp<std::int64_t>((v - half + kSubpixelScale - 1) >> 8, 0, INT32_MAX);
     };
     auto last = [&](std::int64_t v) { return std::clamp<std::int64_t>((v - half) >> 8, -1, INT32_MAX); };
-    std::vector<std::array<int, 4>> bounds(g.size(), {0, 0, 0, 0});
+    std::vector<std::array<int, 4>>& bounds = bins.bounds;
+    bounds.assign(g.size(), {0, 0, 0, 0});
     for (std::size_t t = 0; t < g.size(); ++t) {
         std::int64_t minX = INT64_MAX, maxX = INT64_MIN, minY = INT64_MAX, maxY = INT64_MIN;
         for (auto v : g.triangles[t].v) {
@@ -78,7 +84,6 @@ Bins BinTriangles(const ScreenGeometry& g, int width, int height, int tilesX, in
         bounds[t] = {int(px0 / kTileSize), int(px1 / kTileSize) + 1, int(py0 / kTileSize), int(py1 / kTileSize) + 1};
     }
     // Counting sort of (tile, triangle) pairs, keeping submission order within each tile.
-    Bins bins;
     bins.start.assign(std::size_t(tilesX) * std::size_t(tilesY) + 1, 0);
     for (const auto& b : bounds)
         for (int ty = b[2]; ty < b[3]; ++ty)
@@ -86,14 +91,14 @@ Bins BinTriangles(const ScreenGeometry& g, int width, int height, int tilesX, in
                 ++bins.start[std::size_t(ty) * std::size_t(tilesX) + std::size_t(tx) + 1];
     for (std::size_t i = 1; i < bins.start.size(); ++i) bins.start[i] += bins.start[i - 1];
     bins.tris.resize(bins.start.back());
-    std::vector<std::uint32_t> fill(bins.start.begin(), bins.start.end() - 1);
+    std::vector<std::uint32_t>& fill = bins.fill;
+    fill.assign(bins.start.begin(), bins.start.end() - 1);
     for (std::size_t t = 0; t < bounds.size(); ++t) {
         const auto& b = bounds[t];
         for (int ty = b[2]; ty < b[3]; ++ty)
             for (int tx = b[0]; tx < b[1]; ++tx)
                 bins.tris[fill[std::size_t(ty) * std::size_t(tilesX) + std::size_t(tx)]++] = std::uint32_t(t);
     }
-    return bins;
 }
 
 // The kernel's light table order: directional light samples first, then point ones.
@@ -125,6 +130,7 @@ Renderer::Renderer(const Scene& scene, Target target, FrameFormat format,
     : scene_(scene),
       target_(target),
       kernel_(GetSpanFunction(target)),
+      resolve_(GetResolveFunction(target)),
       world_(BuildWorldGeometry(scene)),
       camera_(MakeCameraTransform(scene.camera, scene.width, scene.height)),
       maskCamera_(MakeCameraTransform(
@@ -235,7 +241,7 @@ void Renderer::RenderFrame(RenderStats* stats) {
         LightVertices(front_, params_.twoSided ? &back_ : nullptr);
         colours = {&front_, params_.twoSided ? &back_ : nullptr};
     }
-    geometry_ = RunVertexStageIndexed(camera_, world_, scene_.render.cull, colours, &stats_.vertex);
+    RunVertexStageIndexed(camera_, world_, scene_.render.cull, colours, vertexWorkspace_, geometry_, &stats_.vertex);
     stats_.screenTriangles = geometry_.size();
     SetUpTriangles();
     Bin();
@@ -249,9 +255,9 @@ void Renderer::RenderFrame(RenderStats* stats) {
             // would end where their receivers end, up to rounding, so they are clipped nearer
             // (maskCamera_: the same screen positions, other depths, which masks do not use).
             const bool volume = shadows_->method == ShadowMethod::kVolume;
-            shadowScreen_[l] = RunVertexStageIndexed(volume ? camera_ : maskCamera_, worlds[l], Cull::kNone, {},
-                                                     nullptr, !volume);
-            shadowBins_[l] = BinTriangles(shadowScreen_[l], scene_.width, scene_.height, tilesX_, tilesY_);
+            RunVertexStageIndexed(volume ? camera_ : maskCamera_, worlds[l], Cull::kNone, {}, vertexWorkspace_,
+                                  shadowScreen_[l], nullptr, !volume);
+            BinTriangles(shadowScreen_[l], scene_.width, scene_.height, tilesX_, tilesY_, shadowBins_[l]);
         }
     }
     // Tiles are independent (each holds its own triangles, in submission order), so any number
@@ -303,7 +309,7 @@ void Renderer::SetUpTriangles() {
 }
 
 void Renderer::Bin() {
-    bins_ = BinTriangles(geometry_, scene_.width, scene_.height, tilesX_, tilesY_);
+    BinTriangles(geometry_, scene_.width, scene_.height, tilesX_, tilesY_, bins_);
     stats_.tileTriangles = bins_.tris.size();
 }
 
@@ -329,13 +335,15 @@ void Renderer::SetThreads(int threads) {
     }
 }
 
-int Renderer::TileSpans(const ScreenTriangle& tri, int x0, int x1, int y0, int y1, bool invertedTieBreak,
-                        TileScratch& s) const {
-    SpanWalker walker(tri, x0, x1, y0, y1, invertedTieBreak);
+int Renderer::TileSpans(const ScreenGeometry& g, std::uint32_t t, int x0, int x1, int y0, int y1,
+                        bool invertedTieBreak, TileScratch& s) const {
+    const ScreenGeometry::Triangle& tri = g.triangles[t];
+    const std::array<const ScreenVertex*, 3> v = {&g.vertices[tri.v[0]], &g.vertices[tri.v[1]], &g.vertices[tri.v[2]]};
+    SpanWalker walker(v, x0, x1, y0, y1, invertedTieBreak);
     // Barycentrics of vertices 1 and 2 over the interpolation positions (vertex_stage.h), in
     // double at each span start, their per-pixel steps rounded once.
     std::array<std::array<double, 2>, 3> p;
-    for (int k = 0; k < 3; ++k) p[k] = InterpolationPoint(tri.v[k], tri.snappedInterpolation);
+    for (int k = 0; k < 3; ++k) p[k] = InterpolationPoint(*v[k], tri.snappedInterpolation);
     const double ex1 = p[1][0] - p[0][0], ey1 = p[1][1] - p[0][1];
     const double ex2 = p[2][0] - p[0][0], ey2 = p[2][1] - p[0][1];
     const double invArea = 1.0 / (ex1 * ey2 - ex2 * ey1);
@@ -366,13 +374,15 @@ void Renderer::StencilVolumes(std::size_t bin, int x0, int x1, int y0, int y1, T
         std::fill(s.stencil.begin(), s.stencil.end(), std::int16_t(0));
         const Bins& bins = shadowBins_[l];
         for (std::uint32_t k = bins.start[bin]; k < bins.start[bin + 1]; ++k) {
+            const ScreenGeometry& g = shadowScreen_[l];
             const std::uint32_t v = bins.tris[k];
-            const ScreenTriangle tri = shadowScreen_[l].Get(v);
+            const ScreenGeometry::Triangle& tri = g.triangles[v];
             const std::uint32_t occluder = shadows_->occluder[l][tri.source];
             const VolumeRole role = shadows_->role[l][tri.source];
-            const int n = TileSpans(tri, x0, x1, y0, y1, false, s);
-            const float a0 = float(tri.v[0].zWin), d1 = float(tri.v[1].zWin - tri.v[0].zWin),
-                        d2 = float(tri.v[2].zWin - tri.v[0].zWin);
+            const int n = TileSpans(g, v, x0, x1, y0, y1, false, s);
+            const double z0 = g.vertices[tri.v[0]].zWin;
+            const float a0 = float(z0), d1 = float(g.vertices[tri.v[1]].zWin - z0),
+                        d2 = float(g.vertices[tri.v[2]].zWin - z0);
             const std::int16_t step = tri.backFacing ? 1 : -1;
             for (int si = 0; si < n; ++si) {
                 const SpanInput& sp = s.spans[std::size_t(si)];
@@ -411,10 +421,10 @@ void Renderer::ProjectedMasks(std::size_t bin, int x0, int x1, int y0, int y1, T
     for (std::size_t l = 0; l < lights; ++l) {
         const Bins& bins = shadowBins_[l];
         for (std::uint32_t k = bins.start[bin]; k < bins.start[bin + 1]; ++k) {
-            const ScreenTriangle tri = shadowScreen_[l].Get(bins.tris[k]);
-            const int plane = shadows_->projectedPlane[l][tri.source];
+            const std::uint32_t t = bins.tris[k];
+            const int plane = shadows_->projectedPlane[l][shadowScreen_[l].triangles[t].source];
             TilePlane<float>& vis = s.vis[std::size_t(plane) * lights + l];
-            const int n = TileSpans(tri, x0, x1, y0, y1, false, s);
+            const int n = TileSpans(shadowScreen_[l], t, x0, x1, y0, y1, false, s);
             for (int si = 0; si < n; ++si) {
                 const SpanInput& sp = s.spans[std::size_t(si)];
                 std::fill_n(
@@ -441,7 +451,7 @@ void Renderer::DrawTile(int tileX, int tileY, TileScratch& s) {
         params.pass = pass;
         for (std::uint32_t i = bins_.start[bin]; i < bins_.start[bin + 1]; ++i) {
             const std::uint32_t t = bins_.tris[i];
-            const int n = TileSpans(geometry_.Get(t), x0, x1, y0, y1, invertedTieBreak_, s);
+            const int n = TileSpans(geometry_, t, x0, x1, y0, y1, invertedTieBreak_, s);
             if (n == 0) continue;
             if (shadows_ && shadows_->method == ShadowMethod::kProjected) {
                 const int plane = constants_[t].receiver ? shadows_->planeOf[geometry_.triangles[t].source] : -1;
@@ -468,67 +478,29 @@ void Renderer::DrawTile(int tileX, int tileY, TileScratch& s) {
     Resolve(x0, y0, cols, rows, s);
 }
 
-// The tile into the frame, background where nothing was drawn. Non-temporal stores (SSE2, the
-// baseline) write the frame without reading its cache lines first: the frame is far larger
-// than the caches, and this halves its memory traffic.
-void Renderer::Resolve(int x0, int y0, int cols, int rows, const TileScratch& s) {
-    const float bgf[3] = {float(scene_.background.x), float(scene_.background.y), float(scene_.background.z)};
+static_assert(kResolveNoTriangle == kNoTriangle);
+
+// The tile into the frame by the target's ResolveKernel (vector wide: it runs once per pixel).
+void Renderer::Resolve(int x0, int y0, int cols, int rows, TileScratch& s) {
+    ResolveInput in;
+    in.tile = {s.r.data(), s.g.data(), s.b.data(), s.z.data(), s.id.data(), kTileStride};
+    in.cols = cols;
+    in.rows = rows;
+    for (int k = 0; k < 3; ++k) in.background[k] = float(scene_.background[k]);
     auto to8 = [](float v) { return std::uint32_t(std::clamp(v, 0.0f, 1.0f) * 255.0f + 0.5f); };
-    const std::uint32_t bg8 = to8(bgf[0]) | to8(bgf[1]) << 8 | to8(bgf[2]) << 16 | 0xFF000000u;
-    const __m128i none = _mm_set1_epi32(-1);
-    for (int j = 0; j < rows; ++j) {
-        const std::size_t out = std::size_t(y0 + j) * frameStride_ + std::size_t(x0);
-        const std::size_t in = std::size_t(j * kTileStride);
-        int i = 0;
-        if (format_ == FrameFormat::kFloat) {
-            for (; i + 4 <= cols; i += 4) {
-                const __m128i id = _mm_loadu_si128(reinterpret_cast<const __m128i*>(&s.id[in + std::size_t(i)]));
-                const __m128 uncovered = _mm_castsi128_ps(_mm_cmpeq_epi32(id, none));
-                auto blend = [&](const TilePlane<float>& tile, float bg) {  // NOLINT
-                    const __m128 v = _mm_loadu_ps(&tile[in + std::size_t(i)]);
-                    return _mm_or_ps(_mm_and_ps(uncovered, _mm_set1_ps(bg)), _mm_andnot_ps(uncovered, v));
-                };
-                _mm_stream_ps(&r_[out + std::size_t(i)], blend(s.r, bgf[0]));
-                _mm_stream_ps(&g_[out + std::size_t(i)], blend(s.g, bgf[1]));
-                _mm_stream_ps(&b_[out + std::size_t(i)], blend(s.b, bgf[2]));
-                _mm_stream_ps(&z_[out + std::size_t(i)], _mm_loadu_ps(&s.z[in + std::size_t(i)]));
-                _mm_stream_si128(reinterpret_cast<__m128i*>(&id_[out + std::size_t(i)]), id);
-            }
-            for (; i < cols; ++i) {  // the image's right edge, when its width is not a multiple of 4
-                const bool covered = s.id[in + std::size_t(i)] != kNoTriangle;
-                r_[out + std::size_t(i)] = covered ? s.r[in + std::size_t(i)] : bgf[0];
-                g_[out + std::size_t(i)] = covered ? s.g[in + std::size_t(i)] : bgf[1];
-                b_[out + std::size_t(i)] = covered ? s.b[in + std::size_t(i)] : bgf[2];
-                z_[out + std::size_t(i)] = s.z[in + std::size_t(i)];
-                id_[out + std::size_t(i)] = s.id[in + std::size_t(i)];
-            }
-        } else {
-            const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f), scale = _mm_set1_ps(255.0f);
-            auto channel = [&](const TilePlane<float>& tile) {  // clip, scale, round (v >= 0)
-                const __m128 v = _mm_min_ps(_mm_max_ps(_mm_loadu_ps(&tile[in + std::size_t(i)]), zero), one);
-                return _mm_cvttps_epi32(_mm_add_ps(_mm_mul_ps(v, scale), _mm_set1_ps(0.5f)));
-            };
-            for (; i + 4 <= cols; i += 4) {
-                const __m128i id = _mm_loadu_si128(reinterpret_cast<const __m128i*>(&s.id[in + std::size_t(i)]));
-                const __m128i uncovered = _mm_cmpeq_epi32(id, none);
-                const __m128i rgba =
-                    _mm_or_si128(_mm_or_si128(channel(s.r), _mm_slli_epi32(channel(s.g), 8)),
-                                 _mm_or_si128(_mm_slli_epi32(channel(s.b), 16), _mm_set1_epi32(int(0xFF000000u))));
-                const __m128i pixel =
-                    _mm_or_si128(_mm_and_si128(uncovered, _mm_set1_epi32(int(bg8))), _mm_andnot_si128(uncovered, rgba));
-                _mm_stream_si128(reinterpret_cast<__m128i*>(&rgba_[out + std::size_t(i)]), pixel);
-                _mm_stream_ps(&z_[out + std::size_t(i)], _mm_loadu_ps(&s.z[in + std::size_t(i)]));
-            }
-            for (; i < cols; ++i) {
-                const bool covered = s.id[in + std::size_t(i)] != kNoTriangle;
-                rgba_[out + std::size_t(i)] =
-                    covered ? (to8(s.r[in + std::size_t(i)]) | to8(s.g[in + std::size_t(i)]) << 8 |
-                               to8(s.b[in + std::size_t(i)]) << 16 | 0xFF000000u)
-                            : bg8;
-                z_[out + std::size_t(i)] = s.z[in + std::size_t(i)];
-            }
-        }
+    in.background8 = to8(in.background[0]) | to8(in.background[1]) << 8 | to8(in.background[2]) << 16 | 0xFF000000u;
+    const std::size_t out = std::size_t(y0) * frameStride_ + std::size_t(x0);
+    in.z = z_.data() + out;
+    if (format_ == FrameFormat::kFloat) {
+        in.r = r_.data() + out;
+        in.g = g_.data() + out;
+        in.b = b_.data() + out;
+        in.id = id_.data() + out;
+    } else {
+        in.rgba = rgba_.data() + out;
     }
+    in.frameStride = std::ptrdiff_t(frameStride_);
+    resolve_(in);
 }
 
 Image Renderer::ToImage() const {

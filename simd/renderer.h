@@ -3,6 +3,7 @@
 // xsimd span kernel on cache-resident tile buffers.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <cstdlib>
 #include <memory>
@@ -71,6 +72,9 @@ using TilePlane = std::vector<T, CacheLineAllocator<T>>;
 // Triangles per tile, in submission order: tile t holds tris[start[t] .. start[t + 1]).
 struct Bins {
     std::vector<std::uint32_t> start, tris;
+    // Working memory of BinTriangles, kept so that binning every frame does not allocate.
+    std::vector<std::array<int, 4>> bounds;  // per triangle: tile columns [0, 1), rows [2, 3)
+    std::vector<std::uint32_t> fill;
 };
 
 // Tiles are kTileSize x kTileSize pixels: their five float/uint32 planes (80 KiB) stay in L2
@@ -133,16 +137,18 @@ private:
         TilePlane<std::int16_t> stencil;
     };
     void DrawTile(int tileX, int tileY, TileScratch& scratch);
-    // The spans of tri within the tile, with barycentrics, into scratch.spans; their number.
-    int TileSpans(const ScreenTriangle& tri, int x0, int x1, int y0, int y1, bool invertedTieBreak,
+    // The spans of triangle t of g within the tile, with barycentrics, into scratch.spans;
+    // their number.
+    int TileSpans(const ScreenGeometry& g, std::uint32_t t, int x0, int x1, int y0, int y1, bool invertedTieBreak,
                   TileScratch& scratch) const;
     void StencilVolumes(std::size_t bin, int x0, int x1, int y0, int y1, TileScratch& scratch) const;
     void ProjectedMasks(std::size_t bin, int x0, int x1, int y0, int y1, TileScratch& scratch) const;
-    void Resolve(int x0, int y0, int cols, int rows, const TileScratch& scratch);
+    void Resolve(int x0, int y0, int cols, int rows, TileScratch& scratch);
 
     const Scene& scene_;
     Target target_;
     SpanFunction kernel_;
+    ResolveFunction resolve_;
     bool invertedTieBreak_ = false;
     StencilCounting stencilCounting_ = StencilCounting::kZFail;
     WorldGeometry world_;
@@ -153,7 +159,8 @@ private:
     std::vector<MaterialConstants> materials_;
     std::vector<Vec3> front_, back_;
 
-    // Per frame.
+    // Per frame (kept from frame to frame for their memory).
+    VertexStageWorkspace vertexWorkspace_;
     ScreenGeometry geometry_;
     std::vector<TriangleConstants> constants_;
     Bins bins_;
@@ -173,6 +180,8 @@ private:
 };
 
 Bins BinTriangles(const ScreenGeometry& geometry, int width, int height, int tilesX, int tilesY);
+// The same into bins, reusing its memory.
+void BinTriangles(const ScreenGeometry& geometry, int width, int height, int tilesX, int tilesY, Bins& bins);
 
 // Convenience: one frame.
 Image Render(const Scene& scene, Target target, RenderStats* stats = nullptr);

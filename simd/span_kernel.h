@@ -169,11 +169,35 @@ struct PowKernel {
     void operator()(Arch, const float* x, float n, float* out, int count) const;
 };
 
+// Scope: one tile's planes (FrameView layout) into the frame: the background where no triangle
+// was drawn (id == kNoTriangle), as float RGB + depth + ids, or as RGBA8 (channels clamped to
+// [0, 1], times 255, rounded half up; alpha 255) + depth. Full batches to the rows' ends:
+// both the tile and the frame rows are padded to at least a batch; all rows start on 64-byte
+// boundaries, so that the frame is written by aligned non-temporal stores (it is far larger
+// than the caches: they spare the read of each line before it is written).
+struct ResolveInput {
+    FrameView tile;
+    int cols = 0, rows = 0;
+    float background[3] = {0, 0, 0};
+    std::uint32_t background8 = 0;  // the background as RGBA8
+    // Float frame: r, g, b, z, id; RGBA8 frame: rgba and z (the others null).
+    float *r = nullptr, *g = nullptr, *b = nullptr, *z = nullptr;
+    std::uint32_t *id = nullptr, *rgba = nullptr;
+    std::ptrdiff_t frameStride = 0;
+};
+inline constexpr std::uint32_t kResolveNoTriangle = 0xFFFFFFFFu;  // = kNoTriangle (image.h)
+
+struct ResolveKernel {
+    template <class Arch>
+    void operator()(Arch, const ResolveInput& in) const;
+};
+
 #define SLR_DECLARE_SPAN_KERNEL(EXT, ARCH)                                                     \
     EXT template void SpanKernel::operator()<ARCH>(ARCH, const KernelParams&,                  \
                                                    const TriangleConstants&, const SpanInput*, \
                                                    int, const FrameView&) const;               \
-    EXT template void PowKernel::operator()<ARCH>(ARCH, const float*, float, float*, int) const;
+    EXT template void PowKernel::operator()<ARCH>(ARCH, const float*, float, float*, int) const; \
+    EXT template void ResolveKernel::operator()<ARCH>(ARCH, const ResolveInput&) const;
 
 SLR_DECLARE_SPAN_KERNEL(extern, xsimd::avx512bw)
 SLR_DECLARE_SPAN_KERNEL(extern, xsimd::fma3<xsimd::avx2>)

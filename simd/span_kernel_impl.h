@@ -91,6 +91,16 @@ struct Lanes {
         else
             xsimd::select(xsimd::bool_cast(m), v, I::load_unaligned(p)).store_unaligned(p);
     }
+    // A non-temporal store to a batch-aligned address (xsimd 8.1 has none).
+    static void Stream(float* p, const F& v) {
+        if constexpr (kAvx512)
+            _mm512_stream_ps(p, v);
+        else if constexpr (std::is_base_of<xsimd::avx, Arch>::value)
+            _mm256_stream_ps(p, v);
+        else
+            _mm_stream_ps(p, v);
+    }
+    static void StreamFence() { _mm_sfence(); }
 };
 
 // Two batches as one value: every operation is issued for both halves back to back. A Phong
@@ -649,6 +659,44 @@ void PowKernel::operator()(Arch, const float* x, float n, float* out, int count)
     constexpr int kLanes = int(B::size);
     for (int i = 0; i + kLanes <= count; i += kLanes)
         detail::PowPositive<Arch>(B::load_unaligned(x + i), n).store_unaligned(out + i);
+}
+
+template <class Arch>
+void ResolveKernel::operator()(Arch, const ResolveInput& in) const {
+    using L = detail::Lanes<Arch>;
+    using B = typename L::F;
+    using BI = typename L::I;
+    constexpr int kLanes = int(B::size);
+    static_assert(kLanes <= kRowPadding);
+    const BI none(static_cast<std::int32_t>(kResolveNoTriangle));
+    const bool rgba8 = in.rgba != nullptr;
+    const B bg[3] = {B(in.background[0]), B(in.background[1]), B(in.background[2])};
+    const BI bg8(std::int32_t(in.background8));
+    auto to8 = [](const B& v) {  // clamp (NaN to 0), scale, round half up (v >= 0: truncation)
+        const B clamped = L::Select(v > B(1.0f), B(1.0f), L::Select(v > B(0.0f), v, B(0.0f)));
+        return L::ToInt(clamped * B(255.0f) + B(0.5f));  // two roundings on every target
+    };
+    for (int j = 0; j < in.rows; ++j) {
+        const std::ptrdiff_t src = j * in.tile.stride, dst = j * in.frameStride;
+        for (int i = 0; i < in.cols; i += kLanes) {
+            const BI id = BI::load_unaligned(reinterpret_cast<const std::int32_t*>(in.tile.id + src + i));
+            const auto uncovered = L::IntEq(id, none);
+            const B r = B::load_unaligned(in.tile.r + src + i), g = B::load_unaligned(in.tile.g + src + i),
+                    b = B::load_unaligned(in.tile.b + src + i);
+            L::Stream(in.z + dst + i, B::load_unaligned(in.tile.z + src + i));
+            if (rgba8) {
+                const BI pixel = to8(r) | (to8(g) << 8) | (to8(b) << 16) | BI(std::int32_t(0xFF000000u));
+                L::Stream(reinterpret_cast<float*>(in.rgba + dst + i),
+                          L::Select(uncovered, L::AsFloat(bg8), L::AsFloat(pixel)));
+            } else {
+                L::Stream(in.r + dst + i, L::Select(uncovered, bg[0], r));
+                L::Stream(in.g + dst + i, L::Select(uncovered, bg[1], g));
+                L::Stream(in.b + dst + i, L::Select(uncovered, bg[2], b));
+                L::Stream(reinterpret_cast<float*>(in.id + dst + i), L::AsFloat(id));
+            }
+        }
+    }
+    L::StreamFence();  // the frame complete before another thread (or the caller) reads it
 }
 
 template <class Arch>

@@ -21,15 +21,15 @@ void FloorDivMod(std::int64_t a, std::int64_t b, std::int64_t& q, std::int64_t& 
 
 }  // namespace
 
-SpanWalker::SpanWalker(const ScreenTriangle& tri, int x0, int x1, int y0, int y1, bool invertedTieBreak)
+SpanWalker::SpanWalker(const std::array<const ScreenVertex*, 3>& v, int x0, int x1, int y0, int y1,
+                       bool invertedTieBreak)
     : xMin_(x0), xMax_(x1 - 1) {
-    std::int64_t minY = tri.v[0].y, maxY = tri.v[0].y;
-    for (const auto& v : tri.v) {
-        minY = std::min(minY, v.y);
-        maxY = std::max(maxY, v.y);
+    std::int64_t minY = v[0]->y, maxY = v[0]->y;
+    for (const ScreenVertex* p : v) {
+        minY = std::min(minY, p->y);
+        maxY = std::max(maxY, p->y);
     }
-    area2_ = (tri.v[1].x - tri.v[0].x) * (tri.v[2].y - tri.v[0].y) -
-             (tri.v[2].x - tri.v[0].x) * (tri.v[1].y - tri.v[0].y);
+    area2_ = (v[1]->x - v[0]->x) * (v[2]->y - v[0]->y) - (v[2]->x - v[0]->x) * (v[1]->y - v[0]->y);
     // First row whose sample line y = 256 j + 128 is at or below minY, last at or above maxY.
     std::int64_t first, rem;
     FloorDivMod(minY - kHalf + kOne - 1, kOne, first, rem);
@@ -40,8 +40,8 @@ SpanWalker::SpanWalker(const ScreenTriangle& tri, int x0, int x1, int y0, int y1
 
     const std::int64_t ys = std::int64_t(row_) * kOne + kHalf;
     for (int k = 0; k < 3; ++k) {
-        const ScreenVertex& a = tri.v[k];
-        const ScreenVertex& b = tri.v[(k + 1) % 3];
+        const ScreenVertex& a = *v[k];
+        const ScreenVertex& b = *v[(k + 1) % 3];
         Edge& e = edges_[k];
         e.dx = b.x - a.x;
         e.dy = b.y - a.y;

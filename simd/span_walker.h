@@ -19,7 +19,11 @@ public:
     SpanWalker(const ScreenTriangle& tri, int width, int height) : SpanWalker(tri, 0, width, 0, height) {}
     // Only the samples of pixels [x0, x1) x [y0, y1) (a tile). invertedTieBreak plants a
     // fault for the fuzzer's tests: samples on an edge go to the right/bottom triangle.
-    SpanWalker(const ScreenTriangle& tri, int x0, int x1, int y0, int y1, bool invertedTieBreak = false);
+    SpanWalker(const ScreenTriangle& tri, int x0, int x1, int y0, int y1, bool invertedTieBreak = false)
+        : SpanWalker({&tri.v[0], &tri.v[1], &tri.v[2]}, x0, x1, y0, y1, invertedTieBreak) {}
+    // The triangle by its vertices in place (a ScreenGeometry's, without copying them out).
+    SpanWalker(const std::array<const ScreenVertex*, 3>& v, int x0, int x1, int y0, int y1,
+               bool invertedTieBreak = false);
 
     struct Span {
         int y, x0, x1;

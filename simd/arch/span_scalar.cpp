@@ -51,6 +51,7 @@ struct Int {
     friend Int operator>>(Int a, int s) { return {a.v >> s}; }
     friend Int operator*(Int a, Int b) { return {a.v * b.v}; }
     friend Int operator<<(Int a, int s) { return {std::int32_t(std::uint32_t(a.v) << s)}; }
+    friend Mask operator==(Int a, Int b) { return {a.v == b.v}; }
 };
 
 }  // namespace
@@ -92,6 +93,8 @@ struct Lanes<ScalarArch> {
     static void StoreInt(std::int32_t* p, M m, I v) {
         if (m.v) *p = v.v;
     }
+    static void Stream(float* p, F v) { *p = v.v; }
+    static void StreamFence() {}
 };
 }  // namespace detail
 

@@ -3,6 +3,8 @@
 // triangles with edge values, and proof that the check fails when it should.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <random>
 
@@ -142,6 +144,48 @@ TEST(Threads, AnyThreadCountGivesTheSameFrame) {
         EXPECT_EQ(a.depth, b.depth) << threads << " threads";
     }
 }
+
+// The display frame (RGBA8 + depth, what the frame benchmarks render) is the float frame
+// quantised: each channel clamp(v, 0, 1) * 255 + 0.5 truncated (in float, as OpenGL's unorm
+// conversion), the background where nothing was drawn, the same depth. On every target: each
+// has its own vector resolve. 500 x 300 px: partial tiles at the right and bottom edges, a
+// width that is no multiple of any batch.
+class DisplayFrame : public TargetTest {};
+
+TEST_P(DisplayFrame, IsTheFloatFrameQuantised) {
+    Scene scene = LoadSceneFile(std::string(SLR_SOURCE_DIR) + "/scenes/ground_lights.json");
+    scene.width = 500;
+    scene.height = 300;
+    for (auto& light : scene.lights) light.intensity *= 3.0;  // some channels beyond 1: clamped
+    simd::Renderer floatRenderer(scene, GetParam(), simd::FrameFormat::kFloat);
+    floatRenderer.RenderFrame();
+    const Image exact = floatRenderer.ToImage();
+    simd::Renderer displayRenderer(scene, GetParam(), simd::FrameFormat::kRgba8);
+    displayRenderer.RenderFrame();
+    const Image display = displayRenderer.ToImage();
+
+    auto to8 = [](double v) { return int(std::clamp(float(v), 0.0f, 1.0f) * 255.0f + 0.5f); };
+    std::size_t covered = 0, clamped = 0, wrong = 0;
+    for (std::size_t p = 0; p < exact.triangle.size(); ++p) {
+        const bool isCovered = exact.triangle[p] != kNoTriangle;
+        ASSERT_EQ(display.triangle[p] != kNoTriangle, isCovered) << "pixel " << p;
+        covered += isCovered;
+        if (isCovered) {
+            EXPECT_EQ(display.depth[p], exact.depth[p]) << "pixel " << p;
+        }
+        for (int c = 0; c < 3; ++c) {
+            const double v = exact.rgb[3 * p + std::size_t(c)];
+            clamped += v > 1.0;
+            const int expected = isCovered ? to8(v) : to8(scene.background[c]);
+            wrong += int(std::lround(display.rgb[3 * p + std::size_t(c)] * 255.0)) != expected;
+        }
+    }
+    EXPECT_EQ(wrong, 0u);
+    EXPECT_GT(covered, exact.triangle.size() / 4);
+    EXPECT_LT(covered, exact.triangle.size());  // some background too
+    EXPECT_GT(clamped, 0u);
+}
+SLR_INSTANTIATE_FOR_ALL_TARGETS(DisplayFrame);
 
 // The check has teeth: a small perturbation beyond the bound, a sample written outside its
 // triangle, and a missing sample are each reported.
