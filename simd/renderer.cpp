@@ -279,7 +279,9 @@ void Renderer::RenderFrame(RenderStats* stats) {
 void Renderer::SetUpTriangles() {
     const bool perspective = params_.perspectiveInterpolation && camera_.perspective;
     constants_.resize(geometry_.size());
+    walks_.resize(geometry_.size());
     for (std::size_t t = 0; t < geometry_.size(); ++t) {
+        walks_[t] = PrepareWalk(geometry_, std::uint32_t(t), invertedTieBreak_);
         const auto& tri = geometry_.triangles[t];
         const auto& source = world_.triangles[tri.source];
         TriangleConstants& tc = constants_[t];
@@ -335,27 +337,34 @@ void Renderer::SetThreads(int threads) {
     }
 }
 
-int Renderer::TileSpans(const ScreenGeometry& g, std::uint32_t t, int x0, int x1, int y0, int y1,
-                        bool invertedTieBreak, TileScratch& s) const {
+Renderer::TriangleWalk Renderer::PrepareWalk(const ScreenGeometry& g, std::uint32_t t, bool invertedTieBreak) {
     const ScreenGeometry::Triangle& tri = g.triangles[t];
     const std::array<const ScreenVertex*, 3> v = {&g.vertices[tri.v[0]], &g.vertices[tri.v[1]], &g.vertices[tri.v[2]]};
-    SpanWalker walker(v, x0, x1, y0, y1, invertedTieBreak);
-    // Barycentrics of vertices 1 and 2 over the interpolation positions (vertex_stage.h), in
-    // double at each span start, their per-pixel steps rounded once.
+    TriangleWalk w;
+    w.edges = SpanWalker::Prepare(v, invertedTieBreak);
     std::array<std::array<double, 2>, 3> p;
     for (int k = 0; k < 3; ++k) p[k] = InterpolationPoint(*v[k], tri.snappedInterpolation);
-    const double ex1 = p[1][0] - p[0][0], ey1 = p[1][1] - p[0][1];
-    const double ex2 = p[2][0] - p[0][0], ey2 = p[2][1] - p[0][1];
-    const double invArea = 1.0 / (ex1 * ey2 - ex2 * ey1);
-    const float db1 = float(ey2 * invArea), db2 = float(-ey1 * invArea);
-    auto b1At = [&](double x, double y) { return ((x - p[0][0]) * ey2 - (y - p[0][1]) * ex2) * invArea; };
-    auto b2At = [&](double x, double y) { return (ex1 * (y - p[0][1]) - ey1 * (x - p[0][0])) * invArea; };
+    w.p0x = p[0][0];
+    w.p0y = p[0][1];
+    w.ex1 = p[1][0] - p[0][0], w.ey1 = p[1][1] - p[0][1];
+    w.ex2 = p[2][0] - p[0][0], w.ey2 = p[2][1] - p[0][1];
+    w.invArea = 1.0 / (w.ex1 * w.ey2 - w.ex2 * w.ey1);
+    w.db1 = float(w.ey2 * w.invArea);
+    w.db2 = float(-w.ey1 * w.invArea);
+    return w;
+}
+
+int Renderer::TileSpans(const TriangleWalk& w, int x0, int x1, int y0, int y1, TileScratch& s) const {
+    SpanWalker walker(w.edges, x0, x1, y0, y1);
     SpanWalker::Span span;
     int n = 0;
     while (walker.Next(span)) {
-        const double sx = span.x0 + 0.5, sy = span.y + 0.5;
-        s.spans[std::size_t(n++)] = {span.y - y0,         span.x0 - x0, span.x1 - x0, float(b1At(sx, sy)),
-                                     float(b2At(sx, sy)), db1,          db2};
+        // Barycentrics of vertices 1 and 2 over the interpolation positions (vertex_stage.h), in
+        // double at each span start; their per-pixel steps rounded once.
+        const double dx = span.x0 + 0.5 - w.p0x, dy = span.y + 0.5 - w.p0y;
+        const float b1 = float((dx * w.ey2 - dy * w.ex2) * w.invArea);
+        const float b2 = float((w.ex1 * dy - w.ey1 * dx) * w.invArea);
+        s.spans[std::size_t(n++)] = {span.y - y0, span.x0 - x0, span.x1 - x0, b1, b2, w.db1, w.db2};
     }
     return n;
 }
@@ -379,7 +388,7 @@ void Renderer::StencilVolumes(std::size_t bin, int x0, int x1, int y0, int y1, T
             const ScreenGeometry::Triangle& tri = g.triangles[v];
             const std::uint32_t occluder = shadows_->occluder[l][tri.source];
             const VolumeRole role = shadows_->role[l][tri.source];
-            const int n = TileSpans(g, v, x0, x1, y0, y1, false, s);
+            const int n = TileSpans(PrepareWalk(g, v, false), x0, x1, y0, y1, s);
             const double z0 = g.vertices[tri.v[0]].zWin;
             const float a0 = float(z0), d1 = float(g.vertices[tri.v[1]].zWin - z0),
                         d2 = float(g.vertices[tri.v[2]].zWin - z0);
@@ -424,7 +433,7 @@ void Renderer::ProjectedMasks(std::size_t bin, int x0, int x1, int y0, int y1, T
             const std::uint32_t t = bins.tris[k];
             const int plane = shadows_->projectedPlane[l][shadowScreen_[l].triangles[t].source];
             TilePlane<float>& vis = s.vis[std::size_t(plane) * lights + l];
-            const int n = TileSpans(shadowScreen_[l], t, x0, x1, y0, y1, false, s);
+            const int n = TileSpans(PrepareWalk(shadowScreen_[l], t, false), x0, x1, y0, y1, s);
             for (int si = 0; si < n; ++si) {
                 const SpanInput& sp = s.spans[std::size_t(si)];
                 std::fill_n(
@@ -451,7 +460,7 @@ void Renderer::DrawTile(int tileX, int tileY, TileScratch& s) {
         params.pass = pass;
         for (std::uint32_t i = bins_.start[bin]; i < bins_.start[bin + 1]; ++i) {
             const std::uint32_t t = bins_.tris[i];
-            const int n = TileSpans(geometry_, t, x0, x1, y0, y1, invertedTieBreak_, s);
+            const int n = TileSpans(walks_[t], x0, x1, y0, y1, s);
             if (n == 0) continue;
             if (shadows_ && shadows_->method == ShadowMethod::kProjected) {
                 const int plane = constants_[t].receiver ? shadows_->planeOf[geometry_.triangles[t].source] : -1;

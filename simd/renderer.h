@@ -16,6 +16,7 @@
 #include "simd/dispatch.h"
 #include "simd/shadows.h"
 #include "simd/span_kernel.h"
+#include "simd/span_walker.h"
 
 namespace slr::simd {
 
@@ -137,10 +138,16 @@ private:
         TilePlane<std::int16_t> stencil;
     };
     void DrawTile(int tileX, int tileY, TileScratch& scratch);
-    // The spans of triangle t of g within the tile, with barycentrics, into scratch.spans;
-    // their number.
-    int TileSpans(const ScreenGeometry& g, std::uint32_t t, int x0, int x1, int y0, int y1, bool invertedTieBreak,
-                  TileScratch& scratch) const;
+    // A triangle's walk set-up, computed once per frame (it is walked in every tile it
+    // touches): its edges, and its barycentrics over the interpolation positions.
+    struct TriangleWalk {
+        SpanWalker::Setup edges;
+        double p0x, p0y, ex1, ey1, ex2, ey2, invArea;
+        float db1, db2;
+    };
+    static TriangleWalk PrepareWalk(const ScreenGeometry& g, std::uint32_t t, bool invertedTieBreak);
+    // The triangle's spans within the tile, with barycentrics, into scratch.spans; their number.
+    int TileSpans(const TriangleWalk& walk, int x0, int x1, int y0, int y1, TileScratch& scratch) const;
     void StencilVolumes(std::size_t bin, int x0, int x1, int y0, int y1, TileScratch& scratch) const;
     void ProjectedMasks(std::size_t bin, int x0, int x1, int y0, int y1, TileScratch& scratch) const;
     void Resolve(int x0, int y0, int cols, int rows, TileScratch& scratch);
@@ -163,6 +170,7 @@ private:
     VertexStageWorkspace vertexWorkspace_;
     ScreenGeometry geometry_;
     std::vector<TriangleConstants> constants_;
+    std::vector<TriangleWalk> walks_;
     Bins bins_;
     std::shared_ptr<const ShadowGeometry> shadows_;
     std::vector<ScreenGeometry> shadowScreen_;  // per light sample: its volume or projected triangles

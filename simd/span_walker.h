@@ -2,6 +2,7 @@
 // The SIMD renderer's coverage: the raster rules by incremental integer edge stepping.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 
@@ -9,45 +10,79 @@
 
 namespace slr::simd {
 
-// Scope: the covered samples of one snapped triangle, row by row, and the exact edge function
-// values at each span's first sample. An implementation of DESIGN.md's raster rules that is
-// independent of reference/raster.cpp: instead of dividing per row, each edge keeps its span
-// bound as quotient and remainder and steps both from row to row (Bresenham's way), so that the
-// cross-check compares two different derivations of the same exact coverage.
+// Scope: the covered samples of one snapped triangle, row by row. An implementation of
+// DESIGN.md's raster rules that is independent of reference/raster.cpp: instead of dividing
+// per row, each sloped edge keeps its span bound as quotient and remainder and steps both from
+// row to row (Bresenham's way), so that the cross-check compares two different derivations of
+// the same exact coverage. A horizontal edge bounds rows, not columns: it becomes part of the
+// row range. The per-triangle part (Setup) is computed once for a triangle walked in several
+// tiles; each tile's walk then costs one division per sloped edge and a few adds per row.
 class SpanWalker {
 public:
+    struct Setup {
+        struct Edge {  // from vertex k to vertex k + 1
+            std::int64_t dx = 0, dy = 0, x0 = 0, y0 = 0;
+            std::int64_t threshold = 0;  // 0 on top-left edges, 1 elsewhere
+            // Sloped edges: the row-to-row step of the column bound floor(num / den).
+            std::int64_t den = 1, stepQuotient = 0, stepRemainder = 0;
+        };
+        std::array<Edge, 3> edges;
+        std::int64_t area2 = 0;
+        std::int64_t firstRow = 0, endRow = 0;  // rows [first, end) may hold samples
+    };
+    // invertedTieBreak plants a fault for the fuzzer's tests: samples on an edge go to the
+    // right/bottom triangle.
+    static Setup Prepare(const std::array<const ScreenVertex*, 3>& v, bool invertedTieBreak = false);
+
     SpanWalker(const ScreenTriangle& tri, int width, int height) : SpanWalker(tri, 0, width, 0, height) {}
-    // Only the samples of pixels [x0, x1) x [y0, y1) (a tile). invertedTieBreak plants a
-    // fault for the fuzzer's tests: samples on an edge go to the right/bottom triangle.
+    // Only the samples of pixels [x0, x1) x [y0, y1) (a tile).
     SpanWalker(const ScreenTriangle& tri, int x0, int x1, int y0, int y1, bool invertedTieBreak = false)
-        : SpanWalker({&tri.v[0], &tri.v[1], &tri.v[2]}, x0, x1, y0, y1, invertedTieBreak) {}
-    // The triangle by its vertices in place (a ScreenGeometry's, without copying them out).
-    SpanWalker(const std::array<const ScreenVertex*, 3>& v, int x0, int x1, int y0, int y1,
-               bool invertedTieBreak = false);
+        : SpanWalker(Prepare({&tri.v[0], &tri.v[1], &tri.v[2]}, invertedTieBreak), x0, x1, y0, y1) {}
+    SpanWalker(const Setup& setup, int x0, int x1, int y0, int y1);
 
     struct Span {
         int y, x0, x1;
-        std::array<std::int64_t, 3> edgeAtX0;  // E_k at the centre of pixel x0 (>= threshold)
     };
-    bool Next(Span& span);
+    // The next row's covered samples [x0, x1); false after the last row.
+    bool Next(Span& span) {
+        while (row_ < rowEnd_) {
+            std::int64_t lo = xMin_, hi = xMax_;
+            for (const Bound& b : right_) hi = std::min(hi, b.quotient);
+            for (const Bound& b : left_) lo = std::max(lo, -b.quotient);
+            span.y = row_++;
+            for (Bound& b : right_) b.Step();
+            for (Bound& b : left_) b.Step();
+            if (lo <= hi) {
+                span.x0 = int(lo);
+                span.x1 = int(hi + 1);
+                return true;
+            }
+        }
+        return false;
+    }
 
     std::int64_t Area2() const { return area2_; }
-    // Change of E_k per pixel step in x.
-    std::int64_t EdgeStepX(int k) const { return -edges_[k].dy * std::int64_t{256}; }
+    // E_k at the centre of pixel (x, y), evaluated directly (for tests).
+    std::int64_t EdgeAt(int k, int x, int y) const;
 
 private:
-    struct Edge {
-        std::int64_t dx, dy, x0, y0;
-        std::int64_t threshold;  // 0 on top-left edges, 1 elsewhere
-        std::int64_t c;          // E at x = 0 of the current row: dx (ys - y0) + dy x0
-        // Non-horizontal edges: the bound floor(num / den) kept as quotient and remainder.
+    // A sloped edge's column bound at the current row, floor(num / den) as quotient and
+    // remainder in [0, den): right edges (dy > 0) bound the span's last column, left edges
+    // (dy < 0) its first as -quotient. Unused slots hold a bound that never binds.
+    struct Bound {
         std::int64_t quotient, remainder, den, stepQuotient, stepRemainder;
+        void Step() {
+            quotient += stepQuotient;
+            remainder += stepRemainder;
+            const bool carry = remainder >= den;
+            remainder -= carry ? den : 0;
+            quotient += carry;
+        }
     };
-    void StepRow();
-
-    std::array<Edge, 3> edges_{};
+    std::array<Bound, 2> right_{}, left_{};  // a triangle has at most two edges of each kind
+    std::array<Setup::Edge, 3> edges_{};
     std::int64_t area2_ = 0;
-    int xMin_ = 0, xMax_ = 0;  // inclusive pixel bounds
+    std::int64_t xMin_ = 0, xMax_ = 0;  // inclusive pixel bounds
     int row_ = 0, rowEnd_ = 0;
 };
 

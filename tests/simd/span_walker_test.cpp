@@ -2,6 +2,7 @@
 // The SIMD renderer's incremental edge stepping reproduces the reference's exact coverage.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "reference/raster.h"
@@ -47,9 +48,34 @@ TEST(SpanWalker, MatchesTheReferenceCoverageExactly) {
         while (walker.Next(s)) {
             ASSERT_FALSE(got[s.y].end > 0) << "row visited twice";
             got[s.y] = {s.x0, s.x1};
-            for (int k = 0; k < 3; ++k) {
+            for (int k = 0; k < 3; ++k) {  // the same edges, from the same vertices
                 const auto& e = cov.edges[k];
-                ASSERT_EQ(s.edgeAtX0[k], e.Evaluate(ref::SampleCoordinate(s.x0), ref::SampleCoordinate(s.y)));
+                ASSERT_EQ(walker.EdgeAt(k, s.x0, s.y),
+                          e.Evaluate(ref::SampleCoordinate(s.x0), ref::SampleCoordinate(s.y)));
+            }
+        }
+        // The same triangle walked in tiles (one Setup, several windows, as the renderer walks
+        // it): each window's spans are the full ones clipped to it.
+        const simd::SpanWalker::Setup setup = simd::SpanWalker::Prepare({&t.v[0], &t.v[1], &t.v[2]});
+        for (int tile = 0; tile < 3; ++tile) {
+            std::uniform_int_distribution<int> xs(0, w), ys(0, h);
+            int tx0 = xs(rng), tx1 = xs(rng), ty0 = ys(rng), ty1 = ys(rng);
+            if (tx0 > tx1) std::swap(tx0, tx1);
+            if (ty0 > ty1) std::swap(ty0, ty1);
+            std::vector<ref::Span> clipped(h);
+            simd::SpanWalker tiled(setup, tx0, tx1, ty0, ty1);
+            while (tiled.Next(s)) {
+                ASSERT_TRUE(s.y >= ty0 && s.y < ty1 && s.x0 >= tx0 && s.x1 <= tx1 && s.x0 < s.x1);
+                clipped[s.y] = {s.x0, s.x1};
+            }
+            for (int j = 0; j < h; ++j) {
+                const int begin = std::max(expected[j].begin, tx0), end = std::min(expected[j].end, tx1);
+                const bool e = !expected[j].Empty() && j >= ty0 && j < ty1 && begin < end;
+                ASSERT_EQ(e, !clipped[j].Empty()) << "triangle " << n << " tile " << tile << " row " << j;
+                if (e) {
+                    ASSERT_EQ(begin, clipped[j].begin) << "triangle " << n << " row " << j;
+                    ASSERT_EQ(end, clipped[j].end) << "triangle " << n << " row " << j;
+                }
             }
         }
         for (int j = 0; j < h; ++j) {
