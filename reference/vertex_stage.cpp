@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <functional>
 
 namespace slr {
 namespace {
@@ -152,8 +151,9 @@ private:
     }
 
     // Facing, culling, orientation, off-screen test; appends the triangle if it survives.
-    void Finish(std::array<std::uint32_t, 3> idx, std::uint32_t source,
-                const std::function<std::uint32_t(std::size_t, bool)>* reindex) {
+    // reindex(k, back): the index of corner k's vertex lit for that side.
+    template <class Reindex>
+    void Finish(std::array<std::uint32_t, 3> idx, std::uint32_t source, const Reindex& reindex) {
         const std::int64_t area2 = Area2(out_.vertices[idx[0]], out_.vertices[idx[1]], out_.vertices[idx[2]]);
         if (area2 == 0) {
             ++stats_.degenerate;
@@ -165,8 +165,8 @@ private:
             ++stats_.culledBack;
             return;
         }
-        if (backFacing && colours_.back && reindex)
-            for (std::size_t k = 0; k < 3; ++k) idx[k] = (*reindex)(k, true);
+        if (backFacing && colours_.back)
+            for (std::size_t k = 0; k < 3; ++k) idx[k] = reindex(k, true);
         if (!backFacing) std::swap(idx[1], idx[2]);  // make area2 > 0
 
         // Entirely off screen (no sample row or column inside) or beyond the far plane.
@@ -189,8 +189,9 @@ private:
         // interpolation triangle (error_budget.h step 1 relies on it).
         const double exactArea2 = (b.sx - a.sx) * (c.sy - a.sy) - (c.sx - a.sx) * (b.sy - a.sy);
         const double snappedArea2 = double(area2 < 0 ? -area2 : area2) / double(kSubpixelScale * kSubpixelScale);
-        auto length = [](const ScreenVertex& p, const ScreenVertex& q) {
-            return std::hypot(double(p.x - q.x), double(p.y - q.y)) / double(kSubpixelScale);
+        auto length = [](const ScreenVertex& p, const ScreenVertex& q) {  // (hypot is 10x slower)
+            const double dx = double(p.x - q.x), dy = double(p.y - q.y);
+            return std::sqrt(dx * dx + dy * dy) / double(kSubpixelScale);
         };
         const double longest = std::max({length(a, b), length(b, c), length(c, a)});
         const bool snapped = !(exactArea2 > 0) || snappedArea2 / longest < kMinExactAltitude;
@@ -200,10 +201,7 @@ private:
     void EmitFast(std::size_t t) {
         const auto& tri = world_.triangles[t];
         const std::array<std::uint32_t, 3> idx = {frontIndex_[tri.v[0]], frontIndex_[tri.v[1]], frontIndex_[tri.v[2]]};
-        const std::function<std::uint32_t(std::size_t, bool)> reindex = [&](std::size_t k, bool back) {
-            return Projected(tri.v[k], back);
-        };
-        Finish(idx, std::uint32_t(t), &reindex);
+        Finish(idx, std::uint32_t(t), [&](std::size_t k, bool back) { return Projected(tri.v[k], back); });
     }
 
     void EmitClipped(std::size_t t) {
@@ -231,12 +229,11 @@ private:
         for (std::size_t i = 0; i < poly.size(); ++i) front[i] = Append(Project(poly[i], false));
         for (std::size_t k = 1; k + 1 < poly.size(); ++k) {  // fan of the convex polygon
             const std::array<std::size_t, 3> corner = {0, k, k + 1};
-            const std::function<std::uint32_t(std::size_t, bool)> reindex = [&](std::size_t c, bool) {
+            Finish({front[0], front[k], front[k + 1]}, std::uint32_t(t), [&](std::size_t c, bool) {
                 const std::size_t i = corner[c];
                 if (back[i] == kNone) back[i] = Append(Project(poly[i], true));
                 return back[i];
-            };
-            Finish({front[0], front[k], front[k + 1]}, std::uint32_t(t), &reindex);
+            });
         }
     }
 

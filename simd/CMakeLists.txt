@@ -41,6 +41,7 @@ add_library(slr_simd STATIC
   renderer.cpp
   shadows.cpp
   span_walker.cpp
+  worker_pool.cpp
   $<TARGET_OBJECTS:slr_simd_arch>
 )
 add_library(slr::simd ALIAS slr_simd)

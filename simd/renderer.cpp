@@ -3,12 +3,9 @@
 #include "simd/renderer.h"
 
 #include <algorithm>
-#include <atomic>
 #include <climits>
 #include <cmath>
 #include <cstdint>
-#include <functional>
-#include <thread>
 
 #include "simd/span_walker.h"
 
@@ -222,16 +219,19 @@ Renderer::Renderer(const Scene& scene, Target target, FrameFormat format,
 void Renderer::LightVertices(std::vector<Vec3>& front, std::vector<Vec3>* back) const {
     front.resize(world_.positions.size());
     if (back) back->resize(world_.positions.size());
-    const glm::vec3 eye(params_.eye[0], params_.eye[1], params_.eye[2]);
-    const glm::vec3 viewVector(params_.viewVector[0], params_.viewVector[1], params_.viewVector[2]);
-    for (std::size_t v = 0; v < world_.positions.size(); ++v) {
-        const glm::vec3 p(world_.positions[v]);
-        const glm::vec3 n(world_.normals[v]);
-        const glm::vec3 view = camera_.perspective ? glm::normalize(eye - p) : viewVector;
-        const MaterialConstants& m = materials_[std::size_t(world_.vertexMaterial[v])];
-        front[v] = Vec3(IlluminateFloat(params_, m, p, n, view));
-        if (back) (*back)[v] = Vec3(IlluminateFloat(params_, m, p, -n, view));
-    }
+    // Each vertex on its own: split across the pool in chunks.
+    pool_->ParallelFor(world_.positions.size(), 1024, [&](std::size_t begin, std::size_t end, int) {
+        const glm::vec3 eye(params_.eye[0], params_.eye[1], params_.eye[2]);
+        const glm::vec3 viewVector(params_.viewVector[0], params_.viewVector[1], params_.viewVector[2]);
+        for (std::size_t v = begin; v < end; ++v) {
+            const glm::vec3 p(world_.positions[v]);
+            const glm::vec3 n(world_.normals[v]);
+            const glm::vec3 view = camera_.perspective ? glm::normalize(eye - p) : viewVector;
+            const MaterialConstants& m = materials_[std::size_t(world_.vertexMaterial[v])];
+            front[v] = Vec3(IlluminateFloat(params_, m, p, n, view));
+            if (back) (*back)[v] = Vec3(IlluminateFloat(params_, m, p, -n, view));
+        }
+    });
 }
 
 void Renderer::RenderFrame(RenderStats* stats) {
@@ -263,15 +263,11 @@ void Renderer::RenderFrame(RenderStats* stats) {
     // Tiles are independent (each holds its own triangles, in submission order), so any number
     // of threads gives the same frame, bit for bit; they take tiles from a shared counter.
     for (TileScratch& s : scratch_) s.numSpans = s.samplesCovered = 0;
-    std::atomic<int> next{0};
-    const int tiles = tilesX_ * tilesY_;
-    auto work = [&](TileScratch& s) {
-        for (int t; (t = next.fetch_add(1, std::memory_order_relaxed)) < tiles;) DrawTile(t % tilesX_, t / tilesX_, s);
-    };
-    std::vector<std::thread> pool;
-    for (int i = 1; i < threads_; ++i) pool.emplace_back(work, std::ref(scratch_[std::size_t(i)]));
-    work(scratch_[0]);
-    for (auto& t : pool) t.join();
+    const std::size_t columns = std::size_t(tilesX_);
+    pool_->ParallelFor(columns * std::size_t(tilesY_), 1, [&](std::size_t begin, std::size_t end, int worker) {
+        for (std::size_t t = begin; t < end; ++t)
+            DrawTile(int(t % columns), int(t / columns), scratch_[std::size_t(worker)]);
+    });
     for (const TileScratch& s : scratch_) stats_.spans += s.numSpans, stats_.samplesCovered += s.samplesCovered;
     if (stats) *stats = stats_;
 }
@@ -280,33 +276,38 @@ void Renderer::SetUpTriangles() {
     const bool perspective = params_.perspectiveInterpolation && camera_.perspective;
     constants_.resize(geometry_.size());
     walks_.resize(geometry_.size());
-    for (std::size_t t = 0; t < geometry_.size(); ++t) {
-        walks_[t] = PrepareWalk(geometry_, std::uint32_t(t), invertedTieBreak_);
-        const auto& tri = geometry_.triangles[t];
-        const auto& source = world_.triangles[tri.source];
-        TriangleConstants& tc = constants_[t];
-        tc.id = std::uint32_t(t);
-        tc.material = source.material;
-        tc.receiver = source.receiver;
-        for (int k = 0; k < 3; ++k) tc.faceNormal[k] = float(source.faceNormal[k]);
-        // Per-vertex slot values in double; the kernel gets a0 and the differences in float.
-        double values[3][kNumSlots];
-        for (int v = 0; v < 3; ++v) {
-            const ScreenVertex& sv = geometry_.vertices[tri.v[v]];
-            const double weight = perspective ? sv.q : 1.0;
-            values[v][kSlotZ] = sv.zWin;
-            values[v][kSlotQ] = sv.q;
-            for (int k = 0; k < 3; ++k) {
-                values[v][kSlotPosition + k] = sv.varyings[kVaryingPosition + k] * weight;
-                values[v][kSlotNormal + k] = sv.varyings[kVaryingNormal + k] * weight;
-                values[v][kSlotColour + k] = sv.varyings[kVaryingColour + k] * weight;
-            }
+    pool_->ParallelFor(geometry_.size(), 512, [&](std::size_t begin, std::size_t end, int) {
+        for (std::size_t t = begin; t < end; ++t) SetUpTriangle(t, perspective);
+    });
+}
+
+// Triangle t's kernel constants and walk set-up (independent of every other triangle).
+void Renderer::SetUpTriangle(std::size_t t, bool perspective) {
+    walks_[t] = PrepareWalk(geometry_, std::uint32_t(t), invertedTieBreak_);
+    const auto& tri = geometry_.triangles[t];
+    const auto& source = world_.triangles[tri.source];
+    TriangleConstants& tc = constants_[t];
+    tc.id = std::uint32_t(t);
+    tc.material = source.material;
+    tc.receiver = source.receiver;
+    for (int k = 0; k < 3; ++k) tc.faceNormal[k] = float(source.faceNormal[k]);
+    // Per-vertex slot values in double; the kernel gets a0 and the differences in float.
+    double values[3][kNumSlots];
+    for (int v = 0; v < 3; ++v) {
+        const ScreenVertex& sv = geometry_.vertices[tri.v[v]];
+        const double weight = perspective ? sv.q : 1.0;
+        values[v][kSlotZ] = sv.zWin;
+        values[v][kSlotQ] = sv.q;
+        for (int k = 0; k < 3; ++k) {
+            values[v][kSlotPosition + k] = sv.varyings[kVaryingPosition + k] * weight;
+            values[v][kSlotNormal + k] = sv.varyings[kVaryingNormal + k] * weight;
+            values[v][kSlotColour + k] = sv.varyings[kVaryingColour + k] * weight;
         }
-        for (int s = 0; s < kNumSlots; ++s) {
-            tc.a0[s] = float(values[0][s]);
-            tc.d1[s] = float(values[1][s] - values[0][s]);
-            tc.d2[s] = float(values[2][s] - values[0][s]);
-        }
+    }
+    for (int s = 0; s < kNumSlots; ++s) {
+        tc.a0[s] = float(values[0][s]);
+        tc.d1[s] = float(values[1][s] - values[0][s]);
+        tc.d2[s] = float(values[2][s] - values[0][s]);
     }
 }
 
@@ -317,6 +318,7 @@ void Renderer::Bin() {
 
 void Renderer::SetThreads(int threads) {
     threads_ = std::max(1, threads);
+    if (!pool_ || pool_->size() != threads_) pool_ = std::make_unique<WorkerPool>(threads_);
     scratch_.resize(std::size_t(threads_));
     const std::size_t tile = std::size_t(kTileStride) * kTileSize + kRowPadding;
     for (TileScratch& s : scratch_) {
@@ -449,6 +451,10 @@ void Renderer::DrawTile(int tileX, int tileY, TileScratch& s) {
     const int x1 = std::min(x0 + kTileSize, scene_.width), y1 = std::min(y0 + kTileSize, scene_.height);
     const std::size_t bin = std::size_t(tileY) * std::size_t(tilesX_) + std::size_t(tileX);
     const int rows = y1 - y0, cols = x1 - x0;
+    if (bins_.start[bin] == bins_.start[bin + 1]) {  // no triangle: the background, nothing to clear
+        Resolve(x0, y0, cols, rows, nullptr);
+        return;
+    }
     for (int j = 0; j < rows; ++j) {
         std::fill_n(s.z.begin() + j * kTileStride, cols, 1.0f);
         std::fill_n(s.id.begin() + j * kTileStride, cols, kNoTriangle);
@@ -484,15 +490,16 @@ void Renderer::DrawTile(int tileX, int tileY, TileScratch& s) {
         if (method == ShadowMethod::kProjected) ProjectedMasks(bin, x0, x1, y0, y1, s);
         drawAll(KernelPass::kShade);
     }
-    Resolve(x0, y0, cols, rows, s);
+    Resolve(x0, y0, cols, rows, &s);
 }
 
 static_assert(kResolveNoTriangle == kNoTriangle);
 
-// The tile into the frame by the target's ResolveKernel (vector wide: it runs once per pixel).
-void Renderer::Resolve(int x0, int y0, int cols, int rows, TileScratch& s) {
+// The tile into the frame by the target's ResolveKernel (vector wide: it runs once per pixel);
+// without scratch, the background.
+void Renderer::Resolve(int x0, int y0, int cols, int rows, TileScratch* s) {
     ResolveInput in;
-    in.tile = {s.r.data(), s.g.data(), s.b.data(), s.z.data(), s.id.data(), kTileStride};
+    if (s) in.tile = {s->r.data(), s->g.data(), s->b.data(), s->z.data(), s->id.data(), kTileStride};
     in.cols = cols;
     in.rows = rows;
     for (int k = 0; k < 3; ++k) in.background[k] = float(scene_.background[k]);

@@ -17,6 +17,7 @@
 #include "simd/shadows.h"
 #include "simd/span_kernel.h"
 #include "simd/span_walker.h"
+#include "simd/worker_pool.h"
 
 namespace slr::simd {
 
@@ -111,8 +112,8 @@ public:
     void SetStencilCounting(StencilCounting counting) { stencilCounting_ = counting; }
 
     void RenderFrame(RenderStats* stats = nullptr);
-    // Tiles drawn by this many threads (the front end stays on the calling thread); the frame
-    // is identical for any count.
+    // Frames drawn by this many threads (vertex lighting, triangle set-up and tiles; the vertex
+    // stage and binning stay on the calling thread); the frame is identical for any count.
     void SetThreads(int threads);
     // The frame as an Image; view depth derived from the window depth (error_budget.h).
     Image ToImage() const;
@@ -124,6 +125,7 @@ public:
 
 private:
     void SetUpTriangles();
+    void SetUpTriangle(std::size_t t, bool perspective);
     void Bin();
     // One thread's working planes for a tile, with row padding for the kernel's full batches.
     static constexpr std::ptrdiff_t kTileStride = kTileSize + 2 * kRowPadding;
@@ -150,7 +152,7 @@ private:
     int TileSpans(const TriangleWalk& walk, int x0, int x1, int y0, int y1, TileScratch& scratch) const;
     void StencilVolumes(std::size_t bin, int x0, int x1, int y0, int y1, TileScratch& scratch) const;
     void ProjectedMasks(std::size_t bin, int x0, int x1, int y0, int y1, TileScratch& scratch) const;
-    void Resolve(int x0, int y0, int cols, int rows, TileScratch& scratch);
+    void Resolve(int x0, int y0, int cols, int rows, TileScratch* scratch);
 
     const Scene& scene_;
     Target target_;
@@ -184,6 +186,7 @@ private:
     AlignedPlane<std::uint32_t> id_, rgba_;
     std::vector<TileScratch> scratch_;  // one per thread
     int threads_ = 1;
+    std::unique_ptr<WorkerPool> pool_;
     int tilesX_ = 0, tilesY_ = 0;
 };
 

@@ -176,7 +176,7 @@ struct PowKernel {
 // boundaries, so that the frame is written by aligned non-temporal stores (it is far larger
 // than the caches: they spare the read of each line before it is written).
 struct ResolveInput {
-    FrameView tile;
+    FrameView tile;  // all null: nothing was drawn in the tile (its planes were not cleared)
     int cols = 0, rows = 0;
     float background[3] = {0, 0, 0};
     std::uint32_t background8 = 0;  // the background as RGBA8

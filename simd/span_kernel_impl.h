@@ -676,6 +676,25 @@ void ResolveKernel::operator()(Arch, const ResolveInput& in) const {
         const B clamped = L::Select(v > B(1.0f), B(1.0f), L::Select(v > B(0.0f), v, B(0.0f)));
         return L::ToInt(clamped * B(255.0f) + B(0.5f));  // two roundings on every target
     };
+    if (in.tile.id == nullptr) {  // nothing drawn: the background, depth 1, no triangle
+        const B one(1.0f);
+        for (int j = 0; j < in.rows; ++j) {
+            const std::ptrdiff_t dst = j * in.frameStride;
+            for (int i = 0; i < in.cols; i += kLanes) {
+                L::Stream(in.z + dst + i, one);
+                if (rgba8) {
+                    L::Stream(reinterpret_cast<float*>(in.rgba + dst + i), L::AsFloat(bg8));
+                } else {
+                    L::Stream(in.r + dst + i, bg[0]);
+                    L::Stream(in.g + dst + i, bg[1]);
+                    L::Stream(in.b + dst + i, bg[2]);
+                    L::Stream(reinterpret_cast<float*>(in.id + dst + i), L::AsFloat(none));
+                }
+            }
+        }
+        L::StreamFence();
+        return;
+    }
     for (int j = 0; j < in.rows; ++j) {
         const std::ptrdiff_t src = j * in.tile.stride, dst = j * in.frameStride;
         for (int i = 0; i < in.cols; i += kLanes) {

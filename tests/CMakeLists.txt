@@ -43,6 +43,7 @@ slr_add_test_binary(slr_tests_simd
   simd/pow_test.cpp
   simd/shadows_test.cpp
   simd/span_walker_test.cpp
+  simd/worker_pool_test.cpp
 )
 
 # The sse2 and sse4.2 objects must be real SSE code (no VEX/EVEX encodings, so no SIGILL on a

@@ -1,0 +1,107 @@
+// SPDX-License-Identifier: MIT
+#include "simd/worker_pool.h"
+
+#include <algorithm>
+#include <chrono>
+#include <utility>
+
+namespace slr::simd {
+
+WorkerPool::WorkerPool(int workers) {
+    for (int i = 1; i < workers; ++i) helpers_.emplace_back(&WorkerPool::Helper, this, i);
+}
+
+namespace {
+
+// How long a thread spins for the next event before it sleeps on the condition variable.
+constexpr auto kSpinTime = std::chrono::microseconds(300);
+
+// Spins (yielding the core, in case the other party shares it) until done() or kSpinTime.
+template <class Done>
+bool SpinUntil(const Done& done) {
+    const auto start = std::chrono::steady_clock::now();
+    for (int i = 0; !done(); ++i) {
+        std::this_thread::yield();
+        if ((i & 63) == 63 && std::chrono::steady_clock::now() - start > kSpinTime) return false;
+    }
+    return true;
+}
+
+}  // namespace
+
+WorkerPool::~WorkerPool() {
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        stop_ = true;
+    }
+    wake_.notify_all();
+    for (auto& t : helpers_) t.join();
+}
+
+void WorkerPool::RunJob(int worker) {
+    try {
+        (*job_)(worker);
+    } catch (...) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (!error_) error_ = std::current_exception();
+    }
+}
+
+void WorkerPool::Helper(int worker) {
+    std::uint64_t seen = 0;
+    for (;;) {
+        auto ready = [&] { return stop_.load() || generation_.load(std::memory_order_acquire) != seen; };
+        if (!SpinUntil(ready)) {
+            std::unique_lock<std::mutex> lock(mutex_);
+            wake_.wait(lock, ready);
+        }
+        if (stop_) return;
+        seen = generation_.load(std::memory_order_acquire);
+        RunJob(worker);
+        if (running_.fetch_sub(1, std::memory_order_acq_rel) == 1) {
+            std::lock_guard<std::mutex> lock(mutex_);  // (the caller may be between test and wait)
+            finished_.notify_one();
+        }
+    }
+}
+
+void WorkerPool::Run(const std::function<void(int)>& job) {
+    if (helpers_.empty()) {
+        job(0);
+        return;
+    }
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        job_ = &job;
+        error_ = nullptr;
+        running_.store(int(helpers_.size()), std::memory_order_relaxed);
+        generation_.fetch_add(1, std::memory_order_release);
+    }
+    wake_.notify_all();
+    RunJob(0);
+    auto finished = [&] { return running_.load(std::memory_order_acquire) == 0; };
+    if (!SpinUntil(finished)) {
+        std::unique_lock<std::mutex> lock(mutex_);
+        finished_.wait(lock, finished);
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    job_ = nullptr;
+    if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
+}
+
+void WorkerPool::ParallelFor(std::size_t count, std::size_t chunk,
+                             const std::function<void(std::size_t, std::size_t, int)>& body) {
+    if (count == 0) return;
+    chunk = std::max<std::size_t>(chunk, 1);
+    if (helpers_.empty() || count <= chunk) {
+        body(0, count, 0);
+        return;
+    }
+    std::atomic<std::size_t> next{0};
+    Run([&](int worker) {
+        for (std::size_t begin; (begin = next.fetch_add(chunk, std::memory_order_relaxed)) < count;)
+            body(begin, std::min(count, begin + chunk), worker);
+    });
+}
+
+}  // namespace slr::simd

@@ -1,0 +1,52 @@
+// SPDX-License-Identifier: MIT
+// The renderer's threads: started once, woken per parallel stage of a frame.
+#pragma once
+
+#include <atomic>
+#include <condition_variable>
+#include <cstddef>
+#include <cstdint>
+#include <exception>
+#include <functional>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace slr::simd {
+
+// Scope: a fixed set of threads that run one job at a time, all of them together with the
+// calling thread (worker 0). A frame has several parallel stages (vertex lighting, triangle
+// set-up, tiles); a pool pays a wake-up per stage where spawning threads would pay their
+// creation. Jobs decide their own split (a shared counter, so that any thread count gives the
+// same result); an exception in a job is rethrown by Run after all workers have finished.
+// Between jobs the helpers spin (yielding) for a while before they sleep: a frame's stages come
+// a fraction of a millisecond apart, and a sleeping thread takes tens of microseconds to wake.
+class WorkerPool {
+public:
+    explicit WorkerPool(int workers);
+    ~WorkerPool();
+    WorkerPool(const WorkerPool&) = delete;
+    WorkerPool& operator=(const WorkerPool&) = delete;
+
+    int size() const { return int(helpers_.size()) + 1; }
+    // Runs job(worker) for every worker in [0, size()) at once; returns when all have returned.
+    void Run(const std::function<void(int worker)>& job);
+    // [0, count) in chunks of `chunk` taken from a shared counter: body(begin, end, worker).
+    void ParallelFor(std::size_t count, std::size_t chunk,
+                     const std::function<void(std::size_t begin, std::size_t end, int worker)>& body);
+
+private:
+    void Helper(int worker);
+    void RunJob(int worker);
+
+    std::mutex mutex_;
+    std::condition_variable wake_, finished_;
+    const std::function<void(int)>* job_ = nullptr;
+    std::atomic<std::uint64_t> generation_{0};  // changed under mutex_, read by spinners
+    std::atomic<int> running_{0};               // helpers still in the current job
+    std::atomic<bool> stop_{false};
+    std::exception_ptr error_;
+    std::vector<std::thread> helpers_;
+};
+
+}  // namespace slr::simd
