@@ -19,10 +19,10 @@ def load(paths):
             name = re.sub(r"/repeats:\d+", "", name)
             # Thread runs by wall time (UseRealTime names end in /real_time): cpu_time is the
             # calling thread's alone.
-            t = b["real_time"] if re.search(r"/threads:\d+(/real_time)?$", name) else b["cpu_time"]
+            t = b["real_time"] if re.search(r"(/threads:\d+)?/real_time$|/threads:\d+$", name) else b["cpu_time"]
             r = runs.setdefault(name, {"times": [], "unit": b["time_unit"], "counters": {}})
             r["times"].append(t)
-            for k in ("px_per_s", "pixels", "triangles"):
+            for k in ("px_per_s", "pixels", "triangles", "speedup"):
                 if k in b:
                     r["counters"].setdefault(k, []).append(b[k])
     out = {}
@@ -32,7 +32,8 @@ def load(paths):
         q1, q3 = ts[len(ts) // 4], ts[(3 * len(ts)) // 4]
         out[name] = {"median": med, "unit": r["unit"], "noise": (q3 - q1) / med if med else 0,
                      "n": len(ts), "px_per_s": statistics.median(r["counters"]["px_per_s"]) if "px_per_s" in r["counters"] else None,
-                     "pixels": r["counters"].get("pixels", [None])[0]}
+                     "pixels": r["counters"].get("pixels", [None])[0],
+                     "speedup": statistics.median(r["counters"]["speedup"]) if "speedup" in r["counters"] else None}
     return out, context
 
 
@@ -153,6 +154,11 @@ def main():
             one = cur.get(n.replace("/threads:2", "/threads:1"))
             if one:
                 lines.append(f"- {n.split('/threads:')[0]}: {one['median'] / r['median']:.2f}x")
+    scaling = [(n, r) for n, r in cur.items() if n.startswith("BM_ThreadScaling/") and r.get("speedup")]
+    if scaling:
+        lines += ["", "## Two threads vs one, alternated frame by frame (median of per-pair ratios)", ""]
+        for n, r in sorted(scaling):
+            lines.append(f"- {n.replace('BM_ThreadScaling/', '').replace('/real_time', '')}: {r['speedup']:.2f}x")
     lines += ["", "## Regressions beyond the noise", ""] + ([f"- {x}" for x in regressions] or ["none"])
     # Plots.
     spans = {}

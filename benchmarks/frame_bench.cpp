@@ -7,8 +7,11 @@
 // the rule that both renderers look up the same map) and the volumes' silhouette extrusion.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <chrono>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "benchmarks/workloads.h"
 #include "reference/geometry.h"
@@ -40,6 +43,39 @@ void BM_Frame(benchmark::State& state, Scene scene, simd::Target target, simd::F
         benchmark::Counter(double(stats.screenTriangles), benchmark::Counter::kIsIterationInvariantRate);
     state.counters["pixels"] = double(covered);
     state.counters["triangles"] = double(stats.screenTriangles);
+}
+
+// Two threads against one, alternated frame by frame in one process: the machine's drift
+// (its speed moves by a third within minutes) then cancels in each pair, where two separate
+// benchmarks can fall into different periods. Counters: the median of the per-pair ratios
+// (speedup) and the median frame times.
+void BM_ThreadScaling(benchmark::State& state, Scene scene, simd::Target target, simd::FrameFormat format) {
+    simd::Renderer one(scene, target, format), two(scene, target, format);
+    two.SetThreads(2);
+    std::vector<double> oneMs, twoMs, ratio;
+    using Clock = std::chrono::steady_clock;
+    for (auto _ : state) {
+        const auto t0 = Clock::now();
+        one.RenderFrame();
+        const auto t1 = Clock::now();
+        two.RenderFrame();
+        const auto t2 = Clock::now();
+        benchmark::ClobberMemory();
+        oneMs.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+        twoMs.push_back(std::chrono::duration<double, std::milli>(t2 - t1).count());
+        ratio.push_back(oneMs.back() / twoMs.back());
+    }
+    if (one.ToImage().rgb != two.ToImage().rgb) {
+        state.SkipWithError("two threads rendered another frame than one");
+        return;
+    }
+    auto median = [](std::vector<double> v) {
+        std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(v.size() / 2), v.end());
+        return v[v.size() / 2];
+    };
+    state.counters["speedup"] = median(ratio);
+    state.counters["one_thread_ms"] = median(oneMs);
+    state.counters["two_threads_ms"] = median(twoMs);
 }
 
 // The shadow set-up a renderer does once per scene: maps rendered from the light, or volumes
@@ -108,6 +144,15 @@ int main(int argc, char** argv) {
                                              simd::BestTarget(), simd::FrameFormat::kFloat, expected, 1)
                     ->Unit(benchmark::kMillisecond)
                     ->UseRealTime();
+                for (auto format : {simd::FrameFormat::kFloat, simd::FrameFormat::kRgba8}) {
+                    const std::string scaling = "BM_ThreadScaling/" + w.name + "/" + bench::Name(shader) + "/" +
+                                                simd::Info(simd::BestTarget()).name +
+                                                (format == simd::FrameFormat::kFloat ? "/float" : "/rgba8");
+                    benchmark::RegisterBenchmark(scaling.c_str(), bench::BM_ThreadScaling, w.make(shader),
+                                                 simd::BestTarget(), format)
+                        ->Unit(benchmark::kMillisecond)
+                        ->UseRealTime();
+                }
             }
         }
     }

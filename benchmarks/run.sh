@@ -24,7 +24,7 @@ taskset -c "$cpu" "$bin/slr_bench_frame" "${common[@]}" --benchmark_min_time=0.2
   > "$out/frame.txt" 2>&1
 echo "== frames on two threads and one (cpus ${THREAD_CPUS:-0,1}: pinning to one core would serialise them)"
 taskset -c "${THREAD_CPUS:-0,1}" "$bin/slr_bench_frame" "${common[@]}" --benchmark_min_time=0.2 \
-  --benchmark_filter='/threads:' --benchmark_out="$out/threads.json" > "$out/threads.txt" 2>&1
+  --benchmark_filter='/threads:|BM_ThreadScaling' --benchmark_out="$out/threads.json" > "$out/threads.txt" 2>&1
 peer=${PEER:-$root/../shared/peers/llvmpipe/run.sh}
 peerArgs=()
 if [ -x "$peer" ] || [ -f "$peer" ]; then

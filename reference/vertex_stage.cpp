@@ -57,6 +57,8 @@ struct VertexStageWorkspace::Buffers {
 
 VertexStageWorkspace::VertexStageWorkspace() : buffers(std::make_unique<Buffers>()) {}
 VertexStageWorkspace::~VertexStageWorkspace() = default;
+VertexStageWorkspace::VertexStageWorkspace(VertexStageWorkspace&&) noexcept = default;
+VertexStageWorkspace& VertexStageWorkspace::operator=(VertexStageWorkspace&&) noexcept = default;
 
 namespace {
 
@@ -77,23 +79,22 @@ public:
           backIndex_(buffers.backIndex),
           out_(out) {}
 
-    void Run() {
-        // Transform every vertex once; project those that need no clipping.
+    // The world triangles [begin, end), in order. Each vertex is transformed when a triangle
+    // first uses it, and projected once if it needs no clipping.
+    void Run(std::size_t begin, std::size_t end) {
         const std::size_t n = world_.positions.size();
         clip_.resize(n);
-        frontIndex_.assign(n, kNone);
+        frontIndex_.assign(n, kUnvisited);
         backIndex_.assign(n, kNone);
         out_.vertices.clear();
         out_.triangles.clear();
-        out_.vertices.reserve(n);
-        for (std::size_t i = 0; i < n; ++i) {
-            clip_[i] = MakeClipVertex(i);
-            if (Inside(clip_[i].clip)) frontIndex_[i] = Append(Project(clip_[i], false));
-        }
-        out_.triangles.reserve(world_.triangles.size());
-        for (std::size_t t = 0; t < world_.triangles.size(); ++t) {
+        out_.vertices.reserve(std::min(n, 3 * (end - begin)));
+        out_.triangles.reserve(end - begin);
+        for (std::size_t t = begin; t < end; ++t) {
             const auto& tri = world_.triangles[t];
-            if (frontIndex_[tri.v[0]] != kNone && frontIndex_[tri.v[1]] != kNone && frontIndex_[tri.v[2]] != kNone)
+            bool inside = true;
+            for (std::uint32_t v : tri.v) inside &= Visit(v) != kNone;
+            if (inside)
                 EmitFast(t);
             else
                 EmitClipped(t);
@@ -101,7 +102,17 @@ public:
     }
 
 private:
-    static constexpr std::uint32_t kNone = 0xFFFFFFFFu;
+    static constexpr std::uint32_t kNone = 0xFFFFFFFFu;       // no projection: needs clipping
+    static constexpr std::uint32_t kUnvisited = 0xFFFFFFFEu;  // not transformed yet
+
+    // World vertex i transformed (once); the index of its projection, or kNone.
+    std::uint32_t Visit(std::uint32_t i) {
+        if (frontIndex_[i] == kUnvisited) {
+            clip_[i] = MakeClipVertex(i);
+            frontIndex_[i] = Inside(clip_[i].clip) ? Append(Project(clip_[i], false)) : kNone;
+        }
+        return frontIndex_[i];
+    }
 
     ClipVertex MakeClipVertex(std::size_t i) const {
         const Vec3& p = world_.positions[i];
@@ -268,7 +279,15 @@ void RunVertexStageIndexed(const CameraTransform& camera, const WorldGeometry& w
                            VertexStageStats* stats, bool rejectBeyondFar) {
     VertexStageStats local;
     VertexStage(camera, world, cull, colours, stats ? *stats : local, rejectBeyondFar, *workspace.buffers, out)
-        .Run();
+        .Run(0, world.triangles.size());
+}
+
+void RunVertexStageIndexed(const CameraTransform& camera, const WorldGeometry& world, Cull cull,
+                           const VertexColours& colours, VertexStageWorkspace& workspace, ScreenGeometry& out,
+                           std::size_t begin, std::size_t end, VertexStageStats* stats, bool rejectBeyondFar) {
+    VertexStageStats local;
+    VertexStage(camera, world, cull, colours, stats ? *stats : local, rejectBeyondFar, *workspace.buffers, out)
+        .Run(begin, std::min(end, world.triangles.size()));
 }
 
 std::vector<ScreenTriangle> RunVertexStage(const CameraTransform& camera, const WorldGeometry& world,

@@ -98,8 +98,8 @@ struct ScreenGeometry {
 // division, viewport mapping, snapping, facing and culling, removal of zero-area and entirely
 // off-screen or beyond-far triangles. Does not: lighting (the caller passes vertex colours),
 // rasterisation. Deterministic: both renderers consume its output, so coverage is identical.
-// Vertices inside the near plane and the guard band are projected once; only triangles that
-// reach outside them go through the clipper.
+// Vertices inside the near plane and the guard band are projected once (in the order the
+// triangles first use them); only triangles that reach outside them go through the clipper.
 // rejectBeyondFar = false keeps triangles entirely beyond the far plane (shadow volumes: their
 // far caps must still be counted).
 ScreenGeometry RunVertexStageIndexed(const CameraTransform& camera, const WorldGeometry& world, Cull cull,
@@ -112,6 +112,8 @@ ScreenGeometry RunVertexStageIndexed(const CameraTransform& camera, const WorldG
 struct VertexStageWorkspace {
     VertexStageWorkspace();
     ~VertexStageWorkspace();
+    VertexStageWorkspace(VertexStageWorkspace&&) noexcept;
+    VertexStageWorkspace& operator=(VertexStageWorkspace&&) noexcept;
     struct Buffers;  // vertex_stage.cpp
     std::unique_ptr<Buffers> buffers;
 };
@@ -119,6 +121,14 @@ struct VertexStageWorkspace {
 void RunVertexStageIndexed(const CameraTransform& camera, const WorldGeometry& world, Cull cull,
                            const VertexColours& colours, VertexStageWorkspace& workspace, ScreenGeometry& out,
                            VertexStageStats* stats = nullptr, bool rejectBeyondFar = true);
+
+// Only the world triangles [begin, end), in order: the same output as that part of the whole
+// (vertex values per world vertex do not depend on the range; their order in out may), so
+// that a caller can run ranges in parallel and concatenate them.
+void RunVertexStageIndexed(const CameraTransform& camera, const WorldGeometry& world, Cull cull,
+                           const VertexColours& colours, VertexStageWorkspace& workspace, ScreenGeometry& out,
+                           std::size_t begin, std::size_t end, VertexStageStats* stats = nullptr,
+                           bool rejectBeyondFar = true);
 
 // The same triangles, each with its own copy of its vertices.
 std::vector<ScreenTriangle> RunVertexStage(const CameraTransform& camera, const WorldGeometry& world,

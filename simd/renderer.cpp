@@ -3,6 +3,7 @@
 #include "simd/renderer.h"
 
 #include <algorithm>
+#include <atomic>
 #include <climits>
 #include <cmath>
 #include <cstdint>
@@ -59,28 +60,34 @@ Bins BinTriangles(const ScreenGeometry& g, int width, int height, int tilesX, in
     return bins;
 }
 
-void BinTriangles(const ScreenGeometry& g, int width, int height, int tilesX, int tilesY, Bins& bins) {
-    // The tiles each triangle's covered-sample bounding box touches.
+std::array<int, 4> TileBounds(const ScreenGeometry& g, std::size_t t, int width, int height) {
+    // The tiles the triangle's covered-sample bounding box touches.
     const std::int64_t half = kSubpixelScale / 2;
     auto first = [&](std::int64_t v) {
         return std::clamp<std::int64_t>((v - half + kSubpixelScale - 1) >> 8, 0, INT32_MAX);
     };
     auto last = [&](std::int64_t v) { return std::clamp<std::int64_t>((v - half) >> 8, -1, INT32_MAX); };
-    std::vector<std::array<int, 4>>& bounds = bins.bounds;
-    bounds.assign(g.size(), {0, 0, 0, 0});
-    for (std::size_t t = 0; t < g.size(); ++t) {
-        std::int64_t minX = INT64_MAX, maxX = INT64_MIN, minY = INT64_MAX, maxY = INT64_MIN;
-        for (auto v : g.triangles[t].v) {
-            const ScreenVertex& sv = g.vertices[v];
-            minX = std::min(minX, sv.x), maxX = std::max(maxX, sv.x);
-            minY = std::min(minY, sv.y), maxY = std::max(maxY, sv.y);
-        }
-        const std::int64_t px0 = first(minX), px1 = std::min<std::int64_t>(last(maxX), width - 1);
-        const std::int64_t py0 = first(minY), py1 = std::min<std::int64_t>(last(maxY), height - 1);
-        if (px0 > px1 || py0 > py1) continue;
-        bounds[t] = {int(px0 / kTileSize), int(px1 / kTileSize) + 1, int(py0 / kTileSize), int(py1 / kTileSize) + 1};
+    std::int64_t minX = INT64_MAX, maxX = INT64_MIN, minY = INT64_MAX, maxY = INT64_MIN;
+    for (auto v : g.triangles[t].v) {
+        const ScreenVertex& sv = g.vertices[v];
+        minX = std::min(minX, sv.x), maxX = std::max(maxX, sv.x);
+        minY = std::min(minY, sv.y), maxY = std::max(maxY, sv.y);
     }
+    const std::int64_t px0 = first(minX), px1 = std::min<std::int64_t>(last(maxX), width - 1);
+    const std::int64_t py0 = first(minY), py1 = std::min<std::int64_t>(last(maxY), height - 1);
+    if (px0 > px1 || py0 > py1) return {0, 0, 0, 0};
+    return {int(px0 / kTileSize), int(px1 / kTileSize) + 1, int(py0 / kTileSize), int(py1 / kTileSize) + 1};
+}
+
+void BinTriangles(const ScreenGeometry& g, int width, int height, int tilesX, int tilesY, Bins& bins) {
+    bins.bounds.resize(g.size());
+    for (std::size_t t = 0; t < g.size(); ++t) bins.bounds[t] = TileBounds(g, t, width, height);
+    SortIntoBins(tilesX, tilesY, bins);
+}
+
+void SortIntoBins(int tilesX, int tilesY, Bins& bins) {
     // Counting sort of (tile, triangle) pairs, keeping submission order within each tile.
+    const std::vector<std::array<int, 4>>& bounds = bins.bounds;
     bins.start.assign(std::size_t(tilesX) * std::size_t(tilesY) + 1, 0);
     for (const auto& b : bounds)
         for (int ty = b[2]; ty < b[3]; ++ty)
@@ -220,7 +227,7 @@ void Renderer::LightVertices(std::vector<Vec3>& front, std::vector<Vec3>* back) 
     front.resize(world_.positions.size());
     if (back) back->resize(world_.positions.size());
     // Each vertex on its own: split across the pool in chunks.
-    pool_->ParallelFor(world_.positions.size(), 1024, [&](std::size_t begin, std::size_t end, int) {
+    pool_->ParallelFor(world_.positions.size(), 256, [&](std::size_t begin, std::size_t end, int) {
         const glm::vec3 eye(params_.eye[0], params_.eye[1], params_.eye[2]);
         const glm::vec3 viewVector(params_.viewVector[0], params_.viewVector[1], params_.viewVector[2]);
         for (std::size_t v = begin; v < end; ++v) {
@@ -241,10 +248,7 @@ void Renderer::RenderFrame(RenderStats* stats) {
         LightVertices(front_, params_.twoSided ? &back_ : nullptr);
         colours = {&front_, params_.twoSided ? &back_ : nullptr};
     }
-    RunVertexStageIndexed(camera_, world_, scene_.render.cull, colours, vertexWorkspace_, geometry_, &stats_.vertex);
-    stats_.screenTriangles = geometry_.size();
-    SetUpTriangles();
-    Bin();
+    RunFrontEnd(colours);
     if (shadows_ && (shadows_->method == ShadowMethod::kVolume || shadows_->method == ShadowMethod::kProjected)) {
         const auto& worlds = shadows_->method == ShadowMethod::kVolume ? shadows_->volumes : shadows_->projected;
         shadowScreen_.resize(worlds.size());
@@ -255,7 +259,7 @@ void Renderer::RenderFrame(RenderStats* stats) {
             // would end where their receivers end, up to rounding, so they are clipped nearer
             // (maskCamera_: the same screen positions, other depths, which masks do not use).
             const bool volume = shadows_->method == ShadowMethod::kVolume;
-            RunVertexStageIndexed(volume ? camera_ : maskCamera_, worlds[l], Cull::kNone, {}, vertexWorkspace_,
+            RunVertexStageIndexed(volume ? camera_ : maskCamera_, worlds[l], Cull::kNone, {}, vertexWorkspaces_[0],
                                   shadowScreen_[l], nullptr, !volume);
             BinTriangles(shadowScreen_[l], scene_.width, scene_.height, tilesX_, tilesY_, shadowBins_[l]);
         }
@@ -272,13 +276,69 @@ void Renderer::RenderFrame(RenderStats* stats) {
     if (stats) *stats = stats_;
 }
 
-void Renderer::SetUpTriangles() {
+// The vertex stage, triangle set-up and binning on every worker. Each takes a contiguous range
+// of the world's triangles into its own geometry, copies it into its place in geometry_
+// (ranges in order: the triangles are the one-thread stage's, in its order; only vertex
+// indices differ) and sets up the triangles it made, which are still in its cache. Binning's
+// counting sort stays serial.
+void Renderer::RunFrontEnd(const VertexColours& colours) {
+    const std::size_t workers = std::size_t(threads_), tris = world_.triangles.size();
     const bool perspective = params_.perspectiveInterpolation && camera_.perspective;
-    constants_.resize(geometry_.size());
-    walks_.resize(geometry_.size());
-    pool_->ParallelFor(geometry_.size(), 512, [&](std::size_t begin, std::size_t end, int) {
-        for (std::size_t t = begin; t < end; ++t) SetUpTriangle(t, perspective);
-    });
+    auto setUp = [&](std::size_t begin, std::size_t end) {
+        for (std::size_t t = begin; t < end; ++t) {
+            SetUpTriangle(t, perspective);
+            bins_.bounds[t] = TileBounds(geometry_, t, scene_.width, scene_.height);
+        }
+    };
+    auto resize = [&] {
+        constants_.resize(geometry_.size());
+        walks_.resize(geometry_.size());
+        bins_.bounds.resize(geometry_.size());
+    };
+    if (workers == 1) {
+        RunVertexStageIndexed(camera_, world_, scene_.render.cull, colours, vertexWorkspaces_[0], geometry_,
+                              &stats_.vertex);
+        resize();
+        setUp(0, geometry_.size());
+    } else {
+        partialGeometry_.resize(workers);
+        std::vector<VertexStageStats> partialStats(workers);
+        pool_->Run([&](int w) {
+            const std::size_t i = std::size_t(w);
+            VertexStageStats counts;  // on this thread's stack: adjacent counters would share a cache line
+            RunVertexStageIndexed(camera_, world_, scene_.render.cull, colours, vertexWorkspaces_[i],
+                                  partialGeometry_[i].geometry, tris * i / workers, tris * (i + 1) / workers, &counts);
+            partialStats[i] = counts;
+        });
+        std::vector<std::size_t> vertexStart(workers + 1, 0), triangleStart(workers + 1, 0);
+        for (std::size_t i = 0; i < workers; ++i) {
+            vertexStart[i + 1] = vertexStart[i] + partialGeometry_[i].geometry.vertices.size();
+            triangleStart[i + 1] = triangleStart[i] + partialGeometry_[i].geometry.triangles.size();
+            const VertexStageStats& p = partialStats[i];
+            VertexStageStats& v = stats_.vertex;
+            v.culledBack += p.culledBack, v.clippedNear += p.clippedNear, v.clippedGuard += p.clippedGuard;
+            v.degenerate += p.degenerate, v.outside += p.outside;
+        }
+        geometry_.vertices.resize(vertexStart[workers]);
+        geometry_.triangles.resize(triangleStart[workers]);
+        resize();
+        pool_->Run([&](int w) {
+            const std::size_t i = std::size_t(w);
+            const ScreenGeometry& part = partialGeometry_[i].geometry;
+            std::copy(part.vertices.begin(), part.vertices.end(),
+                      geometry_.vertices.begin() + std::ptrdiff_t(vertexStart[i]));
+            const auto offset = std::uint32_t(vertexStart[i]);
+            for (std::size_t t = 0; t < part.triangles.size(); ++t) {
+                ScreenGeometry::Triangle tri = part.triangles[t];
+                for (auto& v : tri.v) v += offset;
+                geometry_.triangles[triangleStart[i] + t] = tri;
+            }
+            setUp(triangleStart[i], triangleStart[i + 1]);
+        });
+    }
+    stats_.screenTriangles = geometry_.size();
+    SortIntoBins(tilesX_, tilesY_, bins_);
+    stats_.tileTriangles = bins_.tris.size();
 }
 
 // Triangle t's kernel constants and walk set-up (independent of every other triangle).
@@ -311,14 +371,10 @@ void Renderer::SetUpTriangle(std::size_t t, bool perspective) {
     }
 }
 
-void Renderer::Bin() {
-    BinTriangles(geometry_, scene_.width, scene_.height, tilesX_, tilesY_, bins_);
-    stats_.tileTriangles = bins_.tris.size();
-}
-
 void Renderer::SetThreads(int threads) {
     threads_ = std::max(1, threads);
     if (!pool_ || pool_->size() != threads_) pool_ = std::make_unique<WorkerPool>(threads_);
+    vertexWorkspaces_.resize(std::size_t(threads_));
     scratch_.resize(std::size_t(threads_));
     const std::size_t tile = std::size_t(kTileStride) * kTileSize + kRowPadding;
     for (TileScratch& s : scratch_) {

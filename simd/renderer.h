@@ -112,8 +112,8 @@ public:
     void SetStencilCounting(StencilCounting counting) { stencilCounting_ = counting; }
 
     void RenderFrame(RenderStats* stats = nullptr);
-    // Frames drawn by this many threads (vertex lighting, triangle set-up and tiles; the vertex
-    // stage and binning stay on the calling thread); the frame is identical for any count.
+    // Frames drawn by this many threads (vertex lighting, the vertex stage, triangle set-up and
+    // tiles; binning, a counting sort, stays on one); the frame is identical for any count.
     void SetThreads(int threads);
     // The frame as an Image; view depth derived from the window depth (error_budget.h).
     Image ToImage() const;
@@ -124,12 +124,11 @@ public:
     Target target() const { return target_; }
 
 private:
-    void SetUpTriangles();
+    void RunFrontEnd(const VertexColours& colours);
     void SetUpTriangle(std::size_t t, bool perspective);
-    void Bin();
     // One thread's working planes for a tile, with row padding for the kernel's full batches.
     static constexpr std::ptrdiff_t kTileStride = kTileSize + 2 * kRowPadding;
-    struct TileScratch {
+    struct alignas(64) TileScratch {  // (its own cache lines: each thread counts spans in its own)
         TilePlane<float> r, g, b, z;
         TilePlane<std::uint32_t> id;
         std::vector<SpanInput> spans;  // one triangle's spans in the current tile
@@ -169,7 +168,13 @@ private:
     std::vector<Vec3> front_, back_;
 
     // Per frame (kept from frame to frame for their memory).
-    VertexStageWorkspace vertexWorkspace_;
+    std::vector<VertexStageWorkspace> vertexWorkspaces_;  // one per thread
+    // Per thread: its range of triangles. On cache lines of their own: every vertex appended
+    // moves the end of a vector, and two threads' vector headers side by side would share a line.
+    struct alignas(64) PartialGeometry {
+        ScreenGeometry geometry;
+    };
+    std::vector<PartialGeometry> partialGeometry_;
     ScreenGeometry geometry_;
     std::vector<TriangleConstants> constants_;
     std::vector<TriangleWalk> walks_;
@@ -193,6 +198,10 @@ private:
 Bins BinTriangles(const ScreenGeometry& geometry, int width, int height, int tilesX, int tilesY);
 // The same into bins, reusing its memory.
 void BinTriangles(const ScreenGeometry& geometry, int width, int height, int tilesX, int tilesY, Bins& bins);
+// Its two parts: the tile columns [0, 1) and rows [2, 3) that triangle t's covered-sample
+// bounding box touches (per triangle, so in parallel), and the counting sort of bins.bounds.
+std::array<int, 4> TileBounds(const ScreenGeometry& geometry, std::size_t t, int width, int height);
+void SortIntoBins(int tilesX, int tilesY, Bins& bins);
 
 // Convenience: one frame.
 Image Render(const Scene& scene, Target target, RenderStats* stats = nullptr);
