@@ -90,6 +90,10 @@ public:
         out_.triangles.clear();
         out_.vertices.reserve(std::min(n, 3 * (end - begin)));
         out_.triangles.reserve(end - begin);
+        // The whole mesh: every vertex up front, in world order (a sequential pass, faster than
+        // transforming them in the triangles' order).
+        if (begin == 0 && end == world_.triangles.size())
+            for (std::size_t i = 0; i < n; ++i) Transform(std::uint32_t(i));
         for (std::size_t t = begin; t < end; ++t) {
             const auto& tri = world_.triangles[t];
             bool inside = true;
@@ -107,11 +111,12 @@ private:
 
     // World vertex i transformed (once); the index of its projection, or kNone.
     std::uint32_t Visit(std::uint32_t i) {
-        if (frontIndex_[i] == kUnvisited) {
-            clip_[i] = MakeClipVertex(i);
-            frontIndex_[i] = Inside(clip_[i].clip) ? Append(Project(clip_[i], false)) : kNone;
-        }
+        if (frontIndex_[i] == kUnvisited) Transform(i);
         return frontIndex_[i];
+    }
+    void Transform(std::uint32_t i) {
+        clip_[i] = MakeClipVertex(i);
+        frontIndex_[i] = Inside(clip_[i].clip) ? Append(Project(clip_[i], false)) : kNone;
     }
 
     ClipVertex MakeClipVertex(std::size_t i) const {
