@@ -18,7 +18,8 @@ TEST(WorkerPool, ParallelForVisitsEveryIndexOnce) {
     for (int workers : {1, 2, 3, 4}) {
         simd::WorkerPool pool(workers);
         EXPECT_EQ(pool.size(), workers);
-        for (std::size_t count : {std::size_t(0), std::size_t(1), std::size_t(7), std::size_t(512), std::size_t(10007)}) {
+        for (std::size_t count :
+             {std::size_t(0), std::size_t(1), std::size_t(7), std::size_t(512), std::size_t(10007)}) {
             std::vector<std::atomic<int>> hits(count);
             std::atomic<int> badWorker{0};
             pool.ParallelFor(count, 16, [&](std::size_t begin, std::size_t end, int worker) {
