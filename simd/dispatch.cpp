@@ -3,23 +3,42 @@
 #include "simd/dispatch.h"
 
 #include <stdexcept>
+#include <string>
 
 namespace slr::simd {
 namespace {
 
+// Each kernel's entry point for one Arch (a class template, so that EntryFor can pick the
+// instantiation per target).
 template <class Arch>
-void CallKernel(const KernelParams& p, const TriangleConstants& t, const SpanInput* s, int n, const FrameView& f) {
-    SpanKernel{}(Arch{}, p, t, s, n, f);
-}
+struct SpanEntry {
+    static void Call(const KernelParams& p, const TriangleConstants& t, const SpanInput* s, int n,
+                     const FrameView& f) {
+        SpanKernel{}(Arch{}, p, t, s, n, f);
+    }
+};
+template <class Arch>
+struct PowEntry {
+    static void Call(const float* x, float n, float* out, int count) { PowKernel{}(Arch{}, x, n, out, count); }
+};
+template <class Arch>
+struct ResolveEntry {
+    static void Call(const ResolveInput& in) { ResolveKernel{}(Arch{}, in); }
+};
 
-template <class Arch>
-void CallPow(const float* x, float n, float* out, int count) {
-    PowKernel{}(Arch{}, x, n, out, count);
-}
-
-template <class Arch>
-void CallResolve(const ResolveInput& in) {
-    ResolveKernel{}(Arch{}, in);
+// Entry<Arch>::Call for the target's Arch; throws std::runtime_error if this CPU cannot run it.
+template <template <class> class Entry>
+auto EntryFor(Target target) -> decltype(&Entry<ScalarArch>::Call) {
+    if (!Info(target).available)
+        throw std::runtime_error(std::string("this CPU cannot run the ") + Info(target).name + " target");
+    switch (target) {
+        case Target::kAvx512: return &Entry<xsimd::avx512bw>::Call;
+        case Target::kAvx2: return &Entry<xsimd::fma3<xsimd::avx2>>::Call;
+        case Target::kSse42: return &Entry<xsimd::sse4_2>::Call;
+        case Target::kSse2: return &Entry<xsimd::sse2>::Call;
+        case Target::kScalar: return &Entry<ScalarArch>::Call;
+    }
+    throw std::logic_error("unknown SIMD target");
 }
 
 }  // namespace
@@ -59,43 +78,10 @@ std::optional<Target> ParseTarget(const std::string& name) {
     return std::nullopt;
 }
 
-SpanFunction GetSpanFunction(Target target) {
-    if (!Info(target).available)
-        throw std::runtime_error(std::string("this CPU cannot run the ") + Info(target).name + " target");
-    switch (target) {
-        case Target::kAvx512: return &CallKernel<xsimd::avx512bw>;
-        case Target::kAvx2: return &CallKernel<xsimd::fma3<xsimd::avx2>>;
-        case Target::kSse42: return &CallKernel<xsimd::sse4_2>;
-        case Target::kSse2: return &CallKernel<xsimd::sse2>;
-        case Target::kScalar: return &CallKernel<ScalarArch>;
-    }
-    throw std::logic_error("unknown SIMD target");
-}
+SpanFunction GetSpanFunction(Target target) { return EntryFor<SpanEntry>(target); }
 
-ResolveFunction GetResolveFunction(Target target) {
-    if (!Info(target).available)
-        throw std::runtime_error(std::string("this CPU cannot run the ") + Info(target).name + " target");
-    switch (target) {
-        case Target::kAvx512: return &CallResolve<xsimd::avx512bw>;
-        case Target::kAvx2: return &CallResolve<xsimd::fma3<xsimd::avx2>>;
-        case Target::kSse42: return &CallResolve<xsimd::sse4_2>;
-        case Target::kSse2: return &CallResolve<xsimd::sse2>;
-        case Target::kScalar: return &CallResolve<ScalarArch>;
-    }
-    throw std::logic_error("unknown SIMD target");
-}
+ResolveFunction GetResolveFunction(Target target) { return EntryFor<ResolveEntry>(target); }
 
-PowFunction GetPowFunction(Target target) {
-    if (!Info(target).available)
-        throw std::runtime_error(std::string("this CPU cannot run the ") + Info(target).name + " target");
-    switch (target) {
-        case Target::kAvx512: return &CallPow<xsimd::avx512bw>;
-        case Target::kAvx2: return &CallPow<xsimd::fma3<xsimd::avx2>>;
-        case Target::kSse42: return &CallPow<xsimd::sse4_2>;
-        case Target::kSse2: return &CallPow<xsimd::sse2>;
-        case Target::kScalar: return &CallPow<ScalarArch>;
-    }
-    throw std::logic_error("unknown SIMD target");
-}
+PowFunction GetPowFunction(Target target) { return EntryFor<PowEntry>(target); }
 
 }  // namespace slr::simd
