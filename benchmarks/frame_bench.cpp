@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstring>
 #include <functional>
 #include <string>
 #include <vector>
@@ -17,6 +18,7 @@
 #include "reference/geometry.h"
 #include "simd/renderer.h"
 #include "simd/shadows.h"
+#include "simd/worker_pool.h"
 
 namespace slr::bench {
 namespace {
@@ -45,37 +47,100 @@ void BM_Frame(benchmark::State& state, Scene scene, simd::Target target, simd::F
     state.counters["triangles"] = double(stats.screenTriangles);
 }
 
-// Two threads against one, alternated frame by frame in one process: the machine's drift
-// (its speed moves by a third within minutes) then cancels in each pair, where two separate
-// benchmarks can fall into different periods. Counters: the median of the per-pair ratios
-// (speedup) and the median frame times.
+// What two cores of this machine deliver at the moment: the same job on one thread and split
+// across the pool's two. On this shared host the answer moves (pure arithmetic 1.4-2.0x within
+// an hour, measured), so the frame's speedup is reported beside it. Arithmetic: independent
+// multiply-add chains, no memory; streaming: a memset far larger than the caches (glibc's
+// non-temporal stores), the float frame's resolve pattern.
+struct MachineScaling {
+    static constexpr std::size_t kBytes = std::size_t(64) << 20, kSteps = 1u << 21;
+    simd::WorkerPool pool{2};
+    std::vector<unsigned char> buffer = std::vector<unsigned char>(kBytes);
+
+    static float Arithmetic(std::size_t steps) {
+        float acc[8] = {1, 2, 3, 4, 5, 6, 7, 8};
+        for (std::size_t i = 0; i < steps; ++i)
+            for (float& a : acc) a = a * 0.999999f + 0.5f;
+        benchmark::DoNotOptimize(acc);
+        return acc[0];
+    }
+    // Seconds on one thread, then on two (the helper woken first, as within a frame).
+    template <class Part>
+    std::pair<double, double> Time(const Part& part) {
+        using Clock = std::chrono::steady_clock;
+        const auto t0 = Clock::now();
+        part(0, 1);
+        const auto t1 = Clock::now();
+        pool.Run([](int) {});
+        const auto t2 = Clock::now();
+        pool.Run([&](int w) { part(w, 2); });
+        const auto t3 = Clock::now();
+        return {std::chrono::duration<double>(t1 - t0).count(), std::chrono::duration<double>(t3 - t2).count()};
+    }
+    double ArithmeticSpeedup() {
+        const auto [one, two] = Time([](int, int n) { Arithmetic(kSteps / std::size_t(n)); });
+        return one / two;
+    }
+    double StreamingSpeedup() {
+        const auto [one, two] = Time([&](int w, int n) {
+            const std::size_t part = kBytes / std::size_t(n);
+            std::memset(buffer.data() + part * std::size_t(w), w + 1, part);
+            benchmark::ClobberMemory();
+        });
+        return one / two;
+    }
+};
+
+double Median(std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(v.size() / 2), v.end());
+    return v[v.size() / 2];
+}
+
+// Two threads against one, alternated in one process (A A B B ...): the machine's drift (its
+// speed moves by a third within minutes) then cancels in each pair, where two separate
+// benchmarks can fall into different periods. Each renderer is timed on its second frame, after
+// a frame of its own, as in an animation (speedup); its first frame, after the other's, is timed
+// too (speedup_first_frame: the pool's helper slept through the other frame, and waking it
+// costs 0.05-0.15 ms here). Beside them the machine's own two-core speedups in the same
+// iterations (MachineScaling), and efficiency = speedup / arithmetic_speedup.
 void BM_ThreadScaling(benchmark::State& state, Scene scene, simd::Target target, simd::FrameFormat format) {
     simd::Renderer one(scene, target, format), two(scene, target, format);
     two.SetThreads(2);
-    std::vector<double> oneMs, twoMs, ratio;
+    MachineScaling machine;
+    std::vector<double> oneMs, twoMs, ratio, firstRatio, arithmetic, streaming;
     using Clock = std::chrono::steady_clock;
+    auto ms = [](Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
     for (auto _ : state) {
         const auto t0 = Clock::now();
         one.RenderFrame();
         const auto t1 = Clock::now();
-        two.RenderFrame();
+        one.RenderFrame();
         const auto t2 = Clock::now();
+        two.RenderFrame();
+        const auto t3 = Clock::now();
+        two.RenderFrame();
+        const auto t4 = Clock::now();
         benchmark::ClobberMemory();
-        oneMs.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
-        twoMs.push_back(std::chrono::duration<double, std::milli>(t2 - t1).count());
+        oneMs.push_back(ms(t1, t2));
+        twoMs.push_back(ms(t3, t4));
         ratio.push_back(oneMs.back() / twoMs.back());
+        firstRatio.push_back(ms(t0, t1) / ms(t2, t3));
+        state.PauseTiming();
+        arithmetic.push_back(machine.ArithmeticSpeedup());
+        streaming.push_back(machine.StreamingSpeedup());
+        state.ResumeTiming();
     }
     if (one.ToImage().rgb != two.ToImage().rgb) {
         state.SkipWithError("two threads rendered another frame than one");
         return;
     }
-    auto median = [](std::vector<double> v) {
-        std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(v.size() / 2), v.end());
-        return v[v.size() / 2];
-    };
-    state.counters["speedup"] = median(ratio);
-    state.counters["one_thread_ms"] = median(oneMs);
-    state.counters["two_threads_ms"] = median(twoMs);
+    state.counters["speedup"] = Median(ratio);
+    state.counters["speedup_first_frame"] = Median(firstRatio);
+    state.counters["one_thread_ms"] = Median(oneMs);
+    state.counters["two_threads_ms"] = Median(twoMs);
+    state.counters["arithmetic_speedup"] = Median(arithmetic);
+    state.counters["streaming_speedup"] = Median(streaming);
+    state.counters["efficiency"] = Median(ratio) / Median(arithmetic);
 }
 
 // The shadow set-up a renderer does once per scene: maps rendered from the light, or volumes

@@ -351,24 +351,28 @@ void Renderer::SetUpTriangle(std::size_t t, bool perspective) {
     tc.material = source.material;
     tc.receiver = source.receiver;
     for (int k = 0; k < 3; ++k) tc.faceNormal[k] = float(source.faceNormal[k]);
-    // Per-vertex slot values in double; the kernel gets a0 and the differences in float.
+    // Per-vertex slot values in double; the kernel gets a0 and the differences in float. Only
+    // the slots this shading reads (the others keep the 0 they were created with).
+    static_assert(kVaryingNormal - kVaryingPosition == kSlotNormal - kSlotPosition &&
+                  kVaryingColour - kVaryingPosition == kSlotColour - kSlotPosition);
+    const int first = FirstVaryingSlot(params_.shading), end = EndVaryingSlot(params_.shading);
     double values[3][kNumSlots];
     for (int v = 0; v < 3; ++v) {
         const ScreenVertex& sv = geometry_.vertices[tri.v[v]];
         const double weight = perspective ? sv.q : 1.0;
         values[v][kSlotZ] = sv.zWin;
         values[v][kSlotQ] = sv.q;
-        for (int k = 0; k < 3; ++k) {
-            values[v][kSlotPosition + k] = sv.varyings[kVaryingPosition + k] * weight;
-            values[v][kSlotNormal + k] = sv.varyings[kVaryingNormal + k] * weight;
-            values[v][kSlotColour + k] = sv.varyings[kVaryingColour + k] * weight;
-        }
+        for (int s = first; s < end; ++s)
+            values[v][s] = sv.varyings[std::size_t(kVaryingPosition + s - kSlotPosition)] * weight;
     }
-    for (int s = 0; s < kNumSlots; ++s) {
+    auto store = [&](int s) {
         tc.a0[s] = float(values[0][s]);
         tc.d1[s] = float(values[1][s] - values[0][s]);
         tc.d2[s] = float(values[2][s] - values[0][s]);
-    }
+    };
+    store(kSlotZ);
+    store(kSlotQ);
+    for (int s = first; s < end; ++s) store(s);
 }
 
 void Renderer::SetThreads(int threads) {

@@ -36,6 +36,14 @@ enum Slot : int {
 
 enum class KernelShading : int { kFlat, kGouraud, kPhong };
 
+// The varying slots [first, end) a shading reads besides z and q: Gouraud its colour, flat its
+// position (the face normal is per triangle), Phong position and normal. The set-up fills only
+// these (and z, q); the others stay 0.
+constexpr int FirstVaryingSlot(KernelShading s) { return s == KernelShading::kGouraud ? kSlotColour : kSlotPosition; }
+constexpr int EndVaryingSlot(KernelShading s) {
+    return s == KernelShading::kPhong ? kSlotNormal + 3 : s == KernelShading::kFlat ? kSlotPosition + 3 : kSlotColour + 3;
+}
+
 // Scope: one screen triangle, as the kernel interpolates it: a value at vertex 0 and its
 // differences to vertices 1 and 2, per slot; A(p) = a0 + b1(p) d1 + b2(p) d2 with barycentrics
 // b1, b2 from the exact integer edge functions.

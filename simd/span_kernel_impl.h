@@ -430,10 +430,7 @@ void ShadeSpansT(const KernelParams& params, const TriangleConstants& tri, const
     // The slots this shading reads, kept in registers across the triangle's spans (the stores
     // through float pointers below could alias them in memory, so the compiler would reload
     // them every batch otherwise).
-    constexpr int kFirstVarying = kShading == KernelShading::kGouraud ? kSlotColour : kSlotPosition;
-    constexpr int kLastVarying = kShading == KernelShading::kPhong  ? kSlotNormal + 3
-                                 : kShading == KernelShading::kFlat ? kSlotPosition + 3
-                                                                    : kSlotColour + 3;
+    constexpr int kFirstVarying = FirstVaryingSlot(kShading), kLastVarying = EndVaryingSlot(kShading);
     // Phong's many other live values leave no registers for this: it broadcasts from memory
     // (measured faster).
     constexpr bool kHold = kShading == KernelShading::kGouraud;
