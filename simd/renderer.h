@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <cstdlib>
 #include <memory>
@@ -139,6 +140,8 @@ private:
         TilePlane<std::int16_t> stencil;
     };
     void DrawTile(int tileX, int tileY, TileScratch& scratch);
+    // Orders the tile phase (see RenderFrame): each thread's covered tiles, then the empty ones.
+    void ScheduleTiles();
     // A triangle's walk set-up, computed once per frame (it is walked in every tile it
     // touches): its edges, and its barycentrics over the interpolation positions.
     struct TriangleWalk {
@@ -175,6 +178,18 @@ private:
         ScreenGeometry geometry;
     };
     std::vector<PartialGeometry> partialGeometry_;
+    // Per thread: the first triangle of its front-end range (the last entry: the total).
+    std::vector<std::size_t> triangleStart_;
+    // The tile phase's work lists (ScheduleTiles) and a counter per list, on its own line.
+    struct TileSchedule {
+        std::vector<std::vector<std::uint32_t>> covered;  // per thread: the tiles whose triangles are mostly its own
+        std::vector<std::uint32_t> empty;                 // tiles with no triangle: the background
+        struct alignas(64) Counter {
+            std::atomic<std::size_t> next{0};
+        };
+        std::unique_ptr<Counter[]> next;  // per covered list, then one for empty
+    };
+    TileSchedule schedule_;
     ScreenGeometry geometry_;
     std::vector<TriangleConstants> constants_;
     std::vector<TriangleWalk> walks_;
