@@ -193,6 +193,14 @@ private:
     ScreenGeometry geometry_;
     std::vector<TriangleConstants> constants_;
     std::vector<TriangleWalk> walks_;
+    // With several threads, two sets of the set-up above alternate frame by frame (RenderFrame):
+    // this is the other one.
+    struct SpareSetUp {
+        ScreenGeometry geometry;
+        std::vector<TriangleConstants> constants;
+        std::vector<TriangleWalk> walks;
+        std::vector<std::array<int, 4>> bounds;
+    } spare_;
     Bins bins_;
     std::shared_ptr<const ShadowGeometry> shadows_;
     std::vector<ScreenGeometry> shadowScreen_;  // per light sample: its volume or projected triangles

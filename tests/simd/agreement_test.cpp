@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <random>
+#include <string>
 
 #include "harness/scene_io.h"
 #include "reference/renderer.h"
@@ -134,14 +135,27 @@ TEST(Threads, AnyThreadCountGivesTheSameFrame) {
     simd::Renderer one(scene, simd::BestTarget());
     one.RenderFrame();
     const Image a = one.ToImage();
+    // Several frames each: with threads the renderer alternates two sets of set-up data frame by
+    // frame, so the second and third frames draw from the set the first did not.
+    auto expectSame = [&](simd::Renderer& r, const std::string& what) {
+        const Image b = r.ToImage();
+        EXPECT_EQ(a.rgb, b.rgb) << what;
+        EXPECT_EQ(a.triangle, b.triangle) << what;
+        EXPECT_EQ(a.depth, b.depth) << what;
+    };
     for (int threads : {2, 3, 7}) {
         simd::Renderer many(scene, simd::BestTarget());
         many.SetThreads(threads);
-        many.RenderFrame();
-        const Image b = many.ToImage();
-        EXPECT_EQ(a.rgb, b.rgb) << threads << " threads";
-        EXPECT_EQ(a.triangle, b.triangle) << threads << " threads";
-        EXPECT_EQ(a.depth, b.depth) << threads << " threads";
+        for (int frame = 1; frame <= 3; ++frame) {
+            many.RenderFrame();
+            expectSame(many, std::to_string(threads) + " threads, frame " + std::to_string(frame));
+        }
+    }
+    simd::Renderer switching(scene, simd::BestTarget());  // the thread count changed between frames
+    for (int threads : {2, 1, 3, 2, 1}) {
+        switching.SetThreads(threads);
+        switching.RenderFrame();
+        expectSame(switching, "switched to " + std::to_string(threads) + " threads");
     }
 }
 
