@@ -252,8 +252,8 @@ void Renderer::RenderFrame(RenderStats* stats) {
         // tiles it drew or helped with), and rewriting those lines would first take them back
         // (a 0.55 us round trip each here); by now they have mostly left its cache (a frame's
         // set-up is 2.6 MB on the cow, its L2 1 MB). Measured: the set-up phase 0.42 -> 0.29 ms.
-        std::swap(geometry_, spare_.geometry);
         std::swap(constants_, spare_.constants);
+        std::swap(sources_, spare_.sources);
         std::swap(walks_, spare_.walks);
         std::swap(bins_.bounds, spare_.bounds);
     }
@@ -330,76 +330,59 @@ void Renderer::ScheduleTiles() {
 }
 
 // The vertex stage, triangle set-up and binning on every worker. Each takes a contiguous range
-// of the world's triangles into its own geometry, copies it into its place in geometry_
-// (ranges in order: the triangles are the one-thread stage's, in its order; only vertex
-// indices differ) and sets up the triangles it made, which are still in its cache. Binning's
-// counting sort stays serial.
+// of the world's triangles into its own screen geometry (ranges in order: triangle t of the
+// frame is the one-thread stage's triangle t) and sets up the triangles it made, still in its
+// cache, at their frame-wide indices; the tiles read only the set-up, so the screen geometry
+// never leaves its thread. Binning's counting sort stays serial.
 void Renderer::RunFrontEnd(const VertexColours& colours) {
     const std::size_t workers = std::size_t(threads_), tris = world_.triangles.size();
     const bool perspective = params_.perspectiveInterpolation && camera_.perspective;
-    auto setUp = [&](std::size_t begin, std::size_t end) {
-        for (std::size_t t = begin; t < end; ++t) {
-            SetUpTriangle(t, perspective);
-            bins_.bounds[t] = TileBounds(geometry_, t, scene_.width, scene_.height);
-        }
-    };
-    auto resize = [&] {
-        constants_.resize(geometry_.size());
-        walks_.resize(geometry_.size());
-        bins_.bounds.resize(geometry_.size());
-    };
-    if (workers == 1) {
-        RunVertexStageIndexed(camera_, world_, scene_.render.cull, colours, vertexWorkspaces_[0], geometry_,
-                              &stats_.vertex);
-        resize();
-        setUp(0, geometry_.size());
-        triangleStart_ = {0, geometry_.size()};
-    } else {
-        partialGeometry_.resize(workers);
-        std::vector<VertexStageStats> partialStats(workers);
-        pool_->Run([&](int w) {
-            const std::size_t i = std::size_t(w);
-            VertexStageStats counts;  // on this thread's stack: adjacent counters would share a cache line
-            RunVertexStageIndexed(camera_, world_, scene_.render.cull, colours, vertexWorkspaces_[i],
-                                  partialGeometry_[i].geometry, tris * i / workers, tris * (i + 1) / workers, &counts);
-            partialStats[i] = counts;
-        });
-        std::vector<std::size_t> vertexStart(workers + 1, 0), triangleStart(workers + 1, 0);
-        for (std::size_t i = 0; i < workers; ++i) {
-            vertexStart[i + 1] = vertexStart[i] + partialGeometry_[i].geometry.vertices.size();
-            triangleStart[i + 1] = triangleStart[i] + partialGeometry_[i].geometry.triangles.size();
-            const VertexStageStats& p = partialStats[i];
-            VertexStageStats& v = stats_.vertex;
-            v.culledBack += p.culledBack, v.clippedNear += p.clippedNear, v.clippedGuard += p.clippedGuard;
-            v.degenerate += p.degenerate, v.outside += p.outside;
-        }
-        triangleStart_ = triangleStart;
-        geometry_.vertices.resize(vertexStart[workers]);
-        geometry_.triangles.resize(triangleStart[workers]);
-        resize();
-        pool_->Run([&](int w) {
-            const std::size_t i = std::size_t(w);
-            const ScreenGeometry& part = partialGeometry_[i].geometry;
-            std::copy(part.vertices.begin(), part.vertices.end(),
-                      geometry_.vertices.begin() + std::ptrdiff_t(vertexStart[i]));
-            const auto offset = std::uint32_t(vertexStart[i]);
-            for (std::size_t t = 0; t < part.triangles.size(); ++t) {
-                ScreenGeometry::Triangle tri = part.triangles[t];
-                for (auto& v : tri.v) v += offset;
-                geometry_.triangles[triangleStart[i] + t] = tri;
-            }
-            setUp(triangleStart[i], triangleStart[i + 1]);
-        });
+    partialGeometry_.resize(workers);
+    std::vector<VertexStageStats> partialStats(workers);
+    pool_->Run([&](int w) {
+        const std::size_t i = std::size_t(w);
+        VertexStageStats counts;  // on this thread's stack: adjacent counters would share a cache line
+        ScreenGeometry& part = partialGeometry_[i].geometry;
+        if (workers == 1)  // the whole mesh: its vertices transformed up front, in order
+            RunVertexStageIndexed(camera_, world_, scene_.render.cull, colours, vertexWorkspaces_[i], part, &counts);
+        else
+            RunVertexStageIndexed(camera_, world_, scene_.render.cull, colours, vertexWorkspaces_[i], part,
+                                  tris * i / workers, tris * (i + 1) / workers, &counts);
+        partialStats[i] = counts;
+    });
+    triangleStart_.assign(workers + 1, 0);
+    for (std::size_t i = 0; i < workers; ++i) {
+        triangleStart_[i + 1] = triangleStart_[i] + partialGeometry_[i].geometry.triangles.size();
+        const VertexStageStats& p = partialStats[i];
+        VertexStageStats& v = stats_.vertex;
+        v.culledBack += p.culledBack, v.clippedNear += p.clippedNear, v.clippedGuard += p.clippedGuard;
+        v.degenerate += p.degenerate, v.outside += p.outside;
     }
-    stats_.screenTriangles = geometry_.size();
+    const std::size_t total = triangleStart_[workers];
+    constants_.resize(total);
+    walks_.resize(total);
+    sources_.resize(total);
+    bins_.bounds.resize(total);
+    pool_->Run([&](int w) {
+        const std::size_t i = std::size_t(w);
+        const ScreenGeometry& part = partialGeometry_[i].geometry;
+        for (std::size_t k = 0; k < part.size(); ++k) {
+            const std::size_t t = triangleStart_[i] + k;
+            SetUpTriangle(part, k, t, perspective);
+            bins_.bounds[t] = TileBounds(part, k, scene_.width, scene_.height);
+        }
+    });
+    stats_.screenTriangles = total;
     SortIntoBins(tilesX_, tilesY_, bins_);
     stats_.tileTriangles = bins_.tris.size();
 }
 
-// Triangle t's kernel constants and walk set-up (independent of every other triangle).
-void Renderer::SetUpTriangle(std::size_t t, bool perspective) {
-    walks_[t] = PrepareWalk(geometry_, std::uint32_t(t), invertedTieBreak_);
-    const auto& tri = geometry_.triangles[t];
+// The frame's triangle t, triangle `local` of geometry g: its kernel constants and walk set-up
+// (independent of every other triangle).
+void Renderer::SetUpTriangle(const ScreenGeometry& g, std::size_t local, std::size_t t, bool perspective) {
+    walks_[t] = PrepareWalk(g, std::uint32_t(local), invertedTieBreak_);
+    const auto& tri = g.triangles[local];
+    sources_[t] = tri.source;
     const auto& source = world_.triangles[tri.source];
     TriangleConstants& tc = constants_[t];
     tc.id = std::uint32_t(t);
@@ -413,7 +396,7 @@ void Renderer::SetUpTriangle(std::size_t t, bool perspective) {
     const int first = FirstVaryingSlot(params_.shading), end = EndVaryingSlot(params_.shading);
     double values[3][kNumSlots];
     for (int v = 0; v < 3; ++v) {
-        const ScreenVertex& sv = geometry_.vertices[tri.v[v]];
+        const ScreenVertex& sv = g.vertices[tri.v[v]];
         const double weight = perspective ? sv.q : 1.0;
         values[v][kSlotZ] = sv.zWin;
         values[v][kSlotQ] = sv.q;
@@ -519,7 +502,7 @@ void Renderer::StencilVolumes(std::size_t bin, int x0, int x1, int y0, int y1, T
                     const std::uint32_t winner = s.id[idx];
                     if (winner == kNoTriangle) continue;
                     bool behind;
-                    if (geometry_.triangles[winner].source == occluder && role != VolumeRole::kMeshOther) {
+                    if (sources_[winner] == occluder && role != VolumeRole::kMeshOther) {
                         if (role == VolumeRole::kTriangle) continue;  // no surface shadows itself
                         behind = true;                                // the surface is this near cap
                     } else {
@@ -585,7 +568,7 @@ void Renderer::DrawTile(int tileX, int tileY, TileScratch& s) {
             const int n = TileSpans(walks_[t], x0, x1, y0, y1, s);
             if (n == 0) continue;
             if (shadows_ && shadows_->method == ShadowMethod::kProjected) {
-                const int plane = constants_[t].receiver ? shadows_->planeOf[geometry_.triangles[t].source] : -1;
+                const int plane = constants_[t].receiver ? shadows_->planeOf[sources_[t]] : -1;
                 params.visibility = plane >= 0 ? &s.visPtr[std::size_t(plane) * lights] : nullptr;
             }
             kernel_(params, constants_[t], s.spans.data(), n, frame);

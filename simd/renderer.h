@@ -121,12 +121,11 @@ public:
     // Gouraud vertex colours (float arithmetic), per world vertex; front and back lit.
     void LightVertices(std::vector<Vec3>& front, std::vector<Vec3>* back) const;
 
-    const ScreenGeometry& Geometry() const { return geometry_; }
     Target target() const { return target_; }
 
 private:
     void RunFrontEnd(const VertexColours& colours);
-    void SetUpTriangle(std::size_t t, bool perspective);
+    void SetUpTriangle(const ScreenGeometry& g, std::size_t local, std::size_t t, bool perspective);
     // One thread's working planes for a tile, with row padding for the kernel's full batches.
     static constexpr std::ptrdiff_t kTileStride = kTileSize + 2 * kRowPadding;
     struct alignas(64) TileScratch {  // (its own cache lines: each thread counts spans in its own)
@@ -172,8 +171,9 @@ private:
 
     // Per frame (kept from frame to frame for their memory).
     std::vector<VertexStageWorkspace> vertexWorkspaces_;  // one per thread
-    // Per thread: its range of triangles. On cache lines of their own: every vertex appended
-    // moves the end of a vector, and two threads' vector headers side by side would share a line.
+    // Per thread: the screen geometry of its range of triangles, which only its own set-up reads.
+    // On cache lines of their own: every vertex appended moves the end of a vector, and two
+    // threads' vector headers side by side would share a line.
     struct alignas(64) PartialGeometry {
         ScreenGeometry geometry;
     };
@@ -190,14 +190,14 @@ private:
         std::unique_ptr<Counter[]> next;  // per covered list, then one for empty
     };
     TileSchedule schedule_;
-    ScreenGeometry geometry_;
     std::vector<TriangleConstants> constants_;
     std::vector<TriangleWalk> walks_;
+    std::vector<std::uint32_t> sources_;  // per triangle: its world triangle
     // With several threads, two sets of the set-up above alternate frame by frame (RenderFrame):
     // this is the other one.
     struct SpareSetUp {
-        ScreenGeometry geometry;
         std::vector<TriangleConstants> constants;
+        std::vector<std::uint32_t> sources;
         std::vector<TriangleWalk> walks;
         std::vector<std::array<int, 4>> bounds;
     } spare_;
