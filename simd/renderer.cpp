@@ -545,6 +545,22 @@ void Renderer::ProjectedMasks(std::size_t bin, int x0, int x1, int y0, int y1, T
     }
 }
 
+// A bin's triangles are scattered through the set-up arrays (and a quarter of them, with two
+// threads, were set up on the other core): their walks and constants are fetched this many
+// triangles ahead. Measured on the cow, in one process: two-thread frames 2.5-5 % faster, one
+// thread unchanged (+-1 %); 4 ahead was 1-2 % slower than 2.
+constexpr std::uint32_t kSetUpPrefetchDistance = 2;
+
+void Renderer::PrefetchSetUp(std::uint32_t t) const {
+    auto lines = [](const void* object, std::size_t size) {  // every line the object touches
+        const auto* p = static_cast<const char*>(object);
+        for (std::size_t b = 0; b < size; b += 64) __builtin_prefetch(p + b);
+        __builtin_prefetch(p + size - 1);
+    };
+    lines(&walks_[t], sizeof(TriangleWalk));
+    lines(&constants_[t], sizeof(TriangleConstants));
+}
+
 void Renderer::DrawTile(int tileX, int tileY, TileScratch& s) {
     const int x0 = tileX * kTileSize, y0 = tileY * kTileSize;
     const int x1 = std::min(x0 + kTileSize, scene_.width), y1 = std::min(y0 + kTileSize, scene_.height);
@@ -563,8 +579,10 @@ void Renderer::DrawTile(int tileX, int tileY, TileScratch& s) {
     const std::size_t lights = shadowScreen_.size();
     auto drawAll = [&](KernelPass pass) {
         params.pass = pass;
-        for (std::uint32_t i = bins_.start[bin]; i < bins_.start[bin + 1]; ++i) {
+        const std::uint32_t end = bins_.start[bin + 1];
+        for (std::uint32_t i = bins_.start[bin]; i < end; ++i) {
             const std::uint32_t t = bins_.tris[i];
+            if (i + kSetUpPrefetchDistance < end) PrefetchSetUp(bins_.tris[i + kSetUpPrefetchDistance]);
             const int n = TileSpans(walks_[t], x0, x1, y0, y1, s);
             if (n == 0) continue;
             if (shadows_ && shadows_->method == ShadowMethod::kProjected) {

@@ -139,6 +139,7 @@ private:
         TilePlane<std::int16_t> stencil;
     };
     void DrawTile(int tileX, int tileY, TileScratch& scratch);
+    void PrefetchSetUp(std::uint32_t t) const;  // triangle t's walk and constants, into the cache
     // Orders the tile phase (see RenderFrame): each thread's covered tiles, then the empty ones.
     void ScheduleTiles();
     // A triangle's walk set-up, computed once per frame (it is walked in every tile it
