@@ -22,7 +22,8 @@ def load(paths):
             t = b["real_time"] if re.search(r"(/threads:\d+)?/real_time$|/threads:\d+$", name) else b["cpu_time"]
             r = runs.setdefault(name, {"times": [], "unit": b["time_unit"], "counters": {}})
             r["times"].append(t)
-            for k in ("px_per_s", "pixels", "triangles", "speedup"):
+            for k in ("px_per_s", "pixels", "triangles", "speedup", "speedup_first_frame", "arithmetic_speedup",
+                      "streaming_speedup"):
                 if k in b:
                     r["counters"].setdefault(k, []).append(b[k])
     out = {}
@@ -33,7 +34,8 @@ def load(paths):
         out[name] = {"median": med, "unit": r["unit"], "noise": (q3 - q1) / med if med else 0,
                      "n": len(ts), "px_per_s": statistics.median(r["counters"]["px_per_s"]) if "px_per_s" in r["counters"] else None,
                      "pixels": r["counters"].get("pixels", [None])[0],
-                     "speedup": statistics.median(r["counters"]["speedup"]) if "speedup" in r["counters"] else None}
+                     **{k: statistics.median(r["counters"][k]) if k in r["counters"] else None
+                        for k in ("speedup", "speedup_first_frame", "arithmetic_speedup", "streaming_speedup")}}
     return out, context
 
 
@@ -124,6 +126,8 @@ def main():
     lines.append("| benchmark | median | noise (IQR/median) | vs scalar | vs baseline |")
     lines.append("|---|---|---|---|---|")
     for name in sorted(cur):
+        if name.startswith("BM_ThreadScaling/"):
+            continue  # its iteration time is four frames and a pause: its counters are its result (below)
         r = cur[name]
         scalar_name = re.sub(r"/(avx512|avx2|sse4\.2|sse2)(/|$)", r"/scalar\2", name)
         vs_scalar = cur[scalar_name]["median"] / r["median"] if scalar_name != name and scalar_name in cur else None
@@ -156,9 +160,15 @@ def main():
                 lines.append(f"- {n.split('/threads:')[0]}: {one['median'] / r['median']:.2f}x")
     scaling = [(n, r) for n, r in cur.items() if n.startswith("BM_ThreadScaling/") and r.get("speedup")]
     if scaling:
-        lines += ["", "## Two threads vs one, alternated frame by frame (median of per-pair ratios)", ""]
+        lines += ["", "## Two threads vs one, alternated in one process (median of per-pair ratios)", "",
+                  "Steady: each renderer's second frame (after one of its own); first frame: after the other "
+                  "renderer's. The machine's own two-core speedups, measured in the same iterations, beside them.", "",
+                  "| frame | steady | first frame | machine: arithmetic | machine: streaming |", "|---|---|---|---|---|"]
+        fmt = lambda v: f"{v:.2f}x" if v else "-"
         for n, r in sorted(scaling):
-            lines.append(f"- {n.replace('BM_ThreadScaling/', '').replace('/real_time', '')}: {r['speedup']:.2f}x")
+            lines.append(f"| {n.replace('BM_ThreadScaling/', '').replace('/real_time', '')} | {fmt(r['speedup'])} | "
+                         f"{fmt(r.get('speedup_first_frame'))} | {fmt(r.get('arithmetic_speedup'))} | "
+                         f"{fmt(r.get('streaming_speedup'))} |")
     lines += ["", "## Regressions beyond the noise", ""] + ([f"- {x}" for x in regressions] or ["none"])
     # Plots.
     spans = {}
