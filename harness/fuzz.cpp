@@ -414,8 +414,10 @@ FuzzFailure CheckCase(const Scene& scene, const std::vector<simd::Target>& targe
     // Shared by the targets: the bounds, and the SIMD renderer's shadow geometry.
     simd::ReferenceBounds bounds(scene, out.triangles, out.shadows);
     const auto shadowGeometry = render ? nullptr : simd::BuildShadowGeometry(scene);
+    Image first;  // the first target's one-thread frame
     for (simd::Target t : targets) {
         const Image img = render ? render(scene, t) : simd::Render(scene, t, shadowGeometry);
+        if (t == targets.front()) first = img;
         const simd::Agreement a = simd::CompareToReference(scene, out.triangles, reference, out.samples, img, bounds);
         if (stats) {
             stats->covered += a.covered;
@@ -426,6 +428,20 @@ FuzzFailure CheckCase(const Scene& scene, const std::vector<simd::Target>& targe
             worst = std::max(worst, a.maxErrorOverBound);
         }
         if (!a.Passed()) return {a.failKind, simd::Info(t).name, PixelDetail(a)};
+    }
+    // Threads: the first target's frame drawn on two threads, twice (the second frame draws from
+    // the renderer's other set of set-up data), is its one-thread frame bit for bit.
+    if (!render && !targets.empty()) {
+        simd::Renderer two(scene, targets.front(), simd::FrameFormat::kFloat, shadowGeometry);
+        two.SetThreads(2);
+        for (int frame = 1; frame <= 2; ++frame) {
+            two.RenderFrame();
+            const Image img = two.ToImage();
+            if (img.rgb != first.rgb || img.triangle != first.triangle || img.depth != first.depth)
+                return {"two threads drew another frame than one", simd::Info(targets.front()).name,
+                        "frame " + std::to_string(frame) + " of a two-thread renderer"};
+        }
+        if (stats) ++stats->twoThreadCases;
     }
     for (int which = 0; which < 3; ++which) {
         if (metamorphic != Metamorphic::kAll && int(metamorphic) != which) continue;
@@ -537,6 +553,8 @@ std::vector<std::string> FuzzReport::SummaryLines() const {
         << " metamorphic; translation check not applicable (clipping, coordinates beyond 10, shadow maps): "
         << stats.metamorphicSkipped << " cases";
     lines.push_back(amb.str());
+    lines.push_back("two-thread frames identical to one-thread frames (first target, two frames each): " +
+                    std::to_string(stats.twoThreadCases) + " cases");
     if (!stats.shadowCases.empty()) {
         std::ostringstream sh;
         sh << "cases with shadows:";

@@ -39,7 +39,7 @@ using SimdRenderFn = std::function<Image(const Scene&, simd::Target)>;
 
 struct FuzzStats {
     std::size_t cases = 0, failures = 0, covered = 0, colourAmbiguous = 0, depthAmbiguous = 0, shadowAmbiguous = 0,
-                metamorphicAmbiguous = 0, metamorphicSkipped = 0;
+                metamorphicAmbiguous = 0, metamorphicSkipped = 0, twoThreadCases = 0;
     std::map<std::string, std::size_t> shadowCases;  // by render.shadows.method
     std::map<std::string, double> maxErrorOverBound;  // per target
 };
