@@ -82,27 +82,31 @@ public:
     // The world triangles [begin, end), in order. Each vertex is transformed when a triangle
     // first uses it, and projected once if it needs no clipping.
     void Run(std::size_t begin, std::size_t end) {
+        Reset(3 * (end - begin), end - begin);
+        // The whole mesh: every vertex up front, in world order (a sequential pass, faster than
+        // transforming them in the triangles' order).
+        const std::size_t n = world_.positions.size();
+        if (begin == 0 && end == world_.triangles.size())
+            for (std::size_t i = 0; i < n; ++i) Transform(std::uint32_t(i));
+        for (std::size_t t = begin; t < end; ++t) Emit(t);
+    }
+
+    // Empties out_; no vertex transformed yet.
+    void Reset(std::size_t vertexGuess, std::size_t triangleGuess) {
         const std::size_t n = world_.positions.size();
         clip_.resize(n);
         frontIndex_.assign(n, kUnvisited);
         backIndex_.assign(n, kNone);
         out_.vertices.clear();
         out_.triangles.clear();
-        out_.vertices.reserve(std::min(n, 3 * (end - begin)));
-        out_.triangles.reserve(end - begin);
-        // The whole mesh: every vertex up front, in world order (a sequential pass, faster than
-        // transforming them in the triangles' order).
-        if (begin == 0 && end == world_.triangles.size())
-            for (std::size_t i = 0; i < n; ++i) Transform(std::uint32_t(i));
-        for (std::size_t t = begin; t < end; ++t) {
-            const auto& tri = world_.triangles[t];
-            bool inside = true;
-            for (std::uint32_t v : tri.v) inside &= Visit(v) != kNone;
-            if (inside)
-                EmitFast(t);
-            else
-                EmitClipped(t);
-        }
+        out_.vertices.reserve(std::min(n, vertexGuess));
+        out_.triangles.reserve(triangleGuess);
+    }
+
+    // The world triangles [begin, end) after what out_ holds (vertices already transformed are
+    // reused).
+    void Append(std::size_t begin, std::size_t end) {
+        for (std::size_t t = begin; t < end; ++t) Emit(t);
     }
 
 private:
@@ -214,6 +218,16 @@ private:
         out_.triangles.push_back({idx, source, backFacing, snapped});
     }
 
+    void Emit(std::size_t t) {
+        const auto& tri = world_.triangles[t];
+        bool inside = true;
+        for (std::uint32_t v : tri.v) inside &= Visit(v) != kNone;
+        if (inside)
+            EmitFast(t);
+        else
+            EmitClipped(t);
+    }
+
     void EmitFast(std::size_t t) {
         const auto& tri = world_.triangles[t];
         const std::array<std::uint32_t, 3> idx = {frontIndex_[tri.v[0]], frontIndex_[tri.v[1]], frontIndex_[tri.v[2]]};
@@ -293,6 +307,17 @@ void RunVertexStageIndexed(const CameraTransform& camera, const WorldGeometry& w
     VertexStageStats local;
     VertexStage(camera, world, cull, colours, stats ? *stats : local, rejectBeyondFar, *workspace.buffers, out)
         .Run(begin, std::min(end, world.triangles.size()));
+}
+
+void RunVertexStageIndexed(const CameraTransform& camera, const WorldGeometry& world, Cull cull,
+                           const VertexColours& colours, VertexStageWorkspace& workspace, ScreenGeometry& out,
+                           const std::function<bool(std::size_t& begin, std::size_t& end)>& nextRange,
+                           VertexStageStats* stats, bool rejectBeyondFar) {
+    VertexStageStats local;
+    VertexStage stage(camera, world, cull, colours, stats ? *stats : local, rejectBeyondFar, *workspace.buffers, out);
+    stage.Reset(0, 0);
+    for (std::size_t begin = 0, end = 0; nextRange(begin, end);)
+        stage.Append(begin, std::min(end, world.triangles.size()));
 }
 
 std::vector<ScreenTriangle> RunVertexStage(const CameraTransform& camera, const WorldGeometry& world,

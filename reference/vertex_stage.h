@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -129,6 +130,15 @@ void RunVertexStageIndexed(const CameraTransform& camera, const WorldGeometry& w
                            const VertexColours& colours, VertexStageWorkspace& workspace, ScreenGeometry& out,
                            std::size_t begin, std::size_t end, VertexStageStats* stats = nullptr,
                            bool rejectBeyondFar = true);
+
+// Ranges of world triangles one after another into out, each in order, as many as
+// nextRange(begin, end) hands out (it is called again when the range before is done, so
+// out.triangles.size() then tells where that range's triangles end): a thread that takes ranges
+// from a shared pool keeps one output, and a vertex two of its ranges share is transformed once.
+void RunVertexStageIndexed(const CameraTransform& camera, const WorldGeometry& world, Cull cull,
+                           const VertexColours& colours, VertexStageWorkspace& workspace, ScreenGeometry& out,
+                           const std::function<bool(std::size_t& begin, std::size_t& end)>& nextRange,
+                           VertexStageStats* stats = nullptr, bool rejectBeyondFar = true);
 
 // The same triangles, each with its own copy of its vertices.
 std::vector<ScreenTriangle> RunVertexStage(const CameraTransform& camera, const WorldGeometry& world,

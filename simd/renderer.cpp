@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <climits>
 #include <cmath>
 #include <cstdint>
@@ -11,6 +12,11 @@
 #include "simd/span_walker.h"
 
 namespace slr::simd {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double Milliseconds(Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); }
+}  // namespace
 namespace {
 
 // The textbook model in float arithmetic, for Gouraud's vertex colours (error: error_budget.h).
@@ -221,26 +227,31 @@ Renderer::Renderer(const Scene& scene, Target target, FrameFormat format,
     SetThreads(1);
     tilesX_ = (scene.width + kTileSize - 1) / kTileSize;
     tilesY_ = (scene.height + kTileSize - 1) / kTileSize;
+    // A chunk's tile counts on cache lines of their own (16 counts to a line).
+    frontEnd_.tileStride = (std::size_t(tilesX_) * std::size_t(tilesY_) + 15) / 16 * 16;
 }
 
-void Renderer::LightVertices(std::vector<Vec3>& front, std::vector<Vec3>* back) const {
+void Renderer::LightVertices(std::vector<Vec3>& front, std::vector<Vec3>* back) {
     front.resize(world_.positions.size());
     if (back) back->resize(world_.positions.size());
-    // Each vertex on its own. A fixed range per thread, the same every frame: a thread then
-    // rewrites the cache lines it wrote the frame before (on this machine taking a line from
-    // the other core costs a round trip of 0.55 us).
-    const std::size_t vertices = world_.positions.size(), workers = std::size_t(threads_);
-    pool_->Run([&](int w) {
-        const std::size_t begin = vertices * std::size_t(w) / workers, end = vertices * std::size_t(w + 1) / workers;
+    // Each vertex on its own. A thread lights its own chunk's vertices, mostly the same every
+    // frame: it then rewrites the cache lines it wrote the frame before (on this machine taking
+    // a line from the other core costs a round trip of 0.55 us).
+    pool_->RunOwned(frontEnd_.ownChunks, [&](int, const WorkerPool::NextItem& next) {
         const glm::vec3 eye(params_.eye[0], params_.eye[1], params_.eye[2]);
         const glm::vec3 viewVector(params_.viewVector[0], params_.viewVector[1], params_.viewVector[2]);
-        for (std::size_t v = begin; v < end; ++v) {
-            const glm::vec3 p(world_.positions[v]);
-            const glm::vec3 n(world_.normals[v]);
-            const glm::vec3 view = camera_.perspective ? glm::normalize(eye - p) : viewVector;
-            const MaterialConstants& m = materials_[std::size_t(world_.vertexMaterial[v])];
-            front[v] = Vec3(IlluminateFloat(params_, m, p, n, view));
-            if (back) (*back)[v] = Vec3(IlluminateFloat(params_, m, p, -n, view));
+        for (std::uint32_t c; next(c);) {
+            const Clock::time_point start = Clock::now();
+            FrontEndChunk& chunk = frontEnd_.chunks[c];
+            for (std::size_t v = chunk.vertexBegin; v < chunk.vertexEnd; ++v) {
+                const glm::vec3 p(world_.positions[v]);
+                const glm::vec3 n(world_.normals[v]);
+                const glm::vec3 view = camera_.perspective ? glm::normalize(eye - p) : viewVector;
+                const MaterialConstants& m = materials_[std::size_t(world_.vertexMaterial[v])];
+                front[v] = Vec3(IlluminateFloat(params_, m, p, n, view));
+                if (back) (*back)[v] = Vec3(IlluminateFloat(params_, m, p, -n, view));
+            }
+            chunk.lightMilliseconds = Milliseconds(Clock::now() - start);
         }
     });
 }
@@ -284,7 +295,6 @@ void Renderer::RenderFrame(RenderStats* stats) {
     // it rewrites them next frame without taking them from the other core's), then the empty
     // tiles from a shared list, then helps with the others' covered tiles.
     for (TileScratch& s : scratch_) s.numSpans = s.samplesCovered = 0;
-    ScheduleTiles();
     const std::size_t columns = std::size_t(tilesX_), workers = std::size_t(threads_);
     pool_->Run([&](int w) {
         TileScratch& scratch = scratch_[std::size_t(w)];
@@ -303,78 +313,191 @@ void Renderer::RenderFrame(RenderStats* stats) {
     if (stats) *stats = stats_;
 }
 
-// A covered tile goes to the thread whose front-end range holds most of its triangles (a bin
-// lists them in increasing order, so each range's count is a difference of two bounds).
-void Renderer::ScheduleTiles() {
-    const std::size_t workers = std::size_t(threads_), tiles = std::size_t(tilesX_) * std::size_t(tilesY_);
-    schedule_.covered.resize(workers);
-    for (auto& list : schedule_.covered) list.clear();
-    schedule_.empty.clear();
-    for (std::size_t tile = 0; tile < tiles; ++tile) {
-        const auto first = bins_.tris.begin() + bins_.start[tile], last = bins_.tris.begin() + bins_.start[tile + 1];
-        if (first == last) {
-            schedule_.empty.push_back(std::uint32_t(tile));
-            continue;
-        }
-        std::size_t owner = 0;
-        std::ptrdiff_t most = -1;
-        auto from = first;
-        for (std::size_t w = 0; w < workers; ++w) {
-            const auto to = std::lower_bound(from, last, triangleStart_[w + 1]);
-            if (to - from > most) most = to - from, owner = w;
-            from = to;
-        }
-        schedule_.covered[owner].push_back(std::uint32_t(tile));
-    }
-    for (std::size_t i = 0; i <= workers; ++i) schedule_.next[i].next.store(0, std::memory_order_relaxed);
-}
-
-// The vertex stage, triangle set-up and binning on every worker. Each takes a contiguous range
-// of the world's triangles into its own screen geometry (ranges in order: triangle t of the
-// frame is the one-thread stage's triangle t) and sets up the triangles it made, still in its
-// cache, at their frame-wide indices; the tiles read only the set-up, so the screen geometry
-// never leaves its thread. Binning's counting sort stays serial.
+// The vertex stage, triangle set-up and binning on every worker, by chunks of the world's
+// triangles, one per thread, in order: a chunk's screen triangles are the one-thread stage's,
+// in order, and the frame numbers them chunk after chunk, so that any split gives the same
+// frame. Each thread runs its own chunk into its own screen geometry (WorkerPool::RunOwned: or
+// another's, not yet started when it is done), sets up the chunk it made (its vertices still
+// in its cache) and counts its triangles per tile; the counts give every chunk its places in
+// the bins, and the thread that set a chunk up writes them. The screen geometry never leaves
+// its thread.
 void Renderer::RunFrontEnd(const VertexColours& colours) {
-    const std::size_t workers = std::size_t(threads_), tris = world_.triangles.size();
+    const std::size_t workers = std::size_t(threads_), chunks = frontEnd_.chunks.size();
+    const std::size_t tiles = std::size_t(tilesX_) * std::size_t(tilesY_);
     const bool perspective = params_.perspectiveInterpolation && camera_.perspective;
     partialGeometry_.resize(workers);
     std::vector<VertexStageStats> partialStats(workers);
-    pool_->Run([&](int w) {
+    for (auto& list : frontEnd_.madeChunks) list.clear();
+    pool_->RunOwned(frontEnd_.ownChunks, [&](int w, const WorkerPool::NextItem& next) {
         const std::size_t i = std::size_t(w);
         VertexStageStats counts;  // on this thread's stack: adjacent counters would share a cache line
         ScreenGeometry& part = partialGeometry_[i].geometry;
-        if (workers == 1)  // the whole mesh: its vertices transformed up front, in order
+        std::vector<std::uint32_t>& made = frontEnd_.madeChunks[i];
+        if (workers == 1) {  // the whole mesh: its vertices transformed up front, in order
             RunVertexStageIndexed(camera_, world_, scene_.render.cull, colours, vertexWorkspaces_[i], part, &counts);
-        else
-            RunVertexStageIndexed(camera_, world_, scene_.render.cull, colours, vertexWorkspaces_[i], part,
-                                  tris * i / workers, tris * (i + 1) / workers, &counts);
+            frontEnd_.chunks[0].localBegin = 0, frontEnd_.chunks[0].localEnd = part.size();
+            made.push_back(0);
+        } else {
+            // Chunks one after another into this thread's geometry, each timed (BalanceChunks).
+            Clock::time_point start;
+            auto nextRange = [&](std::size_t& begin, std::size_t& end) {
+                if (!made.empty()) {
+                    FrontEndChunk& done = frontEnd_.chunks[made.back()];
+                    done.localEnd = part.size();
+                    done.milliseconds = Milliseconds(Clock::now() - start);
+                }
+                std::uint32_t c;
+                if (!next(c)) return false;
+                start = Clock::now();
+                FrontEndChunk& chunk = frontEnd_.chunks[c];
+                chunk.localBegin = chunk.localEnd = part.size();
+                chunk.madeBy = i;
+                made.push_back(c);
+                begin = chunk.worldBegin, end = chunk.worldEnd;
+                return true;
+            };
+            RunVertexStageIndexed(camera_, world_, scene_.render.cull, colours, vertexWorkspaces_[i], part, nextRange,
+                                  &counts);
+        }
         partialStats[i] = counts;
     });
-    triangleStart_.assign(workers + 1, 0);
-    for (std::size_t i = 0; i < workers; ++i) {
-        triangleStart_[i + 1] = triangleStart_[i] + partialGeometry_[i].geometry.triangles.size();
-        const VertexStageStats& p = partialStats[i];
+    std::size_t total = 0;
+    for (FrontEndChunk& chunk : frontEnd_.chunks) chunk.first = total, total += chunk.localEnd - chunk.localBegin;
+    for (const VertexStageStats& p : partialStats) {
         VertexStageStats& v = stats_.vertex;
         v.culledBack += p.culledBack, v.clippedNear += p.clippedNear, v.clippedGuard += p.clippedGuard;
         v.degenerate += p.degenerate, v.outside += p.outside;
     }
-    const std::size_t total = triangleStart_[workers];
     constants_.resize(total);
     walks_.resize(total);
     sources_.resize(total);
     bins_.bounds.resize(total);
-    pool_->Run([&](int w) {
-        const std::size_t i = std::size_t(w);
-        const ScreenGeometry& part = partialGeometry_[i].geometry;
-        for (std::size_t k = 0; k < part.size(); ++k) {
-            const std::size_t t = triangleStart_[i] + k;
-            SetUpTriangle(part, k, t, perspective);
-            bins_.bounds[t] = TileBounds(part, k, scene_.width, scene_.height);
+    frontEnd_.tileCounts.resize(chunks * frontEnd_.tileStride);
+    for (auto& list : frontEnd_.setUpChunks) list.clear();
+    pool_->RunOwned(frontEnd_.madeChunks, [&](int w, const WorkerPool::NextItem& next) {
+        for (std::uint32_t c; next(c);) {
+            const Clock::time_point start = Clock::now();
+            FrontEndChunk& chunk = frontEnd_.chunks[c];
+            chunk.setUpBy = std::size_t(w);
+            frontEnd_.setUpChunks[std::size_t(w)].push_back(c);
+            const ScreenGeometry& part = partialGeometry_[chunk.madeBy].geometry;
+            std::uint32_t* count = &frontEnd_.tileCounts[c * frontEnd_.tileStride];
+            std::fill(count, count + tiles, 0u);
+            for (std::size_t k = chunk.localBegin, t = chunk.first; k < chunk.localEnd; ++k, ++t) {
+                SetUpTriangle(part, k, t, perspective);
+                bins_.bounds[t] = TileBounds(part, k, scene_.width, scene_.height);
+            }
+            // (A loop of its own: inside the one above it slowed the set-up by more than it took.)
+            const std::size_t end = chunk.first + (chunk.localEnd - chunk.localBegin);
+            for (std::size_t t = chunk.first; t < end; ++t) {
+                const auto& b = bins_.bounds[t];
+                for (int ty = b[2]; ty < b[3]; ++ty)
+                    for (int tx = b[0]; tx < b[1]; ++tx)
+                        ++count[std::size_t(ty) * std::size_t(tilesX_) + std::size_t(tx)];
+            }
+            chunk.milliseconds += Milliseconds(Clock::now() - start);
         }
     });
+    if (workers > 1) BalanceChunks();
     stats_.screenTriangles = total;
-    SortIntoBins(tilesX_, tilesY_, bins_);
+    LayOutBins();
+    // Each chunk's triangles into their places, by the thread that set it up (its bounds are in
+    // that thread's cache).
+    pool_->RunOwned(frontEnd_.setUpChunks, [&](int, const WorkerPool::NextItem& next) {
+        for (std::uint32_t c; next(c);) {
+            const FrontEndChunk& chunk = frontEnd_.chunks[c];
+            std::uint32_t* place = &frontEnd_.tileCounts[c * frontEnd_.tileStride];
+            const std::size_t end = chunk.first + (chunk.localEnd - chunk.localBegin);
+            for (std::size_t t = chunk.first; t < end; ++t) {
+                const auto& b = bins_.bounds[t];
+                for (int ty = b[2]; ty < b[3]; ++ty)
+                    for (int tx = b[0]; tx < b[1]; ++tx)
+                        bins_.tris[place[std::size_t(ty) * std::size_t(tilesX_) + std::size_t(tx)]++] =
+                            std::uint32_t(t);
+            }
+        }
+    });
     stats_.tileTriangles = bins_.tris.size();
+}
+
+// The counting sort's middle, tile by tile: the chunks' triangle counts become the places
+// where each chunk's triangles go in the bins (chunk after chunk: submission order), and the
+// tile goes to the tile phase's list of the thread that set up most of its triangles (their
+// constants and walks are in its cache, and it rewrites them next frame without taking them
+// from another core's).
+void Renderer::LayOutBins() {
+    const std::size_t workers = std::size_t(threads_), tiles = std::size_t(tilesX_) * std::size_t(tilesY_);
+    const std::size_t chunks = frontEnd_.chunks.size(), stride = frontEnd_.tileStride;
+    schedule_.covered.resize(workers);
+    for (auto& list : schedule_.covered) list.clear();
+    schedule_.empty.clear();
+    bins_.start.resize(tiles + 1);
+    std::vector<std::uint32_t>& mine = frontEnd_.perWorker;
+    mine.resize(workers);
+    std::uint32_t place = 0;
+    for (std::size_t tile = 0; tile < tiles; ++tile) {
+        bins_.start[tile] = place;
+        std::fill(mine.begin(), mine.end(), 0u);
+        for (std::size_t c = 0; c < chunks; ++c) {
+            std::uint32_t& count = frontEnd_.tileCounts[c * stride + tile];  // -> the chunk's first place
+            const std::uint32_t n = count;
+            mine[frontEnd_.chunks[c].setUpBy] += n;
+            count = place;
+            place += n;
+        }
+        if (place == bins_.start[tile])
+            schedule_.empty.push_back(std::uint32_t(tile));
+        else
+            schedule_.covered[std::size_t(std::max_element(mine.begin(), mine.end()) - mine.begin())].push_back(
+                std::uint32_t(tile));
+    }
+    bins_.start[tiles] = place;
+    bins_.tris.resize(place);
+    for (std::size_t i = 0; i <= workers; ++i) schedule_.next[i].next.store(0, std::memory_order_relaxed);
+}
+
+// The cores of this machine are not equally fast, and which is the slower changes from one
+// minute to the next (one thread's front-end work took 1.2-1.5x the other's). The chunks are
+// resized to what each thread managed this frame: a chunk's share of the mesh moves a quarter
+// of the way towards share / time, normalised (a quarter: one frame's times are noisy), within
+// half to one and a half of an equal share. The triangles' shares follow the vertex stage and
+// set-up; the vertices', lighting (Gouraud).
+void Renderer::BalanceChunks() {
+    std::vector<FrontEndChunk>& chunks = frontEnd_.chunks;
+    auto balance = [&](double FrontEndChunk::*share, double FrontEndChunk::*milliseconds) {
+        const double equal = 1.0 / double(chunks.size());
+        double rates = 0;
+        for (const FrontEndChunk& c : chunks) {
+            if (!(c.*milliseconds > 0)) return;  // (a chunk without a timing: keep the split)
+            rates += c.*share / c.*milliseconds;
+        }
+        double total = 0;
+        for (FrontEndChunk& c : chunks) {
+            const double target = c.*share / c.*milliseconds / rates;
+            c.*share = std::clamp(0.75 * c.*share + 0.25 * target, 0.5 * equal, 1.5 * equal);
+            total += c.*share;
+        }
+        for (FrontEndChunk& c : chunks) c.*share /= total;
+    };
+    balance(&FrontEndChunk::share, &FrontEndChunk::milliseconds);
+    balance(&FrontEndChunk::vertexShare, &FrontEndChunk::lightMilliseconds);
+    SplitChunks();
+}
+
+// Each chunk's world triangles and vertices from the shares.
+void Renderer::SplitChunks() {
+    double triangles = 0, vertices = 0;
+    for (FrontEndChunk& c : frontEnd_.chunks) {
+        c.worldBegin = std::size_t(triangles * double(world_.triangles.size()));
+        c.vertexBegin = std::size_t(vertices * double(world_.positions.size()));
+        triangles += c.share, vertices += c.vertexShare;
+        const bool last = &c == &frontEnd_.chunks.back();
+        c.worldEnd = last ? world_.triangles.size()
+                          : std::min(world_.triangles.size(), std::size_t(triangles * double(world_.triangles.size())));
+        c.vertexEnd = last ? world_.positions.size()
+                           : std::min(world_.positions.size(), std::size_t(vertices * double(world_.positions.size())));
+        c.milliseconds = c.lightMilliseconds = 0;
+    }
 }
 
 // The frame's triangle t, triangle `local` of geometry g: its kernel constants and walk set-up
@@ -418,6 +541,16 @@ void Renderer::SetThreads(int threads) {
     if (!pool_ || pool_->size() != threads_) pool_ = std::make_unique<WorkerPool>(threads_);
     vertexWorkspaces_.resize(std::size_t(threads_));
     schedule_.next = std::make_unique<TileSchedule::Counter[]>(std::size_t(threads_) + 1);
+    const std::size_t workers = std::size_t(threads_);
+    frontEnd_.chunks.assign(workers, FrontEndChunk{});
+    frontEnd_.ownChunks.assign(workers, {});
+    for (std::size_t c = 0; c < workers; ++c) {
+        frontEnd_.chunks[c].share = frontEnd_.chunks[c].vertexShare = 1.0 / double(workers);
+        frontEnd_.ownChunks[c].push_back(std::uint32_t(c));
+    }
+    SplitChunks();
+    frontEnd_.madeChunks.assign(workers, {});
+    frontEnd_.setUpChunks.assign(workers, {});
     scratch_.resize(std::size_t(threads_));
     const std::size_t tile = std::size_t(kTileStride) * kTileSize + kRowPadding;
     for (TileScratch& s : scratch_) {

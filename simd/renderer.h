@@ -113,13 +113,14 @@ public:
     void SetStencilCounting(StencilCounting counting) { stencilCounting_ = counting; }
 
     void RenderFrame(RenderStats* stats = nullptr);
-    // Frames drawn by this many threads (vertex lighting, the vertex stage, triangle set-up and
-    // tiles; binning, a counting sort, stays on one); the frame is identical for any count.
+    // Frames drawn by this many threads (vertex lighting, the vertex stage, triangle set-up,
+    // binning and tiles; only the bins' layout, a pass over tiles, stays on one); the frame is
+    // identical for any count.
     void SetThreads(int threads);
     // The frame as an Image; view depth derived from the window depth (error_budget.h).
     Image ToImage() const;
     // Gouraud vertex colours (float arithmetic), per world vertex; front and back lit.
-    void LightVertices(std::vector<Vec3>& front, std::vector<Vec3>* back) const;
+    void LightVertices(std::vector<Vec3>& front, std::vector<Vec3>* back);
 
     Target target() const { return target_; }
 
@@ -141,7 +142,9 @@ private:
     void DrawTile(int tileX, int tileY, TileScratch& scratch);
     void PrefetchSetUp(std::uint32_t t) const;  // triangle t's walk and constants, into the cache
     // Orders the tile phase (see RenderFrame): each thread's covered tiles, then the empty ones.
-    void ScheduleTiles();
+    void LayOutBins();
+    void BalanceChunks();
+    void SplitChunks();
     // A triangle's walk set-up, computed once per frame (it is walked in every tile it
     // touches): its edges, and its barycentrics over the interpolation positions.
     struct TriangleWalk {
@@ -179,9 +182,29 @@ private:
         ScreenGeometry geometry;
     };
     std::vector<PartialGeometry> partialGeometry_;
-    // Per thread: the first triangle of its front-end range (the last entry: the total).
-    std::vector<std::size_t> triangleStart_;
-    // The tile phase's work lists (ScheduleTiles) and a counter per list, on its own line.
+    // The front end's chunks of the world's triangles and vertices, one per thread, in order,
+    // sized by BalanceChunks; who did what with each this frame (RunFrontEnd).
+    struct FrontEndChunk {
+        double share = 1, vertexShare = 1;           // of the mesh's triangles, vertices
+        std::size_t worldBegin = 0, worldEnd = 0;    // its world triangles
+        std::size_t vertexBegin = 0, vertexEnd = 0;  // its world vertices (to light)
+        std::size_t localBegin = 0, localEnd = 0;    // its screen triangles in madeBy's geometry
+        std::size_t madeBy = 0, setUpBy = 0;         // the threads that ran its vertex stage, its set-up
+        std::size_t first = 0;                       // the frame's number of its first screen triangle
+        double milliseconds = 0;                     // its vertex stage and set-up took
+        double lightMilliseconds = 0;                // its vertices' lighting took
+    };
+    struct FrontEnd {
+        std::vector<FrontEndChunk> chunks;
+        std::vector<std::vector<std::uint32_t>> ownChunks;    // per thread: the chunks it takes first
+        std::vector<std::vector<std::uint32_t>> madeChunks;   // per thread: the chunks it ran
+        std::vector<std::vector<std::uint32_t>> setUpChunks;  // per thread: the chunks it set up
+        // Per chunk, tileStride entries: its triangles per tile, then (LayOutBins) its next place.
+        TilePlane<std::uint32_t> tileCounts;
+        std::size_t tileStride = 0;
+        std::vector<std::uint32_t> perWorker;  // LayOutBins' tally
+    } frontEnd_;
+    // The tile phase's work lists (LayOutBins) and a counter per list, on its own line.
     struct TileSchedule {
         std::vector<std::vector<std::uint32_t>> covered;  // per thread: the tiles whose triangles are mostly its own
         std::vector<std::uint32_t> empty;                 // tiles with no triangle: the background

@@ -3,11 +3,12 @@
 
 #include <algorithm>
 #include <chrono>
+#include <stdexcept>
 #include <utility>
 
 namespace slr::simd {
 
-WorkerPool::WorkerPool(int workers) {
+WorkerPool::WorkerPool(int workers) : listEnds_(std::make_unique<ListEnds[]>(std::size_t(std::max(workers, 1)))) {
     for (int i = 1; i < workers; ++i) helpers_.emplace_back(&WorkerPool::Helper, this, i);
 }
 
@@ -101,6 +102,37 @@ void WorkerPool::ParallelFor(std::size_t count, std::size_t chunk,
     Run([&](int worker) {
         for (std::size_t begin; (begin = next.fetch_add(chunk, std::memory_order_relaxed)) < count;)
             body(begin, std::min(count, begin + chunk), worker);
+    });
+}
+
+void WorkerPool::RunOwned(const std::vector<std::vector<std::uint32_t>>& lists,
+                          const std::function<void(int, const NextItem&)>& job) {
+    const std::size_t workers = std::size_t(size());
+    if (lists.size() != workers) throw std::invalid_argument("WorkerPool::RunOwned: one list per worker");
+    for (std::size_t w = 0; w < workers; ++w)
+        listEnds_[w].ends.store(std::uint64_t(lists[w].size()) << 32, std::memory_order_relaxed);
+    // Takes list w's front or back item, if it has one left.
+    auto take = [&](std::size_t w, bool front, std::uint32_t& item) {
+        std::atomic<std::uint64_t>& ends = listEnds_[w].ends;
+        for (std::uint64_t e = ends.load(std::memory_order_relaxed);;) {
+            const std::uint64_t first = e & 0xFFFFFFFFu, last = e >> 32;
+            if (first >= last) return false;
+            const std::uint64_t taken = front ? (first + 1) | (last << 32) : first | ((last - 1) << 32);
+            if (ends.compare_exchange_weak(e, taken, std::memory_order_relaxed)) {
+                item = lists[w][front ? first : last - 1];
+                return true;
+            }
+        }
+    };
+    Run([&](int worker) {
+        const std::size_t self = std::size_t(worker);
+        const NextItem next = [&](std::uint32_t& item) {
+            if (take(self, true, item)) return true;
+            for (std::size_t k = 1; k < workers; ++k)
+                if (take((self + k) % workers, false, item)) return true;
+            return false;
+        };
+        job(worker, next);
     });
 }
 

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <exception>
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -35,6 +36,16 @@ public:
     void ParallelFor(std::size_t count, std::size_t chunk,
                      const std::function<void(std::size_t begin, std::size_t end, int worker)>& body);
 
+    // Hands out a job's items: false when none is left for this worker.
+    using NextItem = std::function<bool(std::uint32_t& item)>;
+    // Work lists, one per worker (lists.size() == size()): worker w takes the items of lists[w]
+    // from the front (a caller that gives it the same items every frame finds their data in its
+    // cache); a worker whose own list is done takes the others' items from their backs, so that
+    // a slower core does not hold up the rest (this machine's two cores differ by up to 40 %,
+    // one or the other, from one minute to the next). job(worker, next) runs on every worker.
+    void RunOwned(const std::vector<std::vector<std::uint32_t>>& lists,
+                  const std::function<void(int worker, const NextItem& next)>& job);
+
 private:
     void Helper(int worker);
     void RunJob(int worker);
@@ -47,6 +58,12 @@ private:
     std::atomic<bool> stop_{false};
     std::exception_ptr error_;
     std::vector<std::thread> helpers_;
+    // RunOwned's list ends, per worker: front in the low half, back in the high half, one
+    // compare-and-swap per item taken; each on its own cache line (its owner takes from it).
+    struct alignas(64) ListEnds {
+        std::atomic<std::uint64_t> ends{0};
+    };
+    std::unique_ptr<ListEnds[]> listEnds_;
 };
 
 }  // namespace slr::simd

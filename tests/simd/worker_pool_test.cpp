@@ -1,15 +1,18 @@
 // SPDX-License-Identifier: MIT
 // The renderer's thread pool: every index exactly once, every worker used, errors rethrown,
-// and no lost wake-up over many short jobs (the spin-then-sleep hand-over).
-#include <gtest/gtest.h>
+// and no lost wake-up over many short jobs (the spin-then-sleep hand-over); owned lists: every
+// item once, a worker's own items first, and a stalled worker's items taken by the others.
+#include "simd/worker_pool.h"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstdint>
 #include <stdexcept>
 #include <thread>
 #include <vector>
 
-#include "simd/worker_pool.h"
+#include <gtest/gtest.h>
 
 namespace slr::test {
 namespace {
@@ -56,6 +59,61 @@ TEST(WorkerPool, ManyShortJobsAndSleepsLoseNoWakeUp) {
         if (job % 2000 == 0) std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
     EXPECT_EQ(total.load(), 20000L * 3);
+}
+
+TEST(WorkerPool, OwnedListsHandOutEveryItemOnceOwnFirst) {
+    for (int workers : {1, 2, 3, 4}) {
+        simd::WorkerPool pool(workers);
+        for (std::size_t perList : {std::size_t(0), std::size_t(1), std::size_t(5), std::size_t(300)}) {
+            std::vector<std::vector<std::uint32_t>> lists(static_cast<std::size_t>(workers));
+            std::uint32_t items = 0;
+            for (std::size_t w = 0; w < lists.size(); ++w)
+                for (std::size_t k = 0; k < perList + w; ++k) lists[w].push_back(items++);  // uneven lengths
+            std::vector<std::atomic<int>> hits(items);
+            std::vector<std::vector<std::uint32_t>> taken(static_cast<std::size_t>(workers));
+            pool.RunOwned(lists, [&](int worker, const simd::WorkerPool::NextItem& next) {
+                for (std::uint32_t item; next(item);) ++hits[item], taken[std::size_t(worker)].push_back(item);
+            });
+            for (std::uint32_t i = 0; i < items; ++i) ASSERT_EQ(hits[i].load(), 1) << workers << " workers, item " << i;
+            // What a worker took of its own list is a front part of it, in order; of another's,
+            // items from the back towards the front (every item once: together, the whole list).
+            for (std::size_t w = 0; w < taken.size(); ++w)
+                for (std::size_t v = 0; v < lists.size(); ++v) {
+                    std::vector<std::ptrdiff_t> positions;
+                    for (std::uint32_t item : taken[w]) {
+                        const auto at = std::find(lists[v].begin(), lists[v].end(), item);
+                        if (at != lists[v].end()) positions.push_back(at - lists[v].begin());
+                    }
+                    for (std::size_t k = 0; k < positions.size(); ++k) {
+                        if (v == w) {
+                            EXPECT_EQ(positions[k], std::ptrdiff_t(k)) << workers << " workers, worker " << w;
+                        } else if (k > 0) {
+                            EXPECT_LT(positions[k], positions[k - 1]) << workers << " workers, worker " << w;
+                        }
+                    }
+                }
+        }
+    }
+}
+
+TEST(WorkerPool, OwnedListsOfAStalledWorkerAreTakenByTheOthers) {
+    simd::WorkerPool pool(2);
+    const std::vector<std::vector<std::uint32_t>> lists = {{0, 1, 2, 3}, {4, 5, 6, 7}};
+    std::vector<std::vector<std::uint32_t>> taken(2);
+    std::atomic<bool> othersDone{false};
+    pool.RunOwned(lists, [&](int worker, const simd::WorkerPool::NextItem& next) {
+        if (worker == 1) {  // stalls until worker 0 has run out of items
+            const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+            while (!othersDone.load() && std::chrono::steady_clock::now() < deadline) std::this_thread::yield();
+        }
+        for (std::uint32_t item; next(item);) taken[std::size_t(worker)].push_back(item);
+        if (worker == 0) othersDone = true;
+    });
+    // Worker 0 took its own front to back, then worker 1's from the back.
+    EXPECT_EQ(taken[0], (std::vector<std::uint32_t>{0, 1, 2, 3, 7, 6, 5, 4}));
+    EXPECT_TRUE(taken[1].empty());
+    const std::vector<std::vector<std::uint32_t>> oneList = {{0}};  // two workers need two lists
+    EXPECT_THROW(pool.RunOwned(oneList, [](int, const simd::WorkerPool::NextItem&) {}), std::invalid_argument);
 }
 
 TEST(WorkerPool, AnExceptionInAJobIsRethrown) {
