@@ -6,6 +6,11 @@ frame workloads, and SVG plots. Pure Python (no numpy): runs wherever python3 do
 import argparse, json, os, re, statistics, sys
 
 
+# BM_ThreadScaling's counters (frame_bench.cpp).
+SCALING_COUNTERS = ("speedup", "speedup_first_frame", "speedup_vs_faster_core", "two_core_efficiency",
+                    "core_speed_ratio", "arithmetic_speedup", "streaming_speedup")
+
+
 def load(paths):
     runs, context = {}, {}
     for p in paths:
@@ -22,8 +27,7 @@ def load(paths):
             t = b["real_time"] if re.search(r"(/threads:\d+)?/real_time$|/threads:\d+$", name) else b["cpu_time"]
             r = runs.setdefault(name, {"times": [], "unit": b["time_unit"], "counters": {}})
             r["times"].append(t)
-            for k in ("px_per_s", "pixels", "triangles", "speedup", "speedup_first_frame", "arithmetic_speedup",
-                      "streaming_speedup"):
+            for k in ("px_per_s", "pixels", "triangles") + SCALING_COUNTERS:
                 if k in b:
                     r["counters"].setdefault(k, []).append(b[k])
     out = {}
@@ -35,7 +39,7 @@ def load(paths):
                      "n": len(ts), "px_per_s": statistics.median(r["counters"]["px_per_s"]) if "px_per_s" in r["counters"] else None,
                      "pixels": r["counters"].get("pixels", [None])[0],
                      **{k: statistics.median(r["counters"][k]) if k in r["counters"] else None
-                        for k in ("speedup", "speedup_first_frame", "arithmetic_speedup", "streaming_speedup")}}
+                        for k in SCALING_COUNTERS}}
     return out, context
 
 
@@ -160,15 +164,20 @@ def main():
                 lines.append(f"- {n.split('/threads:')[0]}: {one['median'] / r['median']:.2f}x")
     scaling = [(n, r) for n, r in cur.items() if n.startswith("BM_ThreadScaling/") and r.get("speedup")]
     if scaling:
-        lines += ["", "## Two threads vs one, alternated in one process (median of per-pair ratios)", "",
-                  "Steady: each renderer's second frame (after one of its own); first frame: after the other "
-                  "renderer's. The machine's own two-core speedups, measured in the same iterations, beside them.", "",
-                  "| frame | steady | first frame | machine: arithmetic | machine: streaming |", "|---|---|---|---|---|"]
+        lines += ["", "## Two threads vs one, alternated in one process (median of per-iteration ratios)", "",
+                  "One thread: each renderer's second frame (after one of its own), on each of the first two CPUs, "
+                  "pinned; speedup against their mean and against the faster; efficiency: the time both cores would "
+                  "take at their one-thread speeds with nothing lost / the two threads' time. First frame: after the "
+                  "other renderer's. The machine's own two-core speedups (pinned threads), in the same iterations.", "",
+                  "| frame | speedup | vs faster core | efficiency | core speed ratio | first frame | machine: arithmetic | machine: streaming |",
+                  "|---|---|---|---|---|---|---|---|"]
         fmt = lambda v: f"{v:.2f}x" if v else "-"
         for n, r in sorted(scaling):
+            eff = r.get("two_core_efficiency")
             lines.append(f"| {n.replace('BM_ThreadScaling/', '').replace('/real_time', '')} | {fmt(r['speedup'])} | "
-                         f"{fmt(r.get('speedup_first_frame'))} | {fmt(r.get('arithmetic_speedup'))} | "
-                         f"{fmt(r.get('streaming_speedup'))} |")
+                         f"{fmt(r.get('speedup_vs_faster_core'))} | {f'{eff:.0%}' if eff else '-'} | "
+                         f"{fmt(r.get('core_speed_ratio'))} | {fmt(r.get('speedup_first_frame'))} | "
+                         f"{fmt(r.get('arithmetic_speedup'))} | {fmt(r.get('streaming_speedup'))} |")
     lines += ["", "## Regressions beyond the noise", ""] + ([f"- {x}" for x in regressions] or ["none"])
     # Plots.
     spans = {}

@@ -5,20 +5,24 @@
 // per second; the covered pixel count is asserted against the exact coverage. Also the
 // per-scene shadow set-up, shared by every target: the shadow-map pass (ref::BuildShadowMap,
 // the rule that both renderers look up the same map) and the volumes' silhouette extrusion.
-#include <benchmark/benchmark.h>
-
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstring>
 #include <functional>
 #include <string>
+#include <thread>
 #include <vector>
+
+#include <benchmark/benchmark.h>
 
 #include "benchmarks/workloads.h"
 #include "reference/geometry.h"
 #include "simd/renderer.h"
 #include "simd/shadows.h"
 #include "simd/worker_pool.h"
+#include <pthread.h>
+#include <sched.h>
 
 namespace slr::bench {
 namespace {
@@ -36,8 +40,8 @@ void BM_Frame(benchmark::State& state, Scene scene, simd::Target target, simd::F
     std::size_t covered = 0;
     for (auto id : img.triangle) covered += id != kNoTriangle;
     if (covered != expectedPixels) {
-        state.SkipWithError(("covered " + std::to_string(covered) + " pixels, expected " +
-                             std::to_string(expectedPixels)).c_str());
+        state.SkipWithError(
+            ("covered " + std::to_string(covered) + " pixels, expected " + std::to_string(expectedPixels)).c_str());
         return;
     }
     state.counters["px_per_s"] = benchmark::Counter(double(covered), benchmark::Counter::kIsIterationInvariantRate);
@@ -47,14 +51,44 @@ void BM_Frame(benchmark::State& state, Scene scene, simd::Target target, simd::F
     state.counters["triangles"] = double(stats.screenTriangles);
 }
 
-// What two cores of this machine deliver at the moment: the same job on one thread and split
-// across the pool's two. On this shared host the answer moves (pure arithmetic 1.4-2.0x within
-// an hour, measured), so the frame's speedup is reported beside it. Arithmetic: independent
-// multiply-add chains, no memory; streaming: a memset far larger than the caches (glibc's
-// non-temporal stores), the float frame's resolve pattern.
+// The CPUs this process may run on.
+std::vector<int> AllowedCpus() {
+    cpu_set_t all;
+    CPU_ZERO(&all);
+    std::vector<int> cpus;
+    if (sched_getaffinity(0, sizeof(all), &all) == 0)
+        for (int c = 0; c < CPU_SETSIZE; ++c)
+            if (CPU_ISSET(c, &all)) cpus.push_back(c);
+    return cpus;
+}
+
+void PinThisThread(int cpu) {
+    cpu_set_t one;
+    CPU_ZERO(&one);
+    CPU_SET(cpu, &one);
+    pthread_setaffinity_np(pthread_self(), sizeof(one), &one);
+}
+
+// f() on a thread of its own pinned to the CPU (the caller waits).
+template <class F>
+void RunOnCpu(int cpu, const F& f) {
+    std::thread pinned([&] {
+        PinThisThread(cpu);
+        f();
+    });
+    pinned.join();
+}
+
+// What two cores of this machine deliver at the moment: the same job on one thread, on each of
+// two CPUs in turn, and split across two threads at once, one on each; every thread pinned, so
+// that this measures the cores and not where the scheduler wakes a thread. On this shared host
+// the answer moves (pure arithmetic 1.4-2.0x within an hour, measured), so the frame's speedup
+// is reported beside it. Arithmetic: independent multiply-add chains, no memory; streaming: a
+// memset far larger than the caches (glibc's non-temporal stores), the float frame's resolve
+// pattern. Speedup: the two CPUs' mean one-thread time / the two threads'.
 struct MachineScaling {
     static constexpr std::size_t kBytes = std::size_t(64) << 20, kSteps = 1u << 21;
-    simd::WorkerPool pool{2};
+    std::vector<int> cpus;  // the two to use
     std::vector<unsigned char> buffer = std::vector<unsigned char>(kBytes);
 
     static float Arithmetic(std::size_t steps) {
@@ -64,30 +98,43 @@ struct MachineScaling {
         benchmark::DoNotOptimize(acc);
         return acc[0];
     }
-    // Seconds on one thread, then on two (the helper woken first, as within a frame).
     template <class Part>
-    std::pair<double, double> Time(const Part& part) {
+    double Speedup(const Part& part) {
         using Clock = std::chrono::steady_clock;
-        const auto t0 = Clock::now();
-        part(0, 1);
-        const auto t1 = Clock::now();
-        pool.Run([](int) {});
-        const auto t2 = Clock::now();
-        pool.Run([&](int w) { part(w, 2); });
-        const auto t3 = Clock::now();
-        return {std::chrono::duration<double>(t1 - t0).count(), std::chrono::duration<double>(t3 - t2).count()};
+        auto seconds = [](Clock::time_point a, Clock::time_point b) {
+            return std::chrono::duration<double>(b - a).count();
+        };
+        double alone = 0;
+        for (int c : cpus)
+            RunOnCpu(c, [&] {
+                const auto t0 = Clock::now();
+                part(0, 1);
+                alone += seconds(t0, Clock::now()) / double(cpus.size());
+            });
+        std::atomic<int> ready{0};
+        Clock::time_point start[2], end[2];
+        auto half = [&](int w) {
+            PinThisThread(cpus[std::size_t(w)]);
+            for (++ready; ready.load() < 2;) {
+            }  // start together
+            start[w] = Clock::now();
+            part(w, 2);
+            end[w] = Clock::now();
+        };
+        std::thread first(half, 0), second(half, 1);  // (the caller stays unpinned)
+        first.join();
+        second.join();
+        return alone / seconds(std::min(start[0], start[1]), std::max(end[0], end[1]));
     }
     double ArithmeticSpeedup() {
-        const auto [one, two] = Time([](int, int n) { Arithmetic(kSteps / std::size_t(n)); });
-        return one / two;
+        return Speedup([](int, int n) { Arithmetic(kSteps / std::size_t(n)); });
     }
     double StreamingSpeedup() {
-        const auto [one, two] = Time([&](int w, int n) {
+        return Speedup([&](int w, int n) {
             const std::size_t part = kBytes / std::size_t(n);
             std::memset(buffer.data() + part * std::size_t(w), w + 1, part);
             benchmark::ClobberMemory();
         });
-        return one / two;
     }
 };
 
@@ -98,33 +145,62 @@ double Median(std::vector<double> v) {
 
 // Two threads against one, alternated in one process (A A B B ...): the machine's drift (its
 // speed moves by a third within minutes) then cancels in each pair, where two separate
-// benchmarks can fall into different periods. Each renderer is timed on its second frame, after
-// a frame of its own, as in an animation (speedup); its first frame, after the other's, is timed
-// too (speedup_first_frame: the pool's helper slept through the other frame, and waking it
-// costs 0.05-0.15 ms here). Beside them the machine's own two-core speedups in the same
-// iterations (MachineScaling), and efficiency = speedup / arithmetic_speedup.
+// benchmarks can fall into different periods. This VM's two cores are not equally fast (one
+// took up to 1.35x the other's time for the same frame, one or the other, from one minute to
+// the next), so the one-thread frame is drawn on each of the first two CPUs in turn, on a
+// thread pinned there; the two-thread frame by the benchmark's thread and the pool's helper,
+// where the scheduler puts them. Each renderer is timed on its second frame, after a frame of
+// its own, as in an animation. Counters, medians of per-iteration ratios:
+// - speedup: the two cores' mean one-thread time / two threads' (what an unpinned one-thread
+//   frame, on either core, takes on average);
+// - speedup_vs_faster_core: the faster core's one-thread time / two threads';
+// - two_core_efficiency: 1 / (1/t0 + 1/t1), the time both cores together would take at their
+//   one-thread speeds with nothing lost, / two threads' time;
+// - core_speed_ratio: the slower core's one-thread time / the faster's;
+// - speedup_first_frame: the same as speedup for each renderer's first frame, after the other's
+//   (the pool's helper slept through the other frame, and waking it costs 0.05-0.15 ms here);
+// - arithmetic_speedup, streaming_speedup: the machine's own two-core speedups in the same
+//   iterations (MachineScaling).
 void BM_ThreadScaling(benchmark::State& state, Scene scene, simd::Target target, simd::FrameFormat format) {
     simd::Renderer one(scene, target, format), two(scene, target, format);
     two.SetThreads(2);
-    MachineScaling machine;
-    std::vector<double> oneMs, twoMs, ratio, firstRatio, arithmetic, streaming;
+    std::vector<int> cpus = AllowedCpus();
+    if (cpus.size() < 2) {
+        state.SkipWithError("needs two CPUs (run with taskset -c A,B)");
+        return;
+    }
+    cpus.resize(2);
+    MachineScaling machine{cpus};
+    std::vector<double> oneMs[2], twoMs, ratio, fasterRatio, efficiency, coreRatio, firstRatio, arithmetic, streaming;
     using Clock = std::chrono::steady_clock;
-    auto ms = [](Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
+    auto ms = [](Clock::time_point a, Clock::time_point b) {
+        return std::chrono::duration<double, std::milli>(b - a).count();
+    };
     for (auto _ : state) {
-        const auto t0 = Clock::now();
-        one.RenderFrame();
-        const auto t1 = Clock::now();
-        one.RenderFrame();
-        const auto t2 = Clock::now();
-        two.RenderFrame();
+        double first[2], steady[2];
+        for (int c = 0; c < 2; ++c)
+            RunOnCpu(cpus[std::size_t(c)], [&] {
+                const auto t0 = Clock::now();
+                one.RenderFrame();
+                const auto t1 = Clock::now();
+                one.RenderFrame();
+                const auto t2 = Clock::now();
+                first[c] = ms(t0, t1), steady[c] = ms(t1, t2);
+                oneMs[c].push_back(steady[c]);
+            });
         const auto t3 = Clock::now();
         two.RenderFrame();
         const auto t4 = Clock::now();
+        two.RenderFrame();
+        const auto t5 = Clock::now();
         benchmark::ClobberMemory();
-        oneMs.push_back(ms(t1, t2));
-        twoMs.push_back(ms(t3, t4));
-        ratio.push_back(oneMs.back() / twoMs.back());
-        firstRatio.push_back(ms(t0, t1) / ms(t2, t3));
+        const double twoFrame = ms(t4, t5);
+        twoMs.push_back(twoFrame);
+        ratio.push_back((steady[0] + steady[1]) / 2 / twoFrame);
+        fasterRatio.push_back(std::min(steady[0], steady[1]) / twoFrame);
+        efficiency.push_back(1 / (1 / steady[0] + 1 / steady[1]) / twoFrame);
+        coreRatio.push_back(std::max(steady[0], steady[1]) / std::min(steady[0], steady[1]));
+        firstRatio.push_back((first[0] + first[1]) / 2 / ms(t3, t4));
         state.PauseTiming();
         arithmetic.push_back(machine.ArithmeticSpeedup());
         streaming.push_back(machine.StreamingSpeedup());
@@ -135,12 +211,15 @@ void BM_ThreadScaling(benchmark::State& state, Scene scene, simd::Target target,
         return;
     }
     state.counters["speedup"] = Median(ratio);
+    state.counters["speedup_vs_faster_core"] = Median(fasterRatio);
+    state.counters["two_core_efficiency"] = Median(efficiency);
+    state.counters["core_speed_ratio"] = Median(coreRatio);
     state.counters["speedup_first_frame"] = Median(firstRatio);
-    state.counters["one_thread_ms"] = Median(oneMs);
+    state.counters["one_thread_ms_cpu" + std::to_string(cpus[0])] = Median(oneMs[0]);
+    state.counters["one_thread_ms_cpu" + std::to_string(cpus[1])] = Median(oneMs[1]);
     state.counters["two_threads_ms"] = Median(twoMs);
     state.counters["arithmetic_speedup"] = Median(arithmetic);
     state.counters["streaming_speedup"] = Median(streaming);
-    state.counters["efficiency"] = Median(ratio) / Median(arithmetic);
 }
 
 // The shadow set-up a renderer does once per scene: maps rendered from the light, or volumes
@@ -183,8 +262,8 @@ int main(int argc, char** argv) {
             benchmark::RegisterBenchmark(name.c_str(), bench::BM_ShadowSetUp, w.make(shader))
                 ->Unit(benchmark::kMillisecond);
         }
-        for (Shader shader : {Shader::kGouraud, Shader::kPhong1, Shader::kPhong1Shadow, Shader::kPhong1Volume,
-                              Shader::kPhong4}) {
+        for (Shader shader :
+             {Shader::kGouraud, Shader::kPhong1, Shader::kPhong1Shadow, Shader::kPhong1Volume, Shader::kPhong4}) {
             // RGBA8 + depth, the peer's output, on every target; the float frame the cross-check
             // reads (20 bytes per pixel) on the best one.
             for (const auto& t : simd::Targets()) {
@@ -194,8 +273,8 @@ int main(int argc, char** argv) {
                                              simd::FrameFormat::kRgba8, expected, 1)
                     ->Unit(benchmark::kMillisecond);
             }
-            const std::string name = "BM_Frame/" + w.name + "/" + bench::Name(shader) + "/" +
-                                     simd::Info(simd::BestTarget()).name + "/float";
+            const std::string name =
+                "BM_Frame/" + w.name + "/" + bench::Name(shader) + "/" + simd::Info(simd::BestTarget()).name + "/float";
             benchmark::RegisterBenchmark(name.c_str(), bench::BM_Frame, w.make(shader), simd::BestTarget(),
                                          simd::FrameFormat::kFloat, expected, 1)
                 ->Unit(benchmark::kMillisecond);
