@@ -148,8 +148,8 @@ double Median(std::vector<double> v) {
 // benchmarks can fall into different periods. This VM's two cores are not equally fast (one
 // took up to 1.35x the other's time for the same frame, one or the other, from one minute to
 // the next), so the one-thread frame is drawn on each of the first two CPUs in turn, on a
-// thread pinned there; the two-thread frame by the benchmark's thread and the pool's helper,
-// where the scheduler puts them. Each renderer is timed on its second frame, after a frame of
+// thread pinned there; the two-thread frame by the benchmark's thread on the first and the
+// pool's helper on the second. Each renderer is timed on its second frame, after a frame of
 // its own, as in an animation. Counters, medians of per-iteration ratios:
 // - speedup: the two cores' mean one-thread time / two threads' (what an unpinned one-thread
 //   frame, on either core, takes on average);
@@ -171,6 +171,17 @@ void BM_ThreadScaling(benchmark::State& state, Scene scene, simd::Target target,
     }
     cpus.resize(2);
     MachineScaling machine{cpus};
+    // The two-thread frame on the two CPUs, one thread each: unpinned, after a pinned thread had
+    // run, the pool's helper was now and then woken beside the caller and the frame drew at
+    // one-thread speed (0.59 efficiency in one run).
+    cpu_set_t allowed;
+    sched_getaffinity(0, sizeof(allowed), &allowed);
+    PinThisThread(cpus[0]);
+    if (!two.PinHelpers(cpus)) {
+        pthread_setaffinity_np(pthread_self(), sizeof(allowed), &allowed);
+        state.SkipWithError("could not pin the pool's helper");
+        return;
+    }
     std::vector<double> oneMs[2], twoMs, ratio, fasterRatio, efficiency, coreRatio, firstRatio, arithmetic, streaming;
     using Clock = std::chrono::steady_clock;
     auto ms = [](Clock::time_point a, Clock::time_point b) {
@@ -206,6 +217,7 @@ void BM_ThreadScaling(benchmark::State& state, Scene scene, simd::Target target,
         streaming.push_back(machine.StreamingSpeedup());
         state.ResumeTiming();
     }
+    pthread_setaffinity_np(pthread_self(), sizeof(allowed), &allowed);
     if (one.ToImage().rgb != two.ToImage().rgb) {
         state.SkipWithError("two threads rendered another frame than one");
         return;

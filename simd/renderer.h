@@ -117,6 +117,9 @@ public:
     // binning and tiles; only the bins' layout, a pass over tiles, stays on one); the frame is
     // identical for any count.
     void SetThreads(int threads);
+    // The pool's helper threads onto CPUs (WorkerPool::PinHelpers: helper w on cpus[w]), e.g. to
+    // time two threads on two given cores; until SetThreads changes the count.
+    bool PinHelpers(const std::vector<int>& cpus) { return pool_->PinHelpers(cpus); }
     // The frame as an Image; view depth derived from the window depth (error_budget.h).
     Image ToImage() const;
     // Gouraud vertex colours (float arithmetic), per world vertex; front and back lit.

@@ -6,6 +6,9 @@
 #include <stdexcept>
 #include <utility>
 
+#include <pthread.h>
+#include <sched.h>
+
 namespace slr::simd {
 
 WorkerPool::WorkerPool(int workers) : listEnds_(std::make_unique<ListEnds[]>(std::size_t(std::max(workers, 1)))) {
@@ -103,6 +106,19 @@ void WorkerPool::ParallelFor(std::size_t count, std::size_t chunk,
         for (std::size_t begin; (begin = next.fetch_add(chunk, std::memory_order_relaxed)) < count;)
             body(begin, std::min(count, begin + chunk), worker);
     });
+}
+
+bool WorkerPool::PinHelpers(const std::vector<int>& cpus) {
+    if (cpus.empty()) return false;
+    std::atomic<bool> pinned{true};
+    Run([&](int worker) {
+        if (worker == 0) return;
+        cpu_set_t one;
+        CPU_ZERO(&one);
+        CPU_SET(cpus[std::size_t(worker) % cpus.size()], &one);
+        if (pthread_setaffinity_np(pthread_self(), sizeof(one), &one) != 0) pinned = false;
+    });
+    return pinned;
 }
 
 void WorkerPool::RunOwned(const std::vector<std::vector<std::uint32_t>>& lists,

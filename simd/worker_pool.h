@@ -36,6 +36,10 @@ public:
     void ParallelFor(std::size_t count, std::size_t chunk,
                      const std::function<void(std::size_t begin, std::size_t end, int worker)>& body);
 
+    // Helper w (1 .. size() - 1) to run only on CPU cpus[w % cpus.size()] from now on; worker 0
+    // is the caller's thread, which pins itself if it wants. False if the system refused.
+    bool PinHelpers(const std::vector<int>& cpus);
+
     // Hands out a job's items: false when none is left for this worker.
     using NextItem = std::function<bool(std::uint32_t& item)>;
     // Work lists, one per worker (lists.size() == size()): worker w takes the items of lists[w]

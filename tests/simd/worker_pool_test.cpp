@@ -14,6 +14,8 @@
 
 #include <gtest/gtest.h>
 
+#include <sched.h>
+
 namespace slr::test {
 namespace {
 
@@ -114,6 +116,28 @@ TEST(WorkerPool, OwnedListsOfAStalledWorkerAreTakenByTheOthers) {
     EXPECT_TRUE(taken[1].empty());
     const std::vector<std::vector<std::uint32_t>> oneList = {{0}};  // two workers need two lists
     EXPECT_THROW(pool.RunOwned(oneList, [](int, const simd::WorkerPool::NextItem&) {}), std::invalid_argument);
+}
+
+TEST(WorkerPool, PinnedHelpersRunOnTheirCpus) {
+    cpu_set_t allowed;
+    CPU_ZERO(&allowed);
+    ASSERT_EQ(sched_getaffinity(0, sizeof(allowed), &allowed), 0);
+    std::vector<int> cpus;
+    for (int c = 0; c < CPU_SETSIZE; ++c)
+        if (CPU_ISSET(c, &allowed)) cpus.push_back(c);
+    if (cpus.size() < 2) GTEST_SKIP() << "needs two CPUs";
+    simd::WorkerPool pool(3);
+    // Helper 1 on the last CPU, helper 2 on the first (cpus[w % size] of this list).
+    const std::vector<int> order = {cpus.front(), cpus.back()};
+    ASSERT_TRUE(pool.PinHelpers(order));
+    std::vector<int> seen(3, -1);
+    for (int round = 0; round < 20; ++round)
+        pool.Run([&](int worker) {
+            if (worker > 0) seen[std::size_t(worker)] = sched_getcpu();
+        });
+    EXPECT_EQ(seen[1], order[1]);
+    EXPECT_EQ(seen[2], order[0]);
+    EXPECT_FALSE(pool.PinHelpers({}));
 }
 
 TEST(WorkerPool, AnExceptionInAJobIsRethrown) {
