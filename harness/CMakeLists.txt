@@ -11,6 +11,7 @@ add_library(slr_harness STATIC
   povray.cpp
   report.cpp
   scene_io.cpp
+  shared_stage_check.cpp
 )
 add_library(slr::harness ALIAS slr_harness)
 target_compile_definitions(slr_harness PRIVATE SLR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -38,6 +38,7 @@ void AddOverrideOptions(CLI::App* cmd, SceneOverrides& o) {
     cmd->add_option("--two-sided", o.twoSided, "override render.two_sided: true | false");
     cmd->add_option("--width", o.width, "override image.width");
     cmd->add_option("--height", o.height, "override image.height");
+    cmd->add_option("--tile-size", o.tileSize, "override render.tile_size (the SIMD renderer's tiles, 8..1024 px)");
 }
 
 struct RenderOptions {

@@ -8,8 +8,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <tuple>
 #include <random>
 #include <sstream>
 
@@ -18,6 +21,7 @@
 
 #include "harness/errors.h"
 #include "harness/scene_io.h"
+#include "harness/shared_stage_check.h"
 #include "reference/geometry.h"
 #include "reference/renderer.h"
 #include "reference/scanline.h"
@@ -67,10 +71,14 @@ Vec3 Unproject(const CameraTransform& cam, double sx, double sy, double zNdc) {
     return Vec3(w) / w.w;
 }
 
-// Screen coordinates biased toward the raster rules' hard cases.
-double HardScreenCoordinate(Random& r, int pixels) {
+// Screen coordinates biased toward the raster rules' hard cases, and the tiles' edges.
+double HardScreenCoordinate(Random& r, int pixels, int tileSize) {
     const int i = r.Int(-2, pixels + 1);
-    switch (r.Int(0, 4)) {
+    switch (r.Int(0, 5)) {
+        case 5: {  // on or next to a tile boundary (a span that starts, ends or crosses there)
+            const int edge = r.Int(0, pixels / tileSize + 1) * tileSize;
+            return edge + std::array{0.0, 0.5, -0.5, 1.0 / 256, -1.0 / 256, 0.5 / 256}[std::size_t(r.Int(0, 5))];
+        }
         case 0: return i + 0.5;                           // a pixel centre (sample point)
         case 1: return double(i);                         // a pixel corner
         case 2: return i + r.Int(0, 255) / 256.0;         // on the 1/256 snapping grid
@@ -98,6 +106,58 @@ Object TrianglesOf(std::vector<Vec3> positions, std::vector<std::array<std::uint
     return o;
 }
 
+// A closed convex mesh around the origin (tetrahedron, square pyramid, octahedron or box; the
+// largest that fits in `room` triangles, or smaller), every face wound outward, so that shadow
+// volumes extrude its silhouette and cap it. Sometimes with seams: some faces use a copy of a
+// vertex at the same position (as meshes with texture seams have), closed in space but not by
+// index.
+void ClosedMesh(Random& r, int room, std::vector<Vec3>& p, std::vector<std::array<std::uint32_t, 3>>& idx) {
+    std::vector<int> shapes = {0};
+    if (room >= 6) shapes.push_back(1);
+    if (room >= 8) shapes.push_back(2);
+    if (room >= 12) shapes.push_back(3);
+    const int shape = shapes[std::size_t(r.Int(0, int(shapes.size()) - 1))];
+    std::vector<std::array<int, 3>> faces;
+    if (shape == 0) {
+        p = {{1, 1, 1}, {1, -1, -1}, {-1, 1, -1}, {-1, -1, 1}};
+        faces = {{0, 1, 2}, {0, 1, 3}, {0, 2, 3}, {1, 2, 3}};
+    } else if (shape == 1) {
+        p = {{-1, -1, -0.5}, {1, -1, -0.5}, {1, 1, -0.5}, {-1, 1, -0.5}, {0, 0, 1}};
+        faces = {{0, 1, 4}, {1, 2, 4}, {2, 3, 4}, {3, 0, 4}, {0, 1, 2}, {0, 2, 3}};
+    } else if (shape == 2) {
+        p = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+        for (int a : {0, 1})
+            for (int b : {2, 3})
+                for (int c : {4, 5}) faces.push_back({a, b, c});
+    } else {
+        for (int k = 0; k < 8; ++k) p.push_back({k & 1 ? 1.0 : -1.0, k & 2 ? 1.0 : -1.0, k & 4 ? 1.0 : -1.0});
+        for (const auto& q : std::vector<std::array<int, 4>>{
+                 {0, 1, 3, 2}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 3, 7, 6}, {0, 2, 6, 4}, {1, 3, 7, 5}}) {
+            faces.push_back({q[0], q[1], q[2]});
+            faces.push_back({q[0], q[2], q[3]});
+        }
+    }
+    // Scaled (per axis, a little), rotated and placed in the scene box.
+    const Vec3 a1 = r.Unit(), a2 = glm::normalize(glm::cross(a1, r.Unit())), a3 = glm::cross(a1, a2);
+    const Vec3 scale = r.Uniform(0.2, 1.0) * Vec3(r.Uniform(0.6, 1.4), r.Uniform(0.6, 1.4), r.Uniform(0.6, 1.4));
+    const Vec3 centre = r.InBox(1);
+    for (Vec3& v : p) v = centre + scale.x * v.x * a1 + scale.y * v.y * a2 + scale.z * v.z * a3;
+    for (auto& f : faces) {  // outward: the face normal points away from the centre
+        const Vec3 n = glm::cross(p[std::size_t(f[1])] - p[std::size_t(f[0])], p[std::size_t(f[2])] - p[std::size_t(f[0])]);
+        if (glm::dot(n, p[std::size_t(f[0])] + p[std::size_t(f[1])] + p[std::size_t(f[2])] - 3.0 * centre) < 0)
+            std::swap(f[1], f[2]);
+        idx.push_back({std::uint32_t(f[0]), std::uint32_t(f[1]), std::uint32_t(f[2])});
+    }
+    if (r.Chance(0.3)) {  // a seam: half the faces around one vertex use a copy of it
+        const std::uint32_t v = std::uint32_t(r.Int(0, int(p.size()) - 1)), copy = std::uint32_t(p.size());
+        p.push_back(p[v]);
+        bool flip = false;
+        for (auto& f : idx)
+            for (auto& corner : f)
+                if (corner == v && (flip = !flip)) corner = copy;
+    }
+}
+
 bool IsValid(const Scene& scene) {
     try {
         ParseScene(SceneToJson(scene), ".");
@@ -113,8 +173,12 @@ Scene GenerateFuzzCase(std::uint64_t seed, std::uint64_t index, int maxTriangles
     for (std::uint64_t attempt = 0;; ++attempt) {
         Random r(SplitMix(SplitMix(seed) ^ SplitMix(index * 1000003 + attempt)));
         Scene s;
-        s.width = r.Chance(0.8) ? 64 : r.Int(8, 64);
-        s.height = r.Chance(0.8) ? 64 : r.Int(8, 64);
+        // Tiles of 8 to 64 px (24 and 40: no power of two, no multiple of the widest batch), so
+        // that most frames have many tiles; images mostly 64 px, some smaller, some larger.
+        s.render.tileSize = std::array{8, 16, 24, 32, 40, 64}[std::size_t(r.Int(0, 5))];
+        const double size = r.Uniform();
+        s.width = size < 0.7 ? 64 : size < 0.85 ? r.Int(8, 64) : r.Int(65, 160);
+        s.height = size < 0.7 ? 64 : size < 0.85 ? r.Int(8, 64) : r.Int(65, 160);
         s.background = {r.Uniform(0, 0.1), r.Uniform(0, 0.1), r.Uniform(0, 0.1)};
         Camera& c = s.camera;
         c.projection = r.Chance(0.6) ? Projection::kPerspective : Projection::kOrthographic;
@@ -148,7 +212,7 @@ Scene GenerateFuzzCase(std::uint64_t seed, std::uint64_t index, int maxTriangles
             const int material = r.Int(0, numMaterials - 1);
             std::vector<Vec3> p;
             std::vector<std::array<std::uint32_t, 3>> idx;
-            const int kind = r.Int(0, 7);
+            const int kind = r.Int(0, 8);
             const int room = budget - used;
             if (kind == 0) {  // a triangle in the scene box
                 p = {r.InBox(1.5), r.InBox(1.5), r.InBox(1.5)};
@@ -166,7 +230,8 @@ Scene GenerateFuzzCase(std::uint64_t seed, std::uint64_t index, int maxTriangles
                 for (int k = 0; k < n; ++k) idx.push_back({0, std::uint32_t(k + 1), std::uint32_t(k + 2)});
             } else if (kind == 2) {  // vertices at hard screen positions (sample points, grid)
                 for (int k = 0; k < 3; ++k)
-                    p.push_back(Unproject(cam, HardScreenCoordinate(r, s.width), HardScreenCoordinate(r, s.height),
+                    p.push_back(Unproject(cam, HardScreenCoordinate(r, s.width, s.render.tileSize),
+                                          HardScreenCoordinate(r, s.height, s.render.tileSize),
                                           r.Uniform(-0.9, 0.99)));
                 idx = {{0, 1, 2}};
             } else if (kind == 3) {  // a sliver
@@ -184,6 +249,8 @@ Scene GenerateFuzzCase(std::uint64_t seed, std::uint64_t index, int maxTriangles
                 const Vec3 a = r.InBox(1.2), b = r.InBox(1.2), cc = r.InBox(1.2);
                 p = {a, b, cc, a, b, r.Chance(0.5) ? cc : (a + b + cc) / 3.0 + 0.5 * (cc - a)};
                 idx = {{0, 1, 2}, {3, 4, 5}};
+            } else if (kind == 8 && room >= 4) {  // a closed mesh (shadow volumes' silhouettes and caps)
+                ClosedMesh(r, room, p, idx);
             } else {  // a small grid strip (shared edges, both diagonals)
                 const int n = std::max(1, std::min(room / 2, 3));
                 const Vec3 o = r.InBox(1), du = 0.6 * r.Unit(), dv = 0.6 * r.Unit();
@@ -257,6 +324,22 @@ Scene GenerateFuzzCase(std::uint64_t seed, std::uint64_t index, int maxTriangles
                 quad.mesh.normals.clear();
                 quad.receiver = true;
                 s.objects.push_back(std::move(quad));
+            }
+            // The camera inside a shadow volume: a closed tetrahedron between a light and the
+            // eye (z-pass counting is wrong there; z-fail and the caps must get it right).
+            const auto light = std::find_if(s.lights.begin(), s.lights.end(),
+                                            [](const Light& l) { return l.type != LightType::kDirectional; });
+            if (sh.method == ShadowMethod::kVolume && light != s.lights.end() && r.Chance(0.35)) {
+                const Vec3 from = light->type == LightType::kArea ? light->center : light->position;
+                std::vector<Vec3> p;
+                std::vector<std::array<std::uint32_t, 3>> idx;
+                ClosedMesh(r, 4, p, idx);
+                const Vec3 at = from + r.Uniform(0.3, 0.7) * (c.eye - from);
+                const double extent = r.Uniform(0.05, 0.3) * glm::length(c.eye - from);
+                Vec3 mean(0);
+                for (const Vec3& v : p) mean += v / double(p.size());
+                for (Vec3& v : p) v = at + extent * (v - mean);
+                s.objects.push_back(TrianglesOf(std::move(p), std::move(idx), r, r.Int(0, numMaterials - 1)));
             }
         }
         if (IsValid(s)) return s;
@@ -402,7 +485,114 @@ FuzzFailure MetamorphicCheck(const Scene& scene, const Image& reference, const r
 
 }  // namespace
 
-FuzzFailure CheckCase(const Scene& scene, const std::vector<simd::Target>& targets, const SimdRenderFn& render,
+namespace {
+
+// Bitwise equality: NaN is equal to itself, -0 differs from +0 (frames drawn the same way are the
+// same bits).
+template <class T>
+bool SameBits(const std::vector<T>& a, const std::vector<T>& b) {
+    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
+}
+
+// The first pixel whose colour or depth is NaN or infinite; -1 if none.
+std::ptrdiff_t FirstNonFinite(const Image& img) {
+    for (std::size_t p = 0; p < img.triangle.size(); ++p) {
+        if (img.triangle[p] == kNoTriangle) continue;
+        if (!std::isfinite(img.depth[p])) return std::ptrdiff_t(p);
+        for (std::size_t c = 0; c < 3; ++c)
+            if (!std::isfinite(img.rgb[3 * p + c])) return std::ptrdiff_t(p);
+    }
+    return -1;
+}
+
+std::string PixelName(const Scene& scene, std::size_t p) {
+    return "pixel (" + std::to_string(p % std::size_t(scene.width)) + "," + std::to_string(p / std::size_t(scene.width)) +
+           ")";
+}
+
+// The display frame's rule (simd/span_kernel_impl.h, ResolveKernel): clamp to [0, 1] in float
+// (NaN to 0), times 255, plus 0.5, truncated.
+int Quantise(double v) {
+    const float f = float(v);
+    const float clamped = f > 1.0f ? 1.0f : (f > 0.0f ? f : 0.0f);
+    return int(clamped * 255.0f + 0.5f);
+}
+
+// The RGBA8 frame is the float frame quantised: colour by Quantise, the background where
+// nothing was drawn, coverage and depth as in the float frame.
+FuzzFailure CheckDisplayFrame(const Scene& scene, const Image& exact, const Image& display, const char* target) {
+    for (std::size_t p = 0; p < exact.triangle.size(); ++p) {
+        const bool covered = exact.triangle[p] != kNoTriangle;
+        if ((display.triangle[p] != kNoTriangle) != covered)
+            return {"RGBA8 frame's coverage differs from the float frame's", target, PixelName(scene, p)};
+        if (covered && std::memcmp(&display.depth[p], &exact.depth[p], sizeof(double)) != 0)
+            return {"RGBA8 frame's depth differs from the float frame's", target,
+                    PixelName(scene, p) + ": " + std::to_string(display.depth[p]) + " vs " + std::to_string(exact.depth[p])};
+        for (std::size_t c = 0; c < 3; ++c) {
+            const int expected = Quantise(covered ? exact.rgb[3 * p + c] : scene.background[c]);
+            const long got = std::lround(display.rgb[3 * p + c] * 255.0);
+            if (got != expected)
+                return {"RGBA8 frame is not the float frame quantised", target,
+                        PixelName(scene, p) + " channel " + std::to_string(c) + ": " + std::to_string(got) +
+                            ", float " + std::to_string(exact.rgb[3 * p + c]) + " quantises to " +
+                            std::to_string(expected)};
+        }
+    }
+    return {};
+}
+
+// The depth-test outcomes the reference's exact depths left open (a.depthAmbiguousPixels),
+// decided by the renderer's own float depths: the nearest candidate wins, and of equal ones the
+// first drawn (the kernel's test is strictly less, in submission order); against the cleared
+// depth 1, strictly less too.
+FuzzFailure CheckDepthOutcomes(const Scene& scene, const simd::Renderer& renderer, const Image& img,
+                               const simd::Agreement& a, const char* target, FuzzStats* stats) {
+    for (std::size_t p : a.depthAmbiguousPixels) {
+        const int i = int(p % std::size_t(scene.width)), j = int(p / std::size_t(scene.width));
+        const auto candidates = renderer.DepthCandidates(i, j);
+        std::uint32_t expected = kNoTriangle;
+        float nearest = 1.0f;
+        bool tie = false;
+        for (const auto& c : candidates) {
+            if (c.z < nearest) {
+                nearest = c.z, expected = c.triangle, tie = false;
+            } else if (c.z == nearest && expected != kNoTriangle) {
+                tie = true;
+            }
+        }
+        if (stats) ++stats->depthDecidedByKernel, stats->depthKernelTies += tie;
+        if (img.triangle[p] != expected) {
+            std::ostringstream d;
+            d << PixelName(scene, p) << ": drawn " << (img.triangle[p] == kNoTriangle ? -1 : int(img.triangle[p]))
+              << ", the kernel's depths there choose " << (expected == kNoTriangle ? -1 : int(expected)) << " (";
+            for (const auto& c : candidates) d << " triangle " << c.triangle << " z " << c.z;
+            d << " )";
+            return {tie ? "depth tie not won by the earlier triangle" : "depth test not won by the nearer kernel depth",
+                    target, d.str()};
+        }
+    }
+    return {};
+}
+
+// An object every edge of which (by position: seams count as shared) is shared by two faces.
+bool HasClosedMesh(const Scene& scene) {
+    for (const Object& o : scene.objects) {
+        std::map<std::array<double, 6>, int> edges;
+        for (const auto& t : o.mesh.indices)
+            for (int k = 0; k < 3; ++k) {
+                Vec3 a = o.mesh.positions[t[std::size_t(k)]], b = o.mesh.positions[t[std::size_t((k + 1) % 3)]];
+                if (std::tie(b.x, b.y, b.z) < std::tie(a.x, a.y, a.z)) std::swap(a, b);
+                ++edges[{a.x, a.y, a.z, b.x, b.y, b.z}];
+            }
+        if (!edges.empty() && std::all_of(edges.begin(), edges.end(), [](const auto& e) { return e.second == 2; }))
+            return true;
+    }
+    return false;
+}
+
+}  // namespace
+
+FuzzFailure CheckCase(const Scene& scene, const std::vector<simd::Target>& targets, const SimdFaults& faults,
                       Metamorphic metamorphic, FuzzStats* stats) {
     ref::RenderOutputs out;
     out.wantSamples = true;
@@ -411,37 +601,63 @@ FuzzFailure CheckCase(const Scene& scene, const std::vector<simd::Target>& targe
         const ShadowMethod m = scene.render.shadows.method;
         ++stats->shadowCases[m == ShadowMethod::kProjected ? "projected" : m == ShadowMethod::kMap ? "map" : "volume"];
     }
+    if (stats && HasClosedMesh(scene)) ++stats->closedMeshCases;
+    // The shared stage first: every later oracle takes its triangles as given.
+    const SharedStageResult shared = CheckSharedStage(scene, out.triangles);
+    if (stats) {
+        stats->sharedStageVertices += shared.verticesChecked;
+        stats->sharedStageTriangles += shared.trianglesChecked;
+        stats->sharedStageAmbiguous += shared.ambiguous;
+    }
+    if (!shared.failure.empty()) return {"shared vertex stage differs from the independent projection", "reference", shared.failure};
     // Shared by the targets: the bounds, and the SIMD renderer's shadow geometry.
     simd::ReferenceBounds bounds(scene, out.triangles, out.shadows);
-    const auto shadowGeometry = render ? nullptr : simd::BuildShadowGeometry(scene);
+    const auto shadowGeometry = simd::BuildShadowGeometry(scene);
     Image first;  // the first target's one-thread frame
     for (simd::Target t : targets) {
-        const Image img = render ? render(scene, t) : simd::Render(scene, t, shadowGeometry);
+        const char* name = simd::Info(t).name;
+        simd::Renderer renderer(scene, t, simd::FrameFormat::kFloat, shadowGeometry, faults);
+        renderer.RenderFrame();
+        const Image img = renderer.ToImage();
+        if (stats && t == targets.front() && renderer.tileSize() < std::max(scene.width, scene.height))
+            ++stats->multiTileCases;
         if (t == targets.front()) first = img;
+        if (const std::ptrdiff_t p = FirstNonFinite(img); p >= 0)
+            return {"non-finite colour or depth", name, PixelName(scene, std::size_t(p))};
         const simd::Agreement a = simd::CompareToReference(scene, out.triangles, reference, out.samples, img, bounds);
         if (stats) {
             stats->covered += a.covered;
             stats->colourAmbiguous += a.colourAmbiguous;
             stats->depthAmbiguous += a.depthAmbiguous;
             stats->shadowAmbiguous += a.shadowAmbiguous;
-            double& worst = stats->maxErrorOverBound[simd::Info(t).name];
+            double& worst = stats->maxErrorOverBound[name];
             worst = std::max(worst, a.maxErrorOverBound);
         }
-        if (!a.Passed()) return {a.failKind, simd::Info(t).name, PixelDetail(a)};
+        if (!a.Passed()) return {a.failKind, name, PixelDetail(a)};
+        if (FuzzFailure f = CheckDepthOutcomes(scene, renderer, img, a, name, stats); f.Failed()) return f;
+        // The display frame of the same scene on the same target.
+        simd::Renderer display(scene, t, simd::FrameFormat::kRgba8, shadowGeometry, faults);
+        display.RenderFrame();
+        if (FuzzFailure f = CheckDisplayFrame(scene, img, display.ToImage(), name); f.Failed()) return f;
+        if (stats) ++stats->rgba8Frames;
     }
     // Threads: the first target's frame drawn on two threads, twice (the second frame draws from
     // the renderer's other set of set-up data), is its one-thread frame bit for bit.
-    if (!render && !targets.empty()) {
-        simd::Renderer two(scene, targets.front(), simd::FrameFormat::kFloat, shadowGeometry);
-        two.SetThreads(2);
+    if (!targets.empty()) {
+        // One pool for every case: its helper stays awake from case to case (a new thread per
+        // case would rarely start before the caller had drawn the frame alone).
+        static const auto pool = std::make_shared<simd::WorkerPool>(2);
+        pool->RunAvailable([](int) {});  // wakes the helper while the renderer is set up
+        simd::Renderer two(scene, targets.front(), simd::FrameFormat::kFloat, shadowGeometry, faults);
+        two.UsePool(pool);
         for (int frame = 1; frame <= 2; ++frame) {
             two.RenderFrame();
             const Image img = two.ToImage();
-            if (img.rgb != first.rgb || img.triangle != first.triangle || img.depth != first.depth)
+            if (!SameBits(img.rgb, first.rgb) || !SameBits(img.triangle, first.triangle) || !SameBits(img.depth, first.depth))
                 return {"two threads drew another frame than one", simd::Info(targets.front()).name,
                         "frame " + std::to_string(frame) + " of a two-thread renderer"};
         }
-        if (stats) ++stats->twoThreadCases;
+        if (stats) ++stats->twoThreadCases, stats->twoThreadHelperCases += two.HelperRuns() > 0;
     }
     for (int which = 0; which < 3; ++which) {
         if (metamorphic != Metamorphic::kAll && int(metamorphic) != which) continue;
@@ -453,12 +669,12 @@ FuzzFailure CheckCase(const Scene& scene, const std::vector<simd::Target>& targe
 }
 
 Scene ReduceCase(const Scene& scene, const FuzzFailure& failure, const std::vector<simd::Target>& targets,
-                 const SimdRenderFn& render, int* stepsOut) {
+                 const SimdFaults& faults, int* stepsOut) {
     Scene cur = scene;
     int steps = 0;
     auto stillFails = [&](const Scene& candidate) {
         if (!IsValid(candidate)) return false;
-        return CheckCase(candidate, targets, render, failure.check).Signature() == failure.Signature();
+        return CheckCase(candidate, targets, faults, failure.check).Signature() == failure.Signature();
     };
     auto attempt = [&](const Scene& candidate) {
         if (steps >= 2000 || !stillFails(candidate)) return false;
@@ -554,7 +770,18 @@ std::vector<std::string> FuzzReport::SummaryLines() const {
         << stats.metamorphicSkipped << " cases";
     lines.push_back(amb.str());
     lines.push_back("two-thread frames identical to one-thread frames (first target, two frames each): " +
-                    std::to_string(stats.twoThreadCases) + " cases");
+                    std::to_string(stats.twoThreadCases) + " cases (the helper thread took part in " +
+                    std::to_string(stats.twoThreadHelperCases) + ")");
+    std::ostringstream more;
+    more << "depth outcomes the exact depths left open, decided by the kernel's own depths: " << stats.depthDecidedByKernel
+         << " (" << stats.depthKernelTies << " exact float ties); RGBA8 frames checked: " << stats.rgba8Frames
+         << "; cases with several tiles: " << stats.multiTileCases << ", with a closed mesh: " << stats.closedMeshCases;
+    lines.push_back(more.str());
+    std::ostringstream shared;
+    shared << "shared stage vs the independent projection: " << stats.sharedStageTriangles << " triangles, "
+           << stats.sharedStageVertices << " vertices checked, " << stats.sharedStageAmbiguous
+           << " within rounding of a decision (counted, not checked)";
+    lines.push_back(shared.str());
     if (!stats.shadowCases.empty()) {
         std::ostringstream sh;
         sh << "cases with shadows:";
@@ -592,7 +819,7 @@ FuzzReport RunFuzz(const FuzzOptions& options) {
         if (options.seconds && elapsed() >= *options.seconds) break;
         const Scene scene = GenerateFuzzCase(options.seed, index, options.maxTriangles);
         const FuzzFailure failure =
-            CheckCase(scene, targets, options.render, Metamorphic(index % 3), &report.stats);
+            CheckCase(scene, targets, options.faults, Metamorphic(index % 3), &report.stats);
         ++report.stats.cases;
         if (failure.Failed()) {
             ++report.stats.failures;
@@ -611,7 +838,7 @@ FuzzReport RunFuzz(const FuzzOptions& options) {
                 b.firstCaseDir = dir;
                 if (options.reduce) {
                     int steps = 0;
-                    const Scene reduced = ReduceCase(scene, failure, targets, options.render, &steps);
+                    const Scene reduced = ReduceCase(scene, failure, targets, options.faults, &steps);
                     b.reducedScene = dir + "/reduced.json";
                     SaveSceneFile(reduced, b.reducedScene);
                     for (const auto& o : reduced.objects) b.reducedTriangles += o.mesh.indices.size();

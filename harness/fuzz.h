@@ -13,12 +13,15 @@
 #include "reference/image.h"
 #include "reference/scene.h"
 #include "simd/dispatch.h"
+#include "simd/renderer.h"
 
 namespace slr {
 
-// Case `index` of campaign `seed`: always the same scene. 64x64 (or smaller), 1..maxTriangles
-// triangles, biased toward the hard cases (see fuzz.cpp); 40% of Flat and Phong cases have
-// shadows (each method alike, usually with a receiver quad under the scene).
+// Case `index` of campaign `seed`: always the same scene. Mostly 64x64, some smaller, some up to
+// 160 px a side; the SIMD renderer's tiles 8 to 64 px (render.tile_size), so that most cases
+// have many tiles; 1..maxTriangles triangles, biased toward the hard cases (see fuzz.cpp),
+// closed meshes among them; 40% of Flat and Phong cases have shadows (each method alike,
+// usually with a receiver quad under the scene).
 Scene GenerateFuzzCase(std::uint64_t seed, std::uint64_t index, int maxTriangles = 8);
 
 // The metamorphic checks; a campaign runs one per case in rotation (case index % 3).
@@ -34,24 +37,37 @@ struct FuzzFailure {
     bool Failed() const { return !kind.empty(); }
 };
 
-// The SIMD renderer under test; the fuzzer's tests substitute one with planted faults.
-using SimdRenderFn = std::function<Image(const Scene&, simd::Target)>;
+// The SIMD renderer under test is the real one, with the planted faults of a test (none by
+// default).
+using SimdFaults = simd::Renderer::Faults;
 
 struct FuzzStats {
     std::size_t cases = 0, failures = 0, covered = 0, colourAmbiguous = 0, depthAmbiguous = 0, shadowAmbiguous = 0,
                 metamorphicAmbiguous = 0, metamorphicSkipped = 0, twoThreadCases = 0;
+    // Depth-test outcomes the reference's exact depths could not decide, decided by the SIMD
+    // kernel's own depths (the nearer wins; at equal float depths the earlier triangle), and
+    // how many of those were exact float ties.
+    std::size_t depthDecidedByKernel = 0, depthKernelTies = 0;
+    std::size_t rgba8Frames = 0;     // RGBA8 frames checked against the float frame quantised
+    std::size_t multiTileCases = 0;  // cases whose frame has more than one tile
+    std::size_t closedMeshCases = 0;
+    // The shared stage against the independent projection (shared_stage_check.h).
+    std::size_t sharedStageVertices = 0, sharedStageTriangles = 0, sharedStageAmbiguous = 0;
+    // Two-thread frames in which the pool's helper thread drew at all (on a busy machine the
+    // caller may draw the whole frame).
+    std::size_t twoThreadHelperCases = 0;
     std::map<std::string, std::size_t> shadowCases;  // by render.shadows.method
     std::map<std::string, double> maxErrorOverBound;  // per target
 };
 
 // Runs every oracle on one scene for the given targets; the first failure, or none.
-FuzzFailure CheckCase(const Scene& scene, const std::vector<simd::Target>& targets, const SimdRenderFn& render,
+FuzzFailure CheckCase(const Scene& scene, const std::vector<simd::Target>& targets, const SimdFaults& faults,
                       Metamorphic metamorphic, FuzzStats* stats = nullptr);
 
 // Greedy reduction: drops objects, lights, triangles; shrinks the image; rounds coordinates;
 // keeps a step only if the scene stays valid and fails with the same signature.
 Scene ReduceCase(const Scene& scene, const FuzzFailure& failure, const std::vector<simd::Target>& targets,
-                 const SimdRenderFn& render, int* steps = nullptr);
+                 const SimdFaults& faults, int* steps = nullptr);
 
 struct FuzzOptions {
     std::uint64_t seed = 1;
@@ -63,7 +79,7 @@ struct FuzzOptions {
     int maxTriangles = 8;
     bool reduce = true;
     bool progress = true;
-    SimdRenderFn render;  // empty: the real SIMD renderer
+    SimdFaults faults;  // planted faults (tests); none: the real SIMD renderer
 };
 
 struct FuzzReport {

@@ -425,7 +425,8 @@ Object ParseObject(const json& v, const std::string& path, const Scene& scene,
 void ParseRender(const json& v, RenderSettings& r) {
     const std::string path = "render";
     ExpectObject(v, path);
-    CheckKeys(v, path, {"shading", "specular", "interpolation", "two_sided", "cull", "shadows"});
+    CheckKeys(v, path, {"shading", "specular", "interpolation", "two_sided", "cull", "shadows", "tile_size"});
+    if (const json* s = Find(v, "tile_size")) r.tileSize = Integer(*s, Key(path, "tile_size"), 8, 1024);
     if (const json* s = Find(v, "shading")) r.shading = Choice(*s, Key(path, "shading"), kShadings);
     if (const json* s = Find(v, "specular")) r.specular = Choice(*s, Key(path, "specular"), kSpeculars);
     if (const json* s = Find(v, "interpolation"))
@@ -632,6 +633,7 @@ json SceneToJson(const Scene& scene) {
     doc["render"] = {{"shading", Name(r.shading)}, {"specular", Name(r.specular)},
                      {"interpolation", Name(r.interpolation)}, {"two_sided", r.twoSided},
                      {"cull", Name(r.cull)}, {"shadows", shadows}};
+    if (r.tileSize != RenderSettings{}.tileSize) doc["render"]["tile_size"] = r.tileSize;
     return doc;
 }
 
@@ -650,6 +652,7 @@ void ApplyOverrides(Scene& scene, const SceneOverrides& o) {
     if (o.cull) scene.render.cull = Choice(json(*o.cull), "--cull", kCulls);
     if (o.shadows) scene.render.shadows.method = Choice(json(*o.shadows), "--shadows", kShadowMethods);
     if (o.twoSided) scene.render.twoSided = *o.twoSided;
+    if (o.tileSize) scene.render.tileSize = Integer(json(*o.tileSize), "--tile-size", 8, 1024);
     if (o.width) scene.width = Integer(json(*o.width), "--width", 1, kMaxImageSide);
     if (o.height) scene.height = Integer(json(*o.height), "--height", 1, kMaxImageSide);
     if (std::int64_t(scene.width) * scene.height > kMaxImagePixels)

@@ -30,7 +30,7 @@ void SaveSceneFile(const Scene& scene, const std::string& path);
 struct SceneOverrides {
     std::optional<std::string> shading, specular, interpolation, cull, shadows;
     std::optional<bool> twoSided;
-    std::optional<int> width, height;
+    std::optional<int> width, height, tileSize;
 };
 void ApplyOverrides(Scene& scene, const SceneOverrides& overrides);
 

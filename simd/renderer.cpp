@@ -60,13 +60,13 @@ glm::vec3 IlluminateFloat(const KernelParams& params, const MaterialConstants& m
 
 }  // namespace
 
-Bins BinTriangles(const ScreenGeometry& g, int width, int height, int tilesX, int tilesY) {
+Bins BinTriangles(const ScreenGeometry& g, int width, int height, int tileSize, int tilesX, int tilesY) {
     Bins bins;
-    BinTriangles(g, width, height, tilesX, tilesY, bins);
+    BinTriangles(g, width, height, tileSize, tilesX, tilesY, bins);
     return bins;
 }
 
-std::array<int, 4> TileBounds(const ScreenGeometry& g, std::size_t t, int width, int height) {
+std::array<int, 4> TileBounds(const ScreenGeometry& g, std::size_t t, int width, int height, int tileSize) {
     // The tiles the triangle's covered-sample bounding box touches.
     const std::int64_t half = kSubpixelScale / 2;
     auto first = [&](std::int64_t v) {
@@ -82,12 +82,12 @@ std::array<int, 4> TileBounds(const ScreenGeometry& g, std::size_t t, int width,
     const std::int64_t px0 = first(minX), px1 = std::min<std::int64_t>(last(maxX), width - 1);
     const std::int64_t py0 = first(minY), py1 = std::min<std::int64_t>(last(maxY), height - 1);
     if (px0 > px1 || py0 > py1) return {0, 0, 0, 0};
-    return {int(px0 / kTileSize), int(px1 / kTileSize) + 1, int(py0 / kTileSize), int(py1 / kTileSize) + 1};
+    return {int(px0 / tileSize), int(px1 / tileSize) + 1, int(py0 / tileSize), int(py1 / tileSize) + 1};
 }
 
-void BinTriangles(const ScreenGeometry& g, int width, int height, int tilesX, int tilesY, Bins& bins) {
+void BinTriangles(const ScreenGeometry& g, int width, int height, int tileSize, int tilesX, int tilesY, Bins& bins) {
     bins.bounds.resize(g.size());
-    for (std::size_t t = 0; t < g.size(); ++t) bins.bounds[t] = TileBounds(g, t, width, height);
+    for (std::size_t t = 0; t < g.size(); ++t) bins.bounds[t] = TileBounds(g, t, width, height, tileSize);
     SortIntoBins(tilesX, tilesY, bins);
 }
 
@@ -127,9 +127,15 @@ std::shared_ptr<const ShadowGeometry> BuildShadowGeometry(const Scene& scene) {
 }
 
 Renderer::Renderer(const Scene& scene, Target target, FrameFormat format, const Faults& faults)
-    : Renderer(scene, target, format) {
+    : Renderer(scene, target, format, BuildShadowGeometry(scene), faults) {}
+
+Renderer::Renderer(const Scene& scene, Target target, FrameFormat format, std::shared_ptr<const ShadowGeometry> shadows,
+                   const Faults& faults)
+    : Renderer(scene, target, format, std::move(shadows)) {
     if (faults.kernel) kernel_ = faults.kernel;
+    if (faults.resolve) resolve_ = faults.resolve;
     invertedTieBreak_ = faults.invertedTieBreak;
+    tileSpanEndFault_ = faults.tileSpanEnd;
 }
 
 Renderer::Renderer(const Scene& scene, Target target, FrameFormat format)
@@ -224,9 +230,11 @@ Renderer::Renderer(const Scene& scene, Target target, FrameFormat format,
                 break;
         }
     }
+    tileSize_ = std::clamp(scene.render.tileSize, kMinTileSize, kMaxTileSize);
+    tileStride_ = tileSize_ + 2 * kRowPadding;
     SetThreads(1);
-    tilesX_ = (scene.width + kTileSize - 1) / kTileSize;
-    tilesY_ = (scene.height + kTileSize - 1) / kTileSize;
+    tilesX_ = (scene.width + tileSize_ - 1) / tileSize_;
+    tilesY_ = (scene.height + tileSize_ - 1) / tileSize_;
     // A chunk's tile counts on cache lines of their own (16 counts to a line).
     frontEnd_.tileStride = (std::size_t(tilesX_) * std::size_t(tilesY_) + 15) / 16 * 16;
 }
@@ -286,7 +294,7 @@ void Renderer::RenderFrame(RenderStats* stats) {
             const bool volume = shadows_->method == ShadowMethod::kVolume;
             RunVertexStageIndexed(volume ? camera_ : maskCamera_, worlds[l], Cull::kNone, {}, vertexWorkspaces_[0],
                                   shadowScreen_[l], nullptr, !volume);
-            BinTriangles(shadowScreen_[l], scene_.width, scene_.height, tilesX_, tilesY_, shadowBins_[l]);
+            BinTriangles(shadowScreen_[l], scene_.width, scene_.height, tileSize_, tilesX_, tilesY_, shadowBins_[l]);
         }
     }
     // Tiles are independent (each holds its own triangles, in submission order), so any number
@@ -296,7 +304,7 @@ void Renderer::RenderFrame(RenderStats* stats) {
     // tiles from a shared list, then helps with the others' covered tiles.
     for (TileScratch& s : scratch_) s.numSpans = s.samplesCovered = 0;
     const std::size_t columns = std::size_t(tilesX_), workers = std::size_t(threads_);
-    pool_->Run([&](int w) {
+    pool_->RunAvailable([&](int w) {  // (every list is drained by whoever runs: any workers)
         TileScratch& scratch = scratch_[std::size_t(w)];
         auto drain = [&](const std::vector<std::uint32_t>& tiles, std::atomic<std::size_t>& next) {
             for (std::size_t i; (i = next.fetch_add(1, std::memory_order_relaxed)) < tiles.size();)
@@ -385,7 +393,7 @@ void Renderer::RunFrontEnd(const VertexColours& colours) {
             std::fill(count, count + tiles, 0u);
             for (std::size_t k = chunk.localBegin, t = chunk.first; k < chunk.localEnd; ++k, ++t) {
                 SetUpTriangle(part, k, t, perspective);
-                bins_.bounds[t] = TileBounds(part, k, scene_.width, scene_.height);
+                bins_.bounds[t] = TileBounds(part, k, scene_.width, scene_.height, tileSize_);
             }
             // (A loop of its own: inside the one above it slowed the set-up by more than it took.)
             const std::size_t end = chunk.first + (chunk.localEnd - chunk.localBegin);
@@ -538,7 +546,18 @@ void Renderer::SetUpTriangle(const ScreenGeometry& g, std::size_t local, std::si
 
 void Renderer::SetThreads(int threads) {
     threads_ = std::max(1, threads);
-    if (!pool_ || pool_->size() != threads_) pool_ = std::make_unique<WorkerPool>(threads_);
+    if (!pool_ || pool_->size() != threads_) pool_ = std::make_shared<WorkerPool>(threads_);
+    ConfigureThreads();
+}
+
+void Renderer::UsePool(std::shared_ptr<WorkerPool> pool) {
+    pool_ = std::move(pool);
+    threads_ = pool_->size();
+    ConfigureThreads();
+}
+
+void Renderer::ConfigureThreads() {
+    helperRunsBefore_ = pool_->participation().helperRuns;
     vertexWorkspaces_.resize(std::size_t(threads_));
     schedule_.next = std::make_unique<TileSchedule::Counter[]>(std::size_t(threads_) + 1);
     const std::size_t workers = std::size_t(threads_);
@@ -552,14 +571,14 @@ void Renderer::SetThreads(int threads) {
     frontEnd_.madeChunks.assign(workers, {});
     frontEnd_.setUpChunks.assign(workers, {});
     scratch_.resize(std::size_t(threads_));
-    const std::size_t tile = std::size_t(kTileStride) * kTileSize + kRowPadding;
+    const std::size_t tile = std::size_t(tileStride_) * std::size_t(tileSize_) + kRowPadding;
     for (TileScratch& s : scratch_) {
         s.r.resize(tile);
         s.g.resize(tile);
         s.b.resize(tile);
         s.z.resize(tile);
         s.id.resize(tile);
-        s.spans.resize(kTileSize);
+        s.spans.resize(std::size_t(tileSize_));
         std::size_t planes = 0;
         if (shadows_ && shadows_->method == ShadowMethod::kVolume) planes = shadows_->volumes.size();
         if (shadows_ && shadows_->method == ShadowMethod::kProjected)
@@ -593,6 +612,8 @@ int Renderer::TileSpans(const TriangleWalk& w, int x0, int x1, int y0, int y1, T
     SpanWalker::Span span;
     int n = 0;
     while (walker.Next(span)) {
+        if (tileSpanEndFault_ && span.x1 == x1 && x1 < scene_.width) --span.x1;  // (a planted fault)
+        if (span.x1 <= span.x0) continue;
         // Barycentrics of vertices 1 and 2 over the interpolation positions (vertex_stage.h), in
         // double at each span start; their per-pixel steps rounded once.
         const double dx = span.x0 + 0.5 - w.p0x, dy = span.y + 0.5 - w.p0y;
@@ -629,7 +650,7 @@ void Renderer::StencilVolumes(std::size_t bin, int x0, int x1, int y0, int y1, T
             const std::int16_t step = tri.backFacing ? 1 : -1;
             for (int si = 0; si < n; ++si) {
                 const SpanInput& sp = s.spans[std::size_t(si)];
-                const std::size_t rowStart = std::size_t(sp.y) * std::size_t(kTileStride);
+                const std::size_t rowStart = std::size_t(sp.y) * std::size_t(tileStride_);
                 for (int x = sp.x0; x < sp.x1; ++x) {
                     const std::size_t idx = rowStart + std::size_t(x);
                     const std::uint32_t winner = s.id[idx];
@@ -637,7 +658,12 @@ void Renderer::StencilVolumes(std::size_t bin, int x0, int x1, int y0, int y1, T
                     bool behind;
                     if (sources_[winner] == occluder && role != VolumeRole::kMeshOther) {
                         if (role == VolumeRole::kTriangle) continue;  // no surface shadows itself
-                        behind = true;                                // the surface is this near cap
+                        // The surface is this near cap, and lit: it counts as a point just on
+                        // the light's side of the cap. Seen from outside the volume (the cap
+                        // faces the camera) the ray enters the volume behind it; seen from
+                        // inside (the camera in the volume, the cap back-facing) it has left
+                        // the volume before it.
+                        behind = !tri.backFacing;
                     } else {
                         const float t = float(x - sp.x0);
                         const float b1 = sp.b1 + t * sp.db1, b2 = sp.b2 + t * sp.db2;
@@ -650,7 +676,7 @@ void Renderer::StencilVolumes(std::size_t bin, int x0, int x1, int y0, int y1, T
         TilePlane<float>& vis = s.vis[l];
         for (int j = 0; j < y1 - y0; ++j)
             for (int i = 0; i < x1 - x0; ++i) {
-                const std::size_t idx = std::size_t(j) * std::size_t(kTileStride) + std::size_t(i);
+                const std::size_t idx = std::size_t(j) * std::size_t(tileStride_) + std::size_t(i);
                 vis[idx] = s.stencil[idx] == 0 ? 1.0f : 0.0f;
             }
     }
@@ -671,7 +697,7 @@ void Renderer::ProjectedMasks(std::size_t bin, int x0, int x1, int y0, int y1, T
             for (int si = 0; si < n; ++si) {
                 const SpanInput& sp = s.spans[std::size_t(si)];
                 std::fill_n(
-                    vis.begin() + std::ptrdiff_t(std::size_t(sp.y) * std::size_t(kTileStride) + std::size_t(sp.x0)),
+                    vis.begin() + std::ptrdiff_t(std::size_t(sp.y) * std::size_t(tileStride_) + std::size_t(sp.x0)),
                     sp.x1 - sp.x0, 0.0f);
             }
         }
@@ -695,8 +721,8 @@ void Renderer::PrefetchSetUp(std::uint32_t t) const {
 }
 
 void Renderer::DrawTile(int tileX, int tileY, TileScratch& s) {
-    const int x0 = tileX * kTileSize, y0 = tileY * kTileSize;
-    const int x1 = std::min(x0 + kTileSize, scene_.width), y1 = std::min(y0 + kTileSize, scene_.height);
+    const int x0 = tileX * tileSize_, y0 = tileY * tileSize_;
+    const int x1 = std::min(x0 + tileSize_, scene_.width), y1 = std::min(y0 + tileSize_, scene_.height);
     const std::size_t bin = std::size_t(tileY) * std::size_t(tilesX_) + std::size_t(tileX);
     const int rows = y1 - y0, cols = x1 - x0;
     if (bins_.start[bin] == bins_.start[bin + 1]) {  // no triangle: the background, nothing to clear
@@ -704,10 +730,10 @@ void Renderer::DrawTile(int tileX, int tileY, TileScratch& s) {
         return;
     }
     for (int j = 0; j < rows; ++j) {
-        std::fill_n(s.z.begin() + j * kTileStride, cols, 1.0f);
-        std::fill_n(s.id.begin() + j * kTileStride, cols, kNoTriangle);
+        std::fill_n(s.z.begin() + j * tileStride_, cols, 1.0f);
+        std::fill_n(s.id.begin() + j * tileStride_, cols, kNoTriangle);
     }
-    const FrameView frame{s.r.data(), s.g.data(), s.b.data(), s.z.data(), s.id.data(), kTileStride};
+    const FrameView frame{s.r.data(), s.g.data(), s.b.data(), s.z.data(), s.id.data(), tileStride_};
     KernelParams params = params_;
     const std::size_t lights = shadowScreen_.size();
     auto drawAll = [&](KernelPass pass) {
@@ -743,13 +769,43 @@ void Renderer::DrawTile(int tileX, int tileY, TileScratch& s) {
     Resolve(x0, y0, cols, rows, &s);
 }
 
+std::vector<Renderer::DepthCandidate> Renderer::DepthCandidates(int i, int j) const {
+    std::vector<DepthCandidate> out;
+    if (i < 0 || j < 0 || i >= scene_.width || j >= scene_.height) return out;
+    const int tileX = i / tileSize_, tileY = j / tileSize_;
+    const int x0 = tileX * tileSize_, y0 = tileY * tileSize_;
+    const int x1 = std::min(x0 + tileSize_, scene_.width), y1 = std::min(y0 + tileSize_, scene_.height);
+    const std::size_t bin = std::size_t(tileY) * std::size_t(tilesX_) + std::size_t(tileX);
+    TileScratch s;
+    s.spans.resize(std::size_t(tileSize_));
+    TilePlane<float> z(std::size_t(tileStride_) + kRowPadding, 1.0f);
+    TilePlane<std::uint32_t> id(std::size_t(tileStride_) + kRowPadding, kNoTriangle);
+    KernelParams params = params_;
+    params.pass = KernelPass::kDepthOnly;
+    for (std::uint32_t k = bins_.start[bin]; k < bins_.start[bin + 1]; ++k) {
+        const std::uint32_t t = bins_.tris[k];
+        const int n = TileSpans(walks_[t], x0, x1, y0, y1, s);
+        for (int si = 0; si < n; ++si) {
+            SpanInput span = s.spans[std::size_t(si)];
+            if (span.y != j - y0 || i - x0 < span.x0 || i - x0 >= span.x1) continue;
+            span.y = 0;  // the same span on a row of its own
+            std::fill(z.begin(), z.end(), 1.0f);
+            std::fill(id.begin(), id.end(), kNoTriangle);
+            const FrameView row{nullptr, nullptr, nullptr, z.data(), id.data(), tileStride_};
+            kernel_(params, constants_[t], &span, 1, row);
+            out.push_back({t, id[std::size_t(i - x0)] == t ? z[std::size_t(i - x0)] : 1.0f});
+        }
+    }
+    return out;
+}
+
 static_assert(kResolveNoTriangle == kNoTriangle);
 
 // The tile into the frame by the target's ResolveKernel (vector wide: it runs once per pixel);
 // without scratch, the background.
 void Renderer::Resolve(int x0, int y0, int cols, int rows, TileScratch* s) {
     ResolveInput in;
-    if (s) in.tile = {s->r.data(), s->g.data(), s->b.data(), s->z.data(), s->id.data(), kTileStride};
+    if (s) in.tile = {s->r.data(), s->g.data(), s->b.data(), s->z.data(), s->id.data(), tileStride_};
     in.cols = cols;
     in.rows = rows;
     for (int k = 0; k < 3; ++k) in.background[k] = float(scene_.background[k]);

@@ -80,9 +80,14 @@ struct Bins {
     std::vector<std::uint32_t> fill;
 };
 
-// Tiles are kTileSize x kTileSize pixels: their five float/uint32 planes (80 KiB) stay in L2
-// while every triangle that touches the tile is drawn, in submission order.
-inline constexpr int kTileSize = 64;
+// Tiles are square, kDefaultTileSize pixels a side unless the scene sets render.tile_size: at 64
+// their five float/uint32 planes (80 KiB) stay in L2 while every triangle that touches the tile
+// is drawn, in submission order. Coverage and the depth test's rules do not depend on the size;
+// values differ by rounding only (a span's barycentrics are computed at its start in its tile,
+// error_budget.h step 1). The fuzzer varies it so that tile bounds, binning across tiles and
+// tile-local span ends are exercised in every campaign.
+inline constexpr int kDefaultTileSize = 64;
+inline constexpr int kMinTileSize = 8, kMaxTileSize = 1024;
 
 // Scope: renders one scene repeatedly (a benchmark renders many frames): the constructor does
 // the per-scene work (tessellated world geometry, light tables, materials); RenderFrame does
@@ -97,13 +102,18 @@ public:
     // of the same scene: it does not depend on the target. Null: the scene has no shadows.
     Renderer(const Scene& scene, Target target, FrameFormat format, std::shared_ptr<const ShadowGeometry> shadows);
 
-    // Test hooks for the fuzzer's proof: another kernel entry (a FaultySpanKernel), and the span
-    // walker's inverted tie-break.
+    // Test hooks for the fuzzer's proof: another kernel entry (a FaultySpanKernel) or resolve,
+    // the span walker's inverted tie-break, and tile spans that stop one sample short of a tile's
+    // right edge inside the frame (a fault only frames of several tile columns can show).
     struct Faults {
         SpanFunction kernel = nullptr;
+        ResolveFunction resolve = nullptr;
         bool invertedTieBreak = false;
+        bool tileSpanEnd = false;
     };
     Renderer(const Scene& scene, Target target, FrameFormat format, const Faults& faults);
+    Renderer(const Scene& scene, Target target, FrameFormat format, std::shared_ptr<const ShadowGeometry> shadows,
+             const Faults& faults);
 
     // How shadow volumes are counted: z-fail (Carmack's reverse: faces behind the surface; right
     // with the camera inside a volume; the default) or z-pass (faces in front of it: the
@@ -117,6 +127,10 @@ public:
     // binning and tiles; only the bins' layout, a pass over tiles, stays on one); the frame is
     // identical for any count.
     void SetThreads(int threads);
+    // Frames drawn by the threads of a pool that outlives the renderer (and may serve others,
+    // one frame at a time): a caller that makes a renderer per scene, like the fuzzer, keeps
+    // its helper threads awake from one scene to the next instead of starting new ones.
+    void UsePool(std::shared_ptr<WorkerPool> pool);
     // The pool's helper threads onto CPUs (WorkerPool::PinHelpers: helper w on cpus[w]), e.g. to
     // time two threads on two given cores; until SetThreads changes the count.
     bool PinHelpers(const std::vector<int>& cpus) { return pool_->PinHelpers(cpus); }
@@ -126,12 +140,26 @@ public:
     void LightVertices(std::vector<Vec3>& front, std::vector<Vec3>* back);
 
     Target target() const { return target_; }
+    int tileSize() const { return tileSize_; }
+    // How often the pool's helpers took part in this renderer's parallel stages so far (a busy
+    // machine may leave the caller to do a frame alone: WorkerPool::RunAvailable).
+    std::uint64_t HelperRuns() const { return pool_->participation().helperRuns - helperRunsBefore_; }
+
+    // For the depth-test oracle, after a one-thread RenderFrame: every triangle of the frame
+    // that covers pixel (i, j) and the depth its depth test compared there, computed by the
+    // kernel's depth-only pass on that triangle's span in that tile alone; in submission order
+    // (the frame's triangle numbers), nearest not yet decided.
+    struct DepthCandidate {
+        std::uint32_t triangle;
+        float z;
+    };
+    std::vector<DepthCandidate> DepthCandidates(int i, int j) const;
 
 private:
     void RunFrontEnd(const VertexColours& colours);
     void SetUpTriangle(const ScreenGeometry& g, std::size_t local, std::size_t t, bool perspective);
-    // One thread's working planes for a tile, with row padding for the kernel's full batches.
-    static constexpr std::ptrdiff_t kTileStride = kTileSize + 2 * kRowPadding;
+    // One thread's working planes for a tile, with row padding for the kernel's full batches
+    // (tileStride_ = tileSize_ + 2 kRowPadding).
     struct alignas(64) TileScratch {  // (its own cache lines: each thread counts spans in its own)
         TilePlane<float> r, g, b, z;
         TilePlane<std::uint32_t> id;
@@ -166,7 +194,7 @@ private:
     Target target_;
     SpanFunction kernel_;
     ResolveFunction resolve_;
-    bool invertedTieBreak_ = false;
+    bool invertedTieBreak_ = false, tileSpanEndFault_ = false;
     StencilCounting stencilCounting_ = StencilCounting::kZFail;
     WorldGeometry world_;
     CameraTransform camera_;
@@ -241,16 +269,22 @@ private:
     AlignedPlane<std::uint32_t> id_, rgba_;
     std::vector<TileScratch> scratch_;  // one per thread
     int threads_ = 1;
-    std::unique_ptr<WorkerPool> pool_;
+    std::shared_ptr<WorkerPool> pool_;
+    std::uint64_t helperRunsBefore_ = 0;  // the pool's count when this renderer took it
+    void ConfigureThreads();  // per-thread state for pool_'s size
+    int tileSize_ = kDefaultTileSize;
+    std::ptrdiff_t tileStride_ = kDefaultTileSize + 2 * kRowPadding;
     int tilesX_ = 0, tilesY_ = 0;
 };
 
-Bins BinTriangles(const ScreenGeometry& geometry, int width, int height, int tilesX, int tilesY);
+// Bins of tiles tileSize pixels a side.
+Bins BinTriangles(const ScreenGeometry& geometry, int width, int height, int tileSize, int tilesX, int tilesY);
 // The same into bins, reusing its memory.
-void BinTriangles(const ScreenGeometry& geometry, int width, int height, int tilesX, int tilesY, Bins& bins);
+void BinTriangles(const ScreenGeometry& geometry, int width, int height, int tileSize, int tilesX, int tilesY,
+                  Bins& bins);
 // Its two parts: the tile columns [0, 1) and rows [2, 3) that triangle t's covered-sample
 // bounding box touches (per triangle, so in parallel), and the counting sort of bins.bounds.
-std::array<int, 4> TileBounds(const ScreenGeometry& geometry, std::size_t t, int width, int height);
+std::array<int, 4> TileBounds(const ScreenGeometry& geometry, std::size_t t, int width, int height, int tileSize);
 void SortIntoBins(int tilesX, int tilesY, Bins& bins);
 
 // Convenience: one frame.

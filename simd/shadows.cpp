@@ -80,6 +80,15 @@ struct MeshTopology {
     std::vector<std::uint32_t> neighbour;
 };
 
+// The solid angle the triangle (a, b, c), seen from the origin, subtends, signed by its winding
+// (Van Oosterom and Strackee).
+double SignedSolidAngle(const Vec3& a, const Vec3& b, const Vec3& c) {
+    const double la = glm::length(a), lb = glm::length(b), lc = glm::length(c);
+    const double numerator = glm::dot(a, glm::cross(b, c));
+    const double denominator = la * lb * lc + glm::dot(a, b) * lc + glm::dot(a, c) * lb + glm::dot(b, c) * la;
+    return 2 * std::atan2(numerator, denominator);
+}
+
 // Sutherland-Hodgman against dot(plane, p) >= 0 in homogeneous coordinates (p.w >= 0), so that
 // points at infinity clip exactly.
 std::vector<Vec4> ClipPolygon(const std::vector<Vec4>& in, const Vec4& plane) {
@@ -152,13 +161,27 @@ ShadowGeometry::ShadowGeometry(const Scene& scene, const WorldGeometry& world, c
         const MeshTopology topology(world);
         for (const LightSample& l : lights) {
             const VolumeExtrusion extrusion(world, l);
+            // A closed mesh around a point light shadows everything outside it, but none of its
+            // triangles faces the light, so the silhouette volume would be empty: such a mesh
+            // takes one volume per triangle instead (exact for any mesh and light).
+            std::vector<char> aroundLight(topology.closed.size(), 0);
+            if (!l.directional) {
+                std::vector<double> solidAngle(topology.closed.size(), 0.0);
+                for (const auto& tri : world.triangles)
+                    solidAngle[std::size_t(tri.object)] += SignedSolidAngle(
+                        world.positions[tri.v[0]] - l.position, world.positions[tri.v[1]] - l.position,
+                        world.positions[tri.v[2]] - l.position);
+                // The winding number is 4 pi solid angle inside a closed surface, 0 outside.
+                for (std::size_t o = 0; o < aroundLight.size(); ++o)
+                    aroundLight[o] = std::abs(solidAngle[o]) > 2 * std::acos(-1.0);
+            }
             Volume v;
             for (std::uint32_t t = 0; t < world.triangles.size(); ++t) {
                 const auto& tri = world.triangles[t];
                 const Vec3& a0 = world.positions[tri.v[0]];
                 const Vec3 toLight = l.directional ? l.toLight : l.position - a0;
                 const bool facesLight = glm::dot(tri.faceNormal, toLight) > 0;
-                const bool closed = topology.closed[std::size_t(tri.object)];
+                const bool closed = topology.closed[std::size_t(tri.object)] && !aroundLight[std::size_t(tri.object)];
                 // A closed mesh: one volume, the light-facing triangles and their silhouette.
                 if (closed && !facesLight) continue;
                 Vec3 corner[3] = {a0, world.positions[tri.v[1]], world.positions[tri.v[2]]};

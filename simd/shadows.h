@@ -16,8 +16,10 @@ namespace slr::simd {
 // on triangle S (the face's source triangle is T):
 //  kTriangle:    a face of T's own volume (an open mesh's triangle): skipped when T == S, since
 //                a surface does not shadow itself;
-//  kMeshNearCap: the near cap of a closed mesh's volume, which is T itself: counted as behind
-//                the surface when T == S (it is the surface), by depth otherwise;
+//  kMeshNearCap: the near cap of a closed mesh's volume, which is T itself: when T == S (it is
+//                the surface, which is lit) counted as behind the surface if the cap faces the
+//                camera and in front of it if not (the camera inside the volume sees the cap
+//                from behind), by depth otherwise;
 //  kMeshOther:   the rest of a closed mesh's volume: by depth.
 enum class VolumeRole : std::uint8_t { kTriangle, kMeshNearCap, kMeshOther };
 
@@ -25,8 +27,9 @@ enum class VolumeRole : std::uint8_t { kTriangle, kMeshNearCap, kMeshOther };
 //  volume:    for a closed mesh (MeshTopology), the textbook's volume: the light-facing
 //             triangles as the near cap, their extrusion as the far cap, and the silhouette
 //             edges (between a light-facing and a light-averted triangle) extruded as sides;
-//             for an open mesh, which has no inside, the volume of every triangle (near cap,
-//             far cap, three sides). Outward faces; z-fail counting is exact for both;
+//             for an open mesh, which has no inside, and for a closed mesh around the light
+//             (whose silhouette volume would be empty), the volume of every triangle (near
+//             cap, far cap, three sides). Outward faces; z-fail counting is exact for both;
 //  projected: every non-receiver triangle projected from the light onto each receiver plane,
 //             clipped to the part between the plane and the light (no anti-shadows);
 //  map:       the maps of ref::BuildShadowMap (the rule: both renderers look up the same map),

@@ -153,6 +153,7 @@ enum KernelFault : unsigned {
     kFaultSpanEnd = 2,          // one sample past the span's end written
     kFaultNoRenormalize = 4,    // Phong's interpolated normal used without normalising
     kFaultLaneMask = 8,         // the last lane of every batch never written
+    kFaultDepthTie = 16,        // an exact depth tie goes to the later triangle (<= for <), both passes
 };
 
 // The kernel with planted faults (test-only instantiations, see tests/fuzz/faulty_kernel.cpp).

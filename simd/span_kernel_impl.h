@@ -7,6 +7,8 @@
 // the other.
 #pragma once
 
+#include <cstdint>
+#include <cstring>
 #include <type_traits>
 
 #include "simd/span_kernel.h"
@@ -368,7 +370,7 @@ enum class Visibility : int {
 
 // The depth-only pass (stencil shadow volumes need the scene's depth before shading): z and
 // the winning triangle's id, nothing else. z is screen-linear, so no perspective variants.
-template <class Arch>
+template <class Arch, unsigned kFaults>
 void DepthSpansT(const TriangleConstants& tri, const SpanInput* spans, int numSpans, const FrameView& frame) {
     using L = Lanes<Arch>;
     using B = typename L::F;
@@ -388,7 +390,8 @@ void DepthSpansT(const TriangleConstants& tri, const SpanInput* spans, int numSp
         for (int k = 0; k < count; k += kLanes) {
             const B t = B(float(k)) + lane;
             const B z = L::Fma(L::Fma(t, spanDb1, spanB1), d1, L::Fma(L::Fma(t, spanDb2, spanB2), d2, a0));
-            const auto pass = (t < end) & (z < B::load_unaligned(outZ + k));
+            const B stored = B::load_unaligned(outZ + k);
+            const auto pass = (t < end) & ((kFaults & kFaultDepthTie) ? z <= stored : z < stored);
             if (L::None(pass)) continue;
             L::Store(outZ + k, pass, z);
             L::StoreInt(outId + k, pass, id);
@@ -483,6 +486,8 @@ void ShadeSpansT(const KernelParams& params, const TriangleConstants& tri, const
             if (kVisibility == Visibility::kPlanes && winnersOnly) {  // the depth-only pass decided
                 const BI winner = BI::load_unaligned(reinterpret_cast<const std::int32_t*>(outId + k));
                 pass = pass & L::IntEq(winner, BI(std::int32_t(tri.id)));
+            } else if constexpr ((kFaults & kFaultDepthTie) != 0) {
+                pass = pass & (z <= B::load_unaligned(outZ + k));
             } else {
                 pass = pass & (z < B::load_unaligned(outZ + k));
             }
@@ -632,7 +637,7 @@ void SelectVisibility(const KernelParams& p, const TriangleConstants& t, const S
 template <class Arch, unsigned kFaults>
 void Shade(const KernelParams& params, const TriangleConstants& tri, const SpanInput* spans, int numSpans,
            const FrameView& frame) {
-    if (params.pass == KernelPass::kDepthOnly) return DepthSpansT<Arch>(tri, spans, numSpans, frame);
+    if (params.pass == KernelPass::kDepthOnly) return DepthSpansT<Arch, kFaults>(tri, spans, numSpans, frame);
     switch (params.shading) {
         case KernelShading::kFlat:
             SelectVisibility<Arch, KernelShading::kFlat, kFaults>(params, tri, spans, numSpans, frame);
@@ -673,44 +678,70 @@ void ResolveKernel::operator()(Arch, const ResolveInput& in) const {
         const B clamped = L::Select(v > B(1.0f), B(1.0f), L::Select(v > B(0.0f), v, B(0.0f)));
         return L::ToInt(clamped * B(255.0f) + B(0.5f));  // two roundings on every target
     };
+    // Writes v's first n lanes to p: one streamed store where they are a whole batch at a batch
+    // boundary, lane by lane otherwise. A tile whose side is no multiple of the batch starts
+    // and ends inside batches, and the pixels beyond its own may be another thread's tile.
+    auto put = [](auto* p, const auto& v, int n) {
+        B bits;
+        if constexpr (std::is_same_v<std::decay_t<decltype(v)>, B>)
+            bits = v;
+        else
+            bits = L::AsFloat(v);
+        if (n == kLanes) {
+            L::Stream(reinterpret_cast<float*>(p), bits);
+            return;
+        }
+        alignas(64) float lanes[kLanes];
+        bits.store_unaligned(lanes);
+        std::memcpy(p, lanes, std::size_t(n) * sizeof(float));
+    };
+    // The row's pixels in pieces up to each batch boundary of the frame (every plane has the
+    // z plane's alignment: 64-byte bases, one stride).
+    auto row = [&](std::ptrdiff_t dst, const auto& piece) {
+        for (int i = 0; i < in.cols;) {
+            const auto lane = reinterpret_cast<std::uintptr_t>(in.z + dst + i) / sizeof(float);
+            const int n = std::min(in.cols - i, kLanes - int(lane % std::uintptr_t(kLanes)));
+            piece(i, n);
+            i += n;
+        }
+    };
     if (in.tile.id == nullptr) {  // nothing drawn: the background, depth 1, no triangle
         const B one(1.0f);
         for (int j = 0; j < in.rows; ++j) {
             const std::ptrdiff_t dst = j * in.frameStride;
-            for (int i = 0; i < in.cols; i += kLanes) {
-                L::Stream(in.z + dst + i, one);
+            row(dst, [&](int i, int n) {
+                put(in.z + dst + i, one, n);
                 if (rgba8) {
-                    L::Stream(reinterpret_cast<float*>(in.rgba + dst + i), L::AsFloat(bg8));
+                    put(in.rgba + dst + i, bg8, n);
                 } else {
-                    L::Stream(in.r + dst + i, bg[0]);
-                    L::Stream(in.g + dst + i, bg[1]);
-                    L::Stream(in.b + dst + i, bg[2]);
-                    L::Stream(reinterpret_cast<float*>(in.id + dst + i), L::AsFloat(none));
+                    put(in.r + dst + i, bg[0], n);
+                    put(in.g + dst + i, bg[1], n);
+                    put(in.b + dst + i, bg[2], n);
+                    put(in.id + dst + i, none, n);
                 }
-            }
+            });
         }
         L::StreamFence();
         return;
     }
     for (int j = 0; j < in.rows; ++j) {
         const std::ptrdiff_t src = j * in.tile.stride, dst = j * in.frameStride;
-        for (int i = 0; i < in.cols; i += kLanes) {
+        row(dst, [&](int i, int n) {  // (a tile row has kRowPadding readable pixels past its end)
             const BI id = BI::load_unaligned(reinterpret_cast<const std::int32_t*>(in.tile.id + src + i));
             const auto uncovered = L::IntEq(id, none);
             const B r = B::load_unaligned(in.tile.r + src + i), g = B::load_unaligned(in.tile.g + src + i),
                     b = B::load_unaligned(in.tile.b + src + i);
-            L::Stream(in.z + dst + i, B::load_unaligned(in.tile.z + src + i));
+            put(in.z + dst + i, B::load_unaligned(in.tile.z + src + i), n);
             if (rgba8) {
                 const BI pixel = to8(r) | (to8(g) << 8) | (to8(b) << 16) | BI(std::int32_t(0xFF000000u));
-                L::Stream(reinterpret_cast<float*>(in.rgba + dst + i),
-                          L::Select(uncovered, L::AsFloat(bg8), L::AsFloat(pixel)));
+                put(in.rgba + dst + i, L::Select(uncovered, L::AsFloat(bg8), L::AsFloat(pixel)), n);
             } else {
-                L::Stream(in.r + dst + i, L::Select(uncovered, bg[0], r));
-                L::Stream(in.g + dst + i, L::Select(uncovered, bg[1], g));
-                L::Stream(in.b + dst + i, L::Select(uncovered, bg[2], b));
-                L::Stream(reinterpret_cast<float*>(in.id + dst + i), L::AsFloat(id));
+                put(in.r + dst + i, L::Select(uncovered, bg[0], r), n);
+                put(in.g + dst + i, L::Select(uncovered, bg[1], g), n);
+                put(in.b + dst + i, L::Select(uncovered, bg[2], b), n);
+                put(in.id + dst + i, id, n);
             }
-        }
+        });
     }
     L::StreamFence();  // the frame complete before another thread (or the caller) reads it
 }

@@ -52,24 +52,49 @@ void WorkerPool::RunJob(int worker) {
 }
 
 void WorkerPool::Helper(int worker) {
-    std::uint64_t seen = 0;
+    std::uint32_t seen = 0;
+    bool skipSpin = false;
     for (;;) {
-        auto ready = [&] { return stop_.load() || generation_.load(std::memory_order_acquire) != seen; };
-        if (!SpinUntil(ready)) {
+        auto ready = [&] {
+            return stop_.load() || std::uint32_t(state_.load(std::memory_order_acquire) >> 32) != seen;
+        };
+        // A helper that spun for its last job and still found it done was off its core while it
+        // spun (the machine has more runnable threads than cores): spinning again would take
+        // the time of the caller or of another process. (A helper that slept may miss a short
+        // job by its wake-up alone: it spins again next time.)
+        bool spun = false;
+        if (skipSpin ? !ready() : !(spun = SpinUntil(ready))) {
             std::unique_lock<std::mutex> lock(mutex_);
             wake_.wait(lock, ready);
         }
         if (stop_) return;
-        seen = generation_.load(std::memory_order_acquire);
+        std::uint64_t s = state_.load(std::memory_order_acquire);
+        seen = std::uint32_t(s >> 32);
+        bool joined = false;
+        while ((s & kOpen) && std::uint32_t(s >> 32) == seen)
+            if (state_.compare_exchange_weak(s, s + 1, std::memory_order_acq_rel)) {
+                joined = true;
+                break;
+            }
+        skipSpin = !joined && spun;
+        if (!joined) continue;  // the caller has done this job without us
+        joined_.fetch_add(1, std::memory_order_acq_rel);
+        helperRuns_.fetch_add(1, std::memory_order_relaxed);
         RunJob(worker);
-        if (running_.fetch_sub(1, std::memory_order_acq_rel) == 1) {
+        const std::uint64_t before = state_.fetch_sub(1, std::memory_order_acq_rel);
+        if ((before & kInsideMask) == 1) {
             std::lock_guard<std::mutex> lock(mutex_);  // (the caller may be between test and wait)
             finished_.notify_one();
         }
     }
 }
 
-void WorkerPool::Run(const std::function<void(int)>& job) {
+void WorkerPool::Run(const std::function<void(int)>& job) { Dispatch(job, true); }
+
+void WorkerPool::RunAvailable(const std::function<void(int)>& job) { Dispatch(job, false); }
+
+void WorkerPool::Dispatch(const std::function<void(int)>& job, bool everyWorker) {
+    jobs_.fetch_add(1, std::memory_order_relaxed);
     if (helpers_.empty()) {
         job(0);
         return;
@@ -78,16 +103,28 @@ void WorkerPool::Run(const std::function<void(int)>& job) {
         std::lock_guard<std::mutex> lock(mutex_);
         job_ = &job;
         error_ = nullptr;
-        running_.store(int(helpers_.size()), std::memory_order_relaxed);
-        generation_.fetch_add(1, std::memory_order_release);
+        joined_.store(0, std::memory_order_relaxed);
+        const std::uint64_t generation = (state_.load(std::memory_order_relaxed) >> 32) + 1;
+        state_.store((generation << 32) | kOpen, std::memory_order_release);
     }
     wake_.notify_all();
     RunJob(0);
-    auto finished = [&] { return running_.load(std::memory_order_acquire) == 0; };
-    if (!SpinUntil(finished)) {
-        std::unique_lock<std::mutex> lock(mutex_);
-        finished_.wait(lock, finished);
-    }
+    const int helpers = int(helpers_.size());
+    auto wait = [&](const auto& done) {
+        if (!SpinUntil(done)) {
+            std::unique_lock<std::mutex> lock(mutex_);
+            finished_.wait(lock, done);
+        }
+    };
+    // Run: every helper joins (a helper's finishing notifies; those that joined and have not
+    // finished keep the job open until they have).
+    if (everyWorker)
+        wait([&] {
+            return joined_.load(std::memory_order_acquire) == helpers &&
+                   (state_.load(std::memory_order_acquire) & kInsideMask) == 0;
+        });
+    state_.fetch_and(~kOpen, std::memory_order_acq_rel);
+    wait([&] { return (state_.load(std::memory_order_acquire) & kInsideMask) == 0; });
     std::lock_guard<std::mutex> lock(mutex_);
     job_ = nullptr;
     if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
@@ -102,7 +139,7 @@ void WorkerPool::ParallelFor(std::size_t count, std::size_t chunk,
         return;
     }
     std::atomic<std::size_t> next{0};
-    Run([&](int worker) {
+    RunAvailable([&](int worker) {
         for (std::size_t begin; (begin = next.fetch_add(chunk, std::memory_order_relaxed)) < count;)
             body(begin, std::min(count, begin + chunk), worker);
     });
@@ -140,7 +177,7 @@ void WorkerPool::RunOwned(const std::vector<std::vector<std::uint32_t>>& lists,
             }
         }
     };
-    Run([&](int worker) {
+    RunAvailable([&](int worker) {
         const std::size_t self = std::size_t(worker);
         const NextItem next = [&](std::uint32_t& item) {
             if (take(self, true, item)) return true;

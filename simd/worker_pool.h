@@ -15,13 +15,17 @@
 
 namespace slr::simd {
 
-// Scope: a fixed set of threads that run one job at a time, all of them together with the
-// calling thread (worker 0). A frame has several parallel stages (vertex lighting, triangle
-// set-up, tiles); a pool pays a wake-up per stage where spawning threads would pay their
-// creation. Jobs decide their own split (a shared counter, so that any thread count gives the
-// same result); an exception in a job is rethrown by Run after all workers have finished.
+// Scope: a fixed set of threads that run one job at a time, together with the calling thread
+// (worker 0). A frame has several parallel stages (vertex lighting, triangle set-up, tiles); a
+// pool pays a wake-up per stage where spawning threads would pay their creation. Jobs decide
+// their own split (a shared counter, so that any thread count gives the same result); an
+// exception in a job is rethrown after all workers that ran it have finished.
 // Between jobs the helpers spin (yielding) for a while before they sleep: a frame's stages come
 // a fraction of a millisecond apart, and a sleeping thread takes tens of microseconds to wake.
+// On a machine busy with other work a helper may not get a core for milliseconds; the jobs of
+// RunAvailable, ParallelFor and RunOwned then do not wait for it: the caller does what the
+// helper has not started, and a helper that found its job already done sleeps at once next
+// time instead of spinning on a core that others need.
 class WorkerPool {
 public:
     explicit WorkerPool(int workers);
@@ -32,6 +36,16 @@ public:
     int size() const { return int(helpers_.size()) + 1; }
     // Runs job(worker) for every worker in [0, size()) at once; returns when all have returned.
     void Run(const std::function<void(int worker)>& job);
+    // Runs job(0) on the caller and job(w) on each helper w that starts before job(0) has
+    // returned; returns when those have. For jobs that hand out their work dynamically, so that
+    // the caller alone completes it.
+    void RunAvailable(const std::function<void(int worker)>& job);
+    // Jobs begun (Run, RunAvailable and what calls them), and the helpers' runs of them: with
+    // every helper in every job, runs == jobs * (size() - 1).
+    struct Participation {
+        std::uint64_t jobs = 0, helperRuns = 0;
+    };
+    Participation participation() const { return {jobs_.load(), helperRuns_.load()}; }
     // [0, count) in chunks of `chunk` taken from a shared counter: body(begin, end, worker).
     void ParallelFor(std::size_t count, std::size_t chunk,
                      const std::function<void(std::size_t begin, std::size_t end, int worker)>& body);
@@ -53,12 +67,19 @@ public:
 private:
     void Helper(int worker);
     void RunJob(int worker);
+    void Dispatch(const std::function<void(int)>& job, bool everyWorker);
 
     std::mutex mutex_;
     std::condition_variable wake_, finished_;
     const std::function<void(int)>* job_ = nullptr;
-    std::atomic<std::uint64_t> generation_{0};  // changed under mutex_, read by spinners
-    std::atomic<int> running_{0};               // helpers still in the current job
+    // The current job: its generation (high 32 bits, changed under mutex_, read by spinners),
+    // whether helpers may still join it (kOpen) and how many are in it (the low bits). A helper
+    // joins by one compare-and-swap while it is open; the caller closes it when its own part is
+    // done (RunAvailable) or when every helper has joined (Run), then waits for those inside.
+    static constexpr std::uint64_t kOpen = std::uint64_t{1} << 31, kInsideMask = kOpen - 1;
+    std::atomic<std::uint64_t> state_{0};
+    std::atomic<int> joined_{0};  // helpers that joined the current job
+    std::atomic<std::uint64_t> jobs_{0}, helperRuns_{0};
     std::atomic<bool> stop_{false};
     std::exception_ptr error_;
     std::vector<std::thread> helpers_;

@@ -19,6 +19,9 @@ struct PlantedFault {
     const char* name;
     unsigned kernelFault;
     bool invertedTieBreak;
+    bool tileSpanEnd = false;
+    bool truncatingResolve = false;
+    const char* expectedKind = nullptr;  // the oracle that must find it (null: any)
 };
 
 void PrintTo(const PlantedFault& f, std::ostream* os) { *os << f.name; }
@@ -30,6 +33,8 @@ TEST_P(FuzzFindsPlantedFault, AndReducesIt) {
     simd::Renderer::Faults faults;
     faults.kernel = fault.kernelFault ? FaultyKernel(fault.kernelFault) : nullptr;
     faults.invertedTieBreak = fault.invertedTieBreak;
+    faults.tileSpanEnd = fault.tileSpanEnd;
+    if (fault.truncatingResolve) faults.resolve = FaultyResolve();
     FuzzOptions o;
     o.seed = 7;
     o.cases = 3000;  // the bound: every fault is found far sooner (see the count below)
@@ -37,7 +42,7 @@ TEST_P(FuzzFindsPlantedFault, AndReducesIt) {
     o.outDir = (std::filesystem::temp_directory_path() / (std::string("slr-fuzz-test-") + fault.name)).string();
     std::filesystem::remove_all(o.outDir);
     o.progress = false;
-    o.render = [&](const Scene& scene, simd::Target target) { return simd::Render(scene, target, faults); };
+    o.faults = faults;
     // Stop at the first failure: run in chunks of cases until one fails.
     FuzzReport report;
     std::uint64_t runUntil = 0;
@@ -50,12 +55,15 @@ TEST_P(FuzzFindsPlantedFault, AndReducesIt) {
     ASSERT_GT(report.stats.failures, 0u) << fault.name << " was not found in " << report.stats.cases << " cases";
     ASSERT_FALSE(report.buckets.empty());
     const auto& bucket = report.buckets.begin()->second;
+    if (fault.expectedKind) {
+        EXPECT_EQ(report.buckets.begin()->first.rfind(fault.expectedKind, 0), 0u) << report.buckets.begin()->first;
+    }
     ASSERT_FALSE(bucket.reducedScene.empty());
     EXPECT_LE(bucket.reducedTriangles, 3u) << fault.name;
     EXPECT_LE(bucket.reducedLights, 1u) << fault.name;
     // The reduced case is on disk, loads, and still fails with the faulty renderer.
     const Scene reduced = LoadSceneFile(bucket.reducedScene);
-    EXPECT_TRUE(CheckCase(reduced, o.targets, o.render, Metamorphic::kAll).Failed());
+    EXPECT_TRUE(CheckCase(reduced, o.targets, o.faults, Metamorphic::kAll).Failed());
     EXPECT_TRUE(std::filesystem::exists(bucket.firstCaseDir + "/scene.json"));
     EXPECT_TRUE(std::filesystem::exists(bucket.firstCaseDir + "/repro.txt"));
     std::printf("[ %s ] found after %zu cases: '%s', reduced to %zu triangle(s), %zu light(s)\n", fault.name,
@@ -68,7 +76,15 @@ INSTANTIATE_TEST_SUITE_P(Faults, FuzzFindsPlantedFault,
                                            PlantedFault{"DroppedAttenuation", simd::kFaultDropAttenuation, false},
                                            PlantedFault{"SpanEndOffByOne", simd::kFaultSpanEnd, false},
                                            PlantedFault{"MissingRenormalisation", simd::kFaultNoRenormalize, false},
-                                           PlantedFault{"WrongLaneMask", simd::kFaultLaneMask, false}),
+                                           PlantedFault{"WrongLaneMask", simd::kFaultLaneMask, false},
+                                           // Exact ties: coincident triangles whose float depths
+                                           // are equal (the reference calls them ambiguous).
+                                           PlantedFault{"DepthTieToLater", simd::kFaultDepthTie, false, false, false,
+                                                        "depth tie not won by the earlier triangle"},
+                                           // Only frames of several tile columns show it.
+                                           PlantedFault{"TileSpanEnd", 0, false, true},
+                                           PlantedFault{"TruncatingResolve", 0, false, false, true,
+                                                        "RGBA8 frame is not the float frame quantised"}),
                          [](const auto& param) { return std::string(param.param.name); });
 
 TEST(FuzzGeneration, CasesAreReproducibleAndValid) {
@@ -94,6 +110,12 @@ TEST(FuzzGeneration, ShardsPartitionTheCases) {
 // Cases the fuzzer found, kept as regression tests (tests/data/fuzz_regressions/*.json):
 //  accumulation_rounding (seed 1, case 241): the budget missed that each light's fma rounds the running sum
 //  (here dominated by the ambient term), not just the light's own term (error_budget.h step 8).
+//  volume_near_cap_seen_from_inside (seed 5, case 20, reduced): the camera inside a closed tetrahedron's
+//  shadow volume sees its lit near cap from behind; the stencil counted the cap as behind the surface there
+//  and shadowed it (the cap is in front of the surface when seen from inside the volume).
+//  volume_light_inside_closed_mesh (seed 1, case 11): a point light inside a closed tetrahedron; no triangle
+//  faces the light, so the silhouette volume was empty and the receiver outside it lit.
+// Both came from the closed meshes the generator builds since issue 15.
 TEST(FuzzRegressions, FoundCasesPassEveryOracle) {
     std::vector<simd::Target> targets;
     for (const auto& t : simd::Targets())

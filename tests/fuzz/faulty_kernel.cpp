@@ -17,8 +17,31 @@ simd::SpanFunction FaultyKernel(unsigned fault) {
         case simd::kFaultSpanEnd: return &Call<simd::kFaultSpanEnd>;
         case simd::kFaultNoRenormalize: return &Call<simd::kFaultNoRenormalize>;
         case simd::kFaultLaneMask: return &Call<simd::kFaultLaneMask>;
+        case simd::kFaultDepthTie: return &Call<simd::kFaultDepthTie>;
         default: return nullptr;
     }
 }
+
+// The tile resolve with the display frame's rounding planted wrong: channels truncated
+// (v * 255) instead of rounded (v * 255 + 0.5). Only the RGBA8 frame differs.
+static void TruncatingResolve(const simd::ResolveInput& in) {
+    simd::ResolveKernel{}(xsimd::sse2{}, in);
+    if (in.rgba == nullptr || in.tile.id == nullptr) return;
+    for (int j = 0; j < in.rows; ++j)
+        for (int i = 0; i < in.cols; ++i) {
+            const std::ptrdiff_t src = j * in.tile.stride + i;
+            if (in.tile.id[src] == simd::kResolveNoTriangle) continue;
+            std::uint32_t pixel = 0xFF000000u;
+            const float* planes[3] = {in.tile.r, in.tile.g, in.tile.b};
+            for (int c = 0; c < 3; ++c) {
+                const float v = planes[c][src];
+                const float clamped = v > 1.0f ? 1.0f : (v > 0.0f ? v : 0.0f);
+                pixel |= std::uint32_t(clamped * 255.0f) << (8 * c);
+            }
+            in.rgba[j * in.frameStride + i] = pixel;
+        }
+}
+
+simd::ResolveFunction FaultyResolve() { return &TruncatingResolve; }
 
 }  // namespace slr::test

@@ -8,5 +8,7 @@ namespace slr::test {
 
 // The sse2 kernel with one planted fault (a simd::KernelFault), or null for an unknown one.
 simd::SpanFunction FaultyKernel(unsigned fault);
+// The tile resolve with the RGBA8 rounding planted wrong (truncation).
+simd::ResolveFunction FaultyResolve();
 
 }  // namespace slr::test

@@ -44,6 +44,49 @@ TEST_P(BundledScenes, AgreeWithinTheErrorBudget) {
 }
 SLR_INSTANTIATE_FOR_ALL_TARGETS(BundledScenes);
 
+// The bundled suite at another tile size: 24 px, no power of two and no multiple of the widest
+// batch, so that tiles start and end inside batches; the suite's scenes, one to five tiles wide
+// at 64 px, are 14 to 54 tiles wide. A span's barycentrics are computed in double at its start
+// in each tile (error_budget.h step 1), so frames of two tile sizes differ by rounding: each is
+// cross-checked against the reference, on every target this CPU runs. The display frame at that
+// size is its float frame quantised.
+TEST(TileSizes, TheBundledScenesAgreeAtAnotherTileSize) {
+    int scenes = 0;
+    for (const auto& entry : std::filesystem::directory_iterator(std::string(SLR_SOURCE_DIR) + "/scenes")) {
+        if (entry.path().extension() != ".json") continue;
+        Scene scene = LoadSceneFile(entry.path().string());
+        ASSERT_EQ(scene.render.tileSize, simd::kDefaultTileSize);
+        scene.render.tileSize = 24;
+        ref::RenderOutputs out;
+        out.wantSamples = true;
+        const Image reference = ref::Render(scene, &out);
+        simd::ReferenceBounds bounds(scene, out.triangles, out.shadows);
+        for (const auto& t : simd::Targets()) {
+            if (!t.available) continue;
+            const std::string what = entry.path().filename().string() + " on " + t.name;
+            simd::Renderer r(scene, t.target);
+            ASSERT_EQ(r.tileSize(), 24);
+            r.RenderFrame();
+            const Image img = r.ToImage();
+            const simd::Agreement a = simd::CompareToReference(scene, out.triangles, reference, out.samples, img, bounds);
+            EXPECT_TRUE(a.Passed()) << what << ": " << a.Summary();
+            simd::Renderer display(scene, t.target, simd::FrameFormat::kRgba8);
+            display.RenderFrame();
+            const Image d = display.ToImage();
+            std::size_t wrong = 0;
+            for (std::size_t p = 0; p < img.triangle.size(); ++p)
+                for (std::size_t c = 0; c < 3; ++c) {
+                    const double v = img.triangle[p] != kNoTriangle ? img.rgb[3 * p + c] : scene.background[c];
+                    const int expected = int(std::clamp(float(v), 0.0f, 1.0f) * 255.0f + 0.5f);
+                    wrong += std::lround(d.rgb[3 * p + c] * 255.0) != expected;
+                }
+            EXPECT_EQ(wrong, 0u) << what;
+        }
+        ++scenes;
+    }
+    EXPECT_GE(scenes, 6);
+}
+
 // A random triangle (or a few) under random lights and materials, biased to the edge values
 // the issue lists: spans of 1..2000 pixels, exponents 1..2000, grazing N.L, zero ks, large
 // intensities, both projections, every shading/interpolation/specular mode.

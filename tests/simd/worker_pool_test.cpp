@@ -140,6 +140,50 @@ TEST(WorkerPool, PinnedHelpersRunOnTheirCpus) {
     EXPECT_FALSE(pool.PinHelpers({}));
 }
 
+// A helper without a core (here: on the caller's CPU, which a real-time caller never yields)
+// does not hold up RunAvailable or RunOwned: the caller does the work and returns, while Run
+// still waits for every worker. The old pool waited for the helper in every job.
+TEST(WorkerPool, RunAvailableDoesNotWaitForAHelperWithoutACore) {
+    cpu_set_t allowed;
+    CPU_ZERO(&allowed);
+    ASSERT_EQ(sched_getaffinity(0, sizeof(allowed), &allowed), 0);
+    int cpu = -1;
+    for (int c = 0; c < CPU_SETSIZE && cpu < 0; ++c)
+        if (CPU_ISSET(c, &allowed)) cpu = c;
+    simd::WorkerPool pool(2);
+    ASSERT_TRUE(pool.PinHelpers({cpu}));
+    cpu_set_t one;
+    CPU_ZERO(&one);
+    CPU_SET(cpu, &one);
+    ASSERT_EQ(sched_setaffinity(0, sizeof(one), &one), 0);
+    sched_param fifo{};
+    fifo.sched_priority = 1;
+    if (sched_setscheduler(0, SCHED_FIFO, &fifo) != 0) {
+        sched_setaffinity(0, sizeof(allowed), &allowed);
+        GTEST_SKIP() << "real-time scheduling refused (needs CAP_SYS_NICE)";
+    }
+    const auto before = pool.participation();
+    std::size_t items = 0;
+    for (int job = 0; job < 100; ++job) {
+        std::vector<std::vector<std::uint32_t>> lists = {{0, 1}, {2, 3}};
+        pool.RunOwned(lists, [&](int, const simd::WorkerPool::NextItem& next) {
+            for (std::uint32_t item; next(item);) ++items;
+        });
+    }
+    const auto after = pool.participation();
+    sched_param normal{};
+    sched_setscheduler(0, SCHED_OTHER, &normal);
+    sched_setaffinity(0, sizeof(allowed), &allowed);
+    EXPECT_EQ(items, 400u);  // every item done, by the caller
+    EXPECT_EQ(after.jobs - before.jobs, 100u);
+    // The helper could only run where the caller blocked (on the pool's mutex, rarely).
+    EXPECT_LT(after.helperRuns - before.helperRuns, 10u);
+    // Run waits for it.
+    const auto beforeRun = pool.participation();
+    for (int job = 0; job < 20; ++job) pool.Run([](int) {});
+    EXPECT_EQ(pool.participation().helperRuns - beforeRun.helperRuns, 20u);
+}
+
 TEST(WorkerPool, AnExceptionInAJobIsRethrown) {
     simd::WorkerPool pool(2);
     EXPECT_THROW(pool.Run([](int worker) {

@@ -1,0 +1,31 @@
+// SPDX-License-Identifier: MIT
+// An oracle for the stage both renderers share (world geometry, camera, vertex stage): the
+// differential check cannot see a fault there, since both renderers consume the same triangles.
+// This recomputes each unclipped triangle from the scene file's numbers along a separate path
+// (object transforms applied by hand, the camera's basis and projection from their textbook
+// formulas instead of GLM's matrices) and compares.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "reference/scene.h"
+#include "reference/vertex_stage.h"
+
+namespace slr {
+
+struct SharedStageResult {
+    std::string failure;  // empty: agrees; else what differs, with the triangle and vertex
+    std::size_t verticesChecked = 0;
+    std::size_t trianglesChecked = 0;  // presence (and facing) predicted and checked
+    // Within rounding of a decision (a snap at a half grid step, the near or far plane, the
+    // screen's edge): counted, not checked.
+    std::size_t ambiguous = 0;
+    bool applicable = true;  // false for scenes with objects other than triangle meshes
+};
+
+// triangles: the shared vertex stage's output for the scene (ref::RenderOutputs::triangles).
+SharedStageResult CheckSharedStage(const Scene& scene, const std::vector<ScreenTriangle>& triangles);
+
+}  // namespace slr
