@@ -131,6 +131,7 @@ struct FuzzCliOptions {
     std::string arch, shard = "0/1", out = "out/fuzz", replay;
     int maxTriangles = 8;
     bool noReduce = false;
+    std::size_t stopAfter = 0;
 };
 
 std::vector<simd::Target> TargetsOption(const std::string& arch) {
@@ -170,6 +171,7 @@ int RunFuzzCommand(const FuzzCliOptions& opt) {
     if (opt.maxTriangles < 1 || opt.maxTriangles > 1000) throw InputError("--max-triangles: must be in 1..1000");
     o.maxTriangles = opt.maxTriangles;
     o.reduce = !opt.noReduce;
+    o.stopAfterFailures = opt.stopAfter;
     const FuzzReport r = RunFuzz(o);
     for (const auto& line : r.SummaryLines()) std::printf("%s\n", line.c_str());
     return r.stats.failures == 0 ? kExitPass : kExitFail;
@@ -258,6 +260,7 @@ int RunCommandLine(int argc, char** argv) {
     fuzzCmd->add_option("--out", fuzz.out, "directory for failing cases (default out/fuzz)");
     fuzzCmd->add_option("--max-triangles", fuzz.maxTriangles, "triangles per case, at most (default 8)");
     fuzzCmd->add_flag("--no-reduce", fuzz.noReduce, "keep failing cases as generated");
+    fuzzCmd->add_option("--stop-after", fuzz.stopAfter, "stop after this many failing cases (written and reduced); 0: never");
     fuzzCmd->add_option("--replay", fuzz.replay, "run every oracle on this scene file and stop");
 
     CLI::App* archsCmd = app.add_subcommand("archs", "list the SIMD targets compiled in and which this CPU runs");

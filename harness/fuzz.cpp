@@ -849,6 +849,7 @@ FuzzReport RunFuzz(const FuzzOptions& options) {
                 }
             }
         }
+        if (options.stopAfterFailures > 0 && report.stats.failures >= options.stopAfterFailures) break;
         if (options.progress && elapsed() - lastProgress >= 1.0) {
             lastProgress = elapsed();
             std::fprintf(stderr, "%sfuzz: %zu cases (%.0f/s), %zu failing, max err/bound:", tty ? "\r" : "", report.stats.cases,

@@ -79,6 +79,7 @@ struct FuzzOptions {
     int maxTriangles = 8;
     bool reduce = true;
     bool progress = true;
+    std::size_t stopAfterFailures = 0;  // > 0: end the campaign after this many failing cases
     SimdFaults faults;  // planted faults (tests); none: the real SIMD renderer
 };
 

@@ -1,0 +1,362 @@
+#!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
+"""The fuzzer's mutation score.
+
+Plants each fault of the catalogue below in the source, one at a time, rebuilds only what the
+fault touches (the `slr` target), runs `slr fuzz` on the faulty build and reports whether the
+fuzzer caught it, after how many cases, and what the failing case was reduced to.
+
+  scripts/mutation_score.py                      # every fault, in a scratch copy (out/mutants)
+  scripts/mutation_score.py --only ID,ID --cases 3000
+  scripts/mutation_score.py --in-place --build-dir build --only ...   # this checkout (CI smoke)
+  scripts/mutation_score.py --check              # every fault still applies to the code
+
+A scratch copy (the default) copies the working tree, changes included, and builds it once
+(a few minutes); --in-place changes this checkout's files and restores each one after its run,
+also on Ctrl-C, then rebuilds. Exit status: 0 every fault caught, 1 some survived (or did not
+compile), 2 the catalogue no longer applies to the code, or bad usage.
+"""
+import argparse
+import json
+import os
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from dataclasses import dataclass
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+@dataclass
+class Fault:
+    id: str
+    stage: str  # kernel, walker, set-up, tiles, threads, shadows, resolve, shared stage
+    path: str  # relative to the source root
+    find: str  # must occur exactly once in the file
+    replace: str
+    what: str
+
+
+# Ordered by file, so that consecutive builds recompile as little as possible.
+CATALOGUE = [
+    # The span kernel (every target's object is rebuilt: the slow ones).
+    Fault("kernel_depth_tie", "kernel", "simd/span_kernel_impl.h",
+          "pass = pass & (z < B::load_unaligned(outZ + k));", "pass = pass & (z <= B::load_unaligned(outZ + k));",
+          "an exact depth tie goes to the later triangle (shading pass)"),
+    Fault("kernel_depth_only_tie", "kernel", "simd/span_kernel_impl.h",
+          ": z < stored);", ": z <= stored);",
+          "an exact depth tie goes to the later triangle (the volumes' depth-only pass)"),
+    Fault("kernel_attenuation_r2", "kernel", "simd/span_kernel_impl.h",
+          "B(1.0f) / (r2 * invR + B(lights.attenuation[l]))", "B(1.0f) / (r2 + B(lights.attenuation[l]))",
+          "attenuation 1/(r^2 + l) instead of 1/(r + l)"),
+    Fault("kernel_blinn_unnormalised", "kernel", "simd/span_kernel_impl.h",
+          "Dot(n, h) * InvSqrt<A>(h2)", "Dot(n, h)",
+          "Blinn's half vector not normalised"),
+    Fault("kernel_two_sided_flip", "kernel", "simd/span_kernel_impl.h",
+          "const auto away = nDotV < B(0.0f);", "const auto away = nDotV > B(0.0f);",
+          "two-sided lighting flips the side that faces the viewer"),
+    Fault("kernel_map_bias_sign", "kernel", "simd/span_kernel_impl.h",
+          "depth = depth - B(maps.bias);", "depth = depth + B(maps.bias);",
+          "shadow-map bias applied the wrong way"),
+    Fault("resolve_rgba8_truncates", "resolve", "simd/span_kernel_impl.h",
+          "L::ToInt(clamped * B(255.0f) + B(0.5f))", "L::ToInt(clamped * B(255.0f))",
+          "the RGBA8 resolve truncates instead of rounding"),
+    Fault("resolve_tail_full_batch", "resolve", "simd/span_kernel_impl.h",
+          "const int n = std::min(in.cols - i, kLanes - int(lane % std::uintptr_t(kLanes)));",
+          "const int n = std::min(kLanes, kLanes - int(lane % std::uintptr_t(kLanes)));",
+          "a tile row's last batch written whole, over the next tile's first pixels"),
+    # The span walker.
+    Fault("walker_first_row", "walker", "simd/span_walker.cpp",
+          "s.firstRow = FloorDiv(minY - kHalf + kOne - 1, kOne);", "s.firstRow = FloorDiv(minY - kHalf, kOne);",
+          "the first row rounded down: a row above the triangle"),
+    Fault("walker_top_left_horizontal", "walker", "simd/span_walker.cpp",
+          "const bool topLeft = (e.dy == 0 && e.dx > 0) || e.dy < 0;",
+          "const bool topLeft = (e.dy == 0 && e.dx < 0) || e.dy < 0;",
+          "the top-left rule takes bottom edges for top edges"),
+    Fault("walker_horizontal_threshold", "walker", "simd/span_walker.cpp",
+          "FloorDiv(e.y0 - kHalf + e.threshold + kOne - 1, kOne)", "FloorDiv(e.y0 - kHalf + kOne - 1, kOne)",
+          "a horizontal top edge folded into the rows without its tie-break threshold"),
+    Fault("walker_tile_first_row", "tiles", "simd/span_walker.cpp",
+          "row_ = int(std::clamp<std::int64_t>(setup.firstRow, y0, y1));",
+          "row_ = int(std::clamp<std::int64_t>(setup.firstRow, y0 + 1, y1));",
+          "a tile's first row never walked"),
+    Fault("walker_tile_first_column", "tiles", "simd/span_walker.cpp",
+          "xMin_(x0), xMax_(x1 - 1)", "xMin_(x0 + 1), xMax_(x1 - 1)",
+          "a tile's first column never walked"),
+    # Triangle set-up, tiles and binning, threads, stencil volumes (simd/renderer.cpp).
+    Fault("tiles_bounds_first_row_only", "tiles", "simd/renderer.cpp",
+          "int(py0 / tileSize), int(py1 / tileSize) + 1}", "int(py0 / tileSize), int(py0 / tileSize) + 1}",
+          "a triangle binned into its first row of tiles only"),
+    Fault("tiles_count_stride", "tiles", "simd/renderer.cpp",
+          "++count[std::size_t(ty) * std::size_t(tilesX_) + std::size_t(tx)];",
+          "++count[std::size_t(ty) * std::size_t(tilesY_) + std::size_t(tx)];",
+          "tile counts indexed with the grid's height for its width"),
+    Fault("tiles_one_triangle_is_empty", "tiles", "simd/renderer.cpp",
+          "if (place == bins_.start[tile])", "if (place <= bins_.start[tile] + 1)",
+          "a tile with one triangle scheduled as empty"),
+    Fault("tiles_origin_row_from_column", "tiles", "simd/renderer.cpp",
+          "TileScratch& s) {\n    const int x0 = tileX * tileSize_, y0 = tileY * tileSize_;",
+          "TileScratch& s) {\n    const int x0 = tileX * tileSize_, y0 = tileX * tileSize_;",
+          "a tile's first row computed from its column"),
+    Fault("tiles_local_span_end", "tiles", "simd/renderer.cpp",
+          "{span.y - y0, span.x0 - x0, span.x1 - x0,", "{span.y - y0, span.x0 - x0, span.x1 - y0,",
+          "tile-local span ends measured from the tile's row origin"),
+    Fault("tiles_resolve_stride", "tiles", "simd/renderer.cpp",
+          "const std::size_t out = std::size_t(y0) * frameStride_ + std::size_t(x0);",
+          "const std::size_t out = std::size_t(y0) * std::size_t(scene_.width) + std::size_t(x0);",
+          "a tile resolved into the frame at the image width's stride, not the frame's"),
+    Fault("tiles_empty_never_drawn", "tiles", "simd/renderer.cpp",
+          "        drain(schedule_.empty, schedule_.next[workers].next);\n", "",
+          "empty tiles never resolved to the background"),
+    Fault("setup_slot_difference", "set-up", "simd/renderer.cpp",
+          "tc.d2[s] = float(values[2][s] - values[0][s]);", "tc.d2[s] = float(values[2][s] - values[1][s]);",
+          "a slot's second difference taken from the wrong vertex"),
+    Fault("setup_barycentric_step", "set-up", "simd/renderer.cpp",
+          "w.db2 = float(-w.ey1 * w.invArea);", "w.db2 = float(w.ey1 * w.invArea);",
+          "the second barycentric's step with the wrong sign"),
+    Fault("setup_span_start_centre", "set-up", "simd/renderer.cpp",
+          "const double dx = span.x0 + 0.5 - w.p0x", "const double dx = span.x0 - w.p0x",
+          "span-start barycentrics at the pixel's corner, not its centre"),
+    Fault("threads_chunk_split", "threads", "simd/renderer.cpp",
+          "c.worldBegin = std::size_t(triangles * double(world_.triangles.size()));",
+          "c.worldBegin = std::size_t(triangles * double(world_.triangles.size())) + 1;",
+          "each front-end chunk of a multi-thread frame starts a triangle late"),
+    Fault("threads_scatter_end", "threads", "simd/renderer.cpp",
+          "            const std::size_t end = chunk.first + (chunk.localEnd - chunk.localBegin);\n            for (std::size_t t = chunk.first; t < end; ++t) {\n                const auto& b = bins_.bounds[t];\n                for (int ty = b[2]; ty < b[3]; ++ty)\n                    for (int tx = b[0]; tx < b[1]; ++tx)\n                        bins_.tris",
+          "            const std::size_t end = chunk.first + (chunk.localEnd - chunk.localBegin) - (chunk.first > 0);\n            for (std::size_t t = chunk.first; t < end; ++t) {\n                const auto& b = bins_.bounds[t];\n                for (int ty = b[2]; ty < b[3]; ++ty)\n                    for (int tx = b[0]; tx < b[1]; ++tx)\n                        bins_.tris",
+          "a later chunk's last triangle never scattered into its bins"),
+    Fault("volume_near_cap_behind", "shadows", "simd/renderer.cpp",
+          "behind = !tri.backFacing;", "behind = true;",
+          "a closed mesh's near cap counted behind its own surface even seen from inside the volume"),
+    Fault("volume_step_sign", "shadows", "simd/renderer.cpp",
+          "const std::int16_t step = tri.backFacing ? 1 : -1;", "const std::int16_t step = tri.backFacing ? -1 : 1;",
+          "stencil counts with the facings' signs swapped"),
+    Fault("projected_light_plane", "shadows", "simd/renderer.cpp",
+          "TilePlane<float>& vis = s.vis[std::size_t(plane) * lights + l];",
+          "TilePlane<float>& vis = s.vis[std::size_t(plane) * lights];",
+          "every light's projected shadows drawn into the first light's mask"),
+    # Shadow geometry (simd/shadows.cpp).
+    Fault("volume_light_inside_mesh", "shadows", "simd/shadows.cpp",
+          " && !aroundLight[std::size_t(tri.object)];", ";",
+          "a closed mesh around the light keeps its (empty) silhouette volume"),
+    Fault("volume_short_reach", "shadows", "simd/shadows.cpp",
+          "reach = 2 * farthest / std::max(cMin, kMinCapCosine);", "reach = 0.5 * farthest;",
+          "far caps that fall short of the scene"),
+    Fault("volume_silhouette_vertex", "shadows", "simd/shadows.cpp",
+          "l.position - world.positions[other.v[0]];", "l.position - world.positions[tri.v[0]];",
+          "a neighbour's facing tested from the other triangle's vertex"),
+    # The thread pool.
+    Fault("pool_steal_front", "threads", "simd/worker_pool.cpp",
+          "item = lists[w][front ? first : last - 1];", "item = lists[w][front ? first : first];",
+          "a stolen item taken from the front of the list its end was taken from"),
+    # The stage both renderers share: only the independent projection (and POV-Ray) see these.
+    Fault("shared_camera_aspect", "shared stage", "reference/camera.cpp",
+          "const double aspect = double(width) / double(height);",
+          "const double aspect = double(height) / double(width);",
+          "the camera's aspect ratio inverted"),
+    Fault("shared_near_plane", "shared stage", "reference/camera.cpp",
+          "aspect, camera.nearPlane,", "aspect, 2 * camera.nearPlane,",
+          "the projection's near plane twice the scene's"),
+    Fault("shared_world_translation", "shared stage", "reference/geometry.cpp",
+          "worldMesh.positions.push_back(Vec3(m * Vec4(p, 1.0)));",
+          "worldMesh.positions.push_back(Vec3(m * Vec4(p, 0.0)));",
+          "object transforms lose their translation"),
+    Fault("shared_half_pixel", "shared stage", "reference/vertex_stage.cpp",
+          "s.sx = (xNdc * 0.5 + 0.5) * camera_.width;", "s.sx = (xNdc * 0.5 + 0.5) * camera_.width + 0.5;",
+          "screen x half a pixel off"),
+    Fault("shared_snap_truncates", "shared stage", "reference/vertex_stage.cpp",
+          "std::nearbyint(pixels * double(kSubpixelScale))", "std::trunc(pixels * double(kSubpixelScale))",
+          "snapping truncates instead of rounding"),
+    Fault("shared_cull_front", "shared stage", "reference/vertex_stage.cpp",
+          "if (cull_ == Cull::kBack && backFacing) {", "if (cull_ == Cull::kBack && !backFacing) {",
+          "back-face culling removes the front faces"),
+    Fault("shared_view_depth", "shared stage", "reference/vertex_stage.cpp",
+          "v.viewDepth = glm::dot(p - camera_.eye, camera_.forward);", "v.viewDepth = glm::dot(p, camera_.forward);",
+          "view depth measured from the origin, not the eye"),
+]
+
+# The CI smoke: one fault each of the classes the fuzzer could not see before issue 15, in files
+# that rebuild quickly.
+SMOKE = ["tiles_origin_row_from_column", "volume_near_cap_behind", "shared_half_pixel"]
+
+
+def check_applies(src, faults):
+    problems = []
+    for f in faults:
+        with open(os.path.join(src, f.path)) as fh:
+            n = fh.read().count(f.find)
+        if n != 1:
+            problems.append(f"{f.id}: {f.path} holds its text {n} times (must be once): update the catalogue")
+    return problems
+
+
+def run(cmd, log, cwd=None, timeout=None):
+    with open(log, "w") as out:
+        return subprocess.run(cmd, cwd=cwd, stdout=out, stderr=subprocess.STDOUT, timeout=timeout).returncode
+
+
+def copy_tree(dest):
+    files = subprocess.run(["git", "ls-files", "-co", "--exclude-standard"], cwd=ROOT, check=True,
+                           capture_output=True, text=True).stdout.split("\n")
+    for rel in files:
+        if not rel or rel.startswith(("build", "out/")):
+            continue
+        src = os.path.join(ROOT, rel)
+        if not os.path.isfile(src):
+            continue
+        target = os.path.join(dest, rel)
+        os.makedirs(os.path.dirname(target), exist_ok=True)
+        if not os.path.exists(target) or open(src, "rb").read() != open(target, "rb").read():
+            shutil.copy2(src, target)
+
+
+FAILURE = re.compile(r"failure '(.*)': (\d+) case\(s\); first in (\S*?)case-\d+-(\d+)(?:; reduced to (\d+) triangle\(s\), (\d+) light\(s\))?")
+CASES = re.compile(r"^(\d+) cases in")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--only", help="comma-separated fault ids (default: all)")
+    ap.add_argument("--cases", type=int, default=10000, help="fuzz cases per fault, at most (default 10000)")
+    ap.add_argument("--seed", type=int, default=1, help="fuzz seed (default 1)")
+    ap.add_argument("--arch", default="", help="one SIMD target for the fuzz runs (default: all this CPU runs)")
+    ap.add_argument("--out", default=os.path.join(ROOT, "out", "mutants"), help="work folder (default out/mutants)")
+    ap.add_argument("--in-place", action="store_true", help="mutate this checkout (restored after each fault)")
+    ap.add_argument("--build-dir", help="with --in-place: the configured build folder to rebuild (e.g. build)")
+    ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
+    ap.add_argument("--list", action="store_true", help="print the catalogue and exit")
+    ap.add_argument("--check", action="store_true", help="only check that every fault applies to the code")
+    args = ap.parse_args()
+
+    faults = CATALOGUE
+    if args.only:
+        wanted = args.only.split(",") if args.only != "smoke" else SMOKE
+        unknown = [w for w in wanted if w not in {f.id for f in CATALOGUE}]
+        if unknown:
+            print(f"mutation_score: unknown fault id(s): {', '.join(unknown)} (see --list)", file=sys.stderr)
+            return 2
+        faults = [f for f in CATALOGUE if f.id in wanted]
+    if args.list:
+        for f in faults:
+            print(f"{f.id:32} {f.stage:13} {f.path:28} {f.what}")
+        return 0
+    problems = check_applies(ROOT, faults)
+    if problems:
+        for p in problems:
+            print(f"mutation_score: {p}", file=sys.stderr)
+        return 2
+    if args.check:
+        print(f"mutation_score: all {len(faults)} faults apply to the code")
+        return 0
+
+    os.makedirs(args.out, exist_ok=True)
+    if args.in_place:
+        if not args.build_dir:
+            print("mutation_score: --in-place needs --build-dir (a configured build folder)", file=sys.stderr)
+            return 2
+        src, build = ROOT, os.path.abspath(args.build_dir)
+    else:
+        src, build = os.path.join(args.out, "src"), os.path.join(args.out, "build")
+        print(f"mutation_score: copying the working tree to {src} and building it (first time: minutes)", flush=True)
+        copy_tree(src)
+        if run(["cmake", "-S", src, "-B", build, "-DCMAKE_BUILD_TYPE=RelWithDebInfo", "-DSLR_BUILD_TESTS=OFF",
+                "-DSLR_BUILD_BENCHMARKS=OFF"], os.path.join(args.out, "configure.log")) != 0:
+            print(f"mutation_score: configuring failed: {args.out}/configure.log", file=sys.stderr)
+            return 2
+    slr = os.path.join(build, "harness", "slr")
+    build_cmd = ["cmake", "--build", build, "--target", "slr", "-j", str(args.jobs)]
+    if run(build_cmd, os.path.join(args.out, "build-clean.log")) != 0:
+        print(f"mutation_score: the unmutated build failed: {args.out}/build-clean.log", file=sys.stderr)
+        return 2
+
+    # Restores the mutated file however the run ends.
+    current = {}
+
+    def restore():
+        for path, text in list(current.items()):
+            with open(path, "w") as fh:
+                fh.write(text)
+            del current[path]
+
+    def on_signal(signum, _):
+        restore()
+        sys.exit(128 + signum)
+
+    signal.signal(signal.SIGINT, on_signal)
+    signal.signal(signal.SIGTERM, on_signal)
+
+    results = []
+    try:
+        for n, f in enumerate(faults, 1):
+            path = os.path.join(src, f.path)
+            with open(path) as fh:
+                original = fh.read()
+            current[path] = original
+            with open(path, "w") as fh:
+                fh.write(original.replace(f.find, f.replace, 1))
+            t0 = time.time()
+            log = os.path.join(args.out, f"{f.id}.build.log")
+            print(f"[{n}/{len(faults)}] {f.id}: building ...", end="", flush=True)
+            built = run(build_cmd, log) == 0
+            build_s = time.time() - t0
+            row = {"id": f.id, "stage": f.stage, "what": f.what, "build_s": round(build_s)}
+            if not built:
+                row.update(caught=False, verdict=f"does not compile ({log})")
+            else:
+                out_dir = os.path.join(args.out, f.id)
+                shutil.rmtree(out_dir, ignore_errors=True)
+                cmd = [slr, "fuzz", "--seed", str(args.seed), "--cases", str(args.cases), "--out", out_dir,
+                       "--stop-after", "1"] + (["--arch", args.arch] if args.arch else [])
+                print(f" {build_s:.0f} s; fuzzing ...", end="", flush=True)
+                t1 = time.time()
+                try:
+                    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=3600)
+                    text, code = proc.stdout, proc.returncode
+                except subprocess.TimeoutExpired:
+                    text, code = "", -1
+                row["fuzz_s"] = round(time.time() - t1, 1)
+                m = FAILURE.search(text)
+                cases = CASES.search(text.splitlines()[0]) if text else None
+                row["cases_run"] = int(cases.group(1)) if cases else None
+                if m:
+                    row.update(caught=True, signature=m.group(1), first_case=int(m.group(4)),
+                               reduced_triangles=int(m.group(5)) if m.group(5) else None,
+                               reduced_lights=int(m.group(6)) if m.group(6) else None,
+                               case_dir=m.group(3))
+                    row["verdict"] = "caught"
+                elif code < 0 or code > 1:
+                    row.update(caught=False, verdict=f"fuzzer crashed or timed out (exit {code})")
+                else:
+                    row.update(caught=False, verdict=f"SURVIVED {args.cases} cases")
+            restore()
+            results.append(row)
+            print(f" {row['verdict']}" + (f" after {row['first_case'] + 1} cases: '{row['signature']}', "
+                                          f"{row['reduced_triangles']} triangle(s), {row['reduced_lights']} light(s)"
+                                          if row.get("caught") else ""), flush=True)
+    finally:
+        restore()
+        print("mutation_score: rebuilding the unmutated slr ...", flush=True)
+        run(build_cmd, os.path.join(args.out, "build-restore.log"))
+
+    with open(os.path.join(args.out, "score.json"), "w") as fh:
+        json.dump({"seed": args.seed, "cases": args.cases, "results": results}, fh, indent=1)
+    print()
+    print("| fault | stage | caught | first failing case | failure | reduced to |")
+    print("|---|---|---|---|---|---|")
+    for r in results:
+        if r.get("caught"):
+            print(f"| {r['id']} | {r['stage']} | yes | {r['first_case'] + 1} | {r['signature']} | "
+                  f"{r['reduced_triangles']} tri, {r['reduced_lights']} light |")
+        else:
+            print(f"| {r['id']} | {r['stage']} | **no** | - | {r['verdict']} | - |")
+    caught = sum(1 for r in results if r.get("caught"))
+    print(f"\n{caught} of {len(results)} faults caught within {args.cases} cases (seed {args.seed}); "
+          f"table and details in {os.path.join(args.out, 'score.json')}")
+    return 0 if caught == len(results) else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
