@@ -217,6 +217,7 @@ SharedStageResult CheckSharedStage(const Scene& scene, const std::vector<ScreenT
         const bool expected = area2 != 0 && !(scene.render.cull == Cull::kBack && backFacing) && !offScreen &&
                               !allBeyondFar;
         ++result.trianglesChecked;
+        result.checkedSources.push_back(s);
         std::ostringstream where;
         where << "world triangle " << s;
         if (expected != !screen.empty()) {

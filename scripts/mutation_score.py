@@ -253,6 +253,14 @@ def main():
         return 0
 
     os.makedirs(args.out, exist_ok=True)
+    leftover = os.path.join(args.out, "restore.json")
+    if os.path.exists(leftover):  # an earlier run was killed with a fault planted
+        with open(leftover) as fh:
+            for path, text in json.load(fh).items():
+                print(f"mutation_score: restoring {path}, left mutated by an earlier run", file=sys.stderr)
+                with open(path, "w") as out:
+                    out.write(text)
+        os.remove(leftover)
     if args.in_place:
         if not args.build_dir:
             print("mutation_score: --in-place needs --build-dir (a configured build folder)", file=sys.stderr)
@@ -272,14 +280,18 @@ def main():
         print(f"mutation_score: the unmutated build failed: {args.out}/build-clean.log", file=sys.stderr)
         return 2
 
-    # Restores the mutated file however the run ends.
+    # Restores the mutated file however the run ends; a journal beside the work folder restores
+    # it at the next start even after a kill that no handler sees.
     current = {}
+    journal = os.path.join(args.out, "restore.json")
 
     def restore():
         for path, text in list(current.items()):
             with open(path, "w") as fh:
                 fh.write(text)
             del current[path]
+        if os.path.exists(journal):
+            os.remove(journal)
 
     def on_signal(signum, _):
         restore()
@@ -295,6 +307,8 @@ def main():
             with open(path) as fh:
                 original = fh.read()
             current[path] = original
+            with open(journal, "w") as fh:
+                json.dump(current, fh)
             with open(path, "w") as fh:
                 fh.write(original.replace(f.find, f.replace, 1))
             t0 = time.time()

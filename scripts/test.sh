@@ -5,6 +5,11 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/scripts/setup.sh" -DSLR_WARNINGS_AS_ERRORS=ON
 ctest --test-dir "$root/build" -j"$(nproc)" --output-on-failure
+# Three planted faults (a tile origin, a closed mesh's volume, the shared camera stage) that the
+# fuzzer must find and reduce; the full catalogue: scripts/mutation_score.py, outside CI.
+echo "== mutation smoke: the fuzzer must find three planted faults"
+python3 "$root/scripts/mutation_score.py" --in-place --build-dir "$root/build" --only smoke --cases 3000 \
+  --out "$root/build/mutants"
 if [ "${SLR_SKIP_ASAN:-0}" != 1 ]; then
   echo "== the same tests under ASan + UBSan"
   cmake -S "$root" -B "$root/build-asan" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSLR_SANITIZE=ON \

@@ -359,8 +359,7 @@ Agreement CompareToReference(const Scene& scene, const std::vector<ScreenTriangl
                     const std::uint32_t t = r == kNoTriangle ? s : r;
                     if (std::abs(budget.ExactWindowDepth(t, i, j) - 1.0) <= budget.WindowDepth(t)) {
                         ++a.depthAmbiguous;
-                        if (a.depthAmbiguousPixels.size() < Agreement::kMaxListedAmbiguous)
-                            a.depthAmbiguousPixels.push_back(idx);
+                        a.depthAmbiguousPixels.push_back(idx);
                     } else {
                         ++a.coverageMismatches;
                         mark(idx, 2);
@@ -372,8 +371,7 @@ Agreement CompareToReference(const Scene& scene, const std::vector<ScreenTriangl
                     const double tol = budget.WindowDepth(r) + budget.WindowDepth(s);
                     if (std::abs(zr - zs) <= tol) {
                         ++a.depthAmbiguous;
-                        if (a.depthAmbiguousPixels.size() < Agreement::kMaxListedAmbiguous)
-                            a.depthAmbiguousPixels.push_back(idx);
+                        a.depthAmbiguousPixels.push_back(idx);
                     } else {
                         ++a.depthMismatches;
                         mark(idx, 2);

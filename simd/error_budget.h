@@ -146,10 +146,9 @@ struct Agreement {
     std::size_t pixels = 0, covered = 0;
     std::size_t coverageMismatches = 0;  // covered in one, not in the other, beyond ambiguity
     std::size_t depthAmbiguous = 0;      // different winners within the depth error
-    // Where (pixel indices, the first kMaxListedAmbiguous): a caller with the SIMD renderer's own
-    // depths there decides them exactly (the fuzzer's depth-test oracle).
+    // Where (pixel indices): a caller with the SIMD renderer's own depths there decides them
+    // exactly (the fuzzer's depth-test oracle).
     std::vector<std::size_t> depthAmbiguousPixels;
-    static constexpr std::size_t kMaxListedAmbiguous = 4096;
     std::size_t depthMismatches = 0;     // different winners beyond it
     std::size_t colourAmbiguous = 0;     // step 9 samples (checked with the widened bound)
     std::size_t shadowAmbiguous = 0;     // step 13 samples (likewise)

@@ -58,3 +58,9 @@ slr_add_test_binary(slr_tests_crosscheck
 if(SLR_SANITIZE)  # a vector kernel build: sanitized as simd/CMakeLists.txt's
   set_property(SOURCE fuzz/faulty_kernel.cpp APPEND PROPERTY COMPILE_OPTIONS ${SLR_VECTOR_KERNEL_SANITIZE_OPTIONS})
 endif()
+
+# The mutation score's catalogue (scripts/mutation_score.py) must still apply to the code: each
+# planted fault's text occurs once in its file.
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+add_test(NAME MutationCatalogue.AppliesToTheCode
+         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/mutation_score.py --check)

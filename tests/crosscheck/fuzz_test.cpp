@@ -9,6 +9,8 @@
 
 #include "harness/fuzz.h"
 #include "harness/scene_io.h"
+#include "harness/shared_stage_check.h"
+#include "reference/renderer.h"
 #include "simd/renderer.h"
 #include "tests/fuzz/faulty_kernel.h"
 
@@ -86,6 +88,43 @@ INSTANTIATE_TEST_SUITE_P(Faults, FuzzFindsPlantedFault,
                                            PlantedFault{"TruncatingResolve", 0, false, false, true,
                                                         "RGBA8 frame is not the float frame quantised"}),
                          [](const auto& param) { return std::string(param.param.name); });
+
+// The shared-stage oracle passes the real vertex stage on generated cases, and finds each kind
+// of perturbation of a triangle it checks: a vertex snapped one subpixel off, a wrong facing, a
+// dropped triangle, a window depth off by 1e-6, a vertex's exact projection off by 1e-4 px.
+TEST(SharedStageCheck, PassesTheVertexStageAndFindsPerturbations) {
+    std::size_t vertices = 0, perturbed = 0;
+    for (std::uint64_t i = 0; i < 200; ++i) {
+        const Scene scene = GenerateFuzzCase(11, i);
+        ref::RenderOutputs out;
+        ref::Render(scene, &out);
+        const SharedStageResult ok = CheckSharedStage(scene, out.triangles);
+        ASSERT_TRUE(ok.failure.empty()) << "case " << i << ": " << ok.failure;
+        vertices += ok.verticesChecked;
+        std::size_t victim = out.triangles.size();
+        for (std::size_t t = 0; t < out.triangles.size() && victim == out.triangles.size(); ++t)
+            if (std::find(ok.checkedSources.begin(), ok.checkedSources.end(), out.triangles[t].source) !=
+                ok.checkedSources.end())
+                victim = t;
+        if (victim == out.triangles.size()) continue;
+        for (int kind = 0; kind < 5; ++kind) {
+            std::vector<ScreenTriangle> t = out.triangles;
+            ScreenTriangle& v = t[victim];
+            switch (kind) {
+                case 0: v.v[0].x += 1; break;
+                case 1: v.backFacing = !v.backFacing; break;
+                case 2: t.erase(t.begin() + std::ptrdiff_t(victim)); break;
+                case 3: v.v[1].zWin += 1e-6; break;
+                default: v.v[2].sx += 1e-4; break;
+            }
+            const SharedStageResult bad = CheckSharedStage(scene, t);
+            EXPECT_FALSE(bad.failure.empty()) << "case " << i << ", perturbation " << kind;
+            ++perturbed;
+        }
+    }
+    EXPECT_GT(vertices, 1000u);
+    EXPECT_GT(perturbed, 400u);
+}
 
 TEST(FuzzGeneration, CasesAreReproducibleAndValid) {
     for (std::uint64_t i = 0; i < 50; ++i) {
