@@ -14,7 +14,7 @@ add_library(slr_harness STATIC
   shared_stage_check.cpp
 )
 add_library(slr::harness ALIAS slr_harness)
-target_compile_definitions(slr_harness PRIVATE SLR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(slr_harness PRIVATE SLR_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SLR_VERSION="${PROJECT_VERSION}")
 target_link_libraries(slr_harness
   PUBLIC slr_reference slr_simd
   PRIVATE nlohmann_json::nlohmann_json CLI11::CLI11 tinyobjloader::tinyobjloader_double OpenImageIO::OpenImageIO)

@@ -803,6 +803,72 @@ std::vector<std::string> FuzzReport::SummaryLines() const {
     return lines;
 }
 
+nlohmann::json FuzzSummaryJson(const FuzzOptions& options, const FuzzReport& report) {
+    const FuzzStats& st = report.stats;
+    nlohmann::json j;
+    j["slr_version"] = SLR_VERSION;
+    j["seed"] = options.seed;
+    j["shard"] = options.shard;
+    j["shards"] = options.shards;
+    j["complete"] = report.complete;
+    j["cases"] = st.cases;
+    j["failing_cases"] = st.failures;
+    j["seconds"] = report.seconds;
+    j["cases_per_second"] = report.seconds > 0 ? double(st.cases) / report.seconds : 0.0;
+    j["covered_samples"] = st.covered;
+    j["ambiguous"] = {{"colour", st.colourAmbiguous},
+                      {"depth", st.depthAmbiguous},
+                      {"shadow", st.shadowAmbiguous},
+                      {"metamorphic", st.metamorphicAmbiguous},
+                      {"translation_not_applicable", st.metamorphicSkipped},
+                      {"shared_stage", st.sharedStageAmbiguous}};
+    j["checked"] = {{"two_thread_cases", st.twoThreadCases},
+                    {"two_thread_cases_with_helper", st.twoThreadHelperCases},
+                    {"depth_decided_by_kernel", st.depthDecidedByKernel},
+                    {"depth_kernel_ties", st.depthKernelTies},
+                    {"rgba8_frames", st.rgba8Frames},
+                    {"multi_tile_cases", st.multiTileCases},
+                    {"closed_mesh_cases", st.closedMeshCases},
+                    {"shared_stage_triangles", st.sharedStageTriangles},
+                    {"shared_stage_vertices", st.sharedStageVertices}};
+    j["shadow_cases"] = st.shadowCases;
+    j["max_error_over_bound"] = st.maxErrorOverBound;
+    std::vector<std::string> targets;
+    for (const auto& t : simd::Targets())
+        if (t.available) targets.push_back(t.name);
+    j["cpu_targets"] = targets;
+    nlohmann::json failures = nlohmann::json::object();
+    for (const auto& [signature, b] : report.buckets) {
+        nlohmann::json f = {{"cases", b.count}, {"first_case", b.firstCase}, {"first_case_dir", b.firstCaseDir}};
+        if (!b.reducedScene.empty()) {
+            f["reduced_scene"] = b.reducedScene;
+            f["reduced_triangles"] = b.reducedTriangles;
+            f["reduced_lights"] = b.reducedLights;
+            f["repro"] = b.command;
+        }
+        failures[signature] = f;
+    }
+    j["failures"] = failures;
+    return j;
+}
+
+namespace {
+
+// Written beside, then renamed over: a reader (or a merge after a killed shard) sees the whole
+// previous summary or the whole new one.
+void WriteSummaryAtomically(const std::string& dir, const nlohmann::json& summary) {
+    std::filesystem::create_directories(dir);
+    const std::string path = dir + "/summary.json", temporary = path + ".tmp";
+    {
+        std::ofstream out(temporary, std::ios::trunc);
+        out << summary.dump(1) << "\n";
+        if (!out) throw InputError(temporary + ": cannot write the campaign summary");
+    }
+    std::filesystem::rename(temporary, path);
+}
+
+}  // namespace
+
 FuzzReport RunFuzz(const FuzzOptions& options) {
     FuzzReport report;
     std::vector<simd::Target> targets = options.targets;
@@ -835,6 +901,7 @@ FuzzReport RunFuzz(const FuzzOptions& options) {
                                                 << options.seed << " case " << index << "\n";
             FuzzReport::Bucket& b = report.buckets[failure.Signature()];
             if (b.count++ == 0) {
+                b.firstCase = index;
                 b.firstCaseDir = dir;
                 if (options.reduce) {
                     int steps = 0;
@@ -850,8 +917,13 @@ FuzzReport RunFuzz(const FuzzOptions& options) {
             }
         }
         if (options.stopAfterFailures > 0 && report.stats.failures >= options.stopAfterFailures) break;
-        if (options.progress && elapsed() - lastProgress >= 1.0) {
+        const bool tick = elapsed() - lastProgress >= 1.0;  // once a second: summary file, progress line
+        if (tick) {
             lastProgress = elapsed();
+            report.seconds = lastProgress;
+            WriteSummaryAtomically(options.outDir, FuzzSummaryJson(options, report));
+        }
+        if (options.progress && tick) {
             std::fprintf(stderr, "%sfuzz: %zu cases (%.0f/s), %zu failing, max err/bound:", tty ? "\r" : "", report.stats.cases,
                          double(report.stats.cases) / lastProgress, report.stats.failures);
             for (const auto& [t, w] : report.stats.maxErrorOverBound) std::fprintf(stderr, " %s %.3f", t.c_str(), w);
@@ -861,6 +933,8 @@ FuzzReport RunFuzz(const FuzzOptions& options) {
     }
     if (options.progress && tty) std::fprintf(stderr, "\n");
     report.seconds = elapsed();
+    report.complete = true;
+    WriteSummaryAtomically(options.outDir, FuzzSummaryJson(options, report));
     return report;
 }
 

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json_fwd.hpp>
+
 #include "reference/image.h"
 #include "reference/scene.h"
 #include "simd/dispatch.h"
@@ -88,12 +90,20 @@ struct FuzzReport {
     double seconds = 0;
     struct Bucket {
         std::size_t count = 0;
+        std::uint64_t firstCase = 0;  // its case index in the campaign
         std::string firstCaseDir, reducedScene, command;
         std::size_t reducedTriangles = 0, reducedLights = 0;
     };
     std::map<std::string, Bucket> buckets;  // by failure signature
+    bool complete = false;                  // the campaign ran to its end
     std::vector<std::string> SummaryLines() const;
 };
+
+// The campaign's summary as the JSON that RunFuzz keeps in OUT/summary.json (seed, shard, counts
+// of every oracle, max error/bound per target, failures by signature with their first case,
+// repro and reduced size, throughput, the CPU's targets), rewritten atomically every second and
+// at the end, so that a run stopped by a time limit still leaves what it did.
+nlohmann::json FuzzSummaryJson(const FuzzOptions& options, const FuzzReport& report);
 
 FuzzReport RunFuzz(const FuzzOptions& options);
 

@@ -19,7 +19,6 @@ compile), 2 the catalogue no longer applies to the code, or bad usage.
 import argparse
 import json
 import os
-import re
 import shutil
 import signal
 import subprocess
@@ -213,10 +212,6 @@ def copy_tree(dest):
             shutil.copy2(src, target)
 
 
-FAILURE = re.compile(r"failure '(.*)': (\d+) case\(s\); first in (\S*?)case-\d+-(\d+)(?:; reduced to (\d+) triangle\(s\), (\d+) light\(s\))?")
-CASES = re.compile(r"^(\d+) cases in")
-
-
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--only", help="comma-separated fault ids (default: all)")
@@ -327,21 +322,24 @@ def main():
                 print(f" {build_s:.0f} s; fuzzing ...", end="", flush=True)
                 t1 = time.time()
                 try:
-                    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=3600)
-                    text, code = proc.stdout, proc.returncode
+                    code = subprocess.run(cmd, capture_output=True, text=True, timeout=3600).returncode
                 except subprocess.TimeoutExpired:
-                    text, code = "", -1
+                    code = -1
                 row["fuzz_s"] = round(time.time() - t1, 1)
-                m = FAILURE.search(text)
-                cases = CASES.search(text.splitlines()[0]) if text else None
-                row["cases_run"] = int(cases.group(1)) if cases else None
-                if m:
-                    row.update(caught=True, signature=m.group(1), first_case=int(m.group(4)),
-                               reduced_triangles=int(m.group(5)) if m.group(5) else None,
-                               reduced_lights=int(m.group(6)) if m.group(6) else None,
-                               case_dir=m.group(3))
-                    row["verdict"] = "caught"
-                elif code < 0 or code > 1:
+                summary = {}
+                try:  # the campaign's own summary (slr fuzz writes OUT/summary.json)
+                    with open(os.path.join(out_dir, "summary.json")) as fh:
+                        summary = json.load(fh)
+                except (OSError, ValueError):
+                    pass
+                row["cases_run"] = summary.get("cases")
+                failures = summary.get("failures", {})
+                if failures:
+                    signature, f = min(failures.items(), key=lambda kv: kv[1]["first_case"])
+                    row.update(caught=True, signature=signature, first_case=f["first_case"],
+                               reduced_triangles=f.get("reduced_triangles"), reduced_lights=f.get("reduced_lights"),
+                               case_dir=f["first_case_dir"], verdict="caught")
+                elif code < 0 or code > 1 or not summary.get("complete"):
                     row.update(caught=False, verdict=f"fuzzer crashed or timed out (exit {code})")
                 else:
                     row.update(caught=False, verdict=f"SURVIVED {args.cases} cases")

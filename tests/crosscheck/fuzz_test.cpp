@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 
 #include <nlohmann/json.hpp>
 
@@ -68,6 +69,16 @@ TEST_P(FuzzFindsPlantedFault, AndReducesIt) {
     EXPECT_TRUE(CheckCase(reduced, o.targets, o.faults, Metamorphic::kAll).Failed());
     EXPECT_TRUE(std::filesystem::exists(bucket.firstCaseDir + "/scene.json"));
     EXPECT_TRUE(std::filesystem::exists(bucket.firstCaseDir + "/repro.txt"));
+    // The campaign's summary file says the same.
+    std::ifstream summaryFile(o.outDir + "/summary.json");
+    const nlohmann::json summary = nlohmann::json::parse(summaryFile);
+    EXPECT_TRUE(summary["complete"].get<bool>());
+    EXPECT_EQ(summary["cases"].get<std::size_t>(), report.stats.cases);
+    EXPECT_EQ(summary["failing_cases"].get<std::size_t>(), report.stats.failures);
+    const nlohmann::json& first = summary["failures"][report.buckets.begin()->first];
+    EXPECT_EQ(first["first_case_dir"].get<std::string>(), bucket.firstCaseDir);
+    EXPECT_NE(bucket.firstCaseDir.find("-" + std::to_string(first["first_case"].get<std::uint64_t>())), std::string::npos);
+    EXPECT_EQ(first["reduced_triangles"].get<std::size_t>(), bucket.reducedTriangles);
     std::printf("[ %s ] found after %zu cases: '%s', reduced to %zu triangle(s), %zu light(s)\n", fault.name,
                 report.stats.cases, report.buckets.begin()->first.c_str(), bucket.reducedTriangles, bucket.reducedLights);
     std::filesystem::remove_all(o.outDir);
