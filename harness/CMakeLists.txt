@@ -12,6 +12,7 @@ add_library(slr_harness STATIC
   report.cpp
   scene_io.cpp
   shared_stage_check.cpp
+  shards.cpp
 )
 add_library(slr::harness ALIAS slr_harness)
 target_compile_definitions(slr_harness PRIVATE SLR_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SLR_VERSION="${PROJECT_VERSION}")

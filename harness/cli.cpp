@@ -18,6 +18,7 @@
 #include "harness/image_io.h"
 #include "harness/povray.h"
 #include "harness/scene_io.h"
+#include "harness/shards.h"
 #include "reference/renderer.h"
 #include "simd/dispatch.h"
 #include "simd/renderer.h"
@@ -162,11 +163,11 @@ int RunFuzzCommand(const FuzzCliOptions& opt) {
     o.seconds = opt.seconds;
     if (!o.cases && !o.seconds) throw InputError("fuzz: give --cases N or --seconds T (or --replay FILE)");
     o.targets = targets;
-    int shard = 0, shards = 1;
-    if (std::sscanf(opt.shard.c_str(), "%d/%d", &shard, &shards) != 2 || shards < 1 || shard < 0 || shard >= shards)
-        throw InputError("--shard: expected I/N with 0 <= I < N, got '" + opt.shard + "'");
-    o.shard = shard;
-    o.shards = shards;
+    const Shard shard = ParseShard(opt.shard);
+    o.shard = shard.index;
+    o.shards = shard.count;
+    if (shard.source != "command line")
+        std::fprintf(stderr, "fuzz: shard %d/%d (%s)\n", shard.index, shard.count, shard.source.c_str());
     o.outDir = opt.out;
     if (opt.maxTriangles < 1 || opt.maxTriangles > 1000) throw InputError("--max-triangles: must be in 1..1000");
     o.maxTriangles = opt.maxTriangles;
@@ -256,7 +257,9 @@ int RunCommandLine(int argc, char** argv) {
     fuzzCmd->add_option("--cases", fuzz.cases, "number of cases (of this shard)");
     fuzzCmd->add_option("--seconds", fuzz.seconds, "time budget");
     fuzzCmd->add_option("--arch", fuzz.arch, "one SIMD target (default: every target this CPU runs)");
-    fuzzCmd->add_option("--shard", fuzz.shard, "I/N: run cases i with i % N == I (split a campaign across machines)");
+    fuzzCmd->add_option("--shard", fuzz.shard,
+                        "I/N: run cases i with i % N == I (split a campaign across machines); auto: from a Slurm "
+                        "job array; auto/N: from a Kubernetes Indexed Job of N completions");
     fuzzCmd->add_option("--out", fuzz.out, "directory for failing cases (default out/fuzz)");
     fuzzCmd->add_option("--max-triangles", fuzz.maxTriangles, "triangles per case, at most (default 8)");
     fuzzCmd->add_flag("--no-reduce", fuzz.noReduce, "keep failing cases as generated");

@@ -20,6 +20,7 @@ slr_add_test_binary(slr_tests_harness
   harness/mesh_io_test.cpp
   harness/povray_test.cpp
   harness/pov_shadows_test.cpp
+  harness/shards_test.cpp
 )
 
 # libFuzzer targets (clang only: g++ has no -fsanitize=fuzzer). Configure a separate build with
