@@ -133,6 +133,8 @@ struct FuzzCliOptions {
     int maxTriangles = 8;
     bool noReduce = false;
     std::size_t stopAfter = 0;
+    std::optional<std::uint64_t> onlyCase;
+    std::string save;
 };
 
 std::vector<simd::Target> TargetsOption(const std::string& arch) {
@@ -157,11 +159,21 @@ int RunFuzzCommand(const FuzzCliOptions& opt) {
         std::printf("%s: %s: %s\n", opt.replay.c_str(), f.Signature().c_str(), f.detail.c_str());
         return kExitFail;
     }
+    if (opt.maxTriangles < 1 || opt.maxTriangles > 1000) throw InputError("--max-triangles: must be in 1..1000");
+    if (!opt.save.empty()) {
+        if (!opt.onlyCase) throw InputError("--save: give the case to write with --case I");
+        SaveSceneFile(GenerateFuzzCase(opt.seed, *opt.onlyCase, opt.maxTriangles), opt.save);
+        std::printf("case %llu of seed %llu written to %s\n", static_cast<unsigned long long>(*opt.onlyCase),
+                    static_cast<unsigned long long>(opt.seed), opt.save.c_str());
+        return kExitPass;
+    }
     FuzzOptions o;
     o.seed = opt.seed;
     o.cases = opt.cases;
     o.seconds = opt.seconds;
-    if (!o.cases && !o.seconds) throw InputError("fuzz: give --cases N or --seconds T (or --replay FILE)");
+    o.onlyCase = opt.onlyCase;
+    if (!o.cases && !o.seconds && !o.onlyCase)
+        throw InputError("fuzz: give --cases N, --seconds T or --case I (or --replay FILE)");
     o.targets = targets;
     const Shard shard = ParseShard(opt.shard);
     o.shard = shard.index;
@@ -169,7 +181,6 @@ int RunFuzzCommand(const FuzzCliOptions& opt) {
     if (shard.source != "command line")
         std::fprintf(stderr, "fuzz: shard %d/%d (%s)\n", shard.index, shard.count, shard.source.c_str());
     o.outDir = opt.out;
-    if (opt.maxTriangles < 1 || opt.maxTriangles > 1000) throw InputError("--max-triangles: must be in 1..1000");
     o.maxTriangles = opt.maxTriangles;
     o.reduce = !opt.noReduce;
     o.stopAfterFailures = opt.stopAfter;
@@ -264,6 +275,8 @@ int RunCommandLine(int argc, char** argv) {
     fuzzCmd->add_option("--max-triangles", fuzz.maxTriangles, "triangles per case, at most (default 8)");
     fuzzCmd->add_flag("--no-reduce", fuzz.noReduce, "keep failing cases as generated");
     fuzzCmd->add_option("--stop-after", fuzz.stopAfter, "stop after this many failing cases (written and reduced); 0: never");
+    fuzzCmd->add_option("--case", fuzz.onlyCase, "only case I of the seed (e.g. one that crashed)");
+    fuzzCmd->add_option("--save", fuzz.save, "with --case: write the case's scene to this file instead of checking it");
     fuzzCmd->add_option("--replay", fuzz.replay, "run every oracle on this scene file and stop");
 
     CLI::App* archsCmd = app.add_subcommand("archs", "list the SIMD targets compiled in and which this CPU runs");

@@ -2,6 +2,8 @@
 // Differential fuzzing of the SIMD renderer against the reference, with reduction.
 #include "harness/fuzz.h"
 
+#include <fcntl.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -158,6 +160,18 @@ void ClosedMesh(Random& r, int room, std::vector<Vec3>& p, std::vector<std::arra
     }
 }
 
+// The same world triangles through an object transform: a rotation, a scale per axis and a
+// translation, with the mesh's positions given in the object's own frame (so the transform
+// path of the shared stage is exercised; the world geometry is the same up to rounding).
+void PlaceWithTransform(Random& r, Object& o) {
+    const Mat4 t = glm::translate(Mat4(1.0), r.InBox(2)) *
+                   glm::rotate(Mat4(1.0), r.Uniform(0, 2 * std::acos(-1.0)), r.Unit()) *
+                   glm::scale(Mat4(1.0), Vec3(r.Uniform(0.5, 2), r.Uniform(0.5, 2), r.Uniform(0.5, 2)));
+    const Mat4 inverse = glm::inverse(t);
+    for (Vec3& p : o.mesh.positions) p = Vec3(inverse * Vec4(p, 1.0));
+    o.transform = t;
+}
+
 bool IsValid(const Scene& scene) {
     try {
         ParseScene(SceneToJson(scene), ".");
@@ -266,6 +280,7 @@ Scene GenerateFuzzCase(std::uint64_t seed, std::uint64_t index, int maxTriangles
             }
             used += int(idx.size());
             s.objects.push_back(TrianglesOf(std::move(p), std::move(idx), r, material));
+            if (r.Chance(0.25)) PlaceWithTransform(r, s.objects.back());
         }
 
         // Lights, sometimes grazing the first triangle's plane.
@@ -455,12 +470,23 @@ FuzzFailure MetamorphicCheck(const Scene& scene, const Image& reference, const r
         for (Object& o : moved.objects) o.transform = glm::translate(Mat4(1.0), t) * o.transform;
         ref::RenderOutputs mout;
         const Image img = ref::Render(moved, &mout);
-        // Coverage follows the snapped vertices: if any vertex snapped differently, skip.
+        // Coverage follows the snapped vertices: the translation moves a projection by rounding
+        // alone, so a vertex may snap one grid step the other way (then the case is skipped,
+        // counted) but never further; a triangle at a decision's edge (degenerate, culled, off
+        // screen within rounding) may come or go (skipped, counted).
         bool sameSnap = mout.triangles.size() == out.triangles.size();
         for (std::size_t i = 0; sameSnap && i < out.triangles.size(); ++i)
-            for (int k = 0; k < 3; ++k)
-                sameSnap &= out.triangles[i].v[k].x == mout.triangles[i].v[k].x &&
-                            out.triangles[i].v[k].y == mout.triangles[i].v[k].y;
+            for (int k = 0; k < 3; ++k) {
+                const std::int64_t dx = out.triangles[i].v[k].x - mout.triangles[i].v[k].x,
+                                   dy = out.triangles[i].v[k].y - mout.triangles[i].v[k].y;
+                if (std::abs(dx) > 1 || std::abs(dy) > 1) {
+                    f.kind = "translated scene projects elsewhere";
+                    f.detail = "screen triangle " + std::to_string(i) + " vertex " + std::to_string(k) + " moved by (" +
+                               std::to_string(dx) + ", " + std::to_string(dy) + ")/256 px";
+                    return f;
+                }
+                sameSnap &= dx == 0 && dy == 0;
+            }
         if (!sameSnap) {
             if (stats) ++stats->metamorphicAmbiguous;
             return f;
@@ -869,6 +895,69 @@ void WriteSummaryAtomically(const std::string& dir, const nlohmann::json& summar
 
 }  // namespace
 
+namespace {
+
+// A case that crashes the process (a fault that corrupts memory, say) is not lost: before each
+// case the record below is prepared, and a fatal signal writes it to OUT/crashed-case.txt with
+// write(2) alone (nothing else is safe in a signal handler), then hands the signal on.
+char gCrashPath[4096];
+char gCrashRecord[2048];
+std::size_t gCrashRecordLength = 0;
+constexpr int kFatalSignals[] = {SIGSEGV, SIGBUS, SIGILL, SIGFPE, SIGABRT};
+struct sigaction gPreviousActions[std::size(kFatalSignals)];
+
+extern "C" void RecordCrashedCase(int sig) {
+    const int fd = open(gCrashPath, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd >= 0) {
+        char text[32] = "died of signal ";
+        std::size_t n = std::strlen(text);
+        if (sig >= 10) text[n++] = char('0' + sig / 10);
+        text[n++] = char('0' + sig % 10);
+        text[n++] = '\n';
+        ssize_t ignored = write(fd, text, n);
+        ignored = write(fd, gCrashRecord, gCrashRecordLength);
+        (void)ignored;
+        close(fd);
+    }
+    for (std::size_t k = 0; k < std::size(kFatalSignals); ++k)
+        if (kFatalSignals[k] == sig) sigaction(sig, &gPreviousActions[k], nullptr);
+    raise(sig);
+}
+
+// Installs the handler for the campaign's length.
+class CrashRecorder {
+public:
+    explicit CrashRecorder(const std::string& outDir) {
+        std::filesystem::create_directories(outDir);
+        std::snprintf(gCrashPath, sizeof gCrashPath, "%s/crashed-case.txt", outDir.c_str());
+        struct sigaction action {};
+        action.sa_handler = RecordCrashedCase;
+        sigemptyset(&action.sa_mask);
+        action.sa_flags = SA_RESETHAND | SA_NODEFER;
+        for (std::size_t k = 0; k < std::size(kFatalSignals); ++k)
+            sigaction(kFatalSignals[k], &action, &gPreviousActions[k]);
+    }
+    ~CrashRecorder() {
+        for (std::size_t k = 0; k < std::size(kFatalSignals); ++k)
+            sigaction(kFatalSignals[k], &gPreviousActions[k], nullptr);
+    }
+    CrashRecorder(const CrashRecorder&) = delete;
+    CrashRecorder& operator=(const CrashRecorder&) = delete;
+    void Prepare(std::uint64_t seed, std::uint64_t index, int maxTriangles, const std::string& outDir) {
+        const int n = std::snprintf(
+            gCrashRecord, sizeof gCrashRecord,
+            "while checking case %llu of seed %llu (--max-triangles %d). Its scene:\n"
+            "  slr fuzz --seed %llu --case %llu --max-triangles %d --save %s/crashed-case.json\n"
+            "and the crash again, e.g. under gdb:\n  slr fuzz --replay %s/crashed-case.json\n",
+            static_cast<unsigned long long>(index), static_cast<unsigned long long>(seed), maxTriangles,
+            static_cast<unsigned long long>(seed), static_cast<unsigned long long>(index), maxTriangles, outDir.c_str(),
+            outDir.c_str());
+        gCrashRecordLength = n < 0 ? 0 : std::min(std::size_t(n), sizeof gCrashRecord - 1);
+    }
+};
+
+}  // namespace
+
 FuzzReport RunFuzz(const FuzzOptions& options) {
     FuzzReport report;
     std::vector<simd::Target> targets = options.targets;
@@ -879,10 +968,13 @@ FuzzReport RunFuzz(const FuzzOptions& options) {
     auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
     double lastProgress = 0;
     const bool tty = isatty(2) != 0;  // a terminal gets one updating line, a log file one per second
-    std::uint64_t index = std::uint64_t(options.shard);
+    CrashRecorder crashes(options.outDir);
+    std::uint64_t index = options.onlyCase ? *options.onlyCase : std::uint64_t(options.shard);
     for (;; index += std::uint64_t(options.shards)) {
         if (options.cases && report.stats.cases >= *options.cases) break;
+        if (options.onlyCase && report.stats.cases >= 1) break;
         if (options.seconds && elapsed() >= *options.seconds) break;
+        crashes.Prepare(options.seed, index, options.maxTriangles, options.outDir);
         const Scene scene = GenerateFuzzCase(options.seed, index, options.maxTriangles);
         const FuzzFailure failure =
             CheckCase(scene, targets, options.faults, Metamorphic(index % 3), &report.stats);

@@ -77,6 +77,7 @@ struct FuzzOptions {
     std::optional<double> seconds;
     std::vector<simd::Target> targets;  // empty: every target this CPU runs
     int shard = 0, shards = 1;          // case i belongs to shard i % shards
+    std::optional<std::uint64_t> onlyCase;  // set: only case i (of any shard)
     std::string outDir = "out/fuzz";
     int maxTriangles = 8;
     bool reduce = true;

@@ -19,6 +19,7 @@ compile), 2 the catalogue no longer applies to the code, or bad usage.
 import argparse
 import json
 import os
+import re
 import shutil
 import signal
 import subprocess
@@ -68,16 +69,16 @@ CATALOGUE = [
           "const int n = std::min(kLanes, kLanes - int(lane % std::uintptr_t(kLanes)));",
           "a tile row's last batch written whole, over the next tile's first pixels"),
     # The span walker.
-    Fault("walker_first_row", "walker", "simd/span_walker.cpp",
-          "s.firstRow = FloorDiv(minY - kHalf + kOne - 1, kOne);", "s.firstRow = FloorDiv(minY - kHalf, kOne);",
-          "the first row rounded down: a row above the triangle"),
+    Fault("walker_last_row", "walker", "simd/span_walker.cpp",
+          "FloorDiv(maxY - kHalf, kOne) + 1;", "FloorDiv(maxY - kHalf, kOne);",
+          "the last sample row of every triangle never walked"),
     Fault("walker_top_left_horizontal", "walker", "simd/span_walker.cpp",
           "const bool topLeft = (e.dy == 0 && e.dx > 0) || e.dy < 0;",
           "const bool topLeft = (e.dy == 0 && e.dx < 0) || e.dy < 0;",
           "the top-left rule takes bottom edges for top edges"),
-    Fault("walker_horizontal_threshold", "walker", "simd/span_walker.cpp",
-          "FloorDiv(e.y0 - kHalf + e.threshold + kOne - 1, kOne)", "FloorDiv(e.y0 - kHalf + kOne - 1, kOne)",
-          "a horizontal top edge folded into the rows without its tie-break threshold"),
+    Fault("walker_bottom_edge_threshold", "walker", "simd/span_walker.cpp",
+          "FloorDiv(e.y0 - kHalf - e.threshold, kOne) + 1", "FloorDiv(e.y0 - kHalf, kOne) + 1",
+          "a horizontal bottom edge folded into the rows without its tie-break threshold"),
     Fault("walker_tile_first_row", "tiles", "simd/span_walker.cpp",
           "row_ = int(std::clamp<std::int64_t>(setup.firstRow, y0, y1));",
           "row_ = int(std::clamp<std::int64_t>(setup.firstRow, y0 + 1, y1));",
@@ -94,8 +95,9 @@ CATALOGUE = [
           "++count[std::size_t(ty) * std::size_t(tilesY_) + std::size_t(tx)];",
           "tile counts indexed with the grid's height for its width"),
     Fault("tiles_one_triangle_is_empty", "tiles", "simd/renderer.cpp",
-          "if (place == bins_.start[tile])", "if (place <= bins_.start[tile] + 1)",
-          "a tile with one triangle scheduled as empty"),
+          "if (bins_.start[bin] == bins_.start[bin + 1]) {  // no triangle",
+          "if (bins_.start[bin] + 1 >= bins_.start[bin + 1]) {  // no triangle",
+          "a tile with one triangle drawn as the background"),
     Fault("tiles_origin_row_from_column", "tiles", "simd/renderer.cpp",
           "TileScratch& s) {\n    const int x0 = tileX * tileSize_, y0 = tileY * tileSize_;",
           "TileScratch& s) {\n    const int x0 = tileX * tileSize_, y0 = tileX * tileSize_;",
@@ -130,9 +132,9 @@ CATALOGUE = [
     Fault("volume_near_cap_behind", "shadows", "simd/renderer.cpp",
           "behind = !tri.backFacing;", "behind = true;",
           "a closed mesh's near cap counted behind its own surface even seen from inside the volume"),
-    Fault("volume_step_sign", "shadows", "simd/renderer.cpp",
-          "const std::int16_t step = tri.backFacing ? 1 : -1;", "const std::int16_t step = tri.backFacing ? -1 : 1;",
-          "stencil counts with the facings' signs swapped"),
+    Fault("volume_depth_compare", "shadows", "simd/renderer.cpp",
+          "behind = a0 + b1 * d1 + b2 * d2 >= s.z[idx];", "behind = a0 + b1 * d1 + b2 * d2 <= s.z[idx];",
+          "volume faces in front of the surface counted (z-pass: wrong with the camera inside a volume)"),
     Fault("projected_light_plane", "shadows", "simd/renderer.cpp",
           "TilePlane<float>& vis = s.vis[std::size_t(plane) * lights + l];",
           "TilePlane<float>& vis = s.vis[std::size_t(plane) * lights];",
@@ -339,6 +341,15 @@ def main():
                     row.update(caught=True, signature=signature, first_case=f["first_case"],
                                reduced_triangles=f.get("reduced_triangles"), reduced_lights=f.get("reduced_lights"),
                                case_dir=f["first_case_dir"], verdict="caught")
+                elif code < 0 and os.path.exists(os.path.join(out_dir, "crashed-case.txt")):
+                    # Killed by the fault (memory corrupted, a misaligned store): the case is on
+                    # disk, but the reducer runs in the process, so it is not reduced.
+                    with open(os.path.join(out_dir, "crashed-case.txt")) as fh:
+                        record = fh.read()
+                    case = re.search(r"case (\d+) of seed", record)
+                    row.update(caught=True, signature=record.splitlines()[0], verdict="crashed; case recorded",
+                               first_case=int(case.group(1)) if case else None, reduced_triangles=None,
+                               reduced_lights=None, case_dir=out_dir)
                 elif code < 0 or code > 1 or not summary.get("complete"):
                     row.update(caught=False, verdict=f"fuzzer crashed or timed out (exit {code})")
                 else:
@@ -347,7 +358,8 @@ def main():
             results.append(row)
             print(f" {row['verdict']}" + (f" after {row['first_case'] + 1} cases: '{row['signature']}', "
                                           f"{row['reduced_triangles']} triangle(s), {row['reduced_lights']} light(s)"
-                                          if row.get("caught") else ""), flush=True)
+                                          if row.get("caught") and row.get("first_case") is not None else ""),
+                  flush=True)
     finally:
         restore()
         print("mutation_score: rebuilding the unmutated slr ...", flush=True)
@@ -359,7 +371,10 @@ def main():
     print("| fault | stage | caught | first failing case | failure | reduced to |")
     print("|---|---|---|---|---|---|")
     for r in results:
-        if r.get("caught"):
+        if r.get("caught") and r["reduced_triangles"] is None:
+            print(f"| {r['id']} | {r['stage']} | yes (crash) | {r['first_case'] + 1} | {r['signature']} | "
+                  f"not reduced (the process died) |")
+        elif r.get("caught"):
             print(f"| {r['id']} | {r['stage']} | yes | {r['first_case'] + 1} | {r['signature']} | "
                   f"{r['reduced_triangles']} tri, {r['reduced_lights']} light |")
         else:

@@ -347,6 +347,12 @@ Agreement CompareToReference(const Scene& scene, const std::vector<ScreenTriangl
             const std::size_t idx = reference.Index(i, j);
             const std::uint32_t r = reference.triangle[idx], s = simd.triangle[idx];
             if (r != kNoTriangle) ++a.covered;
+            if (s != kNoTriangle && s >= triangles.size()) {  // (an unwritten or corrupt id plane)
+                ++a.coverageMismatches;
+                mark(idx, 2);
+                fail("simd wrote a triangle id the frame does not have", i, j, -1, s, r, 0);
+                continue;
+            }
             if (s != kNoTriangle && !covers(s, i, j)) {
                 ++a.coverageMismatches;
                 mark(idx, 2);

@@ -3,6 +3,8 @@
 // at most 3 triangles and 1 light; generation is reproducible; sharding splits without overlap.
 #include <gtest/gtest.h>
 
+#include <csignal>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
@@ -135,6 +137,40 @@ TEST(SharedStageCheck, PassesTheVertexStageAndFindsPerturbations) {
     }
     EXPECT_GT(vertices, 1000u);
     EXPECT_GT(perturbed, 400u);
+}
+
+// A case that kills the process is not lost: the case being checked is on disk with the commands
+// that write its scene and replay it. (A kernel that aborts on its third call stands in for a
+// fault that corrupts memory.)
+void AbortingKernel(const simd::KernelParams&, const simd::TriangleConstants&, const simd::SpanInput*, int,
+                    const simd::FrameView&) {
+    static int calls = 0;
+    if (++calls == 3) std::abort();
+}
+
+TEST(FuzzCrash, TheCaseBeingCheckedIsWrittenToDisk) {
+    GTEST_FLAG_SET(death_test_style, "threadsafe");
+    const std::string out = (std::filesystem::temp_directory_path() / "slr-fuzz-crash").string();
+    std::filesystem::remove_all(out);
+    EXPECT_EXIT(
+        {
+            FuzzOptions o;
+            o.seed = 5;
+            o.cases = 50;
+            o.targets = {simd::Target::kSse2};
+            o.outDir = out;
+            o.progress = false;
+            o.faults.kernel = &AbortingKernel;
+            RunFuzz(o);
+        },
+        ::testing::KilledBySignal(SIGABRT), "");
+    std::ifstream record(out + "/crashed-case.txt");
+    ASSERT_TRUE(record.good());
+    const std::string text((std::istreambuf_iterator<char>(record)), std::istreambuf_iterator<char>());
+    EXPECT_NE(text.find("died of signal 6"), std::string::npos) << text;
+    EXPECT_NE(text.find("of seed 5"), std::string::npos) << text;
+    EXPECT_NE(text.find("slr fuzz --seed 5 --case "), std::string::npos) << text;
+    std::filesystem::remove_all(out);
 }
 
 TEST(FuzzGeneration, CasesAreReproducibleAndValid) {
