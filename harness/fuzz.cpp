@@ -243,10 +243,19 @@ Scene GenerateFuzzCase(std::uint64_t seed, std::uint64_t index, int maxTriangles
                 }
                 for (int k = 0; k < n; ++k) idx.push_back({0, std::uint32_t(k + 1), std::uint32_t(k + 2)});
             } else if (kind == 2) {  // vertices at hard screen positions (sample points, grid)
+                std::array<double, 3> sx, sy;
+                for (int k = 0; k < 3; ++k) {
+                    sx[std::size_t(k)] = HardScreenCoordinate(r, s.width, s.render.tileSize);
+                    sy[std::size_t(k)] = HardScreenCoordinate(r, s.height, s.render.tileSize);
+                }
+                // Often a horizontal or vertical edge through a row or column of samples, where
+                // the top-left rule alone decides (a top or bottom, left or right edge).
+                if (r.Chance(0.4)) {
+                    auto& along = r.Chance(0.5) ? sy : sx;
+                    along[0] = along[1] = r.Int(-1, (&along == &sy ? s.height : s.width)) + 0.5;
+                }
                 for (int k = 0; k < 3; ++k)
-                    p.push_back(Unproject(cam, HardScreenCoordinate(r, s.width, s.render.tileSize),
-                                          HardScreenCoordinate(r, s.height, s.render.tileSize),
-                                          r.Uniform(-0.9, 0.99)));
+                    p.push_back(Unproject(cam, sx[std::size_t(k)], sy[std::size_t(k)], r.Uniform(-0.9, 0.99)));
                 idx = {{0, 1, 2}};
             } else if (kind == 3) {  // a sliver
                 const Vec3 a = r.InBox(1.5), b = r.InBox(1.5);
