@@ -332,8 +332,19 @@ Agreement CompareToReference(const Scene& scene, const std::vector<ScreenTriangl
         if (ratio) (*ratio)[idx] = std::max((*ratio)[idx], value);
     };
     const ErrorBudget& budget = bounds.Budget();
+    // The failure reported is the first of the gravest kind (in this order), not merely the
+    // first in scan order: the fuzzer's reducer keeps a step only if the kind stays the same,
+    // and with scan order alone removing a light could put a colour failure before a coverage
+    // one and stop the reduction.
+    static constexpr const char* kGravity[] = {"simd wrote a triangle id the frame does not have",
+                                               "simd wrote a sample its triangle does not cover", "coverage differs",
+                                               "depth test outcome differs", "colour beyond its bound",
+                                               "view depth beyond its bound"};
+    auto rank = [](const std::string& kind) {
+        return int(std::find(std::begin(kGravity), std::end(kGravity), kind) - std::begin(kGravity));
+    };
     auto fail = [&](const char* kind, int i, int j, int c, double s, double r, double bound) {
-        if (!a.failKind.empty()) return;
+        if (!a.failKind.empty() && rank(a.failKind) <= rank(kind)) return;
         a.failKind = kind;
         a.failX = i, a.failY = j, a.failChannel = c;
         a.failSimd = s, a.failReference = r, a.failBound = bound;
