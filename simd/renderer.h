@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <memory>
 #include <new>
 #include <vector>
@@ -33,12 +34,17 @@ struct RenderStats {
 // benchmarks compare against.
 enum class FrameFormat { kFloat, kRgba8 };
 
-// A 64-byte-aligned plane, so that tile rows (64 px apart) start on cache lines.
+// A 64-byte-aligned plane, so that tile rows (64 px apart) start on cache lines. Filled with a
+// pattern no frame writes (as an id, 0xFEFEFEFE is beyond any triangle): a pixel the renderer
+// fails to write reads the same in every run instead of whatever the allocator returned, so a
+// fuzz case that shows it fails the same way while it is reduced.
 template <class T>
 class AlignedPlane {
 public:
     void Resize(std::size_t n) {
-        data_.reset(static_cast<T*>(std::aligned_alloc(64, (n * sizeof(T) + 63) / 64 * 64)));
+        const std::size_t bytes = (n * sizeof(T) + 63) / 64 * 64;
+        data_.reset(static_cast<T*>(std::aligned_alloc(64, bytes)));
+        std::memset(static_cast<void*>(data_.get()), 0xFE, bytes);
         size_ = n;
     }
     T* data() { return data_.get(); }
