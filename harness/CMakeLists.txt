@@ -6,6 +6,7 @@ add_library(slr_harness STATIC
   fuzz.cpp
   image_compare.cpp
   image_io.cpp
+  merge.cpp
   mesh_io.cpp
   pov_shadows.cpp
   povray.cpp
@@ -13,6 +14,7 @@ add_library(slr_harness STATIC
   scene_io.cpp
   shared_stage_check.cpp
   shards.cpp
+  summary_file.cpp
 )
 add_library(slr::harness ALIAS slr_harness)
 target_compile_definitions(slr_harness PRIVATE SLR_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SLR_VERSION="${PROJECT_VERSION}")

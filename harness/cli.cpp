@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <optional>
 #include <string>
@@ -16,6 +17,7 @@
 #include "harness/fuzz.h"
 #include "harness/image_compare.h"
 #include "harness/image_io.h"
+#include "harness/merge.h"
 #include "harness/povray.h"
 #include "harness/scene_io.h"
 #include "harness/shards.h"
@@ -134,8 +136,36 @@ struct FuzzCliOptions {
     bool noReduce = false;
     std::size_t stopAfter = 0;
     std::optional<std::uint64_t> onlyCase;
-    std::string save;
+    std::string save, plantFault;
+    std::optional<int> jobs;
 };
+
+// The checking threads: --jobs, else the CPUs Slurm gave the task (--cpus-per-task), else 1.
+int FuzzJobs(const std::optional<int>& jobs) {
+    if (jobs) {
+        if (*jobs < 1 || *jobs > 256) throw InputError("--jobs: must be in 1..256");
+        return *jobs;
+    }
+    if (const char* cpus = std::getenv("SLURM_CPUS_PER_TASK")) {
+        char* end = nullptr;
+        const long n = std::strtol(cpus, &end, 10);
+        if (*end != '\0' || n < 1 || n > 256)
+            throw InputError(std::string("SLURM_CPUS_PER_TASK='") + cpus + "' is not a CPU count in 1..256");
+        return int(n);
+    }
+    return 1;
+}
+
+// The faults the SIMD renderer can be run with to see the fuzzer catch them (the tests plant
+// more, in the kernel's code; these two are switches of the real renderer).
+SimdFaults ParsePlantedFault(const std::string& name) {
+    SimdFaults faults;
+    if (name.empty()) return faults;
+    if (name == "tie-break") faults.invertedTieBreak = true;
+    else if (name == "tile-span-end") faults.tileSpanEnd = true;
+    else throw InputError("--plant-fault: '" + name + "' is not one of tie-break | tile-span-end");
+    return faults;
+}
 
 std::vector<simd::Target> TargetsOption(const std::string& arch) {
     if (arch.empty()) return {};
@@ -151,7 +181,7 @@ int RunFuzzCommand(const FuzzCliOptions& opt) {
             for (const auto& t : simd::Targets())
                 if (t.available) all.push_back(t.target);
         FuzzStats stats;
-        const FuzzFailure f = CheckCase(scene, all, {}, Metamorphic::kAll, &stats);
+        const FuzzFailure f = CheckCase(scene, all, ParsePlantedFault(opt.plantFault), Metamorphic::kAll, &stats);
         if (!f.Failed()) {
             std::printf("%s: passes every oracle\n", opt.replay.c_str());
             return kExitPass;
@@ -184,6 +214,9 @@ int RunFuzzCommand(const FuzzCliOptions& opt) {
     o.maxTriangles = opt.maxTriangles;
     o.reduce = !opt.noReduce;
     o.stopAfterFailures = opt.stopAfter;
+    o.jobs = FuzzJobs(opt.jobs);
+    o.faults = ParsePlantedFault(opt.plantFault);
+    if (!opt.plantFault.empty()) std::fprintf(stderr, "fuzz: planted fault %s in the SIMD renderer\n", opt.plantFault.c_str());
     const FuzzReport r = RunFuzz(o);
     for (const auto& line : r.SummaryLines()) std::printf("%s\n", line.c_str());
     return r.stats.failures == 0 ? kExitPass : kExitFail;
@@ -251,6 +284,18 @@ int RunCommandLine(int argc, char** argv) {
     crossCmd->add_option("--pov-timeout", cross.pov.timeoutSeconds, "seconds before a POV-Ray render is killed");
     crossCmd->add_option("--fuzz-seconds", cross.fuzzSeconds, "length of the fuzz campaign (default 20, 0 skips it)");
     crossCmd->add_option("--fuzz-seed", cross.fuzzSeed, "seed of the fuzz campaign (default 1)");
+    std::string crossShard = "0/1";
+    crossCmd->add_option("--shard", crossShard,
+                         "I/N: check the suite's scenes i with i % N == I (and that part of the fuzz campaign); "
+                         "auto: from a Slurm job array; auto/N: from a Kubernetes Indexed Job");
+
+    MergeOptions merge;
+    CLI::App* mergeCmd = app.add_subcommand(
+        "merge", "combine the shards of a fuzz or cross-check campaign (their output folders) into one summary and report");
+    mergeCmd->add_option("dirs", merge.dirs, "the shards' output folders (--out of slr fuzz, --report of slr crosscheck)")
+        ->required();
+    mergeCmd->add_option("-o,--out", merge.out, "folder of the merged summary.json and index.html (default merged)");
+    mergeCmd->add_option("--shards", merge.shards, "shards expected (default: as the summaries say)");
 
     CompareCliOptions cmp;
     CLI::App* compareCmd = app.add_subcommand("compare", "compare two images with a named metric");
@@ -278,6 +323,11 @@ int RunCommandLine(int argc, char** argv) {
     fuzzCmd->add_option("--case", fuzz.onlyCase, "only case I of the seed (e.g. one that crashed)");
     fuzzCmd->add_option("--save", fuzz.save, "with --case: write the case's scene to this file instead of checking it");
     fuzzCmd->add_option("--replay", fuzz.replay, "run every oracle on this scene file and stop");
+    fuzzCmd->add_option("--jobs", fuzz.jobs,
+                        "threads checking cases (default: SLURM_CPUS_PER_TASK in a Slurm task, else 1); the same "
+                        "cases for any number");
+    fuzzCmd->add_option("--plant-fault", fuzz.plantFault,
+                        "run the SIMD renderer with a known fault, to see it caught: tie-break | tile-span-end");
 
     CLI::App* archsCmd = app.add_subcommand("archs", "list the SIMD targets compiled in and which this CPU runs");
 
@@ -297,8 +347,14 @@ int RunCommandLine(int argc, char** argv) {
         if (povCmd->parsed()) return RunPov(pov);
         if (crossCmd->parsed()) {
             cross.povray = !noPov;
+            const Shard shard = ParseShard(crossShard);
+            cross.shard = shard.index;
+            cross.shards = shard.count;
+            if (shard.source != "command line")
+                std::fprintf(stderr, "crosscheck: shard %d/%d (%s)\n", shard.index, shard.count, shard.source.c_str());
             return RunCrosscheck(cross);
         }
+        if (mergeCmd->parsed()) return RunMerge(merge);
         if (compareCmd->parsed()) return RunCompare(cmp);
         if (fuzzCmd->parsed()) return RunFuzzCommand(fuzz);
     } catch (const InputError& e) {

@@ -7,7 +7,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
+
+#include <nlohmann/json.hpp>
 
 #include "harness/errors.h"
 #include "harness/fuzz.h"
@@ -15,6 +18,7 @@
 #include "harness/pov_shadows.h"
 #include "harness/report.h"
 #include "harness/scene_io.h"
+#include "harness/summary_file.h"
 #include "reference/geometry.h"
 #include "reference/raster.h"
 #include "reference/scanline.h"
@@ -179,30 +183,111 @@ PovAgreement CompareWithPovRay(const Scene& scene, const Image& reference, const
     return pa;
 }
 
-std::vector<std::string> BundledScenes() {
-    std::filesystem::path dir = "scenes";
-    if (!std::filesystem::is_directory(dir)) dir = std::filesystem::path(SLR_SOURCE_DIR) / "scenes";
+namespace {
+
+std::vector<std::string> SceneFilesIn(const std::filesystem::path& dir) {
     std::vector<std::string> out;
     for (const auto& e : std::filesystem::directory_iterator(dir))
-        if (e.path().extension() == ".json") out.push_back(e.path().string());
+        if (e.path().extension() == ".json" && e.is_regular_file()) out.push_back(e.path().string());
     std::sort(out.begin(), out.end());
     return out;
 }
 
+}  // namespace
+
+std::vector<std::string> BundledScenes() {
+    std::filesystem::path dir = "scenes";
+    if (!std::filesystem::is_directory(dir)) dir = std::filesystem::path(SLR_SOURCE_DIR) / "scenes";
+    return SceneFilesIn(dir);
+}
+
+std::vector<std::string> ExpandSceneSuite(const std::vector<std::string>& paths) {
+    std::vector<std::string> suite;
+    for (const auto& p : paths) {
+        std::error_code ec;
+        if (std::filesystem::is_directory(p, ec)) {
+            const auto files = SceneFilesIn(p);
+            if (files.empty()) throw InputError(p + ": a folder without scene files (*.json)");
+            suite.insert(suite.end(), files.begin(), files.end());
+        } else if (std::filesystem::is_regular_file(p, ec)) {
+            suite.push_back(p);
+        } else {
+            throw InputError(p + ": no such scene file or folder");
+        }
+    }
+    return suite;
+}
+
+namespace {
+
+// The run's results so far, for `slr merge` (crosscheck.h).
+nlohmann::json CrosscheckSummaryJson(const CrosscheckOptions& options, const Report& report,
+                                     const std::vector<std::string>& suite, const std::vector<std::size_t>& assigned,
+                                     double seconds, bool complete) {
+    nlohmann::json j;
+    j["kind"] = "crosscheck";
+    j["slr_version"] = SLR_VERSION;
+    j["shard"] = options.shard;
+    j["shards"] = options.shards;
+    j["complete"] = complete;
+    j["seconds"] = seconds;
+    j["suite_size"] = suite.size();
+    nlohmann::json mine = nlohmann::json::array();
+    for (std::size_t i : assigned) mine.push_back({{"suite_index", i}, {"path", suite[i]}});
+    j["assigned"] = mine;
+    j["targets"] = report.targets;
+    std::vector<std::string> cpu;
+    for (const auto& t : simd::Targets())
+        if (t.available) cpu.push_back(t.name);
+    j["cpu_targets"] = cpu;
+    nlohmann::json scenes = nlohmann::json::array(), sections = nlohmann::json::array();
+    std::map<std::string, double> worst;
+    std::size_t failing = 0;
+    for (const auto& s : report.scenes) {
+        scenes.push_back(ToJson(s));
+        failing += !s.Passed();
+        for (const auto& t : s.targets)
+            if (t.status == "pass" || t.status == "FAIL") worst[t.target] = std::max(worst[t.target], t.maxErrorOverBound);
+    }
+    for (const auto& sec : report.sections) sections.push_back(ToJson(sec));
+    j["failing_scenes"] = failing;
+    j["max_error_over_bound"] = worst;
+    j["passed"] = report.Passed();
+    j["scenes"] = scenes;
+    j["sections"] = sections;
+    return j;
+}
+
+}  // namespace
+
 int RunCrosscheck(const CrosscheckOptions& options) {
-    const std::vector<std::string> scenes = options.scenes.empty() ? BundledScenes() : options.scenes;
-    if (scenes.empty()) throw InputError("crosscheck: no scene files");
+    const std::vector<std::string> suite = options.scenes.empty() ? BundledScenes() : ExpandSceneSuite(options.scenes);
+    if (suite.empty()) throw InputError("crosscheck: no scene files");
+    if (options.shards < 1 || options.shard < 0 || options.shard >= options.shards)
+        throw InputError("crosscheck: shard " + std::to_string(options.shard) + " of " + std::to_string(options.shards));
+    std::vector<std::size_t> assigned;
+    for (std::size_t i = std::size_t(options.shard); i < suite.size(); i += std::size_t(options.shards))
+        assigned.push_back(i);
     std::filesystem::create_directories(options.reportDir);
+    const auto start = std::chrono::steady_clock::now();
     Report report;
     report.title = "slr cross-check";
+    if (options.shards > 1)
+        report.title += " (shard " + std::to_string(options.shard) + " of " + std::to_string(options.shards) + ")";
     for (const auto& t : simd::Targets())
         report.targets.push_back(std::string(t.name) + (t.available ? "" : " (not on this CPU)"));
+    auto writeSummary = [&](bool complete) {
+        WriteJsonAtomically(options.reportDir + "/summary.json",
+                            CrosscheckSummaryJson(options, report, suite, assigned, Ms(start) / 1000, complete));
+    };
+    writeSummary(false);  // a shard that stops before its first scene still says which it had
 
-    for (std::size_t si = 0; si < scenes.size(); ++si) {
+    for (std::size_t k = 0; k < assigned.size(); ++k) {
         SceneReport sr;
-        sr.path = scenes[si];
-        sr.name = std::filesystem::path(scenes[si]).stem().string();
-        std::fprintf(stderr, "[%zu/%zu] %s\n", si + 1, scenes.size(), sr.name.c_str());
+        sr.suiteIndex = assigned[k];
+        sr.path = suite[assigned[k]];
+        sr.name = std::filesystem::path(sr.path).stem().string();
+        std::fprintf(stderr, "[%zu/%zu] %s\n", k + 1, assigned.size(), sr.name.c_str());
         try {
             const Scene scene = LoadSceneFile(sr.path);
             sr.width = scene.width;
@@ -237,13 +322,17 @@ int RunCrosscheck(const CrosscheckOptions& options) {
                 const Image simdImage = simd::Render(scene, t.target, shadowGeometry);
                 tr.ms = Ms(t0);
                 std::vector<double> ratio;
-                tr.agreement = simd::CompareToReference(scene, out.triangles, reference, out.samples, simdImage, bounds, &ratio);
-                tr.passed = tr.agreement.Passed();
+                const simd::Agreement a =
+                    simd::CompareToReference(scene, out.triangles, reference, out.samples, simdImage, bounds, &ratio);
+                tr.passed = a.Passed();
                 tr.status = tr.passed ? "pass" : "FAIL";
+                tr.maxErrorOverBound = a.maxErrorOverBound;
+                tr.ambiguous = a.colourAmbiguous + a.depthAmbiguous;
+                tr.summary = a.Summary();
                 tr.ratioImage = sr.name + "_budget_" + t.name + ".png";
                 WritePreviewPng(RatioMap(scene.width, scene.height, ratio), options.reportDir + "/" + tr.ratioImage, false);
                 std::fprintf(stderr, "  simd %-7s %s, %.1f ms: %s\n", t.name, tr.status.c_str(), tr.ms,
-                             tr.agreement.Summary().c_str());
+                             tr.summary.c_str());
                 sr.targets.push_back(tr);
             }
 
@@ -260,7 +349,8 @@ int RunCrosscheck(const CrosscheckOptions& options) {
                 std::ofstream(options.reportDir + "/" + sr.name + ".pov") << pa.povText;
                 sr.povImage = sr.name + "_povray.png";
                 WritePreviewPng(pa.pov, options.reportDir + "/" + sr.povImage, true);
-                sr.pov = pa.result;
+                sr.pov = {pa.result.failing, pa.result.edgePixels, pa.result.edgeMatched, pa.result.edgeUnmatched,
+                          pa.result.maxError, pa.result.Summary()};
                 RgbImage diff = pa.diff;
                 sr.povEdgeRule = "pixels next to another triangle or the background; they may match the reference's "
                                  "shading of any of those triangles at the sample (either side of the edge)";
@@ -269,8 +359,8 @@ int RunCrosscheck(const CrosscheckOptions& options) {
                 sr.povShadowEdges = pa.shadowEdgePixels;
                 if (scene.render.shadows.method != ShadowMethod::kNone)
                     sr.povEdgeRule += "; and pixels within POV-Ray's float reach of a shadow boundary (either side)";
-                sr.povStatus = sr.pov.passed ? "pass" : "FAIL";
-                std::fprintf(stderr, "  POV-Ray %s, %.0f ms: %s\n", sr.povStatus.c_str(), sr.povMs, sr.pov.Summary().c_str());
+                sr.povStatus = pa.result.passed ? "pass" : "FAIL";
+                std::fprintf(stderr, "  POV-Ray %s, %.0f ms: %s\n", sr.povStatus.c_str(), sr.povMs, sr.pov.summary.c_str());
             }
 
             // Shadows: the scene's method against POV-Ray's rule, sample by sample.
@@ -287,6 +377,7 @@ int RunCrosscheck(const CrosscheckOptions& options) {
         }
         report.scenes.push_back(sr);
         WriteReport(report, options.reportDir);  // after every scene: a stopped run keeps its results
+        writeSummary(false);
     }
     if (options.fuzzSeconds > 0) {
         std::fprintf(stderr, "fuzz: %.0f s campaign, seed %llu\n", options.fuzzSeconds,
@@ -295,6 +386,8 @@ int RunCrosscheck(const CrosscheckOptions& options) {
         fo.seed = options.fuzzSeed;
         fo.seconds = options.fuzzSeconds;
         fo.outDir = options.reportDir + "/fuzz";
+        fo.shard = options.shard;  // a sharded cross-check shards its campaign alike
+        fo.shards = options.shards;
         const FuzzReport fr = RunFuzz(fo);
         ReportSection sec;
         sec.title = "Fuzz campaign (slr fuzz --seed " + std::to_string(options.fuzzSeed) + ", " +
@@ -312,6 +405,7 @@ int RunCrosscheck(const CrosscheckOptions& options) {
         report.sections.push_back(sec);
     }
     WriteReport(report, options.reportDir);
+    writeSummary(true);
     const bool passed = report.Passed();
     std::fprintf(stderr, "crosscheck: %s; report: %s/index.html\n", passed ? "all passed" : "FAILURES",
                  options.reportDir.c_str());

@@ -13,7 +13,9 @@
 namespace slr {
 
 struct CrosscheckOptions {
-    std::vector<std::string> scenes;  // empty: the bundled suite (scenes/*.json)
+    // Scene files and folders of them (*.json, by name); empty: the bundled suite (scenes/).
+    std::vector<std::string> scenes;
+    int shard = 0, shards = 1;  // this run checks the suite's scenes i with i % shards == shard
     std::string reportDir = "report";
     bool povray = true;
     PovRunOptions pov;
@@ -35,10 +37,17 @@ struct PovAgreement {
 PovAgreement CompareWithPovRay(const Scene& scene, const Image& reference, const std::vector<ScreenTriangle>& triangles,
                                const PovRunOptions& options);
 
-// Returns the exit status: 0 all passed, 1 something failed. Progress goes to stderr.
+// Returns the exit status: 0 all passed, 1 something failed. Progress goes to stderr. Besides
+// REPORT/index.html, REPORT/summary.json holds every scene's results (report.h's ToJson), the
+// shard and the scenes it was given, rewritten atomically after each scene ("complete" at the
+// end), so that `slr merge` can combine shards and tell a shard that stopped early.
 int RunCrosscheck(const CrosscheckOptions& options);
 
 // The bundled scene files: ./scenes if it exists, else the source tree's.
 std::vector<std::string> BundledScenes();
+
+// The suite named by scene files and folders: files as given, each folder's *.json sorted by
+// name; a path that is neither throws InputError.
+std::vector<std::string> ExpandSceneSuite(const std::vector<std::string>& paths);
 
 }  // namespace slr

@@ -14,6 +14,8 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <mutex>
+#include <thread>
 #include <tuple>
 #include <random>
 #include <sstream>
@@ -24,6 +26,7 @@
 #include "harness/errors.h"
 #include "harness/scene_io.h"
 #include "harness/shared_stage_check.h"
+#include "harness/summary_file.h"
 #include "reference/geometry.h"
 #include "reference/renderer.h"
 #include "reference/scanline.h"
@@ -681,7 +684,8 @@ FuzzFailure CheckCase(const Scene& scene, const std::vector<simd::Target>& targe
     if (!targets.empty()) {
         // One pool for every case: its helper stays awake from case to case (a new thread per
         // case would rarely start before the caller had drawn the frame alone).
-        static const auto pool = std::make_shared<simd::WorkerPool>(2);
+        // (One per checking thread: a pool serves one frame at a time.)
+        thread_local const auto pool = std::make_shared<simd::WorkerPool>(2);
         pool->RunAvailable([](int) {});  // wakes the helper while the renderer is set up
         simd::Renderer two(scene, targets.front(), simd::FrameFormat::kFloat, shadowGeometry, faults);
         two.UsePool(pool);
@@ -841,8 +845,10 @@ std::vector<std::string> FuzzReport::SummaryLines() const {
 nlohmann::json FuzzSummaryJson(const FuzzOptions& options, const FuzzReport& report) {
     const FuzzStats& st = report.stats;
     nlohmann::json j;
+    j["kind"] = "fuzz";
     j["slr_version"] = SLR_VERSION;
     j["seed"] = options.seed;
+    j["max_triangles"] = options.maxTriangles;
     j["shard"] = options.shard;
     j["shards"] = options.shards;
     j["complete"] = report.complete;
@@ -889,29 +895,13 @@ nlohmann::json FuzzSummaryJson(const FuzzOptions& options, const FuzzReport& rep
 
 namespace {
 
-// Written beside, then renamed over: a reader (or a merge after a killed shard) sees the whole
-// previous summary or the whole new one.
-void WriteSummaryAtomically(const std::string& dir, const nlohmann::json& summary) {
-    std::filesystem::create_directories(dir);
-    const std::string path = dir + "/summary.json", temporary = path + ".tmp";
-    {
-        std::ofstream out(temporary, std::ios::trunc);
-        out << summary.dump(1) << "\n";
-        if (!out) throw InputError(temporary + ": cannot write the campaign summary");
-    }
-    std::filesystem::rename(temporary, path);
-}
-
-}  // namespace
-
-namespace {
-
 // A case that crashes the process (a fault that corrupts memory, say) is not lost: before each
 // case the record below is prepared, and a fatal signal writes it to OUT/crashed-case.txt with
 // write(2) alone (nothing else is safe in a signal handler), then hands the signal on.
 char gCrashPath[4096];
-char gCrashRecord[2048];
-std::size_t gCrashRecordLength = 0;
+// Each checking thread's own record: a fault in a case is reported by the thread checking it.
+thread_local char gCrashRecord[2048];
+thread_local std::size_t gCrashRecordLength = 0;
 constexpr int kFatalSignals[] = {SIGSEGV, SIGBUS, SIGILL, SIGFPE, SIGABRT};
 struct sigaction gPreviousActions[std::size(kFatalSignals)];
 
@@ -939,6 +929,8 @@ public:
     explicit CrashRecorder(const std::string& outDir) {
         std::filesystem::create_directories(outDir);
         std::snprintf(gCrashPath, sizeof gCrashPath, "%s/crashed-case.txt", outDir.c_str());
+        std::error_code ec;
+        std::filesystem::remove(gCrashPath, ec);  // an earlier run's: this run has not crashed
         struct sigaction action {};
         action.sa_handler = RecordCrashedCase;
         sigemptyset(&action.sa_mask);
@@ -967,7 +959,24 @@ public:
 
 }  // namespace
 
+void FuzzStats::Add(const FuzzStats& o) {
+    cases += o.cases, failures += o.failures, covered += o.covered;
+    colourAmbiguous += o.colourAmbiguous, depthAmbiguous += o.depthAmbiguous, shadowAmbiguous += o.shadowAmbiguous;
+    metamorphicAmbiguous += o.metamorphicAmbiguous, metamorphicSkipped += o.metamorphicSkipped;
+    twoThreadCases += o.twoThreadCases, twoThreadHelperCases += o.twoThreadHelperCases;
+    depthDecidedByKernel += o.depthDecidedByKernel, depthKernelTies += o.depthKernelTies;
+    rgba8Frames += o.rgba8Frames, multiTileCases += o.multiTileCases, closedMeshCases += o.closedMeshCases;
+    sharedStageVertices += o.sharedStageVertices, sharedStageTriangles += o.sharedStageTriangles;
+    sharedStageAmbiguous += o.sharedStageAmbiguous;
+    for (const auto& [method, n] : o.shadowCases) shadowCases[method] += n;
+    for (const auto& [target, worst] : o.maxErrorOverBound) {
+        auto [it, fresh] = maxErrorOverBound.emplace(target, worst);
+        if (!fresh) it->second = std::max(it->second, worst);
+    }
+}
+
 FuzzReport RunFuzz(const FuzzOptions& options) {
+    if (options.jobs < 1 || options.jobs > 256) throw InputError("fuzz: --jobs must be in 1..256");
     FuzzReport report;
     std::vector<simd::Target> targets = options.targets;
     if (targets.empty())
@@ -978,64 +987,102 @@ FuzzReport RunFuzz(const FuzzOptions& options) {
     double lastProgress = 0;
     const bool tty = isatty(2) != 0;  // a terminal gets one updating line, a log file one per second
     CrashRecorder crashes(options.outDir);
-    std::uint64_t index = options.onlyCase ? *options.onlyCase : std::uint64_t(options.shard);
-    for (;; index += std::uint64_t(options.shards)) {
-        if (options.cases && report.stats.cases >= *options.cases) break;
-        if (options.onlyCase && report.stats.cases >= 1) break;
-        if (options.seconds && elapsed() >= *options.seconds) break;
-        crashes.Prepare(options.seed, index, options.maxTriangles, options.outDir);
-        const Scene scene = GenerateFuzzCase(options.seed, index, options.maxTriangles);
-        const FuzzFailure failure =
-            CheckCase(scene, targets, options.faults, Metamorphic(index % 3), &report.stats);
-        ++report.stats.cases;
-        if (failure.Failed()) {
-            ++report.stats.failures;
-            // Written to disk before anything else happens.
-            std::string bucketName = failure.Signature();
-            for (char& ch : bucketName)
-                if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
-            const std::string dir = options.outDir + "/" + bucketName + "/case-" + std::to_string(options.seed) + "-" +
-                                    std::to_string(index);
-            std::filesystem::create_directories(dir);
-            SaveSceneFile(scene, dir + "/scene.json");
-            std::ofstream(dir + "/failure.txt") << failure.Signature() << "\n" << failure.detail << "\nseed "
-                                                << options.seed << " case " << index << "\n";
-            FuzzReport::Bucket& b = report.buckets[failure.Signature()];
-            if (b.count++ == 0) {
-                b.firstCase = index;
-                b.firstCaseDir = dir;
-                if (options.reduce) {
-                    int steps = 0;
-                    const Scene reduced = ReduceCase(scene, failure, targets, options.faults, &steps);
-                    b.reducedScene = dir + "/reduced.json";
-                    SaveSceneFile(reduced, b.reducedScene);
-                    for (const auto& o : reduced.objects) b.reducedTriangles += o.mesh.indices.size();
-                    b.reducedLights = reduced.lights.size();
-                    b.command = "slr fuzz --replay " + b.reducedScene + " --arch " +
-                                (failure.target == "reference" ? std::string("best") : failure.target);
-                    std::ofstream(dir + "/repro.txt") << b.command << "\n";
+
+    // The shard's cases are handed out in order from one counter; each checking thread adds its
+    // results under the lock. With --cases N the same N cases are checked for any --jobs.
+    std::mutex lock;
+    std::uint64_t claimed = 0;
+    bool stop = false;
+    std::string error;  // an InputError in a thread (the output folder unwritable), rethrown here
+    auto claim = [&](std::uint64_t& index) {
+        std::lock_guard<std::mutex> hold(lock);
+        if (stop) return false;
+        if ((options.cases && claimed >= *options.cases) || (options.onlyCase && claimed >= 1) ||
+            (options.seconds && elapsed() >= *options.seconds) ||
+            (options.stopAfterFailures > 0 && report.stats.failures >= options.stopAfterFailures))
+            return false;
+        index = options.onlyCase ? *options.onlyCase : std::uint64_t(options.shard) + claimed * std::uint64_t(options.shards);
+        ++claimed;
+        return true;
+    };
+    auto tick = [&] {  // under the lock; once a second: summary file, progress line
+        if (elapsed() - lastProgress < 1.0) return;
+        lastProgress = elapsed();
+        report.seconds = lastProgress;
+        WriteJsonAtomically(options.outDir + "/summary.json", FuzzSummaryJson(options, report));
+        if (!options.progress) return;
+        std::fprintf(stderr, "%sfuzz: %zu cases (%.0f/s), %zu failing, max err/bound:", tty ? "\r" : "", report.stats.cases,
+                     double(report.stats.cases) / lastProgress, report.stats.failures);
+        for (const auto& [t, w] : report.stats.maxErrorOverBound) std::fprintf(stderr, " %s %.3f", t.c_str(), w);
+        if (!tty) std::fprintf(stderr, "\n");
+        std::fflush(stderr);
+    };
+    auto check = [&] {
+        std::uint64_t index = 0;
+        while (claim(index)) {
+            crashes.Prepare(options.seed, index, options.maxTriangles, options.outDir);
+            const Scene scene = GenerateFuzzCase(options.seed, index, options.maxTriangles);
+            FuzzStats stats;
+            const FuzzFailure failure = CheckCase(scene, targets, options.faults, Metamorphic(index % 3), &stats);
+            ++stats.cases;
+            std::unique_lock<std::mutex> hold(lock);
+            report.stats.Add(stats);
+            if (failure.Failed()) {
+                ++report.stats.failures;
+                // Written to disk before anything else happens.
+                std::string bucketName = failure.Signature();
+                for (char& ch : bucketName)
+                    if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+                const std::string dir = options.outDir + "/" + bucketName + "/case-" + std::to_string(options.seed) +
+                                        "-" + std::to_string(index);
+                std::filesystem::create_directories(dir);
+                SaveSceneFile(scene, dir + "/scene.json");
+                std::ofstream(dir + "/failure.txt") << failure.Signature() << "\n" << failure.detail << "\nseed "
+                                                    << options.seed << " case " << index << "\n";
+                FuzzReport::Bucket& b = report.buckets[failure.Signature()];
+                if (b.count++ == 0) {
+                    b.firstCase = index;
+                    b.firstCaseDir = dir;
+                    if (options.reduce) {
+                        hold.unlock();  // the other threads go on checking meanwhile
+                        int steps = 0;
+                        const Scene reduced = ReduceCase(scene, failure, targets, options.faults, &steps);
+                        SaveSceneFile(reduced, dir + "/reduced.json");
+                        const std::string command = "slr fuzz --replay " + dir + "/reduced.json --arch " +
+                                                    (failure.target == "reference" ? std::string("best") : failure.target);
+                        std::ofstream(dir + "/repro.txt") << command << "\n";
+                        hold.lock();
+                        FuzzReport::Bucket& r = report.buckets[failure.Signature()];
+                        r.reducedScene = dir + "/reduced.json";
+                        for (const auto& o : reduced.objects) r.reducedTriangles += o.mesh.indices.size();
+                        r.reducedLights = reduced.lights.size();
+                        r.command = command;
+                    }
                 }
             }
+            tick();
         }
-        if (options.stopAfterFailures > 0 && report.stats.failures >= options.stopAfterFailures) break;
-        const bool tick = elapsed() - lastProgress >= 1.0;  // once a second: summary file, progress line
-        if (tick) {
-            lastProgress = elapsed();
-            report.seconds = lastProgress;
-            WriteSummaryAtomically(options.outDir, FuzzSummaryJson(options, report));
+    };
+    auto guarded = [&] {
+        try {
+            check();
+        } catch (const InputError& e) {
+            std::lock_guard<std::mutex> hold(lock);
+            stop = true;
+            if (error.empty()) error = e.what();
         }
-        if (options.progress && tick) {
-            std::fprintf(stderr, "%sfuzz: %zu cases (%.0f/s), %zu failing, max err/bound:", tty ? "\r" : "", report.stats.cases,
-                         double(report.stats.cases) / lastProgress, report.stats.failures);
-            for (const auto& [t, w] : report.stats.maxErrorOverBound) std::fprintf(stderr, " %s %.3f", t.c_str(), w);
-            if (!tty) std::fprintf(stderr, "\n");
-            std::fflush(stderr);
-        }
-    }
+    };
+    // At once: a shard that dies in its first second still says which shard it was.
+    WriteJsonAtomically(options.outDir + "/summary.json", FuzzSummaryJson(options, report));
+    std::vector<std::thread> helpers;
+    for (int k = 1; k < options.jobs; ++k) helpers.emplace_back(guarded);
+    guarded();
+    for (auto& h : helpers) h.join();
+    if (!error.empty()) throw InputError(error);
     if (options.progress && tty) std::fprintf(stderr, "\n");
     report.seconds = elapsed();
     report.complete = true;
-    WriteSummaryAtomically(options.outDir, FuzzSummaryJson(options, report));
+    WriteJsonAtomically(options.outDir + "/summary.json", FuzzSummaryJson(options, report));
     return report;
 }
 

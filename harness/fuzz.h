@@ -60,6 +60,8 @@ struct FuzzStats {
     std::size_t twoThreadHelperCases = 0;
     std::map<std::string, std::size_t> shadowCases;  // by render.shadows.method
     std::map<std::string, double> maxErrorOverBound;  // per target
+
+    void Add(const FuzzStats& other);  // counts add up, maxima are taken
 };
 
 // Runs every oracle on one scene for the given targets; the first failure, or none.
@@ -83,6 +85,7 @@ struct FuzzOptions {
     bool reduce = true;
     bool progress = true;
     std::size_t stopAfterFailures = 0;  // > 0: end the campaign after this many failing cases
+    int jobs = 1;  // threads checking cases (each draws its two-thread frames on a pool of its own)
     SimdFaults faults;  // planted faults (tests); none: the real SIMD renderer
 };
 
@@ -100,7 +103,7 @@ struct FuzzReport {
     std::vector<std::string> SummaryLines() const;
 };
 
-// The campaign's summary as the JSON that RunFuzz keeps in OUT/summary.json (seed, shard, counts
+// The campaign's summary as the JSON that RunFuzz keeps in OUT/summary.json (kind "fuzz"; seed, shard, counts
 // of every oracle, max error/bound per target, failures by signature with their first case,
 // repro and reduced size, throughput, the CPU's targets), rewritten atomically every second and
 // at the end, so that a run stopped by a time limit still leaves what it did.

@@ -1,12 +1,13 @@
 // SPDX-License-Identifier: MIT
-// The static HTML report of a cross-check: a summary table and the evidence images.
+// The static HTML report of a cross-check: a summary table and the evidence images; and the
+// same results as JSON (OUT/summary.json), from which `slr merge` rebuilds one report of many
+// shards.
 #pragma once
 
 #include <string>
 #include <vector>
 
-#include "harness/image_compare.h"
-#include "simd/error_budget.h"
+#include <nlohmann/json_fwd.hpp>
 
 namespace slr {
 
@@ -14,8 +15,19 @@ struct TargetReport {
     std::string target, status;  // "pass", "FAIL", "skipped: ..."
     bool passed = false;
     double ms = 0;
-    simd::Agreement agreement;
+    // From simd::Agreement: the worst |simd - reference| / bound, the ambiguous samples (colour
+    // and depth), its one-line summary.
+    double maxErrorOverBound = 0;
+    std::size_t ambiguous = 0;
+    std::string summary;
     std::string ratioImage;  // |simd - reference| / bound heat map
+};
+
+// The POV-Ray comparison's figures (from CompareResult).
+struct PovFigures {
+    std::size_t failing = 0, edgePixels = 0, edgeMatched = 0, edgeUnmatched = 0;
+    double maxError = 0;
+    std::string summary;
 };
 
 struct SceneReport {
@@ -24,13 +36,17 @@ struct SceneReport {
     std::size_t triangles = 0;
     double referenceMs = 0, povMs = 0;
     std::string referenceImage, povImage, povDiffImage, povStatus, povEdgeRule;
-    CompareResult pov;
+    PovFigures pov;
     std::size_t povShadowEdges = 0;  // POV-Ray edge pixels for a shadow boundary alone
     // Shadowed scenes: the scene's method against POV-Ray's shadow rule (ShadowMaskAgreement).
     std::string shadowMaskStatus, shadowMasks;  // status: "", "pass" or "FAIL"
     std::vector<TargetReport> targets;
 
+    std::size_t suiteIndex = 0;  // its place in the whole suite (before sharding)
+
     bool Passed() const;
+    // The files of the report folder it refers to (images, the exported .pov, the EXR).
+    std::vector<std::string> Files() const;
 };
 
 // A section of extra results (e.g. the fuzz campaign), as pre-formatted lines.
@@ -49,7 +65,18 @@ struct Report {
     bool Passed() const;
 };
 
+// For the other pages of a report folder (the fuzz campaign page of `slr merge`).
+std::string HtmlEscape(const std::string& text);
+extern const char* const kReportCss;
+
 // Writes dir/index.html (self-contained: inline CSS, relative image links).
 void WriteReport(const Report& report, const std::string& dir);
+
+// A scene's or a section's results as JSON and back (what summary.json holds per scene); a
+// document that is not such a record throws InputError naming the missing field.
+nlohmann::json ToJson(const SceneReport& scene);
+nlohmann::json ToJson(const ReportSection& section);
+SceneReport SceneReportFromJson(const nlohmann::json& j);
+ReportSection ReportSectionFromJson(const nlohmann::json& j);
 
 }  // namespace slr
