@@ -21,6 +21,7 @@ slr_add_test_binary(slr_tests_harness
   harness/povray_test.cpp
   harness/pov_shadows_test.cpp
   harness/shards_test.cpp
+  harness/merge_test.cpp
 )
 
 # libFuzzer targets (clang only: g++ has no -fsanitize=fuzzer). Configure a separate build with
