@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # The test command: set-up (packages, build), then every test suite with CTest, then the same
-# suites under AddressSanitizer + UndefinedBehaviorSanitizer (skip with SLR_SKIP_ASAN=1).
+# suites under AddressSanitizer + UndefinedBehaviorSanitizer (skip with SLR_SKIP_ASAN=1); in
+# between, the fuzzer's mutation smoke and the Slurm campaign scripts on a one-node cluster
+# (root only; skip with SLR_SKIP_SLURM=1).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/scripts/setup.sh" -DSLR_WARNINGS_AS_ERRORS=ON
@@ -10,6 +12,14 @@ ctest --test-dir "$root/build" -j"$(nproc)" --output-on-failure
 echo "== mutation smoke: the fuzzer must find three planted faults"
 python3 "$root/scripts/mutation_score.py" --in-place --build-dir "$root/build" --only smoke --cases 3000 \
   --out "$root/build/mutants"
+if [ "${SLR_SKIP_SLURM:-0}" != 1 ]; then
+  echo "== campaigns on a one-node Slurm cluster: sharded, merged, equal to one process"
+  if [ "$(id -u)" -ne 0 ]; then
+    echo "test: the Slurm test starts munged, slurmctld and slurmd and needs root (SLR_SKIP_SLURM=1 skips it)" >&2
+    exit 1
+  fi
+  "$root/scripts/slurm/test-cluster.sh" "$root/build"
+fi
 if [ "${SLR_SKIP_ASAN:-0}" != 1 ]; then
   echo "== the same tests under ASan + UBSan"
   cmake -S "$root" -B "$root/build-asan" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSLR_SANITIZE=ON \
