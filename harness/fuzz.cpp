@@ -849,6 +849,7 @@ nlohmann::json FuzzSummaryJson(const FuzzOptions& options, const FuzzReport& rep
     j["slr_version"] = SLR_VERSION;
     j["seed"] = options.seed;
     j["max_triangles"] = options.maxTriangles;
+    j["jobs"] = options.jobs;
     j["shard"] = options.shard;
     j["shards"] = options.shards;
     j["complete"] = report.complete;

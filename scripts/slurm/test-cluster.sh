@@ -74,12 +74,15 @@ print(f"  equal: {len(a['scenes'])} scenes, {a['failing_scenes']} failing")
 PY
 [[ -f "$work/cross/merged/index.html" ]] || fail "no merged report"
 
-echo "test-cluster: 3. a planted fault across a 4-task array"
+echo "test-cluster: 3. a planted fault across a 4-task array of 2 CPUs a task"
 status=0
-submit fuzz --tasks 4 --out "$work/fault" -- --seed 5 --cases 6 --plant-fault tile-span-end || status=$?
+submit fuzz --tasks 4 --cpus-per-task 2 --out "$work/fault" -- --seed 5 --cases 6 --plant-fault tile-span-end || status=$?
 [[ $status -eq 1 ]] || fail "the merge of a campaign with a planted fault exited $status, not 1"
 "$slr" fuzz --seed 5 --cases 24 --plant-fault tile-span-end --out "$work/fault-single" > /dev/null 2>&1 && fail "the planted fault was not caught"
 compare_fuzz "$work/fault/merged/summary.json" "$work/fault-single/summary.json" || fail "merged faults != single run"
+for i in 0 1 2 3; do  # --cpus-per-task 2: the fuzzer checked cases on two threads
+    grep -q '"jobs": 2,' "$work/fault/shard-$i/summary.json" || fail "shard $i did not use the task's 2 CPUs"
+done
 
 echo "test-cluster: 4. one task crashed, one cancelled"
 "$here/submit.sh" fuzz --tasks 3 --out "$work/dead" --slr "$slr" --no-wait -- --seed 9 --seconds 12 > "$work/dead.submit"
