@@ -276,7 +276,8 @@ int RunCommandLine(int argc, char** argv) {
 
     CrosscheckOptions cross;
     CLI::App* crossCmd = app.add_subcommand("crosscheck", "the main job: every renderer on every scene, compared, with a report");
-    crossCmd->add_option("scenes", cross.scenes, "scene files (default: the bundled scenes/ suite)");
+    crossCmd->add_option("scenes", cross.scenes,
+                         "scene files, folders of them, @LIST files naming one per line (default: the bundled scenes/)");
     crossCmd->add_option("--report", cross.reportDir, "report directory (default: report)");
     bool noPov = false;
     crossCmd->add_flag("--no-povray", noPov, "skip the POV-Ray comparisons");

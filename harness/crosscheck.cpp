@@ -3,6 +3,7 @@
 #include "harness/crosscheck.h"
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -205,7 +206,24 @@ std::vector<std::string> ExpandSceneSuite(const std::vector<std::string>& paths)
     std::vector<std::string> suite;
     for (const auto& p : paths) {
         std::error_code ec;
-        if (std::filesystem::is_directory(p, ec)) {
+        if (!p.empty() && p[0] == '@') {  // a list: one scene file or folder per line
+            const std::filesystem::path list = p.substr(1);
+            std::ifstream in(list);
+            if (!in) throw InputError(list.string() + ": cannot read the scene list");
+            std::vector<std::string> named;
+            std::string line;
+            while (std::getline(in, line)) {
+                while (!line.empty() && std::isspace(static_cast<unsigned char>(line.back()))) line.pop_back();
+                if (line.empty() || line[0] == '#') continue;
+                const std::filesystem::path entry(line);
+                named.push_back(entry.is_absolute() ? line : (list.parent_path() / entry).string());
+            }
+            if (named.empty()) throw InputError(list.string() + ": the scene list names no scene");
+            for (const auto& n : named)
+                if (!n.empty() && n[0] == '@') throw InputError(list.string() + ": a list within a list (" + n + ")");
+            const auto files = ExpandSceneSuite(named);
+            suite.insert(suite.end(), files.begin(), files.end());
+        } else if (std::filesystem::is_directory(p, ec)) {
             const auto files = SceneFilesIn(p);
             if (files.empty()) throw InputError(p + ": a folder without scene files (*.json)");
             suite.insert(suite.end(), files.begin(), files.end());

@@ -13,7 +13,7 @@
 namespace slr {
 
 struct CrosscheckOptions {
-    // Scene files and folders of them (*.json, by name); empty: the bundled suite (scenes/).
+    // Scene files, folders of them and @lists (ExpandSceneSuite); empty: the bundled suite.
     std::vector<std::string> scenes;
     int shard = 0, shards = 1;  // this run checks the suite's scenes i with i % shards == shard
     std::string reportDir = "report";
@@ -46,8 +46,10 @@ int RunCrosscheck(const CrosscheckOptions& options);
 // The bundled scene files: ./scenes if it exists, else the source tree's.
 std::vector<std::string> BundledScenes();
 
-// The suite named by scene files and folders: files as given, each folder's *.json sorted by
-// name; a path that is neither throws InputError.
+// The suite named by scene files, folders and lists: files as given, each folder's *.json
+// sorted by name, @LIST a file naming one file or folder per line (relative to the list's
+// folder; blank lines and # comments skipped), for suites too long for a command line. A path
+// that is none of these throws InputError.
 std::vector<std::string> ExpandSceneSuite(const std::vector<std::string>& paths);
 
 }  // namespace slr

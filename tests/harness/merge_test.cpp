@@ -244,5 +244,24 @@ TEST_F(Merge, CrosscheckShardsEqualTheSuiteCheckedWhole) {
     EXPECT_NE(stopped.summary["unchecked_scenes"][0].get<std::string>().find("broken.json"), std::string::npos);
 }
 
+// The suite a cross-check shards: files as given, folders sorted, @lists relative to their folder.
+TEST_F(Merge, SceneSuitesFromFilesFoldersAndLists) {
+    fs::create_directories(Dir("suite/more"));
+    for (const char* f : {"suite/b.json", "suite/a.json", "suite/notes.txt", "suite/more/c.json"})
+        std::ofstream(Dir(f)) << "{}";
+    std::ofstream(Dir("suite/list.txt")) << "# the suite\nmore\n\nb.json  \n" << Dir("suite/a.json") << "\n";
+    EXPECT_EQ(ExpandSceneSuite({Dir("suite")}), (std::vector<std::string>{Dir("suite/a.json"), Dir("suite/b.json")}));
+    EXPECT_EQ(ExpandSceneSuite({"@" + Dir("suite/list.txt")}),
+              (std::vector<std::string>{Dir("suite/more/c.json"), Dir("suite/b.json"), Dir("suite/a.json")}));
+    EXPECT_EQ(ExpandSceneSuite({Dir("suite/b.json"), Dir("suite/more")}),
+              (std::vector<std::string>{Dir("suite/b.json"), Dir("suite/more/c.json")}));
+    EXPECT_THROW(ExpandSceneSuite({Dir("suite/none.json")}), InputError);
+    EXPECT_THROW(ExpandSceneSuite({"@" + Dir("suite/none.txt")}), InputError);
+    std::ofstream(Dir("suite/empty.txt")) << "# nothing\n";
+    EXPECT_THROW(ExpandSceneSuite({"@" + Dir("suite/empty.txt")}), InputError);
+    fs::create_directories(Dir("bare"));
+    EXPECT_THROW(ExpandSceneSuite({Dir("bare")}), InputError);
+}
+
 }  // namespace
 }  // namespace slr::test
