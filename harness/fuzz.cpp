@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -900,9 +901,17 @@ namespace {
 // case the record below is prepared, and a fatal signal writes it to OUT/crashed-case.txt with
 // write(2) alone (nothing else is safe in a signal handler), then hands the signal on.
 char gCrashPath[4096];
-// Each checking thread's own record: a fault in a case is reported by the thread checking it.
-thread_local char gCrashRecord[2048];
-thread_local std::size_t gCrashRecordLength = 0;
+// One record per checking thread (--jobs): a crash in a checking thread writes its own case; a
+// crash elsewhere (a thread of a renderer's pool, drawing for one of them) writes every case
+// being checked, since any of them may be the one.
+struct CrashRecord {
+    char text[2048];
+    std::atomic<std::size_t> length{0};
+};
+constexpr int kMaxCrashRecords = 256;  // --jobs at most
+CrashRecord gCrashRecords[kMaxCrashRecords];
+std::atomic<int> gCrashRecordCount{0};
+thread_local int tCrashRecord = -1;  // this thread's record, if it checks cases
 constexpr int kFatalSignals[] = {SIGSEGV, SIGBUS, SIGILL, SIGFPE, SIGABRT};
 struct sigaction gPreviousActions[std::size(kFatalSignals)];
 
@@ -915,7 +924,9 @@ extern "C" void RecordCrashedCase(int sig) {
         text[n++] = char('0' + sig % 10);
         text[n++] = '\n';
         ssize_t ignored = write(fd, text, n);
-        ignored = write(fd, gCrashRecord, gCrashRecordLength);
+        const int own = tCrashRecord;
+        for (int r = 0; r < gCrashRecordCount.load(); ++r)
+            if (own < 0 || r == own) ignored = write(fd, gCrashRecords[r].text, gCrashRecords[r].length.load());
         (void)ignored;
         close(fd);
     }
@@ -940,21 +951,28 @@ public:
             sigaction(kFatalSignals[k], &action, &gPreviousActions[k]);
     }
     ~CrashRecorder() {
+        gCrashRecordCount = 0;
         for (std::size_t k = 0; k < std::size(kFatalSignals); ++k)
             sigaction(kFatalSignals[k], &gPreviousActions[k], nullptr);
     }
     CrashRecorder(const CrashRecorder&) = delete;
     CrashRecorder& operator=(const CrashRecorder&) = delete;
+    // Checking threads 0 .. count - 1.
+    static void SetThreads(int count) { gCrashRecordCount = std::min(count, kMaxCrashRecords); }
+    static void ThisThreadChecks(int slot) { tCrashRecord = slot; }
+    // This thread's next case.
     void Prepare(std::uint64_t seed, std::uint64_t index, int maxTriangles, const std::string& outDir) {
+        CrashRecord& record = gCrashRecords[tCrashRecord];
+        record.length = 0;  // (a crash meanwhile writes none of it)
         const int n = std::snprintf(
-            gCrashRecord, sizeof gCrashRecord,
+            record.text, sizeof record.text,
             "while checking case %llu of seed %llu (--max-triangles %d). Its scene:\n"
             "  slr fuzz --seed %llu --case %llu --max-triangles %d --save %s/crashed-case.json\n"
             "and the crash again, e.g. under gdb:\n  slr fuzz --replay %s/crashed-case.json\n",
             static_cast<unsigned long long>(index), static_cast<unsigned long long>(seed), maxTriangles,
             static_cast<unsigned long long>(seed), static_cast<unsigned long long>(index), maxTriangles, outDir.c_str(),
             outDir.c_str());
-        gCrashRecordLength = n < 0 ? 0 : std::min(std::size_t(n), sizeof gCrashRecord - 1);
+        record.length = n < 0 ? 0 : std::min(std::size_t(n), sizeof record.text - 1);
     }
 };
 
@@ -1064,7 +1082,9 @@ FuzzReport RunFuzz(const FuzzOptions& options) {
             tick();
         }
     };
-    auto guarded = [&] {
+    CrashRecorder::SetThreads(options.jobs);
+    auto guarded = [&](int slot) {
+        CrashRecorder::ThisThreadChecks(slot);
         try {
             check();
         } catch (const InputError& e) {
@@ -1076,8 +1096,9 @@ FuzzReport RunFuzz(const FuzzOptions& options) {
     // At once: a shard that dies in its first second still says which shard it was.
     WriteJsonAtomically(options.outDir + "/summary.json", FuzzSummaryJson(options, report));
     std::vector<std::thread> helpers;
-    for (int k = 1; k < options.jobs; ++k) helpers.emplace_back(guarded);
-    guarded();
+    for (int k = 1; k < options.jobs; ++k) helpers.emplace_back(guarded, k);
+    guarded(0);
+    CrashRecorder::ThisThreadChecks(-1);
     for (auto& h : helpers) h.join();
     if (!error.empty()) throw InputError(error);
     if (options.progress && tty) std::fprintf(stderr, "\n");

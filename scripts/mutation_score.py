@@ -38,6 +38,9 @@ class Fault:
     find: str  # must occur exactly once in the file
     replace: str
     what: str
+    # Set for a fault in an oracle (which no renderer fault would show): the test of that
+    # oracle's teeth (a gtest filter of slr_tests_crosscheck), which must then fail.
+    test: str = ""
 
 
 # Ordered by file, so that consecutive builds recompile as little as possible.
@@ -143,6 +146,9 @@ CATALOGUE = [
     Fault("volume_light_inside_mesh", "shadows", "simd/shadows.cpp",
           " && !aroundLight[std::size_t(tri.object)];", ";",
           "a closed mesh around the light keeps its (empty) silhouette volume"),
+    Fault("volume_solid_angle_halved", "shadows", "simd/shadows.cpp",
+          "return 2 * std::atan2(numerator, denominator);", "return std::atan2(numerator, denominator);",
+          "the solid angle halved: a light inside a closed mesh is taken for one outside it"),
     Fault("volume_short_reach", "shadows", "simd/shadows.cpp",
           "reach = 2 * farthest / std::max(cMin, kMinCapCosine);", "reach = 0.5 * farthest;",
           "far caps that fall short of the scene"),
@@ -153,6 +159,23 @@ CATALOGUE = [
     Fault("pool_steal_front", "threads", "simd/worker_pool.cpp",
           "item = lists[w][front ? first : last - 1];", "item = lists[w][front ? first : first];",
           "a stolen item taken from the front of the list its end was taken from"),
+    Fault("pool_caller_returns_early", "threads", "simd/worker_pool.cpp",
+          "    wait([&] { return (state_.load(std::memory_order_acquire) & kInsideMask) == 0; });\n", "",
+          "the caller returns from a job while a helper is still inside it"),
+    Fault("pool_joins_closed_job", "threads", "simd/worker_pool.cpp",
+          "while ((s & kOpen) && std::uint32_t(s >> 32) == seen)", "while (std::uint32_t(s >> 32) == seen)",
+          "a helper joins a job the caller has closed (and may have finished)"),
+    # The fuzzer's own oracles: a lenient oracle passes every correct renderer, so it is the
+    # oracle's test (a planted renderer fault it must name) that has to fail.
+    Fault("oracle_depth_outcomes_lenient", "oracle", "harness/fuzz.cpp",
+          "        if (img.triangle[p] != expected) {", "        if (false) {",
+          "the kernel-depth decision of ambiguous pixels accepts any winner",
+          test="Faults/FuzzFindsPlantedFault.AndReducesIt/DepthTieToLater"),
+    Fault("oracle_rgba8_lenient", "oracle", "harness/fuzz.cpp",
+          "if (FuzzFailure f = CheckDisplayFrame(scene, img, display.ToImage(), name); f.Failed()) return f;",
+          "(void)CheckDisplayFrame;",
+          "the RGBA8 display frame never compared with the float frame",
+          test="Faults/FuzzFindsPlantedFault.AndReducesIt/TruncatingResolve"),
     # The stage both renderers share: only the independent projection (and POV-Ray) see these.
     Fault("shared_camera_aspect", "shared stage", "reference/camera.cpp",
           "const double aspect = double(width) / double(height);",
@@ -273,6 +296,9 @@ def main():
             return 2
     slr = os.path.join(build, "harness", "slr")
     build_cmd = ["cmake", "--build", build, "--target", "slr", "-j", str(args.jobs)]
+    test_build_cmd = ["cmake", "--build", build, "--target", "slr_tests_crosscheck", "-j", str(args.jobs)]
+    test_binary = os.path.join(build, "tests", "slr_tests_crosscheck")
+    tests_mutated = False
     if run(build_cmd, os.path.join(args.out, "build-clean.log")) != 0:
         print(f"mutation_score: the unmutated build failed: {args.out}/build-clean.log", file=sys.stderr)
         return 2
@@ -314,8 +340,22 @@ def main():
             built = run(build_cmd, log) == 0
             build_s = time.time() - t0
             row = {"id": f.id, "stage": f.stage, "what": f.what, "build_s": round(build_s)}
+            if built and f.test:
+                built = run(test_build_cmd, log) == 0
             if not built:
                 row.update(caught=False, verdict=f"does not compile ({log})")
+            elif f.test:
+                print(" built; its test ...", end="", flush=True)
+                t1 = time.time()
+                code = subprocess.run([test_binary, f"--gtest_filter={f.test}"], capture_output=True, text=True,
+                                      timeout=3600).returncode
+                row["fuzz_s"] = round(time.time() - t1, 1)
+                tests_mutated = True
+                if code != 0:
+                    row.update(caught=True, signature=f"{f.test} failed", first_case=None, reduced_triangles=None,
+                               reduced_lights=None, verdict="caught by its test")
+                else:
+                    row.update(caught=False, verdict=f"SURVIVED: {f.test} passed")
             else:
                 out_dir = os.path.join(args.out, f.id)
                 shutil.rmtree(out_dir, ignore_errors=True)
@@ -347,9 +387,12 @@ def main():
                     with open(os.path.join(out_dir, "crashed-case.txt")) as fh:
                         record = fh.read()
                     case = re.search(r"case (\d+) of seed", record)
-                    row.update(caught=True, signature=record.splitlines()[0], verdict="crashed; case recorded",
-                               first_case=int(case.group(1)) if case else None, reduced_triangles=None,
-                               reduced_lights=None, case_dir=out_dir)
+                    if case:
+                        row.update(caught=True, signature=record.splitlines()[0], verdict="crashed; case recorded",
+                                   first_case=int(case.group(1)), reduced_triangles=None, reduced_lights=None,
+                                   case_dir=out_dir)
+                    else:  # a crash nobody can replay is not a catch
+                        row.update(caught=False, verdict="crashed without recording its case")
                 elif code < 0 or code > 1 or not summary.get("complete"):
                     row.update(caught=False, verdict=f"fuzzer crashed or timed out (exit {code})")
                 else:
@@ -364,6 +407,8 @@ def main():
         restore()
         print("mutation_score: rebuilding the unmutated slr ...", flush=True)
         run(build_cmd, os.path.join(args.out, "build-restore.log"))
+        if tests_mutated:
+            run(test_build_cmd, os.path.join(args.out, "build-restore-tests.log"))
 
     with open(os.path.join(args.out, "score.json"), "w") as fh:
         json.dump({"seed": args.seed, "cases": args.cases, "results": results}, fh, indent=1)
@@ -371,7 +416,9 @@ def main():
     print("| fault | stage | caught | first failing case | failure | reduced to |")
     print("|---|---|---|---|---|---|")
     for r in results:
-        if r.get("caught") and r["reduced_triangles"] is None:
+        if r.get("caught") and r.get("verdict") == "caught by its test":
+            print(f"| {r['id']} | {r['stage']} | yes (its test) | - | {r['signature']} | - |")
+        elif r.get("caught") and r["reduced_triangles"] is None:
             print(f"| {r['id']} | {r['stage']} | yes (crash) | {r['first_case'] + 1} | {r['signature']} | "
                   f"not reduced (the process died) |")
         elif r.get("caught"):
