@@ -368,6 +368,18 @@ Scene GenerateFuzzCase(std::uint64_t seed, std::uint64_t index, int maxTriangles
                 for (const Vec3& v : p) mean += v / double(p.size());
                 for (Vec3& v : p) v = at + extent * (v - mean);
                 s.objects.push_back(TrianglesOf(std::move(p), std::move(idx), r, r.Int(0, numMaterials - 1)));
+            } else if (sh.method == ShadowMethod::kVolume && light != s.lights.end() &&
+                       light->type == LightType::kPoint && r.Chance(0.2)) {
+                // The light inside a closed mesh: no silhouette, every triangle its own volume
+                // (the winding number decides which case it is).
+                std::vector<Vec3> p;
+                std::vector<std::array<std::uint32_t, 3>> idx;
+                ClosedMesh(r, r.Int(4, 8), p, idx);
+                Vec3 mean(0);
+                for (const Vec3& v : p) mean += v / double(p.size());
+                const double extent = r.Uniform(0.1, 0.6);
+                for (Vec3& v : p) v = light->position + extent * (v - mean);
+                s.objects.push_back(TrianglesOf(std::move(p), std::move(idx), r, r.Int(0, numMaterials - 1)));
             }
         }
         if (IsValid(s)) return s;
