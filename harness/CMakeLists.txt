@@ -11,6 +11,7 @@ add_library(slr_harness STATIC
   pov_shadows.cpp
   povray.cpp
   report.cpp
+  report_data.cpp
   scene_io.cpp
   shared_stage_check.cpp
   shards.cpp

@@ -285,7 +285,11 @@ int RunCommandLine(int argc, char** argv) {
     crossCmd->add_option("--pov-timeout", cross.pov.timeoutSeconds, "seconds before a POV-Ray render is killed");
     crossCmd->add_option("--fuzz-seconds", cross.fuzzSeconds, "length of the fuzz campaign (default 20, 0 skips it)");
     crossCmd->add_option("--fuzz-seed", cross.fuzzSeed, "seed of the fuzz campaign (default 1)");
-    std::string crossShard = "0/1";
+    std::string crossShard = "0/1", crossFault;
+    crossCmd->add_option("--benchmarks", cross.benchmarks,
+                         "benchmarks/run.sh's output folder, linked from the report if it exists (default out/bench)");
+    crossCmd->add_option("--plant-fault", crossFault,
+                         "run the SIMD renderer with a known fault, to see the report show it: tie-break | tile-span-end");
     crossCmd->add_option("--shard", crossShard,
                          "I/N: check the suite's scenes i with i % N == I (and that part of the fuzz campaign); "
                          "auto: from a Slurm job array; auto/N: from a Kubernetes Indexed Job");
@@ -348,6 +352,7 @@ int RunCommandLine(int argc, char** argv) {
         if (povCmd->parsed()) return RunPov(pov);
         if (crossCmd->parsed()) {
             cross.povray = !noPov;
+            cross.faults = ParsePlantedFault(crossFault);
             const Shard shard = ParseShard(crossShard);
             cross.shard = shard.index;
             cross.shards = shard.count;

@@ -18,6 +18,7 @@
 #include "harness/image_compare.h"
 #include "harness/pov_shadows.h"
 #include "harness/report.h"
+#include "harness/report_data.h"
 #include "harness/scene_io.h"
 #include "harness/summary_file.h"
 #include "reference/geometry.h"
@@ -294,6 +295,19 @@ int RunCrosscheck(const CrosscheckOptions& options) {
         report.title += " (shard " + std::to_string(options.shard) + " of " + std::to_string(options.shards) + ")";
     for (const auto& t : simd::Targets())
         report.targets.push_back(std::string(t.name) + (t.available ? "" : " (not on this CPU)"));
+    // The last benchmark run, copied beside the report (its page and plots), if there is one.
+    if (!options.benchmarks.empty() && std::filesystem::exists(options.benchmarks + "/index.html")) {
+        const std::filesystem::path to = std::filesystem::path(options.reportDir) / "benchmarks";
+        std::filesystem::create_directories(to);
+        for (const auto& e : std::filesystem::directory_iterator(options.benchmarks)) {
+            const std::string ext = e.path().extension().string();
+            if (ext != ".html" && ext != ".svg" && ext != ".md") continue;
+            std::error_code ec;
+            std::filesystem::copy_file(e.path(), to / e.path().filename(),
+                                       std::filesystem::copy_options::overwrite_existing, ec);
+        }
+        report.benchmarks = "benchmarks/index.html";
+    }
     auto writeSummary = [&](bool complete) {
         WriteJsonAtomically(options.reportDir + "/summary.json",
                             CrosscheckSummaryJson(options, report, suite, assigned, Ms(start) / 1000, complete));
@@ -327,6 +341,9 @@ int RunCrosscheck(const CrosscheckOptions& options) {
 
             // Every SIMD target this CPU runs, against the reference's error budget.
             simd::ReferenceBounds bounds(scene, out.triangles, out.shadows);
+            std::vector<std::pair<std::string, std::vector<double>>> ratios;  // for the pixel readout
+            std::vector<std::size_t> ambiguousPixels;
+            RgbImage povImage;
             const auto shadowGeometry = simd::BuildShadowGeometry(scene);  // the same for every target
             for (const auto& t : simd::Targets()) {
                 TargetReport tr;
@@ -337,18 +354,28 @@ int RunCrosscheck(const CrosscheckOptions& options) {
                     continue;
                 }
                 t0 = std::chrono::steady_clock::now();
-                const Image simdImage = simd::Render(scene, t.target, shadowGeometry);
+                simd::Renderer renderer(scene, t.target, simd::FrameFormat::kFloat, shadowGeometry, options.faults);
+                renderer.RenderFrame();
+                const Image simdImage = renderer.ToImage();
                 tr.ms = Ms(t0);
                 std::vector<double> ratio;
                 const simd::Agreement a =
                     simd::CompareToReference(scene, out.triangles, reference, out.samples, simdImage, bounds, &ratio);
+                ambiguousPixels.insert(ambiguousPixels.end(), a.depthAmbiguousPixels.begin(), a.depthAmbiguousPixels.end());
+                tr.histogram = RatioHistogram(ratio, reference);
+                tr.image = sr.name + "_simd_" + t.name + ".png";
+                WritePreviewPng(ToRgb(simdImage), options.reportDir + "/" + tr.image, true);
                 tr.passed = a.Passed();
                 tr.status = tr.passed ? "pass" : "FAIL";
                 tr.maxErrorOverBound = a.maxErrorOverBound;
                 tr.ambiguous = a.colourAmbiguous + a.depthAmbiguous;
                 tr.summary = a.Summary();
+                for (const auto& [n, what] : {std::pair{a.coverageMismatches, "coverage"}, {a.depthMismatches, "depth"},
+                                              {a.colourFailures, "colour"}, {a.viewDepthFailures, "view depth"}})
+                    if (n > 0) tr.decider += (tr.decider.empty() ? "" : ", ") + std::to_string(n) + " " + what + " px";
                 tr.ratioImage = sr.name + "_budget_" + t.name + ".png";
-                WritePreviewPng(RatioMap(scene.width, scene.height, ratio), options.reportDir + "/" + tr.ratioImage, false);
+                WritePreviewPng(LogRatioMap(scene.width, scene.height, ratio), options.reportDir + "/" + tr.ratioImage, false);
+                ratios.emplace_back(t.name, std::move(ratio));
                 std::fprintf(stderr, "  simd %-7s %s, %.1f ms: %s\n", t.name, tr.status.c_str(), tr.ms,
                              tr.summary.c_str());
                 sr.targets.push_back(tr);
@@ -366,6 +393,7 @@ int RunCrosscheck(const CrosscheckOptions& options) {
                 sr.povMs = Ms(t0);
                 std::ofstream(options.reportDir + "/" + sr.name + ".pov") << pa.povText;
                 sr.povImage = sr.name + "_povray.png";
+                povImage = pa.pov;
                 WritePreviewPng(pa.pov, options.reportDir + "/" + sr.povImage, true);
                 sr.pov = {pa.result.failing, pa.result.edgePixels, pa.result.edgeMatched, pa.result.edgeUnmatched,
                           pa.result.maxError, pa.result.Summary()};
@@ -380,6 +408,10 @@ int RunCrosscheck(const CrosscheckOptions& options) {
                 sr.povStatus = pa.result.passed ? "pass" : "FAIL";
                 std::fprintf(stderr, "  POV-Ray %s, %.0f ms: %s\n", sr.povStatus.c_str(), sr.povMs, sr.pov.summary.c_str());
             }
+
+            sr.pixelScript = sr.name + "_pixels.js";
+            WritePixelScript(options.reportDir + "/" + sr.pixelScript, sr.name, reference, povImage,
+                             ClassifyPixels(reference, ambiguousPixels), ratios);
 
             // Shadows: the scene's method against POV-Ray's rule, sample by sample.
             if (scene.render.shadows.method != ShadowMethod::kNone) {
@@ -406,8 +438,10 @@ int RunCrosscheck(const CrosscheckOptions& options) {
         fo.outDir = options.reportDir + "/fuzz";
         fo.shard = options.shard;  // a sharded cross-check shards its campaign alike
         fo.shards = options.shards;
+        fo.faults = options.faults;
         const FuzzReport fr = RunFuzz(fo);
         ReportSection sec;
+        sec.svg = TimelineSvg(fr.timeline);
         sec.title = "Fuzz campaign (slr fuzz --seed " + std::to_string(options.fuzzSeed) + ", " +
                     std::to_string(int(options.fuzzSeconds)) + " s)";
         sec.passed = fr.stats.failures == 0;

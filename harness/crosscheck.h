@@ -9,6 +9,7 @@
 #include "harness/image_compare.h"
 #include "harness/povray.h"
 #include "reference/vertex_stage.h"
+#include "simd/renderer.h"
 
 namespace slr {
 
@@ -20,6 +21,8 @@ struct CrosscheckOptions {
     bool povray = true;
     PovRunOptions pov;
     double fuzzSeconds = 20;  // the short fuzz campaign; 0 skips it
+    std::string benchmarks = "out/bench";  // benchmarks/run.sh's output: linked from the report if there
+    simd::Renderer::Faults faults;  // planted in the SIMD renderer (to see the report catch them)
     unsigned fuzzSeed = 1;
 };
 

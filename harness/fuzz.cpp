@@ -1040,6 +1040,7 @@ FuzzReport RunFuzz(const FuzzOptions& options) {
         if (elapsed() - lastProgress < 1.0) return;
         lastProgress = elapsed();
         report.seconds = lastProgress;
+        report.timeline.push_back({lastProgress, report.stats.cases, report.stats.maxErrorOverBound});
         WriteJsonAtomically(options.outDir + "/summary.json", FuzzSummaryJson(options, report));
         if (!options.progress) return;
         std::fprintf(stderr, "%sfuzz: %zu cases (%.0f/s), %zu failing, max err/bound:", tty ? "\r" : "", report.stats.cases,
@@ -1105,6 +1106,7 @@ FuzzReport RunFuzz(const FuzzOptions& options) {
             if (error.empty()) error = e.what();
         }
     };
+    report.timeline.push_back({0.0, 0, {}});
     // At once: a shard that dies in its first second still says which shard it was.
     WriteJsonAtomically(options.outDir + "/summary.json", FuzzSummaryJson(options, report));
     std::vector<std::thread> helpers;
@@ -1116,6 +1118,7 @@ FuzzReport RunFuzz(const FuzzOptions& options) {
     if (options.progress && tty) std::fprintf(stderr, "\n");
     report.seconds = elapsed();
     report.complete = true;
+    report.timeline.push_back({report.seconds, report.stats.cases, report.stats.maxErrorOverBound});
     WriteJsonAtomically(options.outDir + "/summary.json", FuzzSummaryJson(options, report));
     return report;
 }

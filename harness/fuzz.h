@@ -12,6 +12,7 @@
 
 #include <nlohmann/json_fwd.hpp>
 
+#include "harness/report_data.h"
 #include "reference/image.h"
 #include "reference/scene.h"
 #include "simd/dispatch.h"
@@ -100,6 +101,7 @@ struct FuzzReport {
     };
     std::map<std::string, Bucket> buckets;  // by failure signature
     bool complete = false;                  // the campaign ran to its end
+    std::vector<TimelinePoint> timeline;    // once a second: cases so far, max error/bound
     std::vector<std::string> SummaryLines() const;
 };
 

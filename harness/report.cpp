@@ -2,13 +2,19 @@
 // HTML report writer.
 #include "harness/report.h"
 
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <cstdio>
 #include <ctime>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "harness/errors.h"
+#include "harness/report_data.h"
 
 namespace slr {
 
@@ -30,10 +36,6 @@ namespace {
 
 std::string Escape(const std::string& s) { return HtmlEscape(s); }
 
-std::string Cell(const std::string& status, const std::string& detail) {
-    const char* cls = status == "pass" ? "pass" : status.rfind("skipped", 0) == 0 ? "skip" : "fail";
-    return "<td class=\"" + std::string(cls) + "\"><b>" + Escape(status) + "</b><br><small>" + Escape(detail) + "</small></td>";
-}
 
 std::string Fixed(double v, int digits) {
     std::ostringstream s;
@@ -42,11 +44,6 @@ std::string Fixed(double v, int digits) {
     return s.str();
 }
 
-std::string Figure(const std::string& src, const std::string& caption) {
-    if (src.empty()) return "";
-    return "<figure><img src=\"" + Escape(src) + "\" alt=\"" + Escape(caption) + "\"><figcaption>" + Escape(caption) +
-           "</figcaption></figure>";
-}
 
 }  // namespace
 
@@ -69,8 +66,11 @@ std::vector<std::string> SceneReport::Files() const {
         if (!f.empty()) files.push_back(f);
     if (!referenceImage.empty()) files.push_back(name + "_reference.exr");
     if (!povImage.empty()) files.push_back(name + ".pov");
-    for (const auto& t : targets)
+    for (const auto& t : targets) {
         if (!t.ratioImage.empty()) files.push_back(t.ratioImage);
+        if (!t.image.empty()) files.push_back(t.image);
+    }
+    if (!pixelScript.empty()) files.push_back(pixelScript);
     return files;
 }
 
@@ -82,55 +82,262 @@ bool Report::Passed() const {
     return true;
 }
 
+namespace {
+
+// The page's script: the summary's filters, and per scene the image viewer (layers flipped by
+// button, arrow keys or a click; zoom with nearest-neighbour scaling) and the readout of the
+// pixel under the pointer, from the scene's NAME_pixels.js (loaded when first needed).
+const char* const kReportScript = R"JS(
+"use strict";
+var slrPixels = {};
+(function () {
+  function decode(b64, Type) {
+    if (!b64) return null;
+    var bin = atob(b64), bytes = new Uint8Array(bin.length);
+    for (var i = 0; i < bin.length; ++i) bytes[i] = bin.charCodeAt(i);
+    return new Type(bytes.buffer);
+  }
+  function half(h) {
+    var e = (h >> 10) & 31, m = h & 1023, s = h & 32768 ? -1 : 1;
+    if (e === 0) return s * m * Math.pow(2, -24);
+    if (e === 31) return m ? NaN : s * Infinity;
+    return s * (1 + m / 1024) * Math.pow(2, e - 15);
+  }
+  var decoded = {};
+  function pixels(name) {
+    if (decoded[name]) return decoded[name];
+    var p = slrPixels[name];
+    if (!p) return null;
+    var d = {width: p.width, height: p.height, reference: decode(p.reference, Uint16Array),
+             povray: decode(p.povray, Uint16Array), classes: decode(p.classes, Uint8Array), ratios: {}};
+    for (var t in p.ratios) d.ratios[t] = decode(p.ratios[t], Uint16Array);
+    return (decoded[name] = d);
+  }
+  var classNames = ["background", "interior", "edge", "ambiguous depth"];
+  function rgb(a, k) {
+    return [0, 1, 2].map(function (c) { return (a[3 * k + c] / 65535).toFixed(5); }).join(" ");
+  }
+  function setupFilters() {
+    var buttons = document.querySelectorAll("button[data-filter]");
+    buttons.forEach(function (b) {
+      b.addEventListener("click", function () {
+        var f = b.getAttribute("data-filter");
+        buttons.forEach(function (o) { o.classList.toggle("on", o === b); });
+        document.querySelectorAll("tr.scene-row").forEach(function (row) {
+          var st = row.getAttribute("data-status");
+          row.style.display = f === "all" || st === f ? "" : "none";
+        });
+      });
+    });
+  }
+  function setupViewer(v) {
+    var name = v.getAttribute("data-scene");
+    var img = v.querySelector("img.view"), layers = v.querySelectorAll("button[data-src]");
+    var readout = v.querySelector(".readout"), zoom = v.querySelector("select.zoom");
+    var current = 0, previous = 1 < layers.length ? 1 : 0, loading = false;
+    function show(k) {
+      if (k !== current) previous = current;
+      current = (k + layers.length) % layers.length;
+      img.src = layers[current].getAttribute("data-src");
+      img.setAttribute("data-layer", layers[current].getAttribute("data-layer"));
+      layers.forEach(function (b, i) { b.classList.toggle("on", i === current); });
+    }
+    layers.forEach(function (b, i) { b.addEventListener("click", function () { show(i); }); });
+    img.addEventListener("click", function () { show(previous); });
+    v.addEventListener("keydown", function (e) {
+      if (e.key === "ArrowRight") { show(current + 1); e.preventDefault(); }
+      if (e.key === "ArrowLeft") { show(current - 1); e.preventDefault(); }
+    });
+    function applyZoom() {
+      var z = Number(zoom.value);
+      img.style.width = (img.naturalWidth * z) + "px";
+    }
+    zoom.addEventListener("change", applyZoom);
+    img.addEventListener("load", applyZoom);
+    function load() {
+      if (slrPixels[name] || loading) return;
+      loading = true;
+      var s = document.createElement("script");
+      s.src = v.getAttribute("data-pixels");
+      s.onload = function () { readout.setAttribute("data-ready", "1"); };
+      document.body.appendChild(s);
+    }
+    v.addEventListener("mouseenter", load);
+    v.addEventListener("focusin", load);
+    img.addEventListener("mousemove", function (e) {
+      var d = pixels(name);
+      var x = Math.floor(e.offsetX * img.naturalWidth / img.clientWidth);
+      var y = Math.floor(e.offsetY * img.naturalHeight / img.clientHeight);
+      if (!d) { load(); readout.querySelector("[data-field=pixel]").textContent = "(" + x + ", " + y + ") loading"; return; }
+      if (x < 0 || y < 0 || x >= d.width || y >= d.height) return;
+      var k = y * d.width + x;
+      var f = function (n, text) { var el = readout.querySelector("[data-field='" + n + "']"); if (el) el.textContent = text; };
+      f("pixel", "(" + x + ", " + y + ")");
+      f("class", classNames[d.classes[k]] || "?");
+      f("reference", rgb(d.reference, k));
+      f("povray", d.povray ? rgb(d.povray, k) : "not rendered");
+      for (var t in d.ratios) f("ratio-" + t, half(d.ratios[t][k]).toPrecision(3));
+    });
+  }
+  document.addEventListener("DOMContentLoaded", function () {
+    setupFilters();
+    document.querySelectorAll(".viewer").forEach(setupViewer);
+  });
+})();
+)JS";
+
+const char* const kPageCss =
+    "body{font-family:sans-serif;margin:1.2em;max-width:1500px;color:#222}"
+    "header dl{display:grid;grid-template-columns:max-content auto;gap:2px 12px;margin:0}dt{font-weight:bold}"
+    ".verdict{padding:2px 8px;border-radius:4px}.pass{background:#cfc}.fail{background:#f99}.skip{background:#e4e4e4}"
+    "table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:3px 6px;vertical-align:middle}"
+    "th{background:#f4f4f4;font-size:small}td.num{text-align:right;font-variant-numeric:tabular-nums}"
+    "img.thumb{height:48px;image-rendering:auto}.bar{height:6px;background:#69c;margin-top:2px}"
+    ".filters button,.controls button{margin:2px;padding:3px 8px;border:1px solid #999;background:#fff;cursor:pointer}"
+    ".filters button.on,.controls button.on{background:#335;color:#fff}"
+    ".viewer{display:flex;gap:12px;align-items:flex-start;outline:none}.frame{overflow:auto;max-width:980px;"
+    "max-height:720px;border:1px solid #999;background:#000}.frame img{display:block;image-rendering:pixelated;"
+    "cursor:crosshair}.readout{font-size:small;min-width:260px}.readout td{border:none;padding:1px 4px}"
+    ".legend{margin:6px 0;width:420px}.ramp{position:relative;height:12px;margin-bottom:16px}"
+    ".tick{position:absolute;top:13px;font-size:10px;transform:translateX(-50%)}.tick.budget{font-weight:bold;"
+    "color:#c00}.tick.budget::before{content:'';position:absolute;left:50%;top:-13px;height:12px;border-left:2px "
+    "solid #c00}figure{display:inline-block;margin:4px}figcaption{font-size:small}figure img{max-width:420px;"
+    "image-rendering:pixelated}pre{font-size:small;white-space:pre-wrap}small{color:#444}";
+
+std::string ReadCommit() {
+    const std::string command = std::string("git -C '") + SLR_SOURCE_DIR + "' rev-parse --short HEAD 2>/dev/null";
+    std::FILE* pipe = popen(command.c_str(), "r");
+    if (!pipe) return "unknown";
+    char buffer[64] = {0};
+    const bool ok = std::fgets(buffer, sizeof buffer, pipe) != nullptr;
+    pclose(pipe);
+    std::string commit = ok ? buffer : "unknown";
+    while (!commit.empty() && std::isspace(static_cast<unsigned char>(commit.back()))) commit.pop_back();
+    return commit.empty() ? "unknown" : commit;
+}
+
+std::string ReadCpu() {
+    std::ifstream in("/proc/cpuinfo");
+    for (std::string line; std::getline(in, line);)
+        if (line.rfind("model name", 0) == 0 && line.find(':') != std::string::npos) return line.substr(line.find(':') + 2);
+    return "unknown";
+}
+
+std::string Status(const SceneReport& s) {
+    if (!s.Passed()) return "fail";
+    bool skipped = s.povStatus.rfind("skipped", 0) == 0;
+    for (const auto& t : s.targets) skipped |= t.status.rfind("skipped", 0) == 0;
+    return skipped ? "skip" : "pass";
+}
+
+const char* ClassOf(const std::string& status) {
+    return status == "pass" ? "pass" : status.rfind("skipped", 0) == 0 || status.empty() ? "skip" : "fail";
+}
+
+}  // namespace
+
 void WriteReport(const Report& report, const std::string& dir) {
     std::ostringstream h;
-    const std::time_t now = std::time(nullptr);
-    char date[64];
-    std::strftime(date, sizeof date, "%Y-%m-%d %H:%M:%S UTC", std::gmtime(&now));
+    std::string date = report.date;
+    if (date.empty()) {
+        const std::time_t now = std::time(nullptr);
+        char text[64];
+        std::strftime(text, sizeof text, "%Y-%m-%d %H:%M:%S UTC", std::gmtime(&now));
+        date = text;
+    }
+    std::size_t failed = 0, skipped = 0;
+    for (const auto& s : report.scenes) {
+        const std::string st = Status(s);
+        failed += st == "fail", skipped += st == "skip";
+    }
+    std::size_t sectionsFailed = 0;
+    for (const auto& sec : report.sections) sectionsFailed += !sec.passed;
+    const bool passed = report.Passed();
     h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" << Escape(report.title)
-      << "</title>\n<style>" << kReportCss << "</style></head><body>\n";
-    h << "<h1>" << Escape(report.title) << ": " << (report.Passed() ? "all passed" : "FAILURES") << "</h1>\n";
-    h << "<p>" << date << ". SIMD targets: ";
+      << "</title>\n<style>" << kPageCss << "</style>\n<script>" << kReportScript << "</script></head><body>\n";
+    h << "<header><h1>" << Escape(report.title) << ": <span class=\"verdict " << (passed ? "pass" : "fail") << "\">"
+      << (passed ? "all passed"
+                 : std::to_string(failed) + (failed == 1 ? " scene" : " scenes") +
+                       (sectionsFailed ? " and " + std::to_string(sectionsFailed) + " campaign" : std::string()) +
+                       " FAILED")
+      << "</span></h1>\n<dl>"
+      << "<dt>commit</dt><dd>" << Escape(report.commit.empty() ? ReadCommit() : report.commit) << "</dd>"
+      << "<dt>CPU</dt><dd>" << Escape(report.cpu.empty() ? ReadCpu() : report.cpu) << "</dd><dt>SIMD targets</dt><dd>";
     for (std::size_t i = 0; i < report.targets.size(); ++i) h << (i ? ", " : "") << Escape(report.targets[i]);
-    h << ". SIMD is checked against the reference's derived float32 error budget (simd/error_budget.h); "
-         "POV-Ray against the 16-bit reference, interior pixels within 2/65535, edge pixels by the "
-         "position-tolerant rule (counted).</p>\n";
+    h << "</dd><dt>date</dt><dd>" << Escape(date) << "</dd><dt>totals</dt><dd id=\"totals\">" << report.scenes.size()
+      << " scenes: " << report.scenes.size() - failed - skipped << " passed, " << failed << " failed, " << skipped
+      << " with a comparison skipped";
+    if (!report.sections.empty()) h << "; " << report.sections.size() - sectionsFailed << " of " << report.sections.size()
+                                    << " campaigns passed";
+    h << "</dd>";
+    if (!report.benchmarks.empty())
+        h << "<dt>benchmarks</dt><dd><a href=\"" << Escape(report.benchmarks) << "\">the last benchmark run</a></dd>";
+    h << "</dl>\n<p><small>SIMD is checked against the reference's derived float32 error budget "
+         "(simd/error_budget.h): the number is the largest |simd - reference| / bound (fails above 1). POV-Ray "
+         "against the 16-bit reference: interior pixels within 2/65535, edge pixels by the position-tolerant rule; "
+         "the number is the count of failing pixels.</small></p></header>\n";
 
-    h << "<h2>Summary</h2>\n<table><tr><th>scene</th>";
+    h << "<div class=\"filters\">show: <button data-filter=\"all\" class=\"on\">all (" << report.scenes.size()
+      << ")</button><button data-filter=\"fail\">failed (" << failed << ")</button><button data-filter=\"skip\">"
+      << "skipped (" << skipped << ")</button></div>\n";
+    h << "<table id=\"summary\"><tr><th></th><th>scene</th>";
     if (!report.scenes.empty())
         for (const auto& t : report.scenes.front().targets) h << "<th>simd " << Escape(t.target) << "</th>";
-    h << "<th>POV-Ray</th><th>shadows vs POV-Ray's</th><th>times (ms)</th></tr>\n";
+    h << "<th>POV-Ray</th><th>shadows vs POV-Ray's</th><th>reference ms</th><th>fastest simd ms</th><th>POV-Ray ms</th>"
+         "</tr>\n";
+    // Each time column's bars to its own slowest scene.
+    double slowestReference = 1e-9, slowestSimd = 1e-9, slowestPov = 1e-9;
+    auto fastestTarget = [](const SceneReport& s) {
+        double fastest = 0;
+        for (const auto& t : s.targets)
+            if (t.ms > 0) fastest = fastest > 0 ? std::min(fastest, t.ms) : t.ms;
+        return fastest;
+    };
     for (const auto& s : report.scenes) {
-        h << "<tr><td><a href=\"#" << Escape(s.name) << "\">" << Escape(s.name) << "</a><br><small>" << s.width << "x"
+        slowestReference = std::max(slowestReference, s.referenceMs);
+        slowestSimd = std::max(slowestSimd, fastestTarget(s));
+        slowestPov = std::max(slowestPov, s.povMs);
+    }
+    auto timeCell = [&](double ms, double slowest) {
+        if (ms <= 0) return std::string("<td class=\"num\">-</td>");
+        return "<td class=\"num\">" + Fixed(ms, 4) + "<div class=\"bar\" style=\"width:" +
+               Fixed(std::max(2.0, 80 * ms / slowest), 3) + "px\"></div></td>";
+    };
+    for (const auto& s : report.scenes) {
+        h << "<tr class=\"scene-row\" data-status=\"" << Status(s) << "\" data-scene=\"" << Escape(s.name) << "\"><td>";
+        if (!s.referenceImage.empty())
+            h << "<a href=\"#" << Escape(s.name) << "\"><img class=\"thumb\" src=\"" << Escape(s.referenceImage)
+              << "\" alt=\"" << Escape(s.name) << "\"></a>";
+        h << "</td><td><a href=\"#" << Escape(s.name) << "\">" << Escape(s.name) << "</a><br><small>" << s.width << "x"
           << s.height << ", " << s.triangles << " triangles</small></td>";
         if (!s.error.empty()) {
-            h << Cell("FAIL", s.error) << "</tr>\n";
+            h << "<td class=\"fail\" colspan=\"" << s.targets.size() + 2 << "\"><b>error</b> " << Escape(s.error)
+              << "</td><td colspan=\"3\"></td></tr>\n";
             continue;
         }
         for (const auto& t : s.targets) {
-            h << Cell(t.status, t.status.rfind("skipped", 0) == 0
-                                    ? ""
-                                    : "max err/bound " + Fixed(t.maxErrorOverBound, 3) + ", ambiguous " +
-                                          std::to_string(t.ambiguous));
+            const bool skip = t.status.rfind("skipped", 0) == 0;
+            h << "<td class=\"" << ClassOf(t.status) << "\" title=\"" << Escape(skip ? t.status : t.summary) << "\"><b>"
+              << (skip ? "skipped" : Escape(t.status)) << "</b>"
+              << (skip ? "" : !t.decider.empty() ? " " + Escape(t.decider) : " " + Fixed(t.maxErrorOverBound, 3))
+              << "</td>";
         }
-        h << Cell(s.povStatus, s.povStatus == "pass" || s.povStatus == "FAIL"
-                                   ? std::to_string(s.pov.failing) + " failing interior; edge pixels " +
-                                         std::to_string(s.pov.edgePixels) + ": " + std::to_string(s.pov.edgeMatched) +
-                                         " matched either side, " + std::to_string(s.pov.edgeUnmatched) +
-                                         " unmatched (" + std::to_string(s.povShadowEdges) +
-                                         " for a shadow boundary); max " + Fixed(s.pov.maxError * 65535, 4) + " LSB"
-                                   : "");
-        h << (s.shadowMaskStatus.empty() ? std::string("<td>-</td>") : Cell(s.shadowMaskStatus, s.shadowMasks));
-        h << "<td><small>reference " << Fixed(s.referenceMs, 4);
-        for (const auto& t : s.targets)
-            if (t.ms > 0) h << "<br>" << Escape(t.target) << " " << Fixed(t.ms, 4);
-        if (s.povMs > 0) h << "<br>POV-Ray " << Fixed(s.povMs, 4);
-        h << "</small></td></tr>\n";
+        const bool povRan = s.povStatus == "pass" || s.povStatus == "FAIL";
+        h << "<td class=\"" << ClassOf(s.povStatus) << "\" title=\"" << Escape(povRan ? s.pov.summary : s.povStatus)
+          << "\"><b>" << (povRan ? s.povStatus : "skipped") << "</b>"
+          << (povRan ? " " + std::to_string(s.pov.failing) + " failing px" : "")
+          << "</td>";
+        if (s.shadowMaskStatus.empty()) h << "<td>-</td>";
+        else h << "<td class=\"" << ClassOf(s.shadowMaskStatus) << "\" title=\"" << Escape(s.shadowMasks) << "\"><b>"
+               << Escape(s.shadowMaskStatus) << "</b></td>";
+        h << timeCell(s.referenceMs, slowestReference) << timeCell(fastestTarget(s), slowestSimd)
+          << timeCell(s.povMs, slowestPov) << "</tr>\n";
     }
     h << "</table>\n";
 
     for (const auto& sec : report.sections) {
-        h << "<h2>" << Escape(sec.title) << ": " << (sec.passed ? "pass" : "FAIL") << "</h2>\n<pre>";
+        h << "<h2>" << Escape(sec.title) << ": <span class=\"verdict " << (sec.passed ? "pass" : "fail") << "\">"
+          << (sec.passed ? "pass" : "FAIL") << "</span></h2>\n" << sec.svg << "<pre>";
         for (const auto& l : sec.lines) h << Escape(l) << "\n";
         h << "</pre>\n";
         if (!sec.links.empty()) {
@@ -141,22 +348,53 @@ void WriteReport(const Report& report, const std::string& dir) {
     }
 
     for (const auto& s : report.scenes) {
-        h << "<h2 id=\"" << Escape(s.name) << "\">" << Escape(s.name) << "</h2>\n<p><small>" << Escape(s.path) << ": "
-          << Escape(s.settings) << "</small></p>\n";
+        const std::string st = Status(s);
+        h << "<section class=\"scene\" id=\"" << Escape(s.name) << "\"><h2>" << Escape(s.name) << " <span class=\"verdict "
+          << st << "\">" << (st == "fail" ? "FAIL" : st == "skip" ? "pass, some skipped" : "pass") << "</span></h2>\n"
+          << "<p><small>" << Escape(s.path) << ": " << Escape(s.settings) << "</small></p>\n";
         if (!s.error.empty()) {
-            h << "<p class=\"fail\">" << Escape(s.error) << "</p>\n";
+            h << "<p class=\"fail\">" << Escape(s.error) << "</p></section>\n";
             continue;
         }
-        h << Figure(s.referenceImage, "reference") << Figure(s.povImage, "POV-Ray")
-          << Figure(s.povDiffImage, "|reference - POV-Ray| (log: dark red 1 LSB ... white 4096 LSB; blue: edge rule)");
+        // The layers of the viewer: the frames, then the error maps.
+        std::vector<std::array<std::string, 3>> layers;  // id, label, image
+        layers.push_back({"reference", "reference", s.referenceImage});
         for (const auto& t : s.targets)
-            h << Figure(t.ratioImage, "simd " + t.target + ": |simd - reference| / bound (red 0.5, yellow 1, white >= 2)");
-        h << "\n<pre>";
+            if (!t.image.empty()) layers.push_back({"simd-" + t.target, "simd " + t.target, t.image});
+        if (!s.povImage.empty()) layers.push_back({"povray", "POV-Ray", s.povImage});
+        for (const auto& t : s.targets)
+            if (!t.ratioImage.empty()) layers.push_back({"error-" + t.target, "error " + t.target, t.ratioImage});
+        if (!s.povDiffImage.empty()) layers.push_back({"povray-diff", "|reference - POV-Ray|", s.povDiffImage});
+        h << "<div class=\"viewer\" tabindex=\"0\" data-scene=\"" << Escape(s.name) << "\" data-pixels=\""
+          << Escape(s.pixelScript) << "\"><div><div class=\"controls\">";
+        for (std::size_t k = 0; k < layers.size(); ++k)
+            h << "<button data-layer=\"" << Escape(layers[k][0]) << "\" data-src=\"" << Escape(layers[k][2]) << "\""
+              << (k == 0 ? " class=\"on\"" : "") << ">" << Escape(layers[k][1]) << "</button>";
+        h << " zoom <select class=\"zoom\"><option value=\"1\">1x</option><option value=\"2\" selected>2x</option>"
+             "<option value=\"4\">4x</option><option value=\"8\">8x</option><option value=\"16\">16x</option></select>"
+             "<br><small>flip: the buttons, the arrow keys, or a click on the image (back to the layer before)"
+             "</small></div><div class=\"frame\"><img class=\"view\" data-layer=\"reference\" src=\""
+          << Escape(s.referenceImage) << "\" alt=\"" << Escape(s.name) << "\"></div>" << LogRatioLegendHtml()
+          << "</div><table class=\"readout\"><tr><td>pixel</td><td data-field=\"pixel\">(point at the image)</td></tr>"
+             "<tr><td>class</td><td data-field=\"class\"></td></tr><tr><td>reference</td><td data-field=\"reference\">"
+             "</td></tr><tr><td>POV-Ray</td><td data-field=\"povray\"></td></tr>";
+        for (const auto& t : s.targets)
+            if (!t.ratioImage.empty())
+                h << "<tr><td>" << Escape(t.target) << " err/bound</td><td data-field=\"ratio-" << Escape(t.target)
+                  << "\"></td></tr>";
+        h << "<tr><td colspan=\"2\"><small>values: linear, 16-bit; error/bound: half float</small></td></tr></table>"
+             "</div>\n";
+        std::map<std::string, std::vector<std::uint64_t>> histograms;
+        for (const auto& t : s.targets)
+            if (!t.histogram.empty()) histograms[t.target] = t.histogram;
+        if (!histograms.empty()) h << "<p><small>error/bound of the covered pixels, per target:</small><br>"
+                                   << HistogramSvg(histograms) << "</p>\n";
+        h << "<pre>";
         for (const auto& t : s.targets) h << "simd " << Escape(t.target) << ": " << Escape(t.status) << ". " << Escape(t.summary) << "\n";
         h << "POV-Ray: " << Escape(s.povStatus);
         if (s.povStatus == "pass" || s.povStatus == "FAIL") h << ". Edge pixels: " << Escape(s.povEdgeRule) << ". " << Escape(s.pov.summary);
         if (!s.shadowMaskStatus.empty()) h << "\nShadow masks: " << Escape(s.shadowMaskStatus) << ". " << Escape(s.shadowMasks);
-        h << "</pre>\n";
+        h << "</pre></section>\n";
     }
     h << "</body></html>\n";
     std::ofstream out(dir + "/index.html");
@@ -190,7 +428,10 @@ nlohmann::json ToJson(const SceneReport& s) {
                            {"max_error_over_bound", t.maxErrorOverBound},
                            {"ambiguous", t.ambiguous},
                            {"summary", t.summary},
-                           {"ratio_image", t.ratioImage}});
+                           {"decider", t.decider},
+                           {"ratio_image", t.ratioImage},
+                           {"image", t.image},
+                           {"histogram", t.histogram}});
     return {{"name", s.name},
             {"path", s.path},
             {"suite_index", s.suiteIndex},
@@ -202,6 +443,7 @@ nlohmann::json ToJson(const SceneReport& s) {
             {"triangles", s.triangles},
             {"reference_ms", s.referenceMs},
             {"reference_image", s.referenceImage},
+            {"pixel_script", s.pixelScript},
             {"targets", targets},
             {"povray",
              {{"status", s.povStatus},
@@ -232,6 +474,7 @@ SceneReport SceneReportFromJson(const nlohmann::json& j) {
     Read(j, "triangles", s.triangles);
     Read(j, "reference_ms", s.referenceMs);
     Read(j, "reference_image", s.referenceImage);
+    Read(j, "pixel_script", s.pixelScript);
     nlohmann::json targets, pov, masks;
     Read(j, "targets", targets);
     for (const auto& tj : targets) {
@@ -243,7 +486,10 @@ SceneReport SceneReportFromJson(const nlohmann::json& j) {
         Read(tj, "max_error_over_bound", t.maxErrorOverBound);
         Read(tj, "ambiguous", t.ambiguous);
         Read(tj, "summary", t.summary);
+        Read(tj, "decider", t.decider);
         Read(tj, "ratio_image", t.ratioImage);
+        Read(tj, "image", t.image);
+        Read(tj, "histogram", t.histogram);
         s.targets.push_back(t);
     }
     Read(j, "povray", pov);
@@ -268,7 +514,7 @@ SceneReport SceneReportFromJson(const nlohmann::json& j) {
 nlohmann::json ToJson(const ReportSection& sec) {
     nlohmann::json links = nlohmann::json::array();
     for (const auto& [text, href] : sec.links) links.push_back({{"text", text}, {"href", href}});
-    return {{"title", sec.title}, {"passed", sec.passed}, {"lines", sec.lines}, {"links", links}};
+    return {{"title", sec.title}, {"passed", sec.passed}, {"svg", sec.svg}, {"lines", sec.lines}, {"links", links}};
 }
 
 ReportSection ReportSectionFromJson(const nlohmann::json& j) {
@@ -276,6 +522,7 @@ ReportSection ReportSectionFromJson(const nlohmann::json& j) {
     ReportSection sec;
     Read(j, "title", sec.title);
     Read(j, "passed", sec.passed);
+    Read(j, "svg", sec.svg);
     Read(j, "lines", sec.lines);
     nlohmann::json links;
     Read(j, "links", links);

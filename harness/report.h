@@ -4,6 +4,7 @@
 // shards.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -20,7 +21,10 @@ struct TargetReport {
     double maxErrorOverBound = 0;
     std::size_t ambiguous = 0;
     std::string summary;
-    std::string ratioImage;  // |simd - reference| / bound heat map
+    std::string decider;     // on failure, what failed ("90 coverage px"); else empty
+    std::string ratioImage;  // |simd - reference| / bound heat map (log scale)
+    std::string image;       // the target's frame
+    std::vector<std::uint64_t> histogram;  // of error/bound (report_data.h's bins)
 };
 
 // The POV-Ray comparison's figures (from CompareResult).
@@ -43,6 +47,7 @@ struct SceneReport {
     std::vector<TargetReport> targets;
 
     std::size_t suiteIndex = 0;  // its place in the whole suite (before sharding)
+    std::string pixelScript;     // the readout's data (report_data.h)
 
     bool Passed() const;
     // The files of the report folder it refers to (images, the exported .pov, the EXR).
@@ -53,6 +58,7 @@ struct SceneReport {
 struct ReportSection {
     std::string title;
     bool passed = true;
+    std::string svg;  // a plot above the lines (inline SVG), or empty
     std::vector<std::string> lines;
     std::vector<std::pair<std::string, std::string>> links;  // text, relative href
 };
@@ -60,6 +66,9 @@ struct ReportSection {
 struct Report {
     std::string title;
     std::vector<std::string> targets;
+    // The header: where and when (filled by WriteReport when empty).
+    std::string commit, cpu, date;
+    std::string benchmarks;  // relative link to the benchmarks' page, if the report has one
     std::vector<SceneReport> scenes;
     std::vector<ReportSection> sections;
     bool Passed() const;

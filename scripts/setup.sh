@@ -9,7 +9,8 @@ packages=(cmake make g++ pkg-config
   libglm-dev libxsimd-dev libgtest-dev libgmock-dev libbenchmark-dev
   libopenimageio-dev openimageio-tools nlohmann-json3-dev libcli11-dev libtinyobjloader-dev
   povray valgrind python3
-  slurm-wlm munge)  # the campaign scripts' test starts a one-node Slurm cluster
+  slurm-wlm munge                          # the campaign scripts' test starts a one-node Slurm cluster
+  chromium chromium-driver python3-selenium)  # the report's test in a real browser
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -22,7 +22,15 @@ slr_add_test_binary(slr_tests_harness
   harness/pov_shadows_test.cpp
   harness/shards_test.cpp
   harness/merge_test.cpp
+  harness/report_data_test.cpp
 )
+
+# The cross-check report in headless Chromium through Selenium (Debian's chromium,
+# chromium-driver, python3-selenium; /usr/bin/python3, which has the Debian module).
+add_test(NAME Report.InARealBrowser
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/report/report_browser_test.py --slr $<TARGET_FILE:slr>
+                 --scenes ${PROJECT_SOURCE_DIR}/tests/data/report --out ${CMAKE_CURRENT_BINARY_DIR}/report-browser-test)
+set_tests_properties(Report.InARealBrowser PROPERTIES TIMEOUT 300)
 
 # libFuzzer targets (clang only: g++ has no -fsanitize=fuzzer). Configure a separate build with
 #   CXX=clang++ cmake -B build-fuzz -DSLR_BUILD_FUZZERS=ON -DSLR_SANITIZE=ON
