@@ -341,7 +341,7 @@ int RunCrosscheck(const CrosscheckOptions& options) {
 
             // Every SIMD target this CPU runs, against the reference's error budget.
             simd::ReferenceBounds bounds(scene, out.triangles, out.shadows);
-            std::vector<std::pair<std::string, std::vector<double>>> ratios;  // for the pixel readout
+            std::vector<std::pair<std::string, Image>> frames;  // for the pixel readout
             std::vector<std::size_t> ambiguousPixels;
             RgbImage povImage;
             const auto shadowGeometry = simd::BuildShadowGeometry(scene);  // the same for every target
@@ -375,7 +375,7 @@ int RunCrosscheck(const CrosscheckOptions& options) {
                     if (n > 0) tr.decider += (tr.decider.empty() ? "" : ", ") + std::to_string(n) + " " + what + " px";
                 tr.ratioImage = sr.name + "_budget_" + t.name + ".png";
                 WritePreviewPng(LogRatioMap(scene.width, scene.height, ratio), options.reportDir + "/" + tr.ratioImage, false);
-                ratios.emplace_back(t.name, std::move(ratio));
+                frames.emplace_back(t.name, simdImage);
                 std::fprintf(stderr, "  simd %-7s %s, %.1f ms: %s\n", t.name, tr.status.c_str(), tr.ms,
                              tr.summary.c_str());
                 sr.targets.push_back(tr);
@@ -409,9 +409,21 @@ int RunCrosscheck(const CrosscheckOptions& options) {
                 std::fprintf(stderr, "  POV-Ray %s, %.0f ms: %s\n", sr.povStatus.c_str(), sr.povMs, sr.pov.summary.c_str());
             }
 
+            // Each covered pixel's channel bounds (computed by the comparisons, the same for every
+            // target), and the targets' frames, for the readout.
+            std::vector<float> channelBounds(std::size_t(scene.width) * std::size_t(scene.height) * 3, 0.0f);
+            for (int j = 0; j < scene.height; ++j)
+                for (int i = 0; i < scene.width; ++i) {
+                    const std::size_t idx = reference.Index(i, j);
+                    if (reference.triangle[idx] == kNoTriangle) continue;
+                    const auto& b = bounds.Colour(idx, reference.triangle[idx], out.samples[idx], i, j);
+                    for (int c = 0; c < 3; ++c) channelBounds[3 * idx + std::size_t(c)] = float(b.colour[c]);
+                }
+            std::vector<TargetFrame> targetFrames;
+            for (const auto& [target, frame] : frames) targetFrames.push_back({target, &frame});
             sr.pixelScript = sr.name + "_pixels.js";
             WritePixelScript(options.reportDir + "/" + sr.pixelScript, sr.name, reference, povImage,
-                             ClassifyPixels(reference, ambiguousPixels), ratios);
+                             ClassifyPixels(reference, ambiguousPixels), channelBounds, targetFrames);
 
             // Shadows: the scene's method against POV-Ray's rule, sample by sample.
             if (scene.render.shadows.method != ShadowMethod::kNone) {

@@ -108,15 +108,15 @@ var slrPixels = {};
     if (decoded[name]) return decoded[name];
     var p = slrPixels[name];
     if (!p) return null;
-    var d = {width: p.width, height: p.height, reference: decode(p.reference, Uint16Array),
-             povray: decode(p.povray, Uint16Array), classes: decode(p.classes, Uint8Array), ratios: {}};
-    for (var t in p.ratios) d.ratios[t] = decode(p.ratios[t], Uint16Array);
+    var d = {width: p.width, height: p.height, scale: p.scale, reference: decode(p.reference, Float32Array),
+             povray: decode(p.povray, Uint16Array), classes: decode(p.classes, Uint8Array),
+             bounds: decode(p.bounds, Uint16Array), differences: {}};
+    for (var t in p.differences) d.differences[t] = decode(p.differences[t], Uint16Array);
     return (decoded[name] = d);
   }
   var classNames = ["background", "interior", "edge", "ambiguous depth"];
-  function rgb(a, k) {
-    return [0, 1, 2].map(function (c) { return (a[3 * k + c] / 65535).toFixed(5); }).join(" ");
-  }
+  function three(f) { return [0, 1, 2].map(f).join(" "); }
+  function signed(v) { return (v > 0 ? "+" : v < 0 ? "\u2212" : "") + (v === 0 ? "0" : Math.abs(v).toPrecision(2)); }
   function setupFilters() {
     var buttons = document.querySelectorAll("button[data-filter]");
     buttons.forEach(function (b) {
@@ -174,9 +174,17 @@ var slrPixels = {};
       var f = function (n, text) { var el = readout.querySelector("[data-field='" + n + "']"); if (el) el.textContent = text; };
       f("pixel", "(" + x + ", " + y + ")");
       f("class", classNames[d.classes[k]] || "?");
-      f("reference", rgb(d.reference, k));
-      f("povray", d.povray ? rgb(d.povray, k) : "not rendered");
-      for (var t in d.ratios) f("ratio-" + t, half(d.ratios[t][k]).toPrecision(3));
+      f("reference", three(function (c) { return d.reference[3 * k + c].toFixed(6); }));
+      f("povray", d.povray ? three(function (c) { return (d.povray[3 * k + c] / 65535).toFixed(5); }) : "not rendered");
+      var bound = [0, 1, 2].map(function (c) { return half(d.bounds[3 * k + c]) / d.scale; });
+      f("bound", three(function (c) { return bound[c] ? bound[c].toExponential(1) : "-"; }));
+      for (var t in d.differences) {
+        var delta = [0, 1, 2].map(function (c) { return half(d.differences[t][3 * k + c]) / d.scale; });
+        var worst = 0;
+        for (var c = 0; c < 3; ++c) if (bound[c] > 0) worst = Math.max(worst, Math.abs(delta[c]) / bound[c]);
+        f("delta-" + t, three(function (c) { return signed(delta[c]); }));
+        f("ratio-" + t, d.classes[k] === 0 ? "-" : worst.toPrecision(3));
+      }
     });
   }
   document.addEventListener("DOMContentLoaded", function () {
@@ -376,14 +384,15 @@ void WriteReport(const Report& report, const std::string& dir) {
              "</small></div><div class=\"frame\"><img class=\"view\" data-layer=\"reference\" src=\""
           << Escape(s.referenceImage) << "\" alt=\"" << Escape(s.name) << "\"></div>" << LogRatioLegendHtml()
           << "</div><table class=\"readout\"><tr><td>pixel</td><td data-field=\"pixel\">(point at the image)</td></tr>"
-             "<tr><td>class</td><td data-field=\"class\"></td></tr><tr><td>reference</td><td data-field=\"reference\">"
-             "</td></tr><tr><td>POV-Ray</td><td data-field=\"povray\"></td></tr>";
+             "<tr><td>class</td><td data-field=\"class\"></td><td></td></tr><tr><td>reference</td>"
+             "<td data-field=\"reference\"></td><td></td></tr><tr><td>POV-Ray</td><td data-field=\"povray\"></td>"
+             "<td></td></tr><tr><td>bound</td><td data-field=\"bound\"></td><td>err/bound</td></tr>";
         for (const auto& t : s.targets)
             if (!t.ratioImage.empty())
-                h << "<tr><td>" << Escape(t.target) << " err/bound</td><td data-field=\"ratio-" << Escape(t.target)
-                  << "\"></td></tr>";
-        h << "<tr><td colspan=\"2\"><small>values: linear, 16-bit; error/bound: half float</small></td></tr></table>"
-             "</div>\n";
+                h << "<tr><td>" << Escape(t.target) << " \u2212 ref</td><td data-field=\"delta-" << Escape(t.target)
+                  << "\"></td><td data-field=\"ratio-" << Escape(t.target) << "\"></td></tr>";
+        h << "<tr><td colspan=\"3\"><small>linear RGB: the reference in float32, POV-Ray in 16 bits; bounds and "
+             "differences to 2 digits</small></td></tr></table></div>\n";
         std::map<std::string, std::vector<std::uint64_t>> histograms;
         for (const auto& t : s.targets)
             if (!t.histogram.empty()) histograms[t.target] = t.histogram;

@@ -94,11 +94,14 @@ std::string JsString(const std::string& s) {
 }  // namespace
 
 void WritePixelScript(const std::string& path, const std::string& name, const Image& reference, const RgbImage& pov,
-                      const std::vector<PixelClass>& classes,
-                      const std::vector<std::pair<std::string, std::vector<double>>>& ratios) {
+                      const std::vector<PixelClass>& classes, const std::vector<float>& channelBounds,
+                      const std::vector<TargetFrame>& targets) {
     const std::size_t n = std::size_t(reference.width) * std::size_t(reference.height);
-    std::vector<std::uint16_t> ref(3 * n), povValues;
-    for (std::size_t k = 0; k < 3 * n; ++k) ref[k] = To16(reference.rgb[k]);
+    std::vector<float> ref(3 * n);
+    std::vector<std::uint16_t> povValues, bounds(3 * n, 0);
+    for (std::size_t k = 0; k < 3 * n; ++k) ref[k] = float(reference.rgb[k]);
+    for (std::size_t k = 0; k < 3 * n && k < channelBounds.size(); ++k)
+        bounds[k] = HalfFloat(float(channelBounds[k] * kPixelScale));
     if (!pov.rgb.empty()) {
         povValues.resize(3 * n);
         for (std::size_t k = 0; k < 3 * n && k < pov.rgb.size(); ++k) povValues[k] = To16(pov.rgb[k]);
@@ -106,13 +109,17 @@ void WritePixelScript(const std::string& path, const std::string& name, const Im
     std::ostringstream s;
     s << "// Pixel values of " << name << " for the report's readout (harness/report_data.h).\n"
       << "slrPixels[" << JsString(name) << "] = {width: " << reference.width << ", height: " << reference.height
-      << ",\n reference: \"" << Encode(ref) << "\",\n povray: " << (povValues.empty() ? "null" : "\"" + Encode(povValues) + "\"")
-      << ",\n classes: \"" << Encode(classes) << "\",\n ratios: {";
+      << ", scale: " << kPixelScale << ",\n reference: \"" << Encode(ref)
+      << "\",\n povray: " << (povValues.empty() ? "null" : "\"" + Encode(povValues) + "\"")
+      << ",\n classes: \"" << Encode(classes) << "\",\n bounds: \"" << Encode(bounds) << "\",\n differences: {";
     bool first = true;
-    for (const auto& [target, ratio] : ratios) {
-        std::vector<std::uint16_t> half(n, 0);
-        for (std::size_t k = 0; k < n && k < ratio.size(); ++k) half[k] = HalfFloat(float(ratio[k]));
-        s << (first ? "" : ",") << "\n  " << JsString(target) << ": \"" << Encode(half) << "\"";
+    for (const auto& t : targets) {
+        std::vector<std::uint16_t> half(3 * n, 0);
+        const Image& f = *t.frame;
+        for (std::size_t k = 0; k < 3 * n && k < f.rgb.size(); ++k)
+            if (reference.triangle[k / 3] != kNoTriangle || f.triangle[k / 3] != kNoTriangle)
+                half[k] = HalfFloat(float((double(f.rgb[k]) - double(reference.rgb[k])) * kPixelScale));
+        s << (first ? "" : ",") << "\n  " << JsString(t.target) << ": \"" << Encode(half) << "\"";
         first = false;
     }
     s << "}};\n";

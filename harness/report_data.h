@@ -20,13 +20,20 @@ namespace slr {
 enum class PixelClass : std::uint8_t { kBackground = 0, kInterior = 1, kEdge = 2, kAmbiguous = 3 };
 std::vector<PixelClass> ClassifyPixels(const Image& reference, const std::vector<std::size_t>& ambiguousPixels);
 
-// Writes DIR/NAME_pixels.js: slrPixels[NAME] = {width, height, targets, reference and POV-Ray
-// as 16-bit linear RGB, the class, and each target's error/bound as IEEE half floats (3
-// significant digits, 6e-8 .. 65504: enough for a readout, a fifth of the floats' size)}, all
-// base64 little-endian. pov may be empty (not rendered).
+// Writes DIR/NAME_pixels.js: slrPixels[NAME] = {width, height, the reference as float32 RGB,
+// POV-Ray as 16-bit linear RGB (or null: not rendered), the class, each channel's error bound,
+// and each target's difference from the reference per channel}, all base64 little-endian.
+// Bounds and differences are IEEE half floats of the value times 2^20 (kPixelScale): 3
+// significant digits from 6e-14 up to 0.0625, where a difference beyond that shows as infinite.
+// That is the size of a 16-bit image per channel, where floats would double it.
+constexpr double kPixelScale = 1048576.0;
+struct TargetFrame {
+    std::string target;
+    const Image* frame = nullptr;
+};
 void WritePixelScript(const std::string& path, const std::string& name, const Image& reference, const RgbImage& pov,
-                      const std::vector<PixelClass>& classes,
-                      const std::vector<std::pair<std::string, std::vector<double>>>& ratios);
+                      const std::vector<PixelClass>& classes, const std::vector<float>& channelBounds,
+                      const std::vector<TargetFrame>& targets);
 
 // Error/bound histogram: bin 0 exactly 0, then half decades from 1e-4 (bin 1: (0, 10^-3.5]) to
 // 10 (bin 10: (10^0.5, 10]), bin 11 above 10. The budget line, 1, is the edge of bins 8 and 9.

@@ -12,7 +12,6 @@ the pointer shows the hand-computed values; the console has no errors. Saves a s
   report_browser_test.py --slr build/harness/slr --scenes tests/data/report --out build/report-test
 """
 import argparse
-import math
 import os
 import shutil
 import subprocess
@@ -33,11 +32,6 @@ def check(condition, what):
     print(("ok   " if condition else "FAIL ") + what, flush=True)
     if not condition:
         failures.append(what)
-
-
-def q16(v):
-    """The readout's format: linear, 16-bit (halves round up, as the report's PNGs), five decimals."""
-    return f"{math.floor(v * 65535 + 0.5) / 65535:.5f}"
 
 
 def wait_for(predicate, seconds=10):
@@ -152,14 +146,19 @@ def main():
         field = lambda name: readout.find_element(By.CSS_SELECTOR, f"[data-field='{name}']").text
         check(field("pixel") == "(20, 17)", f"the readout names the pixel under the pointer: {field('pixel')}")
         # Ambient only: I = Ia ka = 0.35 (0.6, 0.2, 0.15).
-        expected = " ".join(q16(0.35 * k) for k in (0.6, 0.2, 0.15))
+        expected = " ".join(f"{0.35 * k:.6f}" for k in (0.6, 0.2, 0.15))
         check(field("reference") == expected, f"the quad's colour {field('reference')} == {expected}")
         check(field("class") == "interior", f"a pixel inside one of the quad's triangles is interior: {field('class')}")
         check(field("povray") == "not rendered", "POV-Ray skipped this scene (kd = 0)")
         ratio = field("ratio-scalar")
         check(ratio != "" and float(ratio) <= 1, f"the scalar target's error/bound is shown and within 1: {ratio}")
+        bound = [float(b) for b in field("bound").split()]
+        check(len(bound) == 3 and all(0 < b < 1e-4 for b in bound), f"the channels' bounds are shown: {bound}")
+        delta = field("delta-scalar").replace("\u2212", "-").split()
+        check(len(delta) == 3 and all(abs(float(d)) <= b for d, b in zip(delta, bound)),
+              f"the scalar target's differences are shown, within the bounds: {delta}")
         point_at(1, 1)
-        expected = " ".join(q16(v) for v in (0.1, 0.2, 0.3))
+        expected = " ".join(f"{v:.6f}" for v in (0.1, 0.2, 0.3))
         check(field("reference") == expected and field("class") == "background",
               f"the background pixel: {field('reference')} {field('class')} == {expected} background")
         point_at(8, 12)  # the quad's corner: x 8..55, y 12..35
