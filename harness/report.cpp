@@ -205,7 +205,7 @@ const char* const kPageCss =
     ".filters button.on,.controls button.on{background:#335;color:#fff}"
     ".viewer{display:flex;gap:12px;align-items:flex-start;outline:none}.frame{overflow:auto;max-width:980px;"
     "max-height:720px;border:1px solid #999;background:#000}.frame img{display:block;image-rendering:pixelated;"
-    "cursor:crosshair}.readout{font-size:small;min-width:260px}.readout td{border:none;padding:1px 4px}"
+    "cursor:crosshair}.readout{font-size:small;min-width:400px}.readout td{border:none;padding:1px 4px;white-space:nowrap}"
     ".legend{margin:6px 0;width:420px}.ramp{position:relative;height:12px;margin-bottom:16px}"
     ".tick{position:absolute;top:13px;font-size:10px;transform:translateX(-50%)}.tick.budget{font-weight:bold;"
     "color:#c00}.tick.budget::before{content:'';position:absolute;left:50%;top:-13px;height:12px;border-left:2px "
