@@ -259,20 +259,13 @@ nlohmann::json CrosscheckSummaryJson(const CrosscheckOptions& options, const Rep
     for (const auto& t : simd::Targets())
         if (t.available) cpu.push_back(t.name);
     j["cpu_targets"] = cpu;
-    nlohmann::json scenes = nlohmann::json::array(), sections = nlohmann::json::array();
-    std::map<std::string, double> worst;
-    std::size_t failing = 0;
-    for (const auto& s : report.scenes) {
-        scenes.push_back(ToJson(s));
-        failing += !s.Passed();
-        for (const auto& t : s.targets)
-            if (t.status == "pass" || t.status == "FAIL") worst[t.target] = std::max(worst[t.target], t.maxErrorOverBound);
-    }
+    const ScenesSummary scenes = SummarizeScenes(report.scenes);
+    nlohmann::json sections = nlohmann::json::array();
     for (const auto& sec : report.sections) sections.push_back(ToJson(sec));
-    j["failing_scenes"] = failing;
-    j["max_error_over_bound"] = worst;
+    j["failing_scenes"] = scenes.failing;
+    j["max_error_over_bound"] = scenes.maxErrorOverBound;
     j["passed"] = report.Passed();
-    j["scenes"] = scenes;
+    j["scenes"] = scenes.records;
     j["sections"] = sections;
     return j;
 }

@@ -348,20 +348,14 @@ MergeResult MergeCrosscheck(std::vector<ShardSummary>& shards, const MergeOption
     }
     std::stable_sort(report.scenes.begin(), report.scenes.end(),
                      [](const SceneReport& a, const SceneReport& b) { return a.suiteIndex < b.suiteIndex; });
-    nlohmann::json scenes = nlohmann::json::array();
-    std::map<std::string, double> worst;
-    std::size_t failingScenes = 0;
-    for (const auto& s : report.scenes) {
-        scenes.push_back(ToJson(s));
-        failingScenes += !s.Passed();
-        for (const auto& t : s.targets)
-            if (t.status == "pass" || t.status == "FAIL") worst[t.target] = std::max(worst[t.target], t.maxErrorOverBound);
-    }
+    const ScenesSummary summary = SummarizeScenes(report.scenes);
+    const std::size_t failingScenes = summary.failing;
+    const auto& worst = summary.maxErrorOverBound;
     m["kind"] = "crosscheck";
     m["shards"] = count;
     m["suite_size"] = suiteSize;
     m["targets"] = report.targets;
-    m["scenes"] = scenes;
+    m["scenes"] = summary.records;
     m["failing_scenes"] = failingScenes;
     m["unchecked_scenes"] = unchecked;
     m["max_error_over_bound"] = worst;

@@ -520,6 +520,18 @@ SceneReport SceneReportFromJson(const nlohmann::json& j) {
     return s;
 }
 
+ScenesSummary SummarizeScenes(const std::vector<SceneReport>& scenes) {
+    ScenesSummary out;
+    for (const auto& s : scenes) {
+        out.records.push_back(ToJson(s));
+        out.failing += !s.Passed();
+        for (const auto& t : s.targets)
+            if (t.status == "pass" || t.status == "FAIL")
+                out.maxErrorOverBound[t.target] = std::max(out.maxErrorOverBound[t.target], t.maxErrorOverBound);
+    }
+    return out;
+}
+
 nlohmann::json ToJson(const ReportSection& sec) {
     nlohmann::json links = nlohmann::json::array();
     for (const auto& [text, href] : sec.links) links.push_back({{"text", text}, {"href", href}});

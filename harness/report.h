@@ -5,10 +5,11 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
-#include <nlohmann/json_fwd.hpp>
+#include <nlohmann/json.hpp>
 
 namespace slr {
 
@@ -86,6 +87,14 @@ void WriteReport(const Report& report, const std::string& dir);
 nlohmann::json ToJson(const SceneReport& scene);
 nlohmann::json ToJson(const ReportSection& section);
 SceneReport SceneReportFromJson(const nlohmann::json& j);
+// The scenes' records (ToJson), how many failed, and the largest error/bound of each target
+// that ran (what a cross-check's summary and a merged one hold).
+struct ScenesSummary {
+    std::vector<nlohmann::json> records;
+    std::size_t failing = 0;
+    std::map<std::string, double> maxErrorOverBound;
+};
+ScenesSummary SummarizeScenes(const std::vector<SceneReport>& scenes);
 ReportSection ReportSectionFromJson(const nlohmann::json& j);
 
 }  // namespace slr
