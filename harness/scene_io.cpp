@@ -452,6 +452,28 @@ void ParseRender(const json& v, RenderSettings& r) {
 }
 
 // Rejects duplicate keys while parsing: nlohmann would silently keep the last one.
+// Where a SAX parse stops (bytes read): what nlohmann-json's DOM parser knows but does not say
+// for a number out of range (its parse errors carry their place; that one does not).
+struct StopPlace : json::json_sax_t {
+    std::size_t offset = 0;
+    bool null() override { return true; }
+    bool boolean(bool) override { return true; }
+    bool number_integer(number_integer_t) override { return true; }
+    bool number_unsigned(number_unsigned_t) override { return true; }
+    bool number_float(number_float_t, const string_t&) override { return true; }
+    bool string(string_t&) override { return true; }
+    bool binary(binary_t&) override { return true; }
+    bool start_object(std::size_t) override { return true; }
+    bool key(string_t&) override { return true; }
+    bool end_object() override { return true; }
+    bool start_array(std::size_t) override { return true; }
+    bool end_array() override { return true; }
+    bool parse_error(std::size_t position, const std::string&, const nlohmann::detail::exception&) override {
+        offset = position;
+        return false;
+    }
+};
+
 json ParseJsonStrict(const std::string& text, const std::string& name) {
     std::vector<std::set<std::string>> keys;
     std::vector<std::string> where;
@@ -472,6 +494,16 @@ json ParseJsonStrict(const std::string& text, const std::string& name) {
     } catch (const json::exception& e) {  // parse_error, or out_of_range on number overflow
         std::string msg = e.what();
         if (const auto p = msg.find("] "); p != std::string::npos) msg = msg.substr(p + 2);
+        if (e.id == 406) {  // placed as parse errors are: line, and characters read on it
+            StopPlace stop;
+            json::sax_parse(text, &stop);
+            const std::size_t end = std::min(stop.offset, text.size());
+            const auto first = text.begin(), at = text.begin() + std::ptrdiff_t(end);
+            const std::size_t line = 1 + std::size_t(std::count(first, at, '\n'));
+            const std::size_t lineStart = text.rfind('\n', end == 0 ? 0 : end - 1);
+            const std::size_t column = lineStart == std::string::npos ? end : end - lineStart - 1;
+            msg = "parse error at line " + std::to_string(line) + ", column " + std::to_string(column) + ": " + msg;
+        }
         throw InputError(name + ": " + msg);
     }
 }

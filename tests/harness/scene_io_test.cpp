@@ -205,11 +205,22 @@ TEST(SceneText, NonFiniteNumbersAreRejected) {
     const std::string text = j.dump();
     std::string bad = text;
     bad.replace(bad.find("\"radius\":1"), 10, "\"radius\":1e999");
+    EXPECT_THROW(ParseSceneText(bad, "."), InputError);
+    // A number out of range is placed like a parse error: its line, and the characters read on
+    // it up to the number's end (the same text as a parse error: line 3, `  "image": {"width": `
+    // is 21 characters, the number 5 more, so 26).
+    const std::string placed = "{\n  \"version\": 1,\n  \"image\": {\"width\": 1e999}\n}";
     try {
-        ParseSceneText(bad, ".");
+        ParseSceneText(placed, ".");
         FAIL();
     } catch (const InputError& e) {
-        EXPECT_EQ(std::string(e.what()), "(scene): number overflow parsing '1e999'");
+        EXPECT_EQ(std::string(e.what()), "(scene): parse error at line 3, column 26: number overflow parsing '1e999'");
+    }
+    try {  // on the first line
+        ParseSceneText("[-1e400]", ".");
+        FAIL();
+    } catch (const InputError& e) {
+        EXPECT_EQ(std::string(e.what()), "(scene): parse error at line 1, column 7: number overflow parsing '-1e400'");
     }
 }
 
