@@ -204,6 +204,27 @@ TEST(PovRayExport, TheCheckHasTeeth) {
     const Image reference = ref::Render(moved, &out);
     const PovAgreement a = CompareWithPovRay(s, reference, out.triangles, {});
     EXPECT_FALSE(a.result.passed) << a.result.Summary();
+    // It fails for the right reason: the images are the same size, interior pixels fail (not
+    // only edge pixels), and the largest difference lies at the highlight, where the moved
+    // light changes the shading fastest: within 3 px of the brightest pixel of either image.
+    ASSERT_EQ(a.pov.width, s.width);
+    ASSERT_EQ(a.pov.height, s.height);
+    EXPECT_GT(a.result.failing, a.result.edgeUnmatched) << a.result.Summary();
+    auto brightest = [&](auto value) {
+        std::array<int, 2> best{0, 0};
+        double most = -1;
+        for (int j = 0; j < s.height; ++j)
+            for (int i = 0; i < s.width; ++i)
+                if (value(i, j) > most) most = value(i, j), best = {i, j};
+        return best;
+    };
+    const auto refPeak = brightest([&](int i, int j) { return reference.Colour(i, j).r + reference.Colour(i, j).g; });
+    const auto povPeak = brightest([&](int i, int j) { return double(a.pov.At(i, j, 0)) + a.pov.At(i, j, 1); });
+    const int dRef = std::max(std::abs(a.result.maxX - refPeak[0]), std::abs(a.result.maxY - refPeak[1]));
+    const int dPov = std::max(std::abs(a.result.maxX - povPeak[0]), std::abs(a.result.maxY - povPeak[1]));
+    EXPECT_LE(std::min(dRef, dPov), 3) << "largest difference at (" << a.result.maxX << ", " << a.result.maxY
+                                       << "), highlights at (" << refPeak[0] << ", " << refPeak[1] << ") and ("
+                                       << povPeak[0] << ", " << povPeak[1] << ")";
 }
 
 TEST(CrosscheckReport, IsValidHtmlWhoseImagesExist) {
