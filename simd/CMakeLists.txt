@@ -50,6 +50,7 @@ target_link_libraries(slr_simd PUBLIC slr_reference xsimd Threads::Threads)
 # The arch objects, for the build check in tests/.
 set(SLR_SIMD_ARCH_OBJECTS "$<TARGET_OBJECTS:slr_simd_arch>" PARENT_SCOPE)
 
-# The tile clear and resolve loops are plain loops over floats: -O3 lets g++ vectorise them
-# (with the baseline SSE2, so this TU stays safe on any x86-64 CPU).
+# renderer.cpp at -O3 (with the baseline SSE2, so it stays safe on any x86-64 CPU): set when its
+# tile clear and resolve were plain float loops for g++ to vectorise; the resolve is now the
+# span kernel's, and whether -O3 still pays here has not been measured since.
 set_source_files_properties(renderer.cpp PROPERTIES COMPILE_OPTIONS "-O3")

@@ -44,8 +44,9 @@ glm::vec3 IlluminateFloat(const KernelParams& params, const MaterialConstants& m
         } else {
             base = 2.0f * nl * glm::dot(n, v) - glm::dot(toLight, v);
         }
-        // exp2(n log2 x) as the span kernel computes it, flushed below 2^-126: powf's subnormal
-        // results take a slow path that made Gouraud frames of fine meshes 10x slower.
+        // exp2(n log2 x), flushed below 2^-126 (powf's subnormal results take a slow path that
+        // made Gouraud frames of fine meshes 10x slower). Not the span kernel's arithmetic: it
+        // raises integer exponents by squaring.
         float spec = 0.0f;
         if (base > 0.0f) {
             const float y = m.n * std::log2(base);

@@ -17,7 +17,7 @@ namespace slr::simd {
 namespace detail {
 
 // The lane types and operations of a target. The primary template is xsimd's; the scalar
-// build (simd/arch/scalar_lanes.h) specialises it with a one-lane type of the same interface.
+// build (simd/arch/span_scalar.cpp) specialises it with a one-lane type of the same interface.
 template <class Arch>
 struct Lanes {
     using F = xsimd::batch<float, Arch>;
