@@ -41,6 +41,7 @@ class Fault:
     # Set for a fault in an oracle (which no renderer fault would show): the test of that
     # oracle's teeth (a gtest filter of slr_tests_crosscheck), which must then fail.
     test: str = ""
+    binary: str = "slr_tests_crosscheck"  # the test binary that holds `test`
 
 
 # Ordered by file, so that consecutive builds recompile as little as possible.
@@ -176,6 +177,36 @@ CATALOGUE = [
           "(void)CheckDisplayFrame;",
           "the RGBA8 display frame never compared with the float frame",
           test="Faults/FuzzFindsPlantedFault.AndReducesIt/TruncatingResolve"),
+    # The harness's own paths that no renderer fault reaches: the campaign's threads, the merge
+    # of shards, the report's data, the loader's error places. Each names the test that sees it.
+    Fault("jobs_stats_lose_covered", "harness", "harness/fuzz.cpp",
+          "cases += o.cases, failures += o.failures, covered += o.covered;",
+          "cases += o.cases, failures += o.failures;",
+          "--jobs: the checking threads' covered-sample counts lost when added up",
+          test="Merge.TheCampaignCountsWhatItsCasesCount",
+          binary="slr_tests_harness"),
+    Fault("jobs_claim_skips_cases", "harness", "harness/fuzz.cpp",
+          "        ++claimed;", "        claimed += 2;",
+          "--jobs: the shard's case counter skips every other case",
+          test="Merge.FourFuzzShardsEqualTheCampaignRunWhole", binary="slr_tests_harness"),
+    Fault("merge_largest_repro", "harness", "harness/merge.cpp",
+          "        if (ka != kb) return ka < kb;", "        if (ka != kb) return ka > kb;",
+          "merge keeps the largest reduced repro of a signature",
+          test="Merge.KeepsTheSmallestReproOfASignatureAndAddsItsCases", binary="slr_tests_harness"),
+    Fault("merge_incomplete_unlisted", "harness", "harness/merge.cpp",
+          "        if (!s.complete) incomplete.push_back(s.index);", "",
+          "merge does not list the shards that stopped early",
+          test="Merge.MissingStoppedAndCrashedShardsAreListed", binary="slr_tests_harness"),
+    Fault("report_half_truncates", "harness", "harness/report_data.cpp",
+          "return sign | std::uint16_t(half + (rest > 0x1000 || (rest == 0x1000 && (half & 1))));",
+          "return sign | std::uint16_t(half + 0 * rest);",
+          "the readout's half floats truncate instead of rounding to nearest even",
+          test="ReportData.HalfFloatsAsIeeeBinary16", binary="slr_tests_harness"),
+    Fault("loader_overflow_column", "harness", "harness/scene_io.cpp",
+          "const std::size_t column = lineStart == std::string::npos ? end : end - lineStart - 1;",
+          "const std::size_t column = lineStart == std::string::npos ? end : end - lineStart;",
+          "a number out of range placed one column off",
+          test="SceneText.NonFiniteNumbersAreRejected", binary="slr_tests_harness"),
     # The stage both renderers share: only the independent projection (and POV-Ray) see these.
     Fault("shared_camera_aspect", "shared stage", "reference/camera.cpp",
           "const double aspect = double(width) / double(height);",
@@ -296,9 +327,9 @@ def main():
             return 2
     slr = os.path.join(build, "harness", "slr")
     build_cmd = ["cmake", "--build", build, "--target", "slr", "-j", str(args.jobs)]
-    test_build_cmd = ["cmake", "--build", build, "--target", "slr_tests_crosscheck", "-j", str(args.jobs)]
-    test_binary = os.path.join(build, "tests", "slr_tests_crosscheck")
-    tests_mutated = False
+    def test_build_cmd(binary):
+        return ["cmake", "--build", build, "--target", binary, "-j", str(args.jobs)]
+    tests_mutated = set()
     if run(build_cmd, os.path.join(args.out, "build-clean.log")) != 0:
         print(f"mutation_score: the unmutated build failed: {args.out}/build-clean.log", file=sys.stderr)
         return 2
@@ -341,16 +372,17 @@ def main():
             build_s = time.time() - t0
             row = {"id": f.id, "stage": f.stage, "what": f.what, "build_s": round(build_s)}
             if built and f.test:
-                built = run(test_build_cmd, log) == 0
+                built = run(test_build_cmd(f.binary), log) == 0
             if not built:
                 row.update(caught=False, verdict=f"does not compile ({log})")
             elif f.test:
                 print(" built; its test ...", end="", flush=True)
                 t1 = time.time()
-                code = subprocess.run([test_binary, f"--gtest_filter={f.test}"], capture_output=True, text=True,
+                code = subprocess.run([os.path.join(build, "tests", f.binary), f"--gtest_filter={f.test}"],
+                                      capture_output=True, text=True,
                                       timeout=3600).returncode
                 row["fuzz_s"] = round(time.time() - t1, 1)
-                tests_mutated = True
+                tests_mutated.add(f.binary)
                 if code != 0:
                     row.update(caught=True, signature=f"{f.test} failed", first_case=None, reduced_triangles=None,
                                reduced_lights=None, verdict="caught by its test")
@@ -407,8 +439,8 @@ def main():
         restore()
         print("mutation_score: rebuilding the unmutated slr ...", flush=True)
         run(build_cmd, os.path.join(args.out, "build-restore.log"))
-        if tests_mutated:
-            run(test_build_cmd, os.path.join(args.out, "build-restore-tests.log"))
+        for binary in sorted(tests_mutated):
+            run(test_build_cmd(binary), os.path.join(args.out, f"build-restore-{binary}.log"))
 
     with open(os.path.join(args.out, "score.json"), "w") as fh:
         json.dump({"seed": args.seed, "cases": args.cases, "results": results}, fh, indent=1)

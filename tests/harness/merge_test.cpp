@@ -94,6 +94,40 @@ TEST_F(Merge, ThreadsCheckTheSameCasesAsOne) {
               Deterministic(ReadJsonFile(Dir("two") + "/summary.json")));
 }
 
+// The campaign's counts, added up across its checking threads, are what checking its cases one
+// by one into a single record counts (no addition involved).
+TEST_F(Merge, TheCampaignCountsWhatItsCasesCount) {
+    FuzzStats direct;
+    std::vector<simd::Target> targets;
+    for (const auto& t : simd::Targets())
+        if (t.available) targets.push_back(t.target);
+    for (std::uint64_t i = 0; i < 8; ++i)
+        CheckCase(GenerateFuzzCase(20261217, i), targets, {}, Metamorphic(i % 3), &direct);
+    for (int jobs : {1, 2}) {
+        const FuzzReport r = Fuzz("jobs" + std::to_string(jobs), 0, 1, 8, {}, jobs);
+        const FuzzStats& s = r.stats;
+        EXPECT_EQ(s.cases, 8u);
+        EXPECT_GT(direct.covered, 0u);
+        EXPECT_EQ(s.covered, direct.covered) << jobs;
+        EXPECT_EQ(s.colourAmbiguous, direct.colourAmbiguous) << jobs;
+        EXPECT_EQ(s.depthAmbiguous, direct.depthAmbiguous) << jobs;
+        EXPECT_EQ(s.shadowAmbiguous, direct.shadowAmbiguous) << jobs;
+        EXPECT_EQ(s.metamorphicAmbiguous, direct.metamorphicAmbiguous) << jobs;
+        EXPECT_EQ(s.metamorphicSkipped, direct.metamorphicSkipped) << jobs;
+        EXPECT_EQ(s.twoThreadCases, direct.twoThreadCases) << jobs;
+        EXPECT_EQ(s.depthDecidedByKernel, direct.depthDecidedByKernel) << jobs;
+        EXPECT_EQ(s.depthKernelTies, direct.depthKernelTies) << jobs;
+        EXPECT_EQ(s.rgba8Frames, direct.rgba8Frames) << jobs;
+        EXPECT_EQ(s.multiTileCases, direct.multiTileCases) << jobs;
+        EXPECT_EQ(s.closedMeshCases, direct.closedMeshCases) << jobs;
+        EXPECT_EQ(s.sharedStageVertices, direct.sharedStageVertices) << jobs;
+        EXPECT_EQ(s.sharedStageTriangles, direct.sharedStageTriangles) << jobs;
+        EXPECT_EQ(s.sharedStageAmbiguous, direct.sharedStageAmbiguous) << jobs;
+        EXPECT_EQ(s.shadowCases, direct.shadowCases) << jobs;
+        EXPECT_EQ(s.maxErrorOverBound, direct.maxErrorOverBound) << jobs;
+    }
+}
+
 TEST_F(Merge, AFaultInOneShardIsReportedWithItsRepro) {
     SimdFaults fault;
     fault.tileSpanEnd = true;
