@@ -17,7 +17,7 @@
 #include <benchmark/benchmark.h>
 
 #include "benchmarks/workloads.h"
-#include "reference/geometry.h"
+#include "core/geometry.h"
 #include "simd/renderer.h"
 #include "simd/shadows.h"
 #include "simd/worker_pool.h"

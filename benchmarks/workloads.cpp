@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "harness/scene_io.h"
-#include "reference/geometry.h"
+#include "core/geometry.h"
 #include "reference/raster.h"
 
 namespace slr::bench {

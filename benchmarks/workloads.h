@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "reference/scene.h"
+#include "core/scene.h"
 
 namespace slr::bench {
 

@@ -13,14 +13,13 @@ add_library(slr_harness STATIC
   report.cpp
   report_data.cpp
   scene_io.cpp
-  shared_stage_check.cpp
   shards.cpp
   summary_file.cpp
 )
 add_library(slr::harness ALIAS slr_harness)
 target_compile_definitions(slr_harness PRIVATE SLR_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SLR_VERSION="${PROJECT_VERSION}")
 target_link_libraries(slr_harness
-  PUBLIC slr_reference slr_simd
+  PUBLIC slr_oracle
   PRIVATE nlohmann_json::nlohmann_json CLI11::CLI11 tinyobjloader::tinyobjloader_double OpenImageIO::OpenImageIO)
 target_link_libraries(slr_harness PUBLIC nlohmann_json::nlohmann_json)
 

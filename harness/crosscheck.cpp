@@ -21,11 +21,11 @@
 #include "harness/report_data.h"
 #include "harness/scene_io.h"
 #include "harness/summary_file.h"
-#include "reference/geometry.h"
+#include "core/geometry.h"
 #include "reference/raster.h"
 #include "reference/scanline.h"
 #include "reference/renderer.h"
-#include "simd/error_budget.h"
+#include "oracle/error_budget.h"
 #include "simd/renderer.h"
 
 namespace slr {

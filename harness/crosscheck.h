@@ -8,7 +8,7 @@
 
 #include "harness/image_compare.h"
 #include "harness/povray.h"
-#include "reference/vertex_stage.h"
+#include "core/vertex_stage.h"
 #include "simd/renderer.h"
 
 namespace slr {

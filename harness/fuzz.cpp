@@ -26,12 +26,12 @@
 
 #include "harness/errors.h"
 #include "harness/scene_io.h"
-#include "harness/shared_stage_check.h"
+#include "oracle/shared_stage_check.h"
 #include "harness/summary_file.h"
-#include "reference/geometry.h"
+#include "core/geometry.h"
 #include "reference/renderer.h"
 #include "reference/scanline.h"
-#include "simd/error_budget.h"
+#include "oracle/error_budget.h"
 #include "simd/renderer.h"
 
 namespace slr {

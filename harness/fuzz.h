@@ -13,8 +13,8 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include "harness/report_data.h"
-#include "reference/image.h"
-#include "reference/scene.h"
+#include "core/image.h"
+#include "core/scene.h"
 #include "simd/dispatch.h"
 #include "simd/renderer.h"
 

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "harness/image_io.h"
-#include "reference/image.h"
+#include "core/image.h"
 
 namespace slr {
 

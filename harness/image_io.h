@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "reference/image.h"
+#include "core/image.h"
 
 namespace slr {
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "reference/geometry.h"
+#include "core/geometry.h"
 #include "reference/renderer.h"
 #include "reference/shadows.h"
 

@@ -19,7 +19,7 @@
 #include <thread>
 
 #include "harness/errors.h"
-#include "reference/geometry.h"
+#include "core/geometry.h"
 #include "reference/renderer.h"
 
 extern char** environ;

@@ -6,8 +6,8 @@
 #include <vector>
 
 #include "harness/image_io.h"
-#include "reference/geometry.h"
-#include "reference/scene.h"
+#include "core/geometry.h"
+#include "core/scene.h"
 
 namespace slr {
 

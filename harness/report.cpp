@@ -281,7 +281,7 @@ void WriteReport(const Report& report, const std::string& dir) {
     if (!report.benchmarks.empty())
         h << "<dt>benchmarks</dt><dd><a href=\"" << Escape(report.benchmarks) << "\">the last benchmark run</a></dd>";
     h << "</dl>\n<p><small>SIMD is checked against the reference's derived float32 error budget "
-         "(simd/error_budget.h): the number is the largest |simd - reference| / bound (fails above 1). POV-Ray "
+         "(oracle/error_budget.h): the number is the largest |simd - reference| / bound (fails above 1). POV-Ray "
          "against the 16-bit reference: interior pixels within 2/65535, edge pixels by the position-tolerant rule; "
          "the number is the count of failing pixels.</small></p></header>\n";
 

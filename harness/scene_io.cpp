@@ -14,7 +14,7 @@
 
 #include "harness/errors.h"
 #include "harness/mesh_io.h"
-#include "reference/geometry.h"
+#include "core/geometry.h"
 
 namespace slr {
 namespace {

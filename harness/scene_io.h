@@ -7,11 +7,11 @@
 
 #include <nlohmann/json_fwd.hpp>
 
-#include "reference/scene.h"
+#include "core/scene.h"
 
 namespace slr {
 
-// Limits beyond those of reference/scene.h.
+// Limits beyond those of core/scene.h.
 inline constexpr double kMaxCoordinate = 1e9;              // world units, after transforms
 inline constexpr std::size_t kMaxSceneTriangles = std::size_t{1} << 25;
 

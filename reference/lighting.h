@@ -4,7 +4,7 @@
 
 #include <vector>
 
-#include "reference/scene.h"
+#include "core/scene.h"
 
 namespace slr::ref {
 

@@ -5,7 +5,7 @@
 #include <array>
 #include <cstdint>
 
-#include "reference/vertex_stage.h"
+#include "core/vertex_stage.h"
 
 namespace slr::ref {
 

@@ -7,11 +7,11 @@
 #include <memory>
 #include <vector>
 
-#include "reference/camera.h"
-#include "reference/image.h"
+#include "core/camera.h"
+#include "core/image.h"
 #include "reference/lighting.h"
 #include "reference/span.h"
-#include "reference/vertex_stage.h"
+#include "core/vertex_stage.h"
 
 namespace slr::ref {
 

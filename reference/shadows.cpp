@@ -8,7 +8,7 @@
 
 #include "reference/raster.h"
 #include "reference/scanline.h"
-#include "reference/vertex_stage.h"
+#include "core/vertex_stage.h"
 
 namespace slr::ref {
 namespace {

@@ -5,8 +5,8 @@
 #include <array>
 #include <cstdint>
 
-#include "reference/image.h"
-#include "reference/vertex_stage.h"
+#include "core/image.h"
+#include "core/vertex_stage.h"
 
 namespace slr {
 

@@ -37,7 +37,6 @@ endif()
 
 add_library(slr_simd STATIC
   dispatch.cpp
-  error_budget.cpp
   renderer.cpp
   shadows.cpp
   span_walker.cpp
@@ -45,7 +44,8 @@ add_library(slr_simd STATIC
   $<TARGET_OBJECTS:slr_simd_arch>
 )
 add_library(slr::simd ALIAS slr_simd)
-target_link_libraries(slr_simd PUBLIC slr_reference xsimd Threads::Threads)
+# slr_reference for the shadow maps only: both renderers look up the reference's maps.
+target_link_libraries(slr_simd PUBLIC slr_core slr_reference xsimd Threads::Threads)
 
 # The arch objects, for the build check in tests/.
 set(SLR_SIMD_ARCH_OBJECTS "$<TARGET_OBJECTS:slr_simd_arch>" PARENT_SCOPE)

@@ -12,9 +12,9 @@
 #include <new>
 #include <vector>
 
-#include "reference/camera.h"
-#include "reference/image.h"
-#include "reference/vertex_stage.h"
+#include "core/camera.h"
+#include "core/image.h"
+#include "core/vertex_stage.h"
 #include "simd/dispatch.h"
 #include "simd/shadows.h"
 #include "simd/span_kernel.h"

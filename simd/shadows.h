@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "reference/geometry.h"
+#include "core/geometry.h"
 #include "reference/shadows.h"
 #include "simd/span_kernel.h"
 

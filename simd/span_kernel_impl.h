@@ -3,7 +3,7 @@
 //
 // Everything here is a template on Arch (ODR: an inline non-template function compiled with
 // -mavx512f in one TU and without in another would be merged by the linker, TOOLCHAIN.md §2).
-// The floating-point error of every step is bounded in simd/error_budget.h; change one, change
+// The floating-point error of every step is bounded in oracle/error_budget.h; change one, change
 // the other.
 #pragma once
 

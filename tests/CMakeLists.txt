@@ -11,9 +11,11 @@ endfunction()
 
 slr_add_test_binary(slr_tests_reference
   reference/analytic_test.cpp
-  reference/geometry_test.cpp
   reference/raster_test.cpp
   reference/scanline_test.cpp
+)
+slr_add_test_binary(slr_tests_core
+  core/geometry_test.cpp
 )
 slr_add_test_binary(slr_tests_harness
   harness/scene_io_test.cpp

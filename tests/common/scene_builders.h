@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "reference/scene.h"
+#include "core/scene.h"
 
 namespace slr::test {
 

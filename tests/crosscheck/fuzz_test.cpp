@@ -12,7 +12,7 @@
 
 #include "harness/fuzz.h"
 #include "harness/scene_io.h"
-#include "harness/shared_stage_check.h"
+#include "oracle/shared_stage_check.h"
 #include "reference/renderer.h"
 #include "simd/renderer.h"
 #include "tests/fuzz/faulty_kernel.h"

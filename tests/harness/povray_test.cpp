@@ -15,7 +15,7 @@
 
 #include "harness/crosscheck.h"
 #include "harness/errors.h"
-#include "reference/geometry.h"
+#include "core/geometry.h"
 #include "reference/renderer.h"
 #include "tests/common/scene_builders.h"
 

@@ -5,7 +5,7 @@
 
 #include <random>
 
-#include "reference/geometry.h"
+#include "core/geometry.h"
 #include "reference/raster.h"
 #include "tests/common/scene_builders.h"
 

@@ -11,7 +11,7 @@
 
 #include "harness/scene_io.h"
 #include "reference/renderer.h"
-#include "simd/error_budget.h"
+#include "oracle/error_budget.h"
 #include "simd/renderer.h"
 #include "tests/common/scene_builders.h"
 #include "tests/simd/target_param.h"

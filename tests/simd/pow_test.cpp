@@ -5,7 +5,7 @@
 #include <cmath>
 #include <vector>
 
-#include "simd/error_budget.h"
+#include "oracle/error_budget.h"
 #include "tests/simd/target_param.h"
 
 namespace slr::test {

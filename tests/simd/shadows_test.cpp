@@ -11,7 +11,7 @@
 #include "harness/scene_io.h"
 #include "reference/renderer.h"
 #include "reference/shadows.h"
-#include "simd/error_budget.h"
+#include "oracle/error_budget.h"
 #include "simd/renderer.h"
 #include "tests/common/scene_builders.h"
 #include "tests/simd/target_param.h"
@@ -194,7 +194,7 @@ TEST_P(BiasThresholds, AcneBelowTheDerivedBiasNoneAbove) {
     const double texel = std::sqrt(32.0) / s.render.shadows.mapSize;
     const double tanTheta = 1.5;  // the ground normal (0, 1, 0) against the light (1.5, -1, 0)
     const double maxDepth = std::sqrt(32.0) + 1 + std::sqrt(32.0);  // eye at 2r + 1 from the centre
-    // The SIMD lookup's float depth (simd/error_budget.h kMapTolerance) adds to the rounding.
+    // The SIMD lookup's float depth (oracle/error_budget.h kMapTolerance) adds to the rounding.
     const double threshold = tanTheta * texel * std::sqrt(2.0) / 2 + simd::kMapTolerance * (2 * maxDepth + 1);
     auto acne = [&](double bias, bool useSimd) {
         s.render.shadows.bias = bias;

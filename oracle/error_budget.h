@@ -68,12 +68,12 @@
 #include <string>
 #include <vector>
 
-#include "reference/camera.h"
-#include "reference/geometry.h"
-#include "reference/image.h"
+#include "core/camera.h"
+#include "core/geometry.h"
+#include "core/image.h"
 #include "reference/renderer.h"
 #include "reference/shadows.h"
-#include "reference/vertex_stage.h"
+#include "core/vertex_stage.h"
 #include "simd/span_kernel.h"
 
 namespace slr::simd {

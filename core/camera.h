@@ -2,7 +2,7 @@
 // The camera's view and projection (GLM's lookAt / perspective / ortho conventions).
 #pragma once
 
-#include "reference/scene.h"
+#include "core/scene.h"
 
 namespace slr {
 

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "reference/scene.h"
-#include "reference/vertex_stage.h"
+#include "core/scene.h"
+#include "core/vertex_stage.h"
 
 namespace slr {
 

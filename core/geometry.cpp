@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // Tessellation, transforms and vertex normals.
-#include "reference/geometry.h"
+#include "core/geometry.h"
 
 #include <cmath>
 

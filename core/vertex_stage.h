@@ -8,8 +8,8 @@
 #include <memory>
 #include <vector>
 
-#include "reference/camera.h"
-#include "reference/geometry.h"
+#include "core/camera.h"
+#include "core/geometry.h"
 
 namespace slr {
 

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // Transform, clipping in homogeneous space, projection and snapping.
-#include "reference/vertex_stage.h"
+#include "core/vertex_stage.h"
 
 #include <algorithm>
 #include <cmath>

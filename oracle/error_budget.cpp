@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // The float32 error bound of the SIMD renderer, evaluated per sample, and the frame comparison.
-#include "simd/error_budget.h"
+#include "oracle/error_budget.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // The camera's view and projection matrices.
-#include "reference/camera.h"
+#include "core/camera.h"
 
 #include <cmath>
 

@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "reference/scene.h"
+#include "core/scene.h"
 
 namespace slr {
 

@@ -6,7 +6,7 @@
 #include <limits>
 #include <vector>
 
-#include "reference/scene.h"
+#include "core/scene.h"
 
 namespace slr {
 

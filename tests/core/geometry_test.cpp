@@ -5,7 +5,7 @@
 #include <cmath>
 #include <map>
 
-#include "reference/geometry.h"
+#include "core/geometry.h"
 #include "tests/common/scene_builders.h"
 
 namespace slr::test {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "harness/shared_stage_check.h"
+#include "oracle/shared_stage_check.h"
 
 #include <algorithm>
 #include <array>

@@ -1,0 +1,9 @@
+# SPDX-License-Identifier: MIT
+# slr_oracle: what decides whether the SIMD renderer agrees with the reference: the error
+# budget (a derived bound per pixel and channel) and the shared-stage checks.
+add_library(slr_oracle STATIC
+  error_budget.cpp
+  shared_stage_check.cpp
+)
+add_library(slr::oracle ALIAS slr_oracle)
+target_link_libraries(slr_oracle PUBLIC slr_reference slr_simd)
