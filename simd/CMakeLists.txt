@@ -36,10 +36,17 @@ if(SLR_SANITIZE)
 endif()
 
 add_library(slr_simd STATIC
+  binning.cpp
   dispatch.cpp
+  front_end.cpp
   renderer.cpp
+  shadow_passes.cpp
   shadows.cpp
   span_walker.cpp
+  thread_policy.cpp
+  tiles.cpp
+  triangle_setup.cpp
+  vertex_lighting.cpp
   worker_pool.cpp
   $<TARGET_OBJECTS:slr_simd_arch>
 )
@@ -49,8 +56,3 @@ target_link_libraries(slr_simd PUBLIC slr_core slr_reference xsimd Threads::Thre
 
 # The arch objects, for the build check in tests/.
 set(SLR_SIMD_ARCH_OBJECTS "$<TARGET_OBJECTS:slr_simd_arch>" PARENT_SCOPE)
-
-# renderer.cpp at -O3 (with the baseline SSE2, so it stays safe on any x86-64 CPU): set when its
-# tile clear and resolve were plain float loops for g++ to vectorise; the resolve is now the
-# span kernel's, and whether -O3 still pays here has not been measured since.
-set_source_files_properties(renderer.cpp PROPERTIES COMPILE_OPTIONS "-O3")

@@ -1,0 +1,227 @@
+// SPDX-License-Identifier: MIT
+// The SIMD renderer's state and its stages, private to simd/. A frame runs the stages in the
+// order of Renderer::RenderFrame; each lives in a file of its own:
+//   vertex_lighting.cpp  Gouraud's vertex colours
+//   front_end.cpp        the vertex stage, triangle set-up and tile counts, by chunks
+//   triangle_setup.cpp   one triangle's kernel constants and edge walk; its spans in a tile
+//   binning.cpp          triangles into tiles (counting sort, submission order kept)
+//   shadow_passes.cpp    shadow geometry to screen; per tile stencil volumes, projected masks
+//   tiles.cpp            per tile: clear, spans through the kernel, resolve into the frame
+//   thread_policy.cpp    how the work is shared between threads (chunks, tile lists)
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <memory>
+#include <new>
+#include <vector>
+
+#include "core/camera.h"
+#include "core/vertex_stage.h"
+#include "simd/binning.h"
+#include "simd/renderer.h"
+#include "simd/shadows.h"
+#include "simd/span_kernel.h"
+#include "simd/span_walker.h"
+#include "simd/worker_pool.h"
+
+namespace slr::simd {
+
+// A 64-byte-aligned plane, so that tile rows (64 px apart) start on cache lines. Filled with a
+// pattern no frame writes (as an id, 0xFEFEFEFE is beyond any triangle): a pixel the renderer
+// fails to write reads the same in every run instead of whatever the allocator returned, so a
+// fuzz case that shows it fails the same way while it is reduced.
+template <class T>
+class AlignedPlane {
+public:
+    void Resize(std::size_t n) {
+        const std::size_t bytes = (n * sizeof(T) + 63) / 64 * 64;
+        data_.reset(static_cast<T*>(std::aligned_alloc(64, bytes)));
+        std::memset(static_cast<void*>(data_.get()), 0xFE, bytes);
+        size_ = n;
+    }
+    T* data() { return data_.get(); }
+    const T* data() const { return data_.get(); }
+    T& operator[](std::size_t i) { return data_.get()[i]; }
+    const T& operator[](std::size_t i) const { return data_.get()[i]; }
+    std::size_t size() const { return size_; }
+
+private:
+    struct Free {
+        void operator()(T* p) const { std::free(p); }
+    };
+    std::unique_ptr<T, Free> data_;
+    std::size_t size_ = 0;
+};
+
+// A std::vector allocator on 64-byte boundaries, for the tile planes: a kernel batch at a
+// 16-px offset then covers whole cache lines (malloc promises 16 bytes, so which AVX-512
+// accesses split across two lines would depend on allocation history).
+template <class T>
+struct CacheLineAllocator {
+    using value_type = T;
+    CacheLineAllocator() = default;
+    template <class U>
+    CacheLineAllocator(const CacheLineAllocator<U>&) {}
+    T* allocate(std::size_t n) { return static_cast<T*>(::operator new(n * sizeof(T), std::align_val_t(64))); }
+    void deallocate(T* p, std::size_t) { ::operator delete(p, std::align_val_t(64)); }
+    friend bool operator==(const CacheLineAllocator&, const CacheLineAllocator&) { return true; }
+    friend bool operator!=(const CacheLineAllocator&, const CacheLineAllocator&) { return false; }
+};
+template <class T>
+using TilePlane = std::vector<T, CacheLineAllocator<T>>;
+
+// One thread's working planes for a tile, with row padding for the kernel's full batches
+// (tileStride = tileSize + 2 kRowPadding).
+struct alignas(64) TileScratch {  // (its own cache lines: each thread counts spans in its own)
+    TilePlane<float> r, g, b, z;
+    TilePlane<std::uint32_t> id;
+    std::vector<SpanInput> spans;  // one triangle's spans in the current tile
+    std::size_t numSpans = 0, samplesCovered = 0;
+    std::vector<TilePlane<float>> vis;  // shadow visibility (volume: per light; projected: per plane and light)
+    std::vector<const float*> visPtr;
+    TilePlane<std::int16_t> stencil;
+};
+
+// A triangle's walk set-up, computed once per frame (it is walked in every tile it touches):
+// its edges, and its barycentrics over the interpolation positions.
+struct TriangleWalk {
+    SpanWalker::Setup edges;
+    double p0x, p0y, ex1, ey1, ex2, ey2, invArea;
+    float db1, db2;
+};
+
+// The front end's chunks are timed, to balance them to each thread's pace (BalanceChunks).
+using Clock = std::chrono::steady_clock;
+inline double Milliseconds(Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); }
+
+// The front end's chunks of the world's triangles and vertices, one per thread, in order, sized
+// by BalanceChunks; who did what with each this frame (RunFrontEnd).
+struct FrontEndChunk {
+    double share = 1, vertexShare = 1;           // of the mesh's triangles, vertices
+    std::size_t worldBegin = 0, worldEnd = 0;    // its world triangles
+    std::size_t vertexBegin = 0, vertexEnd = 0;  // its world vertices (to light)
+    std::size_t localBegin = 0, localEnd = 0;    // its screen triangles in madeBy's geometry
+    std::size_t madeBy = 0, setUpBy = 0;         // the threads that ran its vertex stage, its set-up
+    std::size_t first = 0;                       // the frame's number of its first screen triangle
+    double milliseconds = 0;                     // its vertex stage and set-up took
+    double lightMilliseconds = 0;                // its vertices' lighting took
+};
+struct FrontEnd {
+    std::vector<FrontEndChunk> chunks;
+    std::vector<std::vector<std::uint32_t>> ownChunks;    // per thread: the chunks it takes first
+    std::vector<std::vector<std::uint32_t>> madeChunks;   // per thread: the chunks it ran
+    std::vector<std::vector<std::uint32_t>> setUpChunks;  // per thread: the chunks it set up
+    // Per chunk, tileStride entries: its triangles per tile, then (LayOutBins) its next place.
+    TilePlane<std::uint32_t> tileCounts;
+    std::size_t tileStride = 0;
+    std::vector<std::uint32_t> perWorker;  // LayOutBins' tally
+    // Per thread: the screen geometry of its range of triangles, which only its own set-up
+    // reads. On cache lines of their own: every vertex appended moves the end of a vector, and
+    // two threads' vector headers side by side would share a line.
+    struct alignas(64) PartialGeometry {
+        ScreenGeometry geometry;
+    };
+    std::vector<PartialGeometry> partialGeometry;
+    std::vector<VertexStageWorkspace> vertexWorkspaces;  // one per thread
+};
+
+// The tile phase's work lists (LayOutBins) and a counter per list, on its own line.
+struct TileSchedule {
+    std::vector<std::vector<std::uint32_t>> covered;  // per thread: the tiles whose triangles are mostly its own
+    std::vector<std::uint32_t> empty;                 // tiles with no triangle: the background
+    struct alignas(64) Counter {
+        std::atomic<std::size_t> next{0};
+    };
+    std::unique_ptr<Counter[]> next;  // per covered list, then one for empty
+};
+
+// The triangle set-up of a frame, per screen triangle in the frame's order.
+struct SetUp {
+    std::vector<TriangleConstants> constants;
+    std::vector<TriangleWalk> walks;
+    std::vector<std::uint32_t> sources;  // per triangle: its world triangle
+};
+
+// The frame's output planes, row-major, stride elements per row (a multiple of 16).
+struct FramePlanes {
+    FrameFormat format = FrameFormat::kFloat;
+    std::size_t stride = 0;
+    AlignedPlane<float> r, g, b, z;
+    AlignedPlane<std::uint32_t> id, rgba;
+};
+
+struct RendererState {
+    // Per scene (the constructor: renderer.cpp).
+    RendererState(const Scene& scene, Target target, FrameFormat format, std::shared_ptr<const ShadowGeometry> shadows);
+    const Scene& scene;
+    Target target;
+    SpanFunction kernel;
+    ResolveFunction resolve;
+    bool invertedTieBreak = false, tileSpanEndFault = false;  // planted faults (Renderer::Faults)
+    Renderer::StencilCounting stencilCounting = Renderer::StencilCounting::kZFail;
+    WorldGeometry world;
+    CameraTransform camera;
+    CameraTransform maskCamera;  // camera with the near plane halved (projected shadow masks)
+    KernelParams params;
+    std::vector<float> lightData;  // SoA backing store of params.lights
+    std::vector<MaterialConstants> materials;
+    std::shared_ptr<const ShadowGeometry> shadows;
+    int tileSize = kDefaultTileSize;
+    std::ptrdiff_t tileStride = kDefaultTileSize + 2 * kRowPadding;
+    int tilesX = 0, tilesY = 0;
+
+    // Per frame (kept from frame to frame for their memory).
+    std::vector<Vec3> front, back;  // Gouraud's vertex colours
+    FrontEnd frontEnd;
+    SetUp setUp;
+    // With several threads, two set-ups alternate frame by frame (AlternateSetUps): the other.
+    SetUp spareSetUp;
+    std::vector<std::array<int, 4>> spareBounds;
+    Bins bins;
+    TileSchedule schedule;
+    std::vector<ScreenGeometry> shadowScreen;  // per light sample: its volume or projected triangles
+    std::vector<Bins> shadowBins;
+    RenderStats stats;
+    FramePlanes frame;
+
+    // Threads.
+    std::vector<TileScratch> scratch;  // one per thread
+    int threads = 1;
+    std::shared_ptr<WorkerPool> pool;
+    std::uint64_t helperRunsBefore = 0;  // the pool's count when this renderer took it
+};
+
+// vertex_lighting.cpp
+void LightVertices(RendererState& state, std::vector<Vec3>& front, std::vector<Vec3>* back);
+// front_end.cpp
+void RunFrontEnd(RendererState& state, const VertexColours& colours);
+// triangle_setup.cpp
+TriangleWalk PrepareWalk(const ScreenGeometry& g, std::uint32_t t, bool invertedTieBreak);
+void SetUpTriangle(RendererState& state, const ScreenGeometry& g, std::size_t local, std::size_t t, bool perspective);
+// The triangle's spans within the tile, with barycentrics, into scratch.spans; their number.
+int TileSpans(const RendererState& state, const TriangleWalk& walk, int x0, int x1, int y0, int y1,
+              TileScratch& scratch);
+// binning.cpp
+void LayOutBins(RendererState& state);
+// shadow_passes.cpp
+void ProjectShadowGeometry(RendererState& state);
+void StencilVolumes(const RendererState& state, std::size_t bin, int x0, int x1, int y0, int y1, TileScratch& scratch);
+void ProjectedMasks(const RendererState& state, std::size_t bin, int x0, int x1, int y0, int y1, TileScratch& scratch);
+// tiles.cpp
+void DrawTiles(RendererState& state);
+void DrawTile(RendererState& state, int tileX, int tileY, TileScratch& scratch);
+void Resolve(RendererState& state, int x0, int y0, int cols, int rows, TileScratch* scratch);
+std::vector<Renderer::DepthCandidate> DepthCandidates(const RendererState& state, int i, int j);
+Image ToImage(const RendererState& state);
+// thread_policy.cpp
+void ConfigureThreads(RendererState& state);
+void AlternateSetUps(RendererState& state);
+void BalanceChunks(RendererState& state);
+void SplitChunks(RendererState& state);
+
+}  // namespace slr::simd

@@ -1,0 +1,186 @@
+// SPDX-License-Identifier: MIT
+// The tile phase: per tile, clear, every binned triangle's spans through the kernel (with the
+// shadow passes between), and the resolve into the frame.
+#include "simd/renderer_state.h"
+
+#include <algorithm>
+
+namespace slr::simd {
+
+// Tiles are independent (each holds its own triangles, in submission order), so any number of
+// threads in any order gives the same frame, bit for bit. Each thread first draws the covered
+// tiles whose triangles it set up (their constants and walks are in its cache, and it rewrites
+// them next frame without taking them from the other core's), then the empty tiles from a
+// shared list, then helps with the others' covered tiles.
+void DrawTiles(RendererState& state) {
+    for (TileScratch& s : state.scratch) s.numSpans = s.samplesCovered = 0;
+    const std::size_t columns = std::size_t(state.tilesX), workers = std::size_t(state.threads);
+    TileSchedule& schedule = state.schedule;
+    state.pool->RunAvailable([&](int w) {  // (every list is drained by whoever runs: any workers)
+        TileScratch& scratch = state.scratch[std::size_t(w)];
+        auto drain = [&](const std::vector<std::uint32_t>& tiles, std::atomic<std::size_t>& next) {
+            for (std::size_t i; (i = next.fetch_add(1, std::memory_order_relaxed)) < tiles.size();)
+                DrawTile(state, int(tiles[i] % columns), int(tiles[i] / columns), scratch);
+        };
+        drain(schedule.covered[std::size_t(w)], schedule.next[std::size_t(w)].next);
+        drain(schedule.empty, schedule.next[workers].next);
+        for (std::size_t k = 1; k < workers; ++k) {
+            const std::size_t other = (std::size_t(w) + k) % workers;
+            drain(schedule.covered[other], schedule.next[other].next);
+        }
+    });
+    for (const TileScratch& s : state.scratch)
+        state.stats.spans += s.numSpans, state.stats.samplesCovered += s.samplesCovered;
+}
+
+// A bin's triangles are scattered through the set-up arrays (and a quarter of them, with two
+// threads, were set up on the other core): their walks and constants are fetched this many
+// triangles ahead. Measured on the cow, in one process: two-thread frames 2.5-5 % faster, one
+// thread unchanged (+-1 %); 4 ahead was 1-2 % slower than 2.
+constexpr std::uint32_t kSetUpPrefetchDistance = 2;
+
+void PrefetchSetUp(const RendererState& state, std::uint32_t t) {
+    auto lines = [](const void* object, std::size_t size) {  // every line the object touches
+        const auto* p = static_cast<const char*>(object);
+        for (std::size_t b = 0; b < size; b += 64) __builtin_prefetch(p + b);
+        __builtin_prefetch(p + size - 1);
+    };
+    lines(&state.setUp.walks[t], sizeof(TriangleWalk));
+    lines(&state.setUp.constants[t], sizeof(TriangleConstants));
+}
+
+void DrawTile(RendererState& state, int tileX, int tileY, TileScratch& s) {
+    const int x0 = tileX * state.tileSize, y0 = tileY * state.tileSize;
+    const int x1 = std::min(x0 + state.tileSize, state.scene.width), y1 = std::min(y0 + state.tileSize, state.scene.height);
+    const std::size_t bin = std::size_t(tileY) * std::size_t(state.tilesX) + std::size_t(tileX);
+    const int rows = y1 - y0, cols = x1 - x0;
+    if (state.bins.start[bin] == state.bins.start[bin + 1]) {  // no triangle: the background, nothing to clear
+        Resolve(state, x0, y0, cols, rows, nullptr);
+        return;
+    }
+    for (int j = 0; j < rows; ++j) {
+        std::fill_n(s.z.begin() + j * state.tileStride, cols, 1.0f);
+        std::fill_n(s.id.begin() + j * state.tileStride, cols, kNoTriangle);
+    }
+    const FrameView frame{s.r.data(), s.g.data(), s.b.data(), s.z.data(), s.id.data(), state.tileStride};
+    KernelParams params = state.params;
+    const std::size_t lights = state.shadowScreen.size();
+    auto drawAll = [&](KernelPass pass) {
+        params.pass = pass;
+        const std::uint32_t end = state.bins.start[bin + 1];
+        for (std::uint32_t i = state.bins.start[bin]; i < end; ++i) {
+            const std::uint32_t t = state.bins.tris[i];
+            if (i + kSetUpPrefetchDistance < end) PrefetchSetUp(state, state.bins.tris[i + kSetUpPrefetchDistance]);
+            const int n = TileSpans(state, state.setUp.walks[t], x0, x1, y0, y1, s);
+            if (n == 0) continue;
+            if (state.shadows && state.shadows->method == ShadowMethod::kProjected) {
+                const int plane = state.setUp.constants[t].receiver ? state.shadows->planeOf[state.setUp.sources[t]] : -1;
+                params.visibility = plane >= 0 ? &s.visPtr[std::size_t(plane) * lights] : nullptr;
+            }
+            state.kernel(params, state.setUp.constants[t], s.spans.data(), n, frame);
+            if (pass != KernelPass::kDepthOnly) {
+                s.numSpans += std::size_t(n);
+                for (int k = 0; k < n; ++k)
+                    s.samplesCovered += std::size_t(s.spans[std::size_t(k)].x1 - s.spans[std::size_t(k)].x0);
+            }
+        }
+    };
+    const ShadowMethod method = state.shadows ? state.shadows->method : ShadowMethod::kNone;
+    if (method == ShadowMethod::kVolume) {
+        drawAll(KernelPass::kDepthOnly);
+        StencilVolumes(state, bin, x0, x1, y0, y1, s);
+        params.visibility = s.visPtr.data();
+        drawAll(KernelPass::kShadeWinners);
+    } else {
+        if (method == ShadowMethod::kProjected) ProjectedMasks(state, bin, x0, x1, y0, y1, s);
+        drawAll(KernelPass::kShade);
+    }
+    Resolve(state, x0, y0, cols, rows, &s);
+}
+
+std::vector<Renderer::DepthCandidate> DepthCandidates(const RendererState& state, int i, int j) {
+    std::vector<Renderer::DepthCandidate> out;
+    if (i < 0 || j < 0 || i >= state.scene.width || j >= state.scene.height) return out;
+    const int tileX = i / state.tileSize, tileY = j / state.tileSize;
+    const int x0 = tileX * state.tileSize, y0 = tileY * state.tileSize;
+    const int x1 = std::min(x0 + state.tileSize, state.scene.width), y1 = std::min(y0 + state.tileSize, state.scene.height);
+    const std::size_t bin = std::size_t(tileY) * std::size_t(state.tilesX) + std::size_t(tileX);
+    TileScratch s;
+    s.spans.resize(std::size_t(state.tileSize));
+    TilePlane<float> z(std::size_t(state.tileStride) + kRowPadding, 1.0f);
+    TilePlane<std::uint32_t> id(std::size_t(state.tileStride) + kRowPadding, kNoTriangle);
+    KernelParams params = state.params;
+    params.pass = KernelPass::kDepthOnly;
+    for (std::uint32_t k = state.bins.start[bin]; k < state.bins.start[bin + 1]; ++k) {
+        const std::uint32_t t = state.bins.tris[k];
+        const int n = TileSpans(state, state.setUp.walks[t], x0, x1, y0, y1, s);
+        for (int si = 0; si < n; ++si) {
+            SpanInput span = s.spans[std::size_t(si)];
+            if (span.y != j - y0 || i - x0 < span.x0 || i - x0 >= span.x1) continue;
+            span.y = 0;  // the same span on a row of its own
+            std::fill(z.begin(), z.end(), 1.0f);
+            std::fill(id.begin(), id.end(), kNoTriangle);
+            const FrameView row{nullptr, nullptr, nullptr, z.data(), id.data(), state.tileStride};
+            state.kernel(params, state.setUp.constants[t], &span, 1, row);
+            out.push_back({t, id[std::size_t(i - x0)] == t ? z[std::size_t(i - x0)] : 1.0f});
+        }
+    }
+    return out;
+}
+
+static_assert(kResolveNoTriangle == kNoTriangle);
+
+// The tile into the frame by the target's ResolveKernel (vector wide: it runs once per pixel);
+// without scratch, the background.
+void Resolve(RendererState& state, int x0, int y0, int cols, int rows, TileScratch* s) {
+    ResolveInput in;
+    if (s) in.tile = {s->r.data(), s->g.data(), s->b.data(), s->z.data(), s->id.data(), state.tileStride};
+    in.cols = cols;
+    in.rows = rows;
+    for (int k = 0; k < 3; ++k) in.background[k] = float(state.scene.background[k]);
+    auto to8 = [](float v) { return std::uint32_t(std::clamp(v, 0.0f, 1.0f) * 255.0f + 0.5f); };
+    in.background8 = to8(in.background[0]) | to8(in.background[1]) << 8 | to8(in.background[2]) << 16 | 0xFF000000u;
+    const std::size_t out = std::size_t(y0) * state.frame.stride + std::size_t(x0);
+    in.z = state.frame.z.data() + out;
+    if (state.frame.format == FrameFormat::kFloat) {
+        in.r = state.frame.r.data() + out;
+        in.g = state.frame.g.data() + out;
+        in.b = state.frame.b.data() + out;
+        in.id = state.frame.id.data() + out;
+    } else {
+        in.rgba = state.frame.rgba.data() + out;
+    }
+    in.frameStride = std::ptrdiff_t(state.frame.stride);
+    state.resolve(in);
+}
+
+Image ToImage(const RendererState& state) {
+    Image img(state.scene.width, state.scene.height, state.scene.background);
+    const double n = state.scene.camera.nearPlane, f = state.scene.camera.farPlane;
+    // View depth from window depth: perspective z_ndc = A + B/d, orthographic d = n + (f-n) z.
+    const double a = (f + n) / (f - n), b = -2 * f * n / (f - n);
+    for (int j = 0; j < state.scene.height; ++j) {
+        for (int i = 0; i < state.scene.width; ++i) {
+            const std::size_t src = std::size_t(j) * state.frame.stride + std::size_t(i), dst = img.Index(i, j);
+            bool covered;
+            if (state.frame.format == FrameFormat::kFloat) {
+                img.rgb[3 * dst] = state.frame.r[src];
+                img.rgb[3 * dst + 1] = state.frame.g[src];
+                img.rgb[3 * dst + 2] = state.frame.b[src];
+                img.triangle[dst] = state.frame.id[src];
+                covered = state.frame.id[src] != kNoTriangle;
+            } else {  // no triangle ids in a display frame: coverage only, as triangle 0
+                covered = state.frame.z[src] < 1.0f;
+                for (int c = 0; c < 3; ++c)
+                    img.rgb[3 * dst + std::size_t(c)] = double((state.frame.rgba[src] >> (8 * c)) & 0xFF) / 255.0;
+                img.triangle[dst] = covered ? 0 : kNoTriangle;
+            }
+            if (!covered) continue;
+            const double z = state.frame.z[src];
+            img.depth[dst] = state.camera.perspective ? b / ((2 * z - 1) - a) : n + (f - n) * z;
+        }
+    }
+    return img;
+}
+
+}  // namespace slr::simd

@@ -1,0 +1,77 @@
+// SPDX-License-Identifier: MIT
+// Triangle set-up: per screen triangle, the kernel's constants and the edge walk; its spans in a tile.
+#include "simd/renderer_state.h"
+
+namespace slr::simd {
+
+// The frame's triangle t, triangle `local` of geometry g: its kernel constants and walk set-up
+// (independent of every other triangle).
+void SetUpTriangle(RendererState& state, const ScreenGeometry& g, std::size_t local, std::size_t t, bool perspective) {
+    state.setUp.walks[t] = PrepareWalk(g, std::uint32_t(local), state.invertedTieBreak);
+    const auto& tri = g.triangles[local];
+    state.setUp.sources[t] = tri.source;
+    const auto& source = state.world.triangles[tri.source];
+    TriangleConstants& tc = state.setUp.constants[t];
+    tc.id = std::uint32_t(t);
+    tc.material = source.material;
+    tc.receiver = source.receiver;
+    for (int k = 0; k < 3; ++k) tc.faceNormal[k] = float(source.faceNormal[k]);
+    // Per-vertex slot values in double; the kernel gets a0 and the differences in float. Only
+    // the slots this shading reads (the others keep the 0 they were created with).
+    static_assert(kVaryingNormal - kVaryingPosition == kSlotNormal - kSlotPosition &&
+                  kVaryingColour - kVaryingPosition == kSlotColour - kSlotPosition);
+    const int first = FirstVaryingSlot(state.params.shading), end = EndVaryingSlot(state.params.shading);
+    double values[3][kNumSlots];
+    for (int v = 0; v < 3; ++v) {
+        const ScreenVertex& sv = g.vertices[tri.v[v]];
+        const double weight = perspective ? sv.q : 1.0;
+        values[v][kSlotZ] = sv.zWin;
+        values[v][kSlotQ] = sv.q;
+        for (int s = first; s < end; ++s)
+            values[v][s] = sv.varyings[std::size_t(kVaryingPosition + s - kSlotPosition)] * weight;
+    }
+    auto store = [&](int s) {
+        tc.a0[s] = float(values[0][s]);
+        tc.d1[s] = float(values[1][s] - values[0][s]);
+        tc.d2[s] = float(values[2][s] - values[0][s]);
+    };
+    store(kSlotZ);
+    store(kSlotQ);
+    for (int s = first; s < end; ++s) store(s);
+}
+
+TriangleWalk PrepareWalk(const ScreenGeometry& g, std::uint32_t t, bool invertedTieBreak) {
+    const ScreenGeometry::Triangle& tri = g.triangles[t];
+    const std::array<const ScreenVertex*, 3> v = {&g.vertices[tri.v[0]], &g.vertices[tri.v[1]], &g.vertices[tri.v[2]]};
+    TriangleWalk w;
+    w.edges = SpanWalker::Prepare(v, invertedTieBreak);
+    std::array<std::array<double, 2>, 3> p;
+    for (int k = 0; k < 3; ++k) p[k] = InterpolationPoint(*v[k], tri.snappedInterpolation);
+    w.p0x = p[0][0];
+    w.p0y = p[0][1];
+    w.ex1 = p[1][0] - p[0][0], w.ey1 = p[1][1] - p[0][1];
+    w.ex2 = p[2][0] - p[0][0], w.ey2 = p[2][1] - p[0][1];
+    w.invArea = 1.0 / (w.ex1 * w.ey2 - w.ex2 * w.ey1);
+    w.db1 = float(w.ey2 * w.invArea);
+    w.db2 = float(-w.ey1 * w.invArea);
+    return w;
+}
+
+int TileSpans(const RendererState& state, const TriangleWalk& w, int x0, int x1, int y0, int y1, TileScratch& s) {
+    SpanWalker walker(w.edges, x0, x1, y0, y1);
+    SpanWalker::Span span;
+    int n = 0;
+    while (walker.Next(span)) {
+        if (state.tileSpanEndFault && span.x1 == x1 && x1 < state.scene.width) --span.x1;  // (a planted fault)
+        if (span.x1 <= span.x0) continue;
+        // Barycentrics of vertices 1 and 2 over the interpolation positions (vertex_stage.h), in
+        // double at each span start; their per-pixel steps rounded once.
+        const double dx = span.x0 + 0.5 - w.p0x, dy = span.y + 0.5 - w.p0y;
+        const float b1 = float((dx * w.ey2 - dy * w.ex2) * w.invArea);
+        const float b2 = float((w.ex1 * dy - w.ey1 * dx) * w.invArea);
+        s.spans[std::size_t(n++)] = {span.y - y0, span.x0 - x0, span.x1 - x0, b1, b2, w.db1, w.db2};
+    }
+    return n;
+}
+
+}  // namespace slr::simd
