@@ -788,8 +788,10 @@ Scene ReduceCase(const Scene& scene, const FuzzFailure& failure, const std::vect
             }
         }
     }
-    // Drop unused vertices.
-    for (Object& o : cur.objects) {
+    // Drop unused vertices, unless that makes the case pass (a fault may depend on where a
+    // vertex is in the list, e.g. in which lane of a batch it is lit).
+    Scene compact = cur;
+    for (Object& o : compact.objects) {
         std::vector<std::uint32_t> remap(o.mesh.positions.size(), UINT32_MAX);
         std::vector<Vec3> p, n;
         for (auto& t : o.mesh.indices)
@@ -804,6 +806,7 @@ Scene ReduceCase(const Scene& scene, const FuzzFailure& failure, const std::vect
         o.mesh.positions = p;
         o.mesh.normals = n;
     }
+    if (stillFails(compact)) cur = std::move(compact);
     if (stepsOut) *stepsOut = steps;
     return cur;
 }

@@ -38,9 +38,11 @@
 //     so its whole term is allowed; where two-sided lighting flips N and |N.V| <= its error,
 //     either side is allowed. Such samples are counted as ambiguous (and still checked against
 //     the widened bound).
-// 10. Gouraud: the vertex colours are lit in float (simd/renderer.cpp) with exact inputs
-//     rounded once; the pixel bound is the worst of the source triangle's vertex bounds plus
-//     step 2/3 for the interpolated colour.
+// 10. Gouraud: the vertex colours are lit by the kernel's own lighting function
+//     (simd/kernel/lighting.h, through VertexLightingKernel: the arithmetic of a Phong sample)
+//     from exact inputs rounded once to float (position u |P|, normal 2u, V as step 4), so
+//     each vertex's bound is steps 4-9 at that vertex; the pixel bound is the worst of the
+//     source triangle's vertex bounds plus step 2/3 for the interpolated colour.
 // 11. Depth: window depth z is a slot (step 2); two triangles whose exact depths at a sample
 //     differ by less than the sum of their bounds may win in either order: ambiguous, counted.
 // 12. View depth (EXR Z) is derived from the stored window depth, inverting the projection's

@@ -22,6 +22,10 @@ struct PowEntry {
     static void Call(const float* x, float n, float* out, int count) { PowKernel{}(Arch{}, x, n, out, count); }
 };
 template <class Arch>
+struct VertexLightingEntry {
+    static void Call(const KernelParams& p, const VertexLightingInput& in) { VertexLightingKernel{}(Arch{}, p, in); }
+};
+template <class Arch>
 struct ResolveEntry {
     static void Call(const ResolveInput& in) { ResolveKernel{}(Arch{}, in); }
 };
@@ -81,6 +85,8 @@ std::optional<Target> ParseTarget(const std::string& name) {
 SpanFunction GetSpanFunction(Target target) { return EntryFor<SpanEntry>(target); }
 
 ResolveFunction GetResolveFunction(Target target) { return EntryFor<ResolveEntry>(target); }
+
+VertexLightingFunction GetVertexLightingFunction(Target target) { return EntryFor<VertexLightingEntry>(target); }
 
 PowFunction GetPowFunction(Target target) { return EntryFor<PowEntry>(target); }
 

@@ -36,6 +36,10 @@ SpanFunction GetSpanFunction(Target target);
 using ResolveFunction = void (*)(const ResolveInput&);
 ResolveFunction GetResolveFunction(Target target);
 
+// Gouraud's vertex colours on one target (VertexLightingKernel); throws as GetSpanFunction.
+using VertexLightingFunction = void (*)(const KernelParams&, const VertexLightingInput&);
+VertexLightingFunction GetVertexLightingFunction(Target target);
+
 // The kernel's pow(x, n) on one target (count a multiple of 16), for tests.
 using PowFunction = void (*)(const float* x, float n, float* out, int count);
 PowFunction GetPowFunction(Target target);

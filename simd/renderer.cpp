@@ -30,6 +30,7 @@ RendererState::RendererState(const Scene& sceneToRender, Target kernelTarget, Fr
       target(kernelTarget),
       kernel(GetSpanFunction(kernelTarget)),
       resolve(GetResolveFunction(kernelTarget)),
+      lightVertices(GetVertexLightingFunction(kernelTarget)),
       world(BuildWorldGeometry(scene)),
       camera(MakeCameraTransform(scene.camera, scene.width, scene.height)),
       maskCamera(MakeCameraTransform(
@@ -86,6 +87,7 @@ RendererState::RendererState(const Scene& sceneToRender, Target kernelTarget, Fr
         params.viewVector[k] = float(-camera.forward[k]);
     }
 
+    if (params.shading == KernelShading::kGouraud) vertexLighting = VertexLightingPlanes(world, params.twoSided);
     frame.stride = (std::size_t(scene.width) + 15) / 16 * 16;
     const std::size_t pixels = frame.stride * std::size_t(scene.height);
     frame.z.Resize(pixels);
@@ -138,6 +140,7 @@ Renderer::Renderer(const Scene& scene, Target target, FrameFormat format, std::s
     RendererState& state = *state_;
     if (faults.kernel) state.kernel = faults.kernel;
     if (faults.resolve) state.resolve = faults.resolve;
+    if (faults.vertexLighting) state.lightVertices = faults.vertexLighting;
     state.invertedTieBreak = faults.invertedTieBreak;
     state.tileSpanEndFault = faults.tileSpanEnd;
 }

@@ -52,12 +52,14 @@ public:
     // of the same scene: it does not depend on the target. Null: the scene has no shadows.
     Renderer(const Scene& scene, Target target, FrameFormat format, std::shared_ptr<const ShadowGeometry> shadows);
 
-    // Test hooks for the fuzzer's proof: another kernel entry (a FaultySpanKernel) or resolve,
+    // Test hooks for the fuzzer's proof: another kernel entry (a FaultySpanKernel), resolve or
+    // vertex lighting,
     // the span walker's inverted tie-break, and tile spans that stop one sample short of a tile's
     // right edge inside the frame (a fault only frames of several tile columns can show).
     struct Faults {
         SpanFunction kernel = nullptr;
         ResolveFunction resolve = nullptr;
+        VertexLightingFunction vertexLighting = nullptr;
         bool invertedTieBreak = false;
         bool tileSpanEnd = false;
     };

@@ -147,6 +147,16 @@ struct SetUp {
     std::vector<std::uint32_t> sources;  // per triangle: its world triangle
 };
 
+// Gouraud's vertex inputs as the kernel reads them (float, structure of arrays, padded by a
+// batch), made once per scene, and its outputs.
+struct VertexLightingPlanes {
+    VertexLightingPlanes() = default;
+    VertexLightingPlanes(const WorldGeometry& world, bool twoSided);
+    std::vector<float> x, y, z, nx, ny, nz;
+    std::vector<std::int32_t> material;
+    std::vector<float> frontR, frontG, frontB, backR, backG, backB;
+};
+
 // The frame's output planes, row-major, stride elements per row (a multiple of 16).
 struct FramePlanes {
     FrameFormat format = FrameFormat::kFloat;
@@ -162,6 +172,7 @@ struct RendererState {
     Target target;
     SpanFunction kernel;
     ResolveFunction resolve;
+    VertexLightingFunction lightVertices;
     bool invertedTieBreak = false, tileSpanEndFault = false;  // planted faults (Renderer::Faults)
     Renderer::StencilCounting stencilCounting = Renderer::StencilCounting::kZFail;
     WorldGeometry world;
@@ -170,6 +181,7 @@ struct RendererState {
     KernelParams params;
     std::vector<float> lightData;  // SoA backing store of params.lights
     std::vector<MaterialConstants> materials;
+    VertexLightingPlanes vertexLighting;  // Gouraud only
     std::shared_ptr<const ShadowGeometry> shadows;
     int tileSize = kDefaultTileSize;
     std::ptrdiff_t tileStride = kDefaultTileSize + 2 * kRowPadding;

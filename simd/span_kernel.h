@@ -178,6 +178,32 @@ struct PowKernel {
     void operator()(Arch, const float* x, float n, float* out, int count) const;
 };
 
+// Scope: Gouraud's vertex colours, lit by the span kernel's own lighting function (the same
+// arithmetic as a Phong sample's: error_budget.h step 10), from float positions and unit normals
+// (structure of arrays), each vertex with its material; front lit with N, back with -N (when
+// the back planes are given). Reads up to a batch past count (kRowPadding readable floats);
+// writes exactly count values per plane.
+struct VertexLightingInput {
+    const float *x = nullptr, *y = nullptr, *z = nullptr;
+    const float *nx = nullptr, *ny = nullptr, *nz = nullptr;
+    const std::int32_t* material = nullptr;
+    int count = 0;
+    float *frontR = nullptr, *frontG = nullptr, *frontB = nullptr;
+    float *backR = nullptr, *backG = nullptr, *backB = nullptr;  // null: front only
+};
+struct VertexLightingKernel {
+    template <class Arch>
+    void operator()(Arch, const KernelParams& params, const VertexLightingInput& in) const;
+};
+
+// The vertex lighting with planted faults (kFaultDropAttenuation; kFaultLaneMask: the last
+// lane of every batch never written), test-only like FaultySpanKernel.
+template <unsigned kFaults>
+struct FaultyVertexLightingKernel {
+    template <class Arch>
+    void operator()(Arch, const KernelParams& params, const VertexLightingInput& in) const;
+};
+
 // Scope: one tile's planes (FrameView layout) into the frame: the background where no triangle
 // was drawn (id == kNoTriangle), as float RGB + depth + ids, or as RGBA8 (channels clamped to
 // [0, 1], times 255, rounded half up; alpha 255) + depth. Full batches to the rows' ends:
@@ -206,7 +232,9 @@ struct ResolveKernel {
                                                    const TriangleConstants&, const SpanInput*, \
                                                    int, const FrameView&) const;               \
     EXT template void PowKernel::operator()<ARCH>(ARCH, const float*, float, float*, int) const; \
-    EXT template void ResolveKernel::operator()<ARCH>(ARCH, const ResolveInput&) const;
+    EXT template void ResolveKernel::operator()<ARCH>(ARCH, const ResolveInput&) const;         \
+    EXT template void VertexLightingKernel::operator()<ARCH>(ARCH, const KernelParams&,        \
+                                                             const VertexLightingInput&) const;
 
 SLR_DECLARE_SPAN_KERNEL(extern, xsimd::avx512bw)
 SLR_DECLARE_SPAN_KERNEL(extern, xsimd::fma3<xsimd::avx2>)

@@ -27,6 +27,7 @@ struct PlantedFault {
     bool tileSpanEnd = false;
     bool truncatingResolve = false;
     const char* expectedKind = nullptr;  // the oracle that must find it (null: any)
+    unsigned vertexLightingFault = 0;    // planted in Gouraud's vertex lighting instead
 };
 
 void PrintTo(const PlantedFault& f, std::ostream* os) { *os << f.name; }
@@ -40,6 +41,7 @@ TEST_P(FuzzFindsPlantedFault, AndReducesIt) {
     faults.invertedTieBreak = fault.invertedTieBreak;
     faults.tileSpanEnd = fault.tileSpanEnd;
     if (fault.truncatingResolve) faults.resolve = FaultyResolve();
+    if (fault.vertexLightingFault) faults.vertexLighting = FaultyVertexLighting(fault.vertexLightingFault);
     FuzzOptions o;
     o.seed = 7;
     o.cases = 3000;  // the bound: every fault is found far sooner (see the count below)
@@ -99,7 +101,11 @@ INSTANTIATE_TEST_SUITE_P(Faults, FuzzFindsPlantedFault,
                                            // Only frames of several tile columns show it.
                                            PlantedFault{"TileSpanEnd", 0, false, true},
                                            PlantedFault{"TruncatingResolve", 0, false, false, true,
-                                                        "RGBA8 frame is not the float frame quantised"}),
+                                                        "RGBA8 frame is not the float frame quantised"},
+                                           PlantedFault{"GouraudVertexAttenuation", 0, false, false, false, nullptr,
+                                                        simd::kFaultDropAttenuation},
+                                           PlantedFault{"GouraudVertexLaneMask", 0, false, false, false, nullptr,
+                                                        simd::kFaultLaneMask}),
                          [](const auto& param) { return std::string(param.param.name); });
 
 // The shared-stage oracle passes the real vertex stage on generated cases, and finds each kind

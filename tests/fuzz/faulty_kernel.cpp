@@ -22,6 +22,19 @@ simd::SpanFunction FaultyKernel(unsigned fault) {
     }
 }
 
+template <unsigned kFaults>
+static void CallVertexLighting(const simd::KernelParams& p, const simd::VertexLightingInput& in) {
+    simd::FaultyVertexLightingKernel<kFaults>{}(xsimd::sse2{}, p, in);
+}
+
+simd::VertexLightingFunction FaultyVertexLighting(unsigned fault) {
+    switch (fault) {
+        case simd::kFaultDropAttenuation: return &CallVertexLighting<simd::kFaultDropAttenuation>;
+        case simd::kFaultLaneMask: return &CallVertexLighting<simd::kFaultLaneMask>;
+        default: return nullptr;
+    }
+}
+
 // The tile resolve with the display frame's rounding planted wrong: channels truncated
 // (v * 255) instead of rounded (v * 255 + 0.5). Only the RGBA8 frame differs.
 static void TruncatingResolve(const simd::ResolveInput& in) {
