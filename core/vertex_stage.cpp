@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/clip.h"
+
 namespace slr {
 namespace {
 
@@ -27,18 +29,10 @@ ClipVertex Lerp(const ClipVertex& a, const ClipVertex& b, double t) {
     return r;
 }
 
-// Sutherland-Hodgman against the half-space plane(v) >= 0.
+// The polygon where distance(clip position) >= 0.
 template <class PlaneDistance>
 Polygon ClipAgainst(const Polygon& in, PlaneDistance distance) {
-    Polygon out;
-    for (std::size_t i = 0; i < in.size(); ++i) {
-        const ClipVertex& a = in[i];
-        const ClipVertex& b = in[(i + 1) % in.size()];
-        const double da = distance(a.clip), db = distance(b.clip);
-        if (da >= 0) out.push_back(a);
-        if ((da >= 0) != (db >= 0)) out.push_back(Lerp(a, b, da / (da - db)));
-    }
-    return out;
+    return ClipToHalfSpace(in, [&](const ClipVertex& v) { return distance(v.clip); }, Lerp);
 }
 
 std::int64_t Area2(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex& c) {

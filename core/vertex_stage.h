@@ -10,6 +10,7 @@
 
 #include "core/camera.h"
 #include "core/geometry.h"
+#include "core/varyings.h"
 
 namespace slr {
 
@@ -26,13 +27,6 @@ inline constexpr std::int64_t kSubpixelScale = std::int64_t{1} << kSubpixelBits;
 // altered; a clipped triangle's new vertices lie a million pixels off screen.
 inline constexpr double kGuardBandPixels = double(1 << 20);
 
-// World-linear attributes carried through clipping (linear in world space along any edge).
-enum Varying : int {
-    kVaryingPosition = 0,  // world position, 3
-    kVaryingNormal = 3,    // world vertex normal (unit at the vertices), 3
-    kVaryingColour = 6,    // Gouraud vertex colour, 3
-    kNumVaryings = 9,
-};
 
 struct ScreenVertex {
     std::int64_t x = 0, y = 0;  // snapped position, Fixed.8 pixels, y down (row 0 at the top)

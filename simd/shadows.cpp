@@ -7,6 +7,8 @@
 #include <limits>
 #include <map>
 
+#include "core/clip.h"
+
 namespace slr::simd {
 namespace {
 
@@ -89,18 +91,12 @@ double SignedSolidAngle(const Vec3& a, const Vec3& b, const Vec3& c) {
     return 2 * std::atan2(numerator, denominator);
 }
 
-// Sutherland-Hodgman against dot(plane, p) >= 0 in homogeneous coordinates (p.w >= 0), so that
-// points at infinity clip exactly.
+// The polygon where dot(plane, p) >= 0 in homogeneous coordinates (p.w >= 0), so that points
+// at infinity clip exactly.
 std::vector<Vec4> ClipPolygon(const std::vector<Vec4>& in, const Vec4& plane) {
-    std::vector<Vec4> out;
-    for (std::size_t i = 0; i < in.size(); ++i) {
-        const Vec4& a = in[i];
-        const Vec4& b = in[(i + 1) % in.size()];
-        const double da = glm::dot(plane, a), db = glm::dot(plane, b);
-        if (da >= 0) out.push_back(a);
-        if ((da >= 0) != (db >= 0)) out.push_back(a + (da / (da - db)) * (b - a));
-    }
-    return out;
+    return ClipToHalfSpace(
+        in, [&](const Vec4& p) { return glm::dot(plane, p); },
+        [](const Vec4& a, const Vec4& b, double t) { return a + t * (b - a); });
 }
 
 }  // namespace

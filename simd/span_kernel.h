@@ -11,6 +11,8 @@
 
 #include <xsimd/xsimd.hpp>
 
+#include "core/varyings.h"
+
 namespace slr::simd {
 
 // A one-lane build of the same kernel body with plain float arithmetic (simd/arch/span_scalar.cpp):
@@ -25,13 +27,15 @@ using DispatchArchs =
 
 // Interpolant slots of TriangleConstants. In perspective interpolation the varyings (position,
 // normal, colour) are stored premultiplied by q = 1/w; z and q are always screen-linear.
+// The varyings keep the vertex stage's layout (core/varyings.h) after z and q.
 enum Slot : int {
     kSlotZ = 0,  // window depth
     kSlotQ = 1,  // 1/w
-    kSlotPosition = 2,
-    kSlotNormal = 5,
-    kSlotColour = 8,
-    kNumSlots = 11,
+    kSlotFirstVarying = 2,
+    kSlotPosition = kSlotFirstVarying + kVaryingPosition,
+    kSlotNormal = kSlotFirstVarying + kVaryingNormal,
+    kSlotColour = kSlotFirstVarying + kVaryingColour,
+    kNumSlots = kSlotFirstVarying + kNumVaryings,
 };
 
 enum class KernelShading : int { kFlat, kGouraud, kPhong };
@@ -214,7 +218,6 @@ struct ResolveInput {
     FrameView tile;  // all null: nothing was drawn in the tile (its planes were not cleared)
     int cols = 0, rows = 0;
     float background[3] = {0, 0, 0};
-    std::uint32_t background8 = 0;  // the background as RGBA8
     // Float frame: r, g, b, z, id; RGBA8 frame: rgba and z (the others null).
     float *r = nullptr, *g = nullptr, *b = nullptr, *z = nullptr;
     std::uint32_t *id = nullptr, *rgba = nullptr;

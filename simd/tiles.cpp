@@ -138,8 +138,6 @@ void Resolve(RendererState& state, int x0, int y0, int cols, int rows, TileScrat
     in.cols = cols;
     in.rows = rows;
     for (int k = 0; k < 3; ++k) in.background[k] = float(state.scene.background[k]);
-    auto to8 = [](float v) { return std::uint32_t(std::clamp(v, 0.0f, 1.0f) * 255.0f + 0.5f); };
-    in.background8 = to8(in.background[0]) | to8(in.background[1]) << 8 | to8(in.background[2]) << 16 | 0xFF000000u;
     const std::size_t out = std::size_t(y0) * state.frame.stride + std::size_t(x0);
     in.z = state.frame.z.data() + out;
     if (state.frame.format == FrameFormat::kFloat) {

@@ -18,8 +18,6 @@ void SetUpTriangle(RendererState& state, const ScreenGeometry& g, std::size_t lo
     for (int k = 0; k < 3; ++k) tc.faceNormal[k] = float(source.faceNormal[k]);
     // Per-vertex slot values in double; the kernel gets a0 and the differences in float. Only
     // the slots this shading reads (the others keep the 0 they were created with).
-    static_assert(kVaryingNormal - kVaryingPosition == kSlotNormal - kSlotPosition &&
-                  kVaryingColour - kVaryingPosition == kSlotColour - kSlotPosition);
     const int first = FirstVaryingSlot(state.params.shading), end = EndVaryingSlot(state.params.shading);
     double values[3][kNumSlots];
     for (int v = 0; v < 3; ++v) {
@@ -28,7 +26,7 @@ void SetUpTriangle(RendererState& state, const ScreenGeometry& g, std::size_t lo
         values[v][kSlotZ] = sv.zWin;
         values[v][kSlotQ] = sv.q;
         for (int s = first; s < end; ++s)
-            values[v][s] = sv.varyings[std::size_t(kVaryingPosition + s - kSlotPosition)] * weight;
+            values[v][s] = sv.varyings[std::size_t(s - kSlotFirstVarying)] * weight;
     }
     auto store = [&](int s) {
         tc.a0[s] = float(values[0][s]);

@@ -100,6 +100,14 @@ struct Lanes {
     static void StreamFence() { _mm_sfence(); }
 };
 
+// The lane numbers 0, 1, 2, ... as floats, for a batch of up to 32 lanes (a twin AVX-512 one)
+// to load. A member of a template on Arch, so that each target's object has its own copy.
+template <class Arch>
+struct LaneNumbers {
+    alignas(64) static constexpr float kValues[32] = {0,  1,  2,  3,  4,  5,  6,  7,  8,  9,  10, 11, 12, 13, 14, 15,
+                                                      16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30, 31};
+};
+
 // Two batches as one value: every operation is issued for both halves back to back. A Phong
 // batch is one dependency chain of ~200 cycles (barycentrics, normalisations, pow, colour) but
 // only ~50 cycles of work, and the out-of-order window cannot reach far enough into the next

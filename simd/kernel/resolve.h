@@ -22,11 +22,11 @@ void ResolveKernel::operator()(Arch, const ResolveInput& in) const {
     const BI none(static_cast<std::int32_t>(kResolveNoTriangle));
     const bool rgba8 = in.rgba != nullptr;
     const B bg[3] = {B(in.background[0]), B(in.background[1]), B(in.background[2])};
-    const BI bg8(std::int32_t(in.background8));
     auto to8 = [](const B& v) {  // clamp (NaN to 0), scale, round half up (v >= 0: truncation)
         const B clamped = L::Select(v > B(1.0f), B(1.0f), L::Select(v > B(0.0f), v, B(0.0f)));
         return L::ToInt(clamped * B(255.0f) + B(0.5f));  // two roundings on every target
     };
+    const BI bg8 = to8(bg[0]) | (to8(bg[1]) << 8) | (to8(bg[2]) << 16) | BI(std::int32_t(0xFF000000u));
     // Writes v's first n lanes to p: one streamed store where they are a whole batch at a batch
     // boundary, lane by lane otherwise. A tile whose side is no multiple of the batch starts
     // and ends inside batches, and the pixels beyond its own may be another thread's tile.

@@ -28,8 +28,7 @@ void DepthSpansT(const TriangleConstants& tri, const SpanInput* spans, int numSp
     using B = typename L::F;
     using BI = typename L::I;
     constexpr int kLanes = int(B::size);
-    alignas(64) static constexpr float kIota[16] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15};
-    const B lane = B::load_unaligned(kIota);
+    const B lane = B::load_unaligned(LaneNumbers<Arch>::kValues);
     const B a0(tri.a0[kSlotZ]), d1(tri.d1[kSlotZ]), d2(tri.d2[kSlotZ]);
     const BI id(std::int32_t(tri.id));
     for (int si = 0; si < numSpans; ++si) {
@@ -64,9 +63,6 @@ void ShadeSpansT(const KernelParams& params, const TriangleConstants& tri, const
                  const FrameView& frame) {
     using Batch = typename Lanes<Arch>::F;  // a single batch (the lambda below has its own B)
     constexpr int kBatchLanes = int(Batch::size);
-    alignas(64) static constexpr float kIota[32] = {0,  1,  2,  3,  4,  5,  6,  7,  8,  9,  10,
-                                                    11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21,
-                                                    22, 23, 24, 25, 26, 27, 28, 29, 30, 31};
     static_assert(kBatchLanes <= 16 && kBatchLanes <= kRowPadding);
     // Twin batches (two per step) where a batch's chain is long and the registers allow; a
     // span's last batch or two go single unless both halves have live lanes, so short spans
@@ -117,7 +113,7 @@ void ShadeSpansT(const KernelParams& params, const TriangleConstants& tri, const
             using B = typename L::F;
             using BI = typename L::I;
             constexpr int kLanes = int(B::size);
-            const B lane = B::load_unaligned(kIota);
+            const B lane = B::load_unaligned(LaneNumbers<Arch>::kValues);
             const B spanB1(b1Start), spanB2(b2Start), spanDb1(b1Step), spanDb2(b2Step);
             const B end = B(float(count));
             const B t = B(float(k)) + lane;

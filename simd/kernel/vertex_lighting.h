@@ -18,9 +18,8 @@ void LightVerticesT(const KernelParams& params, const VertexLightingInput& in) {
     using L = Lanes<Arch>;
     using B = typename L::F;
     constexpr int kLanes = int(B::size);
-    alignas(64) static constexpr float kIota[16] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15};
-    static_assert(kLanes <= 16 && kLanes <= kRowPadding);
-    const B lane = B::load_unaligned(kIota);
+    static_assert(kLanes <= kRowPadding);
+    const B lane = B::load_unaligned(LaneNumbers<Arch>::kValues);
     // Writes v's first n lanes to p: whole batches directly, a run's last one lane by lane (the
     // values past it may be another thread's).
     auto put = [](float* p, const B& v, int n) {
