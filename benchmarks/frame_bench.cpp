@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Whole frames of the PERFORMANCE.md workloads (the llvmpipe peer's, and the 1080p cow) per
+// Whole frames of the workloads (benchmarks/README.md) (the llvmpipe peer's, and the 1080p cow) per
 // target: vertex lighting, vertex stage, clear, spans, and with shadows their passes (map
 // lookups; volumes' depth, stencil and shading passes). Counters: covered pixels and triangles
 // per second; the covered pixel count is asserted against the exact coverage. Also the

@@ -3,7 +3,7 @@
 // peer's shader) and Phong with one light and a shadow-map lookup, against the scalar one-lane
 // build of the same kernel. Run with
 // --benchmark_enable_random_interleaving=true --benchmark_repetitions=9 so that the targets
-// alternate in one process and their ratio is stable (PERFORMANCE.md).
+// alternate in one process and their ratio is stable (benchmarks/README.md).
 #include <benchmark/benchmark.h>
 
 #include <cmath>

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// The performance workloads of ../shared/PERFORMANCE.md, as slr scenes: the llvmpipe peer's
+// The performance workloads of benchmarks/README.md, as slr scenes: the llvmpipe peer's
 // full-screen quad and UV spheres (same tessellation, same lights and shading), and the cow.
 #pragma once
 

@@ -4,7 +4,7 @@
 # Global flags stay at the x86-64 baseline (SSE2): ISA flags are set per source file in simd/arch/,
 # so that the sse2 objects really are SSE2 code and the binary runs on any x86-64 CPU.
 # -ffp-contract=off: no silent a*b+c -> fma fusion, so that scalar code rounds the same in every
-# translation unit (TOOLCHAIN.md §2); the SIMD kernels use explicit xsimd::fma where they want it.
+# translation unit (docs/design.md section 6, "one target per object"); the SIMD kernels use explicit xsimd::fma where they want it.
 add_library(slr_options INTERFACE)
 target_compile_options(slr_options INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -ffp-contract=off -fno-fast-math)

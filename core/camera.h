@@ -6,7 +6,7 @@
 
 namespace slr {
 
-// Scope: world -> clip space for one image size, and the view vector V of DESIGN.md.
+// Scope: world -> clip space for one image size, and the view vector V (docs/design.md section 2).
 struct CameraTransform {
     Mat4 view{1.0}, projection{1.0}, viewProjection{1.0};
     Vec3 eye{0}, forward{0, 0, -1};

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// The scene model: what a scene file (DESIGN.md, format v1) means, after validation.
+// The scene model: what a scene file (docs/design.md section 3, format v1) means, after validation.
 #pragma once
 
 #include <array>
@@ -116,7 +116,7 @@ struct LightSample {
     int sourceLight = 0;      // index into Scene::lights
 };
 
-// Expands area lights into samples at the cell centres, intensity/(n*m) each (DESIGN.md).
+// Expands area lights into samples at the cell centres, intensity/(n*m) each (docs/design.md).
 std::vector<LightSample> ExpandLights(const std::vector<Light>& lights);
 
 }  // namespace slr

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// The `slr` command line (DESIGN.md): exit 0 pass, 1 a comparison failed, 2 bad input or usage.
+// The `slr` command line (README.md): exit 0 pass, 1 a comparison failed, 2 bad input or usage.
 #pragma once
 
 namespace slr {

@@ -35,7 +35,7 @@ double Ms(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// Agreement with POV-Ray (../shared/POVRAY.md): interior pixels within 2 LSB of 16 bits. Both
+// Agreement with POV-Ray (docs/design.md section 5): interior pixels within 2 LSB of 16 bits. Both
 // images round to the nearest 1/65535 (one LSB apart at most when the exact values agree to
 // < 1 LSB), and POV-Ray computes colours and vertices in float32 (< 1 LSB more here).
 constexpr double kPovThreshold = 2.0 / 65535;

@@ -331,7 +331,7 @@ Scene GenerateFuzzCase(std::uint64_t seed, std::uint64_t index, int maxTriangles
         rs.twoSided = r.Chance(0.75);
         rs.cull = r.Chance(0.2) ? Cull::kBack : Cull::kNone;
 
-        // Shadows (not with Gouraud: DESIGN.md), on a receiver quad under the scene and
+        // Shadows (not with Gouraud: docs/design.md section 4), on a receiver quad under the scene and
         // among the triangles themselves.
         if (rs.shading != Shading::kGouraud && r.Chance(0.4)) {
             ShadowSettings& sh = rs.shadows;

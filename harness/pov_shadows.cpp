@@ -29,7 +29,7 @@ PovRayShadows::PovRayShadows(const WorldGeometry& world, const std::vector<Light
 
 Vec3 PovRayShadows::Ray(const Vec3& p, std::size_t l) const {
     const LightSample& light = lights_[l];
-    // A parallel light's shadow ray ends at the plane through its position (POVRAY.md section 7).
+    // A parallel light's shadow ray ends at the plane through its position (docs/design.md section 5).
     if (light.directional) return light.toLight * glm::dot(parallelAt_[l] - p, light.toLight);
     return light.position - p;
 }

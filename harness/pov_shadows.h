@@ -14,7 +14,7 @@
 
 namespace slr {
 
-// Scope: POV-Ray's hard shadows (../shared/POVRAY.md section 5): one shadow ray from the surface
+// Scope: POV-Ray's hard shadows (docs/design.md section 5): one shadow ray from the surface
 // point to each light sample; an occluder counts when its distance t along the ray satisfies
 // kRayTolerance < t < length - kRayTolerance; every object casts (the export writes no
 // no_shadow when the scene has shadows); a parallel light's ray ends at the plane of its

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// POV-Ray export following ../shared/POVRAY.md, and a process runner with a timeout.
+// POV-Ray export following docs/design.md section 5, and a process runner with a timeout.
 #include "harness/povray.h"
 
 #include <fcntl.h>
@@ -109,7 +109,7 @@ std::string ExportPov(const Scene& scene, int channel) {
     const CameraTransform cam = MakeCameraTransform(scene.camera, scene.width, scene.height);
     const bool gouraud = scene.render.shading == Shading::kGouraud;
     std::ostringstream pov;
-    pov << "// Exported by slr from its own world-space triangles; see ../shared/POVRAY.md.\n"
+    pov << "// Exported by slr from its own world-space triangles; see docs/design.md section 5 of slr.\n"
         << "#version 3.7;\n"
         << "global_settings { assumed_gamma 1.0 ambient_light rgb " << Vec(gouraud ? Vec3(1) : scene.ambient)
         << " }\n"

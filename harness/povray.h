@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// POV-Ray 3.7 as the external oracle: scene export (../shared/POVRAY.md) and a guarded runner.
+// POV-Ray 3.7 as the external oracle: scene export (docs/design.md section 5) and a guarded runner.
 #pragma once
 
 #include <string>

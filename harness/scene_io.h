@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Scene format v1 (DESIGN.md): strict JSON loading into the scene model, and writing back.
+// Scene format v1 (docs/design.md section 3): strict JSON loading into the scene model, and writing back.
 #pragma once
 
 #include <optional>
@@ -26,7 +26,7 @@ Scene LoadSceneFile(const std::string& path);
 nlohmann::json SceneToJson(const Scene& scene);
 void SaveSceneFile(const Scene& scene, const std::string& path);
 
-// One-run overrides of render.* and image.* from the command line (DESIGN.md).
+// One-run overrides of render.* and image.* from the command line (README.md).
 struct SceneOverrides {
     std::optional<std::string> shading, specular, interpolation, cull, shadows;
     std::optional<bool> twoSided;

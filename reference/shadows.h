@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // Shadows in the reference: per light sample, the visibility of a surface point, decided the
-// obviously-right way for each method of render.shadows (DESIGN.md).
+// obviously-right way for each method of render.shadows (docs/design.md).
 #pragma once
 
 #include <cstdint>
@@ -47,7 +47,7 @@ private:
 };
 
 // A shadow map: depths from a light's camera, the nearest surface's view depth per texel
-// centre, rasterised with the raster rules of DESIGN.md (the same vertex stage and exact
+// centre, rasterised with the raster rules of docs/design.md section 2 (the same vertex stage and exact
 // coverage as the camera's image). Shared by both renderers: the rule is that they look up the
 // same map (stored as float), each in its own precision.
 struct ShadowMapFace {

@@ -5,7 +5,7 @@
 #     ymm/zmm registers): they must run on a CPU without AVX; span_avx2 contains no zmm.
 #  2. Every symbol an arch object defines globally or weakly names its own target type, so no
 #     inline function or std template compiled with one target's flags can be picked by the
-#     linker for another (the ODR/SIGILL trap of TOOLCHAIN.md §2).
+#     linker for another (the ODR/SIGILL trap of docs/design.md section 6, "one target per object").
 set -euo pipefail
 status=0
 # CMake passes $<TARGET_OBJECTS:...> as one ;-separated argument.

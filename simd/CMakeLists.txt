@@ -16,7 +16,7 @@ set_source_files_properties(arch/span_sse4_2.cpp PROPERTIES COMPILE_OPTIONS "-ms
 set_source_files_properties(arch/span_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
 set(_avx512_flags -mavx512f -mavx512cd -mavx512dq -mavx512bw -mfma)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  # g++ 12: false positives from _mm512_undefined_* in avx512fintrin.h (TOOLCHAIN.md §1).
+  # g++ 12: false positives from _mm512_undefined_* in avx512fintrin.h (docs/design.md section 6).
   list(APPEND _avx512_flags -Wno-uninitialized -Wno-maybe-uninitialized)
 endif()
 set_source_files_properties(arch/span_avx512.cpp PROPERTIES COMPILE_OPTIONS "${_avx512_flags}")

@@ -87,7 +87,7 @@ struct LightTable {
     const float* attenuation = nullptr;  // point: l of 1/(r + l), 0 = none
 };
 
-// Shadows as the kernel sees them (DESIGN.md render.shadows):
+// Shadows as the kernel sees them (docs/design.md section 4):
 //  kPlanes: a visibility plane per light sample (1 lit, 0 shadowed), laid out like the frame,
 //           computed before shading (stencil shadow volumes, projected shadow masks);
 //  kMaps:   a shadow map per light sample, looked up per lane (with bias and PCF).
@@ -171,7 +171,7 @@ struct FaultySpanKernel {
 // The specular exponents the kernel's pow takes by binary exponentiation: the integers
 // 1..65535 (returned); 0 for any other n, which goes by exp2(n log2 x). The error budget
 // (step 6) makes the same choice. constexpr and always inlined: no out-of-line copy compiled
-// with one target's flags can be shared with another (TOOLCHAIN.md §2).
+// with one target's flags can be shared with another (docs/design.md section 6, "one target per object").
 [[gnu::always_inline]] constexpr unsigned PowIntegerExponent(float n) {
     return n >= 1.0f && n <= 65535.0f && float(unsigned(n)) == n ? unsigned(n) : 0u;
 }

@@ -2,7 +2,7 @@
 // The span kernel body, written once on xsimd batches. Include only from simd/arch/*.cpp.
 //
 // Everything here is a template on Arch (ODR: an inline non-template function compiled with
-// -mavx512f in one TU and without in another would be merged by the linker, TOOLCHAIN.md §2).
+// -mavx512f in one TU and without in another would be merged by the linker, docs/design.md section 6, "one target per object").
 // The floating-point error of every step is bounded in oracle/error_budget.h; change one, change
 // the other.
 #pragma once

@@ -11,7 +11,7 @@
 namespace slr::simd {
 
 // Scope: the covered samples of one snapped triangle, row by row. An implementation of
-// DESIGN.md's raster rules that is independent of reference/raster.cpp: instead of dividing
+// the raster rules (docs/design.md section 2) that is independent of reference/raster.cpp: instead of dividing
 // per row, each sloped edge keeps its span bound as quotient and remainder and steps both from
 // row to row (Bresenham's way), so that the cross-check compares two different derivations of
 // the same exact coverage. A horizontal edge bounds rows, not columns: it becomes part of the

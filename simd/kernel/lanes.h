@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // The lane types and operations of a target, and twin batches.
 // Part of the span kernel body (simd/span_kernel_impl.h): templates on Arch only, included
-// only from simd/arch/*.cpp (TOOLCHAIN rule: docs/design.md, "one target per object").
+// only from simd/arch/*.cpp (docs/design.md section 6, "one target per object").
 #pragma once
 
 #include <cstdint>

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // The shading passes: the depth-only pass and the shading of spans, per mode.
 // Part of the span kernel body (simd/span_kernel_impl.h): templates on Arch only, included
-// only from simd/arch/*.cpp (TOOLCHAIN rule: docs/design.md, "one target per object").
+// only from simd/arch/*.cpp (docs/design.md section 6, "one target per object").
 #pragma once
 
 #include <cstdint>
@@ -257,7 +257,7 @@ void Shade(const KernelParams& params, const TriangleConstants& tri, const SpanI
             SelectVisibility<Arch, KernelShading::kFlat, kFaults>(params, tri, spans, numSpans, frame);
             break;
         case KernelShading::kGouraud:  // Gouraud has no shadows (the loader rejects them:
-                                       // DESIGN.md)
+                                       // docs/design.md section 4)
             SelectInterpolation<Arch, KernelShading::kGouraud, Visibility::kAlways, kFaults>(params, tri, spans,
                                                                                              numSpans, frame);
             break;

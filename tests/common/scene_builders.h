@@ -31,7 +31,7 @@ inline Object TrianglesObject(std::vector<Vec3> positions, std::vector<std::arra
 }
 
 // The primary ray through screen point (sx, sy) in pixels (y down), built from the camera
-// definition the way POV-Ray does (POVRAY.md §2), not from the renderer's matrices.
+// definition the way POV-Ray does (docs/design.md section 5), not from the renderer's matrices.
 struct Ray {
     Vec3 origin, direction;
 };

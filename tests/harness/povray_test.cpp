@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// POV-Ray: the runner's failure modes, and one scene per ../shared/POVRAY.md rule whose POV-Ray
+// POV-Ray: the runner's failure modes, and one scene per POV-Ray rule of docs/design.md section 5 whose POV-Ray
 // render must match the reference on interior pixels within 2/65535.
 #include "harness/povray.h"
 
