@@ -2,15 +2,14 @@
 // Instructions per shaded pixel of the span kernel, for callgrind (see scripts/check-instructions.sh):
 // instrumentation is on only around the kernel calls, so callgrind's total is the kernel's.
 //   valgrind --tool=callgrind --instr-atstart=no slr_instr_count SHADER
-// SHADER: gouraud | phong1 | phong4 | phong1map (+ the peer's shadow-map lookup). The AVX2 target (valgrind hides AVX-512); 1024-pixel
-// spans, each nearer than the last so that every sample passes the depth test.
-#include <valgrind/callgrind.h>
-
+// SHADER: gouraud | phong1 | phong4 | phong1map (+ the peer's shadow-map lookup). The AVX2 target (valgrind hides
+// AVX-512); 1024-pixel spans, each nearer than the last so that every sample passes the depth test.
 #include <cstdio>
 #include <cstring>
 
 #include "benchmarks/span_fixture.h"
 #include "simd/dispatch.h"
+#include <valgrind/callgrind.h>
 
 int main(int argc, char** argv) {
     using namespace slr;
@@ -30,7 +29,8 @@ int main(int argc, char** argv) {
         return 2;
     }
     constexpr int kLength = 1024, kSpans = 200;
-    bench::SpanFixture f(gouraud ? simd::KernelShading::kGouraud : simd::KernelShading::kPhong, kLength, lights, shadowMap);
+    bench::SpanFixture f(gouraud ? simd::KernelShading::kGouraud : simd::KernelShading::kPhong, kLength, lights,
+                         shadowMap);
     const simd::SpanFunction kernel = simd::GetSpanFunction(simd::Target::kAvx2);
     const simd::SpanInput span{0, 0, kLength, 0.0f, 0.0f, 1.0f / kLength, 0.0f};
     CALLGRIND_START_INSTRUMENTATION;

@@ -4,15 +4,15 @@
 // build of the same kernel. Run with
 // --benchmark_enable_random_interleaving=true --benchmark_repetitions=9 so that the targets
 // alternate in one process and their ratio is stable (benchmarks/README.md).
-#include <benchmark/benchmark.h>
-
 #include <cmath>
 #include <string>
 #include <vector>
 
+#include <benchmark/benchmark.h>
+
+#include "benchmarks/span_fixture.h"
 #include "simd/dispatch.h"
 #include "simd/span_kernel.h"
-#include "benchmarks/span_fixture.h"
 
 namespace slr::bench {
 namespace {

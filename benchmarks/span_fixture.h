@@ -40,7 +40,15 @@ struct SpanFixture {
         params.twoSided = false;
         params.eye[0] = 0, params.eye[1] = 0, params.eye[2] = 5;
         const std::size_t n = std::size_t(numLights);
-        params.lights = {0, numLights, &light[0], &light[n], &light[2 * n], &light[3 * n], &light[4 * n], &light[5 * n], &light[6 * n]};
+        params.lights = {0,
+                         numLights,
+                         &light[0],
+                         &light[n],
+                         &light[2 * n],
+                         &light[3 * n],
+                         &light[4 * n],
+                         &light[5 * n],
+                         &light[6 * n]};
         params.materials = &material;
         // Along the span b1 runs 0..1: the position crosses the unit quad, the normal tilts
         // from (-.5,-.5,1) to (.5,.5,1), the Gouraud colour ramps.
@@ -58,8 +66,8 @@ struct SpanFixture {
             faceMatrix = {half, 0, 0, half, 0, half, 0, half, 0, 0, 0, 1, 0, 0, 0, 0.75f};
             lightPosition = {peer[0][0], peer[0][1], peer[0][2]};
             params.shadows = simd::KernelShadows::kMaps;
-            params.maps = {kMapSize, 0.002f, 0, mapDepth.data(), faceMatrix.data(), firstFace.data(), cube.data(),
-                           lightPosition.data()};
+            params.maps = {kMapSize,          0.002f,           0,           mapDepth.data(),
+                           faceMatrix.data(), firstFace.data(), cube.data(), lightPosition.data()};
         }
         const std::size_t size = std::size_t(length) + simd::kRowPadding + 16;
         r.assign(size, 0), g.assign(size, 0), b.assign(size, 0), z.assign(size, 1);

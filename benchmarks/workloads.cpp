@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "harness/scene_io.h"
 #include "core/geometry.h"
+#include "harness/scene_io.h"
 #include "reference/raster.h"
 
 namespace slr::bench {
@@ -59,11 +59,16 @@ Scene PeerBase(Shader shader) {
 
 const char* Name(Shader s) {
     switch (s) {
-        case Shader::kGouraud: return "gouraud";
-        case Shader::kPhong1: return "phong1";
-        case Shader::kPhong1Shadow: return "phong1shadow";
-        case Shader::kPhong1Volume: return "phong1volume";
-        case Shader::kPhong4: return "phong4";
+        case Shader::kGouraud:
+            return "gouraud";
+        case Shader::kPhong1:
+            return "phong1";
+        case Shader::kPhong1Shadow:
+            return "phong1shadow";
+        case Shader::kPhong1Volume:
+            return "phong1volume";
+        case Shader::kPhong4:
+            return "phong4";
     }
     return "?";
 }
@@ -110,7 +115,8 @@ Scene PeerSphere(int stacks, int slices, Shader shader) {
 }
 
 Scene Cow1080p(Shader shader, const std::string& sourceDir) {
-    Scene s = LoadSceneFile(sourceDir + (shader == Shader::kGouraud ? "/scenes/cow_gouraud.json" : "/scenes/cow_phong.json"));
+    Scene s =
+        LoadSceneFile(sourceDir + (shader == Shader::kGouraud ? "/scenes/cow_gouraud.json" : "/scenes/cow_phong.json"));
     s.width = 1920;
     s.height = 1080;
     if (shader == Shader::kPhong4) {
@@ -130,14 +136,15 @@ Scene Cow1080p(Shader shader, const std::string& sourceDir) {
 
 std::size_t ExactCoveredPixels(const Scene& scene) {
     const WorldGeometry world = BuildWorldGeometry(scene);
-    const auto triangles = RunVertexStage(MakeCameraTransform(scene.camera, scene.width, scene.height), world,
-                                          scene.render.cull, {});
+    const auto triangles =
+        RunVertexStage(MakeCameraTransform(scene.camera, scene.width, scene.height), world, scene.render.cull, {});
     std::vector<char> covered(std::size_t(scene.width) * std::size_t(scene.height), 0);
     for (const auto& t : triangles) {
         const auto cov = ref::SetupCoverage(t, scene.height);
         for (int j = cov.rowBegin; j < cov.rowEnd; ++j) {
             const auto span = ref::CoveredSpan(cov, j, scene.width);
-            for (int i = span.begin; i < span.end; ++i) covered[std::size_t(j) * std::size_t(scene.width) + std::size_t(i)] = 1;
+            for (int i = span.begin; i < span.end; ++i)
+                covered[std::size_t(j) * std::size_t(scene.width) + std::size_t(i)] = 1;
         }
     }
     std::size_t n = 0;

@@ -18,8 +18,7 @@ CameraTransform MakeCameraTransform(const Camera& camera, int width, int height)
     t.view = glm::lookAt(camera.eye, camera.target, camera.up);
     const double aspect = double(width) / double(height);
     if (t.perspective) {
-        t.projection = glm::perspective(glm::radians(camera.fovYDeg), aspect, camera.nearPlane,
-                                        camera.farPlane);
+        t.projection = glm::perspective(glm::radians(camera.fovYDeg), aspect, camera.nearPlane, camera.farPlane);
     } else {
         const double h = camera.height / 2, w = h * aspect;
         t.projection = glm::ortho(-w, w, -h, h, camera.nearPlane, camera.farPlane);

@@ -14,9 +14,7 @@ struct CameraTransform {
     int width = 1, height = 1;
 
     // V = normalize(eye - P) for a perspective camera, -forward for an orthographic one.
-    Vec3 ViewVector(const Vec3& p) const {
-        return perspective ? glm::normalize(eye - p) : -forward;
-    }
+    Vec3 ViewVector(const Vec3& p) const { return perspective ? glm::normalize(eye - p) : -forward; }
     // The point on the ray through screen position (sx, sy) (pixels, y down) at view depth d.
     Vec3 PointAtViewDepth(double sx, double sy, double d) const;
 };

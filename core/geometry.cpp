@@ -19,8 +19,7 @@ TriangleMesh TessellateSphere(const Vec3& center, double radius, int slices, int
         const double theta = pi * ring / stacks;  // polar angle from +y
         for (int s = 0; s < slices; ++s) {
             const double phi = 2 * pi * s / slices;
-            const Vec3 dir(std::sin(theta) * std::cos(phi), std::cos(theta),
-                           -std::sin(theta) * std::sin(phi));
+            const Vec3 dir(std::sin(theta) * std::cos(phi), std::cos(theta), -std::sin(theta) * std::sin(phi));
             mesh.positions.push_back(center + radius * dir);
         }
     }
@@ -104,8 +103,7 @@ WorldGeometry BuildWorldGeometry(const Scene& scene) {
 
         const auto base = static_cast<std::uint32_t>(world.positions.size());
         if (object.normals != NormalMode::kFace) {
-            world.positions.insert(world.positions.end(), worldMesh.positions.begin(),
-                                   worldMesh.positions.end());
+            world.positions.insert(world.positions.end(), worldMesh.positions.begin(), worldMesh.positions.end());
             world.normals.insert(world.normals.end(), vertexNormals.begin(), vertexNormals.end());
         }
         auto addVertex = [&](const Vec3& p, const Vec3& n) {
@@ -114,8 +112,8 @@ WorldGeometry BuildWorldGeometry(const Scene& scene) {
             return static_cast<std::uint32_t>(world.positions.size() - 1);
         };
         for (const auto& t : worldMesh.indices) {
-            const Vec3 face = FaceNormal(worldMesh.positions[t[0]], worldMesh.positions[t[1]],
-                                         worldMesh.positions[t[2]]);
+            const Vec3 face =
+                FaceNormal(worldMesh.positions[t[0]], worldMesh.positions[t[1]], worldMesh.positions[t[2]]);
             if (face == Vec3(0)) {
                 ++world.droppedDegenerate;
                 continue;
@@ -135,8 +133,7 @@ WorldGeometry BuildWorldGeometry(const Scene& scene) {
                 for (int k = 0; k < 3; ++k) degenerateCorner |= world.normals[tri.v[k]] == Vec3(0);
                 if (degenerateCorner) {
                     for (int k = 0; k < 3; ++k) {
-                        if (world.normals[tri.v[k]] == Vec3(0))
-                            tri.v[k] = addVertex(worldMesh.positions[t[k]], face);
+                        if (world.normals[tri.v[k]] == Vec3(0)) tri.v[k] = addVertex(worldMesh.positions[t[k]], face);
                     }
                 }
             }
@@ -172,8 +169,7 @@ std::vector<LightSample> ExpandLights(const std::vector<Light>& lights) {
                 s.intensity = light.intensity / double(n * m);
                 for (int a = 0; a < n; ++a) {
                     for (int b = 0; b < m; ++b) {
-                        s.position = light.center + ((a + 0.5) / n - 0.5) * light.u +
-                                     ((b + 0.5) / m - 0.5) * light.v;
+                        s.position = light.center + ((a + 0.5) / n - 0.5) * light.u + ((b + 0.5) / m - 0.5) * light.v;
                         samples.push_back(s);
                     }
                 }

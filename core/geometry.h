@@ -39,7 +39,7 @@ struct WorldGeometry {
         bool receiver = false;
     };
     std::vector<Vec3> positions;
-    std::vector<Vec3> normals;  // unit, one per position
+    std::vector<Vec3> normals;        // unit, one per position
     std::vector<int> vertexMaterial;  // the material of the object a vertex belongs to
     std::vector<Triangle> triangles;
     std::size_t droppedDegenerate = 0;

@@ -17,11 +17,11 @@ using Vec4 = glm::dvec4;
 using Mat4 = glm::dmat4;
 
 // Limits that the loader enforces, so that no later stage has to guard against them.
-inline constexpr int kMaxImageSide = 16384;           // pixels, per side
+inline constexpr int kMaxImageSide = 16384;                  // pixels, per side
 inline constexpr std::int64_t kMaxImagePixels = 64ll << 20;  // 64 Mpx (a 16-bit RGBA frame: 512 MiB)
-inline constexpr int kMaxAreaSamples = 64;            // per axis of an area light
-inline constexpr double kMaxSpecularExponent = 1e4;  // the textbook's range is 1..2000
-inline constexpr int kMaxSphereSegments = 2048;       // slices or stacks of a UV sphere
+inline constexpr int kMaxAreaSamples = 64;                   // per axis of an area light
+inline constexpr double kMaxSpecularExponent = 1e4;          // the textbook's range is 1..2000
+inline constexpr int kMaxSphereSegments = 2048;              // slices or stacks of a UV sphere
 
 enum class Projection { kPerspective, kOrthographic };
 
@@ -38,12 +38,12 @@ enum class LightType { kPoint, kDirectional, kArea };
 
 struct Light {
     LightType type = LightType::kPoint;
-    Vec3 intensity{1, 1, 1};          // Ip, linear RGB
-    Vec3 position{0, 0, 0};           // point
-    Vec3 direction{0, -1, 0};         // directional: the direction the light travels
+    Vec3 intensity{1, 1, 1};                       // Ip, linear RGB
+    Vec3 position{0, 0, 0};                        // point
+    Vec3 direction{0, -1, 0};                      // directional: the direction the light travels
     Vec3 center{0, 0, 0}, u{1, 0, 0}, v{0, 0, 1};  // area: a parallelogram
-    int samplesU = 1, samplesV = 1;   // area: grid of point lights
-    std::optional<double> attenuation;  // point and area: att = 1/(r + l); absent: att = 1
+    int samplesU = 1, samplesV = 1;                // area: grid of point lights
+    std::optional<double> attenuation;             // point and area: att = 1/(r + l); absent: att = 1
 };
 
 struct Material {
@@ -109,11 +109,11 @@ struct Scene {
 // A light as the shading sees it: an area light is expanded into its grid of point lights.
 struct LightSample {
     bool directional = false;
-    Vec3 position{0, 0, 0};   // point lights
-    Vec3 toLight{0, 1, 0};    // directional lights: unit vector from the surface to the light
+    Vec3 position{0, 0, 0};  // point lights
+    Vec3 toLight{0, 1, 0};   // directional lights: unit vector from the surface to the light
     Vec3 intensity{0, 0, 0};
-    double attenuation = 0;   // l of att = 1/(r + l); 0 means no attenuation
-    int sourceLight = 0;      // index into Scene::lights
+    double attenuation = 0;  // l of att = 1/(r + l); 0 means no attenuation
+    int sourceLight = 0;     // index into Scene::lights
 };
 
 // Expands area lights into samples at the cell centres, intensity/(n*m) each (docs/design.md).

@@ -32,7 +32,8 @@ ClipVertex Lerp(const ClipVertex& a, const ClipVertex& b, double t) {
 // The polygon where distance(clip position) >= 0.
 template <class PlaneDistance>
 Polygon ClipAgainst(const Polygon& in, PlaneDistance distance) {
-    return ClipToHalfSpace(in, [&](const ClipVertex& v) { return distance(v.clip); }, Lerp);
+    return ClipToHalfSpace(
+        in, [&](const ClipVertex& v) { return distance(v.clip); }, Lerp);
 }
 
 std::int64_t Area2(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex& c) {
@@ -58,9 +59,9 @@ namespace {
 
 class VertexStage {
 public:
-    VertexStage(const CameraTransform& camera, const WorldGeometry& world, Cull cull,
-                const VertexColours& colours, VertexStageStats& stats, bool rejectBeyondFar,
-                VertexStageWorkspace::Buffers& buffers, ScreenGeometry& out)
+    VertexStage(const CameraTransform& camera, const WorldGeometry& world, Cull cull, const VertexColours& colours,
+                VertexStageStats& stats, bool rejectBeyondFar, VertexStageWorkspace::Buffers& buffers,
+                ScreenGeometry& out)
         : rejectBeyondFar_(rejectBeyondFar),
           camera_(camera),
           world_(world),
@@ -314,9 +315,8 @@ void RunVertexStageIndexed(const CameraTransform& camera, const WorldGeometry& w
         stage.Append(begin, std::min(end, world.triangles.size()));
 }
 
-std::vector<ScreenTriangle> RunVertexStage(const CameraTransform& camera, const WorldGeometry& world,
-                                           Cull cull, const VertexColours& colours,
-                                           VertexStageStats* stats) {
+std::vector<ScreenTriangle> RunVertexStage(const CameraTransform& camera, const WorldGeometry& world, Cull cull,
+                                           const VertexColours& colours, VertexStageStats* stats) {
     const ScreenGeometry g = RunVertexStageIndexed(camera, world, cull, colours, stats);
     std::vector<ScreenTriangle> out;
     out.reserve(g.size());

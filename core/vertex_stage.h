@@ -27,7 +27,6 @@ inline constexpr std::int64_t kSubpixelScale = std::int64_t{1} << kSubpixelBits;
 // altered; a clipped triangle's new vertices lie a million pixels off screen.
 inline constexpr double kGuardBandPixels = double(1 << 20);
 
-
 struct ScreenVertex {
     std::int64_t x = 0, y = 0;  // snapped position, Fixed.8 pixels, y down (row 0 at the top)
     double sx = 0, sy = 0;      // the exact projection in pixels, before snapping
@@ -135,9 +134,8 @@ void RunVertexStageIndexed(const CameraTransform& camera, const WorldGeometry& w
                            VertexStageStats* stats = nullptr, bool rejectBeyondFar = true);
 
 // The same triangles, each with its own copy of its vertices.
-std::vector<ScreenTriangle> RunVertexStage(const CameraTransform& camera, const WorldGeometry& world,
-                                           Cull cull, const VertexColours& colours,
-                                           VertexStageStats* stats = nullptr);
+std::vector<ScreenTriangle> RunVertexStage(const CameraTransform& camera, const WorldGeometry& world, Cull cull,
+                                           const VertexColours& colours, VertexStageStats* stats = nullptr);
 
 // Snaps a screen coordinate in pixels to Fixed.8 (round half to even).
 std::int64_t SnapToSubpixel(double pixels);

@@ -118,8 +118,8 @@ int RunCompare(const CompareCliOptions& opt) {
     spec.radius = opt.radius;
     const RgbImage a = ReadRgbImage(opt.a), b = ReadRgbImage(opt.b);
     if (a.width != b.width || a.height != b.height)
-        throw InputError(opt.b + ": " + std::to_string(b.width) + "x" + std::to_string(b.height) + " differs from " + opt.a +
-                         "'s " + std::to_string(a.width) + "x" + std::to_string(a.height));
+        throw InputError(opt.b + ": " + std::to_string(b.width) + "x" + std::to_string(b.height) + " differs from " +
+                         opt.a + "'s " + std::to_string(a.width) + "x" + std::to_string(a.height));
     RgbImage diff;
     const CompareResult r = CompareImages(a, b, spec, nullptr, &diff);
     if (!opt.diff.empty()) WritePreviewPng(diff, opt.diff, false);
@@ -161,9 +161,12 @@ int FuzzJobs(const std::optional<int>& jobs) {
 SimdFaults ParsePlantedFault(const std::string& name) {
     SimdFaults faults;
     if (name.empty()) return faults;
-    if (name == "tie-break") faults.invertedTieBreak = true;
-    else if (name == "tile-span-end") faults.tileSpanEnd = true;
-    else throw InputError("--plant-fault: '" + name + "' is not one of tie-break | tile-span-end");
+    if (name == "tie-break")
+        faults.invertedTieBreak = true;
+    else if (name == "tile-span-end")
+        faults.tileSpanEnd = true;
+    else
+        throw InputError("--plant-fault: '" + name + "' is not one of tie-break | tile-span-end");
     return faults;
 }
 
@@ -216,7 +219,8 @@ int RunFuzzCommand(const FuzzCliOptions& opt) {
     o.stopAfterFailures = opt.stopAfter;
     o.jobs = FuzzJobs(opt.jobs);
     o.faults = ParsePlantedFault(opt.plantFault);
-    if (!opt.plantFault.empty()) std::fprintf(stderr, "fuzz: planted fault %s in the SIMD renderer\n", opt.plantFault.c_str());
+    if (!opt.plantFault.empty())
+        std::fprintf(stderr, "fuzz: planted fault %s in the SIMD renderer\n", opt.plantFault.c_str());
     const FuzzReport r = RunFuzz(o);
     for (const auto& line : r.SummaryLines()) std::printf("%s\n", line.c_str());
     return r.stats.failures == 0 ? kExitPass : kExitFail;
@@ -243,8 +247,8 @@ int RunRender(const RenderOptions& opt) {
     }
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     WriteImage(image, opt.output, opt.srgb ? PngEncoding::kSrgb : PngEncoding::kLinear);
-    std::fprintf(stderr, "slr: rendered %s (%dx%d, %s) in %.1f ms -> %s\n", opt.scene.c_str(),
-                 scene.width, scene.height, what.c_str(), ms, opt.output.c_str());
+    std::fprintf(stderr, "slr: rendered %s (%dx%d, %s) in %.1f ms -> %s\n", opt.scene.c_str(), scene.width,
+                 scene.height, what.c_str(), ms, opt.output.c_str());
     return kExitPass;
 }
 
@@ -266,7 +270,8 @@ int RunCommandLine(int argc, char** argv) {
     AddOverrideOptions(renderCmd, render.overrides);
 
     PovOptions pov;
-    CLI::App* povCmd = app.add_subcommand("povray", "export a scene to POV-Ray and render it there (16-bit linear PNG)");
+    CLI::App* povCmd =
+        app.add_subcommand("povray", "export a scene to POV-Ray and render it there (16-bit linear PNG)");
     povCmd->add_option("scene", pov.scene, "scene file (JSON, format v1)")->required();
     povCmd->add_option("-o,--output", pov.output, "output image (.png)")->required();
     povCmd->add_option("--pov", pov.pov, "also write the exported .pov file here");
@@ -275,9 +280,11 @@ int RunCommandLine(int argc, char** argv) {
     AddOverrideOptions(povCmd, pov.overrides);
 
     CrosscheckOptions cross;
-    CLI::App* crossCmd = app.add_subcommand("crosscheck", "the main job: every renderer on every scene, compared, with a report");
-    crossCmd->add_option("scenes", cross.scenes,
-                         "scene files, folders of them, @LIST files naming one per line (default: the bundled scenes/)");
+    CLI::App* crossCmd =
+        app.add_subcommand("crosscheck", "the main job: every renderer on every scene, compared, with a report");
+    crossCmd->add_option(
+        "scenes", cross.scenes,
+        "scene files, folders of them, @LIST files naming one per line (default: the bundled scenes/)");
     crossCmd->add_option("--report", cross.reportDir, "report directory (default: report)");
     bool noPov = false;
     crossCmd->add_flag("--no-povray", noPov, "skip the POV-Ray comparisons");
@@ -288,16 +295,19 @@ int RunCommandLine(int argc, char** argv) {
     std::string crossShard = "0/1", crossFault;
     crossCmd->add_option("--benchmarks", cross.benchmarks,
                          "benchmarks/run.sh's output folder, linked from the report if it exists (default out/bench)");
-    crossCmd->add_option("--plant-fault", crossFault,
-                         "run the SIMD renderer with a known fault, to see the report show it: tie-break | tile-span-end");
+    crossCmd->add_option(
+        "--plant-fault", crossFault,
+        "run the SIMD renderer with a known fault, to see the report show it: tie-break | tile-span-end");
     crossCmd->add_option("--shard", crossShard,
                          "I/N: check the suite's scenes i with i % N == I (and that part of the fuzz campaign); "
                          "auto: from a Slurm job array; auto/N: from a Kubernetes Indexed Job");
 
     MergeOptions merge;
     CLI::App* mergeCmd = app.add_subcommand(
-        "merge", "combine the shards of a fuzz or cross-check campaign (their output folders) into one summary and report");
-    mergeCmd->add_option("dirs", merge.dirs, "the shards' output folders (--out of slr fuzz, --report of slr crosscheck)")
+        "merge",
+        "combine the shards of a fuzz or cross-check campaign (their output folders) into one summary and report");
+    mergeCmd
+        ->add_option("dirs", merge.dirs, "the shards' output folders (--out of slr fuzz, --report of slr crosscheck)")
         ->required();
     mergeCmd->add_option("-o,--out", merge.out, "folder of the merged summary.json and index.html (default merged)");
     mergeCmd->add_option("--shards", merge.shards, "shards expected (default: as the summaries say)");
@@ -324,7 +334,8 @@ int RunCommandLine(int argc, char** argv) {
     fuzzCmd->add_option("--out", fuzz.out, "directory for failing cases (default out/fuzz)");
     fuzzCmd->add_option("--max-triangles", fuzz.maxTriangles, "triangles per case, at most (default 8)");
     fuzzCmd->add_flag("--no-reduce", fuzz.noReduce, "keep failing cases as generated");
-    fuzzCmd->add_option("--stop-after", fuzz.stopAfter, "stop after this many failing cases (written and reduced); 0: never");
+    fuzzCmd->add_option("--stop-after", fuzz.stopAfter,
+                        "stop after this many failing cases (written and reduced); 0: never");
     fuzzCmd->add_option("--case", fuzz.onlyCase, "only case I of the seed (e.g. one that crashed)");
     fuzzCmd->add_option("--save", fuzz.save, "with --case: write the case's scene to this file instead of checking it");
     fuzzCmd->add_option("--replay", fuzz.replay, "run every oracle on this scene file and stop");

@@ -13,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/geometry.h"
 #include "harness/errors.h"
 #include "harness/fuzz.h"
 #include "harness/image_compare.h"
@@ -21,11 +22,10 @@
 #include "harness/report_data.h"
 #include "harness/scene_io.h"
 #include "harness/summary_file.h"
-#include "core/geometry.h"
-#include "reference/raster.h"
-#include "reference/scanline.h"
-#include "reference/renderer.h"
 #include "oracle/error_budget.h"
+#include "reference/raster.h"
+#include "reference/renderer.h"
+#include "reference/scanline.h"
 #include "simd/renderer.h"
 
 namespace slr {
@@ -276,7 +276,8 @@ int RunCrosscheck(const CrosscheckOptions& options) {
     const std::vector<std::string> suite = options.scenes.empty() ? BundledScenes() : ExpandSceneSuite(options.scenes);
     if (suite.empty()) throw InputError("crosscheck: no scene files");
     if (options.shards < 1 || options.shard < 0 || options.shard >= options.shards)
-        throw InputError("crosscheck: shard " + std::to_string(options.shard) + " of " + std::to_string(options.shards));
+        throw InputError("crosscheck: shard " + std::to_string(options.shard) + " of " +
+                         std::to_string(options.shards));
     std::vector<std::size_t> assigned;
     for (std::size_t i = std::size_t(options.shard); i < suite.size(); i += std::size_t(options.shards))
         assigned.push_back(i);
@@ -354,7 +355,8 @@ int RunCrosscheck(const CrosscheckOptions& options) {
                 std::vector<double> ratio;
                 const simd::Agreement a =
                     simd::CompareToReference(scene, out.triangles, reference, out.samples, simdImage, bounds, &ratio);
-                ambiguousPixels.insert(ambiguousPixels.end(), a.depthAmbiguousPixels.begin(), a.depthAmbiguousPixels.end());
+                ambiguousPixels.insert(ambiguousPixels.end(), a.depthAmbiguousPixels.begin(),
+                                       a.depthAmbiguousPixels.end());
                 tr.histogram = RatioHistogram(ratio, reference);
                 tr.image = sr.name + "_simd_" + t.name + ".png";
                 WritePreviewPng(ToRgb(simdImage), options.reportDir + "/" + tr.image, true);
@@ -363,11 +365,14 @@ int RunCrosscheck(const CrosscheckOptions& options) {
                 tr.maxErrorOverBound = a.maxErrorOverBound;
                 tr.ambiguous = a.colourAmbiguous + a.depthAmbiguous;
                 tr.summary = a.Summary();
-                for (const auto& [n, what] : {std::pair{a.coverageMismatches, "coverage"}, {a.depthMismatches, "depth"},
-                                              {a.colourFailures, "colour"}, {a.viewDepthFailures, "view depth"}})
+                for (const auto& [n, what] : {std::pair{a.coverageMismatches, "coverage"},
+                                              {a.depthMismatches, "depth"},
+                                              {a.colourFailures, "colour"},
+                                              {a.viewDepthFailures, "view depth"}})
                     if (n > 0) tr.decider += (tr.decider.empty() ? "" : ", ") + std::to_string(n) + " " + what + " px";
                 tr.ratioImage = sr.name + "_budget_" + t.name + ".png";
-                WritePreviewPng(LogRatioMap(scene.width, scene.height, ratio), options.reportDir + "/" + tr.ratioImage, false);
+                WritePreviewPng(LogRatioMap(scene.width, scene.height, ratio), options.reportDir + "/" + tr.ratioImage,
+                                false);
                 frames.emplace_back(t.name, simdImage);
                 std::fprintf(stderr, "  simd %-7s %s, %.1f ms: %s\n", t.name, tr.status.c_str(), tr.ms,
                              tr.summary.c_str());
@@ -388,18 +393,20 @@ int RunCrosscheck(const CrosscheckOptions& options) {
                 sr.povImage = sr.name + "_povray.png";
                 povImage = pa.pov;
                 WritePreviewPng(pa.pov, options.reportDir + "/" + sr.povImage, true);
-                sr.pov = {pa.result.failing, pa.result.edgePixels, pa.result.edgeMatched, pa.result.edgeUnmatched,
-                          pa.result.maxError, pa.result.Summary()};
+                sr.pov = {pa.result.failing,       pa.result.edgePixels, pa.result.edgeMatched,
+                          pa.result.edgeUnmatched, pa.result.maxError,   pa.result.Summary()};
                 RgbImage diff = pa.diff;
-                sr.povEdgeRule = "pixels next to another triangle or the background; they may match the reference's "
-                                 "shading of any of those triangles at the sample (either side of the edge)";
+                sr.povEdgeRule =
+                    "pixels next to another triangle or the background; they may match the reference's "
+                    "shading of any of those triangles at the sample (either side of the edge)";
                 sr.povDiffImage = sr.name + "_povray_diff.png";
                 WritePreviewPng(diff, options.reportDir + "/" + sr.povDiffImage, false);
                 sr.povShadowEdges = pa.shadowEdgePixels;
                 if (scene.render.shadows.method != ShadowMethod::kNone)
                     sr.povEdgeRule += "; and pixels within POV-Ray's float reach of a shadow boundary (either side)";
                 sr.povStatus = pa.result.passed ? "pass" : "FAIL";
-                std::fprintf(stderr, "  POV-Ray %s, %.0f ms: %s\n", sr.povStatus.c_str(), sr.povMs, sr.pov.summary.c_str());
+                std::fprintf(stderr, "  POV-Ray %s, %.0f ms: %s\n", sr.povStatus.c_str(), sr.povMs,
+                             sr.pov.summary.c_str());
             }
 
             // Each covered pixel's channel bounds (computed by the comparisons, the same for every
@@ -452,11 +459,12 @@ int RunCrosscheck(const CrosscheckOptions& options) {
         sec.passed = fr.stats.failures == 0;
         sec.lines = fr.SummaryLines();
         for (const auto& [sig, b] : fr.buckets) {
-            const std::string rel = std::filesystem::relative(b.reducedScene.empty() ? b.firstCaseDir + "/scene.json"
-                                                                                     : b.reducedScene,
-                                                              options.reportDir)
-                                        .string();
-            sec.links.push_back({sig + ": " + (b.reducedScene.empty() ? "case" : "reduced case") + " (" + b.command + ")", rel});
+            const std::string rel =
+                std::filesystem::relative(b.reducedScene.empty() ? b.firstCaseDir + "/scene.json" : b.reducedScene,
+                                          options.reportDir)
+                    .string();
+            sec.links.push_back(
+                {sig + ": " + (b.reducedScene.empty() ? "case" : "reduced case") + " (" + b.command + ")", rel});
         }
         for (const auto& l : sec.lines) std::fprintf(stderr, "  %s\n", l.c_str());
         report.sections.push_back(sec);

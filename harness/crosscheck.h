@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
+#include "core/vertex_stage.h"
 #include "harness/image_compare.h"
 #include "harness/povray.h"
-#include "core/vertex_stage.h"
 #include "simd/renderer.h"
 
 namespace slr {
@@ -20,9 +20,9 @@ struct CrosscheckOptions {
     std::string reportDir = "report";
     bool povray = true;
     PovRunOptions pov;
-    double fuzzSeconds = 20;  // the short fuzz campaign; 0 skips it
+    double fuzzSeconds = 20;               // the short fuzz campaign; 0 skips it
     std::string benchmarks = "out/bench";  // benchmarks/run.sh's output: linked from the report if there
-    simd::Renderer::Faults faults;  // planted in the SIMD renderer (to see the report catch them)
+    simd::Renderer::Faults faults;         // planted in the SIMD renderer (to see the report catch them)
     unsigned fuzzSeed = 1;
 };
 

@@ -2,10 +2,6 @@
 // Differential fuzzing of the SIMD renderer against the reference, with reduction.
 #include "harness/fuzz.h"
 
-#include <fcntl.h>
-#include <signal.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -16,23 +12,26 @@
 #include <fstream>
 #include <map>
 #include <mutex>
-#include <thread>
-#include <tuple>
 #include <random>
 #include <sstream>
+#include <thread>
+#include <tuple>
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <nlohmann/json.hpp>
 
+#include "core/geometry.h"
 #include "harness/errors.h"
 #include "harness/scene_io.h"
-#include "oracle/shared_stage_check.h"
 #include "harness/summary_file.h"
-#include "core/geometry.h"
+#include "oracle/error_budget.h"
+#include "oracle/shared_stage_check.h"
 #include "reference/renderer.h"
 #include "reference/scanline.h"
-#include "oracle/error_budget.h"
 #include "simd/renderer.h"
+#include <fcntl.h>
+#include <signal.h>
+#include <unistd.h>
 
 namespace slr {
 namespace {
@@ -85,11 +84,16 @@ double HardScreenCoordinate(Random& r, int pixels, int tileSize) {
             const int edge = r.Int(0, pixels / tileSize + 1) * tileSize;
             return edge + std::array{0.0, 0.5, -0.5, 1.0 / 256, -1.0 / 256, 0.5 / 256}[std::size_t(r.Int(0, 5))];
         }
-        case 0: return i + 0.5;                           // a pixel centre (sample point)
-        case 1: return double(i);                         // a pixel corner
-        case 2: return i + r.Int(0, 255) / 256.0;         // on the 1/256 snapping grid
-        case 3: return i + (r.Int(0, 255) + 0.5) / 256.0;  // halfway between grid points
-        default: return r.Uniform(-2, pixels + 2);
+        case 0:
+            return i + 0.5;  // a pixel centre (sample point)
+        case 1:
+            return double(i);  // a pixel corner
+        case 2:
+            return i + r.Int(0, 255) / 256.0;  // on the 1/256 snapping grid
+        case 3:
+            return i + (r.Int(0, 255) + 0.5) / 256.0;  // halfway between grid points
+        default:
+            return r.Uniform(-2, pixels + 2);
     }
 }
 
@@ -149,7 +153,8 @@ void ClosedMesh(Random& r, int room, std::vector<Vec3>& p, std::vector<std::arra
     const Vec3 centre = r.InBox(1);
     for (Vec3& v : p) v = centre + scale.x * v.x * a1 + scale.y * v.y * a2 + scale.z * v.z * a3;
     for (auto& f : faces) {  // outward: the face normal points away from the centre
-        const Vec3 n = glm::cross(p[std::size_t(f[1])] - p[std::size_t(f[0])], p[std::size_t(f[2])] - p[std::size_t(f[0])]);
+        const Vec3 n =
+            glm::cross(p[std::size_t(f[1])] - p[std::size_t(f[0])], p[std::size_t(f[2])] - p[std::size_t(f[0])]);
         if (glm::dot(n, p[std::size_t(f[0])] + p[std::size_t(f[1])] + p[std::size_t(f[2])] - 3.0 * centre) < 0)
             std::swap(f[1], f[2]);
         idx.push_back({std::uint32_t(f[0]), std::uint32_t(f[1]), std::uint32_t(f[2])});
@@ -335,7 +340,8 @@ Scene GenerateFuzzCase(std::uint64_t seed, std::uint64_t index, int maxTriangles
         // among the triangles themselves.
         if (rs.shading != Shading::kGouraud && r.Chance(0.4)) {
             ShadowSettings& sh = rs.shadows;
-            sh.method = std::array{ShadowMethod::kProjected, ShadowMethod::kMap, ShadowMethod::kVolume}[std::size_t(r.Int(0, 2))];
+            sh.method = std::array{ShadowMethod::kProjected, ShadowMethod::kMap,
+                                   ShadowMethod::kVolume}[std::size_t(r.Int(0, 2))];
             if (sh.method == ShadowMethod::kMap) {
                 sh.mapSize = std::array{8, 32, 64, 256}[std::size_t(r.Int(0, 3))];
                 sh.bias = r.Chance(0.2) ? 0.0 : r.Exponent(1e-4, 0.2);
@@ -346,8 +352,9 @@ Scene GenerateFuzzCase(std::uint64_t seed, std::uint64_t index, int maxTriangles
                 const Vec3 t1 = glm::normalize(glm::cross(n, r.Unit())), t2 = glm::cross(n, t1);
                 const Vec3 o = -r.Uniform(0.5, 2) * n + 0.3 * r.InBox(1);
                 const double e = r.Uniform(1.5, 4);
-                Object quad = TrianglesOf({o - e * t1 - e * t2, o + e * t1 - e * t2, o + e * t1 + e * t2, o - e * t1 + e * t2},
-                                          {{0, 1, 2}, {0, 2, 3}}, r, r.Int(0, numMaterials - 1));
+                Object quad =
+                    TrianglesOf({o - e * t1 - e * t2, o + e * t1 - e * t2, o + e * t1 + e * t2, o - e * t1 + e * t2},
+                                {{0, 1, 2}, {0, 2, 3}}, r, r.Int(0, numMaterials - 1));
                 quad.normals = NormalMode::kFace;
                 quad.mesh.normals.clear();
                 quad.receiver = true;
@@ -461,9 +468,11 @@ FuzzFailure MetamorphicCheck(const Scene& scene, const Image& reference, const r
                 if (std::abs(d1 - d2) > 1e-9 * d1 || glm::length(reference.Colour(i, j) - img.Colour(i, j)) > 1e-9) {
                     // A tie: the two winners' exact window depths at the sample coincide.
                     const double z1 = ref::ScanlineWalker(out.triangles[reference.triangle[k]], Interpolation::kScreen,
-                                                          scene.width, scene.height).DirectValue(kInterpZWin, i, j);
+                                                          scene.width, scene.height)
+                                          .DirectValue(kInterpZWin, i, j);
                     const double z2 = ref::ScanlineWalker(rout.triangles[img.triangle[k]], Interpolation::kScreen,
-                                                          scene.width, scene.height).DirectValue(kInterpZWin, i, j);
+                                                          scene.width, scene.height)
+                                          .DirectValue(kInterpZWin, i, j);
                     if (std::abs(z1 - z2) <= 1e-12) {
                         if (stats) ++stats->metamorphicAmbiguous;
                         continue;
@@ -557,8 +566,8 @@ std::ptrdiff_t FirstNonFinite(const Image& img) {
 }
 
 std::string PixelName(const Scene& scene, std::size_t p) {
-    return "pixel (" + std::to_string(p % std::size_t(scene.width)) + "," + std::to_string(p / std::size_t(scene.width)) +
-           ")";
+    return "pixel (" + std::to_string(p % std::size_t(scene.width)) + "," +
+           std::to_string(p / std::size_t(scene.width)) + ")";
 }
 
 // The display frame's rule (simd/span_kernel_impl.h, ResolveKernel): clamp to [0, 1] in float
@@ -578,7 +587,8 @@ FuzzFailure CheckDisplayFrame(const Scene& scene, const Image& exact, const Imag
             return {"RGBA8 frame's coverage differs from the float frame's", target, PixelName(scene, p)};
         if (covered && std::memcmp(&display.depth[p], &exact.depth[p], sizeof(double)) != 0)
             return {"RGBA8 frame's depth differs from the float frame's", target,
-                    PixelName(scene, p) + ": " + std::to_string(display.depth[p]) + " vs " + std::to_string(exact.depth[p])};
+                    PixelName(scene, p) + ": " + std::to_string(display.depth[p]) + " vs " +
+                        std::to_string(exact.depth[p])};
         for (std::size_t c = 0; c < 3; ++c) {
             const int expected = Quantise(covered ? exact.rgb[3 * p + c] : scene.background[c]);
             const long got = std::lround(display.rgb[3 * p + c] * 255.0);
@@ -660,7 +670,8 @@ FuzzFailure CheckCase(const Scene& scene, const std::vector<simd::Target>& targe
         stats->sharedStageTriangles += shared.trianglesChecked;
         stats->sharedStageAmbiguous += shared.ambiguous;
     }
-    if (!shared.failure.empty()) return {"shared vertex stage differs from the independent projection", "reference", shared.failure};
+    if (!shared.failure.empty())
+        return {"shared vertex stage differs from the independent projection", "reference", shared.failure};
     // Shared by the targets: the bounds, and the SIMD renderer's shadow geometry.
     simd::ReferenceBounds bounds(scene, out.triangles, out.shadows);
     const auto shadowGeometry = simd::BuildShadowGeometry(scene);
@@ -705,7 +716,8 @@ FuzzFailure CheckCase(const Scene& scene, const std::vector<simd::Target>& targe
         for (int frame = 1; frame <= 2; ++frame) {
             two.RenderFrame();
             const Image img = two.ToImage();
-            if (!SameBits(img.rgb, first.rgb) || !SameBits(img.triangle, first.triangle) || !SameBits(img.depth, first.depth))
+            if (!SameBits(img.rgb, first.rgb) || !SameBits(img.triangle, first.triangle) ||
+                !SameBits(img.depth, first.depth))
                 return {"two threads drew another frame than one", simd::Info(targets.front()).name,
                         "frame " + std::to_string(frame) + " of a two-thread renderer"};
         }
@@ -747,15 +759,18 @@ Scene ReduceCase(const Scene& scene, const FuzzFailure& failure, const std::vect
             if (attempt(c)) progress = true, --l;
         }
         for (std::size_t o = 0; o < cur.objects.size(); ++o) {  // triangles: halves, then single ones
-            for (std::size_t chunk = std::max<std::size_t>(1, cur.objects[o].mesh.indices.size() / 2); chunk >= 1; chunk /= 2) {
-                for (std::size_t start = 0; cur.objects[o].mesh.indices.size() > 1 &&
-                                            start < cur.objects[o].mesh.indices.size();) {
+            for (std::size_t chunk = std::max<std::size_t>(1, cur.objects[o].mesh.indices.size() / 2); chunk >= 1;
+                 chunk /= 2) {
+                for (std::size_t start = 0;
+                     cur.objects[o].mesh.indices.size() > 1 && start < cur.objects[o].mesh.indices.size();) {
                     Scene c = cur;
                     auto& idx = c.objects[o].mesh.indices;
                     idx.erase(idx.begin() + std::ptrdiff_t(start),
                               idx.begin() + std::ptrdiff_t(std::min(idx.size(), start + chunk)));
-                    if (!idx.empty() && attempt(c)) progress = true;
-                    else start += chunk;
+                    if (!idx.empty() && attempt(c))
+                        progress = true;
+                    else
+                        start += chunk;
                 }
                 if (chunk == 1) break;
             }
@@ -828,8 +843,9 @@ std::vector<std::string> FuzzReport::SummaryLines() const {
                     std::to_string(stats.twoThreadCases) + " cases (the helper thread took part in " +
                     std::to_string(stats.twoThreadHelperCases) + ")");
     std::ostringstream more;
-    more << "depth outcomes the exact depths left open, decided by the kernel's own depths: " << stats.depthDecidedByKernel
-         << " (" << stats.depthKernelTies << " exact float ties); RGBA8 frames checked: " << stats.rgba8Frames
+    more << "depth outcomes the exact depths left open, decided by the kernel's own depths: "
+         << stats.depthDecidedByKernel << " (" << stats.depthKernelTies
+         << " exact float ties); RGBA8 frames checked: " << stats.rgba8Frames
          << "; cases with several tiles: " << stats.multiTileCases << ", with a closed mesh: " << stats.closedMeshCases;
     lines.push_back(more.str());
     std::ostringstream shared;
@@ -845,14 +861,16 @@ std::vector<std::string> FuzzReport::SummaryLines() const {
     }
     for (const auto& [target, worst] : stats.maxErrorOverBound) {
         std::ostringstream t;
-        t << "  " << target << ": max |simd - reference| / bound = " << worst << (worst <= 1 ? " (within)" : " (BEYOND)");
+        t << "  " << target << ": max |simd - reference| / bound = " << worst
+          << (worst <= 1 ? " (within)" : " (BEYOND)");
         lines.push_back(t.str());
     }
     for (const auto& [sig, b] : buckets) {
         std::ostringstream f;
         f << "failure '" << sig << "': " << b.count << " case(s); first in " << b.firstCaseDir;
         if (!b.reducedScene.empty())
-            f << "; reduced to " << b.reducedTriangles << " triangle(s), " << b.reducedLights << " light(s): " << b.command;
+            f << "; reduced to " << b.reducedTriangles << " triangle(s), " << b.reducedLights
+              << " light(s): " << b.command;
         lines.push_back(f.str());
     }
     return lines;
@@ -979,14 +997,14 @@ public:
     void Prepare(std::uint64_t seed, std::uint64_t index, int maxTriangles, const std::string& outDir) {
         CrashRecord& record = gCrashRecords[tCrashRecord];
         record.length = 0;  // (a crash meanwhile writes none of it)
-        const int n = std::snprintf(
-            record.text, sizeof record.text,
-            "while checking case %llu of seed %llu (--max-triangles %d). Its scene:\n"
-            "  slr fuzz --seed %llu --case %llu --max-triangles %d --save %s/crashed-case.json\n"
-            "and the crash again, e.g. under gdb:\n  slr fuzz --replay %s/crashed-case.json\n",
-            static_cast<unsigned long long>(index), static_cast<unsigned long long>(seed), maxTriangles,
-            static_cast<unsigned long long>(seed), static_cast<unsigned long long>(index), maxTriangles, outDir.c_str(),
-            outDir.c_str());
+        const int n =
+            std::snprintf(record.text, sizeof record.text,
+                          "while checking case %llu of seed %llu (--max-triangles %d). Its scene:\n"
+                          "  slr fuzz --seed %llu --case %llu --max-triangles %d --save %s/crashed-case.json\n"
+                          "and the crash again, e.g. under gdb:\n  slr fuzz --replay %s/crashed-case.json\n",
+                          static_cast<unsigned long long>(index), static_cast<unsigned long long>(seed), maxTriangles,
+                          static_cast<unsigned long long>(seed), static_cast<unsigned long long>(index), maxTriangles,
+                          outDir.c_str(), outDir.c_str());
         record.length = n < 0 ? 0 : std::min(std::size_t(n), sizeof record.text - 1);
     }
 };
@@ -1035,7 +1053,8 @@ FuzzReport RunFuzz(const FuzzOptions& options) {
             (options.seconds && elapsed() >= *options.seconds) ||
             (options.stopAfterFailures > 0 && report.stats.failures >= options.stopAfterFailures))
             return false;
-        index = options.onlyCase ? *options.onlyCase : std::uint64_t(options.shard) + claimed * std::uint64_t(options.shards);
+        index = options.onlyCase ? *options.onlyCase
+                                 : std::uint64_t(options.shard) + claimed * std::uint64_t(options.shards);
         ++claimed;
         return true;
     };
@@ -1046,8 +1065,8 @@ FuzzReport RunFuzz(const FuzzOptions& options) {
         report.timeline.push_back({lastProgress, report.stats.cases, report.stats.maxErrorOverBound});
         WriteJsonAtomically(options.outDir + "/summary.json", FuzzSummaryJson(options, report));
         if (!options.progress) return;
-        std::fprintf(stderr, "%sfuzz: %zu cases (%.0f/s), %zu failing, max err/bound:", tty ? "\r" : "", report.stats.cases,
-                     double(report.stats.cases) / lastProgress, report.stats.failures);
+        std::fprintf(stderr, "%sfuzz: %zu cases (%.0f/s), %zu failing, max err/bound:", tty ? "\r" : "",
+                     report.stats.cases, double(report.stats.cases) / lastProgress, report.stats.failures);
         for (const auto& [t, w] : report.stats.maxErrorOverBound) std::fprintf(stderr, " %s %.3f", t.c_str(), w);
         if (!tty) std::fprintf(stderr, "\n");
         std::fflush(stderr);
@@ -1072,8 +1091,9 @@ FuzzReport RunFuzz(const FuzzOptions& options) {
                                         "-" + std::to_string(index);
                 std::filesystem::create_directories(dir);
                 SaveSceneFile(scene, dir + "/scene.json");
-                std::ofstream(dir + "/failure.txt") << failure.Signature() << "\n" << failure.detail << "\nseed "
-                                                    << options.seed << " case " << index << "\n";
+                std::ofstream(dir + "/failure.txt")
+                    << failure.Signature() << "\n"
+                    << failure.detail << "\nseed " << options.seed << " case " << index << "\n";
                 FuzzReport::Bucket& b = report.buckets[failure.Signature()];
                 if (b.count++ == 0) {
                     b.firstCase = index;
@@ -1083,8 +1103,9 @@ FuzzReport RunFuzz(const FuzzOptions& options) {
                         int steps = 0;
                         const Scene reduced = ReduceCase(scene, failure, targets, options.faults, &steps);
                         SaveSceneFile(reduced, dir + "/reduced.json");
-                        const std::string command = "slr fuzz --replay " + dir + "/reduced.json --arch " +
-                                                    (failure.target == "reference" ? std::string("best") : failure.target);
+                        const std::string command =
+                            "slr fuzz --replay " + dir + "/reduced.json --arch " +
+                            (failure.target == "reference" ? std::string("best") : failure.target);
                         std::ofstream(dir + "/repro.txt") << command << "\n";
                         hold.lock();
                         FuzzReport::Bucket& r = report.buckets[failure.Signature()];

@@ -12,9 +12,9 @@
 
 #include <nlohmann/json_fwd.hpp>
 
-#include "harness/report_data.h"
 #include "core/image.h"
 #include "core/scene.h"
+#include "harness/report_data.h"
 #include "simd/dispatch.h"
 #include "simd/renderer.h"
 
@@ -32,9 +32,9 @@ enum class Metamorphic { kSplit = 0, kReorder = 1, kTranslate = 2, kAll = 3 };
 
 // What one case's oracles found: empty kind = passed.
 struct FuzzFailure {
-    std::string kind;     // e.g. "colour beyond its bound", "split objects differ"
-    std::string target;   // SIMD target, or "reference" for metamorphic checks
-    std::string detail;   // pixel, channel, both values, bound
+    std::string kind;                       // e.g. "colour beyond its bound", "split objects differ"
+    std::string target;                     // SIMD target, or "reference" for metamorphic checks
+    std::string detail;                     // pixel, channel, both values, bound
     Metamorphic check = Metamorphic::kAll;  // the metamorphic check that ran
     std::string Signature() const { return kind + " / " + target; }
     bool Failed() const { return !kind.empty(); }
@@ -59,7 +59,7 @@ struct FuzzStats {
     // Two-thread frames in which the pool's helper thread drew at all (on a busy machine the
     // caller may draw the whole frame).
     std::size_t twoThreadHelperCases = 0;
-    std::map<std::string, std::size_t> shadowCases;  // by render.shadows.method
+    std::map<std::string, std::size_t> shadowCases;   // by render.shadows.method
     std::map<std::string, double> maxErrorOverBound;  // per target
 
     void Add(const FuzzStats& other);  // counts add up, maxima are taken
@@ -78,15 +78,15 @@ struct FuzzOptions {
     std::uint64_t seed = 1;
     std::optional<std::uint64_t> cases;
     std::optional<double> seconds;
-    std::vector<simd::Target> targets;  // empty: every target this CPU runs
-    int shard = 0, shards = 1;          // case i belongs to shard i % shards
+    std::vector<simd::Target> targets;      // empty: every target this CPU runs
+    int shard = 0, shards = 1;              // case i belongs to shard i % shards
     std::optional<std::uint64_t> onlyCase;  // set: only case i (of any shard)
     std::string outDir = "out/fuzz";
     int maxTriangles = 8;
     bool reduce = true;
     bool progress = true;
     std::size_t stopAfterFailures = 0;  // > 0: end the campaign after this many failing cases
-    int jobs = 1;  // threads checking cases (each draws its two-thread frames on a pool of its own)
+    int jobs = 1;       // threads checking cases (each draws its two-thread frames on a pool of its own)
     SimdFaults faults;  // planted faults (tests); none: the real SIMD renderer
 };
 

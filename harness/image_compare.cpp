@@ -29,10 +29,14 @@ void Ramp(double t, float* rgb) {
 
 const char* Name(Metric m) {
     switch (m) {
-        case Metric::kExact: return "exact";
-        case Metric::kMaxAbs: return "maxabs";
-        case Metric::kPercentOver: return "percent";
-        case Metric::kEdge: return "edge";
+        case Metric::kExact:
+            return "exact";
+        case Metric::kMaxAbs:
+            return "maxabs";
+        case Metric::kPercentOver:
+            return "percent";
+        case Metric::kEdge:
+            return "edge";
     }
     return "?";
 }
@@ -52,8 +56,8 @@ std::string CompareResult::Summary() const {
           << " unmatched";
     else if (edgeMatched > 0)
         s << ", " << edgeMatched << " passed by the edge rule";
-    s << "); max " << maxError << " at (" << maxX << "," << maxY << ") channel " << maxChannel
-      << ", mean " << meanError << ", rms " << rmsError << ", PSNR " << psnr << " dB";
+    s << "); max " << maxError << " at (" << maxX << "," << maxY << ") channel " << maxChannel << ", mean " << meanError
+      << ", rms " << rmsError << ", PSNR " << psnr << " dB";
     if (!passed && !firstFailing.empty()) {
         s << "; failing pixels:";
         for (const auto& p : firstFailing) s << " (" << p[0] << "," << p[1] << ")";
@@ -61,8 +65,8 @@ std::string CompareResult::Summary() const {
     return s.str();
 }
 
-CompareResult CompareImages(const RgbImage& a, const RgbImage& b, const CompareSpec& spec,
-                            const EdgeRanges* edges, RgbImage* errorMap) {
+CompareResult CompareImages(const RgbImage& a, const RgbImage& b, const CompareSpec& spec, const EdgeRanges* edges,
+                            RgbImage* errorMap) {
     CompareResult r;
     r.metric = Name(spec.metric);
     r.threshold = spec.threshold;
@@ -108,7 +112,8 @@ CompareResult CompareImages(const RgbImage& a, const RgbImage& b, const CompareS
     for (int j = 0; j < a.height; ++j) {
         for (int i = 0; i < a.width; ++i) {
             double worst = 0;
-            for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(double(a.At(i, j, c)) - double(b.At(i, j, c))));
+            for (int c = 0; c < 3; ++c)
+                worst = std::max(worst, std::abs(double(a.At(i, j, c)) - double(b.At(i, j, c))));
             const bool over = spec.metric == Metric::kExact ? worst > 0 : worst > spec.threshold;
             const bool isEdge = spec.metric == Metric::kEdge && (!edges || edges->IsEdge(i, j));
             r.edgePixels += isEdge && edges;
@@ -121,10 +126,11 @@ CompareResult CompareImages(const RgbImage& a, const RgbImage& b, const CompareS
                 }
                 if (edgeOk) ++r.edgeMatched;
                 if (isEdge && !edgeOk && edges) ++r.edgeUnmatched;
-                const bool fails = spec.metric == Metric::kEdge ? !edgeOk && !(isEdge && edges)
-                                                                : spec.metric != Metric::kPercentOver;
+                const bool fails =
+                    spec.metric == Metric::kEdge ? !edgeOk && !(isEdge && edges) : spec.metric != Metric::kPercentOver;
                 if (fails && r.firstFailing.size() < 8) r.firstFailing.push_back({i, j});
-                if ((fails || (isEdge && !edgeOk)) && r.failingPixels.size() < (1u << 20)) r.failingPixels.push_back({i, j});
+                if ((fails || (isEdge && !edgeOk)) && r.failingPixels.size() < (1u << 20))
+                    r.failingPixels.push_back({i, j});
             }
             if (errorMap && worst > 0) {
                 float* px = &errorMap->rgb[(std::size_t(j) * std::size_t(a.width) + std::size_t(i)) * 3];
@@ -139,9 +145,15 @@ CompareResult CompareImages(const RgbImage& a, const RgbImage& b, const CompareS
     }
     switch (spec.metric) {
         case Metric::kExact:
-        case Metric::kMaxAbs: r.failing = r.over; break;
-        case Metric::kPercentOver: r.failing = 100.0 * double(r.over) / double(r.pixels) > spec.percent ? r.over : 0; break;
-        case Metric::kEdge: r.failing = r.over - r.edgeMatched - r.edgeUnmatched; break;
+        case Metric::kMaxAbs:
+            r.failing = r.over;
+            break;
+        case Metric::kPercentOver:
+            r.failing = 100.0 * double(r.over) / double(r.pixels) > spec.percent ? r.over : 0;
+            break;
+        case Metric::kEdge:
+            r.failing = r.over - r.edgeMatched - r.edgeUnmatched;
+            break;
     }
     r.passed = r.failing == 0;
     return r;

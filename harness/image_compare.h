@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "harness/image_io.h"
 #include "core/image.h"
+#include "harness/image_io.h"
 
 namespace slr {
 
@@ -37,16 +37,16 @@ struct CompareResult {
     double threshold = 0;
     bool passed = false;
     std::size_t pixels = 0;
-    std::size_t over = 0;         // pixels with a channel over the threshold
-    std::size_t edgeMatched = 0;  // of those, passed by the edge rule
-    std::size_t failing = 0;      // pixels that fail the metric
+    std::size_t over = 0;                           // pixels with a channel over the threshold
+    std::size_t edgeMatched = 0;                    // of those, passed by the edge rule
+    std::size_t failing = 0;                        // pixels that fail the metric
     std::size_t edgePixels = 0, edgeUnmatched = 0;  // kEdge with ranges: edge pixels, and those
                                                     // over the threshold matching neither side
     double maxError = 0, meanError = 0, rmsError = 0, psnr = 0;
     int maxX = 0, maxY = 0, maxChannel = 0;
-    std::vector<std::array<int, 2>> firstFailing;  // up to 8 failing pixels, in scan order
+    std::vector<std::array<int, 2>> firstFailing;   // up to 8 failing pixels, in scan order
     std::vector<std::array<int, 2>> failingPixels;  // all of them and the unmatched edge pixels (<= 2^20)
-    std::string Summary() const;  // one line
+    std::string Summary() const;                    // one line
 };
 
 // Edge pixels and what each may match: per pixel a [lo, hi] range per channel (6 floats:
@@ -67,7 +67,6 @@ CompareResult CompareImages(const RgbImage& a, const RgbImage& b, const CompareS
 
 // A frame as the 16-bit PNG it would be written to: clipped to [0, 1], rounded as POV-Ray does.
 RgbImage Quantize16(const Image& image);
-
 
 // Heat map of a per-pixel ratio (e.g. error / bound): black 0, red 1/2, yellow 1, white >= 2.
 RgbImage RatioMap(int width, int height, const std::vector<double>& ratio);

@@ -20,8 +20,7 @@ std::string Extension(const std::string& path) {
     return ext;
 }
 
-void Write(const OIIO::ImageSpec& spec, const void* pixels, OIIO::TypeDesc pixelType,
-           const std::string& path) {
+void Write(const OIIO::ImageSpec& spec, const void* pixels, OIIO::TypeDesc pixelType, const std::string& path) {
     auto out = OIIO::ImageOutput::create(path);
     if (!out) throw InputError(path + ": cannot create an image writer: " + OIIO::geterror());
     if (!out->open(path, spec)) throw InputError(path + ": cannot open for writing: " + out->geterror());

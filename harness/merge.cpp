@@ -99,7 +99,8 @@ void ListGaps(const std::vector<ShardSummary>& shards, int count, nlohmann::json
         status = kMergeIncomplete;
     }
     if (!incomplete.empty()) {
-        lines.push_back("INCOMPLETE shards (stopped before their end: killed, out of time or crashed): " + list(incomplete));
+        lines.push_back("INCOMPLETE shards (stopped before their end: killed, out of time or crashed): " +
+                        list(incomplete));
         status = kMergeIncomplete;
     }
 }
@@ -124,8 +125,10 @@ bool Smaller(const nlohmann::json& a, const nlohmann::json& b) {
     const bool ra = a.contains("reduced_scene"), rb = b.contains("reduced_scene");
     if (ra != rb) return ra;
     if (ra) {
-        const auto ka = std::make_tuple(a["reduced_triangles"].get<std::uint64_t>(), a["reduced_lights"].get<std::uint64_t>());
-        const auto kb = std::make_tuple(b["reduced_triangles"].get<std::uint64_t>(), b["reduced_lights"].get<std::uint64_t>());
+        const auto ka =
+            std::make_tuple(a["reduced_triangles"].get<std::uint64_t>(), a["reduced_lights"].get<std::uint64_t>());
+        const auto kb =
+            std::make_tuple(b["reduced_triangles"].get<std::uint64_t>(), b["reduced_lights"].get<std::uint64_t>());
         if (ka != kb) return ka < kb;
     }
     return a["first_case"].get<std::uint64_t>() < b["first_case"].get<std::uint64_t>();
@@ -144,7 +147,8 @@ std::string FuzzPage(const nlohmann::json& m, const std::map<std::string, Signat
         h << "<p class=\"fail\">missing shards: " << HtmlEscape(m["missing_shards"].dump())
           << "; incomplete shards: " << HtmlEscape(m["incomplete_shards"].dump()) << "</p>\n";
     h << "<h2>Failures by signature</h2>\n";
-    if (signatures.empty()) h << "<p class=\"pass\">none</p>\n";
+    if (signatures.empty())
+        h << "<p class=\"pass\">none</p>\n";
     else {
         h << "<table><tr><th>signature</th><th>cases</th><th>shards</th><th>smallest repro</th></tr>\n";
         for (const auto& [sig, s] : signatures) {
@@ -154,8 +158,9 @@ std::string FuzzPage(const nlohmann::json& m, const std::map<std::string, Signat
               << "</td><td>";
             if (s.best.contains("reduced_scene")) {
                 const std::string scene = s.best["reduced_scene"].get<std::string>();
-                h << "<a href=\"" << HtmlEscape(FromOut(scene, out)) << "\">" << s.best["reduced_triangles"].get<std::uint64_t>()
-                  << " triangle(s), " << s.best["reduced_lights"].get<std::uint64_t>() << " light(s)</a><br><code>"
+                h << "<a href=\"" << HtmlEscape(FromOut(scene, out)) << "\">"
+                  << s.best["reduced_triangles"].get<std::uint64_t>() << " triangle(s), "
+                  << s.best["reduced_lights"].get<std::uint64_t>() << " light(s)</a><br><code>"
                   << HtmlEscape(s.best["repro"].get<std::string>()) << "</code>";
             } else if (s.best.contains("first_case_dir")) {
                 const std::string dir = s.best["first_case_dir"].get<std::string>();
@@ -174,15 +179,17 @@ std::string FuzzPage(const nlohmann::json& m, const std::map<std::string, Signat
         const std::string state = !s.crash.empty() ? "crashed" : s.complete ? "complete" : "incomplete";
         h << "<tr class=\"" << (state == "complete" && j["failing_cases"].get<std::uint64_t>() == 0 ? "pass" : "fail")
           << "\"><td>" << s.index << "</td><td>" << HtmlEscape(s.dir) << "</td><td>" << j["cases"].get<std::uint64_t>()
-          << "</td><td>" << Number(j["seconds"].get<double>()) << "</td><td>" << Number(j["cases_per_second"].get<double>())
-          << "</td><td>" << j["failing_cases"].get<std::uint64_t>() << "</td><td>" << state << "</td></tr>\n";
+          << "</td><td>" << Number(j["seconds"].get<double>()) << "</td><td>"
+          << Number(j["cases_per_second"].get<double>()) << "</td><td>" << j["failing_cases"].get<std::uint64_t>()
+          << "</td><td>" << state << "</td></tr>\n";
     }
-    for (int i : m["missing_shards"]) h << "<tr class=\"fail\"><td>" << i << "</td><td colspan=\"6\">missing</td></tr>\n";
+    for (int i : m["missing_shards"])
+        h << "<tr class=\"fail\"><td>" << i << "</td><td colspan=\"6\">missing</td></tr>\n";
     h << "</table>\n<h2>Max |simd - reference| / bound per target</h2>\n<table>";
     for (const auto& [t, w] : m["max_error_over_bound"].items())
         h << "<tr><td>" << HtmlEscape(t) << "</td><td>" << Number(w.get<double>()) << "</td></tr>";
-    h << "</table>\n<h2>Oracle counts</h2>\n<pre>" << HtmlEscape(m["checked"].dump(1)) << "\nambiguous: "
-      << HtmlEscape(m["ambiguous"].dump(1)) << "</pre>\n</body></html>\n";
+    h << "</table>\n<h2>Oracle counts</h2>\n<pre>" << HtmlEscape(m["checked"].dump(1))
+      << "\nambiguous: " << HtmlEscape(m["ambiguous"].dump(1)) << "</pre>\n</body></html>\n";
     return h.str();
 }
 
@@ -277,11 +284,11 @@ MergeResult MergeFuzz(std::vector<ShardSummary>& shards, const MergeOptions& opt
     for (const auto& [sig, f] : failures.items()) {
         std::string line = "failure '" + sig + "': " + std::to_string(f["cases"].get<std::uint64_t>()) + " case(s)";
         if (f.contains("repro"))
-            line += "; smallest: " + std::to_string(f["reduced_triangles"].get<std::uint64_t>()) + " triangle(s): " +
-                    f["repro"].get<std::string>();
+            line += "; smallest: " + std::to_string(f["reduced_triangles"].get<std::uint64_t>()) +
+                    " triangle(s): " + f["repro"].get<std::string>();
         else if (f.contains("crash"))
-            line += " in shard " + std::to_string(f["smallest_from_shard"].get<int>()) + " (its crashed-case.txt: " +
-                    "the case and how to save its scene)";
+            line += " in shard " + std::to_string(f["smallest_from_shard"].get<int>()) +
+                    " (its crashed-case.txt: " + "the case and how to save its scene)";
         r.lines.push_back(line);
     }
     r.exitStatus = failing > 0 ? kMergeFailed : kMergePassed;
@@ -303,7 +310,8 @@ MergeResult MergeCrosscheck(std::vector<ShardSummary>& shards, const MergeOption
     MergeResult r;
     nlohmann::json& m = r.summary;
     Report report;
-    report.title = "slr cross-check (" + std::to_string(shards.size()) + " of " + std::to_string(count) + " shards merged)";
+    report.title =
+        "slr cross-check (" + std::to_string(shards.size()) + " of " + std::to_string(count) + " shards merged)";
     report.targets = Field<std::vector<std::string>>(first, "targets", where0);
     fs::create_directories(options.out);
     std::vector<std::string> unchecked;
@@ -311,8 +319,8 @@ MergeResult MergeCrosscheck(std::vector<ShardSummary>& shards, const MergeOption
     for (auto& s : shards) {
         const std::string where = s.dir + "/summary.json";
         if (Field<int>(s.json, "shards", where) != count)
-            throw InputError(where + ": a suite split in " + std::to_string(s.json["shards"].get<int>()) + " shards, not " +
-                             std::to_string(count));
+            throw InputError(where + ": a suite split in " + std::to_string(s.json["shards"].get<int>()) +
+                             " shards, not " + std::to_string(count));
         if (Field<std::size_t>(s.json, "suite_size", where) != suiteSize)
             throw InputError(where + ": a suite of " + std::to_string(s.json["suite_size"].get<std::size_t>()) +
                              " scenes, not " + std::to_string(suiteSize) + " like " + where0 + " (another suite)");
@@ -325,7 +333,8 @@ MergeResult MergeCrosscheck(std::vector<ShardSummary>& shards, const MergeOption
             for (const std::string& f : scene.Files()) {
                 std::error_code ec;
                 const fs::path from = fs::path(s.dir) / f;
-                if (fs::exists(from)) fs::copy_file(from, fs::path(options.out) / f, fs::copy_options::overwrite_existing, ec);
+                if (fs::exists(from))
+                    fs::copy_file(from, fs::path(options.out) / f, fs::copy_options::overwrite_existing, ec);
                 if (ec) throw InputError((fs::path(options.out) / f).string() + ": cannot copy (" + ec.message() + ")");
             }
             report.scenes.push_back(std::move(scene));
@@ -366,7 +375,8 @@ MergeResult MergeCrosscheck(std::vector<ShardSummary>& shards, const MergeOption
     r.lines.push_back("cross-check: " + std::to_string(report.scenes.size()) + " of " + std::to_string(suiteSize) +
                       " scenes from " + std::to_string(shards.size()) + " of " + std::to_string(count) + " shards, " +
                       std::to_string(failingScenes) + " failing; report: " + options.out + "/index.html");
-    for (const auto& [t, w] : worst) r.lines.push_back("  simd " + t + ": max |simd - reference| / bound = " + Number(w));
+    for (const auto& [t, w] : worst)
+        r.lines.push_back("  simd " + t + ": max |simd - reference| / bound = " + Number(w));
     for (const auto& s : report.scenes)
         if (!s.Passed()) r.lines.push_back("FAIL " + s.name + (s.error.empty() ? "" : ": " + s.error));
     for (const auto& sec : report.sections)
@@ -415,17 +425,22 @@ MergeResult MergeShards(const MergeOptions& options) {
         if (fs::exists(crash)) s.crash = ReadText(crash);
         shards.push_back(std::move(s));
     }
-    if (shards.empty()) throw InputError("merge: none of the " + std::to_string(options.dirs.size()) +
-                                         " folders has a summary.json (did the shards run?)");
-    std::sort(shards.begin(), shards.end(), [](const ShardSummary& a, const ShardSummary& b) { return a.index < b.index; });
-    const int count = options.shards > 0 ? options.shards : Field<int>(shards.front().json, "shards", shards.front().dir);
+    if (shards.empty())
+        throw InputError("merge: none of the " + std::to_string(options.dirs.size()) +
+                         " folders has a summary.json (did the shards run?)");
+    std::sort(shards.begin(), shards.end(),
+              [](const ShardSummary& a, const ShardSummary& b) { return a.index < b.index; });
+    const int count =
+        options.shards > 0 ? options.shards : Field<int>(shards.front().json, "shards", shards.front().dir);
     for (const auto& s : shards)
         if (const int n = Field<int>(s.json, "shards", s.dir); n != count)
             throw InputError(s.dir + "/summary.json: a campaign of " + std::to_string(n) + " shards, not " +
-                             std::to_string(count) + (options.shards > 0 ? " (--shards)" : " like " + shards.front().dir));
+                             std::to_string(count) +
+                             (options.shards > 0 ? " (--shards)" : " like " + shards.front().dir));
     for (const auto& s : shards)
         if (s.index < 0 || s.index >= count)
-            throw InputError(s.dir + ": shard " + std::to_string(s.index) + " of a campaign of " + std::to_string(count));
+            throw InputError(s.dir + ": shard " + std::to_string(s.index) + " of a campaign of " +
+                             std::to_string(count));
     MergeResult r = kind == "fuzz" ? MergeFuzz(shards, options) : MergeCrosscheck(shards, options);
     std::vector<std::string> dirs;
     for (const auto& s : shards) dirs.push_back(s.dir);

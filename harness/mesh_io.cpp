@@ -51,8 +51,7 @@ public:
         if (end == token.c_str() || *end != '\0' || v < 0)
             Fail(std::string(what) + " '" + token + "' is not a non-negative integer");
         if (std::size_t(v) > kMaxMeshElements)
-            Fail(std::string(what) + " " + token + " exceeds the limit of " +
-                 std::to_string(kMaxMeshElements));
+            Fail(std::string(what) + " " + token + " exceeds the limit of " + std::to_string(kMaxMeshElements));
         return std::size_t(v);
     }
 
@@ -83,19 +82,15 @@ TriangleMesh ReadOff(std::istream& in, const std::string& name) {
     mesh.positions.reserve(std::min<std::size_t>(numVertices, 1 << 20));
     for (std::size_t i = 0; i < numVertices; ++i) {
         if (!lex.NextLine(tok))
-            lex.Fail("file ends after " + std::to_string(i) + " of " + std::to_string(numVertices) +
-                     " vertices");
+            lex.Fail("file ends after " + std::to_string(i) + " of " + std::to_string(numVertices) + " vertices");
         if (tok.size() < (hasNormals ? 6u : 3u))
-            lex.Fail(hasNormals ? "expected 6 numbers (position and normal)"
-                                : "expected 3 coordinates");
+            lex.Fail(hasNormals ? "expected 6 numbers (position and normal)" : "expected 3 coordinates");
         mesh.positions.push_back({lex.Number(tok[0]), lex.Number(tok[1]), lex.Number(tok[2])});
-        if (hasNormals)
-            mesh.normals.push_back({lex.Number(tok[3]), lex.Number(tok[4]), lex.Number(tok[5])});
+        if (hasNormals) mesh.normals.push_back({lex.Number(tok[3]), lex.Number(tok[4]), lex.Number(tok[5])});
     }
     for (std::size_t f = 0; f < numFaces; ++f) {
         if (!lex.NextLine(tok))
-            lex.Fail("file ends after " + std::to_string(f) + " of " + std::to_string(numFaces) +
-                     " faces");
+            lex.Fail("file ends after " + std::to_string(f) + " of " + std::to_string(numFaces) + " faces");
         const std::size_t k = lex.Count(tok[0], "polygon size");
         if (k < 3) lex.Fail("a face needs at least 3 vertices, found " + tok[0]);
         if (tok.size() < k + 1) lex.Fail("face lists fewer than " + tok[0] + " vertex indices");
@@ -103,8 +98,7 @@ TriangleMesh ReadOff(std::istream& in, const std::string& name) {
         for (std::size_t i = 0; i < k; ++i) {
             const std::size_t idx = lex.Count(tok[i + 1], "vertex index");
             if (idx >= numVertices)
-                lex.Fail("vertex index " + tok[i + 1] + " out of range (" +
-                         std::to_string(numVertices) + " vertices)");
+                lex.Fail("vertex index " + tok[i + 1] + " out of range (" + std::to_string(numVertices) + " vertices)");
             poly[i] = std::uint32_t(idx);
         }
         for (std::size_t i = 1; i + 1 < k; ++i) mesh.indices.push_back({poly[0], poly[i], poly[i + 1]});
@@ -134,10 +128,9 @@ TriangleMesh ReadObj(std::istream& in, const std::string& name) {
     for (const auto& shape : shapes) {
         for (const auto& idx : shape.mesh.indices) {
             if (idx.vertex_index < 0 || std::size_t(idx.vertex_index) >= numPositions)
-                throw InputError(name + ": vertex index " + std::to_string(idx.vertex_index + 1) +
-                                 " out of range (" + std::to_string(numPositions) + " vertices)");
-            if (idx.normal_index < 0 || std::size_t(idx.normal_index) >= numNormals)
-                allHaveNormals = false;
+                throw InputError(name + ": vertex index " + std::to_string(idx.vertex_index + 1) + " out of range (" +
+                                 std::to_string(numPositions) + " vertices)");
+            if (idx.normal_index < 0 || std::size_t(idx.normal_index) >= numNormals) allHaveNormals = false;
             ++numCorners;
         }
     }
@@ -184,11 +177,9 @@ TriangleMesh ReadObj(std::istream& in, const std::string& name) {
 }
 
 TriangleMesh ReadMeshFile(const std::string& path) {
-    std::string ext = path.substr(path.find_last_of('.') == std::string::npos ? path.size()
-                                                                              : path.find_last_of('.'));
+    std::string ext = path.substr(path.find_last_of('.') == std::string::npos ? path.size() : path.find_last_of('.'));
     std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-    if (ext != ".off" && ext != ".obj")
-        throw InputError(path + ": unknown mesh format (expected .off or .obj)");
+    if (ext != ".off" && ext != ".obj") throw InputError(path + ": unknown mesh format (expected .off or .obj)");
     std::ifstream in(path, std::ios::binary);
     if (!in) throw InputError(path + ": cannot open the file");
     return ext == ".off" ? ReadOff(in, path) : ReadObj(in, path);

@@ -19,7 +19,8 @@ PovRayShadows::PovRayShadows(const WorldGeometry& world, const std::vector<Light
     }
     all_ = std::make_unique<ref::TriangleBvh>(world_, std::move(all));
     nonReceivers_ = std::make_unique<ref::TriangleBvh>(world_, std::move(nonReceivers));
-    for (const LightSample& l : lights_) parallelAt_.push_back(l.directional ? PovParallelLightPosition(world_, l) : Vec3(0));
+    for (const LightSample& l : lights_)
+        parallelAt_.push_back(l.directional ? PovParallelLightPosition(world_, l) : Vec3(0));
     // float32 vertices: each coordinate within 2^-24 of itself relative; 8 of those of the largest
     // coordinate (plus one unit) cover the vertex, the edge and the hit point moving with them.
     double largest = 1;
@@ -42,7 +43,8 @@ double PovRayShadows::Visibility(const Vec3& p, std::size_t l, double tolerance,
     const bool blocked = t0 < t1 && all_->Occluded(p, ray, t0, t1, tolerance, ambiguous ? &uncertain : nullptr);
     if (ambiguous) {
         // A hit within the tolerance of either end of the window may fall inside or outside it.
-        if (!uncertain) uncertain = all_->Occluded(p, ray, t0 - dt, t0 + dt) || all_->Occluded(p, ray, t1 - dt, t1 + dt);
+        if (!uncertain)
+            uncertain = all_->Occluded(p, ray, t0 - dt, t0 + dt) || all_->Occluded(p, ray, t1 - dt, t1 + dt);
         *ambiguous = uncertain;
     }
     return blocked ? 0.0 : 1.0;
@@ -105,10 +107,14 @@ namespace {
 
 const char* MethodName(ShadowMethod m) {
     switch (m) {
-        case ShadowMethod::kNone: return "no";
-        case ShadowMethod::kProjected: return "projected";
-        case ShadowMethod::kMap: return "map";
-        case ShadowMethod::kVolume: return "volume";
+        case ShadowMethod::kNone:
+            return "no";
+        case ShadowMethod::kProjected:
+            return "projected";
+        case ShadowMethod::kMap:
+            return "map";
+        case ShadowMethod::kVolume:
+            return "volume";
     }
     return "?";
 }
@@ -149,7 +155,8 @@ ShadowMaskAgreement CompareShadowMasks(const Scene& scene, const ref::RenderOutp
                 bool inBand = false;
                 if (settings.method == ShadowMethod::kMap) {
                     const Vec3 d = light.directional ? Vec3(0) : glm::abs(p - light.position);
-                    const double texel = 2 * (light.directional ? radius : std::max({d.x, d.y, d.z})) / settings.mapSize;
+                    const double texel =
+                        2 * (light.directional ? radius : std::max({d.x, d.y, d.z})) / settings.mapSize;
                     // The farthest tap's texel centre: pcf texels off the point's texel, whose
                     // centre is within half a texel of the point on each map axis.
                     const double r = std::sqrt(2.0) * (settings.pcf + 0.5) * texel;
@@ -174,7 +181,8 @@ ShadowMaskAgreement CompareShadowMasks(const Scene& scene, const ref::RenderOutp
                 } else if (settings.method == ShadowMethod::kProjected &&
                            (!tri.receiver || !pov.BlockedByNonReceivers(p, l))) {
                     ++a.receiver;
-                } else if (pov.HitBetween(p, l, 0, window, source) || pov.HitBetween(p, l, length - window, length, source)) {
+                } else if (pov.HitBetween(p, l, 0, window, source) ||
+                           pov.HitBetween(p, l, length - window, length, source)) {
                     ++a.window;
                 } else if (inBand) {
                     ++a.map;

@@ -2,25 +2,24 @@
 // POV-Ray export following docs/design.md section 5, and a process runner with a timeout.
 #include "harness/povray.h"
 
-#include <fcntl.h>
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <cerrno>
-#include <climits>
-#include <cstdint>
 #include <chrono>
+#include <climits>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <thread>
 
-#include "harness/errors.h"
 #include "core/geometry.h"
+#include "harness/errors.h"
 #include "reference/renderer.h"
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 extern char** environ;
 
@@ -42,7 +41,8 @@ std::string Finish(const Scene& scene, const Material& m, int channel, const std
         if (m.kd[c] > 0) {
             ambient[c] = m.ka[c] / m.kd[c];  // POV-Ray's ambient term is pigment * ambient * Ia
         } else if (m.ka[c] > 0) {
-            throw InputError(where + ".kd: a zero channel under a non-zero ka cannot be exported to POV-Ray "
+            throw InputError(where +
+                             ".kd: a zero channel under a non-zero ka cannot be exported to POV-Ray "
                              "(its ambient term is kd * ambient)");
         }
     }
@@ -87,7 +87,8 @@ std::vector<std::string> PovIncompatibilities(const Scene& scene) {
     if (scene.render.interpolation == Interpolation::kScreen && scene.camera.projection == Projection::kPerspective &&
         scene.render.shading != Shading::kFlat)
         why.push_back("render.interpolation: 'screen' under a perspective camera; POV-Ray interpolates in 3-D");
-    if (!scene.render.twoSided) why.push_back("render.two_sided: false; POV-Ray always lights the side facing the viewer");
+    if (!scene.render.twoSided)
+        why.push_back("render.two_sided: false; POV-Ray always lights the side facing the viewer");
     for (const Material& m : scene.materials)
         for (int c = 0; c < 3; ++c)
             if (m.kd[c] == 0 && m.ka[c] > 0) {
@@ -111,8 +112,7 @@ std::string ExportPov(const Scene& scene, int channel) {
     std::ostringstream pov;
     pov << "// Exported by slr from its own world-space triangles; see docs/design.md section 5 of slr.\n"
         << "#version 3.7;\n"
-        << "global_settings { assumed_gamma 1.0 ambient_light rgb " << Vec(gouraud ? Vec3(1) : scene.ambient)
-        << " }\n"
+        << "global_settings { assumed_gamma 1.0 ambient_light rgb " << Vec(gouraud ? Vec3(1) : scene.ambient) << " }\n"
         << "background { rgb " << Vec(scene.background) << " }\n";
 
     // Camera: explicit vectors, used verbatim by POV-Ray; rays through pixel centres.
@@ -235,7 +235,8 @@ RgbImage RunPovRay(const std::string& pov, int width, int height, const PovRunOp
     TempDir dir;
     {
         std::string tmpl = (std::filesystem::temp_directory_path() / "slr-povray-XXXXXX").string();
-        if (!mkdtemp(tmpl.data())) throw InputError(std::string("povray: cannot create a temporary directory: ") + std::strerror(errno));
+        if (!mkdtemp(tmpl.data()))
+            throw InputError(std::string("povray: cannot create a temporary directory: ") + std::strerror(errno));
         dir.path = tmpl;
     }
     {
@@ -244,9 +245,17 @@ RgbImage RunPovRay(const std::string& pov, int width, int height, const PovRunOp
         if (!out) throw InputError("povray: cannot write the scene file");
     }
     const std::string log = (dir.path / "povray.log").string();
-    std::vector<std::string> args = {options.executable, "+Iscene.pov", "+Oout.png",
-                                     "+W" + std::to_string(width), "+H" + std::to_string(height),
-                                     "-D", "-A", "+FN16", "File_Gamma=1.0", "-GS", "-GR"};
+    std::vector<std::string> args = {options.executable,
+                                     "+Iscene.pov",
+                                     "+Oout.png",
+                                     "+W" + std::to_string(width),
+                                     "+H" + std::to_string(height),
+                                     "-D",
+                                     "-A",
+                                     "+FN16",
+                                     "File_Gamma=1.0",
+                                     "-GS",
+                                     "-GR"};
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
@@ -306,13 +315,15 @@ RgbImage RunPovRay(const std::string& pov, int width, int height, const PovRunOp
     }
     if (WIFSIGNALED(status)) throw InputError("povray: crashed (signal " + std::to_string(WTERMSIG(status)) + ")");
     if (WEXITSTATUS(status) != 0)
-        throw InputError("povray: failed (exit " + std::to_string(WEXITSTATUS(status)) + "): " + FirstErrorLine(logText));
+        throw InputError("povray: failed (exit " + std::to_string(WEXITSTATUS(status)) +
+                         "): " + FirstErrorLine(logText));
     const auto png = dir.path / "out.png";
-    if (!std::filesystem::exists(png)) throw InputError("povray: finished without writing an image: " + FirstErrorLine(logText));
+    if (!std::filesystem::exists(png))
+        throw InputError("povray: finished without writing an image: " + FirstErrorLine(logText));
     RgbImage img = ReadRgbImage(png.string());
     if (img.width != width || img.height != height)
-        throw InputError("povray: wrote a " + std::to_string(img.width) + "x" + std::to_string(img.height) + " image, expected " +
-                         std::to_string(width) + "x" + std::to_string(height));
+        throw InputError("povray: wrote a " + std::to_string(img.width) + "x" + std::to_string(img.height) +
+                         " image, expected " + std::to_string(width) + "x" + std::to_string(height));
     return img;
 }
 

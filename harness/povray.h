@@ -5,9 +5,9 @@
 #include <string>
 #include <vector>
 
-#include "harness/image_io.h"
 #include "core/geometry.h"
 #include "core/scene.h"
+#include "harness/image_io.h"
 
 namespace slr {
 

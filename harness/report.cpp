@@ -22,11 +22,20 @@ std::string HtmlEscape(const std::string& s) {
     std::string out;
     for (char c : s) {
         switch (c) {
-            case '&': out += "&amp;"; break;
-            case '<': out += "&lt;"; break;
-            case '>': out += "&gt;"; break;
-            case '"': out += "&quot;"; break;
-            default: out += c;
+            case '&':
+                out += "&amp;";
+                break;
+            case '<':
+                out += "&lt;";
+                break;
+            case '>':
+                out += "&gt;";
+                break;
+            case '"':
+                out += "&quot;";
+                break;
+            default:
+                out += c;
         }
     }
     return out;
@@ -36,14 +45,12 @@ namespace {
 
 std::string Escape(const std::string& s) { return HtmlEscape(s); }
 
-
 std::string Fixed(double v, int digits) {
     std::ostringstream s;
     s.precision(digits);
     s << v;
     return s.str();
 }
-
 
 }  // namespace
 
@@ -205,7 +212,8 @@ const char* const kPageCss =
     ".filters button.on,.controls button.on{background:#335;color:#fff}"
     ".viewer{display:flex;gap:12px;align-items:flex-start;outline:none}.frame{overflow:auto;max-width:980px;"
     "max-height:720px;border:1px solid #999;background:#000}.frame img{display:block;image-rendering:pixelated;"
-    "cursor:crosshair}.readout{font-size:small;min-width:400px}.readout td{border:none;padding:1px 4px;white-space:nowrap}"
+    "cursor:crosshair}.readout{font-size:small;min-width:400px}.readout td{border:none;padding:1px "
+    "4px;white-space:nowrap}"
     ".legend{margin:6px 0;width:420px}.ramp{position:relative;height:12px;margin-bottom:16px}"
     ".tick{position:absolute;top:13px;font-size:10px;transform:translateX(-50%)}.tick.budget{font-weight:bold;"
     "color:#c00}.tick.budget::before{content:'';position:absolute;left:50%;top:-13px;height:12px;border-left:2px "
@@ -227,7 +235,8 @@ std::string ReadCommit() {
 std::string ReadCpu() {
     std::ifstream in("/proc/cpuinfo");
     for (std::string line; std::getline(in, line);)
-        if (line.rfind("model name", 0) == 0 && line.find(':') != std::string::npos) return line.substr(line.find(':') + 2);
+        if (line.rfind("model name", 0) == 0 && line.find(':') != std::string::npos)
+            return line.substr(line.find(':') + 2);
     return "unknown";
 }
 
@@ -275,8 +284,8 @@ void WriteReport(const Report& report, const std::string& dir) {
     h << "</dd><dt>date</dt><dd>" << Escape(date) << "</dd><dt>totals</dt><dd id=\"totals\">" << report.scenes.size()
       << " scenes: " << report.scenes.size() - failed - skipped << " passed, " << failed << " failed, " << skipped
       << " with a comparison skipped";
-    if (!report.sections.empty()) h << "; " << report.sections.size() - sectionsFailed << " of " << report.sections.size()
-                                    << " campaigns passed";
+    if (!report.sections.empty())
+        h << "; " << report.sections.size() - sectionsFailed << " of " << report.sections.size() << " campaigns passed";
     h << "</dd>";
     if (!report.benchmarks.empty())
         h << "<dt>benchmarks</dt><dd><a href=\"" << Escape(report.benchmarks) << "\">the last benchmark run</a></dd>";
@@ -308,8 +317,8 @@ void WriteReport(const Report& report, const std::string& dir) {
     }
     auto timeCell = [&](double ms, double slowest) {
         if (ms <= 0) return std::string("<td class=\"num\">-</td>");
-        return "<td class=\"num\">" + Fixed(ms, 4) + "<div class=\"bar\" style=\"width:" +
-               Fixed(std::max(2.0, 80 * ms / slowest), 3) + "px\"></div></td>";
+        return "<td class=\"num\">" + Fixed(ms, 4) +
+               "<div class=\"bar\" style=\"width:" + Fixed(std::max(2.0, 80 * ms / slowest), 3) + "px\"></div></td>";
     };
     for (const auto& s : report.scenes) {
         h << "<tr class=\"scene-row\" data-status=\"" << Status(s) << "\" data-scene=\"" << Escape(s.name) << "\"><td>";
@@ -327,17 +336,20 @@ void WriteReport(const Report& report, const std::string& dir) {
             const bool skip = t.status.rfind("skipped", 0) == 0;
             h << "<td class=\"" << ClassOf(t.status) << "\" title=\"" << Escape(skip ? t.status : t.summary) << "\"><b>"
               << (skip ? "skipped" : Escape(t.status)) << "</b>"
-              << (skip ? "" : !t.decider.empty() ? " " + Escape(t.decider) : " " + Fixed(t.maxErrorOverBound, 3))
+              << (skip                 ? ""
+                  : !t.decider.empty() ? " " + Escape(t.decider)
+                                       : " " + Fixed(t.maxErrorOverBound, 3))
               << "</td>";
         }
         const bool povRan = s.povStatus == "pass" || s.povStatus == "FAIL";
         h << "<td class=\"" << ClassOf(s.povStatus) << "\" title=\"" << Escape(povRan ? s.pov.summary : s.povStatus)
           << "\"><b>" << (povRan ? s.povStatus : "skipped") << "</b>"
-          << (povRan ? " " + std::to_string(s.pov.failing) + " failing px" : "")
-          << "</td>";
-        if (s.shadowMaskStatus.empty()) h << "<td>-</td>";
-        else h << "<td class=\"" << ClassOf(s.shadowMaskStatus) << "\" title=\"" << Escape(s.shadowMasks) << "\"><b>"
-               << Escape(s.shadowMaskStatus) << "</b></td>";
+          << (povRan ? " " + std::to_string(s.pov.failing) + " failing px" : "") << "</td>";
+        if (s.shadowMaskStatus.empty())
+            h << "<td>-</td>";
+        else
+            h << "<td class=\"" << ClassOf(s.shadowMaskStatus) << "\" title=\"" << Escape(s.shadowMasks) << "\"><b>"
+              << Escape(s.shadowMaskStatus) << "</b></td>";
         h << timeCell(s.referenceMs, slowestReference) << timeCell(fastestTarget(s), slowestSimd)
           << timeCell(s.povMs, slowestPov) << "</tr>\n";
     }
@@ -345,20 +357,26 @@ void WriteReport(const Report& report, const std::string& dir) {
 
     for (const auto& sec : report.sections) {
         h << "<h2>" << Escape(sec.title) << ": <span class=\"verdict " << (sec.passed ? "pass" : "fail") << "\">"
-          << (sec.passed ? "pass" : "FAIL") << "</span></h2>\n" << sec.svg << "<pre>";
+          << (sec.passed ? "pass" : "FAIL") << "</span></h2>\n"
+          << sec.svg << "<pre>";
         for (const auto& l : sec.lines) h << Escape(l) << "\n";
         h << "</pre>\n";
         if (!sec.links.empty()) {
             h << "<ul>";
-            for (const auto& [text, href] : sec.links) h << "<li><a href=\"" << Escape(href) << "\">" << Escape(text) << "</a></li>";
+            for (const auto& [text, href] : sec.links)
+                h << "<li><a href=\"" << Escape(href) << "\">" << Escape(text) << "</a></li>";
             h << "</ul>\n";
         }
     }
 
     for (const auto& s : report.scenes) {
         const std::string st = Status(s);
-        h << "<section class=\"scene\" id=\"" << Escape(s.name) << "\"><h2>" << Escape(s.name) << " <span class=\"verdict "
-          << st << "\">" << (st == "fail" ? "FAIL" : st == "skip" ? "pass, some skipped" : "pass") << "</span></h2>\n"
+        h << "<section class=\"scene\" id=\"" << Escape(s.name) << "\"><h2>" << Escape(s.name)
+          << " <span class=\"verdict " << st << "\">"
+          << (st == "fail"   ? "FAIL"
+              : st == "skip" ? "pass, some skipped"
+                             : "pass")
+          << "</span></h2>\n"
           << "<p><small>" << Escape(s.path) << ": " << Escape(s.settings) << "</small></p>\n";
         if (!s.error.empty()) {
             h << "<p class=\"fail\">" << Escape(s.error) << "</p></section>\n";
@@ -396,13 +414,17 @@ void WriteReport(const Report& report, const std::string& dir) {
         std::map<std::string, std::vector<std::uint64_t>> histograms;
         for (const auto& t : s.targets)
             if (!t.histogram.empty()) histograms[t.target] = t.histogram;
-        if (!histograms.empty()) h << "<p><small>error/bound of the covered pixels, per target:</small><br>"
-                                   << HistogramSvg(histograms) << "</p>\n";
+        if (!histograms.empty())
+            h << "<p><small>error/bound of the covered pixels, per target:</small><br>" << HistogramSvg(histograms)
+              << "</p>\n";
         h << "<pre>";
-        for (const auto& t : s.targets) h << "simd " << Escape(t.target) << ": " << Escape(t.status) << ". " << Escape(t.summary) << "\n";
+        for (const auto& t : s.targets)
+            h << "simd " << Escape(t.target) << ": " << Escape(t.status) << ". " << Escape(t.summary) << "\n";
         h << "POV-Ray: " << Escape(s.povStatus);
-        if (s.povStatus == "pass" || s.povStatus == "FAIL") h << ". Edge pixels: " << Escape(s.povEdgeRule) << ". " << Escape(s.pov.summary);
-        if (!s.shadowMaskStatus.empty()) h << "\nShadow masks: " << Escape(s.shadowMaskStatus) << ". " << Escape(s.shadowMasks);
+        if (s.povStatus == "pass" || s.povStatus == "FAIL")
+            h << ". Edge pixels: " << Escape(s.povEdgeRule) << ". " << Escape(s.pov.summary);
+        if (!s.shadowMaskStatus.empty())
+            h << "\nShadow masks: " << Escape(s.shadowMaskStatus) << ". " << Escape(s.shadowMasks);
         h << "</pre></section>\n";
     }
     h << "</body></html>\n";

@@ -22,9 +22,9 @@ struct TargetReport {
     double maxErrorOverBound = 0;
     std::size_t ambiguous = 0;
     std::string summary;
-    std::string decider;     // on failure, what failed ("90 coverage px"); else empty
-    std::string ratioImage;  // |simd - reference| / bound heat map (log scale)
-    std::string image;       // the target's frame
+    std::string decider;                   // on failure, what failed ("90 coverage px"); else empty
+    std::string ratioImage;                // |simd - reference| / bound heat map (log scale)
+    std::string image;                     // the target's frame
     std::vector<std::uint64_t> histogram;  // of error/bound (report_data.h's bins)
 };
 

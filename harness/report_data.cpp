@@ -53,12 +53,12 @@ std::uint16_t HalfFloat(float value) {
     std::memcpy(&f, &value, 4);
     const std::uint16_t sign = std::uint16_t((f >> 16) & 0x8000);
     const std::uint32_t magnitude = f & 0x7FFFFFFF;
-    if (magnitude > 0x7F800000) return sign | 0x7E00;            // NaN
-    if (magnitude >= 0x477FF000) return sign | 0x7C00;           // rounds beyond 65504: infinity
-    if (magnitude < 0x38800000) {                                 // a half subnormal (or zero)
-        if (magnitude < 0x33000000) return sign;                  // below half the least subnormal
+    if (magnitude > 0x7F800000) return sign | 0x7E00;   // NaN
+    if (magnitude >= 0x477FF000) return sign | 0x7C00;  // rounds beyond 65504: infinity
+    if (magnitude < 0x38800000) {                       // a half subnormal (or zero)
+        if (magnitude < 0x33000000) return sign;        // below half the least subnormal
         const std::uint32_t mantissa = (magnitude & 0x7FFFFF) | 0x800000;
-        const int shift = 126 - int(magnitude >> 23);             // 14 .. 24
+        const int shift = 126 - int(magnitude >> 23);  // 14 .. 24
         const std::uint32_t half = mantissa >> shift, rest = mantissa & ((1u << shift) - 1), mid = 1u << (shift - 1);
         return sign | std::uint16_t(half + (rest > mid || (rest == mid && (half & 1))));
     }
@@ -110,8 +110,8 @@ void WritePixelScript(const std::string& path, const std::string& name, const Im
     s << "// Pixel values of " << name << " for the report's readout (harness/report_data.h).\n"
       << "slrPixels[" << JsString(name) << "] = {width: " << reference.width << ", height: " << reference.height
       << ", scale: " << kPixelScale << ",\n reference: \"" << Encode(ref)
-      << "\",\n povray: " << (povValues.empty() ? "null" : "\"" + Encode(povValues) + "\"")
-      << ",\n classes: \"" << Encode(classes) << "\",\n bounds: \"" << Encode(bounds) << "\",\n differences: {";
+      << "\",\n povray: " << (povValues.empty() ? "null" : "\"" + Encode(povValues) + "\"") << ",\n classes: \""
+      << Encode(classes) << "\",\n bounds: \"" << Encode(bounds) << "\",\n differences: {";
     bool first = true;
     for (const auto& t : targets) {
         std::vector<std::uint16_t> half(3 * n, 0);
@@ -151,8 +151,11 @@ namespace {
 struct Stop {
     double t, r, g, b;
 };
-constexpr Stop kStops[] = {{0.0, 0.05, 0.05, 0.30}, {0.4, 0.55, 0.10, 0.60}, {0.6, 0.90, 0.30, 0.20},
-                           {0.8, 1.00, 0.90, 0.00}, {1.0, 1.00, 1.00, 1.00}};
+constexpr Stop kStops[] = {{0.0, 0.05, 0.05, 0.30},
+                           {0.4, 0.55, 0.10, 0.60},
+                           {0.6, 0.90, 0.30, 0.20},
+                           {0.8, 1.00, 0.90, 0.00},
+                           {1.0, 1.00, 1.00, 1.00}};
 
 void LogRamp(double ratio, float* rgb) {
     const double t = std::clamp((std::log10(ratio) + 4) / 5, 0.0, 1.0);
@@ -222,8 +225,8 @@ std::string HistogramSvg(const std::map<std::string, std::vector<std::uint64_t>>
             if (bins[std::size_t(b)] == 0) continue;
             const double bh = plotH * std::log10(double(bins[std::size_t(b)]) + 1) / yMax;
             s << "<rect x=\"" << left + b * binW + (k + 0.5) * barW << "\" y=\"" << top + plotH - bh << "\" width=\""
-              << barW << "\" height=\"" << bh << "\" fill=\"" << kTargetColours[k % 7] << "\"><title>" << target
-              << ": " << bins[std::size_t(b)] << " pixels</title></rect>";
+              << barW << "\" height=\"" << bh << "\" fill=\"" << kTargetColours[k % 7] << "\"><title>" << target << ": "
+              << bins[std::size_t(b)] << " pixels</title></rect>";
         }
         s << "<text x=\"" << left + 5 + 60 * k << "\" y=\"" << h - 4 << "\" fill=\"" << kTargetColours[k % 7] << "\">"
           << target << "</text>";
@@ -263,14 +266,14 @@ std::string TimelineSvg(const std::vector<TimelinePoint>& timeline) {
         }
     }
     s << "<polyline fill=\"none\" stroke=\"#333\" stroke-width=\"1.5\" points=\"" << cases.str() << "\"/>";
-    s << "<text x=\"" << left << "\" y=\"" << h - 6 << "\">cases over " << tMax << " s (up to " << std::uint64_t(casesMax)
-      << ")</text>";
+    s << "<text x=\"" << left << "\" y=\"" << h - 6 << "\">cases over " << tMax << " s (up to "
+      << std::uint64_t(casesMax) << ")</text>";
     int k = 0;
     for (const auto& [t, pts] : lines) {
         s << "<polyline fill=\"none\" stroke=\"" << kTargetColours[k % 7] << "\" stroke-width=\"1.5\" points=\"" << pts
           << "\"><title>" << t << "</title></polyline>";
-        s << "<text x=\"" << left + panelW + gap + 45 * k << "\" y=\"" << top + 8 << "\" fill=\"" << kTargetColours[k % 7]
-          << "\">" << t << "</text>";
+        s << "<text x=\"" << left + panelW + gap + 45 * k << "\" y=\"" << top + 8 << "\" fill=\""
+          << kTargetColours[k % 7] << "\">" << t << "</text>";
         ++k;
     }
     const double budgetY = top + plotH * (1 - 1 / ratioMax);

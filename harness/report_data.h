@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "harness/image_io.h"
 #include "core/image.h"
+#include "harness/image_io.h"
 
 namespace slr {
 

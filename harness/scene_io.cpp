@@ -12,25 +12,19 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <nlohmann/json.hpp>
 
+#include "core/geometry.h"
 #include "harness/errors.h"
 #include "harness/mesh_io.h"
-#include "core/geometry.h"
 
 namespace slr {
 namespace {
 
 using json = nlohmann::json;
 
-[[noreturn]] void Fail(const std::string& path, const std::string& reason) {
-    throw InputError(path + ": " + reason);
-}
+[[noreturn]] void Fail(const std::string& path, const std::string& reason) { throw InputError(path + ": " + reason); }
 
-std::string Key(const std::string& path, const std::string& key) {
-    return path.empty() ? key : path + "." + key;
-}
-std::string At(const std::string& path, std::size_t i) {
-    return path + "[" + std::to_string(i) + "]";
-}
+std::string Key(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
+std::string At(const std::string& path, std::size_t i) { return path + "[" + std::to_string(i) + "]"; }
 
 void ExpectObject(const json& v, const std::string& path) {
     if (!v.is_object()) Fail(path, std::string("expected an object, found ") + v.type_name());
@@ -42,8 +36,7 @@ void ExpectArray(const json& v, const std::string& path) {
 // Unknown keys are errors: a misspelt key must not silently fall back to a default.
 void CheckKeys(const json& obj, const std::string& path, std::initializer_list<const char*> allowed) {
     for (auto it = obj.begin(); it != obj.end(); ++it) {
-        const bool known = std::any_of(allowed.begin(), allowed.end(),
-                                       [&](const char* k) { return it.key() == k; });
+        const bool known = std::any_of(allowed.begin(), allowed.end(), [&](const char* k) { return it.key() == k; });
         if (!known) Fail(Key(path, it.key()), "unknown key");
     }
 }
@@ -72,8 +65,7 @@ double Positive(const json& v, const std::string& path) {
 int Integer(const json& v, const std::string& path, long long lo, long long hi) {
     const double d = Number(v, path);
     if (d != std::floor(d)) Fail(path, "must be an integer");
-    if (d < double(lo) || d > double(hi))
-        Fail(path, "must be in " + std::to_string(lo) + ".." + std::to_string(hi));
+    if (d < double(lo) || d > double(hi)) Fail(path, "must be in " + std::to_string(lo) + ".." + std::to_string(hi));
     return int(d);
 }
 bool Boolean(const json& v, const std::string& path) {
@@ -94,8 +86,7 @@ Vec3 Vector(const json& v, const std::string& path) {
 Vec3 Point(const json& v, const std::string& path) {
     const Vec3 p = Vector(v, path);
     for (int k = 0; k < 3; ++k)
-        if (std::abs(p[k]) > kMaxCoordinate)
-            Fail(At(path, k), "magnitude exceeds the limit of 1e9 world units");
+        if (std::abs(p[k]) > kMaxCoordinate) Fail(At(path, k), "magnitude exceeds the limit of 1e9 world units");
     return p;
 }
 Vec3 NonZero(const json& v, const std::string& path) {
@@ -119,8 +110,7 @@ Vec3 ColourOrScalar(const json& v, const std::string& path) {
 }
 
 template <class Enum, std::size_t N>
-Enum Choice(const json& v, const std::string& path,
-            const std::array<std::pair<const char*, Enum>, N>& choices) {
+Enum Choice(const json& v, const std::string& path, const std::array<std::pair<const char*, Enum>, N>& choices) {
     const std::string s = String(v, path);
     std::string list;
     for (const auto& [name, value] : choices) {
@@ -137,16 +127,14 @@ const std::array<std::pair<const char*, SpecularModel>, 2> kSpeculars{
 const std::array<std::pair<const char*, Interpolation>, 2> kInterpolations{
     {{"screen", Interpolation::kScreen}, {"perspective", Interpolation::kPerspective}}};
 const std::array<std::pair<const char*, Cull>, 2> kCulls{{{"none", Cull::kNone}, {"back", Cull::kBack}}};
-const std::array<std::pair<const char*, ShadowMethod>, 4> kShadowMethods{
-    {{"none", ShadowMethod::kNone},
-     {"projected", ShadowMethod::kProjected},
-     {"map", ShadowMethod::kMap},
-     {"volume", ShadowMethod::kVolume}}};
-const std::array<std::pair<const char*, NormalMode>, 4> kNormalModes{
-    {{"face", NormalMode::kFace},
-     {"average", NormalMode::kAverage},
-     {"area", NormalMode::kArea},
-     {"file", NormalMode::kFile}}};
+const std::array<std::pair<const char*, ShadowMethod>, 4> kShadowMethods{{{"none", ShadowMethod::kNone},
+                                                                          {"projected", ShadowMethod::kProjected},
+                                                                          {"map", ShadowMethod::kMap},
+                                                                          {"volume", ShadowMethod::kVolume}}};
+const std::array<std::pair<const char*, NormalMode>, 4> kNormalModes{{{"face", NormalMode::kFace},
+                                                                      {"average", NormalMode::kAverage},
+                                                                      {"area", NormalMode::kArea},
+                                                                      {"file", NormalMode::kFile}}};
 
 template <class Enum, std::size_t N>
 const char* NameOf(Enum v, const std::array<std::pair<const char*, Enum>, N>& choices) {
@@ -275,8 +263,7 @@ Mat4 ParseTransform(const json& v, const std::string& path) {
     CheckKeys(v, path, {"scale", "rotate", "translate"});
     Mat4 s(1.0), rot(1.0), t(1.0);
     if (const json* sv = Find(v, "scale")) {
-        const Vec3 scale = sv->is_number() ? Vec3(Number(*sv, Key(path, "scale")))
-                                           : Vector(*sv, Key(path, "scale"));
+        const Vec3 scale = sv->is_number() ? Vec3(Number(*sv, Key(path, "scale"))) : Vector(*sv, Key(path, "scale"));
         for (int k = 0; k < 3; ++k)
             if (!(std::abs(scale[k]) > 1e-9) || std::abs(scale[k]) > kMaxCoordinate)
                 Fail(Key(path, "scale"), "components must be non-zero and below 1e9 in magnitude");
@@ -307,8 +294,7 @@ TriangleMesh ParseInlineTriangles(const json& v, const std::string& path) {
     if (const json* nv = Find(v, "normals")) {
         const std::string np = Key(path, "normals");
         ExpectArray(*nv, np);
-        if (nv->size() != pos.size())
-            Fail(np, "expected one normal per position (" + std::to_string(pos.size()) + ")");
+        if (nv->size() != pos.size()) Fail(np, "expected one normal per position (" + std::to_string(pos.size()) + ")");
         for (std::size_t i = 0; i < nv->size(); ++i) mesh.normals.push_back(NonZero((*nv)[i], At(np, i)));
     }
     const json& idx = Require(v, "indices", path);
@@ -345,8 +331,7 @@ bool IsPlanar(const TriangleMesh& mesh) {
 Object ParseObject(const json& v, const std::string& path, const Scene& scene,
                    const std::vector<std::string>& materialNames, const std::string& baseDir) {
     ExpectObject(v, path);
-    CheckKeys(v, path, {"mesh", "sphere", "quad", "triangles", "material", "normals", "transform",
-                        "receiver"});
+    CheckKeys(v, path, {"mesh", "sphere", "quad", "triangles", "material", "normals", "transform", "receiver"});
     Object obj;
     obj.label = path;
     int geometryKeys = 0;
@@ -358,8 +343,7 @@ Object ParseObject(const json& v, const std::string& path, const Scene& scene,
         const std::string file = String(*m, Key(path, "mesh"));
         const std::filesystem::path full = std::filesystem::path(baseDir) / file;
         std::error_code ec;
-        if (!std::filesystem::is_regular_file(full, ec))
-            Fail(Key(path, "mesh"), "cannot open '" + full.string() + "'");
+        if (!std::filesystem::is_regular_file(full, ec)) Fail(Key(path, "mesh"), "cannot open '" + full.string() + "'");
         obj.mesh = ReadMeshFile(full.string());
         obj.label = file;
     } else if (const json* s = Find(v, "sphere")) {
@@ -414,8 +398,7 @@ Object ParseObject(const json& v, const std::string& path, const Scene& scene,
     // World-space magnitude after the transform.
     for (std::size_t i = 0; i < obj.mesh.positions.size(); ++i) {
         const Vec3 w = Vec3(obj.transform * Vec4(obj.mesh.positions[i], 1.0));
-        if (!(std::abs(w.x) <= kMaxCoordinate && std::abs(w.y) <= kMaxCoordinate &&
-              std::abs(w.z) <= kMaxCoordinate))
+        if (!(std::abs(w.x) <= kMaxCoordinate && std::abs(w.y) <= kMaxCoordinate && std::abs(w.z) <= kMaxCoordinate))
             Fail(path, "vertex " + std::to_string(i) + " lies beyond 1e9 world units after the transform");
     }
     (void)scene;
@@ -479,8 +462,10 @@ json ParseJsonStrict(const std::string& text, const std::string& name) {
     std::vector<std::string> where;
     std::string duplicate;
     auto callback = [&](int, json::parse_event_t event, json& parsed) {
-        if (event == json::parse_event_t::object_start) keys.emplace_back();
-        else if (event == json::parse_event_t::object_end && !keys.empty()) keys.pop_back();
+        if (event == json::parse_event_t::object_start)
+            keys.emplace_back();
+        else if (event == json::parse_event_t::object_end && !keys.empty())
+            keys.pop_back();
         else if (event == json::parse_event_t::key && !keys.empty() && duplicate.empty()) {
             const std::string k = parsed.get<std::string>();
             if (!keys.back().insert(k).second) duplicate = k;
@@ -528,14 +513,16 @@ void CheckShadows(const Scene& scene, const std::string& where) {
             faces += l.type == LightType::kDirectional ? 1 : 6 * std::uint64_t(l.samplesU) * std::uint64_t(l.samplesV);
         const std::uint64_t texels = faces * std::uint64_t(sh.mapSize) * std::uint64_t(sh.mapSize);
         if (texels > (std::uint64_t{1} << 28))
-            Fail("render.shadows.map_size", std::to_string(faces) + " map faces of " + std::to_string(sh.mapSize) + "^2 texels exceed the limit of 2^28 texels (1 GiB); lower map_size or the light samples");
+            Fail("render.shadows.map_size",
+                 std::to_string(faces) + " map faces of " + std::to_string(sh.mapSize) +
+                     "^2 texels exceed the limit of 2^28 texels (1 GiB); lower map_size or the light samples");
     }
 }
 
 Scene ParseScene(const json& doc, const std::string& baseDir) {
     if (!doc.is_object()) Fail("(top level)", std::string("expected an object, found ") + doc.type_name());
-    CheckKeys(doc, "", {"version", "image", "background", "camera", "ambient", "lights", "materials",
-                        "objects", "render"});
+    CheckKeys(doc, "",
+              {"version", "image", "background", "camera", "ambient", "lights", "materials", "objects", "render"});
     Scene scene;
     const int version = Integer(Require(doc, "version", ""), "version", 0, 1 << 30);
     if (version != 1) Fail("version", "unsupported version " + std::to_string(version) + " (expected 1)");
@@ -561,7 +548,8 @@ Scene ParseScene(const json& doc, const std::string& baseDir) {
         scene.objects.push_back(ParseObject(objs[i], At("objects", i), scene, names, baseDir));
         triangles += scene.objects.back().mesh.indices.size();
         if (triangles > kMaxSceneTriangles)
-            Fail(At("objects", i), "the scene exceeds the limit of " + std::to_string(kMaxSceneTriangles) + " triangles");
+            Fail(At("objects", i),
+                 "the scene exceeds the limit of " + std::to_string(kMaxSceneTriangles) + " triangles");
     }
     if (const json* r = Find(doc, "render")) ParseRender(*r, scene.render);
     CheckShadows(scene, "render.shadows.method");
@@ -600,8 +588,11 @@ json SceneToJson(const Scene& scene) {
     doc["image"] = {{"width", scene.width}, {"height", scene.height}};
     doc["background"] = ToJson(scene.background);
     const Camera& c = scene.camera;
-    json cam = {{"eye", ToJson(c.eye)}, {"target", ToJson(c.target)}, {"up", ToJson(c.up)},
-                {"near", c.nearPlane}, {"far", c.farPlane}};
+    json cam = {{"eye", ToJson(c.eye)},
+                {"target", ToJson(c.target)},
+                {"up", ToJson(c.up)},
+                {"near", c.nearPlane},
+                {"far", c.farPlane}};
     if (c.projection == Projection::kPerspective) {
         cam["projection"] = "perspective";
         cam["fov_y_deg"] = c.fovYDeg;
@@ -622,8 +613,11 @@ json SceneToJson(const Scene& scene) {
                 j = {{"type", "directional"}, {"direction", ToJson(l.direction)}};
                 break;
             case LightType::kArea:
-                j = {{"type", "area"}, {"center", ToJson(l.center)}, {"u", ToJson(l.u)},
-                     {"v", ToJson(l.v)}, {"samples", {l.samplesU, l.samplesV}}};
+                j = {{"type", "area"},
+                     {"center", ToJson(l.center)},
+                     {"u", ToJson(l.u)},
+                     {"v", ToJson(l.v)},
+                     {"samples", {l.samplesU, l.samplesV}}};
                 break;
         }
         j["intensity"] = ToJson(l.intensity);
@@ -644,7 +638,8 @@ json SceneToJson(const Scene& scene) {
         }
         tri["indices"] = json::array();
         for (const auto& t : o.mesh.indices) tri["indices"].push_back({t[0], t[1], t[2]});
-        json j = {{"triangles", tri}, {"material", scene.materials[o.material].name},
+        json j = {{"triangles", tri},
+                  {"material", scene.materials[o.material].name},
                   {"normals", NameOf(o.normals, kNormalModes)}};
         if (o.receiver) j["receiver"] = true;
         if (o.transform != Mat4(1.0)) {
@@ -662,9 +657,9 @@ json SceneToJson(const Scene& scene) {
         shadows["bias"] = r.shadows.bias;
         shadows["pcf"] = r.shadows.pcf;
     }
-    doc["render"] = {{"shading", Name(r.shading)}, {"specular", Name(r.specular)},
-                     {"interpolation", Name(r.interpolation)}, {"two_sided", r.twoSided},
-                     {"cull", Name(r.cull)}, {"shadows", shadows}};
+    doc["render"] = {
+        {"shading", Name(r.shading)}, {"specular", Name(r.specular)}, {"interpolation", Name(r.interpolation)},
+        {"two_sided", r.twoSided},    {"cull", Name(r.cull)},         {"shadows", shadows}};
     if (r.tileSize != RenderSettings{}.tileSize) doc["render"]["tile_size"] = r.tileSize;
     return doc;
 }

@@ -12,7 +12,7 @@
 namespace slr {
 
 // Limits beyond those of core/scene.h.
-inline constexpr double kMaxCoordinate = 1e9;              // world units, after transforms
+inline constexpr double kMaxCoordinate = 1e9;  // world units, after transforms
 inline constexpr std::size_t kMaxSceneTriangles = std::size_t{1} << 25;
 
 // Parses and validates a scene. Mesh paths are relative to baseDir. Every problem throws

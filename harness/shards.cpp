@@ -53,10 +53,12 @@ Shard ParseShard(const std::string& spec, const EnvironmentLookup& getenv) {
         if (slash == std::string::npos) {
             if (getenv("SLURM_ARRAY_TASK_ID")) return FromSlurm(getenv);
             if (getenv("JOB_COMPLETION_INDEX"))
-                throw InputError("--shard auto: JOB_COMPLETION_INDEX is set (a Kubernetes Indexed Job): give the "
-                                 "number of completions, --shard auto/N");
-            throw InputError("--shard auto: neither a Slurm job array (SLURM_ARRAY_TASK_ID) nor a Kubernetes Indexed "
-                             "Job (JOB_COMPLETION_INDEX) is set; use --shard I/N outside them");
+                throw InputError(
+                    "--shard auto: JOB_COMPLETION_INDEX is set (a Kubernetes Indexed Job): give the "
+                    "number of completions, --shard auto/N");
+            throw InputError(
+                "--shard auto: neither a Slurm job array (SLURM_ARRAY_TASK_ID) nor a Kubernetes Indexed "
+                "Job (JOB_COMPLETION_INDEX) is set; use --shard I/N outside them");
         }
         const auto count = Integer(tail);
         if (!count || *count < 1 || *count > (1 << 30)) throw InputError("--shard auto/N: N must be an integer >= 1");
@@ -70,7 +72,8 @@ Shard ParseShard(const std::string& spec, const EnvironmentLookup& getenv) {
         if (getenv("SLURM_ARRAY_TASK_ID")) {
             const Shard s = FromSlurm(getenv);
             if (s.count != *count)
-                throw InputError("--shard auto/" + tail + ": the Slurm array has " + std::to_string(s.count) + " tasks");
+                throw InputError("--shard auto/" + tail + ": the Slurm array has " + std::to_string(s.count) +
+                                 " tasks");
             return s;
         }
         throw InputError("--shard auto/" + tail + ": JOB_COMPLETION_INDEX (a Kubernetes Indexed Job) is not set");

@@ -31,15 +31,13 @@ ErrorBudget::ErrorBudget(const Scene& scene, const std::vector<ScreenTriangle>& 
       world_(BuildWorldGeometry(scene)),
       camera_(MakeCameraTransform(scene.camera, scene.width, scene.height)),
       lights_(ExpandLights(scene.lights)),
-      perspectiveInterpolation_(scene.render.interpolation == Interpolation::kPerspective &&
-                                camera_.perspective),
+      perspectiveInterpolation_(scene.render.interpolation == Interpolation::kPerspective && camera_.perspective),
       shadows_(std::move(shadows)) {
     lighting_ = {scene.ambient, &lights_, scene.render.specular};
     if (scene.render.shadows.method == ShadowMethod::kVolume) {
         // Step 13: a volume face's depth is a slot over window depths <= the deepest volume
         // vertex's, so M <= |z0| + |z1 - z0| + |z2 - z0| <= 5 zMax.
-        volumeZError_ =
-            kInterpolationRoundoffs * u * 5 * MaxVolumeWindowDepth(scene, world_, lights_);
+        volumeZError_ = kInterpolationRoundoffs * u * 5 * MaxVolumeWindowDepth(scene, world_, lights_);
     }
 
     // Gouraud: the bound of each world vertex's float colour, front and back lit.
@@ -56,8 +54,7 @@ ErrorBudget::ErrorBudget(const Scene& scene, const std::vector<ScreenTriangle>& 
             const double pErr = u * glm::length(p);
             double vErr = 2 * u;
             if (camera_.perspective)
-                vErr = 2 * (pErr + u * (glm::length(camera_.eye) + glm::length(p))) /
-                           glm::length(camera_.eye - p) +
+                vErr = 2 * (pErr + u * (glm::length(camera_.eye) + glm::length(p))) / glm::length(camera_.eye - p) +
                        kNormalizeRoundoffs * u;
             const Vec3 view = camera_.ViewVector(p);
             const Material& m = scene.materials[std::size_t(world_.vertexMaterial[v])];
@@ -77,34 +74,30 @@ ErrorBudget::ErrorBudget(const Scene& scene, const std::vector<ScreenTriangle>& 
             return std::abs(a0) + std::abs(value(tri.v[1]) - a0) + std::abs(value(tri.v[2]) - a0);
         };
         auto weight = [&](const ScreenVertex& v) { return perspectiveInterpolation_ ? v.q : 1.0; };
-        tm.zError =
-            kInterpolationRoundoffs * u * magnitude([](const ScreenVertex& v) { return v.zWin; });
+        tm.zError = kInterpolationRoundoffs * u * magnitude([](const ScreenVertex& v) { return v.zWin; });
         tm.qMagnitude = magnitude([](const ScreenVertex& v) { return v.q; });
         for (int k = 0; k < 3; ++k) {
-            tm.positionM[k] = magnitude([&](const ScreenVertex& v) {
-                return v.varyings[kVaryingPosition + k] * weight(v);
-            });
-            tm.normalM[k] = magnitude(
-                [&](const ScreenVertex& v) { return v.varyings[kVaryingNormal + k] * weight(v); });
-            tm.colourM[k] = magnitude(
-                [&](const ScreenVertex& v) { return v.varyings[kVaryingColour + k] * weight(v); });
+            tm.positionM[k] =
+                magnitude([&](const ScreenVertex& v) { return v.varyings[kVaryingPosition + k] * weight(v); });
+            tm.normalM[k] =
+                magnitude([&](const ScreenVertex& v) { return v.varyings[kVaryingNormal + k] * weight(v); });
+            tm.colourM[k] =
+                magnitude([&](const ScreenVertex& v) { return v.varyings[kVaryingColour + k] * weight(v); });
         }
         if (gouraud) {
             const auto& source = world_.triangles[tri.source];
             for (auto v : source.v) {
-                const Vec3& b = tri.backFacing && scene.render.twoSided ? vertexBoundBack[v]
-                                                                        : vertexBoundFront[v];
-                for (int c = 0; c < 3; ++c)
-                    tm.gouraudVertexBound[c] = std::max(tm.gouraudVertexBound[c], b[c]);
+                const Vec3& b = tri.backFacing && scene.render.twoSided ? vertexBoundBack[v] : vertexBoundFront[v];
+                for (int c = 0; c < 3; ++c) tm.gouraudVertexBound[c] = std::max(tm.gouraudVertexBound[c], b[c]);
                 tm.gouraudAmbiguous |= vertexAmbiguous[v] != 0;
             }
         }
     }
 }
 
-Vec3 ErrorBudget::LightingBound(const Vec3& p, const Vec3& n, const Vec3& v, double pErr,
-                                double nErr, double vErr, const Material& material, bool* ambiguous,
-                                const double* vis, const double* visAmbiguity) const {
+Vec3 ErrorBudget::LightingBound(const Vec3& p, const Vec3& n, const Vec3& v, double pErr, double nErr, double vErr,
+                                const Material& material, bool* ambiguous, const double* vis,
+                                const double* visAmbiguity) const {
     Vec3 bound = 2 * u * scene_.ambient * material.ka;
     // Step 8: every light's fma rounds the running sum, which only grows (all terms >= 0), so
     // each lit light adds u of the final colour.
@@ -114,8 +107,7 @@ Vec3 ErrorBudget::LightingBound(const Vec3& p, const Vec3& n, const Vec3& v, dou
     const double nvErr = nErr + vErr + 4 * u;
     for (std::size_t li = 0; li < lights_.size(); ++li) {
         const LightSample& light = lights_[li];
-        const double visible = vis ? vis[li] : 1.0,
-                     uncertain = visAmbiguity ? visAmbiguity[li] : 0.0;
+        const double visible = vis ? vis[li] : 1.0, uncertain = visAmbiguity ? visAmbiguity[li] : 0.0;
         Vec3 toLight = light.toLight;
         double lErr = 2 * u, att = 1, attErr = 0;
         if (!light.directional) {
@@ -154,16 +146,14 @@ Vec3 ErrorBudget::LightingBound(const Vec3& p, const Vec3& n, const Vec3& v, dou
             if (std::abs(nDotL) <= nlErr) {
                 // Step 9: the light may be on or off; allow the whole term.
                 if (ip > 0 && (kd > 0 || ks > 0)) *ambiguous = true;
-                const double whole =
-                    ip * (att + attErr) * (kd * (std::abs(nDotL) + nlErr) + ks * specUpper);
+                const double whole = ip * (att + attErr) * (kd * (std::abs(nDotL) + nlErr) + ks * specUpper);
                 bound[c] += whole;
                 total[c] += whole;
             } else if (nDotL > 0) {
                 // Step 13: the term scaled by the visibility, plus its uncertain fraction whole.
                 const double term = att * ip * (kd * nDotL + ks * spec);
                 const double termErr =
-                    ip * (attErr * (kd * nDotL + ks * spec) + att * (kd * nlErr + ks * specErr)) +
-                    8 * u * term;
+                    ip * (attErr * (kd * nDotL + ks * spec) + att * (kd * nlErr + ks * specErr)) + 8 * u * term;
                 bound[c] += visible * termErr + uncertain * (term + termErr);
                 total[c] += visible * term + uncertain * term;
             }
@@ -173,8 +163,7 @@ Vec3 ErrorBudget::LightingBound(const Vec3& p, const Vec3& n, const Vec3& v, dou
     return bound;
 }
 
-SampleBudget ErrorBudget::Colour(std::uint32_t t, const ref::SampleVaryings& s, int i,
-                                 int j) const {
+SampleBudget ErrorBudget::Colour(std::uint32_t t, const ref::SampleVaryings& s, int i, int j) const {
     const TriangleModel& tm = triangles_[t];
     SampleBudget out;
     const double q = camera_.perspective ? 1.0 / s.viewDepth : 1.0;
@@ -185,8 +174,8 @@ SampleBudget ErrorBudget::Colour(std::uint32_t t, const ref::SampleVaryings& s, 
     };
     if (scene_.render.shading == Shading::kGouraud) {
         for (int c = 0; c < 3; ++c)
-            out.colour[c] = tm.gouraudVertexBound[c] + slotError(tm.colourM[c], s.colour[c]) +
-                            u * std::abs(s.colour[c]);
+            out.colour[c] =
+                tm.gouraudVertexBound[c] + slotError(tm.colourM[c], s.colour[c]) + u * std::abs(s.colour[c]);
         out.ambiguous = tm.gouraudAmbiguous;
         return out;
     }
@@ -214,8 +203,7 @@ SampleBudget ErrorBudget::Colour(std::uint32_t t, const ref::SampleVaryings& s, 
     double vErr = 2 * u;
     if (camera_.perspective) {
         const double dist = glm::length(camera_.eye - s.position);
-        vErr = 2 * (pErr + u * (glm::length(camera_.eye) + glm::length(s.position))) / dist +
-               kNormalizeRoundoffs * u;
+        vErr = 2 * (pErr + u * (glm::length(camera_.eye) + glm::length(s.position))) / dist + kNormalizeRoundoffs * u;
     }
     bool ambiguous = false;
     if (scene_.render.twoSided && glm::dot(n, v) < 0) n = -n;
@@ -224,43 +212,37 @@ SampleBudget ErrorBudget::Colour(std::uint32_t t, const ref::SampleVaryings& s, 
         // Step 13's tolerance: a world distance for segment tests, a relative one for maps.
         double tolerance = kMapTolerance;
         if (shadows_->method() != ShadowMethod::kMap) {
-            const double footprint = camera_.perspective
-                                         ? s.viewDepth * 2 *
-                                               std::tan(glm::radians(scene_.camera.fovYDeg) / 2) /
-                                               scene_.height
-                                         : scene_.camera.height / scene_.height;
-            tolerance =
-                kShadowSnapPixels * footprint / std::max(std::abs(glm::dot(n, v)), 1e-3) + 2 * pErr;
+            const double footprint =
+                camera_.perspective
+                    ? s.viewDepth * 2 * std::tan(glm::radians(scene_.camera.fovYDeg) / 2) / scene_.height
+                    : scene_.camera.height / scene_.height;
+            tolerance = kShadowSnapPixels * footprint / std::max(std::abs(glm::dot(n, v)), 1e-3) + 2 * pErr;
             if (shadows_->method() == ShadowMethod::kVolume) {
                 // Stencil counting compares a volume face's float depth with the scene's: both
                 // errors, as a distance along the view ray.
-                const double spread =
-                    ViewDepthSpread(s.viewDepth, triangles_[t].zError + volumeZError_);
-                tolerance += camera_.perspective
-                                 ? spread * glm::length(s.position - camera_.eye) / s.viewDepth
-                                 : spread;
+                const double spread = ViewDepthSpread(s.viewDepth, triangles_[t].zError + volumeZError_);
+                tolerance +=
+                    camera_.perspective ? spread * glm::length(s.position - camera_.eye) / s.viewDepth : spread;
             }
         }
         vis.resize(lights_.size());
         visAmbiguity.resize(lights_.size());
         const Vec3 surface = ref::SurfacePoint(s, scene_.render.interpolation, camera_, i, j);
-        shadows_->EvaluateWithAmbiguity({s.position, surface, n, screen_[t].source, source.receiver, i, j},
-                                        tolerance, vis.data(), visAmbiguity.data(), pErr);
+        shadows_->EvaluateWithAmbiguity({s.position, surface, n, screen_[t].source, source.receiver, i, j}, tolerance,
+                                        vis.data(), visAmbiguity.data(), pErr);
         for (double a : visAmbiguity) out.shadowAmbiguous |= a > 0;
     }
-    Vec3 bound =
-        LightingBound(s.position, n, v, pErr, nErr, vErr, material, &ambiguous,
-                      shadows_ ? vis.data() : nullptr, shadows_ ? visAmbiguity.data() : nullptr);
+    Vec3 bound = LightingBound(s.position, n, v, pErr, nErr, vErr, material, &ambiguous,
+                               shadows_ ? vis.data() : nullptr, shadows_ ? visAmbiguity.data() : nullptr);
     if (scene_.render.twoSided && std::abs(glm::dot(n, v)) <= nErr + vErr + 4 * u) {
         // Step 9: either side may be lit.
         ambiguous = true;
         const Vec3 here = ref::Illuminate(lighting_, material, s.position, n, v);
         const Vec3 other = ref::Illuminate(lighting_, material, s.position, -n, v);
-        const Vec3 otherBound = LightingBound(s.position, -n, v, pErr, nErr, vErr, material,
-                                              &ambiguous, shadows_ ? vis.data() : nullptr,
-                                              shadows_ ? visAmbiguity.data() : nullptr);
-        for (int c = 0; c < 3; ++c)
-            bound[c] = std::max(bound[c], std::abs(other[c] - here[c]) + otherBound[c]);
+        const Vec3 otherBound =
+            LightingBound(s.position, -n, v, pErr, nErr, vErr, material, &ambiguous, shadows_ ? vis.data() : nullptr,
+                          shadows_ ? visAmbiguity.data() : nullptr);
+        for (int c = 0; c < 3; ++c) bound[c] = std::max(bound[c], std::abs(other[c] - here[c]) + otherBound[c]);
     }
     out.ambiguous |= ambiguous;
     for (int c = 0; c < 3; ++c) out.colour[c] = bound[c];
@@ -287,15 +269,13 @@ double ErrorBudget::ExactWindowDepth(std::uint32_t t, int i, int j) const {
 
 std::string Agreement::Summary() const {
     std::ostringstream s;
-    s << covered << " covered pixels: " << colourFailures << " colour, " << coverageMismatches
-      << " coverage, " << depthMismatches << " depth, " << viewDepthFailures
-      << " view-depth failures; ambiguous: " << depthAmbiguous << " depth, " << colourAmbiguous
-      << " colour, " << shadowAmbiguous << " shadow; max |error| " << maxAbsError
+    s << covered << " covered pixels: " << colourFailures << " colour, " << coverageMismatches << " coverage, "
+      << depthMismatches << " depth, " << viewDepthFailures << " view-depth failures; ambiguous: " << depthAmbiguous
+      << " depth, " << colourAmbiguous << " colour, " << shadowAmbiguous << " shadow; max |error| " << maxAbsError
       << ", max error/bound " << maxErrorOverBound;
     if (!failKind.empty())
-        s << "; first failure: " << failKind << " at (" << failX << "," << failY << ") channel "
-          << failChannel << " simd " << failSimd << " reference " << failReference << " bound "
-          << failBound;
+        s << "; first failure: " << failKind << " at (" << failX << "," << failY << ") channel " << failChannel
+          << " simd " << failSimd << " reference " << failReference << " bound " << failBound;
     return s.str();
 }
 
@@ -314,18 +294,16 @@ const SampleBudget& ReferenceBounds::Colour(std::size_t idx, std::uint32_t t, co
     return colour_[idx];
 }
 
-Agreement CompareToReference(const Scene& scene, const std::vector<ScreenTriangle>& triangles,
-                             const Image& reference,
+Agreement CompareToReference(const Scene& scene, const std::vector<ScreenTriangle>& triangles, const Image& reference,
                              const std::vector<ref::SampleVaryings>& samples, const Image& simd,
-                             std::vector<double>* ratio,
-                             std::shared_ptr<const ref::ShadowModel> shadows) {
+                             std::vector<double>* ratio, std::shared_ptr<const ref::ShadowModel> shadows) {
     ReferenceBounds bounds(scene, triangles, std::move(shadows));
     return CompareToReference(scene, triangles, reference, samples, simd, bounds, ratio);
 }
 
-Agreement CompareToReference(const Scene& scene, const std::vector<ScreenTriangle>& triangles,
-                             const Image& reference, const std::vector<ref::SampleVaryings>& samples,
-                             const Image& simd, ReferenceBounds& bounds, std::vector<double>* ratio) {
+Agreement CompareToReference(const Scene& scene, const std::vector<ScreenTriangle>& triangles, const Image& reference,
+                             const std::vector<ref::SampleVaryings>& samples, const Image& simd,
+                             ReferenceBounds& bounds, std::vector<double>* ratio) {
     Agreement a;
     if (ratio) ratio->assign(std::size_t(scene.width) * std::size_t(scene.height), 0.0);
     auto mark = [&](std::size_t idx, double value) {
@@ -337,8 +315,10 @@ Agreement CompareToReference(const Scene& scene, const std::vector<ScreenTriangl
     // and with scan order alone removing a light could put a colour failure before a coverage
     // one and stop the reduction.
     static constexpr const char* kGravity[] = {"simd wrote a triangle id the frame does not have",
-                                               "simd wrote a sample its triangle does not cover", "coverage differs",
-                                               "depth test outcome differs", "colour beyond its bound",
+                                               "simd wrote a sample its triangle does not cover",
+                                               "coverage differs",
+                                               "depth test outcome differs",
+                                               "colour beyond its bound",
                                                "view depth beyond its bound"};
     auto rank = [](const std::string& kind) {
         return int(std::find(std::begin(kGravity), std::end(kGravity), kind) - std::begin(kGravity));
@@ -383,8 +363,7 @@ Agreement CompareToReference(const Scene& scene, const std::vector<ScreenTriangl
                         fail("coverage differs", i, j, -1, s, r, 0);
                     }
                 } else {
-                    const double zr = budget.ExactWindowDepth(r, i, j),
-                                 zs = budget.ExactWindowDepth(s, i, j);
+                    const double zr = budget.ExactWindowDepth(r, i, j), zs = budget.ExactWindowDepth(s, i, j);
                     const double tol = budget.WindowDepth(r) + budget.WindowDepth(s);
                     if (std::abs(zr - zs) <= tol) {
                         ++a.depthAmbiguous;
@@ -405,8 +384,7 @@ Agreement CompareToReference(const Scene& scene, const std::vector<ScreenTriangl
                 const double sv = simd.rgb[3 * idx + c], rv = reference.rgb[3 * idx + c];
                 const double err = std::abs(sv - rv);
                 a.maxAbsError = std::max(a.maxAbsError, err);
-                if (b.colour[c] > 0)
-                    a.maxErrorOverBound = std::max(a.maxErrorOverBound, err / b.colour[c]);
+                if (b.colour[c] > 0) a.maxErrorOverBound = std::max(a.maxErrorOverBound, err / b.colour[c]);
                 mark(idx, b.colour[c] > 0 ? err / b.colour[c] : (err > 0 ? 2.0 : 0.0));
                 if (!(err <= b.colour[c])) {
                     ++a.colourFailures;

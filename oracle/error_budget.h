@@ -73,9 +73,9 @@
 #include "core/camera.h"
 #include "core/geometry.h"
 #include "core/image.h"
+#include "core/vertex_stage.h"
 #include "reference/renderer.h"
 #include "reference/shadows.h"
-#include "core/vertex_stage.h"
 #include "simd/span_kernel.h"
 
 namespace slr::simd {
@@ -87,12 +87,12 @@ inline constexpr double kNormalizeRoundoffs = 12;      // step 4
 // n, (kPowSlope |n log2 x| + kPowConstant) u for any other.
 inline constexpr double kPowSlope = 5, kPowConstant = 6;
 inline double PowRelativeBound(double x, float n) {
-    if (const unsigned e = PowIntegerExponent(n); e != 0) return (e - 1.0) * kFloatUnitRoundoff * (1 + e * kFloatUnitRoundoff);
+    if (const unsigned e = PowIntegerExponent(n); e != 0)
+        return (e - 1.0) * kFloatUnitRoundoff * (1 + e * kFloatUnitRoundoff);
     return (kPowSlope * std::abs(double(n) * std::log2(std::max(x, 1e-300))) + kPowConstant) * kFloatUnitRoundoff;
 }
-inline constexpr double kShadowSnapPixels =
-    2.0 / 256;  // step 13 (twice the 1/256: both renderers' margins)
-inline constexpr double kMapTolerance = 64 * 0x1p-24;  // step 13
+inline constexpr double kShadowSnapPixels = 2.0 / 256;  // step 13 (twice the 1/256: both renderers' margins)
+inline constexpr double kMapTolerance = 64 * 0x1p-24;   // step 13
 
 struct SampleBudget {
     Vec3 colour{0};                // bound on |simd - reference| per channel, linear units
@@ -102,7 +102,7 @@ struct SampleBudget {
 
 // Scope: the per-sample bound for one scene and one set of screen triangles.
 class ErrorBudget {
-  public:
+public:
     // shadows: the reference's shadow model (ref::RenderOutputs::shadows), for scenes with them.
     ErrorBudget(const Scene& scene, const std::vector<ScreenTriangle>& triangles,
                 std::shared_ptr<const ref::ShadowModel> shadows = nullptr);
@@ -118,18 +118,18 @@ class ErrorBudget {
     // snapped vertices.
     double ExactWindowDepth(std::uint32_t t, int i, int j) const;
 
-  private:
+private:
     struct TriangleModel {
         double zError = 0;
         double qMagnitude = 0;                                    // M_q
         std::array<double, 3> positionM{}, normalM{}, colourM{};  // M per component (premultiplied)
-        double gouraudVertexBound[3] = {0, 0, 0};  // worst vertex colour bound, per channel
+        double gouraudVertexBound[3] = {0, 0, 0};                 // worst vertex colour bound, per channel
         bool gouraudAmbiguous = false;
     };
     // vis and visAmbiguity: per light sample (null: all visible, certain).
-    Vec3 LightingBound(const Vec3& p, const Vec3& n, const Vec3& v, double pErr, double nErr,
-                       double vErr, const Material& material, bool* ambiguous,
-                       const double* vis = nullptr, const double* visAmbiguity = nullptr) const;
+    Vec3 LightingBound(const Vec3& p, const Vec3& n, const Vec3& v, double pErr, double nErr, double vErr,
+                       const Material& material, bool* ambiguous, const double* vis = nullptr,
+                       const double* visAmbiguity = nullptr) const;
 
     const Scene& scene_;
     const std::vector<ScreenTriangle>& screen_;
@@ -151,10 +151,10 @@ struct Agreement {
     // Where (pixel indices): a caller with the SIMD renderer's own depths there decides them
     // exactly (the fuzzer's depth-test oracle).
     std::vector<std::size_t> depthAmbiguousPixels;
-    std::size_t depthMismatches = 0;     // different winners beyond it
-    std::size_t colourAmbiguous = 0;     // step 9 samples (checked with the widened bound)
-    std::size_t shadowAmbiguous = 0;     // step 13 samples (likewise)
-    std::size_t colourFailures = 0;      // a channel beyond its bound
+    std::size_t depthMismatches = 0;  // different winners beyond it
+    std::size_t colourAmbiguous = 0;  // step 9 samples (checked with the widened bound)
+    std::size_t shadowAmbiguous = 0;  // step 13 samples (likewise)
+    std::size_t colourFailures = 0;   // a channel beyond its bound
     std::size_t viewDepthFailures = 0;
     double maxAbsError = 0;        // largest |simd - reference| over compared channels
     double maxErrorOverBound = 0;  // largest |simd - reference| / bound
@@ -164,8 +164,7 @@ struct Agreement {
     std::string failKind;
 
     bool Passed() const {
-        return coverageMismatches == 0 && depthMismatches == 0 && colourFailures == 0 &&
-               viewDepthFailures == 0;
+        return coverageMismatches == 0 && depthMismatches == 0 && colourFailures == 0 && viewDepthFailures == 0;
     }
     std::string Summary() const;
 };
@@ -190,14 +189,13 @@ private:
 // ref::Render's sample output); `triangles` the shared vertex stage's output both used.
 // ratio, if given, receives per pixel the largest |simd - reference| / bound over its channels
 // (2 where coverage or the depth outcome differs beyond ambiguity), for the report's heat map.
-Agreement CompareToReference(const Scene& scene, const std::vector<ScreenTriangle>& triangles,
-                             const Image& reference,
+Agreement CompareToReference(const Scene& scene, const std::vector<ScreenTriangle>& triangles, const Image& reference,
                              const std::vector<ref::SampleVaryings>& samples, const Image& simd,
                              std::vector<double>* ratio = nullptr,
                              std::shared_ptr<const ref::ShadowModel> shadows = nullptr);
 // The same with the bounds shared across targets (bounds: of this reference frame).
-Agreement CompareToReference(const Scene& scene, const std::vector<ScreenTriangle>& triangles,
-                             const Image& reference, const std::vector<ref::SampleVaryings>& samples,
-                             const Image& simd, ReferenceBounds& bounds, std::vector<double>* ratio = nullptr);
+Agreement CompareToReference(const Scene& scene, const std::vector<ScreenTriangle>& triangles, const Image& reference,
+                             const std::vector<ref::SampleVaryings>& samples, const Image& simd,
+                             ReferenceBounds& bounds, std::vector<double>* ratio = nullptr);
 
 }  // namespace slr::simd

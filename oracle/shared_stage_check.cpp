@@ -98,10 +98,11 @@ struct IndependentCamera {
         // far from the eye but near its image plane); in pixels, times the image's larger side;
         // plus the rounding of sx itself.
         const double ndc = std::max(std::abs(r.xNdc), std::abs(r.yNdc));
-        r.pixelTolerance = (kRoundings * kUnitRoundoff * (magnitude * std::max(std::abs(scaleX), std::abs(scaleY)) + 1) +
-                            ndc * r.relativeTolerance) *
-                               std::max(width, height) +
-                           4 * kUnitRoundoff * std::max(std::abs(r.sx), std::abs(r.sy));
+        r.pixelTolerance =
+            (kRoundings * kUnitRoundoff * (magnitude * std::max(std::abs(scaleX), std::abs(scaleY)) + 1) +
+             ndc * r.relativeTolerance) *
+                std::max(width, height) +
+            4 * kUnitRoundoff * std::max(std::abs(r.sx), std::abs(r.sy));
         return r;
     }
 };
@@ -126,7 +127,8 @@ SharedStageResult CheckSharedStage(const Scene& scene, const std::vector<ScreenT
     for (const Object& o : scene.objects)
         for (const auto& idx : o.mesh.indices) {
             World w;
-            for (int k = 0; k < 3; ++k) w.p[std::size_t(k)] = TransformPoint(o.transform, o.mesh.positions[idx[std::size_t(k)]]);
+            for (int k = 0; k < 3; ++k)
+                w.p[std::size_t(k)] = TransformPoint(o.transform, o.mesh.positions[idx[std::size_t(k)]]);
             const Vec3 e1 = w.p[1] - w.p[0], e2 = w.p[2] - w.p[0];
             const Vec3 n(e1.y * e2.z - e1.z * e2.y, e1.z * e2.x - e1.x * e2.z, e1.x * e2.y - e1.y * e2.x);
             const double len = std::sqrt(n.x * n.x + n.y * n.y + n.z * n.z);
@@ -214,15 +216,16 @@ SharedStageResult CheckSharedStage(const Scene& scene, const std::vector<ScreenT
             ++result.ambiguous;
             continue;
         }
-        const bool expected = area2 != 0 && !(scene.render.cull == Cull::kBack && backFacing) && !offScreen &&
-                              !allBeyondFar;
+        const bool expected =
+            area2 != 0 && !(scene.render.cull == Cull::kBack && backFacing) && !offScreen && !allBeyondFar;
         ++result.trianglesChecked;
         result.checkedSources.push_back(s);
         std::ostringstream where;
         where << "world triangle " << s;
         if (expected != !screen.empty()) {
-            fail(where.str() + (expected ? ": the shared stage dropped it (area, facing, screen and far plane say it is drawn)"
-                                         : ": the shared stage kept it (it is degenerate, culled, off screen or beyond far)"));
+            fail(where.str() +
+                 (expected ? ": the shared stage dropped it (area, facing, screen and far plane say it is drawn)"
+                           : ": the shared stage kept it (it is degenerate, culled, off screen or beyond far)"));
             return result;
         }
         if (screen.empty()) continue;
@@ -232,7 +235,8 @@ SharedStageResult CheckSharedStage(const Scene& scene, const std::vector<ScreenT
         }
         const ScreenTriangle& t = *screen.front();
         if (t.backFacing != backFacing) {
-            fail(where.str() + (backFacing ? ": back-facing, the shared stage says front" : ": front-facing, the shared stage says back"));
+            fail(where.str() + (backFacing ? ": back-facing, the shared stage says front"
+                                           : ": front-facing, the shared stage says back"));
             return result;
         }
         // Each screen vertex is one of the world triangle's corners, projected.
@@ -254,8 +258,8 @@ SharedStageResult CheckSharedStage(const Scene& scene, const std::vector<ScreenT
             const auto& v = pr[std::size_t(corner)];
             ++result.verticesChecked;
             if (sv.x != x[std::size_t(corner)] || sv.y != y[std::size_t(corner)]) {
-                m << ": snapped to (" << sv.x << ", " << sv.y << ")/256, the camera puts it at (" << v.sx << ", " << v.sy
-                  << ") px = (" << x[std::size_t(corner)] << ", " << y[std::size_t(corner)] << ")/256";
+                m << ": snapped to (" << sv.x << ", " << sv.y << ")/256, the camera puts it at (" << v.sx << ", "
+                  << v.sy << ") px = (" << x[std::size_t(corner)] << ", " << y[std::size_t(corner)] << ")/256";
                 fail(m.str());
                 return result;
             }
@@ -271,8 +275,8 @@ SharedStageResult CheckSharedStage(const Scene& scene, const std::vector<ScreenT
                 return result;
             }
             if (!(std::abs(sv.q - v.q) <= v.relativeTolerance * std::abs(v.q) &&
-                  std::abs(sv.viewDepth - v.depth) <= v.relativeTolerance * std::abs(v.depth) +
-                                                           kRoundings * kUnitRoundoff * w.magnitude)) {
+                  std::abs(sv.viewDepth - v.depth) <=
+                      v.relativeTolerance * std::abs(v.depth) + kRoundings * kUnitRoundoff * w.magnitude)) {
                 m << ": 1/w " << sv.q << " and view depth " << sv.viewDepth << ", the camera says " << v.q << " and "
                   << v.depth;
                 fail(m.str());

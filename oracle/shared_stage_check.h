@@ -18,7 +18,7 @@ namespace slr {
 struct SharedStageResult {
     std::string failure;  // empty: agrees; else what differs, with the triangle and vertex
     std::size_t verticesChecked = 0;
-    std::size_t trianglesChecked = 0;  // presence (and facing) predicted and checked
+    std::size_t trianglesChecked = 0;           // presence (and facing) predicted and checked
     std::vector<std::uint32_t> checkedSources;  // their world triangles
     // Within rounding of a decision (a snap at a half grid step, the near or far plane, the
     // screen's edge): counted, not checked.

@@ -6,8 +6,8 @@
 
 namespace slr::ref {
 
-Vec3 Illuminate(const LightingModel& model, const Material& material, const Vec3& position,
-                const Vec3& normal, const Vec3& view, const double* visibility) {
+Vec3 Illuminate(const LightingModel& model, const Material& material, const Vec3& position, const Vec3& normal,
+                const Vec3& view, const double* visibility) {
     Vec3 intensity = model.ambient * material.ka;
     const auto& lights = *model.lights;
     for (std::size_t i = 0; i < lights.size(); ++i) {

@@ -21,7 +21,7 @@ struct LightingModel {
 };
 
 // N and V are unit vectors. visibility: one value in [0, 1] per light sample, or null for all 1.
-Vec3 Illuminate(const LightingModel& model, const Material& material, const Vec3& position,
-                const Vec3& normal, const Vec3& view, const double* visibility = nullptr);
+Vec3 Illuminate(const LightingModel& model, const Material& material, const Vec3& position, const Vec3& normal,
+                const Vec3& view, const double* visibility = nullptr);
 
 }  // namespace slr::ref

@@ -18,9 +18,7 @@ std::int64_t CeilDiv(std::int64_t a, std::int64_t b) {
     return (a % b != 0 && a > 0) ? q + 1 : q;
 }
 
-int ClampToInt(std::int64_t v, int lo, int hi) {
-    return static_cast<int>(std::clamp<std::int64_t>(v, lo, hi));
-}
+int ClampToInt(std::int64_t v, int lo, int hi) { return static_cast<int>(std::clamp<std::int64_t>(v, lo, hi)); }
 
 }  // namespace
 

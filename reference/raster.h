@@ -21,13 +21,11 @@ struct Edge {
     bool topLeft;
     // Smallest value of E at which a sample counts as covered.
     std::int64_t Threshold() const { return topLeft ? 0 : 1; }
-    std::int64_t Evaluate(std::int64_t x, std::int64_t y) const {
-        return dx * (y - y0) - dy * (x - x0);
-    }
+    std::int64_t Evaluate(std::int64_t x, std::int64_t y) const { return dx * (y - y0) - dy * (x - x0); }
 };
 
 struct TriangleCoverage {
-    std::array<Edge, 3> edges;  // edge k runs from vertex k to vertex k+1
+    std::array<Edge, 3> edges;     // edge k runs from vertex k to vertex k+1
     int rowBegin = 0, rowEnd = 0;  // rows whose sample line crosses the triangle, clamped
 };
 
@@ -45,8 +43,6 @@ struct Span {
 Span CoveredSpan(const TriangleCoverage& cov, int j, int width);
 
 // Sample position of pixel index i in Fixed.8.
-constexpr std::int64_t SampleCoordinate(int i) {
-    return std::int64_t{i} * kSubpixelScale + kSubpixelScale / 2;
-}
+constexpr std::int64_t SampleCoordinate(int i) { return std::int64_t{i} * kSubpixelScale + kSubpixelScale / 2; }
 
 }  // namespace slr::ref

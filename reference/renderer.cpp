@@ -19,16 +19,15 @@ ShadingContext MakeShadingContext(const Scene& scene, const CameraTransform& cam
     return ctx;
 }
 
-SampleVaryings RecoverVaryings(const std::array<double, kNumInterpolants>& values,
-                               Interpolation interpolation) {
+SampleVaryings RecoverVaryings(const std::array<double, kNumInterpolants>& values, Interpolation interpolation) {
     const double q = values[kInterpQ];
     const double scale = interpolation == Interpolation::kPerspective ? 1.0 / q : 1.0;
     auto vec = [&](int first) {
         return Vec3(values[kInterpVaryings + first], values[kInterpVaryings + first + 1],
-                    values[kInterpVaryings + first + 2]) * scale;
+                    values[kInterpVaryings + first + 2]) *
+               scale;
     };
-    return {vec(kVaryingPosition), vec(kVaryingNormal), vec(kVaryingColour),
-            values[kInterpDepthQ] / q};
+    return {vec(kVaryingPosition), vec(kVaryingNormal), vec(kVaryingColour), values[kInterpDepthQ] / q};
 }
 
 Vec3 SurfacePoint(const SampleVaryings& s, Interpolation interpolation, const CameraTransform& camera, int i, int j) {
@@ -38,8 +37,7 @@ Vec3 SurfacePoint(const SampleVaryings& s, Interpolation interpolation, const Ca
     return camera.PointAtViewDepth(i + 0.5, j + 0.5, s.viewDepth);
 }
 
-Vec3 ShadeSample(const SampleVaryings& s, const SpanSetup& span, const ShadingContext& ctx, int i,
-                 int j) {
+Vec3 ShadeSample(const SampleVaryings& s, const SpanSetup& span, const ShadingContext& ctx, int i, int j) {
     if (ctx.shading == Shading::kGouraud) return s.colour;
     Vec3 normal = span.faceNormal;
     if (ctx.shading == Shading::kPhong) {
@@ -57,8 +55,8 @@ Vec3 ShadeSample(const SampleVaryings& s, const SpanSetup& span, const ShadingCo
     return Illuminate(ctx.lighting, material, s.position, normal, view, vis.data());
 }
 
-void ShadeSpan(const SpanSetup& span, const ShadingContext& ctx, Image& image,
-               std::vector<double>& zBuffer, std::vector<SampleVaryings>* samples) {
+void ShadeSpan(const SpanSetup& span, const ShadingContext& ctx, Image& image, std::vector<double>& zBuffer,
+               std::vector<SampleVaryings>* samples) {
     std::array<double, kNumInterpolants> values = span.start;
     for (int x = span.x0; x < span.x1; ++x) {
         const std::size_t index = image.Index(x, span.y);

@@ -9,15 +9,15 @@
 
 #include "core/camera.h"
 #include "core/image.h"
+#include "core/vertex_stage.h"
 #include "reference/lighting.h"
 #include "reference/span.h"
-#include "core/vertex_stage.h"
 
 namespace slr::ref {
 
 // A surface point asking which light samples reach it.
 struct ShadowQuery {
-    Vec3 position{0};              // world: the shading position (shadow maps look up here)
+    Vec3 position{0};  // world: the shading position (shadow maps look up here)
     // The surface's true point at the sample (stencil volumes and projected masks decide
     // here): the shading position with perspective interpolation; with screen interpolation,
     // whose affine positions leave the surface, the pixel ray's point at the sample's depth.
@@ -58,24 +58,21 @@ struct SampleVaryings {
     Vec3 position, normal, colour;
     double viewDepth;
 };
-SampleVaryings RecoverVaryings(const std::array<double, kNumInterpolants>& values,
-                               Interpolation interpolation);
+SampleVaryings RecoverVaryings(const std::array<double, kNumInterpolants>& values, Interpolation interpolation);
 // The surface point of ShadowQuery for a sample at pixel (i, j).
 Vec3 SurfacePoint(const SampleVaryings& s, Interpolation interpolation, const CameraTransform& camera, int i, int j);
 
-
 // The colour of one sample from its varyings: the per-pixel part of flat and Phong shading, or
 // the interpolated colour for Gouraud.
-Vec3 ShadeSample(const SampleVaryings& s, const SpanSetup& span, const ShadingContext& ctx, int i,
-                 int j);
+Vec3 ShadeSample(const SampleVaryings& s, const SpanSetup& span, const ShadingContext& ctx, int i, int j);
 
 // Scope: depth-tests and shades samples x0 .. x1-1 of row y, walking the interpolants
 // incrementally; writes colour, view depth and triangle id where the test passes (strictly
 // nearer than zBuffer, which holds window depths, cleared to 1 = far).
 // samples, if given, receives the varyings of every sample that passes (the harness's record
 // of what the reference computed, for the SIMD error budget).
-void ShadeSpan(const SpanSetup& span, const ShadingContext& ctx, Image& image,
-               std::vector<double>& zBuffer, std::vector<SampleVaryings>* samples = nullptr);
+void ShadeSpan(const SpanSetup& span, const ShadingContext& ctx, Image& image, std::vector<double>& zBuffer,
+               std::vector<SampleVaryings>* samples = nullptr);
 
 // The reference's colour of triangle `tri` at the centre of pixel (i, j), whether or not the
 // triangle covers that sample (its interpolants' planes extended): the "other side of the edge"
@@ -104,7 +101,6 @@ struct RenderOutputs {
 };
 
 // Renders a validated scene, with its shadows (render.shadows) unless `visibility` overrides them.
-Image Render(const Scene& scene, RenderOutputs* outputs = nullptr,
-             const LightVisibility* visibility = nullptr);
+Image Render(const Scene& scene, RenderOutputs* outputs = nullptr, const LightVisibility* visibility = nullptr);
 
 }  // namespace slr::ref

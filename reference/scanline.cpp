@@ -12,8 +12,7 @@ double Pixels(std::int64_t fixed) { return double(fixed) / double(kSubpixelScale
 
 }  // namespace
 
-std::array<double, kNumInterpolants> VertexInterpolants(const ScreenVertex& v,
-                                                        Interpolation interpolation) {
+std::array<double, kNumInterpolants> VertexInterpolants(const ScreenVertex& v, Interpolation interpolation) {
     std::array<double, kNumInterpolants> values{};
     const double weight = interpolation == Interpolation::kPerspective ? v.q : 1.0;
     values[kInterpZWin] = v.zWin;
@@ -23,8 +22,7 @@ std::array<double, kNumInterpolants> VertexInterpolants(const ScreenVertex& v,
     return values;
 }
 
-ScanlineWalker::ScanlineWalker(const ScreenTriangle& tri, Interpolation interpolation, int width,
-                               int height)
+ScanlineWalker::ScanlineWalker(const ScreenTriangle& tri, Interpolation interpolation, int width, int height)
     : coverage_(SetupCoverage(tri, height)), width_(width), row_(coverage_.rowBegin) {
     for (int k = 0; k < 3; ++k) vertexValues_[k] = VertexInterpolants(tri.v[k], interpolation);
 

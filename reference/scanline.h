@@ -10,8 +10,7 @@
 namespace slr::ref {
 
 // Per-vertex interpolant vector for the given interpolation mode (see span.h).
-std::array<double, kNumInterpolants> VertexInterpolants(const ScreenVertex& v,
-                                                        Interpolation interpolation);
+std::array<double, kNumInterpolants> VertexInterpolants(const ScreenVertex& v, Interpolation interpolation);
 
 // Scope: produces the spans of one triangle, row by row from the top. Coverage comes from the
 // exact CoveredSpan of raster.h. The interpolants follow the textbook: along the active left

@@ -6,9 +6,9 @@
 #include <cmath>
 #include <limits>
 
+#include "core/vertex_stage.h"
 #include "reference/raster.h"
 #include "reference/scanline.h"
-#include "core/vertex_stage.h"
 
 namespace slr::ref {
 namespace {
@@ -333,9 +333,8 @@ double ShadowModel::MapLookup(const ShadowMap& map, const Vec3& p, const Vec3& l
             ++taps;
             const bool tapLit = depth - bias_ <= stored;
             lit += tapLit;
-            if (nearTexelEdge ||
-                std::abs(depth - bias_ - stored) <=
-                    tolerance * (std::abs(depth) + std::abs(stored) + 1) + positionError)
+            if (nearTexelEdge || std::abs(depth - bias_ - stored) <=
+                                     tolerance * (std::abs(depth) + std::abs(stored) + 1) + positionError)
                 ++uncertain;
         }
     }
@@ -351,9 +350,8 @@ void ShadowModel::EvaluateWithAmbiguity(const ShadowQuery& query, double toleran
         if (ambiguity) ambiguity[l] = 0.0;
         if (method_ == ShadowMethod::kProjected && !query.receiver) continue;  // only receivers get them
         if (method_ == ShadowMethod::kMap) {
-            vis[l] =
-                MapLookup(maps_[l], query.position, light.position, tolerance, positionError,
-                          ambiguity ? &ambiguity[l] : nullptr);
+            vis[l] = MapLookup(maps_[l], query.position, light.position, tolerance, positionError,
+                               ambiguity ? &ambiguity[l] : nullptr);
             continue;
         }
         // The segment to the light sample (a directional light: beyond every object). Hits at

@@ -94,8 +94,8 @@ public:
 
 private:
     ShadowModel() = default;
-    double MapLookup(const ShadowMap& map, const Vec3& p, const Vec3& lightPos, double tolerance,
-                     double positionError, double* ambiguity) const;
+    double MapLookup(const ShadowMap& map, const Vec3& p, const Vec3& lightPos, double tolerance, double positionError,
+                     double* ambiguity) const;
 
     ShadowMethod method_ = ShadowMethod::kNone;
     WorldGeometry world_;  // copies: the model outlives the render that made it

@@ -14,9 +14,9 @@ namespace slr {
 // varyings are carried premultiplied by q = 1/w and divided by q per sample; in `screen`
 // interpolation they are carried as they are (the textbook's bilinear interpolation).
 enum Interpolant : int {
-    kInterpZWin = 0,                 // window depth, for the depth test
-    kInterpQ = 1,                    // 1/w
-    kInterpVaryings = 2,             // kNumVaryings values (vertex_stage.h)
+    kInterpZWin = 0,                                 // window depth, for the depth test
+    kInterpQ = 1,                                    // 1/w
+    kInterpVaryings = 2,                             // kNumVaryings values (vertex_stage.h)
     kInterpDepthQ = kInterpVaryings + kNumVaryings,  // view depth * q
     kNumInterpolants,
 };
@@ -30,8 +30,8 @@ struct SpanSetup {
     std::uint32_t triangle = kNoTriangle;  // the id written where the depth test passes
     Vec3 faceNormal{0, 0, 1};              // world space, for flat shading
     int material = 0;
-    std::uint32_t source = 0;              // WorldGeometry triangle
-    bool receiver = false;                 // on a receiver quad
+    std::uint32_t source = 0;  // WorldGeometry triangle
+    bool receiver = false;     // on a receiver quad
 };
 
 }  // namespace slr

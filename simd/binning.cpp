@@ -66,7 +66,8 @@ void SortIntoBins(int tilesX, int tilesY, Bins& bins) {
 // constants and walks are in its cache, and it rewrites them next frame without taking them
 // from another core's).
 void LayOutBins(RendererState& state) {
-    const std::size_t workers = std::size_t(state.threads), tiles = std::size_t(state.tilesX) * std::size_t(state.tilesY);
+    const std::size_t workers = std::size_t(state.threads),
+                      tiles = std::size_t(state.tilesX) * std::size_t(state.tilesY);
     const std::size_t chunks = state.frontEnd.chunks.size(), stride = state.frontEnd.tileStride;
     state.schedule.covered.resize(workers);
     for (auto& list : state.schedule.covered) list.clear();

@@ -12,8 +12,7 @@ namespace {
 // instantiation per target).
 template <class Arch>
 struct SpanEntry {
-    static void Call(const KernelParams& p, const TriangleConstants& t, const SpanInput* s, int n,
-                     const FrameView& f) {
+    static void Call(const KernelParams& p, const TriangleConstants& t, const SpanInput* s, int n, const FrameView& f) {
         SpanKernel{}(Arch{}, p, t, s, n, f);
     }
 };
@@ -36,11 +35,16 @@ auto EntryFor(Target target) -> decltype(&Entry<ScalarArch>::Call) {
     if (!Info(target).available)
         throw std::runtime_error(std::string("this CPU cannot run the ") + Info(target).name + " target");
     switch (target) {
-        case Target::kAvx512: return &Entry<xsimd::avx512bw>::Call;
-        case Target::kAvx2: return &Entry<xsimd::fma3<xsimd::avx2>>::Call;
-        case Target::kSse42: return &Entry<xsimd::sse4_2>::Call;
-        case Target::kSse2: return &Entry<xsimd::sse2>::Call;
-        case Target::kScalar: return &Entry<ScalarArch>::Call;
+        case Target::kAvx512:
+            return &Entry<xsimd::avx512bw>::Call;
+        case Target::kAvx2:
+            return &Entry<xsimd::fma3<xsimd::avx2>>::Call;
+        case Target::kSse42:
+            return &Entry<xsimd::sse4_2>::Call;
+        case Target::kSse2:
+            return &Entry<xsimd::sse2>::Call;
+        case Target::kScalar:
+            return &Entry<ScalarArch>::Call;
     }
     throw std::logic_error("unknown SIMD target");
 }

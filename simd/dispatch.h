@@ -14,9 +14,9 @@ enum class Target { kScalar, kSse2, kSse42, kAvx2, kAvx512 };
 
 struct TargetInfo {
     Target target;
-    const char* name;       // as on the command line: scalar, sse2, sse4.2, avx2, avx512
-    const char* archName;   // xsimd's: sse2, sse4.2, fma3+avx2, avx512bw
-    bool available;         // this CPU (CPUID) runs it
+    const char* name;      // as on the command line: scalar, sse2, sse4.2, avx2, avx512
+    const char* archName;  // xsimd's: sse2, sse4.2, fma3+avx2, avx512bw
+    bool available;        // this CPU (CPUID) runs it
 };
 
 // Every compiled target, best first (scalar, the one-lane build, last).
@@ -28,7 +28,7 @@ std::optional<Target> ParseTarget(const std::string& name);
 const TargetInfo& Info(Target target);
 
 using SpanFunction = void (*)(const KernelParams&, const TriangleConstants&, const SpanInput*, int numSpans,
-                             const FrameView&);
+                              const FrameView&);
 // The kernel of one target; throws std::runtime_error if this CPU cannot run it.
 SpanFunction GetSpanFunction(Target target);
 

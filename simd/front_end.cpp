@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 // The front end: the vertex stage, triangle set-up and each tile's triangle count, by chunks.
-#include "simd/renderer_state.h"
-
 #include <chrono>
+
+#include "simd/renderer_state.h"
 
 namespace slr::simd {
 
@@ -27,7 +27,8 @@ void RunFrontEnd(RendererState& state, const VertexColours& colours) {
         ScreenGeometry& part = state.frontEnd.partialGeometry[i].geometry;
         std::vector<std::uint32_t>& made = state.frontEnd.madeChunks[i];
         if (workers == 1) {  // the whole mesh: its vertices transformed up front, in order
-            RunVertexStageIndexed(state.camera, state.world, state.scene.render.cull, colours, state.frontEnd.vertexWorkspaces[i], part, &counts);
+            RunVertexStageIndexed(state.camera, state.world, state.scene.render.cull, colours,
+                                  state.frontEnd.vertexWorkspaces[i], part, &counts);
             state.frontEnd.chunks[0].localBegin = 0, state.frontEnd.chunks[0].localEnd = part.size();
             made.push_back(0);
         } else {
@@ -49,8 +50,8 @@ void RunFrontEnd(RendererState& state, const VertexColours& colours) {
                 begin = chunk.worldBegin, end = chunk.worldEnd;
                 return true;
             };
-            RunVertexStageIndexed(state.camera, state.world, state.scene.render.cull, colours, state.frontEnd.vertexWorkspaces[i], part, nextRange,
-                                  &counts);
+            RunVertexStageIndexed(state.camera, state.world, state.scene.render.cull, colours,
+                                  state.frontEnd.vertexWorkspaces[i], part, nextRange, &counts);
         }
         partialStats[i] = counts;
     });

@@ -76,8 +76,8 @@ RendererState::RendererState(const Scene& sceneToRender, Target kernelTarget, Fr
     }
     params.materials = materials.data();
     params.shading = scene.render.shading == Shading::kFlat      ? KernelShading::kFlat
-                      : scene.render.shading == Shading::kGouraud ? KernelShading::kGouraud
-                                                                  : KernelShading::kPhong;
+                     : scene.render.shading == Shading::kGouraud ? KernelShading::kGouraud
+                                                                 : KernelShading::kPhong;
     params.perspectiveCamera = camera.perspective;
     params.perspectiveInterpolation = scene.render.interpolation == Interpolation::kPerspective;
     params.blinn = scene.render.specular == SpecularModel::kBlinn;

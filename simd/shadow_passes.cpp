@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
 // The shadow passes of a frame: volume and projected geometry to screen, and per tile the
 // stencil counts and the projected masks that the kernel's shading pass reads.
-#include "simd/renderer_state.h"
-
 #include <algorithm>
+
+#include "simd/renderer_state.h"
 
 namespace slr::simd {
 
@@ -100,9 +100,9 @@ void ProjectedMasks(const RendererState& state, std::size_t bin, int x0, int x1,
             const int n = TileSpans(state, PrepareWalk(state.shadowScreen[l], t, false), x0, x1, y0, y1, s);
             for (int si = 0; si < n; ++si) {
                 const SpanInput& sp = s.spans[std::size_t(si)];
-                std::fill_n(
-                    vis.begin() + std::ptrdiff_t(std::size_t(sp.y) * std::size_t(state.tileStride) + std::size_t(sp.x0)),
-                    sp.x1 - sp.x0, 0.0f);
+                std::fill_n(vis.begin() +
+                                std::ptrdiff_t(std::size_t(sp.y) * std::size_t(state.tileStride) + std::size_t(sp.x0)),
+                            sp.x1 - sp.x0, 0.0f);
             }
         }
     }

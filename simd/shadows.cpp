@@ -164,9 +164,9 @@ ShadowGeometry::ShadowGeometry(const Scene& scene, const WorldGeometry& world, c
             if (!l.directional) {
                 std::vector<double> solidAngle(topology.closed.size(), 0.0);
                 for (const auto& tri : world.triangles)
-                    solidAngle[std::size_t(tri.object)] += SignedSolidAngle(
-                        world.positions[tri.v[0]] - l.position, world.positions[tri.v[1]] - l.position,
-                        world.positions[tri.v[2]] - l.position);
+                    solidAngle[std::size_t(tri.object)] +=
+                        SignedSolidAngle(world.positions[tri.v[0]] - l.position, world.positions[tri.v[1]] - l.position,
+                                         world.positions[tri.v[2]] - l.position);
                 // The winding number is 4 pi solid angle inside a closed surface, 0 outside.
                 for (std::size_t o = 0; o < aroundLight.size(); ++o)
                     aroundLight[o] = std::abs(solidAngle[o]) > 2 * std::acos(-1.0);

@@ -22,8 +22,7 @@ struct ScalarArch {
 };
 
 // The targets compiled in, best first (xsimd's dispatcher needs decreasing versions).
-using DispatchArchs =
-    xsimd::arch_list<xsimd::avx512bw, xsimd::fma3<xsimd::avx2>, xsimd::sse4_2, xsimd::sse2>;
+using DispatchArchs = xsimd::arch_list<xsimd::avx512bw, xsimd::fma3<xsimd::avx2>, xsimd::sse4_2, xsimd::sse2>;
 
 // Interpolant slots of TriangleConstants. In perspective interpolation the varyings (position,
 // normal, colour) are stored premultiplied by q = 1/w; z and q are always screen-linear.
@@ -45,7 +44,9 @@ enum class KernelShading : int { kFlat, kGouraud, kPhong };
 // these (and z, q); the others stay 0.
 constexpr int FirstVaryingSlot(KernelShading s) { return s == KernelShading::kGouraud ? kSlotColour : kSlotPosition; }
 constexpr int EndVaryingSlot(KernelShading s) {
-    return s == KernelShading::kPhong ? kSlotNormal + 3 : s == KernelShading::kFlat ? kSlotPosition + 3 : kSlotColour + 3;
+    return s == KernelShading::kPhong  ? kSlotNormal + 3
+           : s == KernelShading::kFlat ? kSlotPosition + 3
+                                       : kSlotColour + 3;
 }
 
 // Scope: one screen triangle, as the kernel interpolates it: a value at vertex 0 and its
@@ -101,10 +102,10 @@ struct ShadowMaps {
     int size = 0;
     float bias = 0;
     int pcf = 0;
-    const float* depth = nullptr;       // all faces, size*size each
-    const float* faceMatrix = nullptr;  // per face 16 floats: rows X, Y, W, D of texel space
-    const int* firstFace = nullptr;     // per light sample: its first face
-    const int* cube = nullptr;  // per light sample: 1 for a cube (point light), 0 for one face
+    const float* depth = nullptr;          // all faces, size*size each
+    const float* faceMatrix = nullptr;     // per face 16 floats: rows X, Y, W, D of texel space
+    const int* firstFace = nullptr;        // per light sample: its first face
+    const int* cube = nullptr;             // per light sample: 1 for a cube (point light), 0 for one face
     const float* lightPosition = nullptr;  // per light sample: xyz (cube face selection)
 };
 
@@ -112,9 +113,8 @@ struct KernelParams {
     KernelShading shading = KernelShading::kPhong;
     KernelShadows shadows = KernelShadows::kNone;
     KernelPass pass = KernelPass::kShade;
-    const float* const* visibility =
-        nullptr;                 // kPlanes: per light sample, same stride as the frame
-    bool receiversOnly = false;  // kPlanes: projected shadows fall on receivers only
+    const float* const* visibility = nullptr;  // kPlanes: per light sample, same stride as the frame
+    bool receiversOnly = false;                // kPlanes: projected shadows fall on receivers only
     ShadowMaps maps;
     bool perspectiveInterpolation = true;
     bool perspectiveCamera = true;
@@ -145,8 +145,8 @@ inline constexpr int kRowPadding = 16;  // >= the widest batch
 // (constants into registers, mode dispatch) is paid once, not per row.
 struct SpanKernel {
     template <class Arch>
-    void operator()(Arch, const KernelParams& params, const TriangleConstants& tri,
-                    const SpanInput* spans, int numSpans, const FrameView& frame) const;
+    void operator()(Arch, const KernelParams& params, const TriangleConstants& tri, const SpanInput* spans,
+                    int numSpans, const FrameView& frame) const;
 };
 
 // Faults the fuzzer's tests plant in a test-only build of the kernel (tests/fuzz/), to prove that
@@ -164,8 +164,8 @@ enum KernelFault : unsigned {
 template <unsigned kFaults>
 struct FaultySpanKernel {
     template <class Arch>
-    void operator()(Arch, const KernelParams& params, const TriangleConstants& tri,
-                    const SpanInput* spans, int numSpans, const FrameView& frame) const;
+    void operator()(Arch, const KernelParams& params, const TriangleConstants& tri, const SpanInput* spans,
+                    int numSpans, const FrameView& frame) const;
 };
 
 // The specular exponents the kernel's pow takes by binary exponentiation: the integers
@@ -230,14 +230,13 @@ struct ResolveKernel {
     void operator()(Arch, const ResolveInput& in) const;
 };
 
-#define SLR_DECLARE_SPAN_KERNEL(EXT, ARCH)                                                     \
-    EXT template void SpanKernel::operator()<ARCH>(ARCH, const KernelParams&,                  \
-                                                   const TriangleConstants&, const SpanInput*, \
-                                                   int, const FrameView&) const;               \
-    EXT template void PowKernel::operator()<ARCH>(ARCH, const float*, float, float*, int) const; \
-    EXT template void ResolveKernel::operator()<ARCH>(ARCH, const ResolveInput&) const;         \
-    EXT template void VertexLightingKernel::operator()<ARCH>(ARCH, const KernelParams&,        \
-                                                             const VertexLightingInput&) const;
+#define SLR_DECLARE_SPAN_KERNEL(EXT, ARCH)                                                                          \
+    EXT template void SpanKernel::operator()<ARCH>(ARCH, const KernelParams&, const TriangleConstants&,             \
+                                                   const SpanInput*, int, const FrameView&) const;                  \
+    EXT template void PowKernel::operator()<ARCH>(ARCH, const float*, float, float*, int) const;                    \
+    EXT template void ResolveKernel::operator()<ARCH>(ARCH, const ResolveInput&) const;                             \
+    EXT template void VertexLightingKernel::operator()<ARCH>(ARCH, const KernelParams&, const VertexLightingInput&) \
+        const;
 
 SLR_DECLARE_SPAN_KERNEL(extern, xsimd::avx512bw)
 SLR_DECLARE_SPAN_KERNEL(extern, xsimd::fma3<xsimd::avx2>)

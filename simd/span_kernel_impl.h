@@ -2,22 +2,20 @@
 // The span kernel body, written once on xsimd batches. Include only from simd/arch/*.cpp.
 //
 // Everything here is a template on Arch (ODR: an inline non-template function compiled with
-// -mavx512f in one TU and without in another would be merged by the linker, docs/design.md section 6, "one target per object").
-// The floating-point error of every step is bounded in oracle/error_budget.h; change one, change
-// the other.
+// -mavx512f in one TU and without in another would be merged by the linker, docs/design.md section 6, "one target per
+// object"). The floating-point error of every step is bounded in oracle/error_budget.h; change one, change the other.
 #pragma once
 
 #include <cstdint>
 #include <cstring>
 #include <type_traits>
 
-#include "simd/span_kernel.h"
-
 #include "simd/kernel/lanes.h"
 #include "simd/kernel/resolve.h"
 #include "simd/kernel/shade.h"
 #include "simd/kernel/vector_math.h"
 #include "simd/kernel/vertex_lighting.h"
+#include "simd/span_kernel.h"
 
 namespace slr::simd {
 
@@ -28,8 +26,6 @@ void PowKernel::operator()(Arch, const float* x, float n, float* out, int count)
     for (int i = 0; i + kLanes <= count; i += kLanes)
         detail::PowPositive<Arch>(B::load_unaligned(x + i), n).store_unaligned(out + i);
 }
-
-
 
 template <class Arch>
 void SpanKernel::operator()(Arch, const KernelParams& params, const TriangleConstants& tri, const SpanInput* spans,

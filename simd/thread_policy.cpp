@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
 // How a frame's work is shared between threads: front-end chunks balanced to each
 // thread's pace, set-ups alternated between frames, per-thread scratch.
-#include "simd/renderer_state.h"
-
 #include <algorithm>
+
+#include "simd/renderer_state.h"
 
 namespace slr::simd {
 
@@ -44,9 +44,11 @@ void SplitChunks(RendererState& state) {
         triangles += c.share, vertices += c.vertexShare;
         const bool last = &c == &state.frontEnd.chunks.back();
         c.worldEnd = last ? state.world.triangles.size()
-                          : std::min(state.world.triangles.size(), std::size_t(triangles * double(state.world.triangles.size())));
-        c.vertexEnd = last ? state.world.positions.size()
-                           : std::min(state.world.positions.size(), std::size_t(vertices * double(state.world.positions.size())));
+                          : std::min(state.world.triangles.size(),
+                                     std::size_t(triangles * double(state.world.triangles.size())));
+        c.vertexEnd =
+            last ? state.world.positions.size()
+                 : std::min(state.world.positions.size(), std::size_t(vertices * double(state.world.positions.size())));
         c.milliseconds = c.lightMilliseconds = 0;
     }
 }

@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
 // The tile phase: per tile, clear, every binned triangle's spans through the kernel (with the
 // shadow passes between), and the resolve into the frame.
-#include "simd/renderer_state.h"
-
 #include <algorithm>
+
+#include "simd/renderer_state.h"
 
 namespace slr::simd {
 
@@ -51,7 +51,8 @@ void PrefetchSetUp(const RendererState& state, std::uint32_t t) {
 
 void DrawTile(RendererState& state, int tileX, int tileY, TileScratch& s) {
     const int x0 = tileX * state.tileSize, y0 = tileY * state.tileSize;
-    const int x1 = std::min(x0 + state.tileSize, state.scene.width), y1 = std::min(y0 + state.tileSize, state.scene.height);
+    const int x1 = std::min(x0 + state.tileSize, state.scene.width),
+              y1 = std::min(y0 + state.tileSize, state.scene.height);
     const std::size_t bin = std::size_t(tileY) * std::size_t(state.tilesX) + std::size_t(tileX);
     const int rows = y1 - y0, cols = x1 - x0;
     if (state.bins.start[bin] == state.bins.start[bin + 1]) {  // no triangle: the background, nothing to clear
@@ -74,7 +75,8 @@ void DrawTile(RendererState& state, int tileX, int tileY, TileScratch& s) {
             const int n = TileSpans(state, state.setUp.walks[t], x0, x1, y0, y1, s);
             if (n == 0) continue;
             if (state.shadows && state.shadows->method == ShadowMethod::kProjected) {
-                const int plane = state.setUp.constants[t].receiver ? state.shadows->planeOf[state.setUp.sources[t]] : -1;
+                const int plane =
+                    state.setUp.constants[t].receiver ? state.shadows->planeOf[state.setUp.sources[t]] : -1;
                 params.visibility = plane >= 0 ? &s.visPtr[std::size_t(plane) * lights] : nullptr;
             }
             state.kernel(params, state.setUp.constants[t], s.spans.data(), n, frame);
@@ -103,7 +105,8 @@ std::vector<Renderer::DepthCandidate> DepthCandidates(const RendererState& state
     if (i < 0 || j < 0 || i >= state.scene.width || j >= state.scene.height) return out;
     const int tileX = i / state.tileSize, tileY = j / state.tileSize;
     const int x0 = tileX * state.tileSize, y0 = tileY * state.tileSize;
-    const int x1 = std::min(x0 + state.tileSize, state.scene.width), y1 = std::min(y0 + state.tileSize, state.scene.height);
+    const int x1 = std::min(x0 + state.tileSize, state.scene.width),
+              y1 = std::min(y0 + state.tileSize, state.scene.height);
     const std::size_t bin = std::size_t(tileY) * std::size_t(state.tilesX) + std::size_t(tileX);
     TileScratch s;
     s.spans.resize(std::size_t(state.tileSize));

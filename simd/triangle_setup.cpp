@@ -25,8 +25,7 @@ void SetUpTriangle(RendererState& state, const ScreenGeometry& g, std::size_t lo
         const double weight = perspective ? sv.q : 1.0;
         values[v][kSlotZ] = sv.zWin;
         values[v][kSlotQ] = sv.q;
-        for (int s = first; s < end; ++s)
-            values[v][s] = sv.varyings[std::size_t(s - kSlotFirstVarying)] * weight;
+        for (int s = first; s < end; ++s) values[v][s] = sv.varyings[std::size_t(s - kSlotFirstVarying)] * weight;
     }
     auto store = [&](int s) {
         tc.a0[s] = float(values[0][s]);

@@ -52,6 +52,7 @@ endif()
 
 slr_add_test_binary(slr_tests_simd
   simd/agreement_test.cpp
+  simd/dispatch_test.cpp
   simd/pow_test.cpp
   simd/shadows_test.cpp
   simd/span_walker_test.cpp
@@ -76,3 +77,16 @@ endif()
 find_package(Python3 COMPONENTS Interpreter REQUIRED)
 add_test(NAME MutationCatalogue.AppliesToTheCode
          COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/mutation_score.py --check)
+
+# Every C++ source follows .clang-format (clang-format 14, Debian's).
+find_program(SLR_CLANG_FORMAT NAMES clang-format clang-format-14 REQUIRED)
+file(GLOB_RECURSE SLR_FORMATTED_SOURCES CONFIGURE_DEPENDS
+     ${PROJECT_SOURCE_DIR}/core/*.h ${PROJECT_SOURCE_DIR}/core/*.cpp
+     ${PROJECT_SOURCE_DIR}/reference/*.h ${PROJECT_SOURCE_DIR}/reference/*.cpp
+     ${PROJECT_SOURCE_DIR}/simd/*.h ${PROJECT_SOURCE_DIR}/simd/*.cpp
+     ${PROJECT_SOURCE_DIR}/oracle/*.h ${PROJECT_SOURCE_DIR}/oracle/*.cpp
+     ${PROJECT_SOURCE_DIR}/harness/*.h ${PROJECT_SOURCE_DIR}/harness/*.cpp
+     ${PROJECT_SOURCE_DIR}/tests/*.h ${PROJECT_SOURCE_DIR}/tests/*.cpp
+     ${PROJECT_SOURCE_DIR}/benchmarks/*.h ${PROJECT_SOURCE_DIR}/benchmarks/*.cpp)
+add_test(NAME Format.SourcesFollowClangFormat
+         COMMAND ${SLR_CLANG_FORMAT} --dry-run -Werror --style=file ${SLR_FORMATTED_SOURCES})

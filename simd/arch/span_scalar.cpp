@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 // The span kernel built with one float lane and plain scalar arithmetic (no vectorisation:
 // -fno-tree-vectorize), from the same body as the SIMD targets.
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 
 #include "simd/span_kernel_impl.h"

@@ -136,10 +136,10 @@ struct Pair {
     }
 };
 
-#define SLR_PAIR_BINARY(OP)                                                               \
-    template <class T>                                                                    \
-    inline auto operator OP(const Pair<T>& a, const Pair<T>& b) {                         \
-        return Pair<decltype(a.lo OP b.lo)>{a.lo OP b.lo, a.hi OP b.hi};                  \
+#define SLR_PAIR_BINARY(OP)                                              \
+    template <class T>                                                   \
+    inline auto operator OP(const Pair<T>& a, const Pair<T>& b) {        \
+        return Pair<decltype(a.lo OP b.lo)>{a.lo OP b.lo, a.hi OP b.hi}; \
     }
 SLR_PAIR_BINARY(+)
 SLR_PAIR_BINARY(-)
@@ -179,11 +179,11 @@ struct Lanes<Twin<Arch>> {
     static constexpr std::size_t kHalf = H::F::size;
     static F Fma(const F& a, const F& b, const F& c) { return {H::Fma(a.lo, b.lo, c.lo), H::Fma(a.hi, b.hi, c.hi)}; }
     static F Fms(const F& a, const F& b, const F& c) { return {H::Fms(a.lo, b.lo, c.lo), H::Fms(a.hi, b.hi, c.hi)}; }
-    static F Fnma(const F& a, const F& b, const F& c) {
-        return {H::Fnma(a.lo, b.lo, c.lo), H::Fnma(a.hi, b.hi, c.hi)};
-    }
+    static F Fnma(const F& a, const F& b, const F& c) { return {H::Fnma(a.lo, b.lo, c.lo), H::Fnma(a.hi, b.hi, c.hi)}; }
     static F InvSqrt(const F& x) { return {H::InvSqrt(x.lo), H::InvSqrt(x.hi)}; }
-    static F Gather(const float* base, const I& index) { return {H::Gather(base, index.lo), H::Gather(base, index.hi)}; }
+    static F Gather(const float* base, const I& index) {
+        return {H::Gather(base, index.lo), H::Gather(base, index.hi)};
+    }
     static F Abs(const F& x) { return {H::Abs(x.lo), H::Abs(x.hi)}; }
     static I Min(const I& a, const I& b) { return {H::Min(a.lo, b.lo), H::Min(a.hi, b.hi)}; }
     static I Max(const I& a, const I& b) { return {H::Max(a.lo, b.lo), H::Max(a.hi, b.hi)}; }
@@ -193,7 +193,9 @@ struct Lanes<Twin<Arch>> {
     static F AsFloat(const I& x) { return {H::AsFloat(x.lo), H::AsFloat(x.hi)}; }
     static I ToInt(const F& x) { return {H::ToInt(x.lo), H::ToInt(x.hi)}; }
     static F ToFloat(const I& x) { return {H::ToFloat(x.lo), H::ToFloat(x.hi)}; }
-    static F Select(const M& m, const F& a, const F& b) { return {H::Select(m.lo, a.lo, b.lo), H::Select(m.hi, a.hi, b.hi)}; }
+    static F Select(const M& m, const F& a, const F& b) {
+        return {H::Select(m.lo, a.lo, b.lo), H::Select(m.hi, a.hi, b.hi)};
+    }
     static bool None(const M& m) { return H::None(m.lo | m.hi); }
     static void Store(float* p, const M& m, const F& v) {
         H::Store(p, m.lo, v.lo);

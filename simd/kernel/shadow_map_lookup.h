@@ -15,7 +15,7 @@ namespace slr::simd::detail {
 // map picks each lane's face by the major axis of P - light (as ref::CubeFace).
 template <class Arch>
 [[gnu::always_inline]] inline typename Lanes<Arch>::F MapVisibility(const ShadowMaps& maps, int l,
-                                                                     const Vec3B<Arch>& p) {
+                                                                    const Vec3B<Arch>& p) {
     using L = Lanes<Arch>;
     using B = typename L::F;
     using BI = typename L::I;

@@ -48,7 +48,8 @@ void LightVerticesT(const KernelParams& params, const VertexLightingInput& in) {
             else
                 v = {B(params.viewVector[0]), B(params.viewVector[1]), B(params.viewVector[2])};
             const B nDotV = Dot(normal, v);
-            const Vec3B<Arch> front = Illuminate<Arch, kBlinn, kFaults>(params.lights, m, p, normal, v, nDotV, pass, always);
+            const Vec3B<Arch> front =
+                Illuminate<Arch, kBlinn, kFaults>(params.lights, m, p, normal, v, nDotV, pass, always);
             put(in.frontR + k, front.x, n);
             put(in.frontG + k, front.y, n);
             put(in.frontB + k, front.z, n);

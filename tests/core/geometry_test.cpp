@@ -1,11 +1,12 @@
 // SPDX-License-Identifier: MIT
 // Tessellation, vertex normals (hand-computed values) and transforms.
-#include <gtest/gtest.h>
+#include "core/geometry.h"
 
 #include <cmath>
 #include <map>
 
-#include "core/geometry.h"
+#include <gtest/gtest.h>
+
 #include "tests/common/scene_builders.h"
 
 namespace slr::test {
@@ -84,7 +85,8 @@ TEST(WorldGeometry, NormalsTransformByTheInverseTranspose) {
 TEST(WorldGeometry, FaceModeSplitsVertices) {
     Scene s;
     s.materials = {MakeMaterial(Vec3(0), Vec3(1), 0, 1)};
-    s.objects = {TrianglesObject({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}}, {{0, 1, 2}, {0, 3, 1}}, NormalMode::kFace)};
+    s.objects = {
+        TrianglesObject({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}}, {{0, 1, 2}, {0, 3, 1}}, NormalMode::kFace)};
     const WorldGeometry w = BuildWorldGeometry(s);
     EXPECT_EQ(w.positions.size(), 6u);
     for (const auto& t : w.triangles)

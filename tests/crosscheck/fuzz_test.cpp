@@ -1,16 +1,16 @@
 // SPDX-License-Identifier: MIT
 // The fuzzer's proof: planted faults are found within a bounded number of cases and reduced to
 // at most 3 triangles and 1 light; generation is reproducible; sharding splits without overlap.
-#include <gtest/gtest.h>
+#include "harness/fuzz.h"
 
 #include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
+#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "harness/fuzz.h"
 #include "harness/scene_io.h"
 #include "oracle/shared_stage_check.h"
 #include "reference/renderer.h"
@@ -81,32 +81,32 @@ TEST_P(FuzzFindsPlantedFault, AndReducesIt) {
     EXPECT_EQ(summary["failing_cases"].get<std::size_t>(), report.stats.failures);
     const nlohmann::json& first = summary["failures"][report.buckets.begin()->first];
     EXPECT_EQ(first["first_case_dir"].get<std::string>(), bucket.firstCaseDir);
-    EXPECT_NE(bucket.firstCaseDir.find("-" + std::to_string(first["first_case"].get<std::uint64_t>())), std::string::npos);
+    EXPECT_NE(bucket.firstCaseDir.find("-" + std::to_string(first["first_case"].get<std::uint64_t>())),
+              std::string::npos);
     EXPECT_EQ(first["reduced_triangles"].get<std::size_t>(), bucket.reducedTriangles);
     std::printf("[ %s ] found after %zu cases: '%s', reduced to %zu triangle(s), %zu light(s)\n", fault.name,
-                report.stats.cases, report.buckets.begin()->first.c_str(), bucket.reducedTriangles, bucket.reducedLights);
+                report.stats.cases, report.buckets.begin()->first.c_str(), bucket.reducedTriangles,
+                bucket.reducedLights);
     std::filesystem::remove_all(o.outDir);
 }
 
-INSTANTIATE_TEST_SUITE_P(Faults, FuzzFindsPlantedFault,
-                         ::testing::Values(PlantedFault{"TieBreak", 0, true},
-                                           PlantedFault{"DroppedAttenuation", simd::kFaultDropAttenuation, false},
-                                           PlantedFault{"SpanEndOffByOne", simd::kFaultSpanEnd, false},
-                                           PlantedFault{"MissingRenormalisation", simd::kFaultNoRenormalize, false},
-                                           PlantedFault{"WrongLaneMask", simd::kFaultLaneMask, false},
-                                           // Exact ties: coincident triangles whose float depths
-                                           // are equal (the reference calls them ambiguous).
-                                           PlantedFault{"DepthTieToLater", simd::kFaultDepthTie, false, false, false,
-                                                        "depth tie not won by the earlier triangle"},
-                                           // Only frames of several tile columns show it.
-                                           PlantedFault{"TileSpanEnd", 0, false, true},
-                                           PlantedFault{"TruncatingResolve", 0, false, false, true,
-                                                        "RGBA8 frame is not the float frame quantised"},
-                                           PlantedFault{"GouraudVertexAttenuation", 0, false, false, false, nullptr,
-                                                        simd::kFaultDropAttenuation},
-                                           PlantedFault{"GouraudVertexLaneMask", 0, false, false, false, nullptr,
-                                                        simd::kFaultLaneMask}),
-                         [](const auto& param) { return std::string(param.param.name); });
+INSTANTIATE_TEST_SUITE_P(
+    Faults, FuzzFindsPlantedFault,
+    ::testing::Values(
+        PlantedFault{"TieBreak", 0, true}, PlantedFault{"DroppedAttenuation", simd::kFaultDropAttenuation, false},
+        PlantedFault{"SpanEndOffByOne", simd::kFaultSpanEnd, false},
+        PlantedFault{"MissingRenormalisation", simd::kFaultNoRenormalize, false},
+        PlantedFault{"WrongLaneMask", simd::kFaultLaneMask, false},
+        // Exact ties: coincident triangles whose float depths
+        // are equal (the reference calls them ambiguous).
+        PlantedFault{"DepthTieToLater", simd::kFaultDepthTie, false, false, false,
+                     "depth tie not won by the earlier triangle"},
+        // Only frames of several tile columns show it.
+        PlantedFault{"TileSpanEnd", 0, false, true},
+        PlantedFault{"TruncatingResolve", 0, false, false, true, "RGBA8 frame is not the float frame quantised"},
+        PlantedFault{"GouraudVertexAttenuation", 0, false, false, false, nullptr, simd::kFaultDropAttenuation},
+        PlantedFault{"GouraudVertexLaneMask", 0, false, false, false, nullptr, simd::kFaultLaneMask}),
+    [](const auto& param) { return std::string(param.param.name); });
 
 // The shared-stage oracle passes the real vertex stage on generated cases, and finds each kind
 // of perturbation of a triangle it checks: a vertex snapped one subpixel off, a wrong facing, a
@@ -130,11 +130,21 @@ TEST(SharedStageCheck, PassesTheVertexStageAndFindsPerturbations) {
             std::vector<ScreenTriangle> t = out.triangles;
             ScreenTriangle& v = t[victim];
             switch (kind) {
-                case 0: v.v[0].x += 1; break;
-                case 1: v.backFacing = !v.backFacing; break;
-                case 2: t.erase(t.begin() + std::ptrdiff_t(victim)); break;
-                case 3: v.v[1].zWin += 1e-6; break;
-                default: v.v[2].sx += 1e-4; break;
+                case 0:
+                    v.v[0].x += 1;
+                    break;
+                case 1:
+                    v.backFacing = !v.backFacing;
+                    break;
+                case 2:
+                    t.erase(t.begin() + std::ptrdiff_t(victim));
+                    break;
+                case 3:
+                    v.v[1].zWin += 1e-6;
+                    break;
+                default:
+                    v.v[2].sx += 1e-4;
+                    break;
             }
             const SharedStageResult bad = CheckSharedStage(scene, t);
             EXPECT_FALSE(bad.failure.empty()) << "case " << i << ", perturbation " << kind;
@@ -193,7 +203,8 @@ TEST(FuzzGeneration, ShardsPartitionTheCases) {
     std::vector<std::string> whole, sharded;
     for (std::uint64_t i = 0; i < 12; ++i) whole.push_back(SceneToJson(GenerateFuzzCase(5, i)).dump());
     for (int shard = 0; shard < 3; ++shard)
-        for (std::uint64_t i = std::uint64_t(shard); i < 12; i += 3) sharded.push_back(SceneToJson(GenerateFuzzCase(5, i)).dump());
+        for (std::uint64_t i = std::uint64_t(shard); i < 12; i += 3)
+            sharded.push_back(SceneToJson(GenerateFuzzCase(5, i)).dump());
     std::sort(whole.begin(), whole.end());
     std::sort(sharded.begin(), sharded.end());
     EXPECT_EQ(whole, sharded);
@@ -213,7 +224,8 @@ TEST(FuzzRegressions, FoundCasesPassEveryOracle) {
     for (const auto& t : simd::Targets())
         if (t.available) targets.push_back(t.target);
     int n = 0;
-    for (const auto& e : std::filesystem::directory_iterator(std::string(SLR_SOURCE_DIR) + "/tests/data/fuzz_regressions")) {
+    for (const auto& e :
+         std::filesystem::directory_iterator(std::string(SLR_SOURCE_DIR) + "/tests/data/fuzz_regressions")) {
         const Scene scene = LoadSceneFile(e.path().string());
         const FuzzFailure f = CheckCase(scene, targets, {}, Metamorphic::kAll);
         EXPECT_FALSE(f.Failed()) << e.path().filename() << ": " << f.Signature() << " " << f.detail;

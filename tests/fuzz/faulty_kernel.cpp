@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // Test-only: the span kernel with planted faults, for the sse2 target (baseline flags).
-#include "simd/span_kernel_impl.h"
 #include "tests/fuzz/faulty_kernel.h"
+
+#include "simd/span_kernel_impl.h"
 
 namespace slr::test {
 
@@ -13,12 +14,18 @@ static void Call(const simd::KernelParams& p, const simd::TriangleConstants& t, 
 
 simd::SpanFunction FaultyKernel(unsigned fault) {
     switch (fault) {
-        case simd::kFaultDropAttenuation: return &Call<simd::kFaultDropAttenuation>;
-        case simd::kFaultSpanEnd: return &Call<simd::kFaultSpanEnd>;
-        case simd::kFaultNoRenormalize: return &Call<simd::kFaultNoRenormalize>;
-        case simd::kFaultLaneMask: return &Call<simd::kFaultLaneMask>;
-        case simd::kFaultDepthTie: return &Call<simd::kFaultDepthTie>;
-        default: return nullptr;
+        case simd::kFaultDropAttenuation:
+            return &Call<simd::kFaultDropAttenuation>;
+        case simd::kFaultSpanEnd:
+            return &Call<simd::kFaultSpanEnd>;
+        case simd::kFaultNoRenormalize:
+            return &Call<simd::kFaultNoRenormalize>;
+        case simd::kFaultLaneMask:
+            return &Call<simd::kFaultLaneMask>;
+        case simd::kFaultDepthTie:
+            return &Call<simd::kFaultDepthTie>;
+        default:
+            return nullptr;
     }
 }
 
@@ -29,9 +36,12 @@ static void CallVertexLighting(const simd::KernelParams& p, const simd::VertexLi
 
 simd::VertexLightingFunction FaultyVertexLighting(unsigned fault) {
     switch (fault) {
-        case simd::kFaultDropAttenuation: return &CallVertexLighting<simd::kFaultDropAttenuation>;
-        case simd::kFaultLaneMask: return &CallVertexLighting<simd::kFaultLaneMask>;
-        default: return nullptr;
+        case simd::kFaultDropAttenuation:
+            return &CallVertexLighting<simd::kFaultDropAttenuation>;
+        case simd::kFaultLaneMask:
+            return &CallVertexLighting<simd::kFaultLaneMask>;
+        default:
+            return nullptr;
     }
 }
 

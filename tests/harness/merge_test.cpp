@@ -4,12 +4,12 @@
 // are refused.
 #include "harness/merge.h"
 
-#include <gtest/gtest.h>
-
 #include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "harness/crosscheck.h"
 #include "harness/errors.h"
@@ -67,9 +67,12 @@ protected:
 // often the pool's helper was awake in time to draw).
 nlohmann::json Deterministic(nlohmann::json j) {
     j["checked"].erase("two_thread_cases_with_helper");
-    return {{"cases", j["cases"]},           {"failing_cases", j["failing_cases"]},
-            {"covered_samples", j["covered_samples"]}, {"ambiguous", j["ambiguous"]},
-            {"checked", j["checked"]},       {"shadow_cases", j["shadow_cases"]},
+    return {{"cases", j["cases"]},
+            {"failing_cases", j["failing_cases"]},
+            {"covered_samples", j["covered_samples"]},
+            {"ambiguous", j["ambiguous"]},
+            {"checked", j["checked"]},
+            {"shadow_cases", j["shadow_cases"]},
             {"max_error_over_bound", j["max_error_over_bound"]}};
 }
 
@@ -156,9 +159,13 @@ TEST_F(Merge, KeepsTheSmallestReproOfASignatureAndAddsItsCases) {
         EditSummary("shard" + std::to_string(i), [&](nlohmann::json& j) {
             j["failing_cases"] = cases[i];
             j["failures"]["colour beyond its bound / avx2"] = {
-                {"cases", cases[i]}, {"first_case", 10 + i}, {"first_case_dir", "d" + std::to_string(i)},
-                {"reduced_scene", "r" + std::to_string(i) + ".json"}, {"reduced_triangles", triangles[i]},
-                {"reduced_lights", lights[i]}, {"repro", "slr fuzz --replay r" + std::to_string(i) + ".json"}};
+                {"cases", cases[i]},
+                {"first_case", 10 + i},
+                {"first_case_dir", "d" + std::to_string(i)},
+                {"reduced_scene", "r" + std::to_string(i) + ".json"},
+                {"reduced_triangles", triangles[i]},
+                {"reduced_lights", lights[i]},
+                {"repro", "slr fuzz --replay r" + std::to_string(i) + ".json"}};
         });
     const MergeResult r = MergeOf({"shard0", "shard1", "shard2"});
     EXPECT_EQ(r.exitStatus, kMergeFailed);

@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: MIT
 // OFF and OBJ readers: valid variants load, each malformed file gives its file:line error.
+#include "harness/mesh_io.h"
+
 #include <gtest/gtest.h>
 
 #include "harness/errors.h"
-#include "harness/mesh_io.h"
 
 namespace slr::test {
 namespace {

@@ -19,8 +19,8 @@ namespace {
 WorldGeometry SquareAt(double h) {
     Scene scene;
     scene.materials.push_back(MakeMaterial(Vec3(0.1), Vec3(0.5), 0, 1));
-    scene.objects.push_back(TrianglesObject({{-0.5, h, -0.5}, {0.5, h, -0.5}, {0.5, h, 0.5}, {-0.5, h, 0.5}},
-                                            {{0, 2, 1}, {0, 3, 2}}));
+    scene.objects.push_back(
+        TrianglesObject({{-0.5, h, -0.5}, {0.5, h, -0.5}, {0.5, h, 0.5}, {-0.5, h, 0.5}}, {{0, 2, 1}, {0, 3, 2}}));
     return BuildWorldGeometry(scene);
 }
 

@@ -13,26 +13,23 @@
 
 #include <gtest/gtest.h>
 
+#include "core/geometry.h"
 #include "harness/crosscheck.h"
 #include "harness/errors.h"
-#include "core/geometry.h"
 #include "reference/renderer.h"
 #include "tests/common/scene_builders.h"
 
 namespace slr::test {
 namespace {
 
-std::string Fake(const std::string& name) {
-    return std::string(SLR_SOURCE_DIR) + "/tests/data/fake_povray/" + name;
-}
+std::string Fake(const std::string& name) { return std::string(SLR_SOURCE_DIR) + "/tests/data/fake_povray/" + name; }
 
 // The runner's private directories go under TMPDIR; each check gets its own TMPDIR, so that
 // other tests running in parallel (ctest -j) cannot change the count.
 class PrivateTmpDir {
-  public:
+public:
     PrivateTmpDir() {
-        std::string pattern =
-            (std::filesystem::temp_directory_path() / "slr-povray-test-XXXXXX").string();
+        std::string pattern = (std::filesystem::temp_directory_path() / "slr-povray-test-XXXXXX").string();
         if (!mkdtemp(pattern.data())) throw std::runtime_error("mkdtemp failed");
         path_ = pattern;
         const char* old = std::getenv("TMPDIR");
@@ -47,11 +44,9 @@ class PrivateTmpDir {
             unsetenv("TMPDIR");
         std::filesystem::remove_all(path_);
     }
-    std::size_t Entries() const {
-        return std::size_t(std::distance(std::filesystem::directory_iterator(path_), {}));
-    }
+    std::size_t Entries() const { return std::size_t(std::distance(std::filesystem::directory_iterator(path_), {})); }
 
-  private:
+private:
     std::string path_, old_;
     bool hadOld_ = false;
 };
@@ -73,8 +68,7 @@ std::string RunError(const PovRunOptions& options) {
 TEST(PovRayRunner, MissingBinary) {
     PovRunOptions o;
     o.executable = "/nonexistent/povray";
-    EXPECT_EQ(RunError(o),
-              "povray: '/nonexistent/povray' not found (install Debian's povray package)");
+    EXPECT_EQ(RunError(o), "povray: '/nonexistent/povray' not found (install Debian's povray package)");
 }
 
 TEST(PovRayRunner, ParseErrorNamesTheReason) {
@@ -112,8 +106,8 @@ Scene RuleScene() {
     s.camera.fovYDeg = 45;
     s.ambient = {0.3, 0.25, 0.2};
     s.materials = {MakeMaterial({0.1, 0.12, 0.2}, {0.6, 0.5, 0.4}, 0.5, 25)};
-    Object ground = TrianglesObject({{-3, -1, -3}, {-3, -1, 3}, {3, -1, 3}, {3, -1, -3}},
-                                    {{0, 1, 2}, {0, 2, 3}}, NormalMode::kAverage);
+    Object ground = TrianglesObject({{-3, -1, -3}, {-3, -1, 3}, {3, -1, 3}, {3, -1, -3}}, {{0, 1, 2}, {0, 2, 3}},
+                                    NormalMode::kAverage);
     Object ball;
     ball.mesh = TessellateSphere({0.2, 0, 0}, 0.9, 24, 12);
     s.objects = {ground, ball};

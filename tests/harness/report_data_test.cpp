@@ -3,11 +3,11 @@
 // at their edges, the log heat map's stops, the readout's pixel classes on a hand-made frame.
 #include "harness/report_data.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <cstring>
 #include <limits>
+
+#include <gtest/gtest.h>
 
 namespace slr::test {
 namespace {
@@ -18,20 +18,20 @@ TEST(ReportData, HalfFloatsAsIeeeBinary16) {
     EXPECT_EQ(HalfFloat(1.0f), 0x3C00);
     EXPECT_EQ(HalfFloat(0.5f), 0x3800);
     EXPECT_EQ(HalfFloat(-2.0f), 0xC000);
-    EXPECT_EQ(HalfFloat(65504.0f), 0x7BFF);                    // the largest half
-    EXPECT_EQ(HalfFloat(65519.0f), 0x7BFF);                    // rounds down to it
-    EXPECT_EQ(HalfFloat(65520.0f), 0x7C00);                    // ties to even: infinity
+    EXPECT_EQ(HalfFloat(65504.0f), 0x7BFF);  // the largest half
+    EXPECT_EQ(HalfFloat(65519.0f), 0x7BFF);  // rounds down to it
+    EXPECT_EQ(HalfFloat(65520.0f), 0x7C00);  // ties to even: infinity
     EXPECT_EQ(HalfFloat(std::numeric_limits<float>::infinity()), 0x7C00);
     EXPECT_EQ(HalfFloat(std::nanf("")) & 0x7C00, 0x7C00);
     EXPECT_NE(HalfFloat(std::nanf("")) & 0x03FF, 0);
-    EXPECT_EQ(HalfFloat(0.1f), 0x2E66);                        // 0.0999755859375
-    EXPECT_EQ(HalfFloat(1.0f + 1.0f / 2048), 0x3C00);          // a tie: to even
-    EXPECT_EQ(HalfFloat(1.0f + 3.0f / 2048), 0x3C02);          // a tie: to even (up)
-    EXPECT_EQ(HalfFloat(std::ldexp(1.0f, -14)), 0x0400);       // the least normal
-    EXPECT_EQ(HalfFloat(std::ldexp(1.0f, -24)), 0x0001);       // the least subnormal
-    EXPECT_EQ(HalfFloat(std::ldexp(3.0f, -25)), 0x0002);       // 1.5 subnormal steps: to even
-    EXPECT_EQ(HalfFloat(std::ldexp(1.0f, -25)), 0x0000);       // half a step: to even (0)
-    EXPECT_EQ(HalfFloat(1e-7f), 0x0002);                       // 1.68 steps of 2^-24
+    EXPECT_EQ(HalfFloat(0.1f), 0x2E66);                   // 0.0999755859375
+    EXPECT_EQ(HalfFloat(1.0f + 1.0f / 2048), 0x3C00);     // a tie: to even
+    EXPECT_EQ(HalfFloat(1.0f + 3.0f / 2048), 0x3C02);     // a tie: to even (up)
+    EXPECT_EQ(HalfFloat(std::ldexp(1.0f, -14)), 0x0400);  // the least normal
+    EXPECT_EQ(HalfFloat(std::ldexp(1.0f, -24)), 0x0001);  // the least subnormal
+    EXPECT_EQ(HalfFloat(std::ldexp(3.0f, -25)), 0x0002);  // 1.5 subnormal steps: to even
+    EXPECT_EQ(HalfFloat(std::ldexp(1.0f, -25)), 0x0000);  // half a step: to even (0)
+    EXPECT_EQ(HalfFloat(1e-7f), 0x0002);                  // 1.68 steps of 2^-24
 }
 
 TEST(ReportData, Base64AsRfc4648) {

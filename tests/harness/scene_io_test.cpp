@@ -1,14 +1,14 @@
 // SPDX-License-Identifier: MIT
 // Scene format v1: every malformed input gives its documented one-line error.
-#include <gtest/gtest.h>
+#include "harness/scene_io.h"
 
 #include <fstream>
 #include <functional>
 
+#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "harness/errors.h"
-#include "harness/scene_io.h"
 
 namespace slr::test {
 namespace {
@@ -88,37 +88,71 @@ const BadCase kBadCases[] = {
     {"WidthHuge", [](json& j) { j["image"]["width"] = 100000; }, "image.width: must be in 1..16384"},
     {"WidthFraction", [](json& j) { j["image"]["width"] = 3.5; }, "image.width: must be an integer"},
     {"WidthString", [](json& j) { j["image"]["width"] = "32"; }, "image.width: expected a number, found string"},
-    {"TooManyPixels", [](json& j) { j["image"] = {{"width", 16384}, {"height", 16384}}; },
+    {"TooManyPixels",
+     [](json& j) {
+         j["image"] = {{"width", 16384}, {"height", 16384}};
+     },
      "image: width*height exceeds the limit of 67108864 pixels"},
     {"BadProjection", [](json& j) { j["camera"]["projection"] = "fisheye"; },
      "camera.projection: 'fisheye' is not one of perspective | orthographic"},
     {"OrthoWithFov", [](json& j) { j["camera"]["projection"] = "orthographic"; }, "camera.fov_y_deg: unknown key"},
-    {"EyeIsTarget", [](json& j) { j["camera"]["eye"] = {0, 0, 0}; }, "camera.target: must differ from camera.eye"},
-    {"UpParallel", [](json& j) { j["camera"]["up"] = {0, 1, 5}; }, "camera.up: must not be parallel to the view direction"},
+    {"EyeIsTarget",
+     [](json& j) {
+         j["camera"]["eye"] = {0, 0, 0};
+     },
+     "camera.target: must differ from camera.eye"},
+    {"UpParallel",
+     [](json& j) {
+         j["camera"]["up"] = {0, 1, 5};
+     },
+     "camera.up: must not be parallel to the view direction"},
     {"FovRange", [](json& j) { j["camera"]["fov_y_deg"] = 180; }, "camera.fov_y_deg: must be in (0, 180)"},
     {"NearZero", [](json& j) { j["camera"]["near"] = 0; }, "camera.near: must be > 0"},
     {"FarBeforeNear", [](json& j) { j["camera"]["far"] = 0.05; }, "camera.far: must be > camera.near"},
-    {"EyeShort", [](json& j) { j["camera"]["eye"] = {0, 1}; }, "camera.eye: expected 3 numbers, found 2"},
-    {"EyeHuge", [](json& j) { j["camera"]["eye"][1] = 1e12; }, "camera.eye[1]: magnitude exceeds the limit of 1e9 world units"},
+    {"EyeShort",
+     [](json& j) {
+         j["camera"]["eye"] = {0, 1};
+     },
+     "camera.eye: expected 3 numbers, found 2"},
+    {"EyeHuge", [](json& j) { j["camera"]["eye"][1] = 1e12; },
+     "camera.eye[1]: magnitude exceeds the limit of 1e9 world units"},
     {"LightType", [](json& j) { j["lights"][0]["type"] = "spot"; },
      "lights[0].type: 'spot' is not one of point | directional | area"},
     {"NegativeIntensity", [](json& j) { j["lights"][0]["intensity"][2] = -1; }, "lights[0].intensity[2]: must be >= 0"},
     {"ZeroAttenuation", [](json& j) { j["lights"][0]["attenuation"] = 0; }, "lights[0].attenuation: must be > 0"},
-    {"DirectionalZero", [](json& j) { j["lights"][1]["direction"] = {0, 0, 0}; },
+    {"DirectionalZero",
+     [](json& j) {
+         j["lights"][1]["direction"] = {0, 0, 0};
+     },
      "lights[1].direction: must be a non-zero vector"},
-    {"DirectionalAttenuation", [](json& j) { j["lights"][1]["attenuation"] = 1; }, "lights[1].attenuation: unknown key"},
-    {"AreaSamplesZero", [](json& j) { j["lights"][2]["samples"] = {0, 2}; }, "lights[2].samples[0]: must be in 1..64"},
+    {"DirectionalAttenuation", [](json& j) { j["lights"][1]["attenuation"] = 1; },
+     "lights[1].attenuation: unknown key"},
+    {"AreaSamplesZero",
+     [](json& j) {
+         j["lights"][2]["samples"] = {0, 2};
+     },
+     "lights[2].samples[0]: must be in 1..64"},
     {"AreaSamplesShape", [](json& j) { j["lights"][2]["samples"] = {2}; }, "lights[2].samples: expected [n, m]"},
     {"ExponentBelowOne", [](json& j) { j["materials"]["m"]["n"] = 0.5; }, "materials.m.n: must be in 1..10000"},
     {"MissingKd", [](json& j) { j["materials"]["m"].erase("kd"); }, "materials.m.kd: required key is missing"},
     {"KsNegative", [](json& j) { j["materials"]["m"]["ks"] = -0.1; }, "materials.m.ks: must be >= 0"},
     {"TwoGeometries", [](json& j) { j["objects"][0]["quad"] = j["objects"][1]["quad"]; },
      "objects[0]: needs exactly one of mesh | sphere | quad | triangles"},
-    {"UnknownMaterial", [](json& j) { j["objects"][0]["material"] = "gold"; }, "objects[0].material: no material named 'gold'"},
+    {"UnknownMaterial", [](json& j) { j["objects"][0]["material"] = "gold"; },
+     "objects[0].material: no material named 'gold'"},
     {"RadiusZero", [](json& j) { j["objects"][0]["sphere"]["radius"] = 0; }, "objects[0].sphere.radius: must be > 0"},
-    {"SlicesTwo", [](json& j) { j["objects"][0]["sphere"]["slices"] = 2; }, "objects[0].sphere.slices: must be in 3..2048"},
-    {"QuadNotPlanar", [](json& j) { j["objects"][1]["quad"][3] = {5, 1, -5}; }, "objects[1].quad: corners are not coplanar"},
-    {"QuadCollinear", [](json& j) { j["objects"][1]["quad"][1] = {0, 0, 0}; j["objects"][1]["quad"][2] = {5, 0, 5}; },
+    {"SlicesTwo", [](json& j) { j["objects"][0]["sphere"]["slices"] = 2; },
+     "objects[0].sphere.slices: must be in 3..2048"},
+    {"QuadNotPlanar",
+     [](json& j) {
+         j["objects"][1]["quad"][3] = {5, 1, -5};
+     },
+     "objects[1].quad: corners are not coplanar"},
+    {"QuadCollinear",
+     [](json& j) {
+         j["objects"][1]["quad"][1] = {0, 0, 0};
+         j["objects"][1]["quad"][2] = {5, 0, 5};
+     },
      "objects[1].quad: corners 0, 1, 2 are collinear"},
     {"QuadBowtie", [](json& j) { std::swap(j["objects"][1]["quad"][2], j["objects"][1]["quad"][3]); },
      "objects[1].quad: corners must form a convex quad, in order"},
@@ -128,7 +162,10 @@ const BadCase kBadCases[] = {
      "objects[2].triangles.indices[0][2]: must be in 0..2"},
     {"NormalsCount", [](json& j) { j["objects"][2]["triangles"]["normals"].erase(0); },
      "objects[2].triangles.normals: expected one normal per position (3)"},
-    {"ZeroNormal", [](json& j) { j["objects"][2]["triangles"]["normals"][1] = {0, 0, 0}; },
+    {"ZeroNormal",
+     [](json& j) {
+         j["objects"][2]["triangles"]["normals"][1] = {0, 0, 0};
+     },
      "objects[2].triangles.normals[1]: must be a non-zero vector"},
     {"FileNormalsMissing", [](json& j) { j["objects"][0]["normals"] = "file"; },
      "objects[0].normals: 'file' needs normals in the geometry, and it has none"},
@@ -138,15 +175,26 @@ const BadCase kBadCases[] = {
      "objects[2].transform.scale: components must be non-zero and below 1e9 in magnitude"},
     {"MatrixAndScale", [](json& j) { j["objects"][2]["transform"]["matrix"] = json::array(); },
      "objects[2].transform.rotate: unknown key"},
-    {"SingularMatrix", [](json& j) {
+    {"SingularMatrix",
+     [](json& j) {
          j["objects"][2]["transform"] = {{"matrix", {{1, 0, 0, 0}, {0, 0, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}}}};
-     }, "objects[2].transform.matrix: is singular"},
-    {"ProjectiveMatrix", [](json& j) {
+     },
+     "objects[2].transform.matrix: is singular"},
+    {"ProjectiveMatrix",
+     [](json& j) {
          j["objects"][2]["transform"] = {{"matrix", {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 1, 1}}}};
-     }, "objects[2].transform.matrix: the last row must be [0, 0, 0, 1] (affine transforms only)"},
-    {"TransformedTooFar", [](json& j) { j["objects"][2]["transform"]["translate"] = {9.9e8, 0, 0}; j["objects"][2]["transform"]["scale"] = 1e8; },
+     },
+     "objects[2].transform.matrix: the last row must be [0, 0, 0, 1] (affine transforms only)"},
+    {"TransformedTooFar",
+     [](json& j) {
+         j["objects"][2]["transform"]["translate"] = {9.9e8, 0, 0};
+         j["objects"][2]["transform"]["scale"] = 1e8;
+     },
      "objects[2]: vertex 1 lies beyond 1e9 world units after the transform"},
-    {"MeshMissing", [](json& j) { j["objects"][0] = {{"mesh", "nowhere.off"}, {"material", "m"}}; },
+    {"MeshMissing",
+     [](json& j) {
+         j["objects"][0] = {{"mesh", "nowhere.off"}, {"material", "m"}};
+     },
      "objects[0].mesh: cannot open './nowhere.off'"},
     {"ShadingValue", [](json& j) { j["render"]["shading"] = "toon"; },
      "render.shading: 'toon' is not one of flat | gouraud | phong"},
@@ -160,12 +208,15 @@ const BadCase kBadCases[] = {
      "light's visibility has no term to scale)"},
     {"ShadowMapTooLarge", [](json& j) { j["render"]["shadows"]["map_size"] = 16384; },
      // 6 faces (point light) + 1 (directional) + 2x2 area samples x 6 = 31.
-     "render.shadows.map_size: 31 map faces of 16384^2 texels exceed the limit of 2^28 texels (1 GiB); lower map_size or "
+     "render.shadows.map_size: 31 map faces of 16384^2 texels exceed the limit of 2^28 texels (1 GiB); lower map_size "
+     "or "
      "the light samples"},
-    {"ProjectedWithoutReceiver", [](json& j) {
+    {"ProjectedWithoutReceiver",
+     [](json& j) {
          j["objects"][1].erase("receiver");
          j["render"]["shadows"] = {{"method", "projected"}};
-     }, "render.shadows.method: 'projected' needs at least one quad with \"receiver\": true"},
+     },
+     "render.shadows.method: 'projected' needs at least one quad with \"receiver\": true"},
 };
 
 void PrintTo(const BadCase& c, std::ostream* os) { *os << c.name; }
@@ -224,9 +275,7 @@ TEST(SceneText, NonFiniteNumbersAreRejected) {
     }
 }
 
-TEST(SceneFile, MissingFileIsAnError) {
-    EXPECT_THROW(LoadSceneFile("/nonexistent/scene.json"), InputError);
-}
+TEST(SceneFile, MissingFileIsAnError) { EXPECT_THROW(LoadSceneFile("/nonexistent/scene.json"), InputError); }
 
 TEST(SceneFile, MalformedCorpusFilesAllFailCleanly) {
     // tests/data/malformed/*.json: each must give one InputError line starting with its name.

@@ -3,10 +3,10 @@
 // step), auto/N from a Kubernetes Indexed Job; a one-line error for anything else.
 #include "harness/shards.h"
 
-#include <gtest/gtest.h>
-
 #include <map>
 #include <string>
+
+#include <gtest/gtest.h>
 
 #include "harness/errors.h"
 
@@ -45,7 +45,9 @@ TEST(Shards, FromASlurmJobArray) {
     EXPECT_EQ(s.source, "Slurm array");
     // --array=10-16:3: IDs 10, 13, 16 are shards 0, 1, 2 of 3.
     const auto stepped = [](const char* id) {
-        return Env({{"SLURM_ARRAY_TASK_ID", id}, {"SLURM_ARRAY_TASK_COUNT", "3"}, {"SLURM_ARRAY_TASK_MIN", "10"},
+        return Env({{"SLURM_ARRAY_TASK_ID", id},
+                    {"SLURM_ARRAY_TASK_COUNT", "3"},
+                    {"SLURM_ARRAY_TASK_MIN", "10"},
                     {"SLURM_ARRAY_TASK_STEP", "3"}});
     };
     EXPECT_EQ(ParseShard("auto", stepped("10")).index, 0);
@@ -55,12 +57,14 @@ TEST(Shards, FromASlurmJobArray) {
     EXPECT_NE(ErrorOf("auto", stepped("19")).find("is not one of"), std::string::npos);
     EXPECT_NE(ErrorOf("auto", Env({{"SLURM_ARRAY_TASK_ID", "1"}})).find("SLURM_ARRAY_TASK_COUNT is not set"),
               std::string::npos);
-    EXPECT_NE(ErrorOf("auto", Env({{"SLURM_ARRAY_TASK_ID", "x"}, {"SLURM_ARRAY_TASK_COUNT", "2"}})).find("not an integer"),
-              std::string::npos);
+    EXPECT_NE(
+        ErrorOf("auto", Env({{"SLURM_ARRAY_TASK_ID", "x"}, {"SLURM_ARRAY_TASK_COUNT", "2"}})).find("not an integer"),
+        std::string::npos);
     // auto/N checks the array's size.
     EXPECT_EQ(ParseShard("auto/4", Env({{"SLURM_ARRAY_TASK_ID", "1"}, {"SLURM_ARRAY_TASK_COUNT", "4"}})).index, 1);
-    EXPECT_NE(ErrorOf("auto/5", Env({{"SLURM_ARRAY_TASK_ID", "1"}, {"SLURM_ARRAY_TASK_COUNT", "4"}})).find("has 4 tasks"),
-              std::string::npos);
+    EXPECT_NE(
+        ErrorOf("auto/5", Env({{"SLURM_ARRAY_TASK_ID", "1"}, {"SLURM_ARRAY_TASK_COUNT", "4"}})).find("has 4 tasks"),
+        std::string::npos);
 }
 
 TEST(Shards, FromAKubernetesIndexedJob) {

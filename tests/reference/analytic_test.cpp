@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
 // Scenes with closed-form pixel values, computed here from the textbook formulas and an
 // independent camera model (tests/common/scene_builders.h), never from the renderer's code.
-#include <gtest/gtest.h>
-
 #include <cmath>
+
+#include <gtest/gtest.h>
 
 #include "reference/renderer.h"
 #include "tests/common/scene_builders.h"
@@ -34,8 +34,8 @@ Scene OrthoQuadScene() {
     s.camera.farPlane = 20;
     s.ambient = {0.5, 0.6, 0.7};
     s.materials = {MakeMaterial({0.1, 0.2, 0.3}, {0.5, 0.6, 0.7}, 0.4, 13)};
-    s.objects = {TrianglesObject({{-32, -24, 0}, {32, -24, 0}, {32, 24, 0}, {-32, 24, 0}},
-                                 {{0, 1, 2}, {0, 2, 3}}, NormalMode::kAverage)};
+    s.objects = {TrianglesObject({{-32, -24, 0}, {32, -24, 0}, {32, 24, 0}, {-32, 24, 0}}, {{0, 1, 2}, {0, 2, 3}},
+                                 NormalMode::kAverage)};
     return s;
 }
 
@@ -88,8 +88,8 @@ TEST_P(DirectionalQuad, EveryPixelEqualsTheFormula) {
     s.render.specular = std::get<1>(GetParam());
     const Image img = ref::Render(s);
     // N = +z, L = (1,2,3)/sqrt(14), V = +z: one colour for the whole quad.
-    const Vec3 expected = TextbookColour(s, {0, 0, 0}, {0, 0, 1}, {0, 0, 1},
-                                         s.render.specular == SpecularModel::kBlinn);
+    const Vec3 expected =
+        TextbookColour(s, {0, 0, 0}, {0, 0, 1}, {0, 0, 1}, s.render.specular == SpecularModel::kBlinn);
     for (int j = 0; j < kH; ++j)
         for (int i = 0; i < kW; ++i) ExpectColour(img, i, j, expected);
 }
@@ -114,8 +114,8 @@ TEST(PointLight, DiffuseFalloffWithAttenuation) {
                 const Vec3 p = OrthoSample(i, j);
                 const double r = glm::length(light.position - p);
                 // N.L = h / r; att = 1 / (r + l).
-                const Vec3 expected = s.ambient * s.materials[0].ka +
-                                      light.intensity * s.materials[0].kd * (6 / r) / (r + 2);
+                const Vec3 expected =
+                    s.ambient * s.materials[0].ka + light.intensity * s.materials[0].kd * (6 / r) / (r + 2);
                 ExpectColour(img, i, j, expected);
             }
         }
@@ -173,8 +173,8 @@ TEST(Highlight, PeakAtTheMirrorPointForPhongAndBlinn) {
         for (int j = 0; j < h; ++j) {
             for (int i = 0; i < w; ++i) {
                 const Vec3 p = Intersect(PixelRay(s.camera, w, h, i + 0.5, j + 0.5), {0, 0, 1}, 0);
-                const Vec3 expected = TextbookColour(s, p, {0, 0, 1}, glm::normalize(e - p),
-                                                     model == SpecularModel::kBlinn);
+                const Vec3 expected =
+                    TextbookColour(s, p, {0, 0, 1}, glm::normalize(e - p), model == SpecularModel::kBlinn);
                 ExpectColour(img, i, j, expected);
                 const double v = img.Colour(i, j).x;
                 brightCount[model == SpecularModel::kBlinn] += v > 0.5;

@@ -1,12 +1,13 @@
 // SPDX-License-Identifier: MIT
 // Coverage: the scanline spans against direct edge tests, and the fill rule's exactly-once
 // property on fans, grids and closed meshes.
-#include <gtest/gtest.h>
+#include "reference/raster.h"
 
 #include <random>
 
+#include <gtest/gtest.h>
+
 #include "core/geometry.h"
-#include "reference/raster.h"
 #include "tests/common/scene_builders.h"
 
 namespace slr::test {
@@ -42,9 +43,12 @@ std::int64_t HardCoordinate(std::mt19937& rng, int pixels) {
     std::uniform_int_distribution<int> pixel(-2, pixels + 2), kind(0, 3), sub(0, 255);
     const std::int64_t base = std::int64_t(pixel(rng)) * 256;
     switch (kind(rng)) {
-        case 0: return base + 128;  // on a sample
-        case 1: return base;        // on a pixel corner
-        default: return base + sub(rng);
+        case 0:
+            return base + 128;  // on a sample
+        case 1:
+            return base;  // on a pixel corner
+        default:
+            return base + sub(rng);
     }
 }
 
@@ -56,8 +60,8 @@ TEST(Coverage, SpansEqualTheDirectEdgeTest) {
         const auto t = MakeTriangle({HardCoordinate(rng, w), HardCoordinate(rng, h)},
                                     {HardCoordinate(rng, w), HardCoordinate(rng, h)},
                                     {HardCoordinate(rng, w), HardCoordinate(rng, h)});
-        const std::int64_t area2 = (t.v[1].x - t.v[0].x) * (t.v[2].y - t.v[0].y) -
-                                   (t.v[2].x - t.v[0].x) * (t.v[1].y - t.v[0].y);
+        const std::int64_t area2 =
+            (t.v[1].x - t.v[0].x) * (t.v[2].y - t.v[0].y) - (t.v[2].x - t.v[0].x) * (t.v[1].y - t.v[0].y);
         if (area2 == 0) {
             ++degenerate;
             continue;
@@ -88,15 +92,16 @@ TEST(FillRule, FanAroundASampleCoversEverySampleOnce) {
     for (int k = 0; k < 12; ++k) rim.push_back({x1, y0 + (y1 - y0) * k / 12});
     for (int k = 0; k < 12; ++k) rim.push_back({x1 - (x1 - x0) * k / 12, y1});
     for (int k = 0; k < 12; ++k) rim.push_back({x0, y1 - (y1 - y0) * k / 12});
-    rim.push_back({centre[0] + 256 * 40, centre[1]});       // horizontal spoke through samples
-    rim.push_back({centre[0], centre[1] - 256 * 40});       // vertical spoke through samples
+    rim.push_back({centre[0] + 256 * 40, centre[1]});             // horizontal spoke through samples
+    rim.push_back({centre[0], centre[1] - 256 * 40});             // vertical spoke through samples
     rim.push_back({centre[0] - 256 * 30, centre[1] + 256 * 30});  // diagonal through samples
     std::sort(rim.begin(), rim.end(), [&](auto a, auto b) {
         return std::atan2(double(a[1] - centre[1]), double(a[0] - centre[0])) <
                std::atan2(double(b[1] - centre[1]), double(b[0] - centre[0]));
     });
     std::vector<int> count(w * h, 0);
-    for (std::size_t k = 0; k < rim.size(); ++k) Accumulate(MakeTriangle(centre, rim[k], rim[(k + 1) % rim.size()]), w, h, count);
+    for (std::size_t k = 0; k < rim.size(); ++k)
+        Accumulate(MakeTriangle(centre, rim[k], rim[(k + 1) % rim.size()]), w, h, count);
     for (int j = 0; j < h; ++j)
         for (int i = 0; i < w; ++i) ASSERT_EQ(count[j * w + i], 1) << "pixel " << i << "," << j;
 }
@@ -145,8 +150,8 @@ TEST(FillRule, TopAndLeftEdgesOwnTheirSamples) {
     const int h = 8;
     // Axis-aligned right triangle with its top edge on sample row 2, left edge on column 1,
     // hypotenuse through the sample points (4,3), (3,4), (2,5).
-    const auto t = MakeTriangle({256 * 1 + 128, 256 * 2 + 128}, {256 * 5 + 128, 256 * 2 + 128},
-                                {256 * 1 + 128, 256 * 6 + 128});
+    const auto t =
+        MakeTriangle({256 * 1 + 128, 256 * 2 + 128}, {256 * 5 + 128, 256 * 2 + 128}, {256 * 1 + 128, 256 * 6 + 128});
     const auto cov = SetupCoverage(t, h);
     EXPECT_TRUE(SampleCovered(cov, 1, 2));   // top-left corner: on a top and a left edge
     EXPECT_TRUE(SampleCovered(cov, 3, 2));   // on the top edge
@@ -218,8 +223,8 @@ TEST(VertexStage, HugeTrianglesStayInTheGuardBand) {
     s.materials = {MakeMaterial(Vec3(0), Vec3(1), 0, 1)};
     s.objects = {TrianglesObject({{-1e8, -1e8, -0.5}, {1e8, -1e8, -0.5}, {0, 1e8, -0.5}}, {{0, 1, 2}})};
     VertexStageStats stats;
-    const auto tris = RunVertexStage(MakeCameraTransform(s.camera, 50, 40), BuildWorldGeometry(s),
-                                     Cull::kNone, {}, &stats);
+    const auto tris =
+        RunVertexStage(MakeCameraTransform(s.camera, 50, 40), BuildWorldGeometry(s), Cull::kNone, {}, &stats);
     EXPECT_EQ(stats.clippedGuard, 1u);
     const std::int64_t limit = std::int64_t(1) << 29;
     std::vector<int> count(50 * 40, 0);

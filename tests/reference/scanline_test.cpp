@@ -1,11 +1,12 @@
 // SPDX-License-Identifier: MIT
 // The incremental scanline walk against direct plane evaluation; screen vs perspective modes.
-#include <gtest/gtest.h>
+#include "reference/scanline.h"
 
 #include <random>
 
+#include <gtest/gtest.h>
+
 #include "reference/renderer.h"
-#include "reference/scanline.h"
 #include "tests/common/scene_builders.h"
 
 namespace slr::test {
@@ -42,8 +43,8 @@ constexpr double kIncrementalRelativeTolerance = 1e-12;
 TEST(ScanlineWalk, IncrementalAgreesWithDirectEvaluation) {
     for (Interpolation interp : {Interpolation::kScreen, Interpolation::kPerspective}) {
         const Scene s = TiltedTriangleScene(Projection::kPerspective);
-        const auto tris = RunVertexStage(MakeCameraTransform(s.camera, s.width, s.height),
-                                         BuildWorldGeometry(s), Cull::kNone, {});
+        const auto tris =
+            RunVertexStage(MakeCameraTransform(s.camera, s.width, s.height), BuildWorldGeometry(s), Cull::kNone, {});
         ASSERT_EQ(tris.size(), 1u);
         ref::ScanlineWalker walker(tris[0], interp, s.width, s.height);
         ref::ScanlineWalker direct(tris[0], interp, s.width, s.height);
@@ -72,8 +73,9 @@ TEST(Interpolation, ScreenAndPerspectiveDifferOnATiltedTriangle) {
     s.render.interpolation = Interpolation::kPerspective;
     const Image persp = ref::Render(s);
     double maxDiff = 0;
-    for (std::size_t i = 0; i < screen.rgb.size(); ++i) maxDiff = std::max(maxDiff, std::abs(screen.rgb[i] - persp.rgb[i]));
-    EXPECT_GT(maxDiff, 0.01);  // the affine error of a strongly tilted triangle is visible
+    for (std::size_t i = 0; i < screen.rgb.size(); ++i)
+        maxDiff = std::max(maxDiff, std::abs(screen.rgb[i] - persp.rgb[i]));
+    EXPECT_GT(maxDiff, 0.01);                    // the affine error of a strongly tilted triangle is visible
     EXPECT_EQ(screen.triangle, persp.triangle);  // coverage does not depend on the mode
     // The view depth is perspective-correct in both modes.
     for (std::size_t i = 0; i < screen.depth.size(); ++i) {

@@ -1,17 +1,19 @@
 // SPDX-License-Identifier: MIT
 // The SIMD renderer against the reference, on every target: bundled scenes, randomized
 // triangles with edge values, and proof that the check fails when it should.
-#include <gtest/gtest.h>
-
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <random>
 #include <string>
+#include <tuple>
+
+#include <gtest/gtest.h>
 
 #include "harness/scene_io.h"
-#include "reference/renderer.h"
 #include "oracle/error_budget.h"
+#include "reference/renderer.h"
 #include "simd/renderer.h"
 #include "tests/common/scene_builders.h"
 #include "tests/simd/target_param.h"
@@ -27,22 +29,42 @@ simd::Agreement Check(const Scene& scene, simd::Target target) {
     return simd::CompareToReference(scene, out.triangles, reference, out.samples, simdImage, nullptr, out.shadows);
 }
 
-class BundledScenes : public TargetTest {};
+// The bundled suite, sorted: one test per scene and target.
+std::vector<std::string> BundledSceneFiles() {
+    std::vector<std::string> files;
+    for (const auto& entry : std::filesystem::directory_iterator(std::string(SLR_SOURCE_DIR) + "/scenes"))
+        if (entry.path().extension() == ".json") files.push_back(entry.path().string());
+    std::sort(files.begin(), files.end());
+    return files;
+}
+
+class BundledScenes : public ::testing::TestWithParam<std::tuple<std::string, simd::Target>> {};
 
 TEST_P(BundledScenes, AgreeWithinTheErrorBudget) {
-    int scenes = 0;
-    for (const auto& entry : std::filesystem::directory_iterator(std::string(SLR_SOURCE_DIR) + "/scenes")) {
-        if (entry.path().extension() != ".json") continue;
-        const Scene scene = LoadSceneFile(entry.path().string());
-        const simd::Agreement a = Check(scene, GetParam());
-        EXPECT_TRUE(a.Passed()) << entry.path().filename() << ": " << a.Summary();
-        EXPECT_GT(a.covered, 1000u);
-        RecordProperty(entry.path().stem().string(), a.Summary());
-        ++scenes;
-    }
-    EXPECT_GE(scenes, 6);
+    const auto& [file, target] = GetParam();
+    if (!simd::Info(target).available)
+        GTEST_SKIP() << "this CPU cannot run the " << simd::Info(target).name << " target";
+    const Scene scene = LoadSceneFile(file);
+    const simd::Agreement a = Check(scene, target);
+    EXPECT_TRUE(a.Passed()) << a.Summary();
+    EXPECT_GT(a.covered, 1000u);
+    RecordProperty("agreement", a.Summary());
 }
-SLR_INSTANTIATE_FOR_ALL_TARGETS(BundledScenes);
+INSTANTIATE_TEST_SUITE_P(Scenes, BundledScenes,
+                         ::testing::Combine(::testing::ValuesIn(BundledSceneFiles()),
+                                            ::testing::Values(simd::Target::kScalar, simd::Target::kSse2,
+                                                              simd::Target::kSse42, simd::Target::kAvx2,
+                                                              simd::Target::kAvx512)),
+                         [](const auto& param) {
+                             std::string name = std::filesystem::path(std::get<0>(param.param)).stem().string() + "_" +
+                                                simd::Info(std::get<1>(param.param)).name;
+                             for (char& c : name)
+                                 if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                             return name;
+                         });
+
+// A suite that lost its scenes (a moved folder) would pass every test above by having none.
+TEST(BundledSceneSuite, HoldsItsScenes) { EXPECT_GE(BundledSceneFiles().size(), 17u); }
 
 // The bundled suite at another tile size: 24 px, no power of two and no multiple of the widest
 // batch, so that tiles start and end inside batches; the suite's scenes, one to five tiles wide
@@ -68,7 +90,8 @@ TEST(TileSizes, TheBundledScenesAgreeAtAnotherTileSize) {
             ASSERT_EQ(r.tileSize(), 24);
             r.RenderFrame();
             const Image img = r.ToImage();
-            const simd::Agreement a = simd::CompareToReference(scene, out.triangles, reference, out.samples, img, bounds);
+            const simd::Agreement a =
+                simd::CompareToReference(scene, out.triangles, reference, out.samples, img, bounds);
             EXPECT_TRUE(a.Passed()) << what << ": " << a.Summary();
             simd::Renderer display(scene, t.target, simd::FrameFormat::kRgba8);
             display.RenderFrame();

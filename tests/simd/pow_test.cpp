@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
 // The span kernel's pow(x, n) keeps the relative error the error budget states (step 6).
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "oracle/error_budget.h"
 #include "tests/simd/target_param.h"
@@ -29,8 +29,8 @@ TEST_P(KernelPow, WithinTheStatedBound) {
     std::vector<float> out(x.size());
     double worst = 0;
     // Integers (binary exponentiation: powers of two, odd, many set bits) and others (exp2/log2).
-    for (float n : {1.0f, 1.5f, 2.0f, 5.0f, 32.0f, 32.5f, 100.0f, 127.0f, 777.0f, 2000.0f, 2047.0f, 10000.0f,
-                    1234.56f}) {
+    for (float n :
+         {1.0f, 1.5f, 2.0f, 5.0f, 32.0f, 32.5f, 100.0f, 127.0f, 777.0f, 2000.0f, 2047.0f, 10000.0f, 1234.56f}) {
         pow(x.data(), n, out.data(), int(x.size()));
         for (std::size_t i = 0; i < x.size(); ++i) {
             if (x[i] <= 0) {

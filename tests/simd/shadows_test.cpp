@@ -2,16 +2,17 @@
 // Shadows with answers known in advance, in both renderers: the outline a square casts under a
 // directional light, shadow-map acne and peter-panning at their derived bias thresholds, z-pass
 // against z-fail with the camera inside a volume, and the penumbra width of area lights.
-#include <gtest/gtest.h>
+#include "reference/shadows.h"
 
 #include <cmath>
 #include <functional>
 #include <string>
 
+#include <gtest/gtest.h>
+
 #include "harness/scene_io.h"
-#include "reference/renderer.h"
-#include "reference/shadows.h"
 #include "oracle/error_budget.h"
+#include "reference/renderer.h"
 #include "simd/renderer.h"
 #include "tests/common/scene_builders.h"
 #include "tests/simd/target_param.h"
@@ -83,7 +84,7 @@ Vec3 GroundPoint(const Scene& s, int i, int j) {
 bool Shadowed(const Image& img, int i, int j) { return img.Colour(i, j).g < 0.36; }
 
 struct Outline {
-    std::function<bool(double, double)> inShadow;   // the analytic shadow, at ground (x, z)
+    std::function<bool(double, double)> inShadow;    // the analytic shadow, at ground (x, z)
     std::function<double(double, double)> distance;  // from (x, z) to its boundary
     std::function<bool(double, double)> hidden;      // ground hidden by the occluder
 };
@@ -144,7 +145,8 @@ TEST_P(ShadowOutline, ExactMethodsCastTheSquareToThePixel) {
             Scene s = OutlineScene(method);
             s.objects.push_back(occ.object);
             const Outline outline = OutlineOf(occ.shadowEnd);
-            const std::string what = std::string(occ.name) + (method == ShadowMethod::kVolume ? " volume" : " projected");
+            const std::string what =
+                std::string(occ.name) + (method == ShadowMethod::kVolume ? " volume" : " projected");
             const OutlineCheck ref = CheckOutline(s, ref::Render(s), outline, 0);
             EXPECT_EQ(ref.mismatches, 0) << what << ": reference";
             const OutlineCheck simd = CheckOutline(s, simd::Render(s, GetParam()), outline, 0);
@@ -267,11 +269,11 @@ TEST_P(StencilCounting, ZFailIsRightWithTheCameraInAVolumeZPassIsNot) {
     out.wantSamples = true;
     const Image reference = ref::Render(scene, &out);
     using C = simd::Renderer::StencilCounting;
-    const simd::Agreement zFail = simd::CompareToReference(scene, out.triangles, reference, out.samples,
-                                                           RenderWith(scene, GetParam(), C::kZFail), nullptr, out.shadows);
+    const simd::Agreement zFail = simd::CompareToReference(
+        scene, out.triangles, reference, out.samples, RenderWith(scene, GetParam(), C::kZFail), nullptr, out.shadows);
     EXPECT_TRUE(zFail.Passed()) << zFail.Summary();
-    const simd::Agreement zPass = simd::CompareToReference(scene, out.triangles, reference, out.samples,
-                                                           RenderWith(scene, GetParam(), C::kZPass), nullptr, out.shadows);
+    const simd::Agreement zPass = simd::CompareToReference(
+        scene, out.triangles, reference, out.samples, RenderWith(scene, GetParam(), C::kZPass), nullptr, out.shadows);
     EXPECT_GT(zPass.colourFailures, zPass.covered / 4) << zPass.Summary();
 }
 
@@ -345,7 +347,8 @@ class Penumbra : public TargetTest {};
 TEST_P(Penumbra, WidthGrowsWithTheLightAsSimilarTrianglesSay) {
     for (auto [width, pixels] : {std::pair{2.0 / 7, 4}, {4.0 / 7, 8}, {8.0 / 7, 16}}) {
         const Scene s = PenumbraScene(width);
-        EXPECT_EQ(PenumbraPixels(s, [](const Scene& sc) { return ref::Render(sc); }), pixels) << "reference, w " << width;
+        EXPECT_EQ(PenumbraPixels(s, [](const Scene& sc) { return ref::Render(sc); }), pixels)
+            << "reference, w " << width;
         EXPECT_EQ(PenumbraPixels(s, [&](const Scene& sc) { return simd::Render(sc, GetParam()); }), pixels)
             << "simd, w " << width;
     }

@@ -1,12 +1,13 @@
 // SPDX-License-Identifier: MIT
 // The SIMD renderer's incremental edge stepping reproduces the reference's exact coverage.
-#include <gtest/gtest.h>
+#include "simd/span_walker.h"
 
 #include <algorithm>
 #include <random>
 
+#include <gtest/gtest.h>
+
 #include "reference/raster.h"
-#include "simd/span_walker.h"
 
 namespace slr::test {
 namespace {

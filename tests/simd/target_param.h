@@ -2,9 +2,9 @@
 // Parameterising SIMD tests over every compiled target, skipping (visibly) what the CPU lacks.
 #pragma once
 
-#include <gtest/gtest.h>
-
 #include <string>
+
+#include <gtest/gtest.h>
 
 #include "simd/dispatch.h"
 
@@ -29,10 +29,10 @@ inline std::string TargetName(const ::testing::TestParamInfo<simd::Target>& info
     return name;
 }
 
-#define SLR_INSTANTIATE_FOR_ALL_TARGETS(Suite)                                                       \
-    INSTANTIATE_TEST_SUITE_P(Targets, Suite,                                                        \
-                             ::testing::Values(simd::Target::kScalar, simd::Target::kSse2, simd::Target::kSse42,\
-                                               simd::Target::kAvx2, simd::Target::kAvx512),         \
+#define SLR_INSTANTIATE_FOR_ALL_TARGETS(Suite)                                                                   \
+    INSTANTIATE_TEST_SUITE_P(Targets, Suite,                                                                     \
+                             ::testing::Values(simd::Target::kScalar, simd::Target::kSse2, simd::Target::kSse42, \
+                                               simd::Target::kAvx2, simd::Target::kAvx512),                      \
                              ::slr::test::TargetName)
 
 }  // namespace slr::test
