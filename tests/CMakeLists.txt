@@ -16,6 +16,7 @@ slr_add_test_binary(slr_tests_reference
 )
 slr_add_test_binary(slr_tests_core
   core/geometry_test.cpp
+  core/vertex_stage_test.cpp
 )
 slr_add_test_binary(slr_tests_harness
   harness/scene_io_test.cpp
