@@ -81,7 +81,14 @@ struct ShadowSettings {
     int mapSize = 2048;
     double bias = 1e-3;  // map: world units along the light's view axis: lit if depth - bias <= stored
     int pcf = 0;         // map: percentage-closer filter radius in texels, 0 = hard
+    // map: each texel stores the nearest depth plus slopeBias (2 pcf + 1) times that surface's
+    // depth change per texel (clamped at kMaxShadowSlope texel widths), so that a plane's own
+    // taps do not shadow it (acne); 0 turns it off. As glPolygonOffset's factor, at map time.
+    double slopeBias = 1;
 };
+// The steepest surface slope (depth change per texel, in texel widths: tan of the angle to the
+// light) that the slope bias follows; grazing surfaces beyond it get this one's offset.
+inline constexpr double kMaxShadowSlope = 8;
 
 struct RenderSettings {
     Shading shading = Shading::kPhong;

@@ -346,6 +346,7 @@ Scene GenerateFuzzCase(std::uint64_t seed, std::uint64_t index, int maxTriangles
                 sh.mapSize = std::array{8, 32, 64, 256}[std::size_t(r.Int(0, 3))];
                 sh.bias = r.Chance(0.2) ? 0.0 : r.Exponent(1e-4, 0.2);
                 sh.pcf = r.Chance(0.6) ? 0 : r.Int(1, 2);
+                if (r.Chance(0.5)) sh.slopeBias = r.Chance(0.4) ? 0.0 : r.Exponent(0.1, 4);
             }
             if (sh.method == ShadowMethod::kProjected || r.Chance(0.6)) {
                 const Vec3 n = r.Chance(0.5) ? Vec3(0, 1, 0) : r.Unit();

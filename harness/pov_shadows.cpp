@@ -169,7 +169,10 @@ ShadowMaskAgreement CompareShadowMasks(const Scene& scene, const ref::RenderOutp
                     // covers their rounding and the lookup's.
                     const double depthScale = light.directional ? 4 * radius + 2 : glm::length(p - light.position);
                     const bool acne = settings.bias <= step + 1e-5 * (depthScale + 1);
-                    const bool peterPan = pov.HitBetween(p, l, 0, settings.bias + step + r, source);
+                    // The slope bias moves an occluder's stored depth back by at most this (an
+                    // occluder nearer the light has texels no wider than the point's).
+                    const double slopeOffset = settings.slopeBias * (2 * settings.pcf + 1) * kMaxShadowSlope * texel;
+                    const bool peterPan = pov.HitBetween(p, l, 0, settings.bias + slopeOffset + step + r, source);
                     inBand = nearBoundary || acne || peterPan;
                     a.mapBand += inBand;
                 }

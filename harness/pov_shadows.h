@@ -80,7 +80,8 @@ private:
 //                boundary within sqrt(2) (pcf + 1/2) texels of the ray (the farthest PCF
 //                tap's texel centre); or bias below the depth
 //                step across that reach on the surface itself (acne: tan(theta) times it); or
-//                an occluder within bias plus that step of the point (peter-panning);
+//                an occluder within bias, the slope bias's largest offset and that step of
+//                the point (peter-panning);
 // and unexplained otherwise (the check fails).
 struct ShadowMaskAgreement {
     std::string method;

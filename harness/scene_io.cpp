@@ -421,11 +421,16 @@ void ParseRender(const json& v, RenderSettings& r) {
         ExpectObject(*s, sp);
         r.shadows.method = Choice(Require(*s, "method", sp), Key(sp, "method"), kShadowMethods);
         if (r.shadows.method == ShadowMethod::kMap) {
-            CheckKeys(*s, sp, {"method", "map_size", "bias", "pcf"});
+            CheckKeys(*s, sp, {"method", "map_size", "bias", "slope_bias", "pcf"});
             if (const json* m = Find(*s, "map_size")) r.shadows.mapSize = Integer(*m, Key(sp, "map_size"), 16, 16384);
             if (const json* b = Find(*s, "bias")) {
                 r.shadows.bias = Number(*b, Key(sp, "bias"));
                 if (r.shadows.bias < 0 || r.shadows.bias > 1) Fail(Key(sp, "bias"), "must be in [0, 1]");
+            }
+            if (const json* b = Find(*s, "slope_bias")) {
+                r.shadows.slopeBias = Number(*b, Key(sp, "slope_bias"));
+                if (r.shadows.slopeBias < 0 || r.shadows.slopeBias > 16)
+                    Fail(Key(sp, "slope_bias"), "must be in [0, 16]");
             }
             if (const json* p = Find(*s, "pcf")) r.shadows.pcf = Integer(*p, Key(sp, "pcf"), 0, 16);
         } else {
@@ -655,6 +660,7 @@ json SceneToJson(const Scene& scene) {
     if (r.shadows.method == ShadowMethod::kMap) {
         shadows["map_size"] = r.shadows.mapSize;
         shadows["bias"] = r.shadows.bias;
+        shadows["slope_bias"] = r.shadows.slopeBias;
         shadows["pcf"] = r.shadows.pcf;
     }
     doc["render"] = {

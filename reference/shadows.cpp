@@ -216,7 +216,7 @@ int CubeFace(const Vec3& d) {
     return d.z >= 0 ? 4 : 5;
 }
 
-ShadowMap BuildShadowMap(const WorldGeometry& world, const LightSample& light, int size) {
+ShadowMap BuildShadowMap(const WorldGeometry& world, const LightSample& light, int size, double slopeBias, int pcf) {
     ShadowMap map;
     map.size = size;
     Vec3 lo(kInf), hi(-kInf);
@@ -262,9 +262,25 @@ ShadowMap BuildShadowMap(const WorldGeometry& world, const LightSample& light, i
             for (int j = cov.rowBegin; j < cov.rowEnd; ++j) {
                 const Span s = CoveredSpan(cov, j, size);
                 for (int i = s.begin; i < s.end; ++i) {
-                    const double d = walker.DirectValue(kInterpDepthQ, i, j) / walker.DirectValue(kInterpQ, i, j);
+                    auto depthAt = [&](int x, int y) {
+                        return walker.DirectValue(kInterpDepthQ, x, y) / walker.DirectValue(kInterpQ, x, y);
+                    };
+                    const double d = depthAt(i, j);
+                    double offset = 0;
+                    if (slopeBias > 0) {
+                        // The plane's depth change to the four neighbouring texel centres: a
+                        // lookup within half a texel of this centre, or a tap pcf texels away,
+                        // sees at most (2 pcf + 1) times it. Clamped at kMaxShadowSlope texel
+                        // widths (a texel spans c.height / size, or 2 d / size on a cube face).
+                        double slope = 0;
+                        for (const auto& [di, dj] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}})
+                            slope = std::max(slope, std::abs(depthAt(i + di, j + dj) - d));
+                        const double texelWidth = (c.projection == Projection::kOrthographic ? c.height : 2 * d) / size;
+                        slope = std::min(slope, kMaxShadowSlope * texelWidth);
+                        offset = slopeBias * (2 * pcf + 1) * slope;
+                    }
                     float& texel = face.depth[std::size_t(j) * std::size_t(size) + std::size_t(i)];
-                    texel = std::min(texel, float(d));
+                    texel = std::min(texel, float(d + offset));
                 }
             }
         }
@@ -287,7 +303,8 @@ std::unique_ptr<ShadowModel> ShadowModel::Create(const Scene& scene, const World
     for (const auto& p : world.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
     m->sceneRadius_ = world.positions.empty() ? 1.0 : std::max(1e-6, glm::length(hi - lo) / 2);
     if (s.method == ShadowMethod::kMap) {
-        for (const LightSample& l : lights) m->maps_.push_back(BuildShadowMap(m->world_, l, s.mapSize));
+        for (const LightSample& l : lights)
+            m->maps_.push_back(BuildShadowMap(m->world_, l, s.mapSize, s.slopeBias, s.pcf));
     } else {
         std::vector<std::uint32_t> occluders;
         for (std::uint32_t t = 0; t < m->world_.triangles.size(); ++t)

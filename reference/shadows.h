@@ -60,8 +60,11 @@ struct ShadowMap {
     bool cube = false;
 };
 
-// Builds the map of one light sample for the scene's geometry.
-ShadowMap BuildShadowMap(const WorldGeometry& world, const LightSample& light, int size);
+// Builds the map of one light sample for the scene's geometry: per texel, the nearest surface's
+// depth at the texel centre plus slopeBias (2 pcf + 1) times that surface's depth change to the
+// neighbouring texels' centres (ShadowSettings::slopeBias).
+ShadowMap BuildShadowMap(const WorldGeometry& world, const LightSample& light, int size, double slopeBias = 0,
+                         int pcf = 0);
 
 // The cube face a direction from a point light falls on (+x, -x, +y, -y, +z, -z).
 int CubeFace(const Vec3& d);

@@ -292,7 +292,8 @@ ShadowGeometry::ShadowGeometry(const Scene& scene, const WorldGeometry& world, c
         std::vector<ref::ShadowMap> built;
         std::size_t texels = 0;
         for (const LightSample& l : lights) {
-            built.push_back(ref::BuildShadowMap(world, l, size));
+            built.push_back(
+                ref::BuildShadowMap(world, l, size, scene.render.shadows.slopeBias, scene.render.shadows.pcf));
             texels += built.back().faces.size() * std::size_t(size) * std::size_t(size);
         }
         mapDepth_.reserve(texels);  // one copy of each face, no regrowth

@@ -60,7 +60,10 @@ struct Masks {
 // The scene's method against POV-Ray's rule, and against the rule given lights moved by 0.3.
 Masks CompareBundled(const std::string& name, double bias = -1) {
     Scene scene = LoadSceneFile(std::string(SLR_SOURCE_DIR) + "/scenes/" + name);
-    if (bias >= 0) scene.render.shadows.bias = bias;
+    if (bias >= 0) {  // that constant bias alone
+        scene.render.shadows.bias = bias;
+        scene.render.shadows.slopeBias = 0;
+    }
     ref::RenderOutputs out;
     out.wantSamples = true;
     const Image image = ref::Render(scene, &out);

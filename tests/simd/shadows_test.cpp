@@ -192,6 +192,7 @@ class BiasThresholds : public TargetTest {};
 
 TEST_P(BiasThresholds, AcneBelowTheDerivedBiasNoneAbove) {
     Scene s = OutlineScene(ShadowMethod::kMap);
+    s.render.shadows.slopeBias = 0;  // the constant bias's own threshold
     // The ground alone: bounding sphere diameter sqrt(4^2 + 4^2) = 5.66.
     const double texel = std::sqrt(32.0) / s.render.shadows.mapSize;
     const double tanTheta = 1.5;  // the ground normal (0, 1, 0) against the light (1.5, -1, 0)
@@ -217,6 +218,7 @@ TEST_P(BiasThresholds, AcneBelowTheDerivedBiasNoneAbove) {
 TEST_P(BiasThresholds, PeterPanningBeyondTheOccludersHeight) {
     const double height = 0.05, distance = glm::length(kLightTravel) / 1.0 * height;  // 0.0901
     Scene s = OutlineScene(ShadowMethod::kMap);
+    s.render.shadows.slopeBias = 0;  // the constant bias's own peter-panning
     s.render.shadows.mapSize = 1024;
     s.objects.push_back(Rectangle(-0.5, 0.5, -0.5, 0.5, height));
     auto shadowed = [&](double bias, bool useSimd) {
