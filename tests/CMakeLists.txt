@@ -28,6 +28,7 @@ slr_add_test_binary(slr_tests_harness
   harness/merge_test.cpp
   harness/report_data_test.cpp
   harness/image_compare_test.cpp
+  harness/image_io_test.cpp
 )
 
 # The cross-check report in headless Chromium through Selenium (Debian's chromium,
