@@ -187,6 +187,20 @@ CATALOGUE = [
           "(void)CheckDisplayFrame;",
           "the RGBA8 display frame never compared with the float frame",
           test="Faults/FuzzFindsPlantedFault.AndReducesIt/TruncatingResolve"),
+    # The shared shadow map: both renderers look up the same map, so no renderer difference
+    # shows a fault in making it; the acne test against exact shadows does.
+    Fault("map_slope_bias_sign", "shadows", "reference/shadows.cpp",
+          "texel = std::min(texel, float(d + offset));", "texel = std::min(texel, float(d - offset));",
+          "the slope bias moves stored depths towards the light (more acne, not less)",
+          test="ShadowMapAcne.TheDefaultSlopeBiasLeavesAPlainSceneClean", binary="slr_tests_reference"),
+    Fault("reducer_compacts_blindly", "harness", "harness/fuzz.cpp",
+          "if (stillFails(compact)) cur = std::move(compact);", "cur = std::move(compact);",
+          "the reducer drops unused vertices even when the case then passes (the repro on disk passes)",
+          test="Faults/FuzzFindsPlantedFault.AndReducesIt/GouraudVertexLaneMask"),
+    Fault("pov_map_slope_allowance", "harness", "harness/pov_shadows.cpp",
+          "settings.bias + slopeOffset + step + r", "settings.bias + 0 * slopeOffset + step + r",
+          "the POV-Ray shadow rule forgets the slope bias in its peter-panning allowance",
+          test="ShadowMasks.*", binary="slr_tests_harness"),
     # The harness's own paths that no renderer fault reaches: the campaign's threads, the merge
     # of shards, the report's data, the loader's error places. Each names the test that sees it.
     Fault("jobs_stats_lose_covered", "harness", "harness/fuzz.cpp",
@@ -218,6 +232,10 @@ CATALOGUE = [
           "a number out of range placed one column off",
           test="SceneText.NonFiniteNumbersAreRejected", binary="slr_tests_harness"),
     # The stage both renderers share: only the independent projection (and POV-Ray) see these.
+    Fault("clip_crossing_from_outside", "shared stage", "core/clip.h",
+          "lerp(a, b, da / (da - db))", "lerp(a, b, db / (db - da))",
+          "the one clipper places a crossing from the wrong end of its edge (near plane, guard band, "
+          "projected shadow polygons)"),
     Fault("shared_camera_aspect", "shared stage", "core/camera.cpp",
           "const double aspect = double(width) / double(height);",
           "const double aspect = double(height) / double(width);",
