@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
+#include <stdexcept>
 
 #include "core/clip.h"
 
@@ -45,30 +47,23 @@ double NearDistance(const Vec4& c) { return c.z + c.w; }
 
 }  // namespace
 
-struct VertexStageWorkspace::Buffers {
-    std::vector<ClipVertex> clip;
-    std::vector<std::uint32_t> frontIndex, backIndex;
-};
-
-VertexStageWorkspace::VertexStageWorkspace() : buffers(std::make_unique<Buffers>()) {}
-VertexStageWorkspace::~VertexStageWorkspace() = default;
-VertexStageWorkspace::VertexStageWorkspace(VertexStageWorkspace&&) noexcept = default;
-VertexStageWorkspace& VertexStageWorkspace::operator=(VertexStageWorkspace&&) noexcept = default;
-
 namespace {
 
 class VertexStage {
 public:
-    VertexStage(const CameraTransform& camera, const WorldGeometry& world, Cull cull, const VertexColours& colours,
-                VertexStageStats& stats, bool rejectBeyondFar, VertexStageWorkspace::Buffers& buffers,
-                ScreenGeometry& out)
-        : rejectBeyondFar_(rejectBeyondFar),
-          camera_(camera),
-          world_(world),
-          cull_(cull),
-          colours_(colours),
+    // Working memory kept between runs.
+    struct Buffers {
+        std::vector<ClipVertex> clip;
+        std::vector<std::uint32_t> frontIndex, backIndex;
+    };
+    VertexStage(const VertexStageRunner::Job& job, VertexStageStats& stats, Buffers& buffers, ScreenGeometry& out)
+        : rejectBeyondFar_(job.rejectBeyondFar),
+          camera_(job.camera),
+          world_(job.world),
+          cull_(job.cull),
+          colours_(job.colours),
           stats_(stats),
-          guard_(2.0 * kGuardBandPixels / double(std::max(camera.width, camera.height))),
+          guard_(2.0 * kGuardBandPixels / double(std::max(job.camera.width, job.camera.height))),
           clip_(buffers.clip),
           frontIndex_(buffers.frontIndex),
           backIndex_(buffers.backIndex),
@@ -103,6 +98,7 @@ public:
     void Append(std::size_t begin, std::size_t end) {
         for (std::size_t t = begin; t < end; ++t) Emit(t);
     }
+    std::size_t Triangles() const { return world_.triangles.size(); }
 
 private:
     static constexpr std::uint32_t kNone = 0xFFFFFFFFu;       // no projection: needs clipping
@@ -280,39 +276,37 @@ std::int64_t SnapToSubpixel(double pixels) {
     return static_cast<std::int64_t>(std::nearbyint(pixels * double(kSubpixelScale)));
 }
 
+struct VertexStageRunner::State {
+    VertexStage::Buffers buffers;
+    VertexStageStats discarded;  // for a caller that passes no stats
+    std::optional<VertexStage> parts;
+};
+
+VertexStageRunner::VertexStageRunner() : state_(std::make_unique<State>()) {}
+VertexStageRunner::~VertexStageRunner() = default;
+VertexStageRunner::VertexStageRunner(VertexStageRunner&&) noexcept = default;
+VertexStageRunner& VertexStageRunner::operator=(VertexStageRunner&&) noexcept = default;
+
+void VertexStageRunner::Run(const Job& job, ScreenGeometry& out, VertexStageStats* stats) {
+    state_->parts.reset();
+    VertexStage(job, stats ? *stats : state_->discarded, state_->buffers, out).Run(0, job.world.triangles.size());
+}
+
+void VertexStageRunner::Start(const Job& job, ScreenGeometry& out, VertexStageStats* stats) {
+    state_->parts.emplace(job, stats ? *stats : state_->discarded, state_->buffers, out);
+    state_->parts->Reset(0, 0);
+}
+
+void VertexStageRunner::Append(std::size_t begin, std::size_t end) {
+    if (!state_->parts) throw std::logic_error("VertexStageRunner::Append before Start");
+    state_->parts->Append(begin, std::min(end, state_->parts->Triangles()));
+}
+
 ScreenGeometry RunVertexStageIndexed(const CameraTransform& camera, const WorldGeometry& world, Cull cull,
                                      const VertexColours& colours, VertexStageStats* stats, bool rejectBeyondFar) {
-    VertexStageWorkspace workspace;
     ScreenGeometry out;
-    RunVertexStageIndexed(camera, world, cull, colours, workspace, out, stats, rejectBeyondFar);
+    VertexStageRunner().Run({camera, world, cull, colours, rejectBeyondFar}, out, stats);
     return out;
-}
-
-void RunVertexStageIndexed(const CameraTransform& camera, const WorldGeometry& world, Cull cull,
-                           const VertexColours& colours, VertexStageWorkspace& workspace, ScreenGeometry& out,
-                           VertexStageStats* stats, bool rejectBeyondFar) {
-    VertexStageStats local;
-    VertexStage(camera, world, cull, colours, stats ? *stats : local, rejectBeyondFar, *workspace.buffers, out)
-        .Run(0, world.triangles.size());
-}
-
-void RunVertexStageIndexed(const CameraTransform& camera, const WorldGeometry& world, Cull cull,
-                           const VertexColours& colours, VertexStageWorkspace& workspace, ScreenGeometry& out,
-                           std::size_t begin, std::size_t end, VertexStageStats* stats, bool rejectBeyondFar) {
-    VertexStageStats local;
-    VertexStage(camera, world, cull, colours, stats ? *stats : local, rejectBeyondFar, *workspace.buffers, out)
-        .Run(begin, std::min(end, world.triangles.size()));
-}
-
-void RunVertexStageIndexed(const CameraTransform& camera, const WorldGeometry& world, Cull cull,
-                           const VertexColours& colours, VertexStageWorkspace& workspace, ScreenGeometry& out,
-                           const std::function<bool(std::size_t& begin, std::size_t& end)>& nextRange,
-                           VertexStageStats* stats, bool rejectBeyondFar) {
-    VertexStageStats local;
-    VertexStage stage(camera, world, cull, colours, stats ? *stats : local, rejectBeyondFar, *workspace.buffers, out);
-    stage.Reset(0, 0);
-    for (std::size_t begin = 0, end = 0; nextRange(begin, end);)
-        stage.Append(begin, std::min(end, world.triangles.size()));
 }
 
 std::vector<ScreenTriangle> RunVertexStage(const CameraTransform& camera, const WorldGeometry& world, Cull cull,

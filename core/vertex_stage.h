@@ -4,7 +4,6 @@
 
 #include <array>
 #include <cstdint>
-#include <functional>
 #include <memory>
 #include <vector>
 
@@ -100,38 +99,38 @@ ScreenGeometry RunVertexStageIndexed(const CameraTransform& camera, const WorldG
                                      const VertexColours& colours, VertexStageStats* stats = nullptr,
                                      bool rejectBeyondFar = true);
 
-// Scope: the vertex stage's working memory, for a caller that runs it every frame: with it and
-// the output kept from frame to frame, no frame allocates (and page-faults in) megabytes of
-// vertex arrays anew.
-struct VertexStageWorkspace {
-    VertexStageWorkspace();
-    ~VertexStageWorkspace();
-    VertexStageWorkspace(VertexStageWorkspace&&) noexcept;
-    VertexStageWorkspace& operator=(VertexStageWorkspace&&) noexcept;
-    struct Buffers;  // vertex_stage.cpp
-    std::unique_ptr<Buffers> buffers;
+// Scope: the same stage for a caller that runs it every frame, whole or in parts (the SIMD
+// renderer's threads). Its working memory and the caller's output persist from run to run, so
+// that no frame allocates (and page-faults in) megabytes of vertex arrays anew.
+class VertexStageRunner {
+public:
+    struct Job {
+        const CameraTransform& camera;
+        const WorldGeometry& world;
+        Cull cull = Cull::kNone;
+        VertexColours colours{};
+        bool rejectBeyondFar = true;  // as RunVertexStageIndexed's
+    };
+    VertexStageRunner();
+    ~VertexStageRunner();
+    VertexStageRunner(VertexStageRunner&&) noexcept;
+    VertexStageRunner& operator=(VertexStageRunner&&) noexcept;
+
+    // The whole world into out (its previous contents replaced, its capacity reused).
+    void Run(const Job& job, ScreenGeometry& out, VertexStageStats* stats = nullptr);
+
+    // In parts: Start empties out; each Append adds the world triangles [begin, end), in order,
+    // the same triangles as that part of the whole (a vertex two parts share is transformed
+    // once; the vertices' order in out may differ). After an Append, out.size() is where its
+    // triangles end. The job's camera and world, out and stats
+    // must outlive the Appends.
+    void Start(const Job& job, ScreenGeometry& out, VertexStageStats* stats = nullptr);
+    void Append(std::size_t begin, std::size_t end);
+
+private:
+    struct State;  // vertex_stage.cpp
+    std::unique_ptr<State> state_;
 };
-// The same, into out (its previous contents replaced, its capacity reused).
-void RunVertexStageIndexed(const CameraTransform& camera, const WorldGeometry& world, Cull cull,
-                           const VertexColours& colours, VertexStageWorkspace& workspace, ScreenGeometry& out,
-                           VertexStageStats* stats = nullptr, bool rejectBeyondFar = true);
-
-// Only the world triangles [begin, end), in order: the same output as that part of the whole
-// (vertex values per world vertex do not depend on the range; their order in out may), so
-// that a caller can run ranges in parallel and concatenate them.
-void RunVertexStageIndexed(const CameraTransform& camera, const WorldGeometry& world, Cull cull,
-                           const VertexColours& colours, VertexStageWorkspace& workspace, ScreenGeometry& out,
-                           std::size_t begin, std::size_t end, VertexStageStats* stats = nullptr,
-                           bool rejectBeyondFar = true);
-
-// Ranges of world triangles one after another into out, each in order, as many as
-// nextRange(begin, end) hands out (it is called again when the range before is done, so
-// out.triangles.size() then tells where that range's triangles end): a thread that takes ranges
-// from a shared pool keeps one output, and a vertex two of its ranges share is transformed once.
-void RunVertexStageIndexed(const CameraTransform& camera, const WorldGeometry& world, Cull cull,
-                           const VertexColours& colours, VertexStageWorkspace& workspace, ScreenGeometry& out,
-                           const std::function<bool(std::size_t& begin, std::size_t& end)>& nextRange,
-                           VertexStageStats* stats = nullptr, bool rejectBeyondFar = true);
 
 // The same triangles, each with its own copy of its vertices.
 std::vector<ScreenTriangle> RunVertexStage(const CameraTransform& camera, const WorldGeometry& world, Cull cull,

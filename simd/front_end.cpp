@@ -26,32 +26,25 @@ void RunFrontEnd(RendererState& state, const VertexColours& colours) {
         VertexStageStats counts;  // on this thread's stack: adjacent counters would share a cache line
         ScreenGeometry& part = state.frontEnd.partialGeometry[i].geometry;
         std::vector<std::uint32_t>& made = state.frontEnd.madeChunks[i];
+        VertexStageRunner& stage = state.frontEnd.vertexStages[i];
+        const VertexStageRunner::Job job{state.camera, state.world, state.scene.render.cull, colours};
         if (workers == 1) {  // the whole mesh: its vertices transformed up front, in order
-            RunVertexStageIndexed(state.camera, state.world, state.scene.render.cull, colours,
-                                  state.frontEnd.vertexWorkspaces[i], part, &counts);
+            stage.Run(job, part, &counts);
             state.frontEnd.chunks[0].localBegin = 0, state.frontEnd.chunks[0].localEnd = part.size();
             made.push_back(0);
         } else {
             // Chunks one after another into this thread's geometry, each timed (BalanceChunks).
-            Clock::time_point start;
-            auto nextRange = [&](std::size_t& begin, std::size_t& end) {
-                if (!made.empty()) {
-                    FrontEndChunk& done = state.frontEnd.chunks[made.back()];
-                    done.localEnd = part.size();
-                    done.milliseconds = Milliseconds(Clock::now() - start);
-                }
-                std::uint32_t c;
-                if (!next(c)) return false;
-                start = Clock::now();
+            stage.Start(job, part, &counts);
+            for (std::uint32_t c; next(c);) {
+                const Clock::time_point start = Clock::now();
                 FrontEndChunk& chunk = state.frontEnd.chunks[c];
-                chunk.localBegin = chunk.localEnd = part.size();
+                chunk.localBegin = part.size();
                 chunk.madeBy = i;
                 made.push_back(c);
-                begin = chunk.worldBegin, end = chunk.worldEnd;
-                return true;
-            };
-            RunVertexStageIndexed(state.camera, state.world, state.scene.render.cull, colours,
-                                  state.frontEnd.vertexWorkspaces[i], part, nextRange, &counts);
+                stage.Append(chunk.worldBegin, chunk.worldEnd);
+                chunk.localEnd = part.size();
+                chunk.milliseconds = Milliseconds(Clock::now() - start);
+            }
         }
         partialStats[i] = counts;
     });

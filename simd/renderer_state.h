@@ -127,7 +127,7 @@ struct FrontEnd {
         ScreenGeometry geometry;
     };
     std::vector<PartialGeometry> partialGeometry;
-    std::vector<VertexStageWorkspace> vertexWorkspaces;  // one per thread
+    std::vector<VertexStageRunner> vertexStages;  // one per thread
 };
 
 // The tile phase's work lists (LayOutBins) and a counter per list, on its own line.

@@ -21,8 +21,8 @@ void ProjectShadowGeometry(RendererState& state) {
     state.shadowScreen.resize(worlds.size());
     state.shadowBins.resize(worlds.size());
     for (std::size_t l = 0; l < worlds.size(); ++l) {
-        RunVertexStageIndexed(volume ? state.camera : state.maskCamera, worlds[l], Cull::kNone, {},
-                              state.frontEnd.vertexWorkspaces[0], state.shadowScreen[l], nullptr, !volume);
+        state.frontEnd.vertexStages[0].Run(
+            {volume ? state.camera : state.maskCamera, worlds[l], Cull::kNone, {}, !volume}, state.shadowScreen[l]);
         BinTriangles(state.shadowScreen[l], state.scene.width, state.scene.height, state.tileSize, state.tilesX,
                      state.tilesY, state.shadowBins[l]);
     }

@@ -64,7 +64,7 @@ void AlternateSetUps(RendererState& state) {
 // Per-thread state for the pool's size: front-end chunks of equal shares, tile scratch.
 void ConfigureThreads(RendererState& state) {
     state.helperRunsBefore = state.pool->participation().helperRuns;
-    state.frontEnd.vertexWorkspaces.resize(std::size_t(state.threads));
+    state.frontEnd.vertexStages.resize(std::size_t(state.threads));
     state.schedule.next = std::make_unique<TileSchedule::Counter[]>(std::size_t(state.threads) + 1);
     const std::size_t workers = std::size_t(state.threads);
     state.frontEnd.chunks.assign(workers, FrontEndChunk{});

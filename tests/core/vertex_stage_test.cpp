@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -105,7 +106,7 @@ TEST(VertexStage, RejectsTrianglesEntirelyOffScreen) {
     EXPECT_EQ(stats.outside, 1u);
 }
 
-// The overloads that run ranges of triangles (the SIMD renderer's threads) give the same
+// Ranges of triangles run one after another (the SIMD renderer's threads) give the same
 // triangles, in the same order, as one run over the whole mesh.
 TEST(VertexStage, RangesConcatenateToTheWhole) {
     std::vector<Vec3> positions;
@@ -120,16 +121,10 @@ TEST(VertexStage, RangesConcatenateToTheWhole) {
     const WorldGeometry w = World(positions, triangles);
     const CameraTransform cam = OrthoCamera();
     const ScreenGeometry whole = RunVertexStageIndexed(cam, w, Cull::kNone, {});
-    VertexStageWorkspace workspace;
+    VertexStageRunner runner;
     ScreenGeometry parts;
-    std::size_t next = 0;
-    auto nextRange = [&](std::size_t& begin, std::size_t& end) {
-        if (next >= w.triangles.size()) return false;
-        begin = next, end = std::min(w.triangles.size(), next + 13);
-        next = end;
-        return true;
-    };
-    RunVertexStageIndexed(cam, w, Cull::kNone, {}, workspace, parts, nextRange);
+    runner.Start({cam, w, Cull::kNone}, parts);
+    for (std::size_t begin = 0; begin < w.triangles.size(); begin += 13) runner.Append(begin, begin + 13);
     ASSERT_EQ(parts.size(), whole.size());
     for (std::size_t t = 0; t < whole.size(); ++t) {
         const ScreenTriangle a = whole.Get(t), b = parts.Get(t);
@@ -140,6 +135,16 @@ TEST(VertexStage, RangesConcatenateToTheWhole) {
             EXPECT_EQ(a.v[std::size_t(k)].zWin, b.v[std::size_t(k)].zWin);
         }
     }
+    // The runner's memory reused for a whole run gives the whole again.
+    ScreenGeometry again;
+    runner.Run({cam, w, Cull::kNone}, again);
+    ASSERT_EQ(again.size(), whole.size());
+    for (std::size_t t = 0; t < whole.size(); ++t) EXPECT_EQ(again.Get(t).v[0].x, whole.Get(t).v[0].x);
+}
+
+TEST(VertexStage, AppendWithoutStartIsAnError) {
+    VertexStageRunner runner;
+    EXPECT_THROW(runner.Append(0, 1), std::logic_error);
 }
 
 }  // namespace
