@@ -39,14 +39,15 @@ double PovRayShadows::Visibility(const Vec3& p, std::size_t l, double tolerance,
     const Vec3 ray = Ray(p, l);
     const double length = glm::length(ray);
     const double t0 = kRayTolerance / length, t1 = 1 - kRayTolerance / length, dt = tolerance / length;
-    bool uncertain = false;
-    const bool blocked = t0 < t1 && all_->Occluded(p, ray, t0, t1, tolerance, ambiguous ? &uncertain : nullptr);
-    if (ambiguous) {
-        // A hit within the tolerance of either end of the window may fall inside or outside it.
-        if (!uncertain)
-            uncertain = all_->Occluded(p, ray, t0 - dt, t0 + dt) || all_->Occluded(p, ray, t1 - dt, t1 + dt);
-        *ambiguous = uncertain;
+    if (!ambiguous) return t0 < t1 && all_->Occluded(p, ray, t0, t1) ? 0.0 : 1.0;
+    bool blocked = false, uncertain = false;
+    if (t0 < t1) {
+        const ref::TriangleBvh::Occlusion occlusion = all_->OccludedWithin(p, ray, t0, t1, tolerance);
+        blocked = occlusion.blocked, uncertain = occlusion.ambiguous;
     }
+    // A hit within the tolerance of either end of the window may fall inside or outside it.
+    if (!uncertain) uncertain = all_->Occluded(p, ray, t0 - dt, t0 + dt) || all_->Occluded(p, ray, t1 - dt, t1 + dt);
+    *ambiguous = uncertain;
     return blocked ? 0.0 : 1.0;
 }
 
@@ -62,16 +63,14 @@ void PovRayShadows::EvaluateWithAmbiguity(const ref::ShadowQuery& query, double 
 bool PovRayShadows::HitBetween(const Vec3& p, std::size_t l, double from, double to, std::uint32_t exclude) const {
     const Vec3 ray = Ray(p, l);
     const double length = glm::length(ray);
-    return all_->Occluded(p, ray, std::max(from / length, 1e-9), std::min(to / length, 1.0), 0, nullptr, exclude);
+    return all_->Occluded(p, ray, std::max(from / length, 1e-9), std::min(to / length, 1.0), exclude);
 }
 
 bool PovRayShadows::EdgeNearRay(const Vec3& p, std::size_t l, double reach, std::uint32_t exclude) const {
     const Vec3 ray = Ray(p, l);
     const double length = glm::length(ray);
     const double t0 = kRayTolerance / length, t1 = 1 - kRayTolerance / length;
-    bool near = false;
-    if (t0 < t1) all_->Occluded(p, ray, t0, t1, reach, &near, exclude);
-    return near;
+    return t0 < t1 && all_->OccludedWithin(p, ray, t0, t1, reach, exclude).ambiguous;
 }
 
 bool PovRayShadows::BlockedByNonReceivers(const Vec3& p, std::size_t l) const {

@@ -118,19 +118,18 @@ std::uint32_t TriangleBvh::Build(std::uint32_t first, std::uint32_t count, int d
     return index;
 }
 
-bool TriangleBvh::Occluded(const Vec3& origin, const Vec3& dir, double tMin, double tMax, double tolerance,
-                           bool* ambiguous, std::uint32_t exclude, bool everyBoundary) const {
-    bool hit = false, robustHit = false, nearMiss = false;
+template <class Visit>
+void TriangleBvh::ForEachNearSegment(const Vec3& origin, const Vec3& dir, double tMin, double tMax, double widen,
+                                     std::uint32_t exclude, Visit visit) const {
     std::vector<std::uint32_t> stack;
     if (!nodes_.empty()) stack.push_back(0);
-    // Without an ambiguity question the first hit ends the search; with one, a robust hit does.
-    while (!stack.empty() && !(hit && (!ambiguous || (robustHit && !everyBoundary)))) {
+    while (!stack.empty()) {
         const Node& node = nodes_[stack.back()];
         stack.pop_back();
         double t0 = tMin, t1 = tMax;
         bool inside = true;
-        for (int k = 0; k < 3 && inside; ++k) {  // slab test, widened by the tolerance
-            const double lo = node.lo[k] - tolerance, hi = node.hi[k] + tolerance;
+        for (int k = 0; k < 3 && inside; ++k) {  // slab test
+            const double lo = node.lo[k] - widen, hi = node.hi[k] + widen;
             if (dir[k] == 0) {
                 inside = origin[k] >= lo && origin[k] <= hi;
             } else {
@@ -147,43 +146,65 @@ bool TriangleBvh::Occluded(const Vec3& origin, const Vec3& dir, double tMin, dou
             stack.push_back(node.right);
             continue;
         }
-        for (std::uint32_t k = node.first; k < node.first + node.count; ++k) {
-            if (tris_[k] == exclude) continue;
-            const auto& tr = world_.triangles[tris_[k]];
-            const Vec3& a = world_.positions[tr.v[0]];
-            const Vec3& b = world_.positions[tr.v[1]];
-            const Vec3& c = world_.positions[tr.v[2]];
-            // Moller-Trumbore, inclusive edges.
-            const Vec3 e1 = b - a, e2 = c - a, p = glm::cross(dir, e2);
-            const double det = glm::dot(e1, p);
-            bool inRange = false, inTriangle = false;
-            if (det != 0) {
-                const Vec3 s = origin - a;
-                const double u = glm::dot(s, p) / det;
-                const Vec3 q = glm::cross(s, e1);
-                const double v = glm::dot(dir, q) / det;
-                const double t = glm::dot(e2, q) / det;
-                inRange = t > tMin && t < tMax;
-                inTriangle = inRange && u >= 0 && v >= 0 && u + v <= 1;
-            }
-            hit |= inTriangle;
-            if (ambiguous) {
-                // Within the tolerance of flipping: the segment passes that close to an edge (then
-                // a point that close to the origin sees the edge's shadow boundary, the side of
-                // its volume, pass by), however the segment meets the triangle's plane.
-                const Vec3 from = origin + tMin * dir, to = origin + tMax * dir;
-                const double d = std::min({SegmentDistance(from, to, a, b), SegmentDistance(from, to, b, c),
-                                           SegmentDistance(from, to, c, a)});
-                // A robust hit also needs the origin beyond the tolerance of the triangle's
-                // plane (else the point may be on its other side, where the segment misses).
-                const double plane = std::abs(glm::dot(tr.faceNormal, origin - a));
-                if (inTriangle && d > tolerance && plane > tolerance) robustHit = true;
-                if (d <= tolerance) nearMiss = true;
-            }
-        }
+        for (std::uint32_t k = node.first; k < node.first + node.count; ++k)
+            if (tris_[k] != exclude && visit(tris_[k])) return;
     }
-    if (ambiguous) *ambiguous = everyBoundary ? nearMiss || (hit && !robustHit) : hit ? !robustHit : nearMiss;
+}
+
+namespace {
+
+// Moller-Trumbore with inclusive edges: does origin + t dir, tMin < t < tMax, hit triangle abc?
+bool SegmentHits(const Vec3& origin, const Vec3& dir, double tMin, double tMax, const Vec3& a, const Vec3& b,
+                 const Vec3& c) {
+    const Vec3 e1 = b - a, e2 = c - a, p = glm::cross(dir, e2);
+    const double det = glm::dot(e1, p);
+    if (det == 0) return false;
+    const Vec3 s = origin - a;
+    const double u = glm::dot(s, p) / det;
+    const Vec3 q = glm::cross(s, e1);
+    const double v = glm::dot(dir, q) / det;
+    const double t = glm::dot(e2, q) / det;
+    return t > tMin && t < tMax && u >= 0 && v >= 0 && u + v <= 1;
+}
+
+}  // namespace
+
+bool TriangleBvh::Occluded(const Vec3& origin, const Vec3& dir, double tMin, double tMax, std::uint32_t exclude) const {
+    bool hit = false;
+    ForEachNearSegment(origin, dir, tMin, tMax, 0, exclude, [&](std::uint32_t t) {
+        const auto& tr = world_.triangles[t];
+        hit = SegmentHits(origin, dir, tMin, tMax, world_.positions[tr.v[0]], world_.positions[tr.v[1]],
+                          world_.positions[tr.v[2]]);
+        return hit;  // the first hit decides
+    });
     return hit;
+}
+
+TriangleBvh::Occlusion TriangleBvh::OccludedWithin(const Vec3& origin, const Vec3& dir, double tMin, double tMax,
+                                                   double tolerance, std::uint32_t exclude, bool everyBoundary) const {
+    bool hit = false, robustHit = false, nearMiss = false;
+    const Vec3 from = origin + tMin * dir, to = origin + tMax * dir;
+    ForEachNearSegment(origin, dir, tMin, tMax, tolerance, exclude, [&](std::uint32_t t) {
+        const auto& tr = world_.triangles[t];
+        const Vec3& a = world_.positions[tr.v[0]];
+        const Vec3& b = world_.positions[tr.v[1]];
+        const Vec3& c = world_.positions[tr.v[2]];
+        const bool inTriangle = SegmentHits(origin, dir, tMin, tMax, a, b, c);
+        hit |= inTriangle;
+        // Within the tolerance of flipping: the segment passes that close to an edge (then a
+        // point that close to the origin sees the edge's shadow boundary, the side of its
+        // volume, pass by), however the segment meets the triangle's plane.
+        const double d = std::min(
+            {SegmentDistance(from, to, a, b), SegmentDistance(from, to, b, c), SegmentDistance(from, to, c, a)});
+        // A robust hit also needs the origin beyond the tolerance of the triangle's plane (else
+        // the point may be on its other side, where the segment misses).
+        const double plane = std::abs(glm::dot(tr.faceNormal, origin - a));
+        if (inTriangle && d > tolerance && plane > tolerance) robustHit = true;
+        if (d <= tolerance) nearMiss = true;
+        return robustHit && !everyBoundary;  // a robust hit decides, unless every boundary counts
+    });
+    const bool ambiguous = everyBoundary ? nearMiss || (hit && !robustHit) : hit ? !robustHit : nearMiss;
+    return {hit, ambiguous};
 }
 
 bool TriangleBvh::NearPoint(const Vec3& p, double radius, std::uint32_t exclude) const {
@@ -375,19 +396,23 @@ void ShadowModel::EvaluateWithAmbiguity(const ShadowQuery& query, double toleran
         // t <= 1e-9 are surfaces touching the point (neighbours across an edge).
         const Vec3 dir = light.directional ? light.toLight * (4 * sceneRadius_ + glm::length(query.surface) + 1)
                                            : light.position - query.surface;
-        bool uncertain = false;
         // The surface does not shadow itself (rounding may graze its own plane).
         const bool volume = method_ == ShadowMethod::kVolume;
-        const bool blocked = occluders_->Occluded(query.surface, dir, 1e-9, 1 - 1e-9, tolerance,
-                                                  ambiguity ? &uncertain : nullptr, query.sourceTriangle, volume);
+        if (!ambiguity) {
+            vis[l] = occluders_->Occluded(query.surface, dir, 1e-9, 1 - 1e-9, query.sourceTriangle) ? 0.0 : 1.0;
+            continue;
+        }
+        const TriangleBvh::Occlusion occlusion =
+            occluders_->OccludedWithin(query.surface, dir, 1e-9, 1 - 1e-9, tolerance, query.sourceTriangle, volume);
+        const bool blocked = occlusion.blocked;
+        bool uncertain = occlusion.ambiguous;
         vis[l] = blocked ? 0.0 : 1.0;
         // Another surface within the tolerance of the point (a neighbour across an edge, an
         // object touching or piercing the receiver) bounds its shadow there: volumes compare
         // depths at the point, projected polygons end where an occluder meets the receiver.
-        if (ambiguity && !uncertain && (volume || !blocked) &&
-            occluders_->NearPoint(query.surface, tolerance, query.sourceTriangle))
+        if (!uncertain && (volume || !blocked) && occluders_->NearPoint(query.surface, tolerance, query.sourceTriangle))
             uncertain = true;
-        if (ambiguity) ambiguity[l] = uncertain ? 1.0 : 0.0;
+        ambiguity[l] = uncertain ? 1.0 : 0.0;
     }
 }
 

@@ -15,20 +15,29 @@ namespace slr::ref {
 
 // Scope: segment queries against world triangles, exact in double (Moller-Trumbore with
 // inclusive edges, so that a segment through an edge shared by two occluder triangles is
-// blocked). Also says whether the decision is within `tolerance` (world units) of flipping:
-// the segment passes within it of some triangle's edge (blocked robustly only by a hit inside a
-// triangle whose edges all stay farther away). The shadow boundaries of the other methods are
-// those edges swept away from the light, so this is where a float renderer may differ.
+// blocked).
 class TriangleBvh {
 public:
     // world must outlive the tree.
     TriangleBvh(const WorldGeometry& world, std::vector<std::uint32_t> triangles);
-    // Does origin + t dir hit a triangle for some t in (tMin, tMax)?
-    // Triangle `exclude` (the surface the origin lies on) takes no part. everyBoundary: the
-    // question is whether any shadow boundary passes within the tolerance, even where another
-    // triangle blocks robustly (stencil counts add, so one volume's error shifts the sum).
-    bool Occluded(const Vec3& origin, const Vec3& dir, double tMin, double tMax, double tolerance = 0,
-                  bool* ambiguous = nullptr, std::uint32_t exclude = ~0u, bool everyBoundary = false) const;
+    // The textbook's shadow test: does origin + t dir hit a triangle for some t in (tMin, tMax)?
+    // Triangle `exclude` (the surface the origin lies on) takes no part.
+    bool Occluded(const Vec3& origin, const Vec3& dir, double tMin, double tMax, std::uint32_t exclude = ~0u) const;
+
+    // The cross-check's question about the same segment: is the answer within `tolerance`
+    // (world units) of flipping? It is where the segment passes within the tolerance of some
+    // triangle's edge (blocked robustly only by a hit inside a triangle whose edges all stay
+    // farther away and whose plane is farther from the origin): the shadow boundaries of the
+    // other methods are those edges swept away from the light, so this is where a float
+    // renderer may differ. everyBoundary: ambiguous wherever any boundary passes within the
+    // tolerance, even where another triangle blocks robustly (stencil counts add, so one
+    // volume's error shifts the sum).
+    struct Occlusion {
+        bool blocked = false;    // Occluded's answer
+        bool ambiguous = false;  // within the tolerance of flipping
+    };
+    Occlusion OccludedWithin(const Vec3& origin, const Vec3& dir, double tMin, double tMax, double tolerance,
+                             std::uint32_t exclude = ~0u, bool everyBoundary = false) const;
     // Is a triangle other than `exclude` within `radius` of p? (A point that close to another
     // surface is on the boundary of that triangle's shadow volume, within float reach.)
     bool NearPoint(const Vec3& p, double radius, std::uint32_t exclude) const;
@@ -40,6 +49,11 @@ private:
         std::uint32_t left = 0, right = 0;   // inner node: children
     };
     std::uint32_t Build(std::uint32_t first, std::uint32_t count, int depth);
+    // Calls visit(world triangle) for each triangle of the leaves whose boxes, widened by
+    // `widen`, the segment crosses, until visit returns true.
+    template <class Visit>
+    void ForEachNearSegment(const Vec3& origin, const Vec3& dir, double tMin, double tMax, double widen,
+                            std::uint32_t exclude, Visit visit) const;
 
     const WorldGeometry& world_;
     std::vector<std::uint32_t> tris_;

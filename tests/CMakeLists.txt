@@ -13,6 +13,7 @@ slr_add_test_binary(slr_tests_reference
   reference/analytic_test.cpp
   reference/raster_test.cpp
   reference/scanline_test.cpp
+  reference/segment_test.cpp
   reference/shadow_map_test.cpp
 )
 slr_add_test_binary(slr_tests_core
