@@ -32,8 +32,9 @@
 //     (flushed to 0 by exp2, gradual underflow in the products).
 //  7. Attenuation 1/(r + l): att^2 (r_err + u (r + l)) + u att; r_err <= P_err + 6u r.
 //  8. Accumulation: each lit light's fma rounds the running sum, which only grows (every term
-//     is >= 0), so it adds u of the final colour; inputs (ka Ia, kd, ks, Ip) are rounded once:
-//     8u of the term itself.
+//     is >= 0), so it adds u of the final colour; inputs (kd, ks, Ip) are rounded once: 8u of
+//     a light's term itself; the ambient term Ia ka, made in double and rounded once, is
+//     allowed 2u of itself.
 //  9. Discontinuities: where |N.L| <= its error, the light may be on or off in either renderer,
 //     so its whole term is allowed; where two-sided lighting flips N and |N.V| <= its error,
 //     either side is allowed. Such samples are counted as ambiguous (and still checked against

@@ -203,6 +203,17 @@ CATALOGUE = [
           "if (d <= tolerance) nearMiss = true;", "if (d < 0) nearMiss = true;",
           "a segment passing within the tolerance of an edge it misses is called certain",
           test="TriangleBvh.AnAnswerWithinTheToleranceOfAnEdgeIsAmbiguous", binary="slr_tests_reference"),
+    # The budget's own arithmetic: a bound a little too tight or loose passes every frame
+    # comparison for a while; the steps' hand-computed bounds see it at once.
+    Fault("budget_rv_roundoffs", "oracle", "oracle/error_budget.cpp",
+          "baseErr = 2 * nlErr + 2 * nvErr + (lErr + vErr + 4 * u) + 9 * u;",
+          "baseErr = 2 * nlErr + 2 * nvErr + (lErr + vErr + 4 * u) + 8 * u;",
+          "step 5's R.V bound forgets one rounding",
+          test="ErrorBudget.LitHeadOnPhongMatchesTheHandDerivation", binary="slr_tests_oracle"),
+    Fault("budget_grazing_light_dropped", "oracle", "oracle/error_budget.cpp",
+          "if (ip > 0 && (kd > 0 || ks > 0)) *ambiguous = true;", "if (ip < 0) *ambiguous = true;",
+          "step 9 stops counting a grazing light's samples as ambiguous",
+          test="ErrorBudget.AGrazingLightAllowsItsWholeTermAndIsAmbiguous", binary="slr_tests_oracle"),
     Fault("reducer_compacts_blindly", "harness", "harness/fuzz.cpp",
           "if (stillFails(compact)) cur = std::move(compact);", "cur = std::move(compact);",
           "the reducer drops unused vertices even when the case then passes (the repro on disk passes)",

@@ -20,6 +20,9 @@ slr_add_test_binary(slr_tests_core
   core/geometry_test.cpp
   core/vertex_stage_test.cpp
 )
+slr_add_test_binary(slr_tests_oracle
+  oracle/error_budget_test.cpp
+)
 slr_add_test_binary(slr_tests_harness
   harness/scene_io_test.cpp
   harness/mesh_io_test.cpp
