@@ -225,7 +225,7 @@ CATALOGUE = [
     Fault("pov_map_slope_allowance", "harness", "harness/pov_shadows.cpp",
           "settings.bias + slopeOffset + step + r", "settings.bias + 0 * slopeOffset + step + r",
           "the POV-Ray shadow rule forgets the slope bias in its peter-panning allowance",
-          test="ShadowMasks.*", binary="slr_tests_harness"),
+          test="ShadowMasks.PeterPanningOfTheSlopeBiasIsExplained", binary="slr_tests_harness"),
     # The harness's own paths that no renderer fault reaches: the campaign's threads, the merge
     # of shards, the report's data, the loader's error places. Each names the test that sees it.
     Fault("jobs_stats_lose_covered", "harness", "harness/fuzz.cpp",

@@ -19,6 +19,19 @@ inline Material MakeMaterial(Vec3 ka, Vec3 kd, double ks, double n) {
     return m;
 }
 
+// A scene looking at the origin through a perspective camera; lights, materials and objects
+// are the caller's.
+inline Scene PerspectiveScene(int width, int height, Vec3 eye, double fovYDeg, Vec3 ambient) {
+    Scene s;
+    s.width = width;
+    s.height = height;
+    s.camera.eye = eye;
+    s.camera.target = {0, 0, 0};
+    s.camera.fovYDeg = fovYDeg;
+    s.ambient = ambient;
+    return s;
+}
+
 inline Object TrianglesObject(std::vector<Vec3> positions, std::vector<std::array<std::uint32_t, 3>> indices,
                               NormalMode normals = NormalMode::kFace, std::vector<Vec3> vertexNormals = {}) {
     Object o;

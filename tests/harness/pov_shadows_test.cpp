@@ -58,12 +58,7 @@ struct Masks {
 };
 
 // The scene's method against POV-Ray's rule, and against the rule given lights moved by 0.3.
-Masks CompareBundled(const std::string& name, double bias = -1) {
-    Scene scene = LoadSceneFile(std::string(SLR_SOURCE_DIR) + "/scenes/" + name);
-    if (bias >= 0) {  // that constant bias alone
-        scene.render.shadows.bias = bias;
-        scene.render.shadows.slopeBias = 0;
-    }
+Masks Compare(const Scene& scene) {
     ref::RenderOutputs out;
     out.wantSamples = true;
     const Image image = ref::Render(scene, &out);
@@ -77,6 +72,17 @@ Masks CompareBundled(const std::string& name, double bias = -1) {
     }
     m.wrongLight = CompareShadowMasks(scene, out, image, PovRayShadows(world, lights));
     return m;
+}
+
+Scene Bundled(const std::string& name) { return LoadSceneFile(std::string(SLR_SOURCE_DIR) + "/scenes/" + name); }
+
+Masks CompareBundled(const std::string& name, double bias = -1) {
+    Scene scene = Bundled(name);
+    if (bias >= 0) {  // that constant bias alone
+        scene.render.shadows.bias = bias;
+        scene.render.shadows.slopeBias = 0;
+    }
+    return Compare(scene);
 }
 
 TEST(ShadowMasks, VolumesAgreeWithPovRay) {
@@ -101,6 +107,19 @@ TEST(ShadowMasks, AcneIsExplainedByTheBiasBand) {
     const Masks m = CompareBundled("shadows_map.json", 0);
     EXPECT_TRUE(m.right.Passed()) << m.right.Summary();
     EXPECT_GT(m.right.map, m.right.samples / 20) << "expected widespread acne: " << m.right.Summary();
+}
+
+TEST(ShadowMasks, PeterPanningOfTheSlopeBiasIsExplained) {
+    // The largest slope bias with a wide filter: occluders' stored depths move back by up to
+    // slope_bias (2 pcf + 1) kMaxShadowSlope texels, and ground just behind their feet is lit
+    // where POV-Ray's ray is blocked, beyond what the constant bias and the filter explain.
+    Scene scene = Bundled("shadows_map.json");
+    scene.render.shadows.slopeBias = 16;
+    scene.render.shadows.pcf = 2;
+    const Masks m = Compare(scene);
+    EXPECT_TRUE(m.right.Passed()) << m.right.Summary();
+    EXPECT_GT(m.right.map, 0u) << m.right.Summary();
+    EXPECT_LT(m.right.mapBand, m.right.samples / 2) << "a band over most samples explains nothing";
 }
 
 }  // namespace

@@ -98,13 +98,7 @@ TEST(PovRayRunner, CrashAndMissingOutput) {
 
 // A small scene seen by a perspective camera: a tilted quad (two triangles), a sphere, lights.
 Scene RuleScene() {
-    Scene s;
-    s.width = 64;
-    s.height = 48;
-    s.camera.eye = {0.4, 1.2, 4.5};
-    s.camera.target = {0, 0, 0};
-    s.camera.fovYDeg = 45;
-    s.ambient = {0.3, 0.25, 0.2};
+    Scene s = PerspectiveScene(64, 48, {0.4, 1.2, 4.5}, 45, {0.3, 0.25, 0.2});
     s.materials = {MakeMaterial({0.1, 0.12, 0.2}, {0.6, 0.5, 0.4}, 0.5, 25)};
     Object ground = TrianglesObject({{-3, -1, -3}, {-3, -1, 3}, {3, -1, 3}, {3, -1, -3}}, {{0, 1, 2}, {0, 2, 3}},
                                     NormalMode::kAverage);

@@ -202,6 +202,12 @@ const BadCase kBadCases[] = {
      "render.two_sided: expected true or false, found string"},
     {"MapSizeWithVolume", [](json& j) { j["render"]["shadows"]["method"] = "volume"; },
      "render.shadows.bias: unknown key"},
+    {"SlopeBiasNegative", [](json& j) { j["render"]["shadows"]["slope_bias"] = -0.5; },
+     "render.shadows.slope_bias: must be in [0, 16]"},
+    {"SlopeBiasHuge", [](json& j) { j["render"]["shadows"]["slope_bias"] = 17; },
+     "render.shadows.slope_bias: must be in [0, 16]"},
+    {"SlopeBiasString", [](json& j) { j["render"]["shadows"]["slope_bias"] = "1"; },
+     "render.shadows.slope_bias: expected a number, found string"},
     {"PcfRange", [](json& j) { j["render"]["shadows"]["pcf"] = 17; }, "render.shadows.pcf: must be in 0..16"},
     {"ShadowsWithGouraud", [](json& j) { j["render"]["shading"] = "gouraud"; },
      "render.shadows.method: 'map' needs flat or phong shading (Gouraud interpolates whole vertex intensities, so a "

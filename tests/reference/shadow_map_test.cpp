@@ -16,13 +16,7 @@ namespace slr::test {
 namespace {
 
 Scene GroundAndTetrahedron(ShadowMethod method, double slopeBias) {
-    Scene s;
-    s.width = 160;
-    s.height = 120;
-    s.camera.eye = {0, 3, 6};
-    s.camera.target = {0, 0, 0};
-    s.camera.fovYDeg = 60;
-    s.ambient = {0.1, 0.1, 0.1};
+    Scene s = PerspectiveScene(160, 120, {0, 3, 6}, 60, {0.1, 0.1, 0.1});
     Light light;
     light.position = {1.5, 2, 1};
     s.lights = {light};
