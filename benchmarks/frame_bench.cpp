@@ -82,8 +82,8 @@ void RunOnCpu(int cpu, const F& f) {
 // What two cores of this machine deliver at the moment: the same job on one thread, on each of
 // two CPUs in turn, and split across two threads at once, one on each; every thread pinned, so
 // that this measures the cores and not where the scheduler wakes a thread. On this shared host
-// the answer moves (pure arithmetic 1.4-2.0x within an hour, measured), so the frame's speedup
-// is reported beside it. Arithmetic: independent multiply-add chains, no memory; streaming: a
+// the answer moves from hour to hour (docs/performance.md), so the frame's speedup is reported
+// beside it. Arithmetic: independent multiply-add chains, no memory; streaming: a
 // memset far larger than the caches (glibc's non-temporal stores), the float frame's resolve
 // pattern. Speedup: the two CPUs' mean one-thread time / the two threads'.
 struct MachineScaling {
@@ -158,7 +158,7 @@ double Median(std::vector<double> v) {
 //   one-thread speeds with nothing lost, / two threads' time;
 // - core_speed_ratio: the slower core's one-thread time / the faster's;
 // - speedup_first_frame: the same as speedup for each renderer's first frame, after the other's
-//   (the pool's helper slept through the other frame, and waking it costs 0.05-0.15 ms here);
+//   (the pool's helper slept through the other frame and pays its wake-up);
 // - arithmetic_speedup, streaming_speedup: the machine's own two-core speedups in the same
 //   iterations (MachineScaling).
 void BM_ThreadScaling(benchmark::State& state, Scene scene, simd::Target target, simd::FrameFormat format) {

@@ -35,8 +35,7 @@ void DrawTiles(RendererState& state) {
 
 // A bin's triangles are scattered through the set-up arrays (and a quarter of them, with two
 // threads, were set up on the other core): their walks and constants are fetched this many
-// triangles ahead. Measured on the cow, in one process: two-thread frames 2.5-5 % faster, one
-// thread unchanged (+-1 %); 4 ahead was 1-2 % slower than 2.
+// triangles ahead (two beat none and four: docs/performance.md, 2026-12-13/14).
 constexpr std::uint32_t kSetUpPrefetchDistance = 2;
 
 void PrefetchSetUp(const RendererState& state, std::uint32_t t) {

@@ -59,8 +59,8 @@ public:
     // Work lists, one per worker (lists.size() == size()): worker w takes the items of lists[w]
     // from the front (a caller that gives it the same items every frame finds their data in its
     // cache); a worker whose own list is done takes the others' items from their backs, so that
-    // a slower core does not hold up the rest (this machine's two cores differ by up to 40 %,
-    // one or the other, from one minute to the next). job(worker, next) runs on every worker.
+    // a slower core does not hold up the rest (the VM's cores differ in speed, and which is the
+    // slower changes: docs/performance.md). job(worker, next) runs on every worker.
     void RunOwned(const std::vector<std::vector<std::uint32_t>>& lists,
                   const std::function<void(int worker, const NextItem& next)>& job);
 
