@@ -63,8 +63,13 @@ TEST(ShadowMapAcne, TheDefaultSlopeBiasLeavesAPlainSceneClean) { EXPECT_EQ(AcneP
 
 // The bundled map scenes, with and without the slope bias: without it shadows_map.json (a
 // sphere and boxes on a ground, map 1024, pcf 1) has 1325 acne pixels and the cow 2; with the
-// default, the cow none and shadows_map.json far fewer (43 when written, of which 6 stay at any
-// slope bias: not all are the slope's; issue 16 keeps them open), never more.
+// default, the cow none and shadows_map.json 43 (when written), never more. Those 43 are not
+// the ground's acne: 6 are ground just past the shadow of the box's far top edge, whose
+// boundary the box itself hides from the camera (the PCF tap a texel over is rightly blocked;
+// this test's "lit within 2 pixels" cannot see the hidden boundary); 37 lie on the box's front
+// face, lit at 4 degrees (N.L 0.07), next to its top face: taps a texel over read the top face,
+// nearer the light (PCF across a convex edge at a grazing angle; each darkens by under 0.0032,
+// a third of that light's small term). A slope clamp of 16 in place of 8 leaves all 43.
 TEST(ShadowMapAcne, TheDefaultSlopeBiasRemovesMostOfTheBundledScenesAcne) {
     int scenes = 0;
     for (const auto& entry : std::filesystem::directory_iterator(std::string(SLR_SOURCE_DIR) + "/scenes")) {
