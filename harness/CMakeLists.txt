@@ -20,7 +20,13 @@ add_library(slr::harness ALIAS slr_harness)
 target_compile_definitions(slr_harness PRIVATE SLR_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SLR_VERSION="${PROJECT_VERSION}")
 target_link_libraries(slr_harness
   PUBLIC slr_oracle
-  PRIVATE nlohmann_json::nlohmann_json CLI11::CLI11 tinyobjloader::tinyobjloader_double OpenImageIO::OpenImageIO)
+  PRIVATE nlohmann_json::nlohmann_json CLI11::CLI11 tinyobjloader::tinyobjloader_double)
+if(SLR_WITH_OPENIMAGEIO)
+  target_link_libraries(slr_harness PRIVATE OpenImageIO::OpenImageIO)
+  target_compile_definitions(slr_harness PRIVATE SLR_WITH_OPENIMAGEIO=1)
+else()
+  target_compile_definitions(slr_harness PRIVATE SLR_WITH_OPENIMAGEIO=0)
+endif()
 target_link_libraries(slr_harness PUBLIC nlohmann_json::nlohmann_json)
 
 add_executable(slr main.cpp)

@@ -53,7 +53,7 @@ struct RenderOptions {
 
 simd::Target ParseTargetOption(const std::string& name) {
     const auto target = simd::ParseTarget(name);
-    if (!target) throw InputError("--arch: '" + name + "' is not one of best | scalar | sse2 | sse4.2 | avx2 | avx512");
+    if (!target) throw InputError("--arch: '" + name + "' is not one of " + simd::TargetNames());
     if (!simd::Info(*target).available)
         throw InputError(std::string("--arch: this CPU cannot run the ") + simd::Info(*target).name + " target");
     return *target;
@@ -264,7 +264,7 @@ int RunCommandLine(int argc, char** argv) {
     renderCmd->add_option("-o,--output", render.output, "output image (.png: 16-bit linear, .exr: float RGBAZ)")
         ->required();
     renderCmd->add_option("--backend", render.backend, "reference | simd");
-    renderCmd->add_option("--arch", render.arch, "simd target: best | scalar | sse2 | sse4.2 | avx2 | avx512");
+    renderCmd->add_option("--arch", render.arch, "simd target: " + simd::TargetNames());
     renderCmd->add_flag("--srgb", render.srgb, "encode PNG output as sRGB instead of linear");
     renderCmd->add_option("--threads", render.threads, "simd: threads drawing tiles (default 1; same image for any)");
     AddOverrideOptions(renderCmd, render.overrides);

@@ -6,16 +6,22 @@
 #include <cmath>
 #include <sstream>
 
+#if SLR_WITH_OPENIMAGEIO
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
+#endif
+
+#include "harness/errors.h"
 
 namespace slr {
 namespace {
 
+#if SLR_WITH_OPENIMAGEIO
 OIIO::ImageBuf Wrap(const RgbImage& img) {
     OIIO::ImageSpec spec(img.width, img.height, 3, OIIO::TypeDesc::FLOAT);
     return OIIO::ImageBuf(spec, const_cast<float*>(img.rgb.data()));
 }
+#endif
 
 // Black -> red -> yellow -> white for t in [0, 1].
 void Ramp(double t, float* rgb) {
@@ -76,6 +82,7 @@ CompareResult CompareImages(const RgbImage& a, const RgbImage& b, const CompareS
         return r;
     }
     // The summary statistics are OpenImageIO's.
+#if SLR_WITH_OPENIMAGEIO
     const OIIO::ImageBuf ba = Wrap(a), bb = Wrap(b);
     const auto stats = OIIO::ImageBufAlgo::compare(ba, bb, float(spec.threshold), float(spec.threshold));
     r.maxError = stats.maxerror;
@@ -85,6 +92,9 @@ CompareResult CompareImages(const RgbImage& a, const RgbImage& b, const CompareS
     r.maxX = stats.maxx;
     r.maxY = stats.maxy;
     r.maxChannel = stats.maxc;
+#else
+    throw InputError("image comparison: this build of slr has no OpenImageIO (SLR_WITH_OPENIMAGEIO=OFF)");
+#endif
 
     if (errorMap) {
         errorMap->width = a.width;

@@ -5,12 +5,30 @@
 #include <algorithm>
 #include <cmath>
 
+#if SLR_WITH_OPENIMAGEIO
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imageio.h>
+#endif
 
 #include "harness/errors.h"
 
 namespace slr {
+
+double LinearToSrgb(double v) {
+    v = std::clamp(v, 0.0, 1.0);
+    return v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1 / 2.4) - 0.055;
+}
+
+RgbImage ToRgb(const Image& image) {
+    RgbImage out;
+    out.width = image.width;
+    out.height = image.height;
+    out.rgb.assign(image.rgb.begin(), image.rgb.end());
+    return out;
+}
+
+#if SLR_WITH_OPENIMAGEIO
+
 namespace {
 
 std::string Extension(const std::string& path) {
@@ -29,19 +47,6 @@ void Write(const OIIO::ImageSpec& spec, const void* pixels, OIIO::TypeDesc pixel
 }
 
 }  // namespace
-
-double LinearToSrgb(double v) {
-    v = std::clamp(v, 0.0, 1.0);
-    return v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1 / 2.4) - 0.055;
-}
-
-RgbImage ToRgb(const Image& image) {
-    RgbImage out;
-    out.width = image.width;
-    out.height = image.height;
-    out.rgb.assign(image.rgb.begin(), image.rgb.end());
-    return out;
-}
 
 void WriteRgbImage(const RgbImage& image, const std::string& path, PngEncoding encoding) {
     const std::string ext = Extension(path);
@@ -112,5 +117,22 @@ RgbImage ReadRgbImage(const std::string& path) {
     in->close();
     return img;
 }
+
+#else
+
+// A build without OpenImageIO (SLR_WITH_OPENIMAGEIO=OFF, the AArch64 cross build) renders,
+// checks and fuzzes, but reads and writes no image file.
+namespace {
+[[noreturn]] void NoImageFiles(const std::string& path) {
+    throw InputError(path + ": this build of slr has no OpenImageIO (SLR_WITH_OPENIMAGEIO=OFF), so no image files");
+}
+}  // namespace
+
+void WriteRgbImage(const RgbImage&, const std::string& path, PngEncoding) { NoImageFiles(path); }
+void WritePreviewPng(const RgbImage&, const std::string& path, bool) { NoImageFiles(path); }
+void WriteImage(const Image&, const std::string& path, PngEncoding) { NoImageFiles(path); }
+RgbImage ReadRgbImage(const std::string& path) { NoImageFiles(path); }
+
+#endif
 
 }  // namespace slr

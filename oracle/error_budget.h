@@ -15,7 +15,8 @@
 //  3. Perspective. w = 1/q (q itself a slot, division correctly rounded), A = slot * w:
 //     |A_err| <= 10u M_A / q + |A| (10u M_q / q + 2u).
 //  4. Unit vectors. normalize(x) = x * invsqrt(x.x), invsqrt by the hardware estimate and one
-//     Newton step (<= 9u, span_kernel_impl.h), the dot product 3u (halved by the square root),
+//     Newton step (<= 9u; neon64's coarser estimate gets a frsqrts step first: simd/kernel/
+//     lanes.h), the dot product 3u (halved by the square root),
 //     the product u: |err| <= 2 |x_err| / |x| + kNormalizeRoundoffs u.
 //     N (Phong) from the interpolated normal, L from light position - P, V from eye - P;
 //     r = r^2 * invsqrt(r^2) has relative error <= kNormalizeRoundoffs u as well.

@@ -42,6 +42,9 @@ class Fault:
     # oracle's teeth (a gtest filter of slr_tests_crosscheck), which must then fail.
     test: str = ""
     binary: str = "slr_tests_crosscheck"  # the test binary that holds `test`
+    # Set for a fault in one target's own arithmetic: it only means something in a build
+    # that compiles that target, fuzzed with --arch that target (else it is left out, said so).
+    target: str = ""
 
 
 # Ordered by file, so that consecutive builds recompile as little as possible.
@@ -61,7 +64,7 @@ CATALOGUE = [
           "while (end < in.count && in.material[end] == material) ++end;", "while (end < in.count) ++end;",
           "every vertex of a chunk lit with its first vertex's material"),
     Fault("kernel_attenuation_r2", "kernel", "simd/kernel/lighting.h",
-          "B(1.0f) / (r2 * invR + B(lights.attenuation[l]))", "B(1.0f) / (r2 + B(lights.attenuation[l]))",
+          "L::Div(B(1.0f), r2 * invR + B(lights.attenuation[l]))", "L::Div(B(1.0f), r2 + B(lights.attenuation[l]))",
           "attenuation 1/(r^2 + l) instead of 1/(r + l)"),
     Fault("kernel_blinn_unnormalised", "kernel", "simd/kernel/lighting.h",
           "Dot(n, h) * InvSqrt<A>(h2)", "Dot(n, h)",
@@ -207,6 +210,19 @@ CATALOGUE = [
           "if (d <= tolerance) nearMiss = true;", "if (d < 0) nearMiss = true;",
           "a segment passing within the tolerance of an edge it misses is called certain",
           test="TriangleBvh.AnAnswerWithinTheToleranceOfAnEdgeIsAmbiguous", binary="slr_tests_reference"),
+    # neon64's own arithmetic (lanes.h: what xsimd 8.1 does not give AArch64). Only an AArch64
+    # build has it: scripts/test-aarch64.sh's build, run with --arch neon64 and --emulator.
+    Fault("neon_rsqrt_estimate_only", "kernel", "simd/kernel/lanes.h",
+          "            y = e * F(vrsqrtsq_f32(x * e, e));", "            y = e;",
+          "neon64's reciprocal square root keeps frsqrte's 2^-8 estimate, without its frsqrts step",
+          target="neon64"),
+    Fault("neon_division_estimate", "kernel", "simd/kernel/lanes.h",
+          "            return F(vdivq_f32(a, b));", "            return a / b;",
+          "neon64 divides by xsimd 8.1's reciprocal estimate and Newton steps (2.85u)", target="neon64"),
+    Fault("neon_to_int_saturates", "kernel", "simd/kernel/lanes.h",
+          "            return xsimd::select(xsimd::bool_cast(inRange), I(vcvtq_s32_f32(x)), I(INT32_MIN));",
+          "            return (void)inRange, I(vcvtq_s32_f32(x));",
+          "neon64's float-to-int saturates and maps NaN to 0 (x86 gives INT_MIN)", target="neon64"),
     # The budget's own arithmetic: a bound a little too tight or loose passes every frame
     # comparison for a while; the steps' hand-computed bounds see it at once.
     Fault("budget_rv_roundoffs", "oracle", "oracle/error_budget.cpp",
@@ -331,6 +347,8 @@ def main():
     ap.add_argument("--in-place", action="store_true", help="mutate this checkout (restored after each fault)")
     ap.add_argument("--build-dir", help="with --in-place: the configured build folder to rebuild (e.g. build)")
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
+    ap.add_argument("--emulator", default="",
+                    help="a command that runs the build's binaries, e.g. 'qemu-aarch64 -L /usr/aarch64-linux-gnu'")
     ap.add_argument("--list", action="store_true", help="print the catalogue and exit")
     ap.add_argument("--check", action="store_true", help="only check that every fault applies to the code")
     args = ap.parse_args()
@@ -378,6 +396,12 @@ def main():
                 "-DSLR_BUILD_BENCHMARKS=OFF"], os.path.join(args.out, "configure.log")) != 0:
             print(f"mutation_score: configuring failed: {args.out}/configure.log", file=sys.stderr)
             return 2
+    emulator = args.emulator.split()
+    left_out = [f for f in faults if f.target and f.target != args.arch]
+    for f in left_out:
+        print(f"mutation_score: {f.id} left out: a fault of the {f.target} target's own arithmetic "
+              f"(an AArch64 build, --arch {f.target})", file=sys.stderr)
+    faults = [f for f in faults if f not in left_out]
     slr = os.path.join(build, "harness", "slr")
     build_cmd = ["cmake", "--build", build, "--target", "slr", "-j", str(args.jobs)]
     def test_build_cmd(binary):
@@ -431,7 +455,7 @@ def main():
             elif f.test:
                 print(" built; its test ...", end="", flush=True)
                 t1 = time.time()
-                code = subprocess.run([os.path.join(build, "tests", f.binary), f"--gtest_filter={f.test}"],
+                code = subprocess.run(emulator + [os.path.join(build, "tests", f.binary), f"--gtest_filter={f.test}"],
                                       capture_output=True, text=True,
                                       timeout=3600).returncode
                 row["fuzz_s"] = round(time.time() - t1, 1)
@@ -444,7 +468,7 @@ def main():
             else:
                 out_dir = os.path.join(args.out, f.id)
                 shutil.rmtree(out_dir, ignore_errors=True)
-                cmd = [slr, "fuzz", "--seed", str(args.seed), "--cases", str(args.cases), "--out", out_dir,
+                cmd = emulator + [slr, "fuzz", "--seed", str(args.seed), "--cases", str(args.cases), "--out", out_dir,
                        "--stop-after", "1"] + (["--arch", args.arch] if args.arch else [])
                 print(f" {build_s:.0f} s; fuzzing ...", end="", flush=True)
                 t1 = time.time()

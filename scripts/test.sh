@@ -2,7 +2,8 @@
 # The test command: set-up (packages, build), then every test suite with CTest, then the same
 # suites under AddressSanitizer + UndefinedBehaviorSanitizer (skip with SLR_SKIP_ASAN=1); in
 # between, the fuzzer's mutation smoke and the Slurm campaign scripts on a one-node cluster
-# (root only; skip with SLR_SKIP_SLURM=1).
+# (root only; skip with SLR_SKIP_SLURM=1); last, the neon64 target cross-built for AArch64 and
+# tested under QEMU (skip with SLR_SKIP_AARCH64=1).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/scripts/setup.sh" -DSLR_WARNINGS_AS_ERRORS=ON
@@ -27,4 +28,8 @@ if [ "${SLR_SKIP_ASAN:-0}" != 1 ]; then
   cmake --build "$root/build-asan" -j"$(nproc)"
   ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     ctest --test-dir "$root/build-asan" -j"$(nproc)" --output-on-failure
+fi
+if [ "${SLR_SKIP_AARCH64:-0}" != 1 ]; then
+  echo "== the neon64 target: cross-built for AArch64, its tests under QEMU"
+  "$root/scripts/test-aarch64.sh"
 fi

@@ -1,25 +1,36 @@
 # SPDX-License-Identifier: MIT
-# slr_simd: the float32 renderer around one xsimd span kernel compiled for four x86 targets.
+# slr_simd: the float32 renderer around one xsimd span kernel compiled for four x86 targets
+# (or, in an AArch64 build, for neon64), and a one-lane scalar build of it.
 #
 # Global flags stay at the x86-64 baseline; each simd/arch/span_<target>.cpp gets its own ISA
 # flags, so the sse2 object is real SSE2 code (checked by the arch_objects test).
-add_library(slr_simd_arch OBJECT
-  arch/span_scalar.cpp
-  arch/span_sse2.cpp
-  arch/span_sse4_2.cpp
-  arch/span_avx2.cpp
-  arch/span_avx512.cpp
-)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(aarch64|arm64)$")
+  # AArch64: NEON is part of the base ISA, so neon64 needs no flag of its own.
+  add_library(slr_simd_arch OBJECT
+    arch/span_scalar.cpp
+    arch/span_neon64.cpp
+  )
+  set(SLR_VECTOR_KERNEL_SOURCES arch/span_neon64.cpp)
+else()
+  add_library(slr_simd_arch OBJECT
+    arch/span_scalar.cpp
+    arch/span_sse2.cpp
+    arch/span_sse4_2.cpp
+    arch/span_avx2.cpp
+    arch/span_avx512.cpp
+  )
+  set(SLR_VECTOR_KERNEL_SOURCES arch/span_sse2.cpp arch/span_sse4_2.cpp arch/span_avx2.cpp arch/span_avx512.cpp)
+  set_source_files_properties(arch/span_sse4_2.cpp PROPERTIES COMPILE_OPTIONS "-msse4.2")
+  set_source_files_properties(arch/span_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
+  set(_avx512_flags -mavx512f -mavx512cd -mavx512dq -mavx512bw -mfma)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # g++ 12: false positives from _mm512_undefined_* in avx512fintrin.h (docs/design.md section 6).
+    list(APPEND _avx512_flags -Wno-uninitialized -Wno-maybe-uninitialized)
+  endif()
+  set_source_files_properties(arch/span_avx512.cpp PROPERTIES COMPILE_OPTIONS "${_avx512_flags}")
+endif()
 target_link_libraries(slr_simd_arch PUBLIC slr_options xsimd)
 set_source_files_properties(arch/span_scalar.cpp PROPERTIES COMPILE_OPTIONS "-fno-tree-vectorize;-fno-tree-slp-vectorize")
-set_source_files_properties(arch/span_sse4_2.cpp PROPERTIES COMPILE_OPTIONS "-msse4.2")
-set_source_files_properties(arch/span_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
-set(_avx512_flags -mavx512f -mavx512cd -mavx512dq -mavx512bw -mfma)
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  # g++ 12: false positives from _mm512_undefined_* in avx512fintrin.h (docs/design.md section 6).
-  list(APPEND _avx512_flags -Wno-uninitialized -Wno-maybe-uninitialized)
-endif()
-set_source_files_properties(arch/span_avx512.cpp PROPERTIES COMPILE_OPTIONS "${_avx512_flags}")
 
 # Sanitizer builds: the vector kernels keep AddressSanitizer's checks of heap loads and stores
 # (what could overrun a row) but drop its stack instrumentation, whose redzones around hundreds
@@ -30,7 +41,7 @@ set_source_files_properties(arch/span_avx512.cpp PROPERTIES COMPILE_OPTIONS "${_
 set(SLR_VECTOR_KERNEL_SANITIZE_OPTIONS -fno-sanitize=undefined --param=asan-stack=0
     -fno-sanitize-address-use-after-scope CACHE INTERNAL "")
 if(SLR_SANITIZE)
-  foreach(_vector_kernel arch/span_sse2.cpp arch/span_sse4_2.cpp arch/span_avx2.cpp arch/span_avx512.cpp)
+  foreach(_vector_kernel ${SLR_VECTOR_KERNEL_SOURCES})
     set_property(SOURCE ${_vector_kernel} APPEND PROPERTY COMPILE_OPTIONS ${SLR_VECTOR_KERNEL_SANITIZE_OPTIONS})
   endforeach()
 endif()

@@ -21,6 +21,13 @@ struct PowEntry {
     static void Call(const float* x, float n, float* out, int count) { PowKernel{}(Arch{}, x, n, out, count); }
 };
 template <class Arch>
+struct ArithmeticProbeEntry {
+    static void Call(const float* a, const float* b, float* quotient, float* invSqrt, std::int32_t* floored,
+                     std::int32_t* truncated, int count) {
+        ArithmeticProbeKernel{}(Arch{}, a, b, quotient, invSqrt, floored, truncated, count);
+    }
+};
+template <class Arch>
 struct VertexLightingEntry {
     static void Call(const KernelParams& p, const VertexLightingInput& in) { VertexLightingKernel{}(Arch{}, p, in); }
 };
@@ -35,16 +42,23 @@ auto EntryFor(Target target) -> decltype(&Entry<ScalarArch>::Call) {
     if (!Info(target).available)
         throw std::runtime_error(std::string("this CPU cannot run the ") + Info(target).name + " target");
     switch (target) {
+#if defined(__aarch64__)
+        case Target::kNeon64:
+            return &Entry<xsimd::neon64>::Call;
+#else
         case Target::kAvx512:
             return &Entry<xsimd::avx512bw>::Call;
         case Target::kAvx2:
-            return &Entry<xsimd::fma3<xsimd::avx2>>::Call;
+            return &Entry<xsimd::fma3<xsimd::avx2> >::Call;
         case Target::kSse42:
             return &Entry<xsimd::sse4_2>::Call;
         case Target::kSse2:
             return &Entry<xsimd::sse2>::Call;
+#endif
         case Target::kScalar:
             return &Entry<ScalarArch>::Call;
+        default:
+            break;  // not compiled in: Info() has thrown already
     }
     throw std::logic_error("unknown SIMD target");
 }
@@ -53,6 +67,12 @@ auto EntryFor(Target target) -> decltype(&Entry<ScalarArch>::Call) {
 
 const std::vector<TargetInfo>& Targets() {
     static const std::vector<TargetInfo> targets = [] {
+#if defined(__aarch64__)
+        return std::vector<TargetInfo>{
+            {Target::kNeon64, "neon64", xsimd::neon64::name(), true},
+            {Target::kScalar, "scalar", ScalarArch::name(), true},
+        };
+#else
         const auto cpu = xsimd::available_architectures();
         // x86-64 always has SSE2 (and xsimd 8.1 reads its CPUID bit from the wrong register).
         return std::vector<TargetInfo>{
@@ -63,8 +83,21 @@ const std::vector<TargetInfo>& Targets() {
             {Target::kSse2, "sse2", xsimd::sse2::name(), true},
             {Target::kScalar, "scalar", ScalarArch::name(), true},
         };
+#endif
     }();
     return targets;
+}
+
+std::vector<Target> TargetsScalarFirst() {
+    std::vector<Target> out;
+    for (auto t = Targets().rbegin(); t != Targets().rend(); ++t) out.push_back(t->target);
+    return out;
+}
+
+std::string TargetNames() {
+    std::string names = "best";
+    for (Target t : TargetsScalarFirst()) names += std::string(" | ") + Info(t).name;
+    return names;
 }
 
 const TargetInfo& Info(Target target) {
@@ -93,5 +126,7 @@ ResolveFunction GetResolveFunction(Target target) { return EntryFor<ResolveEntry
 VertexLightingFunction GetVertexLightingFunction(Target target) { return EntryFor<VertexLightingEntry>(target); }
 
 PowFunction GetPowFunction(Target target) { return EntryFor<PowEntry>(target); }
+
+ArithmeticProbeFunction GetArithmeticProbeFunction(Target target) { return EntryFor<ArithmeticProbeEntry>(target); }
 
 }  // namespace slr::simd

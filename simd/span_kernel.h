@@ -21,9 +21,6 @@ struct ScalarArch {
     static constexpr const char* name() { return "scalar"; }
 };
 
-// The targets compiled in, best first (xsimd's dispatcher needs decreasing versions).
-using DispatchArchs = xsimd::arch_list<xsimd::avx512bw, xsimd::fma3<xsimd::avx2>, xsimd::sse4_2, xsimd::sse2>;
-
 // Interpolant slots of TriangleConstants. In perspective interpolation the varyings (position,
 // normal, colour) are stored premultiplied by q = 1/w; z and q are always screen-linear.
 // The varyings keep the vertex stage's layout (core/varyings.h) after z and q.
@@ -182,6 +179,15 @@ struct PowKernel {
     void operator()(Arch, const float* x, float n, float* out, int count) const;
 };
 
+// Test entry: the kernel's elementary operations as each target does them (Lanes<Arch>), lane
+// by lane over count values (a multiple of the batch size): a / b, 1/sqrt(a), floor(a) and
+// truncation of a to int32 (INT_MIN for NaN and out-of-range lanes, as x86 gives).
+struct ArithmeticProbeKernel {
+    template <class Arch>
+    void operator()(Arch, const float* a, const float* b, float* quotient, float* invSqrt, std::int32_t* floored,
+                    std::int32_t* truncated, int count) const;
+};
+
 // Scope: Gouraud's vertex colours, lit by the span kernel's own lighting function (the same
 // arithmetic as a Phong sample's: error_budget.h step 10), from float positions and unit normals
 // (structure of arrays), each vertex with its material; front lit with N, back with -N (when
@@ -234,14 +240,21 @@ struct ResolveKernel {
     EXT template void SpanKernel::operator()<ARCH>(ARCH, const KernelParams&, const TriangleConstants&,             \
                                                    const SpanInput*, int, const FrameView&) const;                  \
     EXT template void PowKernel::operator()<ARCH>(ARCH, const float*, float, float*, int) const;                    \
+    EXT template void ArithmeticProbeKernel::operator()<ARCH>(ARCH, const float*, const float*, float*, float*,     \
+                                                              std::int32_t*, std::int32_t*, int) const;             \
     EXT template void ResolveKernel::operator()<ARCH>(ARCH, const ResolveInput&) const;                             \
     EXT template void VertexLightingKernel::operator()<ARCH>(ARCH, const KernelParams&, const VertexLightingInput&) \
         const;
 
+// The targets compiled in (simd/arch/: x86-64 or AArch64, the build's processor).
+#if defined(__aarch64__)
+SLR_DECLARE_SPAN_KERNEL(extern, xsimd::neon64)
+#else
 SLR_DECLARE_SPAN_KERNEL(extern, xsimd::avx512bw)
 SLR_DECLARE_SPAN_KERNEL(extern, xsimd::fma3<xsimd::avx2>)
 SLR_DECLARE_SPAN_KERNEL(extern, xsimd::sse4_2)
 SLR_DECLARE_SPAN_KERNEL(extern, xsimd::sse2)
+#endif
 SLR_DECLARE_SPAN_KERNEL(extern, ScalarArch)
 
 }  // namespace slr::simd

@@ -28,6 +28,21 @@ void PowKernel::operator()(Arch, const float* x, float n, float* out, int count)
 }
 
 template <class Arch>
+void ArithmeticProbeKernel::operator()(Arch, const float* a, const float* b, float* quotient, float* invSqrt,
+                                       std::int32_t* floored, std::int32_t* truncated, int count) const {
+    using L = detail::Lanes<Arch>;
+    using B = typename L::F;
+    constexpr int kLanes = int(B::size);
+    for (int i = 0; i + kLanes <= count; i += kLanes) {
+        const B x = B::load_unaligned(a + i), y = B::load_unaligned(b + i);
+        L::Div(x, y).store_unaligned(quotient + i);
+        L::InvSqrt(x).store_unaligned(invSqrt + i);
+        L::Floor(x).store_unaligned(floored + i);
+        L::ToInt(x).store_unaligned(truncated + i);
+    }
+}
+
+template <class Arch>
 void SpanKernel::operator()(Arch, const KernelParams& params, const TriangleConstants& tri, const SpanInput* spans,
                             int numSpans, const FrameView& frame) const {
     detail::Shade<Arch, kFaultNone>(params, tri, spans, numSpans, frame);

@@ -61,6 +61,7 @@ endif()
 slr_add_test_binary(slr_tests_simd
   simd/agreement_test.cpp
   simd/dispatch_test.cpp
+  simd/lanes_test.cpp
   simd/pow_test.cpp
   simd/shadows_test.cpp
   simd/span_walker_test.cpp
@@ -70,7 +71,8 @@ slr_add_test_binary(slr_tests_simd
 # The sse2 and sse4.2 objects must be real SSE code (no VEX/EVEX encodings, so no SIGILL on a
 # CPU without AVX), and every arch object may define only the span kernel instantiations.
 add_test(NAME ArchObjects.NoLeaksBetweenTargets
-         COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-arch-objects.sh ${SLR_SIMD_ARCH_OBJECTS})
+         COMMAND ${CMAKE_COMMAND} -E env OBJDUMP=${CMAKE_OBJDUMP} NM=${CMAKE_NM}
+                 ${PROJECT_SOURCE_DIR}/scripts/check-arch-objects.sh ${SLR_SIMD_ARCH_OBJECTS})
 
 slr_add_test_binary(slr_tests_crosscheck
   crosscheck/fuzz_test.cpp

@@ -67,6 +67,7 @@ struct Lanes<ScalarArch> {
     static F Fms(F a, F b, F c) { return {a.v * b.v - c.v}; }
     static F Fnma(F a, F b, F c) { return {c.v - a.v * b.v}; }
     static F InvSqrt(F a) { return {1.0f / std::sqrt(a.v)}; }
+    static F Div(F a, F b) { return {a.v / b.v}; }
     static I AsInt(F a) {
         std::int32_t i;
         std::memcpy(&i, &a.v, sizeof i);
@@ -77,14 +78,16 @@ struct Lanes<ScalarArch> {
         std::memcpy(&f, &a.v, sizeof f);
         return {f};
     }
-    static I ToInt(F a) { return {std::int32_t(a.v)}; }
+    // Truncation with x86's answer for NaN and out-of-range values (INT_MIN), on any processor
+    // (a plain cast is undefined there, and AArch64's fcvtzs saturates).
+    static I ToInt(F a) { return {a.v >= -2147483648.0f && a.v < 2147483648.0f ? std::int32_t(a.v) : INT32_MIN}; }
     static F ToFloat(I a) { return {float(a.v)}; }
     static F Select(M m, F a, F b) { return m.v ? a : b; }
     static F Gather(const float* base, I index) { return {base[index.v]}; }
     static F Abs(F x) { return {std::fabs(x.v)}; }
     static I Min(I a, I b) { return {std::min(a.v, b.v)}; }
     static I Max(I a, I b) { return {std::max(a.v, b.v)}; }
-    static I Floor(F x) { return {std::int32_t(std::floor(x.v))}; }
+    static I Floor(F x) { return ToInt({std::floor(x.v)}); }
     static M IntEq(I a, I b) { return {a.v == b.v}; }
     static bool None(M m) { return !m.v; }
     static void Store(float* p, M m, F v) {

@@ -21,6 +21,11 @@ struct Lanes {
     // xsimd 8.1 has no AVX-512 fma kernel: its generic a*b+c is not fused under
     // -ffp-contract=off, so AVX-512 calls the intrinsics.
     static constexpr bool kAvx512 = std::is_base_of<xsimd::avx512f, Arch>::value;
+    // xsimd 8.1's neon64 float division is ARMv7's (a reciprocal estimate and Newton steps,
+    // 2.85u) and its fnma is a separate multiply and subtract, where AArch64 has a correctly
+    // rounded fdiv and a fused fmls: neon64 calls those, so that its arithmetic is what the
+    // error budget assumes of every target (docs/design.md section 6).
+    static constexpr bool kNeon64 = std::is_base_of<xsimd::neon64, Arch>::value;
     static F Fma(const F& a, const F& b, const F& c) {
         if constexpr (kAvx512)
             return F(_mm512_fmadd_ps(a, b, c));
@@ -36,16 +41,31 @@ struct Lanes {
     static F Fnma(const F& a, const F& b, const F& c) {
         if constexpr (kAvx512)
             return F(_mm512_fnmadd_ps(a, b, c));
+        else if constexpr (kNeon64)
+            return F(vfmsq_f32(c, a, b));
         else
             return xsimd::fnma(a, b, c);
+    }
+    // a / b, correctly rounded.
+    static F Div(const F& a, const F& b) {
+        if constexpr (kNeon64)
+            return F(vdivq_f32(a, b));
+        else
+            return a / b;
     }
     // 1/sqrt(x): the hardware estimate (rsqrt14 on AVX-512: 2^-14; rsqrtps elsewhere:
     // 1.5 * 2^-12) and one Newton step y (3/2 - x y^2 / 2), which squares the relative error
     // (to < 0.1u resp. 3.4u) and adds 4 roundings: <= 5u resp. 9u (error_budget.h step 4).
+    // NEON's frsqrte is good to about 2^-8 only: one frsqrts step (e (3 - x e^2) / 2, fused)
+    // first takes it to 1.5 (2^-8)^2 + 3u < 2^-15, and the Newton step then to < 0.01u + 4
+    // roundings: <= 5u.
     static F InvSqrt(const F& x) {
         F y;
         if constexpr (kAvx512) {
             y = F(_mm512_rsqrt14_ps(x));
+        } else if constexpr (kNeon64) {
+            const F e = F(vrsqrteq_f32(x));
+            y = e * F(vrsqrtsq_f32(x * e, e));
         } else {
             y = xsimd::rsqrt(x);
         }
@@ -66,11 +86,26 @@ struct Lanes {
     static F Abs(const F& x) { return xsimd::abs(x); }
     static I Min(const I& a, const I& b) { return xsimd::min(a, b); }
     static I Max(const I& a, const I& b) { return xsimd::max(a, b); }
-    static I Floor(const F& x) { return xsimd::to_int(xsimd::floor(x)); }
+    static I Floor(const F& x) {
+        if constexpr (kNeon64)
+            return ToInt(F(vrndmq_f32(x)));
+        else
+            return xsimd::to_int(xsimd::floor(x));
+    }
     static M IntEq(const I& a, const I& b) { return xsimd::bool_cast(a == b); }
     static I AsInt(const F& x) { return xsimd::bitwise_cast<I>(x); }
     static F AsFloat(const I& x) { return xsimd::bitwise_cast<F>(x); }
-    static I ToInt(const F& x) { return xsimd::to_int(x); }
+    // Truncation. x86's cvttps2dq gives INT_MIN for NaN and out-of-range lanes; NEON's fcvtzs
+    // saturates and gives 0 for NaN, so neon64 makes those lanes INT_MIN too (a shadow-map
+    // lookup with a tiny w reaches them).
+    static I ToInt(const F& x) {
+        if constexpr (kNeon64) {
+            const M inRange = (x >= F(-2147483648.0f)) & (x < F(2147483648.0f));
+            return xsimd::select(xsimd::bool_cast(inRange), I(vcvtq_s32_f32(x)), I(INT32_MIN));
+        } else {
+            return xsimd::to_int(x);
+        }
+    }
     static F ToFloat(const I& x) { return xsimd::to_float(x); }
     static F Select(const M& m, const F& a, const F& b) { return xsimd::select(m, a, b); }
     static bool None(const M& m) { return xsimd::none(m); }
@@ -88,16 +123,25 @@ struct Lanes {
         else
             xsimd::select(xsimd::bool_cast(m), v, I::load_unaligned(p)).store_unaligned(p);
     }
-    // A non-temporal store to a batch-aligned address (xsimd 8.1 has none).
+    // A non-temporal store to a batch-aligned address (xsimd 8.1 has none; AArch64's STNP has
+    // no intrinsic, so neon64 stores plainly and needs no fence).
     static void Stream(float* p, const F& v) {
+#if defined(__aarch64__)
+        v.store_aligned(p);
+#else
         if constexpr (kAvx512)
             _mm512_stream_ps(p, v);
         else if constexpr (std::is_base_of<xsimd::avx, Arch>::value)
             _mm256_stream_ps(p, v);
         else
             _mm_stream_ps(p, v);
+#endif
     }
-    static void StreamFence() { _mm_sfence(); }
+    static void StreamFence() {
+#if !defined(__aarch64__)
+        _mm_sfence();
+#endif
+    }
 };
 
 // The lane numbers 0, 1, 2, ... as floats, for a batch of up to 32 lanes (a twin AVX-512 one)
@@ -181,6 +225,7 @@ struct Lanes<Twin<Arch>> {
     static F Fms(const F& a, const F& b, const F& c) { return {H::Fms(a.lo, b.lo, c.lo), H::Fms(a.hi, b.hi, c.hi)}; }
     static F Fnma(const F& a, const F& b, const F& c) { return {H::Fnma(a.lo, b.lo, c.lo), H::Fnma(a.hi, b.hi, c.hi)}; }
     static F InvSqrt(const F& x) { return {H::InvSqrt(x.lo), H::InvSqrt(x.hi)}; }
+    static F Div(const F& a, const F& b) { return {H::Div(a.lo, b.lo), H::Div(a.hi, b.hi)}; }
     static F Gather(const float* base, const I& index) {
         return {H::Gather(base, index.lo), H::Gather(base, index.hi)};
     }

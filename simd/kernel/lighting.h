@@ -37,7 +37,7 @@ template <class A, bool kBlinn, unsigned kFaults, class Shadowed>
             const B invR = InvSqrt<A>(r2);
             toLight = {d.x * invR, d.y * invR, d.z * invR};
             if (lights.attenuation[l] > 0 && (kFaults & kFaultDropAttenuation) == 0)
-                attenuation = B(1.0f) / (r2 * invR + B(lights.attenuation[l]));
+                attenuation = L::Div(B(1.0f), r2 * invR + B(lights.attenuation[l]));
         }
         const B nDotL = Dot(n, toLight);
         const auto lit = nDotL > B(0.0f);

@@ -142,7 +142,7 @@ void ShadeSpansT(const KernelParams& params, const TriangleConstants& tri, const
             if (L::None(pass)) return;
 
             B w(1.0f);
-            if constexpr (kPerspectiveInterpolation) w = B(1.0f) / slot(kSlotQ);
+            if constexpr (kPerspectiveInterpolation) w = L::Div(B(1.0f), slot(kSlotQ));
             auto varying = [&](int s) {
                 if constexpr (kPerspectiveInterpolation)
                     return slot(s) * w;

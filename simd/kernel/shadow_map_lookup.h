@@ -44,13 +44,13 @@ template <class Arch>
             w = L::Select(on, L::Fma(B(m[8]), p.x, L::Fma(B(m[9]), p.y, L::Fma(B(m[10]), p.z, B(m[11])))), w);
             depth = L::Select(on, L::Fma(B(m[12]), p.x, L::Fma(B(m[13]), p.y, L::Fma(B(m[14]), p.z, B(m[15])))), depth);
         }
-        sx = x / w;
-        sy = y / w;
+        sx = L::Div(x, w);
+        sy = L::Div(y, w);
     } else {
         const float* m = maps.faceMatrix + 16 * maps.firstFace[l];
         w = L::Fma(B(m[8]), p.x, L::Fma(B(m[9]), p.y, L::Fma(B(m[10]), p.z, B(m[11]))));
-        sx = L::Fma(B(m[0]), p.x, L::Fma(B(m[1]), p.y, L::Fma(B(m[2]), p.z, B(m[3])))) / w;
-        sy = L::Fma(B(m[4]), p.x, L::Fma(B(m[5]), p.y, L::Fma(B(m[6]), p.z, B(m[7])))) / w;
+        sx = L::Div(L::Fma(B(m[0]), p.x, L::Fma(B(m[1]), p.y, L::Fma(B(m[2]), p.z, B(m[3])))), w);
+        sy = L::Div(L::Fma(B(m[4]), p.x, L::Fma(B(m[5]), p.y, L::Fma(B(m[6]), p.z, B(m[7])))), w);
         depth = L::Fma(B(m[12]), p.x, L::Fma(B(m[13]), p.y, L::Fma(B(m[14]), p.z, B(m[15]))));
     }
     depth = depth - B(maps.bias);

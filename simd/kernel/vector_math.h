@@ -47,7 +47,7 @@ template <class Arch>
     const auto high = m > B(1.41421356f);
     m = L::Select(high, m * B(0.5f), m);
     const B e = L::ToFloat(exponent) + L::Select(high, B(1.0f), B(0.0f));
-    const B t = (m - B(1.0f)) / (m + B(1.0f));  // m - 1 is exact (Sterbenz)
+    const B t = L::Div(m - B(1.0f), m + B(1.0f));  // m - 1 is exact (Sterbenz)
     const B t2 = t * t;
     constexpr float c1 = 2.8853900817779268f;  // 2/ln 2
     constexpr float c3 = c1 / 3, c5 = c1 / 5, c7 = c1 / 7, c9 = c1 / 9;

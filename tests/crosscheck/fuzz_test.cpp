@@ -45,7 +45,7 @@ TEST_P(FuzzFindsPlantedFault, AndReducesIt) {
     FuzzOptions o;
     o.seed = 7;
     o.cases = 3000;  // the bound: every fault is found far sooner (see the count below)
-    o.targets = {simd::Target::kSse2};
+    o.targets = {FaultyKernelTarget()};
     o.outDir = (std::filesystem::temp_directory_path() / (std::string("slr-fuzz-test-") + fault.name)).string();
     std::filesystem::remove_all(o.outDir);
     o.progress = false;
@@ -173,7 +173,7 @@ TEST(FuzzCrash, TheCaseBeingCheckedIsWrittenToDisk) {
             FuzzOptions o;
             o.seed = 5;
             o.cases = 50;
-            o.targets = {simd::Target::kSse2};
+            o.targets = {FaultyKernelTarget()};
             o.outDir = out;
             o.progress = false;
             o.faults.kernel = &AbortingKernel;

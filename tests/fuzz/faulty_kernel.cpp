@@ -1,15 +1,23 @@
 // SPDX-License-Identifier: MIT
-// Test-only: the span kernel with planted faults, for the sse2 target (baseline flags).
+// Test-only: the span kernel with planted faults, for the baseline target (baseline flags).
 #include "tests/fuzz/faulty_kernel.h"
 
 #include "simd/span_kernel_impl.h"
 
 namespace slr::test {
 
+#if defined(__aarch64__)
+using FaultArch = xsimd::neon64;
+simd::Target FaultyKernelTarget() { return simd::Target::kNeon64; }
+#else
+using FaultArch = xsimd::sse2;
+simd::Target FaultyKernelTarget() { return simd::Target::kSse2; }
+#endif
+
 template <unsigned kFaults>
 static void Call(const simd::KernelParams& p, const simd::TriangleConstants& t, const simd::SpanInput* s, int n,
                  const simd::FrameView& f) {
-    simd::FaultySpanKernel<kFaults>{}(xsimd::sse2{}, p, t, s, n, f);
+    simd::FaultySpanKernel<kFaults>{}(FaultArch{}, p, t, s, n, f);
 }
 
 simd::SpanFunction FaultyKernel(unsigned fault) {
@@ -31,7 +39,7 @@ simd::SpanFunction FaultyKernel(unsigned fault) {
 
 template <unsigned kFaults>
 static void CallVertexLighting(const simd::KernelParams& p, const simd::VertexLightingInput& in) {
-    simd::FaultyVertexLightingKernel<kFaults>{}(xsimd::sse2{}, p, in);
+    simd::FaultyVertexLightingKernel<kFaults>{}(FaultArch{}, p, in);
 }
 
 simd::VertexLightingFunction FaultyVertexLighting(unsigned fault) {
@@ -48,7 +56,7 @@ simd::VertexLightingFunction FaultyVertexLighting(unsigned fault) {
 // The tile resolve with the display frame's rounding planted wrong: channels truncated
 // (v * 255) instead of rounded (v * 255 + 0.5). Only the RGBA8 frame differs.
 static void TruncatingResolve(const simd::ResolveInput& in) {
-    simd::ResolveKernel{}(xsimd::sse2{}, in);
+    simd::ResolveKernel{}(FaultArch{}, in);
     if (in.rgba == nullptr || in.tile.id == nullptr) return;
     for (int j = 0; j < in.rows; ++j)
         for (int i = 0; i < in.cols; ++i) {

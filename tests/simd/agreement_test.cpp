@@ -52,9 +52,7 @@ TEST_P(BundledScenes, AgreeWithinTheErrorBudget) {
 }
 INSTANTIATE_TEST_SUITE_P(Scenes, BundledScenes,
                          ::testing::Combine(::testing::ValuesIn(BundledSceneFiles()),
-                                            ::testing::Values(simd::Target::kScalar, simd::Target::kSse2,
-                                                              simd::Target::kSse42, simd::Target::kAvx2,
-                                                              simd::Target::kAvx512)),
+                                            ::testing::ValuesIn(simd::TargetsScalarFirst())),
                          [](const auto& param) {
                              std::string name = std::filesystem::path(std::get<0>(param.param)).stem().string() + "_" +
                                                 simd::Info(std::get<1>(param.param)).name;

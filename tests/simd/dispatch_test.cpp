@@ -18,8 +18,13 @@ namespace {
 
 TEST(Dispatch, TargetsAreListedBestFirstWithTheirNames) {
     const auto& targets = simd::Targets();
+#if defined(__aarch64__)
+    ASSERT_EQ(targets.size(), 2u);
+    EXPECT_EQ(targets.front().target, simd::Target::kNeon64);
+#else
     ASSERT_EQ(targets.size(), 5u);
     EXPECT_EQ(targets.front().target, simd::Target::kAvx512);
+#endif
     EXPECT_EQ(targets.back().target, simd::Target::kScalar);
     std::set<std::string> names;
     for (const auto& t : targets) {
@@ -28,9 +33,14 @@ TEST(Dispatch, TargetsAreListedBestFirstWithTheirNames) {
         EXPECT_EQ(simd::ParseTarget(t.archName), t.target) << t.archName;
         EXPECT_EQ(std::string(simd::Info(t.target).name), t.name);
     }
+#if defined(__aarch64__)
+    EXPECT_TRUE(simd::Info(simd::Target::kNeon64).available);  // every AArch64 CPU
+    EXPECT_FALSE(simd::ParseTarget("sse2").has_value());       // not compiled in
+#else
     EXPECT_TRUE(simd::Info(simd::Target::kSse2).available);  // every x86-64 CPU
+    EXPECT_FALSE(simd::ParseTarget("neon64").has_value());   // not compiled in
+#endif
     EXPECT_TRUE(simd::Info(simd::Target::kScalar).available);
-    EXPECT_FALSE(simd::ParseTarget("neon64").has_value());
     EXPECT_FALSE(simd::ParseTarget("").has_value());
 }
 

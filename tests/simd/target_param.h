@@ -29,10 +29,7 @@ inline std::string TargetName(const ::testing::TestParamInfo<simd::Target>& info
     return name;
 }
 
-#define SLR_INSTANTIATE_FOR_ALL_TARGETS(Suite)                                                                   \
-    INSTANTIATE_TEST_SUITE_P(Targets, Suite,                                                                     \
-                             ::testing::Values(simd::Target::kScalar, simd::Target::kSse2, simd::Target::kSse42, \
-                                               simd::Target::kAvx2, simd::Target::kAvx512),                      \
-                             ::slr::test::TargetName)
+#define SLR_INSTANTIATE_FOR_ALL_TARGETS(Suite) \
+    INSTANTIATE_TEST_SUITE_P(Targets, Suite, ::testing::ValuesIn(simd::TargetsScalarFirst()), ::slr::test::TargetName)
 
 }  // namespace slr::test

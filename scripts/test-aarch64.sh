@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# The neon64 target on this x86-64 machine: installs Debian's AArch64 cross compiler, qemu-user
+# and the arm64 GoogleTest (as root: `dpkg --add-architecture arm64`, `apt-get update` once,
+# `apt-get install -y`), cross-builds slr in build-aarch64/ (cmake/aarch64-linux-gnu.cmake: no
+# OpenImageIO, no benchmarks) and runs the tests that check the renderers under qemu-aarch64.
+# Usage: scripts/test-aarch64.sh [ctest -R regex]   (default: SLR_AARCH64_TESTS below)
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+
+packages=(g++-aarch64-linux-gnu qemu-user libgtest-dev:arm64 libgmock-dev:arm64)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "test-aarch64: installing ${missing[*]}"
+  if [ "$(id -u)" -ne 0 ]; then
+    echo "test-aarch64: these Debian packages are missing and installing them needs root: ${missing[*]}" >&2
+    exit 2
+  fi
+  export DEBIAN_FRONTEND=noninteractive
+  dpkg --print-foreign-architectures | grep -qx arm64 || dpkg --add-architecture arm64
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}" > /dev/null
+fi
+
+build="$root/build-aarch64"
+cmake -S "$root" -B "$build" -DCMAKE_TOOLCHAIN_FILE="$root/cmake/aarch64-linux-gnu.cmake" \
+  -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSLR_WARNINGS_AS_ERRORS=ON > /dev/null
+# Under QEMU the double-precision reference runs 17-37x slower than natively: the suites that
+# check the neon64 target (and the scalar build beside it), not the harness's own.
+cmake --build "$build" -j"$(nproc)" --target slr slr_tests_simd slr_tests_crosscheck slr_tests_oracle
+tests=${1:-${SLR_AARCH64_TESTS:-'^(Targets/|Scenes/|Dispatch|VertexLighting|ArchObjects|Faults/|SpanWalker|ErrorBudget)'}}
+ctest --test-dir "$build" -j"$(nproc)" --output-on-failure -R "$tests"

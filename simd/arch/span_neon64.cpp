@@ -1,0 +1,7 @@
+// SPDX-License-Identifier: MIT
+// The span kernel instantiated for xsimd::neon64 (AArch64 builds only: simd/CMakeLists.txt).
+#include "simd/span_kernel_impl.h"
+
+namespace slr::simd {
+SLR_DECLARE_SPAN_KERNEL(, xsimd::neon64)
+}  // namespace slr::simd
