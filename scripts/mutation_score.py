@@ -218,11 +218,15 @@ CATALOGUE = [
           target="neon64"),
     Fault("neon_division_estimate", "kernel", "simd/kernel/lanes.h",
           "            return F(vdivq_f32(a, b));", "            return a / b;",
-          "neon64 divides by xsimd 8.1's reciprocal estimate and Newton steps (2.85u)", target="neon64"),
+          "neon64 divides by xsimd 8.1's reciprocal estimate and Newton steps (2.85u)", target="neon64",
+          # The frames' budget has room for it (3000 fuzz cases pass): the operation's own test.
+          test="Targets/KernelArithmetic.DivisionIsCorrectlyRounded/neon64", binary="slr_tests_simd"),
     Fault("neon_to_int_saturates", "kernel", "simd/kernel/lanes.h",
           "            return xsimd::select(xsimd::bool_cast(inRange), I(vcvtq_s32_f32(x)), I(INT32_MIN));",
           "            return (void)inRange, I(vcvtq_s32_f32(x));",
-          "neon64's float-to-int saturates and maps NaN to 0 (x86 gives INT_MIN)", target="neon64"),
+          "neon64's float-to-int saturates and maps NaN to 0 (x86 gives INT_MIN)", target="neon64",
+          # Only a lookup with w near 0 meets it (3000 fuzz cases pass): the operation's own test.
+          test="Targets/KernelArithmetic.FloorAndTruncationAgreeWithX86AtTheEdges/neon64", binary="slr_tests_simd"),
     # The budget's own arithmetic: a bound a little too tight or loose passes every frame
     # comparison for a while; the steps' hand-computed bounds see it at once.
     Fault("budget_rv_roundoffs", "oracle", "oracle/error_budget.cpp",
