@@ -28,7 +28,7 @@ build="$root/build-aarch64"
 cmake -S "$root" -B "$build" -DCMAKE_TOOLCHAIN_FILE="$root/cmake/aarch64-linux-gnu.cmake" \
   -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSLR_WARNINGS_AS_ERRORS=ON > /dev/null
 # Under QEMU the double-precision reference runs 17-37x slower than natively: the suites that
-# check the neon64 target (and the scalar build beside it), not the harness's own.
+# check the neon64 target (the scalar build and the harness are checked natively on x86-64).
 cmake --build "$build" -j"$(nproc)" --target slr slr_tests_simd slr_tests_crosscheck slr_tests_oracle
-tests=${1:-${SLR_AARCH64_TESTS:-'^(Targets/|Scenes/|Dispatch|VertexLighting|ArchObjects|Faults/|SpanWalker|ErrorBudget)'}}
+tests=${1:-${SLR_AARCH64_TESTS:-'^(Targets/.*/neon64|Scenes/.*_neon64|Dispatch|ArchObjects|Faults/|SpanWalker|ErrorBudget)'}}
 ctest --test-dir "$build" -j"$(nproc)" --output-on-failure -R "$tests"
