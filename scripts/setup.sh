@@ -11,6 +11,11 @@ packages=(cmake make g++ pkg-config
   povray valgrind python3 clang-format    # clang-format: the sources' format is a test
   slurm-wlm munge                          # the campaign scripts' test starts a one-node Slurm cluster
   chromium chromium-driver python3-selenium)  # the report's test in a real browser
+# SLR_SETUP_AARCH64=1 (scripts/test.sh): also what scripts/test-aarch64.sh needs, in the same
+# single `apt-get update`.
+if [ "${SLR_SETUP_AARCH64:-0}" = 1 ]; then
+  packages+=(g++-aarch64-linux-gnu qemu-user libgtest-dev:arm64 libgmock-dev:arm64)
+fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -22,6 +27,11 @@ if [ ${#missing[@]} -gt 0 ]; then
     exit 2
   fi
   export DEBIAN_FRONTEND=noninteractive
+  for p in "${missing[@]}"; do  # arm64 packages (SLR_SETUP_AARCH64) need the architecture first
+    if [[ $p == *:arm64 ]] && ! dpkg --print-foreign-architectures | grep -qx arm64; then
+      dpkg --add-architecture arm64
+    fi
+  done
   apt-get update -qq
   apt-get install -y -qq --no-install-recommends "${missing[@]}" > /dev/null
 fi

@@ -6,7 +6,8 @@
 # tested under QEMU (skip with SLR_SKIP_AARCH64=1).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
-"$root/scripts/setup.sh" -DSLR_WARNINGS_AS_ERRORS=ON
+aarch64=$([ "${SLR_SKIP_AARCH64:-0}" != 1 ] && echo 1 || echo 0)
+SLR_SETUP_AARCH64=$aarch64 "$root/scripts/setup.sh" -DSLR_WARNINGS_AS_ERRORS=ON
 ctest --test-dir "$root/build" -j"$(nproc)" --output-on-failure
 # Three planted faults (a tile origin, a closed mesh's volume, the shared camera stage) that the
 # fuzzer must find and reduce; the full catalogue: scripts/mutation_score.py, outside CI.
@@ -29,7 +30,7 @@ if [ "${SLR_SKIP_ASAN:-0}" != 1 ]; then
   ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     ctest --test-dir "$root/build-asan" -j"$(nproc)" --output-on-failure
 fi
-if [ "${SLR_SKIP_AARCH64:-0}" != 1 ]; then
+if [ "$aarch64" = 1 ]; then
   echo "== the neon64 target: cross-built for AArch64, its tests under QEMU"
   "$root/scripts/test-aarch64.sh"
 fi
