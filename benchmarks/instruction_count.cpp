@@ -9,6 +9,7 @@
 
 #include "benchmarks/span_fixture.h"
 #include "simd/dispatch.h"
+#include "simd/kernel_abi.h"
 #include <valgrind/callgrind.h>
 
 int main(int argc, char** argv) {
@@ -37,7 +38,7 @@ int main(int argc, char** argv) {
     for (int i = 0; i < kSpans; ++i) {
         f.tri.a0[simd::kSlotZ] = 0.5f - 1e-4f * float(i);
         f.tri.id = std::uint32_t(i);
-        kernel(f.params, f.tri, &span, 1, f.frame);
+        simd::CallSpanKernel(kernel, f.params, f.tri, &span, 1, f.frame);
     }
     CALLGRIND_STOP_INSTRUMENTATION;
     for (int x = 0; x < kLength; ++x)

@@ -12,6 +12,7 @@
 
 #include "benchmarks/span_fixture.h"
 #include "simd/dispatch.h"
+#include "simd/kernel_abi.h"
 #include "simd/span_kernel.h"
 
 namespace slr::bench {
@@ -34,7 +35,7 @@ void BM_Span(benchmark::State& state, simd::Target target, KernelShading shading
         }
         f.tri.a0[simd::kSlotZ] = 0.5f - 1e-4f * float(step++);
         f.tri.id = std::uint32_t(step);
-        kernel(f.params, f.tri, &span, 1, f.frame);
+        simd::CallSpanKernel(kernel, f.params, f.tri, &span, 1, f.frame);
         benchmark::DoNotOptimize(f.r.data());
         benchmark::ClobberMemory();
     }

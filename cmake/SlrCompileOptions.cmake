@@ -8,7 +8,8 @@
 add_library(slr_options INTERFACE)
 target_compile_options(slr_options INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -ffp-contract=off -fno-fast-math)
-target_include_directories(slr_options INTERFACE ${PROJECT_SOURCE_DIR})
+# include/: the public C header of the span-kernel ABI (slr/kernel_abi.h).
+target_include_directories(slr_options INTERFACE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/include)
 if(SLR_WARNINGS_AS_ERRORS)
   target_compile_options(slr_options INTERFACE -Werror)
 endif()

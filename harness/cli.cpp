@@ -2,6 +2,7 @@
 // Sub-commands of `slr`, parsed with CLI11.
 #include "harness/cli.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -21,8 +22,10 @@
 #include "harness/povray.h"
 #include "harness/scene_io.h"
 #include "harness/shards.h"
+#include "oracle/error_budget.h"
 #include "reference/renderer.h"
 #include "simd/dispatch.h"
+#include "simd/kernel_library.h"
 #include "simd/renderer.h"
 
 namespace slr {
@@ -63,8 +66,19 @@ int RunArchs() {
     std::printf("%-8s %-10s %-10s %s\n", "target", "xsimd", "this CPU", "");
     const simd::Target best = simd::BestTarget();
     for (const auto& t : simd::Targets())
-        std::printf("%-8s %-10s %-10s %s\n", t.name, t.archName, t.available ? "runs" : "cannot run",
-                    t.target == best ? "(best: used by --arch best)" : "");
+        if (!t.library)
+            std::printf("%-8s %-10s %-10s %s\n", t.name, t.archName, t.available ? "runs" : "cannot run",
+                        t.target == best ? "(best: used by --arch best)" : "");
+    for (const auto& t : simd::Targets())
+        if (t.library) {
+            const simd::KernelArithmetic a = simd::ArithmeticOf(t.target);
+            std::string fallbacks;
+            for (const auto& f : a.fallbacks)
+                fallbacks += (fallbacks.empty() ? "; undeclared, budget's fallback: " : ", ") + f;
+            std::printf("%-16s %-10s %s (division %gu, 1/sqrt %gu, pow %gu |n log2 x| + %gu%s%s)\n", t.name,
+                        t.available ? "runs" : "cannot run", t.archName, a.divisionError, a.invSqrtError, a.powLogSlope,
+                        a.powConstant, a.powIntegerProducts ? ", integer n by products" : "", fallbacks.c_str());
+        }
     return kExitPass;
 }
 
@@ -170,19 +184,46 @@ SimdFaults ParsePlantedFault(const std::string& name) {
     return faults;
 }
 
+// --arch A[,B...]: the targets named; none: the default of the command.
 std::vector<simd::Target> TargetsOption(const std::string& arch) {
-    if (arch.empty()) return {};
-    return {ParseTargetOption(arch)};
+    std::vector<simd::Target> out;
+    std::size_t start = 0;
+    while (start < arch.size()) {
+        const std::size_t end = std::min(arch.find(',', start), arch.size());
+        out.push_back(ParseTargetOption(arch.substr(start, end - start)));
+        start = end + 1;
+    }
+    return out;
+}
+
+// Every target this CPU runs, a loaded kernel library's first (the oracles that take one target,
+// the two-thread frame's, take the first: the kernel under test).
+std::vector<simd::Target> DefaultTargets() {
+    std::vector<simd::Target> out = simd::LibraryTargets();
+    for (const auto& t : simd::Targets())
+        if (t.available && !t.library) out.push_back(t.target);
+    return out;
+}
+
+// --kernel LIB.so (any number): each library's targets added to Targets().
+void LoadKernels(const std::vector<std::string>& libraries) {
+    for (const std::string& lib : libraries) {
+        try {
+            const std::vector<simd::Target> added = simd::LoadKernelLibrary(lib);
+            bool anyRuns = false;
+            for (simd::Target t : added) anyRuns |= simd::Info(t).available;
+            if (!anyRuns) throw InputError("--kernel " + lib + ": this CPU runs none of its targets");
+        } catch (const std::runtime_error& e) {
+            throw InputError(e.what());
+        }
+    }
 }
 
 int RunFuzzCommand(const FuzzCliOptions& opt) {
     const std::vector<simd::Target> targets = TargetsOption(opt.arch);
     if (!opt.replay.empty()) {
         const Scene scene = LoadSceneFile(opt.replay);
-        std::vector<simd::Target> all = targets;
-        if (all.empty())
-            for (const auto& t : simd::Targets())
-                if (t.available) all.push_back(t.target);
+        const std::vector<simd::Target> all = targets.empty() ? DefaultTargets() : targets;
         FuzzStats stats;
         const FuzzFailure f = CheckCase(scene, all, ParsePlantedFault(opt.plantFault), Metamorphic::kAll, &stats);
         if (!f.Failed()) {
@@ -207,7 +248,7 @@ int RunFuzzCommand(const FuzzCliOptions& opt) {
     o.onlyCase = opt.onlyCase;
     if (!o.cases && !o.seconds && !o.onlyCase)
         throw InputError("fuzz: give --cases N, --seconds T or --case I (or --replay FILE)");
-    o.targets = targets;
+    o.targets = targets.empty() ? DefaultTargets() : targets;
     const Shard shard = ParseShard(opt.shard);
     o.shard = shard.index;
     o.shards = shard.count;
@@ -264,7 +305,11 @@ int RunCommandLine(int argc, char** argv) {
     renderCmd->add_option("-o,--output", render.output, "output image (.png: 16-bit linear, .exr: float RGBAZ)")
         ->required();
     renderCmd->add_option("--backend", render.backend, "reference | simd");
-    renderCmd->add_option("--arch", render.arch, "simd target: " + simd::TargetNames());
+    renderCmd->add_option("--arch", render.arch, "simd target: " + simd::TargetNames() + " | a --kernel's NAME:TARGET");
+    std::vector<std::string> kernels;  // --kernel, on any command that renders
+    const std::string kernelHelp =
+        "a span kernel library of slr's C ABI (include/slr/kernel_abi.h): its targets join --arch as NAME:TARGET";
+    renderCmd->add_option("--kernel", kernels, kernelHelp);
     renderCmd->add_flag("--srgb", render.srgb, "encode PNG output as sRGB instead of linear");
     renderCmd->add_option("--threads", render.threads, "simd: threads drawing tiles (default 1; same image for any)");
     AddOverrideOptions(renderCmd, render.overrides);
@@ -286,6 +331,7 @@ int RunCommandLine(int argc, char** argv) {
         "scenes", cross.scenes,
         "scene files, folders of them, @LIST files naming one per line (default: the bundled scenes/)");
     crossCmd->add_option("--report", cross.reportDir, "report directory (default: report)");
+    crossCmd->add_option("--kernel", kernels, kernelHelp + " (checked beside slr's own targets)");
     bool noPov = false;
     crossCmd->add_flag("--no-povray", noPov, "skip the POV-Ray comparisons");
     crossCmd->add_option("--povray-bin", cross.pov.executable, "the POV-Ray executable (default: povray on PATH)");
@@ -327,7 +373,9 @@ int RunCommandLine(int argc, char** argv) {
     fuzzCmd->add_option("--seed", fuzz.seed, "campaign seed (case i of seed S is always the same scene)");
     fuzzCmd->add_option("--cases", fuzz.cases, "number of cases (of this shard)");
     fuzzCmd->add_option("--seconds", fuzz.seconds, "time budget");
-    fuzzCmd->add_option("--arch", fuzz.arch, "one SIMD target (default: every target this CPU runs)");
+    fuzzCmd->add_option("--arch", fuzz.arch,
+                        "SIMD targets, A[,B...] (default: every target this CPU runs, a --kernel's first)");
+    fuzzCmd->add_option("--kernel", kernels, kernelHelp + " (fuzzed beside slr's own targets)");
     fuzzCmd->add_option("--shard", fuzz.shard,
                         "I/N: run cases i with i % N == I (split a campaign across machines); auto: from a Slurm "
                         "job array; auto/N: from a Kubernetes Indexed Job of N completions");
@@ -346,6 +394,7 @@ int RunCommandLine(int argc, char** argv) {
                         "run the SIMD renderer with a known fault, to see it caught: tie-break | tile-span-end");
 
     CLI::App* archsCmd = app.add_subcommand("archs", "list the SIMD targets compiled in and which this CPU runs");
+    archsCmd->add_option("--kernel", kernels, kernelHelp);
 
     try {
         app.parse(argc, argv);
@@ -358,6 +407,7 @@ int RunCommandLine(int argc, char** argv) {
         return kExitBadInput;
     }
     try {
+        LoadKernels(kernels);
         if (renderCmd->parsed()) return RunRender(render);
         if (archsCmd->parsed()) return RunArchs();
         if (povCmd->parsed()) return RunPov(pov);

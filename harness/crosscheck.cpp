@@ -334,7 +334,7 @@ int RunCrosscheck(const CrosscheckOptions& options) {
             std::fprintf(stderr, "  reference: %zu triangles, %.1f ms\n", sr.triangles, sr.referenceMs);
 
             // Every SIMD target this CPU runs, against the reference's error budget.
-            simd::ReferenceBounds bounds(scene, out.triangles, out.shadows);
+            simd::BoundsByArithmetic bounds(scene, out.triangles, out.shadows);
             std::vector<std::pair<std::string, Image>> frames;  // for the pixel readout
             std::vector<std::size_t> ambiguousPixels;
             RgbImage povImage;
@@ -354,11 +354,15 @@ int RunCrosscheck(const CrosscheckOptions& options) {
                 tr.ms = Ms(t0);
                 std::vector<double> ratio;
                 const simd::Agreement a =
-                    simd::CompareToReference(scene, out.triangles, reference, out.samples, simdImage, bounds, &ratio);
+                    simd::CompareToReference(scene, out.triangles, reference, out.samples, simdImage,
+                                             bounds.For(simd::ArithmeticOf(t.target)), &ratio);
                 ambiguousPixels.insert(ambiguousPixels.end(), a.depthAmbiguousPixels.begin(),
                                        a.depthAmbiguousPixels.end());
                 tr.histogram = RatioHistogram(ratio, reference);
-                tr.image = sr.name + "_simd_" + t.name + ".png";
+                // A library target's "NAME:TARGET" would read as a URL scheme in the report's links.
+                std::string fileName = t.name;
+                std::replace(fileName.begin(), fileName.end(), ':', '-');
+                tr.image = sr.name + "_simd_" + fileName + ".png";
                 WritePreviewPng(ToRgb(simdImage), options.reportDir + "/" + tr.image, true);
                 tr.passed = a.Passed();
                 tr.status = tr.passed ? "pass" : "FAIL";
@@ -370,7 +374,7 @@ int RunCrosscheck(const CrosscheckOptions& options) {
                                               {a.colourFailures, "colour"},
                                               {a.viewDepthFailures, "view depth"}})
                     if (n > 0) tr.decider += (tr.decider.empty() ? "" : ", ") + std::to_string(n) + " " + what + " px";
-                tr.ratioImage = sr.name + "_budget_" + t.name + ".png";
+                tr.ratioImage = sr.name + "_budget_" + fileName + ".png";
                 WritePreviewPng(LogRatioMap(scene.width, scene.height, ratio), options.reportDir + "/" + tr.ratioImage,
                                 false);
                 frames.emplace_back(t.name, simdImage);
@@ -410,13 +414,15 @@ int RunCrosscheck(const CrosscheckOptions& options) {
             }
 
             // Each covered pixel's channel bounds (computed by the comparisons, the same for every
-            // target), and the targets' frames, for the readout.
+            // one of slr's own targets; a kernel library's own are in its heat map), and the
+            // targets' frames, for the readout.
+            simd::ReferenceBounds& slrBounds = bounds.For(simd::ArithmeticOf(simd::BestTarget()));
             std::vector<float> channelBounds(std::size_t(scene.width) * std::size_t(scene.height) * 3, 0.0f);
             for (int j = 0; j < scene.height; ++j)
                 for (int i = 0; i < scene.width; ++i) {
                     const std::size_t idx = reference.Index(i, j);
                     if (reference.triangle[idx] == kNoTriangle) continue;
-                    const auto& b = bounds.Colour(idx, reference.triangle[idx], out.samples[idx], i, j);
+                    const auto& b = slrBounds.Colour(idx, reference.triangle[idx], out.samples[idx], i, j);
                     for (int c = 0; c < 3; ++c) channelBounds[3 * idx + std::size_t(c)] = float(b.colour[c]);
                 }
             std::vector<TargetFrame> targetFrames;

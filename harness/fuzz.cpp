@@ -674,7 +674,7 @@ FuzzFailure CheckCase(const Scene& scene, const std::vector<simd::Target>& targe
     if (!shared.failure.empty())
         return {"shared vertex stage differs from the independent projection", "reference", shared.failure};
     // Shared by the targets: the bounds, and the SIMD renderer's shadow geometry.
-    simd::ReferenceBounds bounds(scene, out.triangles, out.shadows);
+    simd::BoundsByArithmetic bounds(scene, out.triangles, out.shadows);
     const auto shadowGeometry = simd::BuildShadowGeometry(scene);
     Image first;  // the first target's one-thread frame
     for (simd::Target t : targets) {
@@ -687,7 +687,8 @@ FuzzFailure CheckCase(const Scene& scene, const std::vector<simd::Target>& targe
         if (t == targets.front()) first = img;
         if (const std::ptrdiff_t p = FirstNonFinite(img); p >= 0)
             return {"non-finite colour or depth", name, PixelName(scene, std::size_t(p))};
-        const simd::Agreement a = simd::CompareToReference(scene, out.triangles, reference, out.samples, img, bounds);
+        const simd::Agreement a = simd::CompareToReference(scene, out.triangles, reference, out.samples, img,
+                                                           bounds.For(simd::ArithmeticOf(t)));
         if (stats) {
             stats->covered += a.covered;
             stats->colourAmbiguous += a.colourAmbiguous;
@@ -995,17 +996,19 @@ public:
     static void SetThreads(int count) { gCrashRecordCount = std::min(count, kMaxCrashRecords); }
     static void ThisThreadChecks(int slot) { tCrashRecord = slot; }
     // This thread's next case.
-    void Prepare(std::uint64_t seed, std::uint64_t index, int maxTriangles, const std::string& outDir) {
+    // targetArgs: the --arch (and --kernel) options that select the campaign's targets.
+    void Prepare(std::uint64_t seed, std::uint64_t index, int maxTriangles, const std::string& outDir,
+                 const std::string& targetArgs) {
         CrashRecord& record = gCrashRecords[tCrashRecord];
         record.length = 0;  // (a crash meanwhile writes none of it)
         const int n =
             std::snprintf(record.text, sizeof record.text,
                           "while checking case %llu of seed %llu (--max-triangles %d). Its scene:\n"
                           "  slr fuzz --seed %llu --case %llu --max-triangles %d --save %s/crashed-case.json\n"
-                          "and the crash again, e.g. under gdb:\n  slr fuzz --replay %s/crashed-case.json\n",
+                          "and the crash again, e.g. under gdb:\n  slr fuzz --replay %s/crashed-case.json%s\n",
                           static_cast<unsigned long long>(index), static_cast<unsigned long long>(seed), maxTriangles,
                           static_cast<unsigned long long>(seed), static_cast<unsigned long long>(index), maxTriangles,
-                          outDir.c_str(), outDir.c_str());
+                          outDir.c_str(), outDir.c_str(), targetArgs.c_str());
         record.length = n < 0 ? 0 : std::min(std::size_t(n), sizeof record.text - 1);
     }
 };
@@ -1040,6 +1043,13 @@ FuzzReport RunFuzz(const FuzzOptions& options) {
     double lastProgress = 0;
     const bool tty = isatty(2) != 0;  // a terminal gets one updating line, a log file one per second
     CrashRecorder crashes(options.outDir);
+    std::string targetArgs, libraries;  // " --arch A,B --kernel LIB": the campaign's targets on a command line
+    for (simd::Target t : targets) {
+        targetArgs += (targetArgs.empty() ? " --arch " : ",") + std::string(simd::Info(t).name);
+        const std::string library = std::string(" --kernel ") + simd::Info(t).archName;
+        if (simd::Info(t).library && libraries.find(library) == std::string::npos) libraries += library;
+    }
+    targetArgs += libraries;
 
     // The shard's cases are handed out in order from one counter; each checking thread adds its
     // results under the lock. With --cases N the same N cases are checked for any --jobs.
@@ -1075,7 +1085,7 @@ FuzzReport RunFuzz(const FuzzOptions& options) {
     auto check = [&] {
         std::uint64_t index = 0;
         while (claim(index)) {
-            crashes.Prepare(options.seed, index, options.maxTriangles, options.outDir);
+            crashes.Prepare(options.seed, index, options.maxTriangles, options.outDir, targetArgs);
             const Scene scene = GenerateFuzzCase(options.seed, index, options.maxTriangles);
             FuzzStats stats;
             const FuzzFailure failure = CheckCase(scene, targets, options.faults, Metamorphic(index % 3), &stats);
@@ -1104,9 +1114,11 @@ FuzzReport RunFuzz(const FuzzOptions& options) {
                         int steps = 0;
                         const Scene reduced = ReduceCase(scene, failure, targets, options.faults, &steps);
                         SaveSceneFile(reduced, dir + "/reduced.json");
-                        const std::string command =
-                            "slr fuzz --replay " + dir + "/reduced.json --arch " +
-                            (failure.target == "reference" ? std::string("best") : failure.target);
+                        std::string command = "slr fuzz --replay " + dir + "/reduced.json --arch " +
+                                              (failure.target == "reference" ? std::string("best") : failure.target);
+                        // A kernel library's target: the library too.
+                        if (const auto t = simd::ParseTarget(failure.target); t && simd::Info(*t).library)
+                            command += std::string(" --kernel ") + simd::Info(*t).archName;
                         std::ofstream(dir + "/repro.txt") << command << "\n";
                         hold.lock();
                         FuzzReport::Bucket& r = report.buckets[failure.Signature()];

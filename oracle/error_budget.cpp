@@ -24,15 +24,48 @@ double PowUpper(double x, double n) {
 
 }  // namespace
 
+KernelArithmetic KernelArithmetic::Declared(const slr_kernel_arithmetic& declared) {
+    KernelArithmetic a;
+    auto take = [&](float value, double& field, const char* name) {
+        if (value > 0 && std::isfinite(value)) {
+            field = value;
+        } else {
+            field = kUndeclaredArithmeticError;
+            a.fallbacks.push_back(name);
+        }
+    };
+    take(declared.division_error, a.divisionError, "division_error");
+    take(declared.inv_sqrt_error, a.invSqrtError, "inv_sqrt_error");
+    if (declared.pow_log_slope > 0 || declared.pow_constant > 0) {
+        a.powLogSlope = std::isfinite(declared.pow_log_slope) ? std::max(0.0, double(declared.pow_log_slope))
+                                                              : kUndeclaredArithmeticError;
+        a.powConstant = std::isfinite(declared.pow_constant) ? std::max(0.0, double(declared.pow_constant))
+                                                             : kUndeclaredArithmeticError;
+    } else {
+        a.powLogSlope = a.powConstant = kUndeclaredArithmeticError;
+        a.fallbacks.push_back("pow_log_slope/pow_constant");
+    }
+    a.powIntegerProducts = declared.pow_integer_products;
+    return a;
+}
+
+double KernelArithmetic::PowRelative(double x, float n) const {
+    if (powIntegerProducts && powLogSlope == kPowSlope && powConstant == kPowConstant) return PowRelativeBound(x, n);
+    if (const unsigned e = PowIntegerExponent(n); powIntegerProducts && e != 0)
+        return (e - 1.0) * kFloatUnitRoundoff * (1 + e * kFloatUnitRoundoff);
+    return (powLogSlope * std::abs(double(n) * std::log2(std::max(x, 1e-300))) + powConstant) * kFloatUnitRoundoff;
+}
+
 ErrorBudget::ErrorBudget(const Scene& scene, const std::vector<ScreenTriangle>& triangles,
-                         std::shared_ptr<const ref::ShadowModel> shadows)
+                         std::shared_ptr<const ref::ShadowModel> shadows, KernelArithmetic arithmetic)
     : scene_(scene),
       screen_(triangles),
       world_(BuildWorldGeometry(scene)),
       camera_(MakeCameraTransform(scene.camera, scene.width, scene.height)),
       lights_(ExpandLights(scene.lights)),
       perspectiveInterpolation_(scene.render.interpolation == Interpolation::kPerspective && camera_.perspective),
-      shadows_(std::move(shadows)) {
+      shadows_(std::move(shadows)),
+      arithmetic_(std::move(arithmetic)) {
     lighting_ = {scene.ambient, &lights_, scene.render.specular};
     if (scene.render.shadows.method == ShadowMethod::kVolume) {
         // Step 13: a volume face's depth is a slot over window depths <= the deepest volume
@@ -40,7 +73,9 @@ ErrorBudget::ErrorBudget(const Scene& scene, const std::vector<ScreenTriangle>& 
         volumeZError_ = kInterpolationRoundoffs * u * 5 * MaxVolumeWindowDepth(scene, world_, lights_);
     }
 
-    // Gouraud: the bound of each world vertex's float colour, front and back lit.
+    // Gouraud: the bound of each world vertex's float colour, front and back lit (by slr's
+    // own vertex lighting, whatever the span kernel).
+    const KernelArithmetic slrArithmetic;
     std::vector<Vec3> vertexBoundFront, vertexBoundBack;
     std::vector<char> vertexAmbiguous;
     const bool gouraud = scene.render.shading == Shading::kGouraud;
@@ -55,12 +90,12 @@ ErrorBudget::ErrorBudget(const Scene& scene, const std::vector<ScreenTriangle>& 
             double vErr = 2 * u;
             if (camera_.perspective)
                 vErr = 2 * (pErr + u * (glm::length(camera_.eye) + glm::length(p))) / glm::length(camera_.eye - p) +
-                       kNormalizeRoundoffs * u;
+                       slrArithmetic.NormalizeRoundoffs() * u;
             const Vec3 view = camera_.ViewVector(p);
             const Material& m = scene.materials[std::size_t(world_.vertexMaterial[v])];
             bool ambiguous = false;
-            vertexBoundFront[v] = LightingBound(p, n, view, pErr, 2 * u, vErr, m, &ambiguous);
-            vertexBoundBack[v] = LightingBound(p, -n, view, pErr, 2 * u, vErr, m, &ambiguous);
+            vertexBoundFront[v] = LightingBound(slrArithmetic, p, n, view, pErr, 2 * u, vErr, m, &ambiguous);
+            vertexBoundBack[v] = LightingBound(slrArithmetic, p, -n, view, pErr, 2 * u, vErr, m, &ambiguous);
             vertexAmbiguous[v] = ambiguous;
         }
     }
@@ -95,9 +130,10 @@ ErrorBudget::ErrorBudget(const Scene& scene, const std::vector<ScreenTriangle>& 
     }
 }
 
-Vec3 ErrorBudget::LightingBound(const Vec3& p, const Vec3& n, const Vec3& v, double pErr, double nErr, double vErr,
-                                const Material& material, bool* ambiguous, const double* vis,
-                                const double* visAmbiguity) const {
+Vec3 ErrorBudget::LightingBound(const KernelArithmetic& arithmetic, const Vec3& p, const Vec3& n, const Vec3& v,
+                                double pErr, double nErr, double vErr, const Material& material, bool* ambiguous,
+                                const double* vis, const double* visAmbiguity) const {
+    const double normalizeRoundoffs = arithmetic.NormalizeRoundoffs();
     Vec3 bound = 2 * u * scene_.ambient * material.ka;
     // Step 8: every light's fma rounds the running sum, which only grows (all terms >= 0), so
     // each lit light adds u of the final colour.
@@ -116,9 +152,9 @@ Vec3 ErrorBudget::LightingBound(const Vec3& p, const Vec3& n, const Vec3& v, dou
             if (r == 0) continue;
             toLight = d / r;
             const double dErr = pErr + u * (2 * glm::length(light.position) + glm::length(p));
-            lErr = std::min(2.0, 2 * dErr / r + kNormalizeRoundoffs * u);
+            lErr = std::min(2.0, 2 * dErr / r + normalizeRoundoffs * u);
             if (light.attenuation > 0) {
-                const double rErr = dErr + kNormalizeRoundoffs * u * r;
+                const double rErr = dErr + normalizeRoundoffs * u * r;
                 att = 1 / (r + light.attenuation);
                 attErr = att * att * (rErr + u * (r + light.attenuation)) + u * att;
             }
@@ -137,7 +173,7 @@ Vec3 ErrorBudget::LightingBound(const Vec3& p, const Vec3& n, const Vec3& v, dou
         }
         const double spec = PowUpper(base, material.n);
         const double specUpper = PowUpper(std::max(base, 0.0) + baseErr, material.n);
-        const double powRel = PowRelativeBound(base, float(material.n));
+        const double powRel = arithmetic.PowRelative(base, float(material.n));
         // Results below float's smallest normal (2^-126): within 2^-125 (step 6).
         const double specErr = std::min(specUpper - spec + powRel * spec + 0x1p-125, 1.1);
         if (nDotL > 0 || std::abs(nDotL) <= nlErr) ++accumulated;
@@ -170,7 +206,8 @@ SampleBudget ErrorBudget::Colour(std::uint32_t t, const ref::SampleVaryings& s, 
     auto slotError = [&](double m, double value) {
         if (!perspectiveInterpolation_) return kInterpolationRoundoffs * u * m;
         return kInterpolationRoundoffs * u * m / q +
-               std::abs(value) * (kInterpolationRoundoffs * u * tm.qMagnitude / q + 2 * u);
+               std::abs(value) *
+                   (kInterpolationRoundoffs * u * tm.qMagnitude / q + (arithmetic_.divisionError + 1) * u);
     };
     if (scene_.render.shading == Shading::kGouraud) {
         for (int c = 0; c < 3; ++c)
@@ -193,7 +230,7 @@ SampleBudget ErrorBudget::Colour(std::uint32_t t, const ref::SampleVaryings& s, 
         const double niErr = glm::length(niErrV), len = glm::length(s.normal);
         if (len > 2 * niErr) {
             n = s.normal / len;
-            nErr = 2 * niErr / len + kNormalizeRoundoffs * u;
+            nErr = 2 * niErr / len + arithmetic_.NormalizeRoundoffs() * u;
         } else {
             nErr = 2.0;  // the interpolated normal is lost in rounding: any direction
             out.ambiguous = true;
@@ -203,14 +240,15 @@ SampleBudget ErrorBudget::Colour(std::uint32_t t, const ref::SampleVaryings& s, 
     double vErr = 2 * u;
     if (camera_.perspective) {
         const double dist = glm::length(camera_.eye - s.position);
-        vErr = 2 * (pErr + u * (glm::length(camera_.eye) + glm::length(s.position))) / dist + kNormalizeRoundoffs * u;
+        vErr = 2 * (pErr + u * (glm::length(camera_.eye) + glm::length(s.position))) / dist +
+               arithmetic_.NormalizeRoundoffs() * u;
     }
     bool ambiguous = false;
     if (scene_.render.twoSided && glm::dot(n, v) < 0) n = -n;
     std::vector<double> vis, visAmbiguity;
     if (shadows_) {
         // Step 13's tolerance: a world distance for segment tests, a relative one for maps.
-        double tolerance = kMapTolerance;
+        double tolerance = kMapTolerance + (arithmetic_.divisionError - 1) * u;
         if (shadows_->method() != ShadowMethod::kMap) {
             const double footprint =
                 camera_.perspective
@@ -232,7 +270,7 @@ SampleBudget ErrorBudget::Colour(std::uint32_t t, const ref::SampleVaryings& s, 
                                         vis.data(), visAmbiguity.data(), pErr);
         for (double a : visAmbiguity) out.shadowAmbiguous |= a > 0;
     }
-    Vec3 bound = LightingBound(s.position, n, v, pErr, nErr, vErr, material, &ambiguous,
+    Vec3 bound = LightingBound(arithmetic_, s.position, n, v, pErr, nErr, vErr, material, &ambiguous,
                                shadows_ ? vis.data() : nullptr, shadows_ ? visAmbiguity.data() : nullptr);
     if (scene_.render.twoSided && std::abs(glm::dot(n, v)) <= nErr + vErr + 4 * u) {
         // Step 9: either side may be lit.
@@ -240,8 +278,8 @@ SampleBudget ErrorBudget::Colour(std::uint32_t t, const ref::SampleVaryings& s, 
         const Vec3 here = ref::Illuminate(lighting_, material, s.position, n, v);
         const Vec3 other = ref::Illuminate(lighting_, material, s.position, -n, v);
         const Vec3 otherBound =
-            LightingBound(s.position, -n, v, pErr, nErr, vErr, material, &ambiguous, shadows_ ? vis.data() : nullptr,
-                          shadows_ ? visAmbiguity.data() : nullptr);
+            LightingBound(arithmetic_, s.position, -n, v, pErr, nErr, vErr, material, &ambiguous,
+                          shadows_ ? vis.data() : nullptr, shadows_ ? visAmbiguity.data() : nullptr);
         for (int c = 0; c < 3; ++c) bound[c] = std::max(bound[c], std::abs(other[c] - here[c]) + otherBound[c]);
     }
     out.ambiguous |= ambiguous;
@@ -280,10 +318,19 @@ std::string Agreement::Summary() const {
 }
 
 ReferenceBounds::ReferenceBounds(const Scene& scene, const std::vector<ScreenTriangle>& triangles,
-                                 std::shared_ptr<const ref::ShadowModel> shadows)
-    : budget_(scene, triangles, std::move(shadows)),
+                                 std::shared_ptr<const ref::ShadowModel> shadows, KernelArithmetic arithmetic)
+    : budget_(scene, triangles, std::move(shadows), std::move(arithmetic)),
       colour_(std::size_t(scene.width) * std::size_t(scene.height)),
       known_(colour_.size(), 0) {}
+
+ReferenceBounds& BoundsByArithmetic::For(const KernelArithmetic& arithmetic) {
+    for (auto& [a, b] : bounds_)
+        if (a == arithmetic) return *b;
+    bounds_.emplace_back(arithmetic, std::make_unique<ReferenceBounds>(scene_, triangles_, shadows_, arithmetic));
+    return *bounds_.back().second;
+}
+
+KernelArithmetic ArithmeticOf(Target target) { return KernelArithmetic::Declared(Info(target).arithmetic); }
 
 const SampleBudget& ReferenceBounds::Colour(std::size_t idx, std::uint32_t t, const ref::SampleVaryings& s, int i,
                                             int j) {

@@ -12,18 +12,20 @@
 //  2. Slots. A = fma(b1, d1, fma(b2, d2, a0)) with a0, d1, d2 rounded once: with
 //     M = |a0| + |d1| + |d2|, |A_err| <= 4.04u (|d1| + |d2|) + 5.05u M <= kInterpolationRoundoffs u
 //     M.
-//  3. Perspective. w = 1/q (q itself a slot, division correctly rounded), A = slot * w:
-//     |A_err| <= 10u M_A / q + |A| (10u M_q / q + 2u).
+//  3. Perspective. w = 1/q (q itself a slot, division within D u: correctly rounded, D = 1, in
+//     slr's kernel), A = slot * w: |A_err| <= 10u M_A / q + |A| (10u M_q / q + (D + 1) u).
 //  4. Unit vectors. normalize(x) = x * invsqrt(x.x), invsqrt by the hardware estimate and one
 //     Newton step (<= 9u; neon64's coarser estimate gets a frsqrts step first: simd/kernel/
 //     lanes.h), the dot product 3u (halved by the square root),
-//     the product u: |err| <= 2 |x_err| / |x| + kNormalizeRoundoffs u.
+//     the product u: |err| <= 2 |x_err| / |x| + kNormalizeRoundoffs u (12 = 9 + 1.5 + 1,
+//     rounded up; a kernel that declares its invsqrt within E u: E + 2.5 rounded up).
 //     N (Phong) from the interpolated normal, L from light position - P, V from eye - P;
 //     r = r^2 * invsqrt(r^2) has relative error <= kNormalizeRoundoffs u as well.
 //  5. Dot products of unit vectors: |err(a.b)| <= |a_err| + |b_err| + 4u.
 //     R.V = 2 (N.L)(N.V) - L.V: 2 err(N.L) + 2 err(N.V) + err(L.V) + 9u.
 //     N.H = N.(L+V) * invsqrt(|L+V|^2): err(N) + 2 (err(L) + err(V) + 2u) / |L+V| + 15u.
-//  6. pow(x, n), 0 for x <= 0. Integer n (PowIntegerExponent) by binary exponentiation: each
+//  6. pow(x, n), 0 for x <= 0 (slr's kernel; another declares its own slope and constant,
+//     KernelArithmetic). Integer n (PowIntegerExponent) by binary exponentiation: each
 //     product adds u to its factors' relative errors and x^n expands to n - 1 products, so
 //     the relative error is <= (1 + u)^(n-1) - 1 <= (n - 1) u (1 + n u). Other n by
 //     exp2(n log2 x) with the kernel's own log2 (|err| <= 6u |log2 x|) and exp2 (relative
@@ -59,7 +61,8 @@
 //     also compare depths: the scene's and a volume face's window-depth errors (a slot over
 //     window depths up to the deepest volume vertex's) as a distance along the view ray; a
 //     point that close to another triangle may count as in its volume or not (NearPoint). Maps:
-//     the lookup's texel coordinate and depth are float32 (64u relative, kMapTolerance), and
+//     the lookup's texel coordinate and depth are float32 (64u relative, kMapTolerance, plus
+//     the division's D - 1 beyond a correctly rounded one), and
 //     the kernel's shading position is off by the position error (steps 2-3), which moves the
 //     texel coordinate by its texels per world unit and the depth by itself; near a cube
 //     face's edge, the face may differ.
@@ -78,7 +81,9 @@
 #include "core/vertex_stage.h"
 #include "reference/renderer.h"
 #include "reference/shadows.h"
+#include "simd/dispatch.h"
 #include "simd/span_kernel.h"
+#include "slr/kernel_abi.h"
 
 namespace slr::simd {
 
@@ -96,6 +101,30 @@ inline double PowRelativeBound(double x, float n) {
 inline constexpr double kShadowSnapPixels = 2.0 / 256;  // step 13 (twice the 1/256: both renderers' margins)
 inline constexpr double kMapTolerance = 64 * 0x1p-24;   // step 13
 
+// The kernel's arithmetic where the bound depends on it (steps 3, 4, 6, 13), in units of u: by
+// default slr's own kernel's; a kernel library's as it declares it (slr_kernel_arithmetic,
+// include/slr/kernel_abi.h), with the ABI's conservative fallback for what it leaves
+// undeclared: 2^-11 relative (x86's unrefined estimates are within 1.5 2^-12), = 2^13 u.
+inline constexpr double kUndeclaredArithmeticError = 0x1p-11 / 0x1p-24;
+struct KernelArithmetic {
+    double divisionError = 1;                                    // step 3 (D)
+    double invSqrtError = 9;                                     // step 4 (E)
+    double powLogSlope = kPowSlope, powConstant = kPowConstant;  // step 6, non-integer n
+    bool powIntegerProducts = true;                              // step 6: integer n by binary exponentiation
+    std::vector<std::string> fallbacks;                          // what the kernel left undeclared (for the report)
+
+    // From a declaration; fields left 0 take kUndeclaredArithmeticError and are named in fallbacks.
+    static KernelArithmetic Declared(const slr_kernel_arithmetic& declared);
+    double NormalizeRoundoffs() const { return std::ceil(invSqrtError + 2.5); }  // step 4
+    double PowRelative(double x, float n) const;                                 // step 6
+    bool operator==(const KernelArithmetic& o) const {
+        return divisionError == o.divisionError && invSqrtError == o.invSqrtError && powLogSlope == o.powLogSlope &&
+               powConstant == o.powConstant && powIntegerProducts == o.powIntegerProducts;
+    }
+};
+// A target's, as it declares it (TargetInfo::arithmetic: slr's own targets' too).
+KernelArithmetic ArithmeticOf(Target target);
+
 struct SampleBudget {
     Vec3 colour{0};                // bound on |simd - reference| per channel, linear units
     bool ambiguous = false;        // a discontinuity lies within the error (step 9)
@@ -106,8 +135,9 @@ struct SampleBudget {
 class ErrorBudget {
 public:
     // shadows: the reference's shadow model (ref::RenderOutputs::shadows), for scenes with them.
+    // arithmetic: the span kernel's (Gouraud's vertex colours are lit by slr's own, always).
     ErrorBudget(const Scene& scene, const std::vector<ScreenTriangle>& triangles,
-                std::shared_ptr<const ref::ShadowModel> shadows = nullptr);
+                std::shared_ptr<const ref::ShadowModel> shadows = nullptr, KernelArithmetic arithmetic = {});
 
     // Bound for the sample of triangle `t` at pixel (i, j), where the reference computed `s`.
     SampleBudget Colour(std::uint32_t t, const ref::SampleVaryings& s, int i = 0, int j = 0) const;
@@ -129,8 +159,8 @@ private:
         bool gouraudAmbiguous = false;
     };
     // vis and visAmbiguity: per light sample (null: all visible, certain).
-    Vec3 LightingBound(const Vec3& p, const Vec3& n, const Vec3& v, double pErr, double nErr, double vErr,
-                       const Material& material, bool* ambiguous, const double* vis = nullptr,
+    Vec3 LightingBound(const KernelArithmetic& arithmetic, const Vec3& p, const Vec3& n, const Vec3& v, double pErr,
+                       double nErr, double vErr, const Material& material, bool* ambiguous, const double* vis = nullptr,
                        const double* visAmbiguity = nullptr) const;
 
     const Scene& scene_;
@@ -142,6 +172,7 @@ private:
     bool perspectiveInterpolation_;
     std::vector<TriangleModel> triangles_;
     std::shared_ptr<const ref::ShadowModel> shadows_;
+    KernelArithmetic arithmetic_;
     double volumeZError_ = 0;  // window-depth error of a shadow-volume face (step 13)
 };
 
@@ -176,7 +207,7 @@ struct Agreement {
 class ReferenceBounds {
 public:
     ReferenceBounds(const Scene& scene, const std::vector<ScreenTriangle>& triangles,
-                    std::shared_ptr<const ref::ShadowModel> shadows = nullptr);
+                    std::shared_ptr<const ref::ShadowModel> shadows = nullptr, KernelArithmetic arithmetic = {});
     const ErrorBudget& Budget() const { return budget_; }
     // The bound of the reference's sample at pixel index idx = (i, j), lying on triangle t.
     const SampleBudget& Colour(std::size_t idx, std::uint32_t t, const ref::SampleVaryings& s, int i, int j);
@@ -185,6 +216,22 @@ private:
     ErrorBudget budget_;
     std::vector<SampleBudget> colour_;
     std::vector<char> known_;
+};
+
+// ReferenceBounds per kernel arithmetic, each made on first use: the targets of one reference
+// frame that declare the same arithmetic share one (slr's own targets all do).
+class BoundsByArithmetic {
+public:
+    BoundsByArithmetic(const Scene& scene, const std::vector<ScreenTriangle>& triangles,
+                       std::shared_ptr<const ref::ShadowModel> shadows)
+        : scene_(scene), triangles_(triangles), shadows_(std::move(shadows)) {}
+    ReferenceBounds& For(const KernelArithmetic& arithmetic);
+
+private:
+    const Scene& scene_;
+    const std::vector<ScreenTriangle>& triangles_;
+    std::shared_ptr<const ref::ShadowModel> shadows_;
+    std::vector<std::pair<KernelArithmetic, std::unique_ptr<ReferenceBounds>>> bounds_;
 };
 
 // Compares the frames pixel by pixel. `samples` is the reference's per-pixel record (from

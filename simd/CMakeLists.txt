@@ -50,6 +50,7 @@ add_library(slr_simd STATIC
   binning.cpp
   dispatch.cpp
   front_end.cpp
+  kernel_library.cpp
   renderer.cpp
   shadow_passes.cpp
   shadows.cpp
@@ -63,7 +64,7 @@ add_library(slr_simd STATIC
 )
 add_library(slr::simd ALIAS slr_simd)
 # slr_reference for the shadow maps only: both renderers look up the reference's maps.
-target_link_libraries(slr_simd PUBLIC slr_core slr_reference xsimd Threads::Threads)
+target_link_libraries(slr_simd PUBLIC slr_core slr_reference xsimd Threads::Threads ${CMAKE_DL_LIBS})
 
 # The arch objects, for the build check in tests/.
 set(SLR_SIMD_ARCH_OBJECTS "$<TARGET_OBJECTS:slr_simd_arch>" PARENT_SCOPE)
@@ -73,3 +74,13 @@ set(SLR_SIMD_ARCH_OBJECTS "$<TARGET_OBJECTS:slr_simd_arch>" PARENT_SCOPE)
 # triangles are then measurably slower (docs/performance.md, "-O3 for the stages").
 set_source_files_properties(binning.cpp front_end.cpp renderer.cpp shadow_passes.cpp thread_policy.cpp tiles.cpp
                             triangle_setup.cpp vertex_lighting.cpp PROPERTIES COMPILE_OPTIONS "-O3")
+
+# libslr_kernel.so: slr's own kernel as a kernel library of the C ABI (include/slr/kernel_abi.h),
+# the same objects as slr_simd's; `--kernel` loads it like a user's. The arch objects are
+# position-independent for it (on x86-64 the kernels' code is the same: RIP-relative already).
+set_target_properties(slr_simd_arch PROPERTIES POSITION_INDEPENDENT_CODE ON)
+add_library(slr_kernel SHARED kernel_export.cpp dispatch.cpp $<TARGET_OBJECTS:slr_simd_arch>)
+target_link_libraries(slr_kernel PRIVATE slr_options xsimd)
+target_link_options(slr_kernel PRIVATE -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/kernel_export.map
+                    -Wl,--no-undefined)
+set_target_properties(slr_kernel PROPERTIES LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/kernel_export.map)

@@ -2,18 +2,22 @@
 // Runtime selection of the span kernel: decided once per renderer, never per span.
 #include "simd/dispatch.h"
 
+#include <deque>
 #include <stdexcept>
 #include <string>
+
+#include "simd/kernel_abi.h"
 
 namespace slr::simd {
 namespace {
 
 // Each kernel's entry point for one Arch (a class template, so that EntryFor can pick the
-// instantiation per target).
+// instantiation per target). The span kernel's is the C ABI's, as a library's would be.
 template <class Arch>
 struct SpanEntry {
-    static void Call(const KernelParams& p, const TriangleConstants& t, const SpanInput* s, int n, const FrameView& f) {
-        SpanKernel{}(Arch{}, p, t, s, n, f);
+    static void Call(const slr_kernel_params* p, const slr_triangle* t, const slr_span* s, std::int32_t n,
+                     const slr_frame* f) {
+        SpanKernel{}(Arch{}, FromAbi(p), FromAbi(t), FromAbi(s), n, FromAbi(f));
     }
 };
 template <class Arch>
@@ -41,6 +45,7 @@ template <template <class> class Entry>
 auto EntryFor(Target target) -> decltype(&Entry<ScalarArch>::Call) {
     if (!Info(target).available)
         throw std::runtime_error(std::string("this CPU cannot run the ") + Info(target).name + " target");
+    if (Info(target).library) throw std::logic_error(std::string(Info(target).name) + ": a library's target");
     switch (target) {
 #if defined(__aarch64__)
         case Target::kNeon64:
@@ -65,27 +70,72 @@ auto EntryFor(Target target) -> decltype(&Entry<ScalarArch>::Call) {
 
 }  // namespace
 
-const std::vector<TargetInfo>& Targets() {
-    static const std::vector<TargetInfo> targets = [] {
+// slr's own kernel's arithmetic where the error budget depends on it (oracle/error_budget.h):
+// division correctly rounded (x86's divps, AArch64's fdiv, the scalar build's /), 1/sqrt by
+// the estimate and Newton steps within 9u (step 4; simd/kernel/lanes.h), pow by binary
+// exponentiation for integer exponents, else exp2(n log2 x) within (5 |n log2 x| + 6) u
+// (step 6); a fused multiply-add where the target has one.
+slr_kernel_arithmetic SlrKernelArithmetic(Target target) {
+    slr_kernel_arithmetic a{};
+    a.division_error = 1;
+    a.inv_sqrt_error = 9;
+    a.pow_log_slope = 5;
+    a.pow_constant = 6;
+    a.pow_integer_products = true;
+    a.fused_multiply_add = target == Target::kAvx512 || target == Target::kAvx2 || target == Target::kNeon64;
+    return a;
+}
+
+namespace {
+
+struct Registry {
+    std::vector<TargetInfo> targets;
+    std::vector<SpanFunction> libraryShade;  // per library target, in order from kFirstLibrary
+    std::deque<std::string> names;           // backing store of the library targets' names (stable)
+};
+
+Registry& TheRegistry() {
+    static Registry registry = [] {
+        auto own = [](Target t, const char* name, const char* archName, bool available) {
+            return TargetInfo{t, name, archName, available, SlrKernelArithmetic(t), false};
+        };
+        Registry r;
 #if defined(__aarch64__)
-        return std::vector<TargetInfo>{
-            {Target::kNeon64, "neon64", xsimd::neon64::name(), true},
-            {Target::kScalar, "scalar", ScalarArch::name(), true},
+        r.targets = {
+            own(Target::kNeon64, "neon64", xsimd::neon64::name(), true),
+            own(Target::kScalar, "scalar", ScalarArch::name(), true),
         };
 #else
         const auto cpu = xsimd::available_architectures();
         // x86-64 always has SSE2 (and xsimd 8.1 reads its CPUID bit from the wrong register).
-        return std::vector<TargetInfo>{
-            {Target::kAvx512, "avx512", xsimd::avx512bw::name(),
-             bool(cpu.avx512bw && cpu.avx512dq && cpu.avx512cd && cpu.avx512f)},
-            {Target::kAvx2, "avx2", xsimd::fma3<xsimd::avx2>::name(), bool(cpu.fma3_avx2 && cpu.avx2)},
-            {Target::kSse42, "sse4.2", xsimd::sse4_2::name(), bool(cpu.sse4_2)},
-            {Target::kSse2, "sse2", xsimd::sse2::name(), true},
-            {Target::kScalar, "scalar", ScalarArch::name(), true},
+        r.targets = {
+            own(Target::kAvx512, "avx512", xsimd::avx512bw::name(),
+                bool(cpu.avx512bw && cpu.avx512dq && cpu.avx512cd && cpu.avx512f)),
+            own(Target::kAvx2, "avx2", xsimd::fma3<xsimd::avx2>::name(), bool(cpu.fma3_avx2 && cpu.avx2)),
+            own(Target::kSse42, "sse4.2", xsimd::sse4_2::name(), bool(cpu.sse4_2)),
+            own(Target::kSse2, "sse2", xsimd::sse2::name(), true),
+            own(Target::kScalar, "scalar", ScalarArch::name(), true),
         };
 #endif
+        return r;
     }();
-    return targets;
+    return registry;
+}
+
+}  // namespace
+
+const std::vector<TargetInfo>& Targets() { return TheRegistry().targets; }
+
+Target AddLibraryTarget(const std::string& name, const std::string& path, bool available,
+                        const slr_kernel_arithmetic& arithmetic, SpanFunction shade) {
+    Registry& r = TheRegistry();
+    const Target t = Target(int(Target::kFirstLibrary) + int(r.libraryShade.size()));
+    r.names.push_back(name);
+    const char* stableName = r.names.back().c_str();
+    r.names.push_back(path);
+    r.targets.push_back({t, stableName, r.names.back().c_str(), available, arithmetic, true});
+    r.libraryShade.push_back(shade);
+    return t;
 }
 
 std::vector<Target> TargetsScalarFirst() {
@@ -108,8 +158,8 @@ const TargetInfo& Info(Target target) {
 
 Target BestTarget() {
     for (const auto& t : Targets())
-        if (t.available) return t.target;
-    return Target::kSse2;
+        if (t.available && !t.library) return t.target;
+    return Target::kScalar;
 }
 
 std::optional<Target> ParseTarget(const std::string& name) {
@@ -119,11 +169,23 @@ std::optional<Target> ParseTarget(const std::string& name) {
     return std::nullopt;
 }
 
-SpanFunction GetSpanFunction(Target target) { return EntryFor<SpanEntry>(target); }
+SpanFunction GetSpanFunction(Target target) {
+    if (Info(target).library) {
+        if (!Info(target).available)
+            throw std::runtime_error(std::string("this CPU cannot run the ") + Info(target).name + " target");
+        return TheRegistry().libraryShade[std::size_t(int(target) - int(Target::kFirstLibrary))];
+    }
+    return EntryFor<SpanEntry>(target);
+}
 
-ResolveFunction GetResolveFunction(Target target) { return EntryFor<ResolveEntry>(target); }
+// A library provides the span kernel; the stages around it are slr's best target's.
+ResolveFunction GetResolveFunction(Target target) {
+    return EntryFor<ResolveEntry>(Info(target).library ? BestTarget() : target);
+}
 
-VertexLightingFunction GetVertexLightingFunction(Target target) { return EntryFor<VertexLightingEntry>(target); }
+VertexLightingFunction GetVertexLightingFunction(Target target) {
+    return EntryFor<VertexLightingEntry>(Info(target).library ? BestTarget() : target);
+}
 
 PowFunction GetPowFunction(Target target) { return EntryFor<PowEntry>(target); }
 

@@ -23,6 +23,7 @@
 #include "core/camera.h"
 #include "core/vertex_stage.h"
 #include "simd/binning.h"
+#include "simd/kernel_abi.h"
 #include "simd/renderer.h"
 #include "simd/shadows.h"
 #include "simd/span_kernel.h"

@@ -78,7 +78,7 @@ void DrawTile(RendererState& state, int tileX, int tileY, TileScratch& s) {
                     state.setUp.constants[t].receiver ? state.shadows->planeOf[state.setUp.sources[t]] : -1;
                 params.visibility = plane >= 0 ? &s.visPtr[std::size_t(plane) * lights] : nullptr;
             }
-            state.kernel(params, state.setUp.constants[t], s.spans.data(), n, frame);
+            CallSpanKernel(state.kernel, params, state.setUp.constants[t], s.spans.data(), n, frame);
             if (pass != KernelPass::kDepthOnly) {
                 s.numSpans += std::size_t(n);
                 for (int k = 0; k < n; ++k)
@@ -123,7 +123,7 @@ std::vector<Renderer::DepthCandidate> DepthCandidates(const RendererState& state
             std::fill(z.begin(), z.end(), 1.0f);
             std::fill(id.begin(), id.end(), kNoTriangle);
             const FrameView row{nullptr, nullptr, nullptr, z.data(), id.data(), state.tileStride};
-            state.kernel(params, state.setUp.constants[t], &span, 1, row);
+            CallSpanKernel(state.kernel, params, state.setUp.constants[t], &span, 1, row);
             out.push_back({t, id[std::size_t(i - x0)] == t ? z[std::size_t(i - x0)] : 1.0f});
         }
     }

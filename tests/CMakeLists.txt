@@ -74,12 +74,22 @@ add_test(NAME ArchObjects.NoLeaksBetweenTargets
          COMMAND ${CMAKE_COMMAND} -E env OBJDUMP=${CMAKE_OBJDUMP} NM=${CMAKE_NM}
                  ${PROJECT_SOURCE_DIR}/scripts/check-arch-objects.sh ${SLR_SIMD_ARCH_OBJECTS})
 
+# The kernel with planted faults: a whole kernel per fault, one translation unit each, so that
+# they compile side by side instead of one after another at the end of the build;
+# position-independent, for the faulty kernel library below as well.
+set(SLR_FAULTY_SPAN_SOURCES fuzz/faulty_span_drop_attenuation.cpp fuzz/faulty_span_span_end.cpp
+    fuzz/faulty_span_no_renormalize.cpp fuzz/faulty_span_lane_mask.cpp fuzz/faulty_span_depth_tie.cpp)
+set(SLR_FAULTY_KERNEL_SOURCES fuzz/faulty_kernel.cpp ${SLR_FAULTY_SPAN_SOURCES})
+add_library(slr_faulty_spans OBJECT ${SLR_FAULTY_SPAN_SOURCES})
+target_link_libraries(slr_faulty_spans PRIVATE slr_options xsimd)
+set_target_properties(slr_faulty_spans PROPERTIES POSITION_INDEPENDENT_CODE ON)
 slr_add_test_binary(slr_tests_crosscheck
   crosscheck/fuzz_test.cpp
   fuzz/faulty_kernel.cpp
+  $<TARGET_OBJECTS:slr_faulty_spans>
 )
-if(SLR_SANITIZE)  # a vector kernel build: sanitized as simd/CMakeLists.txt's
-  set_property(SOURCE fuzz/faulty_kernel.cpp APPEND PROPERTY COMPILE_OPTIONS ${SLR_VECTOR_KERNEL_SANITIZE_OPTIONS})
+if(SLR_SANITIZE)  # vector kernel builds: sanitized as simd/CMakeLists.txt's
+  set_property(SOURCE ${SLR_FAULTY_KERNEL_SOURCES} APPEND PROPERTY COMPILE_OPTIONS ${SLR_VECTOR_KERNEL_SANITIZE_OPTIONS})
 endif()
 
 # The mutation score's catalogue (scripts/mutation_score.py) must still apply to the code: each
@@ -97,6 +107,45 @@ file(GLOB_RECURSE SLR_FORMATTED_SOURCES CONFIGURE_DEPENDS
      ${PROJECT_SOURCE_DIR}/oracle/*.h ${PROJECT_SOURCE_DIR}/oracle/*.cpp
      ${PROJECT_SOURCE_DIR}/harness/*.h ${PROJECT_SOURCE_DIR}/harness/*.cpp
      ${PROJECT_SOURCE_DIR}/tests/*.h ${PROJECT_SOURCE_DIR}/tests/*.cpp
-     ${PROJECT_SOURCE_DIR}/benchmarks/*.h ${PROJECT_SOURCE_DIR}/benchmarks/*.cpp)
+     ${PROJECT_SOURCE_DIR}/benchmarks/*.h ${PROJECT_SOURCE_DIR}/benchmarks/*.cpp
+     ${PROJECT_SOURCE_DIR}/include/*.h ${PROJECT_SOURCE_DIR}/tests/*.c ${PROJECT_SOURCE_DIR}/examples/*.h
+     ${PROJECT_SOURCE_DIR}/examples/*.cpp ${PROJECT_SOURCE_DIR}/examples/*.c)
 add_test(NAME Format.SourcesFollowClangFormat
          COMMAND ${SLR_CLANG_FORMAT} --dry-run -Werror --style=file ${SLR_FORMATTED_SOURCES})
+
+# Kernel libraries of the C ABI (include/slr/kernel_abi.h) loaded with --kernel: slr's own
+# (simd/libslr_kernel.so), one with planted faults, and malformed ones in C that must be refused.
+enable_language(C)
+add_library(slr_faulty_kernel SHARED kernel_abi/faulty_kernel_library.cpp $<TARGET_OBJECTS:slr_faulty_spans>)
+target_link_libraries(slr_faulty_kernel PRIVATE slr_options xsimd)
+set(SLR_MALFORMED_KERNELS version no_entry no_targets twice none_runs)
+set(_kind 1)
+foreach(malformed ${SLR_MALFORMED_KERNELS})
+  add_library(slr_malformed_${malformed} SHARED kernel_abi/malformed_kernel.c)
+  target_include_directories(slr_malformed_${malformed} PRIVATE ${PROJECT_SOURCE_DIR}/include)
+  target_compile_definitions(slr_malformed_${malformed} PRIVATE SLR_MALFORMED_KIND=${_kind})
+  target_compile_options(slr_malformed_${malformed} PRIVATE -std=c99 -Wall -Wextra -Wpedantic -Werror)
+  math(EXPR _kind "${_kind} + 1")
+endforeach()
+slr_add_test_binary(slr_tests_kernel_abi kernel_abi/kernel_library_test.cpp)
+add_dependencies(slr_tests_kernel_abi slr_kernel slr_faulty_kernel)
+target_compile_definitions(slr_tests_kernel_abi PRIVATE
+  SLR_OWN_KERNEL_LIBRARY="$<TARGET_FILE:slr_kernel>" SLR_FAULTY_KERNEL_LIBRARY="$<TARGET_FILE:slr_faulty_kernel>"
+  SLR_MALFORMED_KERNEL_DIR="$<TARGET_FILE_DIR:slr_malformed_version>")
+foreach(malformed ${SLR_MALFORMED_KERNELS})
+  add_dependencies(slr_tests_kernel_abi slr_malformed_${malformed})
+endforeach()
+# The command line: slr's own kernel fuzzed through the ABI beside the built-in target; a
+# planted fault in a loaded kernel found, with a repro that loads the library; a malformed
+# library refused in one line.
+add_test(NAME KernelCli.FuzzSlrsOwnKernelThroughTheAbi
+         COMMAND slr fuzz --kernel $<TARGET_FILE:slr_kernel> --arch slr:sse2,sse2 --cases 100
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/kernel-cli-own)
+add_test(NAME KernelCli.PlantedFaultFoundWithARepro
+         COMMAND slr fuzz --kernel $<TARGET_FILE:slr_faulty_kernel> --arch faulty:span-end --cases 200 --stop-after 1
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/kernel-cli-faulty)
+set_tests_properties(KernelCli.PlantedFaultFoundWithARepro PROPERTIES
+  PASS_REGULAR_EXPRESSION "1 failing.*--arch faulty:span-end --kernel [^ ]*libslr_faulty_kernel.so")
+add_test(NAME KernelCli.MalformedLibraryRefused COMMAND slr archs --kernel $<TARGET_FILE:slr_malformed_version>)
+set_tests_properties(KernelCli.MalformedLibraryRefused PROPERTIES
+  PASS_REGULAR_EXPRESSION "slr: --kernel [^ ]*libslr_malformed_version.so: built for kernel ABI version 2, this slr has version 1")

@@ -158,8 +158,7 @@ TEST(SharedStageCheck, PassesTheVertexStageAndFindsPerturbations) {
 // A case that kills the process is not lost: the case being checked is on disk with the commands
 // that write its scene and replay it. (A kernel that aborts on its third call stands in for a
 // fault that corrupts memory.)
-void AbortingKernel(const simd::KernelParams&, const simd::TriangleConstants&, const simd::SpanInput*, int,
-                    const simd::FrameView&) {
+void AbortingKernel(const slr_kernel_params*, const slr_triangle*, const slr_span*, std::int32_t, const slr_frame*) {
     static int calls = 0;
     if (++calls == 3) std::abort();
 }

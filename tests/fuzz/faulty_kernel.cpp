@@ -3,6 +3,7 @@
 #include "tests/fuzz/faulty_kernel.h"
 
 #include "simd/span_kernel_impl.h"
+#include "tests/fuzz/faulty_span_kernel.h"
 
 namespace slr::test {
 
@@ -14,24 +15,18 @@ using FaultArch = xsimd::sse2;
 simd::Target FaultyKernelTarget() { return simd::Target::kSse2; }
 #endif
 
-template <unsigned kFaults>
-static void Call(const simd::KernelParams& p, const simd::TriangleConstants& t, const simd::SpanInput* s, int n,
-                 const simd::FrameView& f) {
-    simd::FaultySpanKernel<kFaults>{}(FaultArch{}, p, t, s, n, f);
-}
-
 simd::SpanFunction FaultyKernel(unsigned fault) {
     switch (fault) {
         case simd::kFaultDropAttenuation:
-            return &Call<simd::kFaultDropAttenuation>;
+            return &FaultyShade<simd::kFaultDropAttenuation>;
         case simd::kFaultSpanEnd:
-            return &Call<simd::kFaultSpanEnd>;
+            return &FaultyShade<simd::kFaultSpanEnd>;
         case simd::kFaultNoRenormalize:
-            return &Call<simd::kFaultNoRenormalize>;
+            return &FaultyShade<simd::kFaultNoRenormalize>;
         case simd::kFaultLaneMask:
-            return &Call<simd::kFaultLaneMask>;
+            return &FaultyShade<simd::kFaultLaneMask>;
         case simd::kFaultDepthTie:
-            return &Call<simd::kFaultDepthTie>;
+            return &FaultyShade<simd::kFaultDepthTie>;
         default:
             return nullptr;
     }

@@ -1,0 +1,8 @@
+// SPDX-License-Identifier: MIT
+// Test-only: the span kernel with kFaultNoRenormalize planted (tests/fuzz/faulty_span_kernel.h).
+#include "simd/span_kernel_impl.h"
+#include "tests/fuzz/faulty_span_kernel.h"
+
+namespace slr::test {
+SLR_DEFINE_FAULTY_SHADE(simd::kFaultNoRenormalize)
+}  // namespace slr::test

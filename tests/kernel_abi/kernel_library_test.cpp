@@ -1,0 +1,230 @@
+// SPDX-License-Identifier: MIT
+// Kernel libraries through the C ABI (include/slr/kernel_abi.h): slr's own kernel loaded as a
+// library draws the built-in targets' frames bit for bit; a planted fault in a loaded kernel is
+// caught and reduced by the fuzzer; malformed libraries are refused with one line naming the
+// fault; the error budget follows the declared arithmetic, with the stated fallback.
+// (A binary of its own: loading adds targets to the process's target list.)
+#include "simd/kernel_library.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "harness/fuzz.h"
+#include "harness/scene_io.h"
+#include "oracle/error_budget.h"
+#include "simd/dispatch.h"
+#include "simd/renderer.h"
+
+namespace slr::test {
+namespace {
+
+std::vector<simd::Target> OwnTargets() {
+    std::vector<simd::Target> out;
+    for (const auto& t : simd::Targets())
+        if (!t.library) out.push_back(t.target);
+    return out;
+}
+
+simd::Target LibraryTarget(const std::string& name) {
+    const auto t = simd::ParseTarget(name);
+    if (!t) throw std::runtime_error(name + " is not a target");
+    return *t;
+}
+
+TEST(KernelLibrary, SlrsOwnKernelLoadsWithEveryTarget) {
+    const std::vector<simd::Target> own = OwnTargets();
+    const std::vector<simd::Target> added = simd::LoadKernelLibrary(SLR_OWN_KERNEL_LIBRARY);
+    ASSERT_EQ(added.size(), own.size());
+    for (std::size_t k = 0; k < own.size(); ++k) {
+        const simd::TargetInfo& a = simd::Info(added[k]);
+        const simd::TargetInfo& o = simd::Info(own[k]);
+        EXPECT_TRUE(a.library);
+        EXPECT_EQ(std::string(a.name), std::string("slr:") + o.name);
+        EXPECT_EQ(a.available, o.available) << a.name;
+        EXPECT_TRUE(simd::ArithmeticOf(added[k]) == simd::ArithmeticOf(own[k])) << a.name;
+        EXPECT_TRUE(simd::ArithmeticOf(added[k]).fallbacks.empty()) << a.name;
+    }
+    // Loading it again (by another spelling of its path) adds nothing.
+    const std::size_t count = simd::Targets().size();
+    const std::string again = (std::filesystem::path(SLR_OWN_KERNEL_LIBRARY).parent_path() / "." /
+                               std::filesystem::path(SLR_OWN_KERNEL_LIBRARY).filename())
+                                  .string();
+    EXPECT_EQ(simd::LoadKernelLibrary(again), added);
+    EXPECT_EQ(simd::Targets().size(), count);
+    // The stages a library does not provide are slr's best target's.
+    EXPECT_EQ(simd::GetResolveFunction(added.front()), simd::GetResolveFunction(simd::BestTarget()));
+    EXPECT_THROW(simd::GetPowFunction(added.front()), std::logic_error);
+}
+
+bool SameFrame(const Image& a, const Image& b) {
+    auto same = [](const auto& x, const auto& y) {
+        return x.size() == y.size() && std::equal(x.begin(), x.end(), y.begin(),
+                                                  [](auto p, auto q) { return std::memcmp(&p, &q, sizeof p) == 0; });
+    };
+    return same(a.rgb, b.rgb) && same(a.depth, b.depth) && same(a.triangle, b.triangle);
+}
+
+// Every bundled scene (every shading, shadow method and pass), on every target this CPU runs,
+// float and RGBA8 frames. A library's Gouraud vertex colours are lit by slr's best target
+// (dispatch.h), so the built-in target is given the same for the comparison.
+TEST(KernelLibrary, FramesThroughTheLibraryAreTheBuiltInTargetsBitForBit) {
+    simd::LoadKernelLibrary(SLR_OWN_KERNEL_LIBRARY);
+    int scenes = 0;
+    for (const auto& entry : std::filesystem::directory_iterator(std::string(SLR_SOURCE_DIR) + "/scenes")) {
+        if (entry.path().extension() != ".json") continue;
+        const Scene scene = LoadSceneFile(entry.path().string());
+        ++scenes;
+        for (simd::Target own : OwnTargets()) {
+            if (!simd::Info(own).available) continue;
+            const simd::Target lib = LibraryTarget(std::string("slr:") + simd::Info(own).name);
+            for (auto format : {simd::FrameFormat::kFloat, simd::FrameFormat::kRgba8}) {
+                simd::Renderer::Faults sameStages;
+                sameStages.vertexLighting = simd::GetVertexLightingFunction(lib);
+                simd::Renderer a(scene, own, format, sameStages), b(scene, lib, format);
+                a.RenderFrame();
+                b.RenderFrame();
+                EXPECT_TRUE(SameFrame(a.ToImage(), b.ToImage()))
+                    << entry.path().filename() << " " << simd::Info(lib).name << " format " << int(format);
+            }
+        }
+    }
+    EXPECT_GE(scenes, 10);
+}
+
+// A fault in a loaded kernel (one sample past a span's end written) is found and reduced like
+// a fault in slr's own (tests/crosscheck/fuzz_test.cpp).
+TEST(KernelLibrary, PlantedFaultInALoadedKernelIsCaughtAndReduced) {
+    simd::LoadKernelLibrary(SLR_FAULTY_KERNEL_LIBRARY);
+    for (const char* target : {"faulty:span-end", "faulty:lane-mask"}) {
+        FuzzOptions o;
+        o.seed = 7;
+        o.cases = 400;
+        o.stopAfterFailures = 1;
+        o.targets = {LibraryTarget(target)};
+        o.outDir = (std::filesystem::temp_directory_path() / "slr-kernel-abi-fault").string();
+        std::filesystem::remove_all(o.outDir);
+        o.progress = false;
+        const FuzzReport report = RunFuzz(o);
+        ASSERT_EQ(report.stats.failures, 1u) << target;
+        const auto& bucket = report.buckets.begin()->second;
+        EXPECT_NE(report.buckets.begin()->first.find(target), std::string::npos) << report.buckets.begin()->first;
+        EXPECT_LE(bucket.reducedTriangles, 3u) << target;
+        EXPECT_TRUE(std::filesystem::exists(bucket.reducedScene)) << target;
+        std::filesystem::remove_all(o.outDir);
+    }
+}
+
+std::string Malformed(const char* kind) {
+    return std::string(SLR_MALFORMED_KERNEL_DIR) + "/libslr_malformed_" + kind + ".so";
+}
+
+std::string LoadError(const std::string& path) {
+    try {
+        simd::LoadKernelLibrary(path);
+    } catch (const std::runtime_error& e) {
+        return e.what();
+    }
+    return "";
+}
+
+TEST(KernelLibrary, MalformedLibrariesAreRefusedWithOneLineNamingTheFault) {
+    const std::size_t count = simd::Targets().size();
+    const struct {
+        std::string path, says;
+    } cases[] = {
+        {Malformed("version"), "built for kernel ABI version 2, this slr has version 1"},
+        {Malformed("no_entry"), "its shade entry not_exported_shade is not exported"},
+        {Malformed("no_targets"), "lists no targets"},
+        {Malformed("twice"), "target 'one' is listed twice"},
+        {"/nonexistent/libkernel.so", "no such file"},
+        {std::string(SLR_SOURCE_DIR) + "/include/slr/kernel_abi.h", "cannot be loaded"},
+    };
+    for (const auto& c : cases) {
+        const std::string error = LoadError(c.path);
+        EXPECT_NE(error.find("--kernel " + c.path + ": "), std::string::npos) << error;
+        EXPECT_NE(error.find(c.says), std::string::npos) << error;
+        EXPECT_EQ(error.find('\n'), std::string::npos) << error;
+    }
+    EXPECT_EQ(simd::Targets().size(), count);  // a refused library adds no target
+    // A library none of whose targets this CPU runs loads, but its kernels are refused.
+    const std::vector<simd::Target> none = simd::LoadKernelLibrary(Malformed("none_runs"));
+    ASSERT_EQ(none.size(), 2u);
+    EXPECT_FALSE(simd::Info(none[0]).available);
+    EXPECT_THROW(simd::GetSpanFunction(none[0]), std::runtime_error);
+    const std::vector<simd::Target> runnable = simd::LibraryTargets();
+    EXPECT_TRUE(
+        std::none_of(runnable.begin(), runnable.end(), [&](simd::Target t) { return t == none[0] || t == none[1]; }));
+}
+
+TEST(KernelArithmetic, SlrsDeclarationIsTheDerivedBudget) {
+    for (simd::Target t : OwnTargets()) {
+        const simd::KernelArithmetic a = simd::KernelArithmetic::Declared(simd::SlrKernelArithmetic(t));
+        EXPECT_TRUE(a == simd::KernelArithmetic{}) << simd::Info(t).name;
+        EXPECT_TRUE(a.fallbacks.empty());
+    }
+    EXPECT_EQ(simd::KernelArithmetic{}.NormalizeRoundoffs(), simd::kNormalizeRoundoffs);  // 9 + 1.5 + 1, rounded up
+    EXPECT_EQ(simd::KernelArithmetic{}.PowRelative(0.5, 2.5f), simd::PowRelativeBound(0.5, 2.5f));
+    EXPECT_EQ(simd::KernelArithmetic{}.PowRelative(0.5, 7.0f), simd::PowRelativeBound(0.5, 7.0f));
+}
+
+TEST(KernelArithmetic, UndeclaredFieldsTakeTheStatedFallbackAndAreNamed) {
+    const simd::KernelArithmetic a = simd::KernelArithmetic::Declared(slr_kernel_arithmetic{});
+    EXPECT_EQ(a.divisionError, 0x1p13);  // 2^-11 relative in units of u = 2^-24
+    EXPECT_EQ(a.invSqrtError, 0x1p13);
+    EXPECT_EQ(a.powLogSlope, 0x1p13);
+    EXPECT_EQ(a.powConstant, 0x1p13);
+    EXPECT_FALSE(a.powIntegerProducts);
+    EXPECT_EQ(a.fallbacks,
+              (std::vector<std::string>{"division_error", "inv_sqrt_error", "pow_log_slope/pow_constant"}));
+    EXPECT_EQ(a.NormalizeRoundoffs(), 8195);  // 8192 + 2.5, rounded up
+    // pow without integer products: the log formula for every n.
+    EXPECT_DOUBLE_EQ(a.PowRelative(0.5, 4.0f), (0x1p13 * 4 + 0x1p13) * 0x1p-24);
+    // A partial declaration: what is declared is taken, the rest falls back.
+    slr_kernel_arithmetic partial{};
+    partial.inv_sqrt_error = 3;
+    const simd::KernelArithmetic p = simd::KernelArithmetic::Declared(partial);
+    EXPECT_EQ(p.invSqrtError, 3);
+    EXPECT_EQ(p.NormalizeRoundoffs(), 6);
+    EXPECT_EQ(p.fallbacks, (std::vector<std::string>{"division_error", "pow_log_slope/pow_constant"}));
+}
+
+// The bound grows with the declared errors: a sample's bound under the fallback is at least
+// slr's at every covered sample of a lit Phong scene that neither finds ambiguous, and larger
+// at most. (Where a light's N.L lies within its error, step 9 allows the light's whole term
+// instead, a bound of another form, and one that the fallback's larger errors reach more often.)
+TEST(KernelArithmetic, TheBoundFollowsTheDeclaration) {
+    const Scene scene = LoadSceneFile(std::string(SLR_SOURCE_DIR) + "/scenes/three_terms.json");
+    ref::RenderOutputs out;
+    out.wantSamples = true;
+    const Image reference = ref::Render(scene, &out);
+    simd::BoundsByArithmetic bounds(scene, out.triangles, out.shadows);
+    simd::ReferenceBounds& slr = bounds.For(simd::KernelArithmetic{});
+    simd::ReferenceBounds& fallback = bounds.For(simd::KernelArithmetic::Declared(slr_kernel_arithmetic{}));
+    ASSERT_NE(&slr, &fallback);
+    EXPECT_EQ(&bounds.For(simd::KernelArithmetic{}), &slr);  // one per arithmetic
+    std::size_t covered = 0, larger = 0, ambiguous = 0;
+    for (int j = 0; j < scene.height; j += 3)
+        for (int i = 0; i < scene.width; i += 3) {
+            const std::size_t idx = reference.Index(i, j);
+            if (reference.triangle[idx] == kNoTriangle) continue;
+            const auto& a = slr.Colour(idx, reference.triangle[idx], out.samples[idx], i, j);
+            const auto& b = fallback.Colour(idx, reference.triangle[idx], out.samples[idx], i, j);
+            if (a.ambiguous || b.ambiguous) {
+                ++ambiguous;
+                continue;
+            }
+            ++covered;
+            for (int c = 0; c < 3; ++c) EXPECT_GE(b.colour[c], a.colour[c]) << i << "," << j;
+            larger += b.colour[0] > a.colour[0];
+        }
+    EXPECT_GT(covered, 100u);
+    EXPECT_GT(larger, covered / 2);
+    EXPECT_LT(ambiguous, covered / 4);
+}
+
+}  // namespace
+}  // namespace slr::test
