@@ -31,6 +31,12 @@ else()
 endif()
 target_link_libraries(slr_simd_arch PUBLIC slr_options xsimd)
 set_source_files_properties(arch/span_scalar.cpp PROPERTIES COMPILE_OPTIONS "-fno-tree-vectorize;-fno-tree-slp-vectorize")
+# Kernel objects with line tables only (-g1): g++'s tracking of variable locations through the
+# kernels' large always-inlined bodies was most of their compile time (docs/performance.md,
+# "Build time"). Backtraces and profiles keep their lines; the code is the same at any -g level.
+set(SLR_KERNEL_DEBUG_OPTIONS -g1 CACHE INTERNAL "")
+set_property(SOURCE ${SLR_VECTOR_KERNEL_SOURCES} arch/span_scalar.cpp APPEND PROPERTY COMPILE_OPTIONS
+             ${SLR_KERNEL_DEBUG_OPTIONS})
 
 # Sanitizer builds: the vector kernels keep AddressSanitizer's checks of heap loads and stores
 # (what could overrun a row) but drop its stack instrumentation, whose redzones around hundreds

@@ -80,6 +80,7 @@ add_test(NAME ArchObjects.NoLeaksBetweenTargets
 set(SLR_FAULTY_SPAN_SOURCES fuzz/faulty_span_drop_attenuation.cpp fuzz/faulty_span_span_end.cpp
     fuzz/faulty_span_no_renormalize.cpp fuzz/faulty_span_lane_mask.cpp fuzz/faulty_span_depth_tie.cpp)
 set(SLR_FAULTY_KERNEL_SOURCES fuzz/faulty_kernel.cpp ${SLR_FAULTY_SPAN_SOURCES})
+set_property(SOURCE ${SLR_FAULTY_KERNEL_SOURCES} APPEND PROPERTY COMPILE_OPTIONS ${SLR_KERNEL_DEBUG_OPTIONS})
 add_library(slr_faulty_spans OBJECT ${SLR_FAULTY_SPAN_SOURCES})
 target_link_libraries(slr_faulty_spans PRIVATE slr_options xsimd)
 set_target_properties(slr_faulty_spans PROPERTIES POSITION_INDEPENDENT_CODE ON)
