@@ -16,6 +16,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include "benchmarks/kernel_option.h"
 #include "benchmarks/workloads.h"
 #include "core/geometry.h"
 #include "simd/renderer.h"
@@ -255,6 +256,7 @@ void BM_ShadowSetUp(benchmark::State& state, Scene scene) {
 
 int main(int argc, char** argv) {
     using namespace slr;
+    bench::LoadKernelOptions(argc, argv);  // before the targets are listed
     using bench::Shader;
     struct Workload {
         std::string name;

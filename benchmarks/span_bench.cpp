@@ -10,6 +10,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include "benchmarks/kernel_option.h"
 #include "benchmarks/span_fixture.h"
 #include "simd/dispatch.h"
 #include "simd/kernel_abi.h"
@@ -55,6 +56,7 @@ void BM_Span(benchmark::State& state, simd::Target target, KernelShading shading
 
 int main(int argc, char** argv) {
     using namespace slr;
+    bench::LoadKernelOptions(argc, argv);  // before the targets are listed
     for (const auto& t : simd::Targets()) {
         if (!t.available) continue;
         struct Variant {

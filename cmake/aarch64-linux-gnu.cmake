@@ -27,4 +27,6 @@ set(CMAKE_CXX_FLAGS_INIT "-idirafter /usr/include")
 # host's header (its arm64 package would upgrade the host's libc).
 set(SLR_WITH_OPENIMAGEIO OFF CACHE BOOL "")
 set(SLR_BUILD_BENCHMARKS OFF CACHE BOOL "")
+# The Highway example kernel (examples/): checked natively; the cross build checks slr's own neon64.
+set(SLR_BUILD_EXAMPLES OFF CACHE BOOL "")
 set(SLR_TINYOBJLOADER_FROM_HEADER ON CACHE BOOL "")

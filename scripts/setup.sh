@@ -8,6 +8,7 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 packages=(cmake make g++ pkg-config
   libglm-dev libxsimd-dev libgtest-dev libgmock-dev libbenchmark-dev
   libopenimageio-dev openimageio-tools nlohmann-json3-dev libcli11-dev libtinyobjloader-dev
+  libhwy-dev                               # the example kernel library in examples/ (Google Highway)
   povray valgrind python3 clang-format    # clang-format: the sources' format is a test
   slurm-wlm munge                          # the campaign scripts' test starts a one-node Slurm cluster
   chromium chromium-driver python3-selenium)  # the report's test in a real browser

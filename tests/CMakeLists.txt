@@ -150,3 +150,15 @@ set_tests_properties(KernelCli.PlantedFaultFoundWithARepro PROPERTIES
 add_test(NAME KernelCli.MalformedLibraryRefused COMMAND slr archs --kernel $<TARGET_FILE:slr_malformed_version>)
 set_tests_properties(KernelCli.MalformedLibraryRefused PROPERTIES
   PASS_REGULAR_EXPRESSION "slr: --kernel [^ ]*libslr_malformed_version.so: built for kernel ABI version 2, this slr has version 1")
+# The Highway example (examples/): fuzzed on every target Highway compiles for here, beside
+# slr's own; its copy with a planted fault (1/(r^2 + l) attenuation) found and reduced.
+if(TARGET slr_hwy_kernel)
+  add_test(NAME KernelCli.HighwayExampleOnEveryTarget
+           COMMAND slr fuzz --kernel $<TARGET_FILE:slr_hwy_kernel> --cases 300
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/kernel-cli-hwy)
+  add_test(NAME KernelCli.HighwayPlantedFaultFoundAndReduced
+           COMMAND slr fuzz --kernel $<TARGET_FILE:slr_hwy_kernel_faulty> --cases 1000 --stop-after 1
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/kernel-cli-hwy-faulty)
+  set_tests_properties(KernelCli.HighwayPlantedFaultFoundAndReduced PROPERTIES
+    PASS_REGULAR_EXPRESSION "colour beyond its bound / hwy-faulty:[a-z0-9_]+.*reduced to [1-3] triangle\\(s\\), 1 light\\(s\\).*--kernel [^ ]*libslr_hwy_kernel_faulty.so")
+endif()
