@@ -4,6 +4,7 @@ add_library(slr_harness STATIC
   cli.cpp
   crosscheck.cpp
   fuzz.cpp
+  fuzz_isolated.cpp
   image_compare.cpp
   image_io.cpp
   merge.cpp

@@ -152,6 +152,8 @@ struct FuzzCliOptions {
     std::optional<std::uint64_t> onlyCase;
     std::string save, plantFault;
     std::optional<int> jobs;
+    bool isolate = false, noIsolate = false, kernelLoaded = false;
+    double caseTimeout = 60;
 };
 
 // The checking threads: --jobs, else the CPUs Slurm gave the task (--cpus-per-task), else 1.
@@ -259,6 +261,15 @@ int RunFuzzCommand(const FuzzCliOptions& opt) {
     o.reduce = !opt.noReduce;
     o.stopAfterFailures = opt.stopAfter;
     o.jobs = FuzzJobs(opt.jobs);
+    // A kernel slr did not write is checked in child processes unless told otherwise: its crash
+    // or hang must not take the campaign down.
+    o.isolate = opt.isolate || (opt.kernelLoaded && !opt.noIsolate);
+    if (o.isolate && o.jobs > 1) {
+        std::fprintf(stderr, "fuzz: isolated in child processes, one case at a time (for more cores: --shard)\n");
+        o.jobs = 1;
+    }
+    if (!(opt.caseTimeout > 0)) throw InputError("--case-timeout: must be > 0 seconds");
+    o.caseTimeout = opt.caseTimeout;
     o.faults = ParsePlantedFault(opt.plantFault);
     if (!opt.plantFault.empty())
         std::fprintf(stderr, "fuzz: planted fault %s in the SIMD renderer\n", opt.plantFault.c_str());
@@ -375,7 +386,14 @@ int RunCommandLine(int argc, char** argv) {
     fuzzCmd->add_option("--seconds", fuzz.seconds, "time budget");
     fuzzCmd->add_option("--arch", fuzz.arch,
                         "SIMD targets, A[,B...] (default: every target this CPU runs, a --kernel's first)");
-    fuzzCmd->add_option("--kernel", kernels, kernelHelp + " (fuzzed beside slr's own targets)");
+    fuzzCmd->add_option("--kernel", kernels,
+                        kernelHelp + " (fuzzed beside slr's own targets, in child processes: see --isolate)");
+    fuzzCmd->add_flag("--isolate", fuzz.isolate,
+                      "check the cases in child processes, a batch each: a kernel's crash or hang is a failing case, "
+                      "not the end of the campaign (default with --kernel)");
+    fuzzCmd->add_flag("--no-isolate", fuzz.noIsolate, "with --kernel: check in this process (e.g. under gdb)");
+    fuzzCmd->add_option("--case-timeout", fuzz.caseTimeout,
+                        "isolated: seconds a target's frame may take before the kernel counts as hung (default 60)");
     fuzzCmd->add_option("--shard", fuzz.shard,
                         "I/N: run cases i with i % N == I (split a campaign across machines); auto: from a Slurm "
                         "job array; auto/N: from a Kubernetes Indexed Job of N completions");
@@ -408,6 +426,7 @@ int RunCommandLine(int argc, char** argv) {
     }
     try {
         LoadKernels(kernels);
+        fuzz.kernelLoaded = !kernels.empty();
         if (renderCmd->parsed()) return RunRender(render);
         if (archsCmd->parsed()) return RunArchs();
         if (povCmd->parsed()) return RunPov(pov);

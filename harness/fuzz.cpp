@@ -654,6 +654,8 @@ bool HasClosedMesh(const Scene& scene) {
 
 }  // namespace
 
+void (*gOnTarget)(const char* target) = nullptr;
+
 FuzzFailure CheckCase(const Scene& scene, const std::vector<simd::Target>& targets, const SimdFaults& faults,
                       Metamorphic metamorphic, FuzzStats* stats) {
     ref::RenderOutputs out;
@@ -679,6 +681,7 @@ FuzzFailure CheckCase(const Scene& scene, const std::vector<simd::Target>& targe
     Image first;  // the first target's one-thread frame
     for (simd::Target t : targets) {
         const char* name = simd::Info(t).name;
+        if (gOnTarget) gOnTarget(name);
         simd::Renderer renderer(scene, t, simd::FrameFormat::kFloat, shadowGeometry, faults);
         renderer.RenderFrame();
         const Image img = renderer.ToImage();
@@ -736,12 +739,18 @@ FuzzFailure CheckCase(const Scene& scene, const std::vector<simd::Target>& targe
 
 Scene ReduceCase(const Scene& scene, const FuzzFailure& failure, const std::vector<simd::Target>& targets,
                  const SimdFaults& faults, int* stepsOut) {
+    return ReduceCaseWhile(
+        scene,
+        [&](const Scene& candidate) {
+            return CheckCase(candidate, targets, faults, failure.check).Signature() == failure.Signature();
+        },
+        stepsOut);
+}
+
+Scene ReduceCaseWhile(const Scene& scene, const std::function<bool(const Scene&)>& fails, int* stepsOut) {
     Scene cur = scene;
     int steps = 0;
-    auto stillFails = [&](const Scene& candidate) {
-        if (!IsValid(candidate)) return false;
-        return CheckCase(candidate, targets, faults, failure.check).Signature() == failure.Signature();
-    };
+    auto stillFails = [&](const Scene& candidate) { return IsValid(candidate) && fails(candidate); };
     auto attempt = [&](const Scene& candidate) {
         if (steps >= 2000 || !stillFails(candidate)) return false;
         cur = candidate;
@@ -1015,6 +1024,45 @@ public:
 
 }  // namespace
 
+nlohmann::json FuzzStatsJson(const FuzzStats& s) {
+    return {{"cases", s.cases},
+            {"failures", s.failures},
+            {"covered", s.covered},
+            {"colour_ambiguous", s.colourAmbiguous},
+            {"depth_ambiguous", s.depthAmbiguous},
+            {"shadow_ambiguous", s.shadowAmbiguous},
+            {"metamorphic_ambiguous", s.metamorphicAmbiguous},
+            {"metamorphic_skipped", s.metamorphicSkipped},
+            {"two_thread_cases", s.twoThreadCases},
+            {"two_thread_helper_cases", s.twoThreadHelperCases},
+            {"depth_decided_by_kernel", s.depthDecidedByKernel},
+            {"depth_kernel_ties", s.depthKernelTies},
+            {"rgba8_frames", s.rgba8Frames},
+            {"multi_tile_cases", s.multiTileCases},
+            {"closed_mesh_cases", s.closedMeshCases},
+            {"shared_stage_vertices", s.sharedStageVertices},
+            {"shared_stage_triangles", s.sharedStageTriangles},
+            {"shared_stage_ambiguous", s.sharedStageAmbiguous},
+            {"shadow_cases", s.shadowCases},
+            {"max_error_over_bound", s.maxErrorOverBound}};
+}
+
+FuzzStats FuzzStatsFromJson(const nlohmann::json& j) {
+    FuzzStats s;
+    s.cases = j.at("cases"), s.failures = j.at("failures"), s.covered = j.at("covered");
+    s.colourAmbiguous = j.at("colour_ambiguous"), s.depthAmbiguous = j.at("depth_ambiguous");
+    s.shadowAmbiguous = j.at("shadow_ambiguous"), s.metamorphicAmbiguous = j.at("metamorphic_ambiguous");
+    s.metamorphicSkipped = j.at("metamorphic_skipped"), s.twoThreadCases = j.at("two_thread_cases");
+    s.twoThreadHelperCases = j.at("two_thread_helper_cases"), s.depthDecidedByKernel = j.at("depth_decided_by_kernel");
+    s.depthKernelTies = j.at("depth_kernel_ties"), s.rgba8Frames = j.at("rgba8_frames");
+    s.multiTileCases = j.at("multi_tile_cases"), s.closedMeshCases = j.at("closed_mesh_cases");
+    s.sharedStageVertices = j.at("shared_stage_vertices"), s.sharedStageTriangles = j.at("shared_stage_triangles");
+    s.sharedStageAmbiguous = j.at("shared_stage_ambiguous");
+    s.shadowCases = j.at("shadow_cases").get<std::map<std::string, std::size_t>>();
+    s.maxErrorOverBound = j.at("max_error_over_bound").get<std::map<std::string, double>>();
+    return s;
+}
+
 void FuzzStats::Add(const FuzzStats& o) {
     cases += o.cases, failures += o.failures, covered += o.covered;
     colourAmbiguous += o.colourAmbiguous, depthAmbiguous += o.depthAmbiguous, shadowAmbiguous += o.shadowAmbiguous;
@@ -1033,6 +1081,7 @@ void FuzzStats::Add(const FuzzStats& o) {
 
 FuzzReport RunFuzz(const FuzzOptions& options) {
     if (options.jobs < 1 || options.jobs > 256) throw InputError("fuzz: --jobs must be in 1..256");
+    if (options.isolate) return RunFuzzIsolated(options);
     FuzzReport report;
     std::vector<simd::Target> targets = options.targets;
     if (targets.empty())
@@ -1064,8 +1113,9 @@ FuzzReport RunFuzz(const FuzzOptions& options) {
             (options.seconds && elapsed() >= *options.seconds) ||
             (options.stopAfterFailures > 0 && report.stats.failures >= options.stopAfterFailures))
             return false;
-        index = options.onlyCase ? *options.onlyCase
-                                 : std::uint64_t(options.shard) + claimed * std::uint64_t(options.shards);
+        index = options.onlyCase
+                    ? *options.onlyCase
+                    : std::uint64_t(options.shard) + (options.firstClaim + claimed) * std::uint64_t(options.shards);
         ++claimed;
         return true;
     };
@@ -1074,7 +1124,8 @@ FuzzReport RunFuzz(const FuzzOptions& options) {
         lastProgress = elapsed();
         report.seconds = lastProgress;
         report.timeline.push_back({lastProgress, report.stats.cases, report.stats.maxErrorOverBound});
-        WriteJsonAtomically(options.outDir + "/summary.json", FuzzSummaryJson(options, report));
+        if (options.writeSummary)
+            WriteJsonAtomically(options.outDir + "/summary.json", FuzzSummaryJson(options, report));
         if (!options.progress) return;
         std::fprintf(stderr, "%sfuzz: %zu cases (%.0f/s), %zu failing, max err/bound:", tty ? "\r" : "",
                      report.stats.cases, double(report.stats.cases) / lastProgress, report.stats.failures);
@@ -1086,12 +1137,35 @@ FuzzReport RunFuzz(const FuzzOptions& options) {
         std::uint64_t index = 0;
         while (claim(index)) {
             crashes.Prepare(options.seed, index, options.maxTriangles, options.outDir, targetArgs);
+            if (options.onEvent) options.onEvent(nlohmann::json{{"start", index}});
             const Scene scene = GenerateFuzzCase(options.seed, index, options.maxTriangles);
             FuzzStats stats;
             const FuzzFailure failure = CheckCase(scene, targets, options.faults, Metamorphic(index % 3), &stats);
             ++stats.cases;
             std::unique_lock<std::mutex> hold(lock);
             report.stats.Add(stats);
+            // Said when the case is done, after its failure is on disk and reduced.
+            struct Done {
+                const FuzzOptions& options;
+                std::uint64_t index;
+                const FuzzStats& stats;
+                const FuzzFailure& failure;
+                const FuzzReport& report;
+                ~Done() {
+                    if (!options.onEvent) return;
+                    nlohmann::json e{{"done", index}, {"stats", FuzzStatsJson(stats)}};
+                    if (failure.Failed()) {
+                        const FuzzReport::Bucket& b = report.buckets.at(failure.Signature());
+                        e["failure"] = {{"signature", failure.Signature()}, {"dir", b.firstCaseDir}};
+                        if (b.firstCase == index && !b.reducedScene.empty())
+                            e["failure"]["reduced"] = {{"scene", b.reducedScene},
+                                                       {"triangles", b.reducedTriangles},
+                                                       {"lights", b.reducedLights},
+                                                       {"command", b.command}};
+                    }
+                    options.onEvent(e);
+                }
+            } done{options, index, stats, failure, report};
             if (failure.Failed()) {
                 ++report.stats.failures;
                 // Written to disk before anything else happens.
@@ -1145,7 +1219,7 @@ FuzzReport RunFuzz(const FuzzOptions& options) {
     };
     report.timeline.push_back({0.0, 0, {}});
     // At once: a shard that dies in its first second still says which shard it was.
-    WriteJsonAtomically(options.outDir + "/summary.json", FuzzSummaryJson(options, report));
+    if (options.writeSummary) WriteJsonAtomically(options.outDir + "/summary.json", FuzzSummaryJson(options, report));
     std::vector<std::thread> helpers;
     for (int k = 1; k < options.jobs; ++k) helpers.emplace_back(guarded, k);
     guarded(0);
@@ -1156,7 +1230,7 @@ FuzzReport RunFuzz(const FuzzOptions& options) {
     report.seconds = elapsed();
     report.complete = true;
     report.timeline.push_back({report.seconds, report.stats.cases, report.stats.maxErrorOverBound});
-    WriteJsonAtomically(options.outDir + "/summary.json", FuzzSummaryJson(options, report));
+    if (options.writeSummary) WriteJsonAtomically(options.outDir + "/summary.json", FuzzSummaryJson(options, report));
     return report;
 }
 

@@ -73,6 +73,12 @@ FuzzFailure CheckCase(const Scene& scene, const std::vector<simd::Target>& targe
 // keeps a step only if the scene stays valid and fails with the same signature.
 Scene ReduceCase(const Scene& scene, const FuzzFailure& failure, const std::vector<simd::Target>& targets,
                  const SimdFaults& faults, int* steps = nullptr);
+// The same steps, kept while fails(candidate) (a crash in a child process, say).
+Scene ReduceCaseWhile(const Scene& scene, const std::function<bool(const Scene&)>& fails, int* steps = nullptr);
+
+// Called with a target's name before CheckCase renders on it: an isolated campaign's child
+// tells its parent, so that a crash or hang is put down to the kernel it happened in.
+extern void (*gOnTarget)(const char* target);
 
 struct FuzzOptions {
     std::uint64_t seed = 1;
@@ -88,6 +94,16 @@ struct FuzzOptions {
     std::size_t stopAfterFailures = 0;  // > 0: end the campaign after this many failing cases
     int jobs = 1;       // threads checking cases (each draws its two-thread frames on a pool of its own)
     SimdFaults faults;  // planted faults (tests); none: the real SIMD renderer
+    // The campaign in child processes, a batch of cases each (RunFuzzIsolated): a kernel that
+    // crashes or hangs takes down a child, not the campaign (slr fuzz --kernel: on).
+    bool isolate = false;
+    double caseTimeout = 60;  // isolate: seconds one target's frame of a case may take before it is a hang
+    int batchCases = 500;     // isolate: cases per child
+    // For RunFuzzIsolated's children: start at the shard's case firstClaim (0-based), keep
+    // summary.json to the parent, say each case's start and end (JSON events) to onEvent.
+    std::uint64_t firstClaim = 0;
+    bool writeSummary = true;
+    std::function<void(const nlohmann::json&)> onEvent;
 };
 
 struct FuzzReport {
@@ -112,5 +128,17 @@ struct FuzzReport {
 nlohmann::json FuzzSummaryJson(const FuzzOptions& options, const FuzzReport& report);
 
 FuzzReport RunFuzz(const FuzzOptions& options);
+
+// RunFuzz with options.isolate: the same cases and report, checked in child processes
+// (harness/fuzz_isolated.cpp). A child that dies of a signal, or whose target frame takes
+// longer than caseTimeout (then killed), is a failure of its own kind, "kernel crashed (signal
+// N)" or "kernel hung (over T s)" on the target it was drawing; the case is written to disk
+// (scene.json, failure.txt) before anything else, reduced in children of its own while it
+// still crashes, and the campaign goes on from the next case.
+FuzzReport RunFuzzIsolated(const FuzzOptions& options);
+
+// FuzzStats as JSON and back (the isolated campaign's children send them to the parent).
+nlohmann::json FuzzStatsJson(const FuzzStats& stats);
+FuzzStats FuzzStatsFromJson(const nlohmann::json& j);
 
 }  // namespace slr

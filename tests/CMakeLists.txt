@@ -128,11 +128,16 @@ foreach(malformed ${SLR_MALFORMED_KERNELS})
   target_compile_options(slr_malformed_${malformed} PRIVATE -std=c99 -Wall -Wextra -Wpedantic -Werror)
   math(EXPR _kind "${_kind} + 1")
 endforeach()
+add_library(slr_misbehaving_kernel SHARED kernel_abi/misbehaving_kernel.c)
+target_include_directories(slr_misbehaving_kernel PRIVATE ${PROJECT_SOURCE_DIR}/include)
+target_compile_options(slr_misbehaving_kernel PRIVATE -std=c99 -Wall -Wextra -Werror)
 slr_add_test_binary(slr_tests_kernel_abi kernel_abi/kernel_library_test.cpp)
+add_dependencies(slr_tests_kernel_abi slr_misbehaving_kernel)
 add_dependencies(slr_tests_kernel_abi slr_kernel slr_faulty_kernel)
 target_compile_definitions(slr_tests_kernel_abi PRIVATE
   SLR_OWN_KERNEL_LIBRARY="$<TARGET_FILE:slr_kernel>" SLR_FAULTY_KERNEL_LIBRARY="$<TARGET_FILE:slr_faulty_kernel>"
-  SLR_MALFORMED_KERNEL_DIR="$<TARGET_FILE_DIR:slr_malformed_version>")
+  SLR_MALFORMED_KERNEL_DIR="$<TARGET_FILE_DIR:slr_malformed_version>"
+  SLR_MISBEHAVING_KERNEL_LIBRARY="$<TARGET_FILE:slr_misbehaving_kernel>")
 foreach(malformed ${SLR_MALFORMED_KERNELS})
   add_dependencies(slr_tests_kernel_abi slr_malformed_${malformed})
 endforeach()
@@ -162,3 +167,10 @@ if(TARGET slr_hwy_kernel)
   set_tests_properties(KernelCli.HighwayPlantedFaultFoundAndReduced PROPERTIES
     PASS_REGULAR_EXPRESSION "colour beyond its bound / hwy-faulty:[a-z0-9_]+.*reduced to [1-3] triangle\\(s\\), 1 light\\(s\\).*--kernel [^ ]*libslr_hwy_kernel_faulty.so")
 endif()
+# A kernel that crashes: with --kernel the campaign runs in child processes, reports the crash
+# as a failing case with its scene on disk, and goes on to the end.
+add_test(NAME KernelCli.CrashingKernelIsAFailingCase
+         COMMAND slr fuzz --kernel $<TARGET_FILE:slr_misbehaving_kernel> --arch misbehaving:crash --cases 3
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/kernel-cli-crash)
+set_tests_properties(KernelCli.CrashingKernelIsAFailingCase PROPERTIES
+  PASS_REGULAR_EXPRESSION "3 cases in [^\n]*3 failing.*kernel crashed \\(signal 11, Segmentation fault\\) / misbehaving:crash")

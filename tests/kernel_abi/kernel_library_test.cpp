@@ -7,11 +7,15 @@
 #include "simd/kernel_library.h"
 
 #include <algorithm>
+#include <chrono>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "harness/fuzz.h"
 #include "harness/scene_io.h"
@@ -224,6 +228,97 @@ TEST(KernelArithmetic, TheBoundFollowsTheDeclaration) {
     EXPECT_GT(covered, 100u);
     EXPECT_GT(larger, covered / 2);
     EXPECT_LT(ambiguous, covered / 4);
+}
+
+}  // namespace
+}  // namespace slr::test
+
+namespace slr::test {
+namespace {
+
+// A kernel that crashes, or hangs, on every case it draws: the isolated campaign checks every
+// case regardless, each a failure of its own kind with its scene on disk; the crash is reduced.
+TEST(IsolatedFuzz, AKernelThatCrashesIsAFailingCaseNotTheEndOfTheCampaign) {
+    simd::LoadKernelLibrary(SLR_MISBEHAVING_KERNEL_LIBRARY);
+    FuzzOptions o;
+    o.seed = 3;
+    o.cases = 6;
+    o.isolate = true;
+    o.batchCases = 4;
+    o.targets = {LibraryTarget("misbehaving:crash")};
+    o.outDir = (std::filesystem::temp_directory_path() / "slr-isolated-crash").string();
+    std::filesystem::remove_all(o.outDir);
+    o.progress = false;
+    const FuzzReport report = RunFuzz(o);
+    EXPECT_TRUE(report.complete);
+    EXPECT_EQ(report.stats.cases, 6u);
+    ASSERT_EQ(report.buckets.size(), 1u);
+    const auto& [signature, bucket] = *report.buckets.begin();
+    EXPECT_EQ(signature, "kernel crashed (signal 11, Segmentation fault) / misbehaving:crash");
+    EXPECT_EQ(report.stats.failures, bucket.count);
+    EXPECT_GE(bucket.count, 5u);  // every case whose frame covers a sample
+    EXPECT_TRUE(std::filesystem::exists(bucket.firstCaseDir + "/scene.json"));
+    EXPECT_TRUE(std::filesystem::exists(bucket.firstCaseDir + "/crash-record.txt"));
+    EXPECT_EQ(bucket.reducedTriangles, 1u);
+    EXPECT_NE(bucket.command.find("--kernel "), std::string::npos) << bucket.command;
+    // The summary on disk says the same.
+    std::ifstream summary(o.outDir + "/summary.json");
+    const nlohmann::json j = nlohmann::json::parse(summary);
+    EXPECT_EQ(j["cases"], 6);
+    EXPECT_EQ(j["failures"][signature]["cases"], bucket.count);
+    std::filesystem::remove_all(o.outDir);
+}
+
+TEST(IsolatedFuzz, AKernelThatHangsIsKilledAfterTheTimeout) {
+    simd::LoadKernelLibrary(SLR_MISBEHAVING_KERNEL_LIBRARY);
+    FuzzOptions o;
+    o.seed = 3;
+    o.cases = 2;
+    o.isolate = true;
+    o.caseTimeout = 0.5;
+    o.targets = {LibraryTarget("misbehaving:hang")};
+    o.outDir = (std::filesystem::temp_directory_path() / "slr-isolated-hang").string();
+    std::filesystem::remove_all(o.outDir);
+    o.progress = false;
+    const auto start = std::chrono::steady_clock::now();
+    const FuzzReport report = RunFuzz(o);
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 30.0);
+    EXPECT_EQ(report.stats.cases, 2u);
+    ASSERT_EQ(report.buckets.size(), 1u);
+    EXPECT_EQ(report.buckets.begin()->first, "kernel hung (over 0.5 s) / misbehaving:hang");
+    EXPECT_TRUE(std::filesystem::exists(report.buckets.begin()->second.firstCaseDir + "/scene.json"));
+    std::filesystem::remove_all(o.outDir);
+}
+
+// Isolation changes where the cases run, not what they find: the same counts as in-process.
+TEST(IsolatedFuzz, SameResultsAsInProcess) {
+    simd::LoadKernelLibrary(SLR_OWN_KERNEL_LIBRARY);
+    FuzzOptions o;
+    o.seed = 11;
+    o.cases = 60;
+    o.batchCases = 25;
+    simd::LoadKernelLibrary(SLR_FAULTY_KERNEL_LIBRARY);
+    o.targets = {LibraryTarget("slr:sse2"), LibraryTarget("faulty:lane-mask")};
+    o.outDir = (std::filesystem::temp_directory_path() / "slr-isolated-same").string();
+    o.progress = false;
+    std::filesystem::remove_all(o.outDir);
+    const FuzzReport inProcess = RunFuzz(o);
+    std::filesystem::remove_all(o.outDir);
+    o.isolate = true;
+    const FuzzReport isolated = RunFuzz(o);
+    // (Whether the pool's helper thread took part in a two-thread frame is up to the scheduler.)
+    FuzzStats fromChildren = isolated.stats, fromHere = inProcess.stats;
+    fromChildren.twoThreadHelperCases = fromHere.twoThreadHelperCases = 0;
+    EXPECT_EQ(FuzzStatsJson(fromChildren).dump(), FuzzStatsJson(fromHere).dump());
+    ASSERT_EQ(isolated.buckets.size(), inProcess.buckets.size());
+    for (const auto& [signature, b] : inProcess.buckets) {
+        ASSERT_TRUE(isolated.buckets.count(signature)) << signature;
+        EXPECT_EQ(isolated.buckets.at(signature).count, b.count);
+        EXPECT_EQ(isolated.buckets.at(signature).firstCase, b.firstCase);
+        EXPECT_EQ(isolated.buckets.at(signature).reducedTriangles, b.reducedTriangles);
+    }
+    EXPECT_GT(inProcess.stats.failures, 0u);
+    std::filesystem::remove_all(o.outDir);
 }
 
 }  // namespace
