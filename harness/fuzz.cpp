@@ -683,7 +683,10 @@ FuzzFailure CheckCase(const Scene& scene, const std::vector<simd::Target>& targe
         const char* name = simd::Info(t).name;
         if (gOnTarget) gOnTarget(name);
         simd::Renderer renderer(scene, t, simd::FrameFormat::kFloat, shadowGeometry, faults);
+        renderer.GuardRowPadding(true);
         renderer.RenderFrame();
+        if (const std::string outside = renderer.PaddingViolation(); !outside.empty())
+            return {"kernel wrote outside its spans (row padding)", name, outside};
         const Image img = renderer.ToImage();
         if (stats && t == targets.front() && renderer.tileSize() < std::max(scene.width, scene.height))
             ++stats->multiTileCases;

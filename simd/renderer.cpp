@@ -179,6 +179,13 @@ void Renderer::UsePool(std::shared_ptr<WorkerPool> pool) {
 
 bool Renderer::PinHelpers(const std::vector<int>& cpus) { return state_->pool->PinHelpers(cpus); }
 void Renderer::SetStencilCounting(StencilCounting counting) { state_->stencilCounting = counting; }
+
+void Renderer::GuardRowPadding(bool on) { state_->guardPadding = on; }
+
+std::string Renderer::PaddingViolation() const {
+    std::lock_guard<std::mutex> hold(state_->paddingLock);
+    return state_->paddingViolation;
+}
 Target Renderer::target() const { return state_->target; }
 int Renderer::tileSize() const { return state_->tileSize; }
 std::uint64_t Renderer::HelperRuns() const {

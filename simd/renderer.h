@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "core/camera.h"
@@ -75,6 +76,12 @@ public:
     // and the pictures that show the difference.
     enum class StencilCounting { kZFail, kZPass };
     void SetStencilCounting(StencilCounting counting);
+
+    // For the fuzzer: each tile's rows past its last pixel (the padding a kernel may read and
+    // rewrite unchanged, slr/kernel_abi.h) filled with a canary before the kernel runs and
+    // checked after. PaddingViolation: the first change found in the frames so far (empty: none).
+    void GuardRowPadding(bool on);
+    std::string PaddingViolation() const;
 
     void RenderFrame(RenderStats* stats = nullptr);
     // Frames drawn by this many threads (vertex lighting, the vertex stage, triangle set-up,

@@ -17,7 +17,9 @@
 #include <cstdlib>
 #include <cstring>
 #include <memory>
+#include <mutex>
 #include <new>
+#include <string>
 #include <vector>
 
 #include "core/camera.h"
@@ -176,6 +178,11 @@ struct RendererState {
     VertexLightingFunction lightVertices;
     bool invertedTieBreak = false, tileSpanEndFault = false;  // planted faults (Renderer::Faults)
     Renderer::StencilCounting stencilCounting = Renderer::StencilCounting::kZFail;
+    // GuardRowPadding: each tile's rows past its last pixel filled with kPaddingCanary before its
+    // spans are drawn and checked after; the first change found (a kernel wrote outside its spans).
+    bool guardPadding = false;
+    std::mutex paddingLock;
+    std::string paddingViolation;
     WorldGeometry world;
     CameraTransform camera;
     CameraTransform maskCamera;  // camera with the near plane halved (projected shadow masks)

@@ -2,6 +2,8 @@
 // The tile phase: per tile, clear, every binned triangle's spans through the kernel (with the
 // shadow passes between), and the resolve into the frame.
 #include <algorithm>
+#include <cstring>
+#include <string>
 
 #include "simd/renderer_state.h"
 
@@ -48,6 +50,46 @@ void PrefetchSetUp(const RendererState& state, std::uint32_t t) {
     lines(&state.setUp.constants[t], sizeof(TriangleConstants));
 }
 
+// The pattern of the guarded row padding (as the planes' initial fill: renderer_state.h).
+constexpr unsigned char kPaddingCanary = 0xFE;
+
+// The tile's rows past its last pixel (columns [cols, tileStride)) in every plane the kernel
+// writes: filled with the canary, or checked for it (the first change found, described).
+template <class Visit>
+void ForEachPadding(const RendererState& state, int cols, int rows, TileScratch& s, const Visit& visit) {
+    const std::size_t bytes = std::size_t(state.tileStride - cols) * 4;
+    for (int j = 0; j < rows; ++j) {
+        const std::size_t at = std::size_t(j) * std::size_t(state.tileStride) + std::size_t(cols);
+        visit("r", j, reinterpret_cast<unsigned char*>(s.r.data() + at), bytes);
+        visit("g", j, reinterpret_cast<unsigned char*>(s.g.data() + at), bytes);
+        visit("b", j, reinterpret_cast<unsigned char*>(s.b.data() + at), bytes);
+        visit("z", j, reinterpret_cast<unsigned char*>(s.z.data() + at), bytes);
+        visit("id", j, reinterpret_cast<unsigned char*>(s.id.data() + at), bytes);
+    }
+}
+
+void FillPadding(const RendererState& state, int cols, int rows, TileScratch& s) {
+    ForEachPadding(state, cols, rows, s,
+                   [](const char*, int, unsigned char* p, std::size_t n) { std::memset(p, kPaddingCanary, n); });
+}
+
+void CheckPadding(RendererState& state, int x0, int y0, int cols, int rows, TileScratch& s) {
+    std::string found;
+    ForEachPadding(state, cols, rows, s, [&](const char* plane, int j, unsigned char* p, std::size_t n) {
+        if (!found.empty()) return;
+        for (std::size_t k = 0; k < n; ++k)
+            if (p[k] != kPaddingCanary) {
+                found = std::string(plane) + " plane written at pixel (" + std::to_string(x0 + cols + int(k / 4)) +
+                        ", " + std::to_string(y0 + j) + "), " + std::to_string(k / 4 + 1) +
+                        " past the tile's last pixel of the row";
+                return;
+            }
+    });
+    if (found.empty()) return;
+    std::lock_guard<std::mutex> hold(state.paddingLock);
+    if (state.paddingViolation.empty()) state.paddingViolation = found;
+}
+
 void DrawTile(RendererState& state, int tileX, int tileY, TileScratch& s) {
     const int x0 = tileX * state.tileSize, y0 = tileY * state.tileSize;
     const int x1 = std::min(x0 + state.tileSize, state.scene.width),
@@ -62,6 +104,7 @@ void DrawTile(RendererState& state, int tileX, int tileY, TileScratch& s) {
         std::fill_n(s.z.begin() + j * state.tileStride, cols, 1.0f);
         std::fill_n(s.id.begin() + j * state.tileStride, cols, kNoTriangle);
     }
+    if (state.guardPadding) FillPadding(state, cols, rows, s);
     const FrameView frame{s.r.data(), s.g.data(), s.b.data(), s.z.data(), s.id.data(), state.tileStride};
     KernelParams params = state.params;
     const std::size_t lights = state.shadowScreen.size();
@@ -96,6 +139,7 @@ void DrawTile(RendererState& state, int tileX, int tileY, TileScratch& s) {
         if (method == ShadowMethod::kProjected) ProjectedMasks(state, bin, x0, x1, y0, y1, s);
         drawAll(KernelPass::kShade);
     }
+    if (state.guardPadding) CheckPadding(state, x0, y0, cols, rows, s);
     Resolve(state, x0, y0, cols, rows, &s);
 }
 

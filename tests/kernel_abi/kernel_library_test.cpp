@@ -290,6 +290,25 @@ TEST(IsolatedFuzz, AKernelThatHangsIsKilledAfterTheTimeout) {
     std::filesystem::remove_all(o.outDir);
 }
 
+// A kernel that writes past its spans into the row padding, where no frame pixel shows it, is
+// found by the canary there.
+TEST(IsolatedFuzz, AWriteIntoTheRowPaddingIsFound) {
+    simd::LoadKernelLibrary(SLR_MISBEHAVING_KERNEL_LIBRARY);
+    FuzzOptions o;
+    o.seed = 3;
+    o.cases = 50;
+    o.stopAfterFailures = 1;
+    o.targets = {LibraryTarget("misbehaving:padding")};
+    o.outDir = (std::filesystem::temp_directory_path() / "slr-padding").string();
+    std::filesystem::remove_all(o.outDir);
+    o.progress = false;
+    const FuzzReport report = RunFuzz(o);
+    ASSERT_EQ(report.buckets.size(), 1u);
+    EXPECT_EQ(report.buckets.begin()->first, "kernel wrote outside its spans (row padding) / misbehaving:padding");
+    EXPECT_LE(report.buckets.begin()->second.reducedTriangles, 1u);
+    std::filesystem::remove_all(o.outDir);
+}
+
 // Isolation changes where the cases run, not what they find: the same counts as in-process.
 TEST(IsolatedFuzz, SameResultsAsInProcess) {
     simd::LoadKernelLibrary(SLR_OWN_KERNEL_LIBRARY);
