@@ -156,10 +156,11 @@ typedef struct slr_frame {
 typedef void (*slr_shade_fn)(const slr_kernel_params* params, const slr_triangle* tri, const slr_span* spans,
                              int32_t num_spans, const slr_frame* frame);
 
-/* The arithmetic a target uses where slr's error budget depends on it (docs/design.md
- * section 5, "Error budget"); errors in units of the float32 unit roundoff u = 2^-24 (a
- * correctly rounded operation is 1). A field left 0 means "not declared": the budget then
- * takes the conservative fallback stated beside it, and the report names it. */
+/* The arithmetic a target uses where slr's error budget depends on it (its derivation: slr's
+ * oracle/error_budget.h; docs/design.md section 7); errors in units of the float32 unit
+ * roundoff u = 2^-24 (a correctly rounded operation is 1). A field left 0 means "not
+ * declared": the budget then takes the conservative fallback stated beside it, and
+ * `slr archs --kernel` names it. */
 typedef struct slr_kernel_arithmetic {
     /* Relative error of a / b. Fallback: 2^-11 / u (an estimate with one refinement). */
     float division_error;
