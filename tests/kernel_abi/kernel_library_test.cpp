@@ -236,19 +236,26 @@ TEST(KernelArithmetic, TheBoundFollowsTheDeclaration) {
 namespace slr::test {
 namespace {
 
-// A kernel that crashes, or hangs, on every case it draws: the isolated campaign checks every
-// case regardless, each a failure of its own kind with its scene on disk; the crash is reduced.
-TEST(IsolatedFuzz, AKernelThatCrashesIsAFailingCaseNotTheEndOfTheCampaign) {
+// A campaign of seed 3 on one target of the misbehaving kernel library, in a fresh folder.
+FuzzOptions MisbehavingCampaign(const char* target, std::uint64_t cases) {
     simd::LoadKernelLibrary(SLR_MISBEHAVING_KERNEL_LIBRARY);
     FuzzOptions o;
     o.seed = 3;
-    o.cases = 6;
-    o.isolate = true;
-    o.batchCases = 4;
-    o.targets = {LibraryTarget("misbehaving:crash")};
-    o.outDir = (std::filesystem::temp_directory_path() / "slr-isolated-crash").string();
+    o.cases = cases;
+    o.targets = {LibraryTarget(target)};
+    o.outDir = (std::filesystem::temp_directory_path() / (std::string("slr-") + target)).string();
+    std::replace(o.outDir.begin(), o.outDir.end(), ':', '-');
     std::filesystem::remove_all(o.outDir);
     o.progress = false;
+    return o;
+}
+
+// A kernel that crashes, or hangs, on every case it draws: the isolated campaign checks every
+// case regardless, each a failure of its own kind with its scene on disk; the crash is reduced.
+TEST(IsolatedFuzz, AKernelThatCrashesIsAFailingCaseNotTheEndOfTheCampaign) {
+    FuzzOptions o = MisbehavingCampaign("misbehaving:crash", 6);
+    o.isolate = true;
+    o.batchCases = 4;
     const FuzzReport report = RunFuzz(o);
     EXPECT_TRUE(report.complete);
     EXPECT_EQ(report.stats.cases, 6u);
@@ -270,16 +277,9 @@ TEST(IsolatedFuzz, AKernelThatCrashesIsAFailingCaseNotTheEndOfTheCampaign) {
 }
 
 TEST(IsolatedFuzz, AKernelThatHangsIsKilledAfterTheTimeout) {
-    simd::LoadKernelLibrary(SLR_MISBEHAVING_KERNEL_LIBRARY);
-    FuzzOptions o;
-    o.seed = 3;
-    o.cases = 2;
+    FuzzOptions o = MisbehavingCampaign("misbehaving:hang", 2);
     o.isolate = true;
     o.caseTimeout = 0.5;
-    o.targets = {LibraryTarget("misbehaving:hang")};
-    o.outDir = (std::filesystem::temp_directory_path() / "slr-isolated-hang").string();
-    std::filesystem::remove_all(o.outDir);
-    o.progress = false;
     const auto start = std::chrono::steady_clock::now();
     const FuzzReport report = RunFuzz(o);
     EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 30.0);
@@ -293,15 +293,8 @@ TEST(IsolatedFuzz, AKernelThatHangsIsKilledAfterTheTimeout) {
 // A kernel that writes past its spans into the row padding, where no frame pixel shows it, is
 // found by the canary there.
 TEST(IsolatedFuzz, AWriteIntoTheRowPaddingIsFound) {
-    simd::LoadKernelLibrary(SLR_MISBEHAVING_KERNEL_LIBRARY);
-    FuzzOptions o;
-    o.seed = 3;
-    o.cases = 50;
+    FuzzOptions o = MisbehavingCampaign("misbehaving:padding", 50);
     o.stopAfterFailures = 1;
-    o.targets = {LibraryTarget("misbehaving:padding")};
-    o.outDir = (std::filesystem::temp_directory_path() / "slr-padding").string();
-    std::filesystem::remove_all(o.outDir);
-    o.progress = false;
     const FuzzReport report = RunFuzz(o);
     ASSERT_EQ(report.buckets.size(), 1u);
     EXPECT_EQ(report.buckets.begin()->first, "kernel wrote outside its spans (row padding) / misbehaving:padding");
