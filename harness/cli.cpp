@@ -71,13 +71,8 @@ int RunArchs() {
                         t.target == best ? "(best: used by --arch best)" : "");
     for (const auto& t : simd::Targets())
         if (t.library) {
-            const simd::KernelArithmetic a = simd::ArithmeticOf(t.target);
-            std::string fallbacks;
-            for (const auto& f : a.fallbacks)
-                fallbacks += (fallbacks.empty() ? "; undeclared, budget's fallback: " : ", ") + f;
-            std::printf("%-16s %-10s %s (division %gu, 1/sqrt %gu, pow %gu |n log2 x| + %gu%s%s)\n", t.name,
-                        t.available ? "runs" : "cannot run", t.archName, a.divisionError, a.invSqrtError, a.powLogSlope,
-                        a.powConstant, a.powIntegerProducts ? ", integer n by products" : "", fallbacks.c_str());
+            std::printf("%-16s %-10s %s (%s)\n", t.name, t.available ? "runs" : "cannot run", t.archName,
+                        simd::ArithmeticOf(t.target).Description().c_str());
         }
     return kExitPass;
 }

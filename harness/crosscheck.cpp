@@ -369,6 +369,7 @@ int RunCrosscheck(const CrosscheckOptions& options) {
                 tr.maxErrorOverBound = a.maxErrorOverBound;
                 tr.ambiguous = a.colourAmbiguous + a.depthAmbiguous;
                 tr.summary = a.Summary();
+                if (t.library) tr.summary += "; budget from the declared " + simd::ArithmeticOf(t.target).Description();
                 for (const auto& [n, what] : {std::pair{a.coverageMismatches, "coverage"},
                                               {a.depthMismatches, "depth"},
                                               {a.colourFailures, "colour"},

@@ -877,6 +877,8 @@ std::vector<std::string> FuzzReport::SummaryLines() const {
         std::ostringstream t;
         t << "  " << target << ": max |simd - reference| / bound = " << worst
           << (worst <= 1 ? " (within)" : " (BEYOND)");
+        if (const auto lib = simd::ParseTarget(target); lib && simd::Info(*lib).library)
+            t << "; its budget from the declared " << simd::ArithmeticOf(*lib).Description();
         lines.push_back(t.str());
     }
     for (const auto& [sig, b] : buckets) {
@@ -927,6 +929,10 @@ nlohmann::json FuzzSummaryJson(const FuzzOptions& options, const FuzzReport& rep
     for (const auto& t : simd::Targets())
         if (t.available) targets.push_back(t.name);
     j["cpu_targets"] = targets;
+    nlohmann::json arithmetic = nlohmann::json::object();  // the kernel libraries' declared budgets
+    for (const auto& t : simd::Targets())
+        if (t.library) arithmetic[t.name] = simd::ArithmeticOf(t.target).Description();
+    if (!arithmetic.empty()) j["library_arithmetic"] = arithmetic;
     nlohmann::json failures = nlohmann::json::object();
     for (const auto& [signature, b] : report.buckets) {
         nlohmann::json f = {{"cases", b.count}, {"first_case", b.firstCase}, {"first_case_dir", b.firstCaseDir}};

@@ -49,6 +49,15 @@ KernelArithmetic KernelArithmetic::Declared(const slr_kernel_arithmetic& declare
     return a;
 }
 
+std::string KernelArithmetic::Description() const {
+    std::ostringstream d;
+    d << "division " << divisionError << "u, 1/sqrt " << invSqrtError << "u, pow " << powLogSlope << "u |n log2 x| + "
+      << powConstant << "u" << (powIntegerProducts ? ", integer n by products" : "");
+    for (std::size_t k = 0; k < fallbacks.size(); ++k)
+        d << (k == 0 ? "; undeclared, so the fallback 2^-11: " : ", ") << fallbacks[k];
+    return d.str();
+}
+
 double KernelArithmetic::PowRelative(double x, float n) const {
     if (powIntegerProducts && powLogSlope == kPowSlope && powConstant == kPowConstant) return PowRelativeBound(x, n);
     if (const unsigned e = PowIntegerExponent(n); powIntegerProducts && e != 0)

@@ -116,7 +116,10 @@ struct KernelArithmetic {
     // From a declaration; fields left 0 take kUndeclaredArithmeticError and are named in fallbacks.
     static KernelArithmetic Declared(const slr_kernel_arithmetic& declared);
     double NormalizeRoundoffs() const { return std::ceil(invSqrtError + 2.5); }  // step 4
-    double PowRelative(double x, float n) const;                                 // step 6
+    // "division 1u, 1/sqrt 9u, pow 5u |n log2 x| + 6u, integer n by products", and the
+    // undeclared fields that took the fallback: what reports say of a library's budget.
+    std::string Description() const;
+    double PowRelative(double x, float n) const;  // step 6
     bool operator==(const KernelArithmetic& o) const {
         return divisionError == o.divisionError && invSqrtError == o.invSqrtError && powLogSlope == o.powLogSlope &&
                powConstant == o.powConstant && powIntegerProducts == o.powIntegerProducts;

@@ -194,6 +194,12 @@ TEST(KernelArithmetic, UndeclaredFieldsTakeTheStatedFallbackAndAreNamed) {
     EXPECT_EQ(p.invSqrtError, 3);
     EXPECT_EQ(p.NormalizeRoundoffs(), 6);
     EXPECT_EQ(p.fallbacks, (std::vector<std::string>{"division_error", "pow_log_slope/pow_constant"}));
+    // What the reports say of it (slr archs, fuzz summaries, the cross-check's target rows).
+    EXPECT_EQ(p.Description(),
+              "division 8192u, 1/sqrt 3u, pow 8192u |n log2 x| + 8192u; undeclared, so the "
+              "fallback 2^-11: division_error, pow_log_slope/pow_constant");
+    EXPECT_EQ(simd::KernelArithmetic{}.Description(),
+              "division 1u, 1/sqrt 9u, pow 5u |n log2 x| + 6u, integer n by products");
 }
 
 // The bound grows with the declared errors: a sample's bound under the fallback is at least
