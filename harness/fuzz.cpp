@@ -968,6 +968,8 @@ thread_local int tCrashRecord = -1;  // this thread's record, if it checks cases
 constexpr int kFatalSignals[] = {SIGSEGV, SIGBUS, SIGILL, SIGFPE, SIGABRT};
 struct sigaction gPreviousActions[std::size(kFatalSignals)];
 
+bool gDieOfSignal = false;  // DieOfFatalSignals: end with the signal itself, not a sanitizer's exit
+
 extern "C" void RecordCrashedCase(int sig) {
     const int fd = open(gCrashPath, O_WRONLY | O_CREAT | O_TRUNC, 0644);
     if (fd >= 0) {
@@ -984,7 +986,12 @@ extern "C" void RecordCrashedCase(int sig) {
         close(fd);
     }
     for (std::size_t k = 0; k < std::size(kFatalSignals); ++k)
-        if (kFatalSignals[k] == sig) sigaction(sig, &gPreviousActions[k], nullptr);
+        if (kFatalSignals[k] == sig) {
+            if (gDieOfSignal)
+                signal(sig, SIG_DFL);
+            else
+                sigaction(sig, &gPreviousActions[k], nullptr);
+        }
     raise(sig);
 }
 
@@ -1070,6 +1077,11 @@ FuzzStats FuzzStatsFromJson(const nlohmann::json& j) {
     s.shadowCases = j.at("shadow_cases").get<std::map<std::string, std::size_t>>();
     s.maxErrorOverBound = j.at("max_error_over_bound").get<std::map<std::string, double>>();
     return s;
+}
+
+void DieOfFatalSignals() {
+    gDieOfSignal = true;
+    for (int sig : kFatalSignals) signal(sig, SIG_DFL);
 }
 
 void FuzzStats::Add(const FuzzStats& o) {

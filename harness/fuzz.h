@@ -79,6 +79,10 @@ Scene ReduceCaseWhile(const Scene& scene, const std::function<bool(const Scene&)
 // Called with a target's name before CheckCase renders on it: an isolated campaign's child
 // tells its parent, so that a crash or hang is put down to the kernel it happened in.
 extern void (*gOnTarget)(const char* target);
+// In an isolated campaign's child: a fatal signal ends the process with that signal (after the
+// crash record is written), not with a handler's exit status (AddressSanitizer's, say), so that
+// the parent sees which signal killed the kernel.
+void DieOfFatalSignals();
 
 struct FuzzOptions {
     std::uint64_t seed = 1;

@@ -120,6 +120,7 @@ bool CrashesInChild(const Scene& scene, simd::Target target, const SimdFaults& f
         close(fds[0]);
         gEventFd = fds[1];
         gOnTarget = SayTarget;
+        DieOfFatalSignals();
         CheckCase(scene, {target}, faults, Metamorphic::kAll);
         _exit(0);
     }
@@ -180,6 +181,7 @@ FuzzReport RunFuzzIsolated(const FuzzOptions& options) {
             close(fds[0]);
             gEventFd = fds[1];
             gOnTarget = SayTarget;
+            DieOfFatalSignals();
             FuzzOptions child = options;
             child.isolate = false;
             child.targets = targets;
