@@ -5,6 +5,7 @@ add_library(slr_core STATIC
   camera.cpp
   geometry.cpp
   vertex_stage.cpp
+  polygon_scan.cpp
 )
 add_library(slr::core ALIAS slr_core)
 target_link_libraries(slr_core PUBLIC slr_options glm::glm)

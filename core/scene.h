@@ -22,6 +22,11 @@ inline constexpr std::int64_t kMaxImagePixels = 64ll << 20;  // 64 Mpx (a 16-bit
 inline constexpr int kMaxAreaSamples = 64;                   // per axis of an area light
 inline constexpr double kMaxSpecularExponent = 1e4;          // the textbook's range is 1..2000
 inline constexpr int kMaxSphereSegments = 2048;              // slices or stacks of a UV sphere
+inline constexpr int kMaxPolygonVertices = 64;               // per polygon face
+// A polygon face is planar when every vertex lies within this fraction of the polygon's
+// diameter of the plane of its Newell normal (1e-6: far above the rounding of coordinates that
+// were written planar, far below any bend that shows at a pixel of a frame up to 16384 px).
+inline constexpr double kPolygonPlanarity = 1e-6;
 
 enum class Projection { kPerspective, kOrthographic };
 
@@ -54,11 +59,20 @@ struct Material {
 
 enum class NormalMode { kFace, kAverage, kArea, kFile };
 
+// A face of more than three vertices kept whole: planar and convex, in order (counter-clockwise
+// seen from its front). Its fan (v0, v_k, v_k+1) is in TriangleMesh::indices from firstTriangle
+// on, so that everything that takes triangles (shadows, POV-Ray, mesh statistics) sees it.
+struct MeshPolygon {
+    std::vector<std::uint32_t> v;
+    std::uint32_t firstTriangle = 0;
+};
+
 // An indexed triangle mesh in object space. normals is empty or one per position.
 struct TriangleMesh {
     std::vector<Vec3> positions;
     std::vector<Vec3> normals;
     std::vector<std::array<std::uint32_t, 3>> indices;
+    std::vector<MeshPolygon> polygons;  // in the order of their fans in indices
 };
 
 struct Object {
@@ -75,6 +89,9 @@ enum class SpecularModel { kPhong, kBlinn };
 enum class Interpolation { kScreen, kPerspective };
 enum class Cull { kNone, kBack };
 enum class ShadowMethod { kNone, kProjected, kMap, kVolume };
+// How polygon faces are drawn: scanned as polygons by the textbook's edge-and-span
+// interpolation (docs/design.md section 2), or as their fans of triangles.
+enum class PolygonMode { kScan, kTriangulate };
 
 struct ShadowSettings {
     ShadowMethod method = ShadowMethod::kNone;
@@ -96,6 +113,7 @@ struct RenderSettings {
     Interpolation interpolation = Interpolation::kPerspective;
     bool twoSided = true;  // as POV-Ray does
     Cull cull = Cull::kNone;
+    PolygonMode polygons = PolygonMode::kScan;
     ShadowSettings shadows;
     // The SIMD renderer's tile side in pixels (render.tile_size, 8..1024). No image depends on
     // it; it is a setting so that a fuzz case that failed at one size replays at that size.

@@ -45,7 +45,62 @@ std::int64_t Area2(const ScreenVertex& a, const ScreenVertex& b, const ScreenVer
 // Near plane of GL clip space: z >= -w.
 double NearDistance(const Vec4& c) { return c.z + c.w; }
 
+// The per-vertex part of the stage: one world vertex into clip space, and its projection.
+// (ProjectWorldVertex exposes it, so that scanned polygons get the very vertices their fans do.)
+struct Projector {
+    const CameraTransform& camera;
+    const WorldGeometry& world;
+    VertexColours colours;
+    double guard;  // the guard band in NDC
+
+    Projector(const CameraTransform& c, const WorldGeometry& w, const VertexColours& col)
+        : camera(c), world(w), colours(col), guard(2.0 * kGuardBandPixels / double(std::max(c.width, c.height))) {}
+
+    ClipVertex MakeClipVertex(std::size_t i) const {
+        const Vec3& p = world.positions[i];
+        ClipVertex v;
+        v.clip = camera.viewProjection * Vec4(p, 1.0);
+        v.viewDepth = glm::dot(p - camera.eye, camera.forward);
+        v.varyings.fill(0.0);
+        for (int k = 0; k < 3; ++k) {
+            v.varyings[kVaryingPosition + k] = p[k];
+            v.varyings[kVaryingNormal + k] = world.normals[i][k];
+            if (colours.front) v.varyings[kVaryingColour + k] = (*colours.front)[i][k];
+            if (colours.back) v.varyings[kVaryingBackColour + k] = (*colours.back)[i][k];
+        }
+        return v;
+    }
+
+    bool Inside(const Vec4& c) const {
+        return NearDistance(c) >= 0 && std::abs(c.x) <= guard * c.w && std::abs(c.y) <= guard * c.w;
+    }
+
+    ScreenVertex Project(const ClipVertex& c, bool back) const {
+        ScreenVertex s;
+        const double invW = 1.0 / c.clip.w;
+        const double xNdc = c.clip.x * invW, yNdc = c.clip.y * invW, zNdc = c.clip.z * invW;
+        s.sx = (xNdc * 0.5 + 0.5) * camera.width;
+        s.sy = (0.5 - yNdc * 0.5) * camera.height;
+        s.x = SnapToSubpixel(s.sx);
+        s.y = SnapToSubpixel(s.sy);
+        s.zWin = zNdc * 0.5 + 0.5;
+        s.q = invW;
+        s.viewDepth = c.viewDepth;
+        std::copy_n(c.varyings.begin(), kNumVaryings, s.varyings.begin());
+        if (back) std::copy_n(c.varyings.begin() + kVaryingBackColour, 3, s.varyings.begin() + kVaryingColour);
+        return s;
+    }
+};
+
 }  // namespace
+
+std::optional<ScreenVertex> ProjectWorldVertex(const CameraTransform& camera, const WorldGeometry& world,
+                                               const VertexColours& colours, std::uint32_t i, bool back) {
+    const Projector projector(camera, world, colours);
+    const ClipVertex c = projector.MakeClipVertex(i);
+    if (!projector.Inside(c.clip)) return std::nullopt;
+    return projector.Project(c, back);
+}
 
 namespace {
 
@@ -63,7 +118,8 @@ public:
           cull_(job.cull),
           colours_(job.colours),
           stats_(stats),
-          guard_(2.0 * kGuardBandPixels / double(std::max(job.camera.width, job.camera.height))),
+          projector_(job.camera, job.world, job.colours),
+          guard_(projector_.guard),
           clip_(buffers.clip),
           frontIndex_(buffers.frontIndex),
           backIndex_(buffers.backIndex),
@@ -114,40 +170,9 @@ private:
         frontIndex_[i] = Inside(clip_[i].clip) ? Append(Project(clip_[i], false)) : kNone;
     }
 
-    ClipVertex MakeClipVertex(std::size_t i) const {
-        const Vec3& p = world_.positions[i];
-        ClipVertex v;
-        v.clip = camera_.viewProjection * Vec4(p, 1.0);
-        v.viewDepth = glm::dot(p - camera_.eye, camera_.forward);
-        v.varyings.fill(0.0);
-        for (int k = 0; k < 3; ++k) {
-            v.varyings[kVaryingPosition + k] = p[k];
-            v.varyings[kVaryingNormal + k] = world_.normals[i][k];
-            if (colours_.front) v.varyings[kVaryingColour + k] = (*colours_.front)[i][k];
-            if (colours_.back) v.varyings[kVaryingBackColour + k] = (*colours_.back)[i][k];
-        }
-        return v;
-    }
-
-    bool Inside(const Vec4& c) const {
-        return NearDistance(c) >= 0 && std::abs(c.x) <= guard_ * c.w && std::abs(c.y) <= guard_ * c.w;
-    }
-
-    ScreenVertex Project(const ClipVertex& c, bool back) const {
-        ScreenVertex s;
-        const double invW = 1.0 / c.clip.w;
-        const double xNdc = c.clip.x * invW, yNdc = c.clip.y * invW, zNdc = c.clip.z * invW;
-        s.sx = (xNdc * 0.5 + 0.5) * camera_.width;
-        s.sy = (0.5 - yNdc * 0.5) * camera_.height;
-        s.x = SnapToSubpixel(s.sx);
-        s.y = SnapToSubpixel(s.sy);
-        s.zWin = zNdc * 0.5 + 0.5;
-        s.q = invW;
-        s.viewDepth = c.viewDepth;
-        std::copy_n(c.varyings.begin(), kNumVaryings, s.varyings.begin());
-        if (back) std::copy_n(c.varyings.begin() + kVaryingBackColour, 3, s.varyings.begin() + kVaryingColour);
-        return s;
-    }
+    ClipVertex MakeClipVertex(std::size_t i) const { return projector_.MakeClipVertex(i); }
+    bool Inside(const Vec4& c) const { return projector_.Inside(c); }
+    ScreenVertex Project(const ClipVertex& c, bool back) const { return projector_.Project(c, back); }
 
     std::uint32_t Append(const ScreenVertex& v) {
         out_.vertices.push_back(v);
@@ -264,6 +289,7 @@ private:
     Cull cull_;
     VertexColours colours_;
     VertexStageStats& stats_;
+    Projector projector_;
     double guard_;
     std::vector<ClipVertex>& clip_;
     std::vector<std::uint32_t>&frontIndex_, &backIndex_;

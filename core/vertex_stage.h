@@ -5,6 +5,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "core/camera.h"
@@ -135,6 +136,11 @@ private:
 // The same triangles, each with its own copy of its vertices.
 std::vector<ScreenTriangle> RunVertexStage(const CameraTransform& camera, const WorldGeometry& world, Cull cull,
                                            const VertexColours& colours, VertexStageStats* stats = nullptr);
+
+// World vertex i as the vertex stage projects it, lit for the given side (VertexColours), or
+// nothing where the stage would clip it (beyond the near plane or the guard band).
+std::optional<ScreenVertex> ProjectWorldVertex(const CameraTransform& camera, const WorldGeometry& world,
+                                               const VertexColours& colours, std::uint32_t i, bool back);
 
 // Snaps a screen coordinate in pixels to Fixed.8 (round half to even).
 std::int64_t SnapToSubpixel(double pixels);

@@ -42,6 +42,7 @@ void AddOverrideOptions(CLI::App* cmd, SceneOverrides& o) {
     cmd->add_option("--cull", o.cull, "override render.cull: none | back");
     cmd->add_option("--shadows", o.shadows, "override render.shadows.method: none | projected | map | volume");
     cmd->add_option("--two-sided", o.twoSided, "override render.two_sided: true | false");
+    cmd->add_option("--polygons", o.polygons, "override render.polygons: scan | triangulate");
     cmd->add_option("--width", o.width, "override image.width");
     cmd->add_option("--height", o.height, "override image.height");
     cmd->add_option("--tile-size", o.tileSize, "override render.tile_size (the SIMD renderer's tiles, 8..1024 px)");
@@ -176,8 +177,10 @@ SimdFaults ParsePlantedFault(const std::string& name) {
         faults.invertedTieBreak = true;
     else if (name == "tile-span-end")
         faults.tileSpanEnd = true;
+    else if (name == "polygon-half-pixel")
+        faults.polygonHalfPixel = true;
     else
-        throw InputError("--plant-fault: '" + name + "' is not one of tie-break | tile-span-end");
+        throw InputError("--plant-fault: '" + name + "' is not one of tie-break | tile-span-end | polygon-half-pixel");
     return faults;
 }
 
@@ -347,9 +350,9 @@ int RunCommandLine(int argc, char** argv) {
     std::string crossShard = "0/1", crossFault;
     crossCmd->add_option("--benchmarks", cross.benchmarks,
                          "benchmarks/run.sh's output folder, linked from the report if it exists (default out/bench)");
-    crossCmd->add_option(
-        "--plant-fault", crossFault,
-        "run the SIMD renderer with a known fault, to see the report show it: tie-break | tile-span-end");
+    crossCmd->add_option("--plant-fault", crossFault,
+                         "run the SIMD renderer with a known fault, to see the report show it: tie-break | "
+                         "tile-span-end | polygon-half-pixel");
     crossCmd->add_option("--shard", crossShard,
                          "I/N: check the suite's scenes i with i % N == I (and that part of the fuzz campaign); "
                          "auto: from a Slurm job array; auto/N: from a Kubernetes Indexed Job");
@@ -403,8 +406,9 @@ int RunCommandLine(int argc, char** argv) {
     fuzzCmd->add_option("--jobs", fuzz.jobs,
                         "threads checking cases (default: SLURM_CPUS_PER_TASK in a Slurm task, else 1); the same "
                         "cases for any number");
-    fuzzCmd->add_option("--plant-fault", fuzz.plantFault,
-                        "run the SIMD renderer with a known fault, to see it caught: tie-break | tile-span-end");
+    fuzzCmd->add_option(
+        "--plant-fault", fuzz.plantFault,
+        "run the SIMD renderer with a known fault, to see it caught: tie-break | tile-span-end | polygon-half-pixel");
 
     CLI::App* archsCmd = app.add_subcommand("archs", "list the SIMD targets compiled in and which this CPU runs");
     archsCmd->add_option("--kernel", kernels, kernelHelp);

@@ -25,6 +25,7 @@
 #include "harness/scene_io.h"
 #include "harness/summary_file.h"
 #include "oracle/error_budget.h"
+#include "oracle/polygon_check.h"
 #include "oracle/shared_stage_check.h"
 #include "reference/renderer.h"
 #include "reference/scanline.h"
@@ -181,6 +182,72 @@ void PlaceWithTransform(Random& r, Object& o) {
     o.transform = t;
 }
 
+// A convex polygon of n vertices on the ellipse (rx, ry) in the plane through c spanned by
+// t1, t2: its angles random but in order, so it is convex whatever they are.
+std::vector<Vec3> ConvexOutline(Random& r, int n, const Vec3& c, const Vec3& t1, const Vec3& t2, double rx, double ry) {
+    std::vector<double> angles;
+    const double turn = 2 * std::acos(-1.0);
+    if (r.Chance(0.5)) {  // regular, rotated
+        const double phase = r.Uniform(0, turn);
+        for (int k = 0; k < n; ++k) angles.push_back(phase + turn * k / n);
+    } else {
+        for (int k = 0; k < n; ++k) angles.push_back(r.Uniform(0, turn));
+        std::sort(angles.begin(), angles.end());
+    }
+    std::vector<Vec3> p;
+    for (double a : angles) p.push_back(c + rx * std::cos(a) * t1 + ry * std::sin(a) * t2);
+    return p;
+}
+
+// Polygons for the scan (render.polygons "scan"): quads most often, up to 8-gons; slivers,
+// near-parallel edges, vertices at the raster's hard screen positions, and strips of quads
+// sharing their edges. Each is planar and convex by construction (the loader checks: a
+// candidate it refuses is drawn again).
+void PolygonFaces(Random& r, const CameraTransform& cam, const Scene& s, int room, std::vector<Vec3>& p,
+                  std::vector<std::vector<std::uint32_t>>& faces) {
+    const int n = r.Chance(0.5) ? 4 : r.Int(3, std::min(8, room + 2));
+    const Vec3 axis = r.Unit();
+    const Vec3 t1 = glm::normalize(glm::cross(axis, r.Unit())), t2 = glm::cross(axis, t1);
+    const int shape = r.Int(0, 4);
+    if (shape == 0) {  // an ellipse's polygon
+        p = ConvexOutline(r, n, r.InBox(1), t1, t2, r.Uniform(0.2, 1.5), r.Uniform(0.2, 1.5));
+    } else if (shape == 1) {  // a sliver: thin across, long along
+        p = ConvexOutline(r, n, r.InBox(1), t1, t2, r.Uniform(0.5, 2), r.Exponent(1e-3, 3e-2));
+    } else if (shape == 2) {  // a trapezoid with nearly parallel sides
+        const Vec3 c = r.InBox(1);
+        const double a = r.Uniform(0.3, 1.2), h = r.Uniform(0.2, 1), b = a * (1 + r.Uniform(-1e-3, 1e-3));
+        p = {c - a * t1 - h * t2, c + a * t1 - h * t2, c + b * t1 + h * t2, c - b * t1 + h * t2};
+    } else if (shape == 3) {  // on screen: a convex outline around a hard position, at one depth
+        const double sx = HardScreenCoordinate(r, s.width, s.render.tileSize);
+        const double sy = HardScreenCoordinate(r, s.height, s.render.tileSize);
+        const double radius = r.Exponent(0.5, 40), z = r.Uniform(-0.9, 0.99);
+        const std::vector<Vec3> screen =
+            ConvexOutline(r, n, Vec3(sx, sy, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), radius, radius * r.Uniform(0.2, 1));
+        for (const Vec3& v : screen) {
+            // Some vertices on a sample point (the fill rule alone decides there).
+            const double x = r.Chance(0.3) ? std::floor(v.x) + 0.5 : v.x,
+                         y = r.Chance(0.3) ? std::floor(v.y) + 0.5 : v.y;
+            p.push_back(Unproject(cam, x, y, z));
+        }
+    } else {  // a strip of quads sharing edges, bent along the strip (each quad planar)
+        const int quads = std::max(1, std::min(room / 2, 3));
+        const Vec3 o = r.InBox(1), du = 0.6 * r.Unit(), dv = 0.6 * r.Unit();
+        for (int k = 0; k <= quads; ++k) {
+            p.push_back(o + double(k) * du);
+            p.push_back(o + double(k) * du + dv);
+        }
+        for (int k = 0; k < quads; ++k) {
+            const auto a = std::uint32_t(2 * k);
+            faces.push_back({a, a + 2, a + 3, a + 1});
+        }
+        return;
+    }
+    std::vector<std::uint32_t> face;
+    for (std::size_t k = 0; k < p.size(); ++k) face.push_back(std::uint32_t(k));
+    if (r.Chance(0.5)) std::reverse(face.begin(), face.end());  // the other side faces the camera
+    faces.push_back(face);
+}
+
 bool IsValid(const Scene& scene) {
     try {
         ParseScene(SceneToJson(scene), ".");
@@ -235,8 +302,18 @@ Scene GenerateFuzzCase(std::uint64_t seed, std::uint64_t index, int maxTriangles
             const int material = r.Int(0, numMaterials - 1);
             std::vector<Vec3> p;
             std::vector<std::array<std::uint32_t, 3>> idx;
-            const int kind = r.Int(0, 8);
+            const int kind = r.Int(0, 10);
             const int room = budget - used;
+            if (kind >= 9) {  // polygons
+                std::vector<std::vector<std::uint32_t>> faces;
+                PolygonFaces(r, cam, s, room, p, faces);
+                Object o = TrianglesOf(std::move(p), {}, r, material);
+                SetMeshFaces(o.mesh, faces);
+                used += int(o.mesh.indices.size());
+                s.objects.push_back(std::move(o));
+                if (r.Chance(0.25)) PlaceWithTransform(r, s.objects.back());
+                continue;
+            }
             if (kind == 0) {  // a triangle in the scene box
                 p = {r.InBox(1.5), r.InBox(1.5), r.InBox(1.5)};
                 idx = {{0, 1, 2}};
@@ -335,6 +412,7 @@ Scene GenerateFuzzCase(std::uint64_t seed, std::uint64_t index, int maxTriangles
         rs.specular = r.Chance(0.5) ? SpecularModel::kPhong : SpecularModel::kBlinn;
         rs.twoSided = r.Chance(0.75);
         rs.cull = r.Chance(0.2) ? Cull::kBack : Cull::kNone;
+        rs.polygons = r.Chance(0.85) ? PolygonMode::kScan : PolygonMode::kTriangulate;
 
         // Shadows (not with Gouraud: docs/design.md section 4), on a receiver quad under the scene and
         // among the triangles themselves.
@@ -427,11 +505,12 @@ FuzzFailure MetamorphicCheck(const Scene& scene, const Image& reference, const r
         split.objects.clear();
         bool didSplit = false;
         for (const Object& o : scene.objects) {
-            if (!didSplit && LocalNormals(o) && o.mesh.indices.size() >= 2 && o.transform == Mat4(1.0)) {
+            const auto faces = MeshFaces(o.mesh);  // (a polygon stays whole)
+            if (!didSplit && LocalNormals(o) && faces.size() >= 2 && o.transform == Mat4(1.0)) {
                 Object a = o, b = o;
-                const std::size_t half = o.mesh.indices.size() / 2;
-                a.mesh.indices.assign(o.mesh.indices.begin(), o.mesh.indices.begin() + std::ptrdiff_t(half));
-                b.mesh.indices.assign(o.mesh.indices.begin() + std::ptrdiff_t(half), o.mesh.indices.end());
+                const std::size_t half = faces.size() / 2;
+                SetMeshFaces(a.mesh, {faces.begin(), faces.begin() + std::ptrdiff_t(half)});
+                SetMeshFaces(b.mesh, {faces.begin() + std::ptrdiff_t(half), faces.end()});
                 split.objects.push_back(a);
                 split.objects.push_back(b);
                 didSplit = true;
@@ -452,7 +531,11 @@ FuzzFailure MetamorphicCheck(const Scene& scene, const Image& reference, const r
         Scene reversed = scene;
         std::reverse(reversed.objects.begin(), reversed.objects.end());
         for (Object& o : reversed.objects)
-            if (LocalNormals(o)) std::reverse(o.mesh.indices.begin(), o.mesh.indices.end());
+            if (LocalNormals(o)) {
+                auto faces = MeshFaces(o.mesh);
+                std::reverse(faces.begin(), faces.end());
+                SetMeshFaces(o.mesh, faces);
+            }
         ref::RenderOutputs rout;
         const Image img = ref::Render(reversed, &rout);
         for (int j = 0; j < scene.height; ++j)
@@ -675,6 +758,29 @@ FuzzFailure CheckCase(const Scene& scene, const std::vector<simd::Target>& targe
     }
     if (!shared.failure.empty())
         return {"shared vertex stage differs from the independent projection", "reference", shared.failure};
+    // Scanned polygons: the shared rows against the direct evaluation, and coverage: the fan's.
+    if (!out.polygons.empty()) {
+        const PolygonCheckResult polygons = CheckScannedPolygons(scene, out);
+        if (stats) {
+            auto& c = stats->polygons;
+            const PolygonStats& ps = out.stats.polygons;
+            ++c["cases"];
+            c["scanned"] += ps.scanned, c["fanned_clipped"] += ps.clipped, c["fanned_not_convex"] += ps.notConvex;
+            c["fanned_degenerate"] += ps.degenerate, c["culled"] += ps.culled;
+            c["rows_checked"] += polygons.rows;
+        }
+        if (!polygons.failure.empty())
+            return {"scanned polygon rows differ from the direct evaluation", "reference", polygons.failure};
+        if (out.stats.polygons.scanned > 0) {
+            const Image fan = ref::Render(Triangulated(scene));
+            if (!SameBits(fan.triangle, reference.triangle)) {
+                std::size_t p = 0;
+                while (fan.triangle[p] == reference.triangle[p]) ++p;
+                return {"scanned polygons cover other samples than their fans", "reference", PixelName(scene, p)};
+            }
+            if (stats) ++stats->polygons["fan_coverage_frames"];
+        }
+    }
     // Shared by the targets: the bounds, and the SIMD renderer's shadow geometry.
     simd::BoundsByArithmetic bounds(scene, out.triangles, out.shadows);
     const auto shadowGeometry = simd::BuildShadowGeometry(scene);
@@ -772,16 +878,18 @@ Scene ReduceCaseWhile(const Scene& scene, const std::function<bool(const Scene&)
             c.lights.erase(c.lights.begin() + std::ptrdiff_t(l));
             if (attempt(c)) progress = true, --l;
         }
-        for (std::size_t o = 0; o < cur.objects.size(); ++o) {  // triangles: halves, then single ones
-            for (std::size_t chunk = std::max<std::size_t>(1, cur.objects[o].mesh.indices.size() / 2); chunk >= 1;
+        for (std::size_t o = 0; o < cur.objects.size(); ++o) {  // faces: halves, then single ones
+            for (std::size_t chunk = std::max<std::size_t>(1, MeshFaces(cur.objects[o].mesh).size() / 2); chunk >= 1;
                  chunk /= 2) {
-                for (std::size_t start = 0;
-                     cur.objects[o].mesh.indices.size() > 1 && start < cur.objects[o].mesh.indices.size();) {
+                for (std::size_t start = 0;;) {
+                    const auto faces = MeshFaces(cur.objects[o].mesh);
+                    if (faces.size() <= 1 || start >= faces.size()) break;
+                    auto fewer = faces;
+                    fewer.erase(fewer.begin() + std::ptrdiff_t(start),
+                                fewer.begin() + std::ptrdiff_t(std::min(fewer.size(), start + chunk)));
                     Scene c = cur;
-                    auto& idx = c.objects[o].mesh.indices;
-                    idx.erase(idx.begin() + std::ptrdiff_t(start),
-                              idx.begin() + std::ptrdiff_t(std::min(idx.size(), start + chunk)));
-                    if (!idx.empty() && attempt(c))
+                    SetMeshFaces(c.objects[o].mesh, fewer);
+                    if (!fewer.empty() && attempt(c))
                         progress = true;
                     else
                         start += chunk;
@@ -789,6 +897,13 @@ Scene ReduceCaseWhile(const Scene& scene, const std::function<bool(const Scene&)
                 if (chunk == 1) break;
             }
         }
+        for (std::size_t o = 0; o < cur.objects.size(); ++o) {  // a polygon becomes its fan
+            if (cur.objects[o].mesh.polygons.empty()) continue;
+            Scene c = cur;
+            c.objects[o].mesh.polygons.clear();
+            if (attempt(c)) progress = true;
+        }
+
         for (Light& l : cur.lights) {  // an area light becomes one point light
             if (l.type != LightType::kArea || (l.samplesU == 1 && l.samplesV == 1)) continue;
             Scene c = cur;
@@ -823,8 +938,9 @@ Scene ReduceCaseWhile(const Scene& scene, const std::function<bool(const Scene&)
     for (Object& o : compact.objects) {
         std::vector<std::uint32_t> remap(o.mesh.positions.size(), UINT32_MAX);
         std::vector<Vec3> p, n;
-        for (auto& t : o.mesh.indices)
-            for (auto& v : t) {
+        auto faces = MeshFaces(o.mesh);
+        for (auto& f : faces)
+            for (auto& v : f) {
                 if (remap[v] == UINT32_MAX) {
                     remap[v] = std::uint32_t(p.size());
                     p.push_back(o.mesh.positions[v]);
@@ -832,6 +948,7 @@ Scene ReduceCaseWhile(const Scene& scene, const std::function<bool(const Scene&)
                 }
                 v = remap[v];
             }
+        SetMeshFaces(o.mesh, faces);
         o.mesh.positions = p;
         o.mesh.normals = n;
     }
@@ -867,6 +984,16 @@ std::vector<std::string> FuzzReport::SummaryLines() const {
            << stats.sharedStageVertices << " vertices checked, " << stats.sharedStageAmbiguous
            << " within rounding of a decision (counted, not checked)";
     lines.push_back(shared.str());
+    if (!stats.polygons.empty()) {
+        const auto count = [&](const char* k) { return stats.polygons.count(k) ? stats.polygons.at(k) : 0; };
+        std::ostringstream pg;
+        pg << "polygons: " << count("cases") << " cases, " << count("scanned")
+           << " scanned (rows against the direct evaluation: " << count("rows_checked")
+           << ", frames whose coverage is the fan's: " << count("fan_coverage_frames")
+           << "); drawn as fans (counted): " << count("fanned_clipped") << " clipped, " << count("fanned_not_convex")
+           << " bent by snapping, " << count("fanned_degenerate") << " of no area; " << count("culled") << " culled";
+        lines.push_back(pg.str());
+    }
     if (!stats.shadowCases.empty()) {
         std::ostringstream sh;
         sh << "cases with shadows:";
@@ -924,6 +1051,7 @@ nlohmann::json FuzzSummaryJson(const FuzzOptions& options, const FuzzReport& rep
                     {"shared_stage_triangles", st.sharedStageTriangles},
                     {"shared_stage_vertices", st.sharedStageVertices}};
     j["shadow_cases"] = st.shadowCases;
+    j["polygons"] = st.polygons;
     j["max_error_over_bound"] = st.maxErrorOverBound;
     std::vector<std::string> targets;
     for (const auto& t : simd::Targets())
@@ -1060,6 +1188,7 @@ nlohmann::json FuzzStatsJson(const FuzzStats& s) {
             {"shared_stage_triangles", s.sharedStageTriangles},
             {"shared_stage_ambiguous", s.sharedStageAmbiguous},
             {"shadow_cases", s.shadowCases},
+            {"polygons", s.polygons},
             {"max_error_over_bound", s.maxErrorOverBound}};
 }
 
@@ -1075,6 +1204,7 @@ FuzzStats FuzzStatsFromJson(const nlohmann::json& j) {
     s.sharedStageVertices = j.at("shared_stage_vertices"), s.sharedStageTriangles = j.at("shared_stage_triangles");
     s.sharedStageAmbiguous = j.at("shared_stage_ambiguous");
     s.shadowCases = j.at("shadow_cases").get<std::map<std::string, std::size_t>>();
+    s.polygons = j.at("polygons").get<std::map<std::string, std::size_t>>();
     s.maxErrorOverBound = j.at("max_error_over_bound").get<std::map<std::string, double>>();
     return s;
 }
@@ -1094,6 +1224,7 @@ void FuzzStats::Add(const FuzzStats& o) {
     sharedStageVertices += o.sharedStageVertices, sharedStageTriangles += o.sharedStageTriangles;
     sharedStageAmbiguous += o.sharedStageAmbiguous;
     for (const auto& [method, n] : o.shadowCases) shadowCases[method] += n;
+    for (const auto& [what, n] : o.polygons) polygons[what] += n;
     for (const auto& [target, worst] : o.maxErrorOverBound) {
         auto [it, fresh] = maxErrorOverBound.emplace(target, worst);
         if (!fresh) it->second = std::max(it->second, worst);

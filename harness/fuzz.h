@@ -59,7 +59,9 @@ struct FuzzStats {
     // Two-thread frames in which the pool's helper thread drew at all (on a busy machine the
     // caller may draw the whole frame).
     std::size_t twoThreadHelperCases = 0;
-    std::map<std::string, std::size_t> shadowCases;   // by render.shadows.method
+    std::map<std::string, std::size_t> shadowCases;  // by render.shadows.method
+    // Polygon cases: scanned polygons, those drawn as fans and why, the polygon oracles' counts.
+    std::map<std::string, std::size_t> polygons;
     std::map<std::string, double> maxErrorOverBound;  // per target
 
     void Add(const FuzzStats& other);  // counts add up, maxima are taken

@@ -206,8 +206,8 @@ MergeResult MergeFuzz(std::vector<ShardSummary>& shards, const MergeOptions& opt
     m["max_triangles"] = maxTriangles;
     m["shards"] = count;
     nlohmann::json ambiguous = nlohmann::json::object(), checked = nlohmann::json::object(),
-                   shadowCases = nlohmann::json::object(), worst = nlohmann::json::object(),
-                   perShard = nlohmann::json::array();
+                   shadowCases = nlohmann::json::object(), polygonCounts = nlohmann::json::object(),
+                   worst = nlohmann::json::object(), perShard = nlohmann::json::array();
     std::uint64_t cases = 0, failing = 0, covered = 0;
     double seconds = 0, rate = 0;
     std::map<std::string, Signature> signatures;
@@ -230,6 +230,7 @@ MergeResult MergeFuzz(std::vector<ShardSummary>& shards, const MergeOptions& opt
         AddCounts(ambiguous, Field<nlohmann::json>(j, "ambiguous", where));
         AddCounts(checked, Field<nlohmann::json>(j, "checked", where));
         AddCounts(shadowCases, Field<nlohmann::json>(j, "shadow_cases", where));
+        if (j.contains("polygons")) AddCounts(polygonCounts, j["polygons"]);  // (summaries before polygons have none)
         TakeMaxima(worst, Field<nlohmann::json>(j, "max_error_over_bound", where));
         const auto shardFailures = Field<nlohmann::json>(j, "failures", where);
         for (const auto& [sig, f] : shardFailures.items()) {
@@ -263,6 +264,7 @@ MergeResult MergeFuzz(std::vector<ShardSummary>& shards, const MergeOptions& opt
     m["ambiguous"] = ambiguous;
     m["checked"] = checked;
     m["shadow_cases"] = shadowCases;
+    m["polygons"] = polygonCounts;
     m["max_error_over_bound"] = worst;
     m["shard_results"] = perShard;
     nlohmann::json failures = nlohmann::json::object();

@@ -12,6 +12,7 @@
 
 #include <tiny_obj_loader.h>
 
+#include "core/geometry.h"
 #include "harness/errors.h"
 
 namespace slr {
@@ -101,7 +102,7 @@ TriangleMesh ReadOff(std::istream& in, const std::string& name) {
                 lex.Fail("vertex index " + tok[i + 1] + " out of range (" + std::to_string(numVertices) + " vertices)");
             poly[i] = std::uint32_t(idx);
         }
-        for (std::size_t i = 1; i + 1 < k; ++i) mesh.indices.push_back({poly[0], poly[i], poly[i + 1]});
+        AddFace(mesh, poly);  // polygons kept whole, with their fans
         if (mesh.indices.size() > kMaxMeshElements) lex.Fail("too many triangles");
     }
     if (mesh.indices.empty()) lex.Fail("the mesh has no faces");
@@ -115,7 +116,7 @@ TriangleMesh ReadObj(std::istream& in, const std::string& name) {
     std::string warn, err;
     // No material reader: .mtl files carry nothing the textbook model uses.
     const bool ok = tinyobj::LoadObj(&attrib, &shapes, &materials, &warn, &err, &in, nullptr,
-                                     /*triangulate=*/true);
+                                     /*triangulate=*/false);  // polygons kept whole
     if (!ok) {
         std::string reason = err.empty() ? "cannot parse" : err;
         std::replace(reason.begin(), reason.end(), '\n', ' ');
@@ -136,6 +137,11 @@ TriangleMesh ReadObj(std::istream& in, const std::string& name) {
     }
     if (numCorners == 0) throw InputError(name + ": the mesh has no faces");
     if (numCorners / 3 > kMaxMeshElements) throw InputError(name + ": too many triangles");
+    for (const auto& shape : shapes)
+        for (unsigned n : shape.mesh.num_face_vertices)
+            if (n < 3 || n > unsigned(kMaxPolygonVertices))
+                throw InputError(name + ": a face has " + std::to_string(n) + " vertices (3 to " +
+                                 std::to_string(kMaxPolygonVertices) + ")");
 
     auto position = [&](int i) {
         return Vec3(attrib.vertices[3 * i], attrib.vertices[3 * i + 1], attrib.vertices[3 * i + 2]);
@@ -144,12 +150,13 @@ TriangleMesh ReadObj(std::istream& in, const std::string& name) {
     std::map<std::pair<int, int>, std::uint32_t> corner;  // (position, normal) -> vertex
     for (const auto& shape : shapes) {
         const auto& indices = shape.mesh.indices;
-        for (std::size_t f = 0; f + 2 < indices.size(); f += 3) {
-            std::array<std::uint32_t, 3> tri{};
-            for (int k = 0; k < 3; ++k) {
+        std::size_t f = 0;
+        for (unsigned faceSize : shape.mesh.num_face_vertices) {
+            std::vector<std::uint32_t> face(faceSize);
+            for (std::size_t k = 0; k < faceSize; ++k) {
                 const auto& idx = indices[f + k];
                 if (!allHaveNormals) {
-                    tri[k] = std::uint32_t(idx.vertex_index);
+                    face[k] = std::uint32_t(idx.vertex_index);
                     continue;
                 }
                 auto [it, inserted] = corner.emplace(std::make_pair(idx.vertex_index, idx.normal_index),
@@ -160,9 +167,10 @@ TriangleMesh ReadObj(std::istream& in, const std::string& name) {
                     mesh.normals.push_back(
                         {attrib.normals[3 * n], attrib.normals[3 * n + 1], attrib.normals[3 * n + 2]});
                 }
-                tri[k] = it->second;
+                face[k] = it->second;
             }
-            mesh.indices.push_back(tri);
+            f += faceSize;
+            AddFace(mesh, face);
         }
     }
     if (!allHaveNormals)

@@ -127,6 +127,8 @@ const std::array<std::pair<const char*, SpecularModel>, 2> kSpeculars{
 const std::array<std::pair<const char*, Interpolation>, 2> kInterpolations{
     {{"screen", Interpolation::kScreen}, {"perspective", Interpolation::kPerspective}}};
 const std::array<std::pair<const char*, Cull>, 2> kCulls{{{"none", Cull::kNone}, {"back", Cull::kBack}}};
+const std::array<std::pair<const char*, PolygonMode>, 2> kPolygonModes{
+    {{"scan", PolygonMode::kScan}, {"triangulate", PolygonMode::kTriangulate}}};
 const std::array<std::pair<const char*, ShadowMethod>, 4> kShadowMethods{{{"none", ShadowMethod::kNone},
                                                                           {"projected", ShadowMethod::kProjected},
                                                                           {"map", ShadowMethod::kMap},
@@ -283,7 +285,7 @@ Mat4 ParseTransform(const json& v, const std::string& path) {
 
 TriangleMesh ParseInlineTriangles(const json& v, const std::string& path) {
     ExpectObject(v, path);
-    CheckKeys(v, path, {"positions", "normals", "indices"});
+    CheckKeys(v, path, {"positions", "normals", "indices", "polygons"});
     TriangleMesh mesh;
     const json& pos = Require(v, "positions", path);
     const std::string pp = Key(path, "positions");
@@ -297,19 +299,41 @@ TriangleMesh ParseInlineTriangles(const json& v, const std::string& path) {
         if (nv->size() != pos.size()) Fail(np, "expected one normal per position (" + std::to_string(pos.size()) + ")");
         for (std::size_t i = 0; i < nv->size(); ++i) mesh.normals.push_back(NonZero((*nv)[i], At(np, i)));
     }
-    const json& idx = Require(v, "indices", path);
-    const std::string ip = Key(path, "indices");
-    ExpectArray(idx, ip);
-    if (idx.empty()) Fail(ip, "must not be empty");
-    if (idx.size() > kMaxMeshElements) Fail(ip, "too many triangles");
     const long long last = static_cast<long long>(pos.size()) - 1;
-    for (std::size_t i = 0; i < idx.size(); ++i) {
-        const std::string tp = At(ip, i);
-        ExpectArray(idx[i], tp);
-        if (idx[i].size() != 3) Fail(tp, "expected 3 vertex indices");
-        std::array<std::uint32_t, 3> t{};
-        for (int k = 0; k < 3; ++k) t[k] = std::uint32_t(Integer(idx[i][k], At(tp, k), 0, last));
-        mesh.indices.push_back(t);
+    const json* polys = Find(v, "polygons");
+    const json* idxp = Find(v, "indices");
+    if (!polys && !idxp) Fail(path, "needs indices (triangles) or polygons, or both");
+    if (idxp) {
+        const json& idx = *idxp;
+        const std::string ip = Key(path, "indices");
+        ExpectArray(idx, ip);
+        if (idx.empty() && !polys) Fail(ip, "must not be empty");
+        if (idx.size() > kMaxMeshElements) Fail(ip, "too many triangles");
+        for (std::size_t i = 0; i < idx.size(); ++i) {
+            const std::string tp = At(ip, i);
+            ExpectArray(idx[i], tp);
+            if (idx[i].size() != 3) Fail(tp, "expected 3 vertex indices");
+            std::array<std::uint32_t, 3> t{};
+            for (int k = 0; k < 3; ++k) t[k] = std::uint32_t(Integer(idx[i][k], At(tp, k), 0, last));
+            mesh.indices.push_back(t);
+        }
+    }
+    if (polys) {  // faces of 3 or more vertices, after the triangles
+        const std::string pp2 = Key(path, "polygons");
+        ExpectArray(*polys, pp2);
+        if (polys->empty() && mesh.indices.empty()) Fail(pp2, "must not be empty");
+        if (polys->size() > kMaxMeshElements) Fail(pp2, "too many polygons");
+        for (std::size_t i = 0; i < polys->size(); ++i) {
+            const std::string fp = At(pp2, i);
+            ExpectArray((*polys)[i], fp);
+            const std::size_t n = (*polys)[i].size();
+            if (n < 3 || n > std::size_t(kMaxPolygonVertices))
+                Fail(fp, "expected 3 to " + std::to_string(kMaxPolygonVertices) + " vertex indices");
+            std::vector<std::uint32_t> face(n);
+            for (std::size_t k = 0; k < n; ++k) face[k] = std::uint32_t(Integer((*polys)[i][k], At(fp, k), 0, last));
+            AddFace(mesh, face);
+            if (mesh.indices.size() > kMaxMeshElements) Fail(fp, "too many triangles");
+        }
     }
     return mesh;
 }
@@ -331,12 +355,13 @@ bool IsPlanar(const TriangleMesh& mesh) {
 Object ParseObject(const json& v, const std::string& path, const Scene& scene,
                    const std::vector<std::string>& materialNames, const std::string& baseDir) {
     ExpectObject(v, path);
-    CheckKeys(v, path, {"mesh", "sphere", "quad", "triangles", "material", "normals", "transform", "receiver"});
+    CheckKeys(v, path,
+              {"mesh", "sphere", "quad", "polygon", "triangles", "material", "normals", "transform", "receiver"});
     Object obj;
     obj.label = path;
     int geometryKeys = 0;
-    for (const char* k : {"mesh", "sphere", "quad", "triangles"}) geometryKeys += Find(v, k) != nullptr;
-    if (geometryKeys != 1) Fail(path, "needs exactly one of mesh | sphere | quad | triangles");
+    for (const char* k : {"mesh", "sphere", "quad", "polygon", "triangles"}) geometryKeys += Find(v, k) != nullptr;
+    if (geometryKeys != 1) Fail(path, "needs exactly one of mesh | sphere | quad | polygon | triangles");
 
     bool isQuad = false;
     if (const json* m = Find(v, "mesh")) {
@@ -349,13 +374,14 @@ Object ParseObject(const json& v, const std::string& path, const Scene& scene,
     } else if (const json* s = Find(v, "sphere")) {
         const std::string sp = Key(path, "sphere");
         ExpectObject(*s, sp);
-        CheckKeys(*s, sp, {"center", "radius", "slices", "stacks"});
+        CheckKeys(*s, sp, {"center", "radius", "slices", "stacks", "quads"});
         const Vec3 c = Point(Require(*s, "center", sp), Key(sp, "center"));
         const double r = Positive(Require(*s, "radius", sp), Key(sp, "radius"));
         if (r > kMaxCoordinate) Fail(Key(sp, "radius"), "exceeds the limit of 1e9 world units");
         const int slices = Find(*s, "slices") ? Integer((*s)["slices"], Key(sp, "slices"), 3, kMaxSphereSegments) : 32;
         const int stacks = Find(*s, "stacks") ? Integer((*s)["stacks"], Key(sp, "stacks"), 2, kMaxSphereSegments) : 16;
-        obj.mesh = TessellateSphere(c, r, slices, stacks);
+        const bool quads = Find(*s, "quads") && Boolean((*s)["quads"], Key(sp, "quads"));
+        obj.mesh = TessellateSphere(c, r, slices, stacks, quads);
     } else if (const json* q = Find(v, "quad")) {
         const std::string qp = Key(path, "quad");
         ExpectArray(*q, qp);
@@ -373,8 +399,35 @@ Object ParseObject(const json& v, const std::string& path, const Scene& scene,
         }
         obj.mesh = TessellateQuad(c);
         isQuad = true;
+    } else if (const json* pg = Find(v, "polygon")) {
+        const std::string pp = Key(path, "polygon");
+        ExpectObject(*pg, pp);
+        CheckKeys(*pg, pp, {"vertices", "normals"});
+        const json& verts = Require(*pg, "vertices", pp);
+        const std::string vp = Key(pp, "vertices");
+        ExpectArray(verts, vp);
+        if (verts.size() < 3 || verts.size() > std::size_t(kMaxPolygonVertices))
+            Fail(vp, "expected 3 to " + std::to_string(kMaxPolygonVertices) + " vertices");
+        std::vector<std::uint32_t> face;
+        for (std::size_t i = 0; i < verts.size(); ++i) {
+            obj.mesh.positions.push_back(Point(verts[i], At(vp, i)));
+            face.push_back(std::uint32_t(i));
+        }
+        if (const json* nv = Find(*pg, "normals")) {
+            const std::string np = Key(pp, "normals");
+            ExpectArray(*nv, np);
+            if (nv->size() != verts.size())
+                Fail(np, "expected one normal per vertex (" + std::to_string(verts.size()) + ")");
+            for (std::size_t i = 0; i < nv->size(); ++i) obj.mesh.normals.push_back(NonZero((*nv)[i], At(np, i)));
+        }
+        AddFace(obj.mesh, face);
     } else {
         obj.mesh = ParseInlineTriangles(v["triangles"], Key(path, "triangles"));
+    }
+    // Polygon faces must be what the scan assumes (docs/design.md section 3).
+    for (std::size_t i = 0; i < obj.mesh.polygons.size(); ++i) {
+        const std::string defect = PolygonDefect(obj.mesh.positions, obj.mesh.polygons[i].v);
+        if (!defect.empty()) Fail(obj.label, "polygon " + std::to_string(i) + " " + defect);
     }
 
     const std::string mp = Key(path, "material");
@@ -408,7 +461,9 @@ Object ParseObject(const json& v, const std::string& path, const Scene& scene,
 void ParseRender(const json& v, RenderSettings& r) {
     const std::string path = "render";
     ExpectObject(v, path);
-    CheckKeys(v, path, {"shading", "specular", "interpolation", "two_sided", "cull", "shadows", "tile_size"});
+    CheckKeys(v, path,
+              {"shading", "specular", "interpolation", "two_sided", "cull", "polygons", "shadows", "tile_size"});
+    if (const json* s = Find(v, "polygons")) r.polygons = Choice(*s, Key(path, "polygons"), kPolygonModes);
     if (const json* s = Find(v, "tile_size")) r.tileSize = Integer(*s, Key(path, "tile_size"), 8, 1024);
     if (const json* s = Find(v, "shading")) r.shading = Choice(*s, Key(path, "shading"), kShadings);
     if (const json* s = Find(v, "specular")) r.specular = Choice(*s, Key(path, "specular"), kSpeculars);
@@ -641,8 +696,12 @@ json SceneToJson(const Scene& scene) {
             tri["normals"] = json::array();
             for (const auto& n : o.mesh.normals) tri["normals"].push_back(ToJson(n));
         }
-        tri["indices"] = json::array();
-        for (const auto& t : o.mesh.indices) tri["indices"].push_back({t[0], t[1], t[2]});
+        if (o.mesh.polygons.empty()) {
+            tri["indices"] = json::array();
+            for (const auto& t : o.mesh.indices) tri["indices"].push_back({t[0], t[1], t[2]});
+        } else {  // every face, in order (the triangles' order among the polygons decides depth ties)
+            tri["polygons"] = MeshFaces(o.mesh);
+        }
         json j = {{"triangles", tri},
                   {"material", scene.materials[o.material].name},
                   {"normals", NameOf(o.normals, kNormalModes)}};
@@ -666,6 +725,7 @@ json SceneToJson(const Scene& scene) {
     doc["render"] = {
         {"shading", Name(r.shading)}, {"specular", Name(r.specular)}, {"interpolation", Name(r.interpolation)},
         {"two_sided", r.twoSided},    {"cull", Name(r.cull)},         {"shadows", shadows}};
+    if (r.polygons != RenderSettings{}.polygons) doc["render"]["polygons"] = Name(r.polygons);
     if (r.tileSize != RenderSettings{}.tileSize) doc["render"]["tile_size"] = r.tileSize;
     return doc;
 }
@@ -685,6 +745,7 @@ void ApplyOverrides(Scene& scene, const SceneOverrides& o) {
     if (o.cull) scene.render.cull = Choice(json(*o.cull), "--cull", kCulls);
     if (o.shadows) scene.render.shadows.method = Choice(json(*o.shadows), "--shadows", kShadowMethods);
     if (o.twoSided) scene.render.twoSided = *o.twoSided;
+    if (o.polygons) scene.render.polygons = Choice(json(*o.polygons), "--polygons", kPolygonModes);
     if (o.tileSize) scene.render.tileSize = Integer(json(*o.tileSize), "--tile-size", 8, 1024);
     if (o.width) scene.width = Integer(json(*o.width), "--width", 1, kMaxImageSide);
     if (o.height) scene.height = Integer(json(*o.height), "--height", 1, kMaxImageSide);
@@ -698,5 +759,6 @@ const char* Name(SpecularModel v) { return NameOf(v, kSpeculars); }
 const char* Name(Interpolation v) { return NameOf(v, kInterpolations); }
 const char* Name(ShadowMethod v) { return NameOf(v, kShadowMethods); }
 const char* Name(Cull v) { return NameOf(v, kCulls); }
+const char* Name(PolygonMode v) { return NameOf(v, kPolygonModes); }
 
 }  // namespace slr

@@ -28,7 +28,7 @@ void SaveSceneFile(const Scene& scene, const std::string& path);
 
 // One-run overrides of render.* and image.* from the command line (README.md).
 struct SceneOverrides {
-    std::optional<std::string> shading, specular, interpolation, cull, shadows;
+    std::optional<std::string> shading, specular, interpolation, cull, shadows, polygons;
     std::optional<bool> twoSided;
     std::optional<int> width, height, tileSize;
 };
@@ -40,5 +40,6 @@ const char* Name(SpecularModel v);
 const char* Name(Interpolation v);
 const char* Name(ShadowMethod v);
 const char* Name(Cull v);
+const char* Name(PolygonMode v);
 
 }  // namespace slr

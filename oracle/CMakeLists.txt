@@ -4,6 +4,7 @@
 add_library(slr_oracle STATIC
   error_budget.cpp
   shared_stage_check.cpp
+  polygon_check.cpp
 )
 add_library(slr::oracle ALIAS slr_oracle)
 target_link_libraries(slr_oracle PUBLIC slr_reference slr_simd)

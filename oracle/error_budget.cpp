@@ -109,16 +109,42 @@ ErrorBudget::ErrorBudget(const Scene& scene, const std::vector<ScreenTriangle>& 
         }
     }
 
+    // Scanned polygons (step 2b), as the renderers drew them: with the reference's vertex
+    // colours for Gouraud (the colour slot's magnitude).
+    std::vector<ScreenPolygon> polygons;
+    if (!world_.polygons.empty()) {
+        std::vector<Vec3> front, back;
+        VertexColours colours;
+        if (gouraud) {
+            ref::ShadingContext ctx = ref::MakeShadingContext(scene, camera_, lights_);
+            ref::LightVertices(world_, ctx, &front, scene.render.twoSided ? &back : nullptr);
+            colours = {&front, scene.render.twoSided ? &back : nullptr};
+        }
+        polygons = ProjectPolygons(camera_, world_, scene.render.cull, colours);
+    }
+
     triangles_.resize(triangles.size());
     for (std::size_t t = 0; t < triangles.size(); ++t) {
         const ScreenTriangle& tri = triangles[t];
         TriangleModel& tm = triangles_[t];
-        auto magnitude = [&](auto value) {  // M = |a0| + |a1 - a0| + |a2 - a0|
+        const ScreenPolygon* polygon = polygons.empty() ? nullptr : ScannedPolygonOf(world_, polygons, tri.source);
+        auto magnitude = [&](auto value) {
+            if (polygon) {  // step 2b: M = the largest |vertex value| of the polygon
+                double m = 0;
+                for (const ScreenVertex& v : polygon->v) m = std::max(m, std::abs(value(v)));
+                return m;
+            }
+            const double a0 = value(tri.v[0]);  // M = |a0| + |a1 - a0| + |a2 - a0|
+            return std::abs(a0) + std::abs(value(tri.v[1]) - a0) + std::abs(value(tri.v[2]) - a0);
+        };
+        auto triangleMagnitude = [&](auto value) {
             const double a0 = value(tri.v[0]);
             return std::abs(a0) + std::abs(value(tri.v[1]) - a0) + std::abs(value(tri.v[2]) - a0);
         };
         auto weight = [&](const ScreenVertex& v) { return perspectiveInterpolation_ ? v.q : 1.0; };
-        tm.zError = kInterpolationRoundoffs * u * magnitude([](const ScreenVertex& v) { return v.zWin; });
+        // (A polygon piece's depth is its own triangle's plane, stepped from the span's start:
+        // step 2b's bound with M_z <= 4.04 of the triangle's M, below the 10 of step 2.)
+        tm.zError = kInterpolationRoundoffs * u * triangleMagnitude([](const ScreenVertex& v) { return v.zWin; });
         tm.qMagnitude = magnitude([](const ScreenVertex& v) { return v.q; });
         for (int k = 0; k < 3; ++k) {
             tm.positionM[k] =
@@ -130,7 +156,11 @@ ErrorBudget::ErrorBudget(const Scene& scene, const std::vector<ScreenTriangle>& 
         }
         if (gouraud) {
             const auto& source = world_.triangles[tri.source];
-            for (auto v : source.v) {
+            // A scanned polygon's colour mixes all its vertices' (step 2b).
+            const std::vector<std::uint32_t> corners =
+                polygon ? world_.polygons[std::size_t(source.polygon)].v
+                        : std::vector<std::uint32_t>(source.v.begin(), source.v.end());
+            for (auto v : corners) {
                 const Vec3& b = tri.backFacing && scene.render.twoSided ? vertexBoundBack[v] : vertexBoundFront[v];
                 for (int c = 0; c < 3; ++c) tm.gouraudVertexBound[c] = std::max(tm.gouraudVertexBound[c], b[c]);
                 tm.gouraudAmbiguous |= vertexAmbiguous[v] != 0;

@@ -12,6 +12,16 @@
 //  2. Slots. A = fma(b1, d1, fma(b2, d2, a0)) with a0, d1, d2 rounded once: with
 //     M = |a0| + |d1| + |d2|, |A_err| <= 4.04u (|d1| + |d2|) + 5.05u M <= kInterpolationRoundoffs u
 //     M.
+// 2b. Scanned polygons (core/polygon_scan.h): a span's slots are A = fma(k, d1, a0) at its k-th
+//     sample (b1 = k exactly, b2 = 0), with a0 = I_s at its first sample and d1 = dI per pixel
+//     made in double by the same rows as the reference's and rounded once. Covered samples lie
+//     in the snapped convex outline, so between the row's crossings: a0 and A are convex
+//     combinations of the polygon's vertex values, and k |d1| <= |I_b - I_a|. With
+//     M = max |vertex value|: |A_err| <= u |a0| + u k |d1| (d1's rounding) + u |A| (the fma)
+//     <= 4u M, 6u M where the multiply and add round apart (sse2): within kInterpolationRoundoffs
+//     u M. Depth stays the fan triangle's plane (a0 = z at the first sample, d1 = dz/dx):
+//     |a0| <= 1.01 M, k |d1| <= 2.02 M of the triangle's M, so <= 6.1u M (sse2) as well.
+//     Gouraud: the colour mixes every vertex of the polygon, so its worst vertex bound.
 //  3. Perspective. w = 1/q (q itself a slot, division within D u: correctly rounded, D = 1, in
 //     slr's kernel), A = slot * w: |A_err| <= 10u M_A / q + |A| (10u M_q / q + (D + 1) u).
 //  4. Unit vectors. normalize(x) = x * invsqrt(x.x), invsqrt by the hardware estimate and one
@@ -78,6 +88,7 @@
 #include "core/camera.h"
 #include "core/geometry.h"
 #include "core/image.h"
+#include "core/polygon_scan.h"
 #include "core/vertex_stage.h"
 #include "reference/renderer.h"
 #include "reference/shadows.h"

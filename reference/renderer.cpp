@@ -58,18 +58,20 @@ Vec3 ShadeSample(const SampleVaryings& s, const SpanSetup& span, const ShadingCo
 void ShadeSpan(const SpanSetup& span, const ShadingContext& ctx, Image& image, std::vector<double>& zBuffer,
                std::vector<SampleVaryings>* samples) {
     std::array<double, kNumInterpolants> values = span.start;
+    std::array<double, 2> plane = {span.planeDepthQ[0], span.planeQ[0]};  // (polygon pieces)
     for (int x = span.x0; x < span.x1; ++x) {
         const std::size_t index = image.Index(x, span.y);
         if (values[kInterpZWin] < zBuffer[index]) {
             const SampleVaryings s = RecoverVaryings(values, ctx.interpolation);
             const Vec3 colour = ShadeSample(s, span, ctx, x, span.y);
             zBuffer[index] = values[kInterpZWin];
-            image.depth[index] = s.viewDepth;
+            image.depth[index] = span.polygonPiece ? plane[0] / plane[1] : s.viewDepth;
             image.triangle[index] = span.triangle;
             for (int c = 0; c < 3; ++c) image.rgb[3 * index + c] = colour[c];
             if (samples) (*samples)[index] = s;
         }
         for (int k = 0; k < kNumInterpolants; ++k) values[k] += span.step[k];  // I(x+1) = I(x) + dI
+        plane[0] += span.planeDepthQ[1], plane[1] += span.planeQ[1];
     }
 }
 
@@ -120,6 +122,17 @@ Image Render(const Scene& scene, RenderOutputs* outputs, const LightVisibility* 
         colours = {&front, ctx.twoSided ? &back : nullptr};
     }
     out.triangles = RunVertexStage(camera, world, scene.render.cull, colours, &st.vertex);
+    out.polygons = ProjectPolygons(camera, world, scene.render.cull, colours, &st.polygons);
+    std::vector<PolygonRows> polygonRows(out.polygons.size());
+    for (std::size_t p = 0; p < out.polygons.size(); ++p) {
+        if (out.polygons[p].fate != ScreenPolygon::Fate::kScanned) continue;
+        std::vector<double> values;
+        for (const ScreenVertex& v : out.polygons[p].v) {
+            const auto i = VertexInterpolants(v, ctx.interpolation);
+            values.insert(values.end(), i.begin(), i.end());
+        }
+        polygonRows[p] = PolygonRows(out.polygons[p], values, kNumInterpolants, scene.height);
+    }
     const std::vector<ScreenTriangle>& triangles = out.triangles;
     std::vector<SampleVaryings>* samples = nullptr;
     if (out.wantSamples) {
@@ -141,7 +154,26 @@ Image Render(const Scene& scene, RenderOutputs* outputs, const LightVisibility* 
         span.material = source.material;
         span.source = tri.source;
         span.receiver = source.receiver;
+        // A scanned polygon's fan triangle: its own coverage and depth plane (so that the
+        // samples and depths are the fan's), the polygon's edge-and-span values for the rest.
+        const PolygonRows* rows =
+            source.polygon != WorldGeometry::kNoPolygon &&
+                    out.polygons[std::size_t(source.polygon)].fate == ScreenPolygon::Fate::kScanned
+                ? &polygonRows[std::size_t(source.polygon)]
+                : nullptr;
         while (walker.Next(span)) {
+            span.polygonPiece = rows != nullptr;
+            if (rows) {
+                span.planeDepthQ = {span.start[kInterpDepthQ], span.step[kInterpDepthQ]};
+                span.planeQ = {span.start[kInterpQ], span.step[kInterpQ]};
+                std::array<double, kNumInterpolants> start, step;
+                rows->Span(span.y, span.x0, start.data(), step.data());
+                for (int k = 0; k < kNumInterpolants; ++k) {
+                    if (k == kInterpZWin) continue;
+                    span.start[k] = start[k];
+                    span.step[k] = step[k];
+                }
+            }
             ++st.spans;
             st.samplesCovered += std::size_t(span.x1 - span.x0);
             ShadeSpan(span, ctx, image, zBuffer, samples);

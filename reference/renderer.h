@@ -9,6 +9,7 @@
 
 #include "core/camera.h"
 #include "core/image.h"
+#include "core/polygon_scan.h"
 #include "core/vertex_stage.h"
 #include "reference/lighting.h"
 #include "reference/span.h"
@@ -85,6 +86,7 @@ struct RenderStats {
     std::size_t pixelsCovered = 0;  // in the final image
     std::size_t droppedDegenerate = 0;
     VertexStageStats vertex;
+    PolygonStats polygons;
 };
 
 // Gouraud vertex colours: front lit with N, back with -N (only when two-sided).
@@ -95,6 +97,7 @@ void LightVertices(const WorldGeometry& world, const ShadingContext& ctx, std::v
 struct RenderOutputs {
     RenderStats stats;
     std::vector<ScreenTriangle> triangles;  // the vertex stage's output; Image::triangle indexes it
+    std::vector<ScreenPolygon> polygons;    // per world polygon: scanned, or why its fan is drawn
     std::vector<SampleVaryings> samples;    // per pixel, where covered (only if wantSamples)
     bool wantSamples = false;
     std::shared_ptr<const ShadowModel> shadows;  // the scene's shadow model, if it has shadows

@@ -32,6 +32,11 @@ struct SpanSetup {
     int material = 0;
     std::uint32_t source = 0;  // WorldGeometry triangle
     bool receiver = false;     // on a receiver quad
+    // A scanned polygon's piece: its depths (z-buffer and view depth) stay its own triangle's
+    // planes while every other interpolant is the polygon's; these are that triangle's view
+    // depth * q and q (start, step) for the view depth written out.
+    bool polygonPiece = false;
+    std::array<double, 2> planeDepthQ{}, planeQ{};
 };
 
 }  // namespace slr

@@ -58,6 +58,7 @@ void RunFrontEnd(RendererState& state, const VertexColours& colours) {
     state.setUp.constants.resize(total);
     state.setUp.walks.resize(total);
     state.setUp.sources.resize(total);
+    state.setUp.pieces.resize(state.anyScanned ? total : 0);
     state.bins.bounds.resize(total);
     state.frontEnd.tileCounts.resize(chunks * state.frontEnd.tileStride);
     for (auto& list : state.frontEnd.setUpChunks) list.clear();

@@ -143,6 +143,7 @@ Renderer::Renderer(const Scene& scene, Target target, FrameFormat format, std::s
     if (faults.vertexLighting) state.lightVertices = faults.vertexLighting;
     state.invertedTieBreak = faults.invertedTieBreak;
     state.tileSpanEndFault = faults.tileSpanEnd;
+    state.polygonHalfPixelFault = faults.polygonHalfPixel;
 }
 
 Renderer::~Renderer() = default;
@@ -158,6 +159,7 @@ void Renderer::RenderFrame(RenderStats* stats) {
         LightVertices(state, state.front, back);
         colours = {&state.front, back};
     }
+    if (!state.world.polygons.empty()) ScanPolygons(state, colours);
     RunFrontEnd(state, colours);  // vertex stage, set-up, binning
     ProjectShadowGeometry(state);
     DrawTiles(state);

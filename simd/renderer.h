@@ -10,6 +10,7 @@
 
 #include "core/camera.h"
 #include "core/image.h"
+#include "core/polygon_scan.h"
 #include "core/vertex_stage.h"
 #include "simd/dispatch.h"
 #include "simd/shadows.h"
@@ -21,6 +22,7 @@ namespace slr::simd {
 struct RenderStats {
     std::size_t screenTriangles = 0, spans = 0, samplesCovered = 0, tileTriangles = 0;
     VertexStageStats vertex;
+    PolygonStats polygons;
 };
 
 // What a frame is resolved into. kFloat keeps everything the cross-check compares (float RGB,
@@ -63,6 +65,7 @@ public:
         VertexLightingFunction vertexLighting = nullptr;
         bool invertedTieBreak = false;
         bool tileSpanEnd = false;
+        bool polygonHalfPixel = false;  // scanned polygons' spans start half a pixel early
     };
     Renderer(const Scene& scene, Target target, FrameFormat format, const Faults& faults);
     Renderer(const Scene& scene, Target target, FrameFormat format, std::shared_ptr<const ShadowGeometry> shadows,

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "core/camera.h"
+#include "core/polygon_scan.h"
 #include "core/vertex_stage.h"
 #include "simd/binning.h"
 #include "simd/kernel_abi.h"
@@ -143,11 +144,19 @@ struct TileSchedule {
     std::unique_ptr<Counter[]> next;  // per covered list, then one for empty
 };
 
+// A scanned polygon's fan triangle: which polygon, and its window-depth plane in double (its
+// depths are the fan triangle's own; the polygon gives the other slots, PolygonSpanConstants).
+struct PolygonPiece {
+    std::int32_t polygon = WorldGeometry::kNoPolygon;
+    double z0 = 0, dz1 = 0, dz2 = 0;  // at vertex 0, and to vertices 1 and 2
+};
+
 // The triangle set-up of a frame, per screen triangle in the frame's order.
 struct SetUp {
     std::vector<TriangleConstants> constants;
     std::vector<TriangleWalk> walks;
     std::vector<std::uint32_t> sources;  // per triangle: its world triangle
+    std::vector<PolygonPiece> pieces;    // per triangle, in frames with scanned polygons (else empty)
 };
 
 // Gouraud's vertex inputs as the kernel reads them (float, structure of arrays, padded by a
@@ -177,6 +186,7 @@ struct RendererState {
     ResolveFunction resolve;
     VertexLightingFunction lightVertices;
     bool invertedTieBreak = false, tileSpanEndFault = false;  // planted faults (Renderer::Faults)
+    bool polygonHalfPixelFault = false;
     Renderer::StencilCounting stencilCounting = Renderer::StencilCounting::kZFail;
     // GuardRowPadding: each tile's rows past its last pixel filled with kPaddingCanary before its
     // spans are drawn and checked after; the first change found (a kernel wrote outside its spans).
@@ -196,7 +206,10 @@ struct RendererState {
     int tilesX = 0, tilesY = 0;
 
     // Per frame (kept from frame to frame for their memory).
-    std::vector<Vec3> front, back;  // Gouraud's vertex colours
+    std::vector<Vec3> front, back;         // Gouraud's vertex colours
+    std::vector<ScreenPolygon> polygons;   // per world polygon (ProjectPolygons)
+    std::vector<PolygonRows> polygonRows;  // per scanned polygon: its rows, over the kernel's slots
+    bool anyScanned = false;
     FrontEnd frontEnd;
     SetUp setUp;
     // With several threads, two set-ups alternate frame by frame (AlternateSetUps): the other.
@@ -224,6 +237,15 @@ void RunFrontEnd(RendererState& state, const VertexColours& colours);
 TriangleWalk PrepareWalk(const ScreenGeometry& g, std::uint32_t t, bool invertedTieBreak);
 void SetUpTriangle(RendererState& state, const ScreenGeometry& g, std::size_t local, std::size_t t, bool perspective);
 // The triangle's spans within the tile, with barycentrics, into scratch.spans; their number.
+// Span `span` (tile coordinates, the tile's corner at x0, y0) of piece t of a scanned polygon,
+// re-expressed for the kernel: `out` gets t's constants with the textbook's start values at the
+// span's first sample (a0) and steps per pixel (d1, d2 = 0), and the span counts samples
+// (b1 = 0, db1 = 1, b2 = db2 = 0), so that slot A = a0 + k d1 at its k-th sample.
+void PolygonSpanConstants(const RendererState& state, std::uint32_t t, int x0, int y0, SpanInput& span,
+                          TriangleConstants& out);
+// The scanned polygons and their rows for this frame's vertex colours (RenderFrame).
+void ScanPolygons(RendererState& state, const VertexColours& colours);
+
 int TileSpans(const RendererState& state, const TriangleWalk& walk, int x0, int x1, int y0, int y1,
               TileScratch& scratch);
 // binning.cpp

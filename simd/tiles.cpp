@@ -121,7 +121,17 @@ void DrawTile(RendererState& state, int tileX, int tileY, TileScratch& s) {
                     state.setUp.constants[t].receiver ? state.shadows->planeOf[state.setUp.sources[t]] : -1;
                 params.visibility = plane >= 0 ? &s.visPtr[std::size_t(plane) * lights] : nullptr;
             }
-            CallSpanKernel(state.kernel, params, state.setUp.constants[t], s.spans.data(), n, frame);
+            if (!state.setUp.pieces.empty() && state.setUp.pieces[t].polygon != WorldGeometry::kNoPolygon) {
+                // A scanned polygon's piece: each span with its own start values and steps.
+                TriangleConstants own;
+                for (int k = 0; k < n; ++k) {
+                    SpanInput span = s.spans[std::size_t(k)];
+                    PolygonSpanConstants(state, t, x0, y0, span, own);
+                    CallSpanKernel(state.kernel, params, own, &span, 1, frame);
+                }
+            } else {
+                CallSpanKernel(state.kernel, params, state.setUp.constants[t], s.spans.data(), n, frame);
+            }
             if (pass != KernelPass::kDepthOnly) {
                 s.numSpans += std::size_t(n);
                 for (int k = 0; k < n; ++k)
@@ -167,7 +177,15 @@ std::vector<Renderer::DepthCandidate> DepthCandidates(const RendererState& state
             std::fill(z.begin(), z.end(), 1.0f);
             std::fill(id.begin(), id.end(), kNoTriangle);
             const FrameView row{nullptr, nullptr, nullptr, z.data(), id.data(), state.tileStride};
-            CallSpanKernel(state.kernel, params, state.setUp.constants[t], &span, 1, row);
+            if (!state.setUp.pieces.empty() && state.setUp.pieces[t].polygon != WorldGeometry::kNoPolygon) {
+                span.y = j - y0;  // (PolygonSpanConstants reads the frame row)
+                TriangleConstants own;
+                PolygonSpanConstants(state, t, x0, y0, span, own);
+                span.y = 0;
+                CallSpanKernel(state.kernel, params, own, &span, 1, row);
+            } else {
+                CallSpanKernel(state.kernel, params, state.setUp.constants[t], &span, 1, row);
+            }
             out.push_back({t, id[std::size_t(i - x0)] == t ? z[std::size_t(i - x0)] : 1.0f});
         }
     }

@@ -35,6 +35,66 @@ void SetUpTriangle(RendererState& state, const ScreenGeometry& g, std::size_t lo
     store(kSlotZ);
     store(kSlotQ);
     for (int s = first; s < end; ++s) store(s);
+    if (!state.setUp.pieces.empty()) {
+        PolygonPiece& piece = state.setUp.pieces[t];
+        piece = PolygonPiece{};
+        if (ScannedPolygonOf(state.world, state.polygons, tri.source)) {
+            piece.polygon = source.polygon;
+            piece.z0 = values[0][kSlotZ];
+            piece.dz1 = values[1][kSlotZ] - values[0][kSlotZ];
+            piece.dz2 = values[2][kSlotZ] - values[0][kSlotZ];
+        }
+    }
+}
+
+void ScanPolygons(RendererState& state, const VertexColours& colours) {
+    PolygonStats& stats = state.stats.polygons;
+    state.polygons = ProjectPolygons(state.camera, state.world, state.scene.render.cull, colours, &stats);
+    state.anyScanned = stats.scanned > 0;
+    state.polygonRows.resize(state.polygons.size());
+    const bool perspective = state.params.perspectiveInterpolation && state.camera.perspective;
+    const int first = FirstVaryingSlot(state.params.shading), end = EndVaryingSlot(state.params.shading);
+    std::vector<double> values;
+    for (std::size_t p = 0; p < state.polygons.size(); ++p) {
+        const ScreenPolygon& polygon = state.polygons[p];
+        if (polygon.fate != ScreenPolygon::Fate::kScanned) continue;
+        // The slots' vertex values as SetUpTriangle makes them (in the same arithmetic).
+        values.assign(polygon.v.size() * kNumSlots, 0.0);
+        for (std::size_t v = 0; v < polygon.v.size(); ++v) {
+            const ScreenVertex& sv = polygon.v[v];
+            const double weight = perspective ? sv.q : 1.0;
+            double* out = &values[v * kNumSlots];
+            out[kSlotZ] = sv.zWin;
+            out[kSlotQ] = sv.q;
+            for (int s = first; s < end; ++s) out[s] = sv.varyings[std::size_t(s - kSlotFirstVarying)] * weight;
+        }
+        state.polygonRows[p] = PolygonRows(polygon, values, kNumSlots, state.scene.height);
+    }
+}
+
+void PolygonSpanConstants(const RendererState& state, std::uint32_t t, int x0, int y0, SpanInput& span,
+                          TriangleConstants& out) {
+    const PolygonPiece& piece = state.setUp.pieces[t];
+    const PolygonRows& rows = state.polygonRows[std::size_t(piece.polygon)];
+    const int frameX = span.x0 + x0, frameY = span.y + y0;
+    double start[kNumSlots], step[kNumSlots];
+    rows.Span(frameY, frameX, start, step);
+    if (state.polygonHalfPixelFault)  // (a planted fault: from the pixel's edge, not its centre)
+        for (int s = 0; s < kNumSlots; ++s) start[s] -= 0.5 * step[s];
+    out = state.setUp.constants[t];
+    for (int s = kSlotQ; s < kNumSlots; ++s) {
+        out.a0[s] = float(start[s]);
+        out.d1[s] = float(step[s]);
+        out.d2[s] = 0;
+    }
+    // Depth: the fan triangle's own plane at the span's first sample, and its step per pixel.
+    const TriangleWalk& w = state.setUp.walks[t];
+    const double dx = frameX + 0.5 - w.p0x, dy = frameY + 0.5 - w.p0y;
+    const double b1 = (dx * w.ey2 - dy * w.ex2) * w.invArea, b2 = (w.ex1 * dy - w.ey1 * dx) * w.invArea;
+    out.a0[kSlotZ] = float(piece.z0 + b1 * piece.dz1 + b2 * piece.dz2);
+    out.d1[kSlotZ] = float((w.ey2 * piece.dz1 - w.ey1 * piece.dz2) * w.invArea);
+    out.d2[kSlotZ] = 0;
+    span.b1 = 0, span.b2 = 0, span.db1 = 1, span.db2 = 0;
 }
 
 TriangleWalk PrepareWalk(const ScreenGeometry& g, std::uint32_t t, bool invertedTieBreak) {

@@ -137,7 +137,7 @@ const BadCase kBadCases[] = {
     {"MissingKd", [](json& j) { j["materials"]["m"].erase("kd"); }, "materials.m.kd: required key is missing"},
     {"KsNegative", [](json& j) { j["materials"]["m"]["ks"] = -0.1; }, "materials.m.ks: must be >= 0"},
     {"TwoGeometries", [](json& j) { j["objects"][0]["quad"] = j["objects"][1]["quad"]; },
-     "objects[0]: needs exactly one of mesh | sphere | quad | triangles"},
+     "objects[0]: needs exactly one of mesh | sphere | quad | polygon | triangles"},
     {"UnknownMaterial", [](json& j) { j["objects"][0]["material"] = "gold"; },
      "objects[0].material: no material named 'gold'"},
     {"RadiusZero", [](json& j) { j["objects"][0]["sphere"]["radius"] = 0; }, "objects[0].sphere.radius: must be > 0"},
