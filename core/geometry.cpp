@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include <glm/gtc/matrix_inverse.hpp>
 
@@ -84,6 +85,14 @@ Vec3 NewellNormal(const std::vector<Vec3>& positions, const std::vector<std::uin
     return n;
 }
 
+namespace {
+std::string Fixed(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.3g", v);
+    return buf;
+}
+}  // namespace
+
 std::string PolygonDefect(const std::vector<Vec3>& positions, const std::vector<std::uint32_t>& v) {
     const std::size_t n = v.size();
     if (n < 3 || n > std::size_t(kMaxPolygonVertices))
@@ -96,10 +105,18 @@ std::string PolygonDefect(const std::vector<Vec3>& positions, const std::vector<
     const double len = glm::length(normal);
     if (!(len > 1e-12 * diameter * diameter)) return "is degenerate (no area)";
     const Vec3 unit = normal / len;
-    for (std::size_t k = 0; k < n; ++k)
-        if (std::abs(glm::dot(positions[v[k]] - positions[v[0]], unit)) > kPolygonPlanarity * diameter)
-            return "is not planar (vertex " + std::to_string(k) + " lies off its plane by more than " +
-                   "1e-6 of its size)";
+    // The plane through the centroid: the vertex farthest from it is named.
+    Vec3 centroid(0);
+    for (auto i : v) centroid += positions[i] / double(n);
+    std::size_t farthest = 0;
+    double distance = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+        const double d = std::abs(glm::dot(positions[v[k]] - centroid, unit));
+        if (d > distance) farthest = k, distance = d;
+    }
+    if (distance > kPolygonPlanarity * diameter)
+        return "is not planar (vertex " + std::to_string(farthest) + " lies off its plane by " + Fixed(distance) +
+               ", more than 1e-6 of its size)";
     // Strictly convex: every corner turns left about the normal, and the turns add up to one
     // full turn (a pentagram turns left at every corner too, twice around).
     const double pi = std::acos(-1.0);

@@ -897,6 +897,18 @@ Scene ReduceCaseWhile(const Scene& scene, const std::function<bool(const Scene&)
                 if (chunk == 1) break;
             }
         }
+        for (std::size_t o = 0; o < cur.objects.size(); ++o) {  // a polygon loses a vertex (still convex)
+            for (std::size_t f = 0; f < MeshFaces(cur.objects[o].mesh).size(); ++f) {
+                for (std::size_t k = 0;; ++k) {
+                    auto faces = MeshFaces(cur.objects[o].mesh);
+                    if (faces[f].size() <= 3 || k >= faces[f].size()) break;
+                    faces[f].erase(faces[f].begin() + std::ptrdiff_t(k));
+                    Scene c = cur;
+                    SetMeshFaces(c.objects[o].mesh, faces);
+                    if (attempt(c)) progress = true, --k;
+                }
+            }
+        }
         for (std::size_t o = 0; o < cur.objects.size(); ++o) {  // a polygon becomes its fan
             if (cur.objects[o].mesh.polygons.empty()) continue;
             Scene c = cur;

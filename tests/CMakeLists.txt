@@ -11,6 +11,7 @@ endfunction()
 
 slr_add_test_binary(slr_tests_reference
   reference/analytic_test.cpp
+  reference/polygon_test.cpp
   reference/raster_test.cpp
   reference/scanline_test.cpp
   reference/segment_test.cpp

@@ -28,6 +28,7 @@ struct PlantedFault {
     bool truncatingResolve = false;
     const char* expectedKind = nullptr;  // the oracle that must find it (null: any)
     unsigned vertexLightingFault = 0;    // planted in Gouraud's vertex lighting instead
+    bool polygonHalfPixel = false;       // scanned polygons' spans start half a pixel early
 };
 
 void PrintTo(const PlantedFault& f, std::ostream* os) { *os << f.name; }
@@ -40,6 +41,7 @@ TEST_P(FuzzFindsPlantedFault, AndReducesIt) {
     faults.kernel = fault.kernelFault ? FaultyKernel(fault.kernelFault) : nullptr;
     faults.invertedTieBreak = fault.invertedTieBreak;
     faults.tileSpanEnd = fault.tileSpanEnd;
+    faults.polygonHalfPixel = fault.polygonHalfPixel;
     if (fault.truncatingResolve) faults.resolve = FaultyResolve();
     if (fault.vertexLightingFault) faults.vertexLighting = FaultyVertexLighting(fault.vertexLightingFault);
     FuzzOptions o;
@@ -105,7 +107,9 @@ INSTANTIATE_TEST_SUITE_P(
         PlantedFault{"TileSpanEnd", 0, false, true},
         PlantedFault{"TruncatingResolve", 0, false, false, true, "RGBA8 frame is not the float frame quantised"},
         PlantedFault{"GouraudVertexAttenuation", 0, false, false, false, nullptr, simd::kFaultDropAttenuation},
-        PlantedFault{"GouraudVertexLaneMask", 0, false, false, false, nullptr, simd::kFaultLaneMask}),
+        PlantedFault{"GouraudVertexLaneMask", 0, false, false, false, nullptr, simd::kFaultLaneMask},
+        // Only scanned polygons show it.
+        PlantedFault{"PolygonSpanHalfPixel", 0, false, false, false, nullptr, 0, true}),
     [](const auto& param) { return std::string(param.param.name); });
 
 // The shared-stage oracle passes the real vertex stage on generated cases, and finds each kind

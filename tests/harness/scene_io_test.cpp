@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "core/geometry.h"
 #include "harness/errors.h"
 
 namespace slr::test {
@@ -74,6 +75,41 @@ TEST(SceneFormat, RoundTripsThroughJson) {
     EXPECT_EQ(b.objects[2].transform, a.objects[2].transform);
 }
 
+// A polygon object, inline polygons among triangles and a quad sphere load as polygons (their
+// fans in the triangles), keep their order through the scene file, and render.polygons reads.
+TEST(SceneFormat, PolygonsLoadAndRoundTrip) {
+    json j = ValidScene();
+    j["objects"][1].erase("quad");
+    j["objects"][1]["polygon"] = {{"vertices", {{0, 0, 0}, {2, 0, 0}, {3, 1, 0}, {2, 2, 0}, {0, 2, 0}}}};
+    j["objects"][0]["sphere"]["quads"] = true;
+    j["objects"].push_back({{"material", "m"},
+                            {"triangles",
+                             {{"positions", {{0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}, {2, 0, 1}}},
+                              {"indices", {{1, 4, 2}}},
+                              {"polygons", {{0, 1, 2, 3}}}}}});
+    j["render"]["polygons"] = "triangulate";
+    const Scene a = ParseScene(j, ".");
+    EXPECT_EQ(a.render.polygons, PolygonMode::kTriangulate);
+    const TriangleMesh& pentagon = a.objects[1].mesh;
+    ASSERT_EQ(pentagon.polygons.size(), 1u);
+    EXPECT_EQ(pentagon.polygons[0].v, (std::vector<std::uint32_t>{0, 1, 2, 3, 4}));
+    EXPECT_EQ(pentagon.indices.size(), 3u);  // its fan
+    EXPECT_EQ(pentagon.indices[2], (std::array<std::uint32_t, 3>{0, 3, 4}));
+    const TriangleMesh& sphere = a.objects[0].mesh;
+    const int slices = j["objects"][0]["sphere"].value("slices", 32),
+              stacks = j["objects"][0]["sphere"].value("stacks", 16);
+    EXPECT_EQ(sphere.polygons.size(), std::size_t(slices * (stacks - 2)));  // the caps stay triangles
+    EXPECT_EQ(sphere.indices.size(), std::size_t(2 * slices * (stacks - 1)));
+    const TriangleMesh& mixed = a.objects.back().mesh;
+    ASSERT_EQ(mixed.polygons.size(), 1u);
+    EXPECT_EQ(mixed.polygons[0].firstTriangle, 1u);  // after the triangle
+    const Scene b = ParseScene(SceneToJson(a), ".");
+    EXPECT_EQ(SceneToJson(a).dump(), SceneToJson(b).dump());
+    EXPECT_EQ(MeshFaces(b.objects[0].mesh), MeshFaces(sphere));  // the faces' order kept
+    EXPECT_EQ(b.objects[0].mesh.indices, sphere.indices);
+    EXPECT_EQ(b.render.polygons, PolygonMode::kTriangulate);
+}
+
 struct BadCase {
     const char* name;
     std::function<void(json&)> mutate;
@@ -138,6 +174,56 @@ const BadCase kBadCases[] = {
     {"KsNegative", [](json& j) { j["materials"]["m"]["ks"] = -0.1; }, "materials.m.ks: must be >= 0"},
     {"TwoGeometries", [](json& j) { j["objects"][0]["quad"] = j["objects"][1]["quad"]; },
      "objects[0]: needs exactly one of mesh | sphere | quad | polygon | triangles"},
+    {"PolygonTooFewVertices",
+     [](json& j) {
+         j["objects"][1].erase("quad");
+         j["objects"][1]["polygon"] = {{"vertices", {{0, 0, 0}, {1, 0, 0}}}};
+     },
+     "objects[1].polygon.vertices: expected 3 to 64 vertices"},
+    {"PolygonNotPlanar",
+     [](json& j) {
+         j["objects"][1].erase("quad");
+         j["objects"][1]["polygon"] = {{"vertices", {{0, 0, 0}, {1, 0, 0}, {1, 1, 0.01}, {0, 1, 0}}}};
+     },
+     "objects[1]: polygon 0 is not planar (vertex 0 lies off its plane by 0.0025, more than 1e-6 of its size)"},
+    {"PolygonBowtie",
+     [](json& j) {
+         j["objects"][1].erase("quad");
+         j["objects"][1]["polygon"] = {{"vertices", {{0, 0, 0}, {1, 1, 0}, {1, 0, 0}, {0, 1, 0}}}};
+     },
+     "objects[1]: polygon 0 is degenerate (no area)"},
+    {"PolygonNotConvex",
+     [](json& j) {
+         j["objects"][1].erase("quad");
+         j["objects"][1]["polygon"] = {{"vertices", {{0, 0, 0}, {2, 0, 0}, {1, 0.5, 0}, {2, 2, 0}, {0, 2, 0}}}};
+     },
+     "objects[1]: polygon 0 is not convex (it turns the wrong way or not at all at vertex 2)"},
+    {"PolygonPentagram",
+     [](json& j) {
+         j["objects"][1].erase("quad");
+         json v = json::array();
+         for (int k = 0; k < 5; ++k) {
+             const double a = 2 * std::acos(-1.0) * (2 * k % 5) / 5;
+             v.push_back({std::cos(a), std::sin(a), 0});
+         }
+         j["objects"][1]["polygon"] = {{"vertices", v}};
+     },
+     "objects[1]: polygon 0 is not convex (it winds around more than once)"},
+    {"PolygonNormalsCount",
+     [](json& j) {
+         j["objects"][1].erase("quad");
+         j["objects"][1]["polygon"] = {{"vertices", {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}}, {"normals", {{0, 0, 1}}}};
+     },
+     "objects[1].polygon.normals: expected one normal per vertex (3)"},
+    {"InlinePolygonIndex",
+     [](json& j) {
+         j["objects"][1].erase("quad");
+         j["objects"][1]["triangles"] = {{"positions", {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}}},
+                                         {"polygons", {{0, 1, 2, 4}}}};
+     },
+     "objects[1].triangles.polygons[0][3]: must be in 0..3"},
+    {"PolygonMode", [](json& j) { j["render"]["polygons"] = "fan"; },
+     "render.polygons: 'fan' is not one of scan | triangulate"},
     {"UnknownMaterial", [](json& j) { j["objects"][0]["material"] = "gold"; },
      "objects[0].material: no material named 'gold'"},
     {"RadiusZero", [](json& j) { j["objects"][0]["sphere"]["radius"] = 0; }, "objects[0].sphere.radius: must be > 0"},
