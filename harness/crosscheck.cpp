@@ -23,6 +23,7 @@
 #include "harness/scene_io.h"
 #include "harness/summary_file.h"
 #include "oracle/error_budget.h"
+#include "oracle/polygon_check.h"
 #include "reference/raster.h"
 #include "reference/renderer.h"
 #include "reference/scanline.h"
@@ -148,6 +149,34 @@ void AddDepthTies(const Scene& scene, const std::vector<ScreenTriangle>& triangl
 }
 
 }  // namespace
+
+// The scanned frame against its fans' frame: where they differ (the direction of
+// interpolation, the textbook's third weakness), as a note and a picture of |scan - fan|.
+std::string ScanVersusFan(const Image& scanned, const Image& fan, std::size_t polygons, const std::string& picture) {
+    RgbImage diff;
+    diff.width = scanned.width, diff.height = scanned.height;
+    diff.rgb.assign(scanned.rgb.size(), 0.0f);
+    double worst = 0, sum = 0;
+    std::size_t covered = 0;
+    for (std::size_t p = 0; p < scanned.triangle.size(); ++p) {
+        if (scanned.triangle[p] == kNoTriangle) continue;
+        ++covered;
+        double d = 0;
+        for (int c = 0; c < 3; ++c) d = std::max(d, std::abs(scanned.rgb[3 * p + c] - fan.rgb[3 * p + c]));
+        worst = std::max(worst, d), sum += d;
+    }
+    for (std::size_t p = 0; worst > 0 && p < scanned.triangle.size(); ++p)
+        for (int c = 0; c < 3; ++c)
+            diff.rgb[3 * p + c] = float(std::abs(scanned.rgb[3 * p + c] - fan.rgb[3 * p + c]) / worst);
+    WritePreviewPng(diff, picture, false);
+    std::ostringstream note;
+    note << "POV-Ray interpolates each triangle, so the scene's " << polygons
+         << " scanned polygons are compared as their fans (render.polygons: triangulate). The scan differs from "
+            "the fan by up to "
+         << worst << " (mean " << (covered ? sum / double(covered) : 0.0) << " over " << covered
+         << " covered pixels): the direction of interpolation, pictured |scan - fan| scaled to its maximum.";
+    return note.str();
+}
 
 PovAgreement CompareWithPovRay(const Scene& scene, const Image& reference, const std::vector<ScreenTriangle>& triangles,
                                const PovRunOptions& options) {
@@ -320,6 +349,9 @@ int RunCrosscheck(const CrosscheckOptions& options) {
             sr.height = scene.height;
             sr.settings = std::string(Name(scene.render.shading)) + ", " + Name(scene.render.specular) + ", " +
                           Name(scene.render.interpolation) + ", shadows " + Name(scene.render.shadows.method);
+            if (std::any_of(scene.objects.begin(), scene.objects.end(),
+                            [](const Object& o) { return !o.mesh.polygons.empty(); }))
+                sr.settings += std::string(", polygons ") + Name(scene.render.polygons);
 
             // Reference.
             auto t0 = std::chrono::steady_clock::now();
@@ -392,7 +424,20 @@ int RunCrosscheck(const CrosscheckOptions& options) {
                 sr.povStatus = "skipped: " + why.front();
             } else {
                 t0 = std::chrono::steady_clock::now();
-                const PovAgreement pa = CompareWithPovRay(scene, reference, out.triangles, options.pov);
+                // POV-Ray interpolates each triangle: scanned Gouraud or Phong polygons are compared
+                // as their fans, and the scan's own difference from the fan is reported beside.
+                const bool scannedShading = out.stats.polygons.scanned > 0 && scene.render.shading != Shading::kFlat;
+                ref::RenderOutputs fanOut;
+                Image fanReference;
+                if (scannedShading) {
+                    fanReference = ref::Render(Triangulated(scene), &fanOut);
+                    sr.scanVsFanImage = sr.name + "_scan_vs_fan.png";
+                    sr.povPolygonNote = ScanVersusFan(reference, fanReference, out.stats.polygons.scanned,
+                                                      options.reportDir + "/" + sr.scanVsFanImage);
+                }
+                const PovAgreement pa =
+                    scannedShading ? CompareWithPovRay(Triangulated(scene), fanReference, fanOut.triangles, options.pov)
+                                   : CompareWithPovRay(scene, reference, out.triangles, options.pov);
                 sr.povMs = Ms(t0);
                 std::ofstream(options.reportDir + "/" + sr.name + ".pov") << pa.povText;
                 sr.povImage = sr.name + "_povray.png";

@@ -69,7 +69,7 @@ bool SceneReport::Passed() const {
 
 std::vector<std::string> SceneReport::Files() const {
     std::vector<std::string> files;
-    for (const std::string& f : {referenceImage, povImage, povDiffImage})
+    for (const std::string& f : {referenceImage, povImage, povDiffImage, scanVsFanImage})
         if (!f.empty()) files.push_back(f);
     if (!referenceImage.empty()) files.push_back(name + "_reference.exr");
     if (!povImage.empty()) files.push_back(name + ".pov");
@@ -391,6 +391,7 @@ void WriteReport(const Report& report, const std::string& dir) {
         for (const auto& t : s.targets)
             if (!t.ratioImage.empty()) layers.push_back({"error-" + t.target, "error " + t.target, t.ratioImage});
         if (!s.povDiffImage.empty()) layers.push_back({"povray-diff", "|reference - POV-Ray|", s.povDiffImage});
+        if (!s.scanVsFanImage.empty()) layers.push_back({"scan-vs-fan", "|scan - fan|", s.scanVsFanImage});
         h << "<div class=\"viewer\" tabindex=\"0\" data-scene=\"" << Escape(s.name) << "\" data-pixels=\""
           << Escape(s.pixelScript) << "\"><div><div class=\"controls\">";
         for (std::size_t k = 0; k < layers.size(); ++k)
@@ -423,6 +424,7 @@ void WriteReport(const Report& report, const std::string& dir) {
         h << "POV-Ray: " << Escape(s.povStatus);
         if (s.povStatus == "pass" || s.povStatus == "FAIL")
             h << ". Edge pixels: " << Escape(s.povEdgeRule) << ". " << Escape(s.pov.summary);
+        if (!s.povPolygonNote.empty()) h << "\n" << Escape(s.povPolygonNote);
         if (!s.shadowMaskStatus.empty())
             h << "\nShadow masks: " << Escape(s.shadowMaskStatus) << ". " << Escape(s.shadowMasks);
         h << "</pre></section>\n";
@@ -482,6 +484,8 @@ nlohmann::json ToJson(const SceneReport& s) {
               {"image", s.povImage},
               {"diff_image", s.povDiffImage},
               {"edge_rule", s.povEdgeRule},
+              {"polygon_note", s.povPolygonNote},
+              {"scan_vs_fan_image", s.scanVsFanImage},
               {"failing", s.pov.failing},
               {"edge_pixels", s.pov.edgePixels},
               {"edge_matched", s.pov.edgeMatched},
@@ -529,6 +533,8 @@ SceneReport SceneReportFromJson(const nlohmann::json& j) {
     Read(pov, "image", s.povImage);
     Read(pov, "diff_image", s.povDiffImage);
     Read(pov, "edge_rule", s.povEdgeRule);
+    Read(pov, "polygon_note", s.povPolygonNote);
+    Read(pov, "scan_vs_fan_image", s.scanVsFanImage);
     Read(pov, "failing", s.pov.failing);
     Read(pov, "edge_pixels", s.pov.edgePixels);
     Read(pov, "edge_matched", s.pov.edgeMatched);

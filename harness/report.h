@@ -43,6 +43,9 @@ struct SceneReport {
     std::string referenceImage, povImage, povDiffImage, povStatus, povEdgeRule;
     PovFigures pov;
     std::size_t povShadowEdges = 0;  // POV-Ray edge pixels for a shadow boundary alone
+    // Scenes with scanned Gouraud or Phong polygons: POV-Ray is compared with their fans, and
+    // this says so, with the scanned frame's difference from the fan's (and its picture).
+    std::string povPolygonNote, scanVsFanImage;
     // Shadowed scenes: the scene's method against POV-Ray's shadow rule (ShadowMaskAgreement).
     std::string shadowMaskStatus, shadowMasks;  // status: "", "pass" or "FAIL"
     std::vector<TargetReport> targets;
