@@ -267,6 +267,9 @@ int main(int argc, char** argv) {
         {"sphere2k", [](Shader s) { return bench::PeerSphere(32, 32, s); }},
         {"sphere20k", [](Shader s) { return bench::PeerSphere(100, 100, s); }},
         {"sphere100k", [](Shader s) { return bench::PeerSphere(224, 224, s); }},
+        // The scanned polygons' path beside the triangles' (not the peer's workloads).
+        {"quadpolygon", [](Shader s) { return bench::PeerQuadPolygon(s); }},
+        {"sphere20kquads", [](Shader s) { return bench::PeerSphere(100, 100, s, true); }},
         {"cow1080p", [](Shader s) { return bench::Cow1080p(s, SLR_SOURCE_DIR); }},
     };
     for (const auto& w : workloads) {

@@ -84,7 +84,14 @@ Scene PeerQuad(Shader shader) {
     return s;
 }
 
-Scene PeerSphere(int stacks, int slices, Shader shader) {
+Scene PeerQuadPolygon(Shader shader) {
+    Scene s = PeerQuad(shader);
+    s.objects[0].mesh.indices.clear();
+    AddFace(s.objects[0].mesh, {0, 1, 2, 3});
+    return s;
+}
+
+Scene PeerSphere(int stacks, int slices, Shader shader, bool quads) {
     Scene s = PeerBase(shader);
     s.camera.height = 2 / 0.98;
     Object o;
@@ -105,6 +112,10 @@ Scene PeerSphere(int stacks, int slices, Shader shader) {
     for (int i = 0; i < stacks; ++i) {
         for (int j = 0; j < slices; ++j) {
             const auto a = std::uint32_t(i * (slices + 1) + j), b = a + std::uint32_t(slices + 1);
+            if (quads && i > 0 && i + 1 < stacks) {  // (the poles' rows stay triangles)
+                AddFace(o.mesh, {a, a + 1, b + 1, b});
+                continue;
+            }
             o.mesh.indices.push_back({a, a + 1, b});
             o.mesh.indices.push_back({b, a + 1, b + 1});
         }

@@ -19,10 +19,13 @@ const char* Name(Shader s);
 // 1024x1024, orthographic, back faces culled, Blinn exponent 32, Ia*ka = 0.1, kd (.7,.5,.3),
 // ks .4, lights at (2,2,3) (-2,1,3) (0,-2,3) (1,0,4), as peers/llvmpipe/lpbench.cpp.
 Scene PeerQuad(Shader shader);
+// The same quad as one polygon (render.polygons "scan": the polygon path's spans).
+Scene PeerQuadPolygon(Shader shader);
 // The peer's sphere(stacks, slices): (stacks+1)(slices+1) vertices with a duplicated seam and
 // 2*stacks*slices triangles including the degenerate ones at the poles (slr drops those),
-// radius 1 scaled to fill 0.98 of the viewport.
-Scene PeerSphere(int stacks, int slices, Shader shader);
+// radius 1 scaled to fill 0.98 of the viewport. quads: the cells off the poles' rows as
+// scanned quadrilaterals (the same samples; the polygon path's set-up and spans).
+Scene PeerSphere(int stacks, int slices, Shader shader, bool quads = false);
 // scenes/cow_{gouraud,phong}.json at 1920x1080 (Phong-4 adds the peer's other lights).
 Scene Cow1080p(Shader shader, const std::string& sourceDir);
 

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <stdexcept>
 
 namespace slr {
 namespace {
@@ -69,12 +70,22 @@ std::int64_t CeilDiv(std::int64_t a, std::int64_t b) {
 
 std::vector<ScreenPolygon> ProjectPolygons(const CameraTransform& camera, const WorldGeometry& world, Cull cull,
                                            const VertexColours& colours, PolygonStats* stats) {
+    std::vector<ScreenPolygon> out;
+    ProjectPolygons(camera, world, cull, colours, out, stats);
+    return out;
+}
+
+void ProjectPolygons(const CameraTransform& camera, const WorldGeometry& world, Cull cull, const VertexColours& colours,
+                     std::vector<ScreenPolygon>& out, PolygonStats* stats) {
     PolygonStats local;
     PolygonStats& st = stats ? *stats : local;
-    std::vector<ScreenPolygon> out(world.polygons.size());
+    out.resize(world.polygons.size());
     for (std::size_t p = 0; p < world.polygons.size(); ++p) {
         const WorldGeometry::Polygon& wp = world.polygons[p];
         ScreenPolygon& sp = out[p];
+        sp.fate = ScreenPolygon::Fate::kScanned;
+        sp.backFacing = false;
+        sp.v.clear();
         bool inside = true;
         for (std::uint32_t i : wp.v) {
             const auto s = ProjectWorldVertex(camera, world, colours, i, false);
@@ -108,11 +119,12 @@ std::vector<ScreenPolygon> ProjectPolygons(const CameraTransform& camera, const 
         if (!sp.backFacing) std::reverse(sp.v.begin(), sp.v.end());  // positive inside
         ++st.scanned;
     }
-    return out;
 }
 
-PolygonRows::PolygonRows(const ScreenPolygon& polygon, const std::vector<double>& values, int count, int height)
-    : count_(count) {
+void PolygonRows::Walk(const ScreenPolygon& polygon, const double* values, int count, int height) {
+    if (count > kMaxCount || polygon.v.size() > std::size_t(kMaxPolygonVertices))
+        throw std::logic_error("PolygonRows: more values or vertices than it holds");
+    count_ = count;
     const std::vector<ScreenVertex>& v = polygon.v;
     const std::size_t n = v.size();
     std::size_t top = 0, bottom = 0;
@@ -128,23 +140,24 @@ PolygonRows::PolygonRows(const ScreenPolygon& polygon, const std::vector<double>
         rowEnd_ = rowBegin_;
         return;
     }
-    table_.assign(std::size_t(rowEnd_ - rowBegin_) * std::size_t(2 + 2 * count_), 0.0);
+    table_.resize(std::size_t(rowEnd_ - rowBegin_) * std::size_t(2 + 2 * count_));  // (every entry written below)
 
     // Each chain from the top vertex to the bottom one, one way round and the other: its edges
     // that are not horizontal (y is monotone along a chain of a convex outline, so theirs
     // follow one another down), each active while the sample line lies within it.
     for (int chain = 0; chain < 2; ++chain) {
         const std::size_t forward = chain == 0 ? 1 : n - 1;  // +1 or -1 modulo n
-        std::vector<std::array<std::size_t, 2>> edges;
+        std::array<std::array<std::size_t, 2>, kMaxPolygonVertices> edges;
+        std::size_t numEdges = 0;
         for (std::size_t a = top; a != bottom; a = (a + forward) % n)
-            if (v[(a + forward) % n].y != v[a].y) edges.push_back({a, (a + forward) % n});
+            if (v[(a + forward) % n].y != v[a].y) edges[numEdges++] = {a, (a + forward) % n};
         std::size_t active = 0;
         double x = 0, dx = 0;
-        std::vector<double> value(static_cast<std::size_t>(count_)), dValue(static_cast<std::size_t>(count_));
+        std::array<double, kMaxCount> value{}, dValue{};
         bool entered = false;
         for (int j = rowBegin_; j < rowEnd_; ++j) {
             const double ys = j + 0.5;
-            while (active + 1 < edges.size() && Pixels(v[edges[active][1]].y) < ys) ++active, entered = false;
+            while (active + 1 < numEdges && Pixels(v[edges[active][1]].y) < ys) ++active, entered = false;
             const std::size_t a = edges[active][0], b = edges[active][1];
             const double y1 = Pixels(v[a].y), y2 = Pixels(v[b].y);
             const double* i1 = &values[a * std::size_t(count_)];
@@ -164,7 +177,7 @@ PolygonRows::PolygonRows(const ScreenPolygon& polygon, const std::vector<double>
             }
             double* row = &table_[Offset(j)];
             row[chain] = x;
-            std::copy(value.begin(), value.end(), row + 2 + chain * count_);
+            std::copy_n(value.begin(), count_, row + 2 + chain * count_);
         }
     }
     // x_a is the left crossing: which chain is left depends on the orientation alone, but is

@@ -40,6 +40,9 @@ struct PolygonStats {
 // (and the error budget) call it and see the same polygons.
 std::vector<ScreenPolygon> ProjectPolygons(const CameraTransform& camera, const WorldGeometry& world, Cull cull,
                                            const VertexColours& colours, PolygonStats* stats = nullptr);
+// The same into out, reusing its memory (a renderer that draws frame after frame).
+void ProjectPolygons(const CameraTransform& camera, const WorldGeometry& world, Cull cull, const VertexColours& colours,
+                     std::vector<ScreenPolygon>& out, PolygonStats* stats = nullptr);
 
 // Whether a screen triangle of `world` is a piece of a scanned polygon; the polygon's index if so.
 inline const ScreenPolygon* ScannedPolygonOf(const WorldGeometry& world, const std::vector<ScreenPolygon>& polygons,
@@ -61,7 +64,12 @@ inline const ScreenPolygon* ScannedPolygonOf(const WorldGeometry& world, const s
 class PolygonRows {
 public:
     PolygonRows() = default;
-    PolygonRows(const ScreenPolygon& polygon, const std::vector<double>& values, int count, int height);
+    PolygonRows(const ScreenPolygon& polygon, const std::vector<double>& values, int count, int height) {
+        Walk(polygon, values.data(), count, height);
+    }
+    // The same, anew, reusing this object's memory. count <= kMaxCount.
+    void Walk(const ScreenPolygon& polygon, const double* values, int count, int height);
+    static constexpr int kMaxCount = 16;
 
     int RowBegin() const { return rowBegin_; }
     int RowEnd() const { return rowEnd_; }
@@ -74,13 +82,15 @@ public:
 
     // The textbook's span on row j from the centre of pixel x0: the value there and its step per
     // pixel, I_s = I_a + (x_s - x_a) dI with dI = (I_b - I_a) / (x_b - x_a) (0 on a row the
-    // outline touches at one point). Both renderers start their spans here.
+    // outline touches at one point), the division as (I_b - I_a) times 1 / (x_b - x_a). Both
+    // renderers start their spans here.
     void Span(int j, int x0, double* start, double* step) const {
         const double xa = Xa(j), w = Xb(j) - xa, s = x0 + 0.5 - xa;
+        const double perPixel = w > 0 ? 1 / w : 0.0;  // (one division per span, not per value)
         const double* a = Ia(j);
         const double* b = Ib(j);
         for (int k = 0; k < count_; ++k) {
-            const double d = w > 0 ? (b[k] - a[k]) / w : 0.0;
+            const double d = (b[k] - a[k]) * perPixel;
             step[k] = d;
             start[k] = a[k] + s * d;
         }

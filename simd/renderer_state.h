@@ -208,7 +208,9 @@ struct RendererState {
     // Per frame (kept from frame to frame for their memory).
     std::vector<Vec3> front, back;         // Gouraud's vertex colours
     std::vector<ScreenPolygon> polygons;   // per world polygon (ProjectPolygons)
-    std::vector<PolygonRows> polygonRows;  // per scanned polygon: its rows, over the kernel's slots
+    std::vector<PolygonRows> polygonRows;  // per scanned polygon: its rows, over polygonSlots
+    std::array<int, kNumSlots> polygonSlots{};
+    int numPolygonSlots = 0;
     bool anyScanned = false;
     FrontEnd frontEnd;
     SetUp setUp;
@@ -238,9 +240,10 @@ TriangleWalk PrepareWalk(const ScreenGeometry& g, std::uint32_t t, bool inverted
 void SetUpTriangle(RendererState& state, const ScreenGeometry& g, std::size_t local, std::size_t t, bool perspective);
 // The triangle's spans within the tile, with barycentrics, into scratch.spans; their number.
 // Span `span` (tile coordinates, the tile's corner at x0, y0) of piece t of a scanned polygon,
-// re-expressed for the kernel: `out` gets t's constants with the textbook's start values at the
-// span's first sample (a0) and steps per pixel (d1, d2 = 0), and the span counts samples
-// (b1 = 0, db1 = 1, b2 = db2 = 0), so that slot A = a0 + k d1 at its k-th sample.
+// re-expressed for the kernel: `out`, holding t's constants, gets the textbook's start values
+// at the span's first sample (a0) and steps per pixel (d1, d2 = 0) in the slots the polygon
+// gives and depth's, and the span counts samples (b1 = 0, db1 = 1, b2 = db2 = 0), so that slot
+// A = a0 + k d1 at its k-th sample.
 void PolygonSpanConstants(const RendererState& state, std::uint32_t t, int x0, int y0, SpanInput& span,
                           TriangleConstants& out);
 // The scanned polygons and their rows for this frame's vertex colours (RenderFrame).

@@ -123,7 +123,7 @@ void DrawTile(RendererState& state, int tileX, int tileY, TileScratch& s) {
             }
             if (!state.setUp.pieces.empty() && state.setUp.pieces[t].polygon != WorldGeometry::kNoPolygon) {
                 // A scanned polygon's piece: each span with its own start values and steps.
-                TriangleConstants own;
+                TriangleConstants own = state.setUp.constants[t];
                 for (int k = 0; k < n; ++k) {
                     SpanInput span = s.spans[std::size_t(k)];
                     PolygonSpanConstants(state, t, x0, y0, span, own);
@@ -179,7 +179,7 @@ std::vector<Renderer::DepthCandidate> DepthCandidates(const RendererState& state
             const FrameView row{nullptr, nullptr, nullptr, z.data(), id.data(), state.tileStride};
             if (!state.setUp.pieces.empty() && state.setUp.pieces[t].polygon != WorldGeometry::kNoPolygon) {
                 span.y = j - y0;  // (PolygonSpanConstants reads the frame row)
-                TriangleConstants own;
+                TriangleConstants own = state.setUp.constants[t];
                 PolygonSpanConstants(state, t, x0, y0, span, own);
                 span.y = 0;
                 CallSpanKernel(state.kernel, params, own, &span, 1, row);

@@ -49,26 +49,30 @@ void SetUpTriangle(RendererState& state, const ScreenGeometry& g, std::size_t lo
 
 void ScanPolygons(RendererState& state, const VertexColours& colours) {
     PolygonStats& stats = state.stats.polygons;
-    state.polygons = ProjectPolygons(state.camera, state.world, state.scene.render.cull, colours, &stats);
+    ProjectPolygons(state.camera, state.world, state.scene.render.cull, colours, state.polygons, &stats);
     state.anyScanned = stats.scanned > 0;
     state.polygonRows.resize(state.polygons.size());
     const bool perspective = state.params.perspectiveInterpolation && state.camera.perspective;
+    // The slots the polygon gives (1/w and the varyings this shading reads), in this order.
     const int first = FirstVaryingSlot(state.params.shading), end = EndVaryingSlot(state.params.shading);
-    std::vector<double> values;
+    state.numPolygonSlots = 0;
+    state.polygonSlots[std::size_t(state.numPolygonSlots++)] = kSlotQ;
+    for (int s = first; s < end; ++s) state.polygonSlots[std::size_t(state.numPolygonSlots++)] = s;
+    const std::size_t count = std::size_t(state.numPolygonSlots);
     for (std::size_t p = 0; p < state.polygons.size(); ++p) {
         const ScreenPolygon& polygon = state.polygons[p];
         if (polygon.fate != ScreenPolygon::Fate::kScanned) continue;
         // The slots' vertex values as SetUpTriangle makes them (in the same arithmetic).
-        values.assign(polygon.v.size() * kNumSlots, 0.0);
+        double values[kMaxPolygonVertices * kNumSlots];
         for (std::size_t v = 0; v < polygon.v.size(); ++v) {
             const ScreenVertex& sv = polygon.v[v];
             const double weight = perspective ? sv.q : 1.0;
-            double* out = &values[v * kNumSlots];
-            out[kSlotZ] = sv.zWin;
-            out[kSlotQ] = sv.q;
-            for (int s = first; s < end; ++s) out[s] = sv.varyings[std::size_t(s - kSlotFirstVarying)] * weight;
+            double* out = &values[v * count];
+            out[0] = sv.q;
+            for (int s = first; s < end; ++s)
+                out[std::size_t(1 + s - first)] = sv.varyings[std::size_t(s - kSlotFirstVarying)] * weight;
         }
-        state.polygonRows[p] = PolygonRows(polygon, values, kNumSlots, state.scene.height);
+        state.polygonRows[p].Walk(polygon, values, state.numPolygonSlots, state.scene.height);
     }
 }
 
@@ -77,14 +81,14 @@ void PolygonSpanConstants(const RendererState& state, std::uint32_t t, int x0, i
     const PolygonPiece& piece = state.setUp.pieces[t];
     const PolygonRows& rows = state.polygonRows[std::size_t(piece.polygon)];
     const int frameX = span.x0 + x0, frameY = span.y + y0;
-    double start[kNumSlots], step[kNumSlots];
+    double start[PolygonRows::kMaxCount], step[PolygonRows::kMaxCount];
     rows.Span(frameY, frameX, start, step);
     if (state.polygonHalfPixelFault)  // (a planted fault: from the pixel's edge, not its centre)
-        for (int s = 0; s < kNumSlots; ++s) start[s] -= 0.5 * step[s];
-    out = state.setUp.constants[t];
-    for (int s = kSlotQ; s < kNumSlots; ++s) {
-        out.a0[s] = float(start[s]);
-        out.d1[s] = float(step[s]);
+        for (int k = 0; k < state.numPolygonSlots; ++k) start[k] -= 0.5 * step[k];
+    for (int k = 0; k < state.numPolygonSlots; ++k) {
+        const int s = state.polygonSlots[std::size_t(k)];
+        out.a0[s] = float(start[k]);
+        out.d1[s] = float(step[k]);
         out.d2[s] = 0;
     }
     // Depth: the fan triangle's own plane at the span's first sample, and its step per pixel.
