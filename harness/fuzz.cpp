@@ -29,6 +29,7 @@
 #include "oracle/shared_stage_check.h"
 #include "reference/renderer.h"
 #include "reference/scanline.h"
+#include "reference/shadows.h"
 #include "simd/renderer.h"
 #include <fcntl.h>
 #include <signal.h>
@@ -495,6 +496,35 @@ bool LocalNormals(const Object& o) { return o.normals == NormalMode::kFile || o.
 constexpr double kTranslationBound = 1e-9;
 constexpr double kTranslationMaxCoordinate = 10;
 
+// Whether the reference's shadow decision at pixel index k is within rounding of flipping for
+// some light sample: its segment test within kTranslationShadowReach of an occluder's edge or
+// plane. The translation moves points by their rounding, < 2e-14 (above); the reach allows
+// 5e4 times that.
+constexpr double kTranslationShadowReach = 1e-9;
+bool ShadowAmbiguousAt(const Scene& scene, const ref::RenderOutputs& out, const WorldGeometry& world, std::uint32_t id,
+                       std::size_t k) {
+    if (!out.shadows || out.samples.empty() || id == kNoTriangle) return false;
+    const int i = int(k % std::size_t(scene.width)), j = int(k / std::size_t(scene.width));
+    const CameraTransform camera = MakeCameraTransform(scene.camera, scene.width, scene.height);
+    const ref::SampleVaryings& s = out.samples[k];
+    // The shading normal as ref::ShadeSample makes it (face or interpolated, flipped to the viewer).
+    const auto& source = world.triangles[out.triangles[id].source];
+    Vec3 normal = source.faceNormal;
+    if (scene.render.shading == Shading::kPhong && glm::length(s.normal) > 0) normal = glm::normalize(s.normal);
+    if (scene.render.twoSided && glm::dot(normal, camera.ViewVector(s.position)) < 0) normal = -normal;
+    const ref::ShadowQuery query{s.position,
+                                 ref::SurfacePoint(s, scene.render.interpolation, camera, i, j),
+                                 normal,
+                                 out.triangles[id].source,
+                                 source.receiver,
+                                 i,
+                                 j};
+    const std::size_t lights = ExpandLights(scene.lights).size();
+    std::vector<double> vis(lights), ambiguity(lights);
+    out.shadows->EvaluateWithAmbiguity(query, kTranslationShadowReach, vis.data(), ambiguity.data());
+    return std::any_of(ambiguity.begin(), ambiguity.end(), [](double a) { return a > 0; });
+}
+
 FuzzFailure MetamorphicCheck(const Scene& scene, const Image& reference, const ref::RenderOutputs& out, int which,
                              FuzzStats* stats) {
     FuzzFailure f;
@@ -618,6 +648,12 @@ FuzzFailure MetamorphicCheck(const Scene& scene, const Image& reference, const r
             for (int c = 0; c < 3; ++c)
                 if (std::abs(img.rgb[3 * k + c] - reference.rgb[3 * k + c]) >
                     kTranslationBound * std::max(1.0, std::abs(reference.rgb[3 * k + c]))) {
+                    // A shadow decision within rounding of flipping (an occluder's edge or plane
+                    // through the point, e.g. a coincident triangle's) may flip: counted.
+                    if (ShadowAmbiguousAt(scene, out, world, reference.triangle[k], k)) {
+                        if (stats) ++stats->metamorphicAmbiguous;
+                        break;
+                    }
                     f.kind = "translated scene differs beyond rounding";
                     f.detail = "pixel index " + std::to_string(k) + " channel " + std::to_string(c);
                     return f;

@@ -237,6 +237,18 @@ TEST(FuzzRegressions, FoundCasesPassEveryOracle) {
     EXPECT_GE(n, 1);
 }
 
+// Found by a 10^5-case campaign (seed 19, case 81785): two coincident triangles under shadow
+// volumes, one shadowing the other at distance 0; translating the scene flipped that decision,
+// which lies within rounding: the translation check counts such a pixel, it does not fail it.
+TEST(FuzzRegressions, ATranslatedShadowDecisionWithinRoundingIsCounted) {
+    const Scene scene = LoadSceneFile(std::string(SLR_SOURCE_DIR) +
+                                      "/tests/data/fuzz_regressions/translated_coincident_pair_under_volumes.json");
+    FuzzStats stats;
+    const FuzzFailure f = CheckCase(scene, {}, {}, Metamorphic::kTranslate, &stats);
+    EXPECT_FALSE(f.Failed()) << f.Signature() << " " << f.detail;
+    EXPECT_GT(stats.metamorphicAmbiguous, 0u);
+}
+
 TEST(FuzzSmoke, FixedSeedsPassOnEveryTarget) {
     for (std::uint64_t seed : {1u, 2u}) {
         FuzzOptions o;
