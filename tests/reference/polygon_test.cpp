@@ -277,9 +277,25 @@ Scene RotatedQuad(double degrees, PolygonMode mode) {
 }
 
 // The largest |rotated back - unrotated| over the interior samples.
-double RotationDifference(double degrees, PolygonMode mode) {
-    const Image base = ref::Render(RotatedQuad(0, mode));
-    const Image turned = ref::Render(RotatedQuad(degrees, mode));
+// A frame of the scene by the reference, or by the SIMD renderer's best target; with `error`,
+// the SIMD frame's largest |simd - reference| (its comparison must pass).
+Image Frame(const Scene& scene, bool simdRenderer, double* error = nullptr) {
+    ref::RenderOutputs out;
+    out.wantSamples = true;
+    const Image reference = ref::Render(scene, &out);
+    if (!simdRenderer) return reference;
+    simd::Renderer renderer(scene, simd::BestTarget());
+    renderer.RenderFrame();
+    Image frame = renderer.ToImage();
+    const simd::Agreement a = simd::CompareToReference(scene, out.triangles, reference, out.samples, frame);
+    EXPECT_TRUE(a.Passed()) << a.Summary();
+    *error = std::max(*error, a.maxAbsError);
+    return frame;
+}
+
+double RotationDifference(double degrees, PolygonMode mode, bool simdRenderer = false, double* error = nullptr) {
+    const Image base = Frame(RotatedQuad(0, mode), simdRenderer, error);
+    const Image turned = Frame(RotatedQuad(degrees, mode), simdRenderer, error);
     const double a = degrees * std::acos(-1.0) / 180, c = std::cos(a), s = std::sin(a);
     double worst = 0;
     for (int j = 0; j < 96; ++j) {
@@ -315,7 +331,18 @@ TEST(ScannedPolygon, ItsShadingDependsOnItsRotationAndTheFansDoesNot) {
         } else {
             EXPECT_GT(scanned, 0.02);
         }
-        std::printf("[ rotation %g ] max |rotated back - unrotated|: scanned %.4f, fan %.2g\n", degrees, scanned, fan);
+        // The SIMD renderer (best target) shows the same: its frames lie within e of the
+        // reference's (the largest |simd - reference| of the four, each comparison within the
+        // budget), and bilinear weights add up to 1, so its differences are the reference's
+        // within 2e.
+        double e = 0;
+        const double simdFan = RotationDifference(degrees, PolygonMode::kTriangulate, true, &e);
+        const double simdScanned = RotationDifference(degrees, PolygonMode::kScan, true, &e);
+        EXPECT_LE(simdFan, fan + 2 * e);
+        EXPECT_LE(std::abs(simdScanned - scanned), 2 * e);
+        std::printf(
+            "[ rotation %g ] max |rotated back - unrotated|: scanned %.4f, fan %.2g; SIMD %.4f, %.2g (e %.2g)\n",
+            degrees, scanned, fan, simdScanned, simdFan, e);
     }
 }
 
