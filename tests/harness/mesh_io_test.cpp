@@ -26,9 +26,12 @@ std::string ErrorOf(const std::string& name) {
 TEST(OffReader, CommentsBeforeTheKeywordAndPolygonFans) {
     const TriangleMesh m = ReadMeshFile(MeshPath("quad_with_comments.off"));
     EXPECT_EQ(m.positions.size(), 4u);
-    ASSERT_EQ(m.indices.size(), 2u);  // the quad, fan-triangulated
+    ASSERT_EQ(m.indices.size(), 2u);  // the quad's fan
     EXPECT_EQ(m.indices[0], (std::array<std::uint32_t, 3>{0, 1, 2}));
     EXPECT_EQ(m.indices[1], (std::array<std::uint32_t, 3>{0, 2, 3}));
+    ASSERT_EQ(m.polygons.size(), 1u);  // and the quad itself, for the scan
+    EXPECT_EQ(m.polygons[0].v, (std::vector<std::uint32_t>{0, 1, 2, 3}));
+    EXPECT_EQ(m.polygons[0].firstTriangle, 0u);
     EXPECT_EQ(ReadMeshFile(MeshPath("header_one_line.off")).indices.size(), 1u);
 }
 
@@ -53,6 +56,9 @@ TEST(OffReader, MalformedFilesNameTheLine) {
 TEST(ObjReader, KeepsPerCornerNormals) {
     const TriangleMesh m = ReadMeshFile(MeshPath("quad_normals.obj"));
     ASSERT_EQ(m.indices.size(), 2u);
+    ASSERT_EQ(m.polygons.size(), 1u);  // the face kept whole, its corners in order
+    EXPECT_EQ(m.polygons[0].v.size(), 4u);
+    EXPECT_EQ(m.positions[m.polygons[0].v[2]], Vec3(1, 1, 0));
     ASSERT_EQ(m.normals.size(), m.positions.size());
     EXPECT_EQ(m.positions.size(), 4u);  // each position has one normal here
     EXPECT_EQ(m.normals[m.indices[0][0]], Vec3(0, 0, 1));

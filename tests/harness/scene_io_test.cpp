@@ -110,6 +110,22 @@ TEST(SceneFormat, PolygonsLoadAndRoundTrip) {
     EXPECT_EQ(b.render.polygons, PolygonMode::kTriangulate);
 }
 
+// A mesh file's polygon face is checked like an inline one, and the error names the file.
+TEST(SceneFormat, AMeshFilesBentFaceIsRefused) {
+    json j = ValidScene();
+    j["objects"][0] = {{"mesh", "bent_quad.off"}, {"material", "m"}};
+    const std::string dir = std::string(SLR_SOURCE_DIR) + "/tests/data/meshes";
+    try {
+        ParseScene(j, dir);
+        ADD_FAILURE() << "loaded";
+    } catch (const InputError& e) {
+        EXPECT_EQ(
+            std::string(e.what()),
+            "bent_quad.off: polygon 0 is not planar (vertex 0 lies off its plane by 0.0025, more than 1e-6 of its "
+            "size)");
+    }
+}
+
 struct BadCase {
     const char* name;
     std::function<void(json&)> mutate;
