@@ -15,9 +15,10 @@ __extension__ using Int128 = __int128;  // a sum of 64 products of 2^58 (GCC and
 int Sign(std::int64_t v) { return (v > 0) - (v < 0); }
 
 // The number of sign changes around the closed sequence, zeros skipped.
-int SignChanges(const std::vector<int>& signs) {
+int SignChanges(const int* signs, std::size_t n) {
     int first = 0, last = 0, changes = 0;
-    for (int s : signs) {
+    for (std::size_t k = 0; k < n; ++k) {
+        const int s = signs[k];
         if (s == 0) continue;
         if (first == 0) first = s;
         if (last != 0 && s != last) ++changes;
@@ -41,7 +42,8 @@ ScreenPolygon::Fate SnappedOutline(const std::vector<ScreenVertex>& v, std::int6
     if (area2 == 0) return ScreenPolygon::Fate::kDegenerate;
     const int sign = area2 > 0 ? 1 : -1;
     *area2Sign = sign;
-    std::vector<int> dxs(n), dys(n);
+    if (n > std::size_t(kMaxPolygonVertices)) return ScreenPolygon::Fate::kNotConvex;  // (the loader's limit)
+    std::array<int, kMaxPolygonVertices> dxs, dys;
     for (std::size_t k = 0; k < n; ++k) {
         const ScreenVertex& a = v[k];
         const ScreenVertex& b = v[(k + 1) % n];
@@ -51,7 +53,7 @@ ScreenPolygon::Fate SnappedOutline(const std::vector<ScreenVertex>& v, std::int6
         dxs[k] = Sign(b.x - a.x);
         dys[k] = Sign(b.y - a.y);
     }
-    if (SignChanges(dxs) != 2 || SignChanges(dys) != 2) return ScreenPolygon::Fate::kNotConvex;
+    if (SignChanges(dxs.data(), n) != 2 || SignChanges(dys.data(), n) != 2) return ScreenPolygon::Fate::kNotConvex;
     return ScreenPolygon::Fate::kScanned;
 }
 
