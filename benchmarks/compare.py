@@ -8,7 +8,7 @@ import argparse, json, os, re, statistics, sys
 
 # BM_ThreadScaling's counters (frame_bench.cpp).
 SCALING_COUNTERS = ("speedup", "speedup_first_frame", "speedup_vs_faster_core", "two_core_efficiency",
-                    "core_speed_ratio", "arithmetic_speedup", "streaming_speedup")
+                    "core_speed_ratio", "arithmetic_speedup", "streaming_speedup", "ns_per_triangle")
 
 
 def load(paths):
@@ -116,6 +116,7 @@ def main():
     ap.add_argument("runs", nargs="+")
     ap.add_argument("--baseline")
     ap.add_argument("--peer")
+    ap.add_argument("--peer2", help="the peer's run on two threads (LP_NUM_THREADS=2)")
     ap.add_argument("--save")
     ap.add_argument("--out", default="out/bench")
     a = ap.parse_args()
@@ -123,6 +124,7 @@ def main():
     cur, context = load(a.runs)
     base = json.load(open(a.baseline))["benchmarks"] if a.baseline and os.path.exists(a.baseline) else {}
     peer = parse_peer(a.peer) if a.peer else {}
+    peer2 = parse_peer(a.peer2) if a.peer2 else {}
     lines, regressions = [], []
     lines.append(f"# slr benchmarks: {context.get('date', '')} on {context.get('host_name', '')}, "
                  f"{context.get('num_cpus', '?')} CPUs; medians of {max((r['n'] for r in cur.values()), default=0)} repetitions (cpu time; real time for thread runs)")
@@ -155,6 +157,22 @@ def main():
             best = min(cands, key=lambda n: cur[n]["median"])
             ms = cur[best]["median"] * {"ms": 1, "us": 1e-3, "ns": 1e-6}[cur[best]["unit"]]
             lines.append(f"| {wl} | {sh} | {ms:.3f} ({best.split('/')[3]}) | {pms:.3f} | {pms / ms:.2f}x | {cur[best]['pixels']:.0f} / {pfr} |")
+    if peer2:
+        lines += ["", "## Whole frames on two threads beside llvmpipe on two (LP_NUM_THREADS=2, real time, this run)", "",
+                  "| workload | shader | slr two threads (ms) | llvmpipe two threads (ms) | slr / llvmpipe speed |", "|---|---|---|---|---|"]
+        for (wl, sh), (pms, pfr) in sorted(peer2.items()):
+            cands = [n for n in cur if re.match(rf"BM_Frame/{wl}/{sh}/[^/]+/rgba8/threads:2(/real_time)?$", n)]
+            if not cands:
+                continue
+            r = cur[cands[0]]
+            ms = r["median"] * {"ms": 1, "us": 1e-3, "ns": 1e-6}[r["unit"]]
+            lines.append(f"| {wl} | {sh} | {ms:.3f} | {pms:.3f} | {pms / ms:.2f}x |")
+    front = [(n, r) for n, r in sorted(cur.items()) if n.startswith("BM_FrontEnd/") and r.get("ns_per_triangle")]
+    if front:
+        lines += ["", "## The front end alone (vertex stage, set-up, binning)", "",
+                  "| workload | ms | ns per triangle |", "|---|---|---|"]
+        for n, r in front:
+            lines.append(f"| {n.replace('BM_FrontEnd/', '')} | {r['median']:.3f} | {r['ns_per_triangle']:.1f} |")
     threads = [(n, cur[n]) for n in cur if re.search(r"/threads:2(/real_time)?$", n)]
     if threads:
         lines += ["", "## Two threads vs one (real time)", ""]

@@ -52,6 +52,22 @@ void BM_Frame(benchmark::State& state, Scene scene, simd::Target target, simd::F
     state.counters["triangles"] = double(stats.screenTriangles);
 }
 
+// The front end alone (Renderer::RunFrontEnd: vertex lighting, the vertex stage, set-up and
+// binning), in ns per world triangle, to set beside the frame's time.
+void BM_FrontEnd(benchmark::State& state, Scene scene, simd::Target target) {
+    simd::Renderer renderer(scene, target, simd::FrameFormat::kRgba8);
+    simd::RenderStats stats;
+    for (auto _ : state) {
+        renderer.RunFrontEnd(&stats);
+        benchmark::ClobberMemory();
+    }
+    std::size_t worldTriangles = 0;
+    for (const Object& o : scene.objects) worldTriangles += o.mesh.indices.size();
+    state.counters["triangles"] = double(stats.screenTriangles);
+    state.counters["ns_per_triangle"] = benchmark::Counter(
+        double(worldTriangles) * 1e-9, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
 // The CPUs this process may run on.
 std::vector<int> AllowedCpus() {
     cpu_set_t all;
@@ -274,6 +290,13 @@ int main(int argc, char** argv) {
     };
     for (const auto& w : workloads) {
         const std::size_t expected = bench::ExactCoveredPixels(w.make(Shader::kGouraud));
+        if (w.name == "sphere20k" || w.name == "sphere100k" || w.name == "cow1080p")
+            for (Shader shader : {Shader::kGouraud, Shader::kPhong1}) {
+                const std::string name =
+                    "BM_FrontEnd/" + w.name + "/" + bench::Name(shader) + "/" + simd::Info(simd::BestTarget()).name;
+                benchmark::RegisterBenchmark(name.c_str(), bench::BM_FrontEnd, w.make(shader), simd::BestTarget())
+                    ->Unit(benchmark::kMillisecond);
+            }
         for (Shader shader : {Shader::kPhong1Shadow, Shader::kPhong1Volume}) {
             const std::string name = "BM_ShadowSetUp/" + w.name + "/" + bench::Name(shader);
             benchmark::RegisterBenchmark(name.c_str(), bench::BM_ShadowSetUp, w.make(shader))
@@ -295,6 +318,17 @@ int main(int argc, char** argv) {
             benchmark::RegisterBenchmark(name.c_str(), bench::BM_Frame, w.make(shader), simd::BestTarget(),
                                          simd::FrameFormat::kFloat, expected, 1)
                 ->Unit(benchmark::kMillisecond);
+            // The peer's workloads on two threads (real time), beside llvmpipe's LP_NUM_THREADS=2
+            // run (benchmarks/run.sh: peer2.txt).
+            const bool peerWorkload = w.name == "quad" || w.name.rfind("sphere", 0) == 0;
+            if (peerWorkload && w.name.find("quads") == std::string::npos && shader != Shader::kPhong1Volume) {
+                const std::string two = "BM_Frame/" + w.name + "/" + bench::Name(shader) + "/" +
+                                        simd::Info(simd::BestTarget()).name + "/rgba8/threads:2";
+                benchmark::RegisterBenchmark(two.c_str(), bench::BM_Frame, w.make(shader), simd::BestTarget(),
+                                             simd::FrameFormat::kRgba8, expected, 2)
+                    ->Unit(benchmark::kMillisecond)
+                    ->UseRealTime();
+            }
             if (w.name == "cow1080p" && shader != Shader::kPhong1Shadow && shader != Shader::kPhong1Volume) {
                 // multi-core: the same frame on two threads (UseRealTime)
                 benchmark::RegisterBenchmark((name + "/threads:2").c_str(), bench::BM_Frame, w.make(shader),

@@ -149,7 +149,7 @@ Renderer::Renderer(const Scene& scene, Target target, FrameFormat format, std::s
 Renderer::~Renderer() = default;
 Renderer::Renderer(Renderer&&) noexcept = default;
 
-void Renderer::RenderFrame(RenderStats* stats) {
+void Renderer::RunFrontEnd(RenderStats* stats) {
     RendererState& state = *state_;
     state.stats = RenderStats{};
     if (state.threads > 1) AlternateSetUps(state);
@@ -160,7 +160,13 @@ void Renderer::RenderFrame(RenderStats* stats) {
         colours = {&state.front, back};
     }
     if (!state.world.polygons.empty()) ScanPolygons(state, colours);
-    RunFrontEnd(state, colours);  // vertex stage, set-up, binning
+    simd::RunFrontEnd(state, colours);  // vertex stage, set-up, binning
+    if (stats) *stats = state.stats;
+}
+
+void Renderer::RenderFrame(RenderStats* stats) {
+    RunFrontEnd();
+    RendererState& state = *state_;
     ProjectShadowGeometry(state);
     DrawTiles(state);
     if (stats) *stats = state.stats;

@@ -87,6 +87,9 @@ public:
     std::string PaddingViolation() const;
 
     void RenderFrame(RenderStats* stats = nullptr);
+    // The frame's front end alone: Gouraud's vertex lighting, the scanned polygons, the vertex
+    // stage, triangle set-up and binning, and no tile (the front end's benchmark).
+    void RunFrontEnd(RenderStats* stats = nullptr);
     // Frames drawn by this many threads (vertex lighting, the vertex stage, triangle set-up,
     // binning and tiles; only the bins' layout, a pass over tiles, stays on one); the frame is
     // identical for any count.
