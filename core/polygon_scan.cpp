@@ -59,15 +59,6 @@ ScreenPolygon::Fate SnappedOutline(const std::vector<ScreenVertex>& v, std::int6
 
 double Pixels(std::int64_t fixed) { return double(fixed) / double(kSubpixelScale); }
 
-std::int64_t FloorDiv(std::int64_t a, std::int64_t b) {
-    const std::int64_t q = a / b;
-    return (a % b != 0 && a < 0) ? q - 1 : q;
-}
-std::int64_t CeilDiv(std::int64_t a, std::int64_t b) {
-    const std::int64_t q = a / b;
-    return (a % b != 0 && a > 0) ? q + 1 : q;
-}
-
 }  // namespace
 
 std::vector<ScreenPolygon> ProjectPolygons(const CameraTransform& camera, const WorldGeometry& world, Cull cull,
@@ -134,10 +125,9 @@ void PolygonRows::Walk(const ScreenPolygon& polygon, const double* values, int c
         if (v[k].y < v[top].y) top = k;
         if (v[k].y > v[bottom].y) bottom = k;
     }
-    // The fan's rows: 256 j + 128 within [min y, max y] (raster.h's SetupCoverage), clamped.
-    const std::int64_t half = kSubpixelScale / 2;
-    rowBegin_ = int(std::clamp<std::int64_t>(CeilDiv(v[top].y - half, kSubpixelScale), 0, height));
-    rowEnd_ = int(std::clamp<std::int64_t>(FloorDiv(v[bottom].y - half, kSubpixelScale) + 1, 0, height));
+    // The fan's rows (raster.h's SetupCoverage).
+    const RowRange rows = SampleRows(v[top].y, v[bottom].y, height);
+    rowBegin_ = rows.begin, rowEnd_ = rows.end;
     if (rowEnd_ <= rowBegin_) {
         rowEnd_ = rowBegin_;
         return;

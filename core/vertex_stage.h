@@ -142,6 +142,27 @@ std::vector<ScreenTriangle> RunVertexStage(const CameraTransform& camera, const 
 std::optional<ScreenVertex> ProjectWorldVertex(const CameraTransform& camera, const WorldGeometry& world,
                                                const VertexColours& colours, std::uint32_t i, bool back);
 
+// floor(a / b) and ceil(a / b) for b > 0 (C++ division truncates toward zero).
+inline std::int64_t FloorDiv(std::int64_t a, std::int64_t b) {
+    const std::int64_t q = a / b;
+    return (a % b != 0 && a < 0) ? q - 1 : q;
+}
+inline std::int64_t CeilDiv(std::int64_t a, std::int64_t b) {
+    const std::int64_t q = a / b;
+    return (a % b != 0 && a > 0) ? q + 1 : q;
+}
+
+// The rows [begin, end) whose sample line y = 256 j + 128 (Fixed.8) lies within [minY, maxY],
+// clamped to the image's [0, height): a triangle's or a polygon's rows.
+struct RowRange {
+    int begin = 0, end = 0;
+};
+inline RowRange SampleRows(std::int64_t minY, std::int64_t maxY, int height) {
+    const std::int64_t half = kSubpixelScale / 2;
+    auto clamp = [height](std::int64_t v) { return int(v < 0 ? 0 : v > height ? height : v); };
+    return {clamp(CeilDiv(minY - half, kSubpixelScale)), clamp(FloorDiv(maxY - half, kSubpixelScale) + 1)};
+}
+
 // Snaps a screen coordinate in pixels to Fixed.8 (round half to even).
 std::int64_t SnapToSubpixel(double pixels);
 

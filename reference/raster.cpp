@@ -6,22 +6,6 @@
 #include <limits>
 
 namespace slr::ref {
-namespace {
-
-// floor(a / b) and ceil(a / b) for b > 0 (C++ division truncates toward zero).
-std::int64_t FloorDiv(std::int64_t a, std::int64_t b) {
-    const std::int64_t q = a / b;
-    return (a % b != 0 && a < 0) ? q - 1 : q;
-}
-std::int64_t CeilDiv(std::int64_t a, std::int64_t b) {
-    const std::int64_t q = a / b;
-    return (a % b != 0 && a > 0) ? q + 1 : q;
-}
-
-int ClampToInt(std::int64_t v, int lo, int hi) { return static_cast<int>(std::clamp<std::int64_t>(v, lo, hi)); }
-
-}  // namespace
-
 TriangleCoverage SetupCoverage(const ScreenTriangle& tri, int height) {
     TriangleCoverage cov;
     std::int64_t minY = tri.v[0].y, maxY = tri.v[0].y;
@@ -38,9 +22,8 @@ TriangleCoverage SetupCoverage(const ScreenTriangle& tri, int height) {
         maxY = std::max(maxY, a.y);
     }
     // Rows j with minY <= 256 j + 128 <= maxY.
-    const std::int64_t half = kSubpixelScale / 2;
-    cov.rowBegin = ClampToInt(CeilDiv(minY - half, kSubpixelScale), 0, height);
-    cov.rowEnd = ClampToInt(FloorDiv(maxY - half, kSubpixelScale) + 1, 0, height);
+    const RowRange rows = SampleRows(minY, maxY, height);
+    cov.rowBegin = rows.begin, cov.rowEnd = rows.end;
     return cov;
 }
 

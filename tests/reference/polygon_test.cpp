@@ -82,19 +82,28 @@ TEST(PolygonRows, TheTextbooksEdgeAndSpanValuesOfAQuad) {
 // The quad as a scene: an orthographic camera with one world unit per pixel, Gouraud shading
 // lit head-on by a directional light with kd = 1 and no ambient, so that a vertex's colour is
 // N.L = its intensity: each corner's normal is tilted so that its z component is the intensity.
-Scene QuadScene(PolygonMode mode) {
+// size x size pixels, one world unit per pixel, looking down -z at (centre, centre); one white
+// material (kd 1, nothing else) lit head-on by a directional light of intensity 1.
+Scene HeadOnScene(int size, double centre) {
     Scene s;
-    s.width = 16, s.height = 16;
+    s.width = s.height = size;
     s.camera.projection = Projection::kOrthographic;
-    s.camera.eye = {8, 8, 10};
-    s.camera.target = {8, 8, 0};
-    s.camera.height = 16;
+    s.camera.eye = {centre, centre, 10};
+    s.camera.target = {centre, centre, 0};
+    s.camera.height = size;
     s.camera.nearPlane = 1, s.camera.farPlane = 20;
     Light light;
     light.type = LightType::kDirectional;
     light.direction = {0, 0, -1};
     s.lights = {light};
     s.materials = {MakeMaterial({0, 0, 0}, {1, 1, 1}, 0, 1)};
+    s.render.shading = Shading::kGouraud;
+    s.render.interpolation = Interpolation::kScreen;
+    return s;
+}
+
+Scene QuadScene(PolygonMode mode) {
+    Scene s = HeadOnScene(16, 8);
     Object o;
     for (const Corner& c : kQuad) {
         o.mesh.positions.push_back({c.x, 16 - c.y, 0});  // y up in the world
@@ -106,8 +115,6 @@ Scene QuadScene(PolygonMode mode) {
     AddFace(o.mesh, {0, 3, 2, 1});  // counter-clockwise as seen (front-facing), from corner 1
     o.normals = NormalMode::kFile;
     s.objects = {o};
-    s.render.shading = Shading::kGouraud;
-    s.render.interpolation = Interpolation::kScreen;
     s.render.polygons = mode;
     return s;
 }
@@ -247,17 +254,7 @@ TEST(ScannedPolygon, FansAreDrawnWhereTheScanDoesNotApplyAndCounted) {
 constexpr double kRotationTolerance = 1e-12;
 
 Scene RotatedQuad(double degrees, PolygonMode mode) {
-    Scene s;
-    s.width = s.height = 96;
-    s.camera.projection = Projection::kOrthographic;
-    s.camera.eye = {0, 0, 10};
-    s.camera.height = 96;
-    s.camera.nearPlane = 1, s.camera.farPlane = 20;
-    Light light;
-    light.type = LightType::kDirectional;
-    light.direction = {0, 0, -1};
-    s.lights = {light};
-    s.materials = {MakeMaterial({0, 0, 0}, {1, 1, 1}, 0, 1)};
+    Scene s = HeadOnScene(96, 0);
     const double a = degrees * std::acos(-1.0) / 180;
     const double intensities[4] = {0.9, 0.1, 0.6, 0.3};
     Object o;
@@ -270,8 +267,6 @@ Scene RotatedQuad(double degrees, PolygonMode mode) {
     AddFace(o.mesh, {0, 1, 2, 3});
     o.normals = NormalMode::kFile;
     s.objects = {o};
-    s.render.shading = Shading::kGouraud;
-    s.render.interpolation = Interpolation::kScreen;
     s.render.polygons = mode;
     return s;
 }
