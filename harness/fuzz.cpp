@@ -183,6 +183,18 @@ void PlaceWithTransform(Random& r, Object& o) {
     o.transform = t;
 }
 
+// The corners of a strip of `cells` parallelograms sharing edges, two per step along it
+// (2k and 2k + 1 across from each other): triangle strips and quad strips both use it.
+std::vector<Vec3> StripPoints(Random& r, int cells) {
+    const Vec3 o = r.InBox(1), du = 0.6 * r.Unit(), dv = 0.6 * r.Unit();
+    std::vector<Vec3> p;
+    for (int k = 0; k <= cells; ++k) {
+        p.push_back(o + double(k) * du);
+        p.push_back(o + double(k) * du + dv);
+    }
+    return p;
+}
+
 // A convex polygon of n vertices on the ellipse (rx, ry) in the plane through c spanned by
 // t1, t2: its angles random but in order, so it is convex whatever they are.
 std::vector<Vec3> ConvexOutline(Random& r, int n, const Vec3& c, const Vec3& t1, const Vec3& t2, double rx, double ry) {
@@ -230,13 +242,9 @@ void PolygonFaces(Random& r, const CameraTransform& cam, const Scene& s, int roo
                          y = r.Chance(0.3) ? std::floor(v.y) + 0.5 : v.y;
             p.push_back(Unproject(cam, x, y, z));
         }
-    } else {  // a strip of quads sharing edges, bent along the strip (each quad planar)
+    } else {  // a strip of quads sharing edges
         const int quads = std::max(1, std::min(room / 2, 3));
-        const Vec3 o = r.InBox(1), du = 0.6 * r.Unit(), dv = 0.6 * r.Unit();
-        for (int k = 0; k <= quads; ++k) {
-            p.push_back(o + double(k) * du);
-            p.push_back(o + double(k) * du + dv);
-        }
+        p = StripPoints(r, quads);
         for (int k = 0; k < quads; ++k) {
             const auto a = std::uint32_t(2 * k);
             faces.push_back({a, a + 2, a + 3, a + 1});
@@ -363,11 +371,7 @@ Scene GenerateFuzzCase(std::uint64_t seed, std::uint64_t index, int maxTriangles
                 ClosedMesh(r, room, p, idx);
             } else {  // a small grid strip (shared edges, both diagonals)
                 const int n = std::max(1, std::min(room / 2, 3));
-                const Vec3 o = r.InBox(1), du = 0.6 * r.Unit(), dv = 0.6 * r.Unit();
-                for (int k = 0; k <= n; ++k) {
-                    p.push_back(o + double(k) * du);
-                    p.push_back(o + double(k) * du + dv);
-                }
+                p = StripPoints(r, n);
                 for (int k = 0; k < n; ++k) {
                     const auto a = std::uint32_t(2 * k), b = a + 1, cc = a + 2, d = a + 3;
                     idx.push_back({a, cc, b});
