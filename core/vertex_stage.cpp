@@ -38,10 +38,6 @@ Polygon ClipAgainst(const Polygon& in, PlaneDistance distance) {
         in, [&](const ClipVertex& v) { return distance(v.clip); }, Lerp);
 }
 
-std::int64_t Area2(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex& c) {
-    return (b.x - a.x) * (c.y - a.y) - (c.x - a.x) * (b.y - a.y);
-}
-
 // Near plane of GL clip space: z >= -w.
 double NearDistance(const Vec4& c) { return c.z + c.w; }
 
@@ -54,7 +50,7 @@ struct Projector {
     double guard;  // the guard band in NDC
 
     Projector(const CameraTransform& c, const WorldGeometry& w, const VertexColours& col)
-        : camera(c), world(w), colours(col), guard(2.0 * kGuardBandPixels / double(std::max(c.width, c.height))) {}
+        : camera(c), world(w), colours(col), guard(GuardBandNdc(c)) {}
 
     ClipVertex MakeClipVertex(std::size_t i) const {
         const Vec3& p = world.positions[i];
@@ -190,48 +186,26 @@ private:
     // reindex(k, back): the index of corner k's vertex lit for that side.
     template <class Reindex>
     void Finish(std::array<std::uint32_t, 3> idx, std::uint32_t source, const Reindex& reindex) {
-        const std::int64_t area2 = Area2(out_.vertices[idx[0]], out_.vertices[idx[1]], out_.vertices[idx[2]]);
-        if (area2 == 0) {
-            ++stats_.degenerate;
-            return;
+        const TriangleVerdict verdict =
+            JudgeTriangle(out_.vertices[idx[0]], out_.vertices[idx[1]], out_.vertices[idx[2]], cull_, camera_.width,
+                          camera_.height, rejectBeyondFar_);
+        switch (verdict.fate) {
+            case TriangleVerdict::Fate::kDegenerate:
+                ++stats_.degenerate;
+                return;
+            case TriangleVerdict::Fate::kCulled:
+                ++stats_.culledBack;
+                return;
+            case TriangleVerdict::Fate::kOutside:
+                ++stats_.outside;
+                return;
+            case TriangleVerdict::Fate::kKept:
+                break;
         }
-        // With y down, a triangle that is counter-clockwise as seen has area2 < 0.
-        const bool backFacing = area2 > 0;
-        if (cull_ == Cull::kBack && backFacing) {
-            ++stats_.culledBack;
-            return;
-        }
-        if (backFacing && colours_.back)
+        if (verdict.backFacing && colours_.back)
             for (std::size_t k = 0; k < 3; ++k) idx[k] = reindex(k, true);
-        if (!backFacing) std::swap(idx[1], idx[2]);  // make area2 > 0
-
-        // Entirely off screen (no sample row or column inside) or beyond the far plane.
-        const ScreenVertex& a = out_.vertices[idx[0]];
-        const ScreenVertex& b = out_.vertices[idx[1]];
-        const ScreenVertex& c = out_.vertices[idx[2]];
-        const std::int64_t minX = std::min({a.x, b.x, c.x}), maxX = std::max({a.x, b.x, c.x});
-        const std::int64_t minY = std::min({a.y, b.y, c.y}), maxY = std::max({a.y, b.y, c.y});
-        const std::int64_t half = kSubpixelScale / 2;
-        if (maxX < half || maxY < half || minX > (camera_.width - 1) * kSubpixelScale + half ||
-            minY > (camera_.height - 1) * kSubpixelScale + half ||
-            (rejectBeyondFar_ && a.zWin >= 1.0 && b.zWin >= 1.0 && c.zWin >= 1.0)) {
-            ++stats_.outside;
-            return;
-        }
-        // Interpolate over the exact positions unless snapping matters to this triangle's shape:
-        // it moves each vertex by at most 1/512 px per axis, which shifts barycentrics by at most
-        // 0.0028 px / altitude; for altitudes below kMinExactAltitude (or a flipped orientation)
-        // the snapped positions are used, so that samples stay within barycentric 1.01 of the
-        // interpolation triangle (error_budget.h step 1 relies on it).
-        const double exactArea2 = (b.sx - a.sx) * (c.sy - a.sy) - (c.sx - a.sx) * (b.sy - a.sy);
-        const double snappedArea2 = double(area2 < 0 ? -area2 : area2) / double(kSubpixelScale * kSubpixelScale);
-        auto length = [](const ScreenVertex& p, const ScreenVertex& q) {  // (hypot is 10x slower)
-            const double dx = double(p.x - q.x), dy = double(p.y - q.y);
-            return std::sqrt(dx * dx + dy * dy) / double(kSubpixelScale);
-        };
-        const double longest = std::max({length(a, b), length(b, c), length(c, a)});
-        const bool snapped = !(exactArea2 > 0) || snappedArea2 / longest < kMinExactAltitude;
-        out_.triangles.push_back({idx, source, backFacing, snapped});
+        if (verdict.swap12) std::swap(idx[1], idx[2]);
+        out_.triangles.push_back({idx, source, verdict.backFacing, verdict.snappedInterpolation});
     }
 
     void Emit(std::size_t t) {

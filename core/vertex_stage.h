@@ -3,6 +3,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -50,8 +51,6 @@ struct ScreenTriangle {
     bool snappedInterpolation = false;
 };
 
-inline constexpr double kMinExactAltitude = 0.3;  // pixels; 0.0028 / 0.3 < 0.01
-
 // Where vertex v sits for attribute interpolation, in pixels.
 inline std::array<double, 2> InterpolationPoint(const ScreenVertex& v, bool snapped) {
     if (snapped) return {double(v.x) / double(kSubpixelScale), double(v.y) / double(kSubpixelScale)};
@@ -68,6 +67,70 @@ struct VertexColours {
     const std::vector<Vec3>* front = nullptr;
     const std::vector<Vec3>* back = nullptr;
 };
+
+// The guard band in NDC for this camera (kGuardBandNdc above).
+inline double GuardBandNdc(const CameraTransform& camera) {
+    return 2.0 * kGuardBandPixels / double(camera.width > camera.height ? camera.width : camera.height);
+}
+
+// What the stage decides for one unclipped triangle from its corners in world order (any type
+// with the snapped x, y, the exact sx, sy and zWin of ScreenVertex): dropped, and why, or kept
+// with its facing, whether corners 1 and 2 swap (to make the snapped area positive) and whether
+// attributes are interpolated over the snapped positions. One function for every front end, so
+// that they keep and order the same triangles.
+struct TriangleVerdict {
+    enum class Fate { kKept, kDegenerate, kCulled, kOutside };
+    Fate fate = Fate::kKept;
+    bool backFacing = false, swap12 = false, snappedInterpolation = false;
+};
+inline constexpr double kMinExactAltitude = 0.3;  // pixels; 0.0028 / 0.3 < 0.01
+template <class Corner>
+TriangleVerdict JudgeTriangle(const Corner& v0, const Corner& v1, const Corner& v2, Cull cull, int width, int height,
+                              bool rejectBeyondFar) {
+    TriangleVerdict verdict;
+    const std::int64_t area2 = (v1.x - v0.x) * (v2.y - v0.y) - (v2.x - v0.x) * (v1.y - v0.y);
+    if (area2 == 0) {
+        verdict.fate = TriangleVerdict::Fate::kDegenerate;
+        return verdict;
+    }
+    // With y down, a triangle that is counter-clockwise as seen has area2 < 0.
+    verdict.backFacing = area2 > 0;
+    if (cull == Cull::kBack && verdict.backFacing) {
+        verdict.fate = TriangleVerdict::Fate::kCulled;
+        return verdict;
+    }
+    verdict.swap12 = !verdict.backFacing;  // make area2 > 0
+    const Corner& a = v0;
+    const Corner& b = verdict.swap12 ? v2 : v1;
+    const Corner& c = verdict.swap12 ? v1 : v2;
+    // Entirely off screen (no sample row or column inside) or beyond the far plane.
+    auto min3 = [](std::int64_t p, std::int64_t q, std::int64_t r) { return p < q ? (p < r ? p : r) : (q < r ? q : r); };
+    auto max3 = [](std::int64_t p, std::int64_t q, std::int64_t r) { return p > q ? (p > r ? p : r) : (q > r ? q : r); };
+    const std::int64_t minX = min3(a.x, b.x, c.x), maxX = max3(a.x, b.x, c.x);
+    const std::int64_t minY = min3(a.y, b.y, c.y), maxY = max3(a.y, b.y, c.y);
+    const std::int64_t half = kSubpixelScale / 2;
+    if (maxX < half || maxY < half || minX > (width - 1) * kSubpixelScale + half ||
+        minY > (height - 1) * kSubpixelScale + half ||
+        (rejectBeyondFar && a.zWin >= 1.0 && b.zWin >= 1.0 && c.zWin >= 1.0)) {
+        verdict.fate = TriangleVerdict::Fate::kOutside;
+        return verdict;
+    }
+    // Interpolate over the exact positions unless snapping matters to this triangle's shape:
+    // it moves each vertex by at most 1/512 px per axis, which shifts barycentrics by at most
+    // 0.0028 px / altitude; for altitudes below kMinExactAltitude (or a flipped orientation)
+    // the snapped positions are used, so that samples stay within barycentric 1.01 of the
+    // interpolation triangle (error_budget.h step 1 relies on it).
+    const double exactArea2 = (b.sx - a.sx) * (c.sy - a.sy) - (c.sx - a.sx) * (b.sy - a.sy);
+    const double snappedArea2 = double(area2 < 0 ? -area2 : area2) / double(kSubpixelScale * kSubpixelScale);
+    auto length = [](const Corner& p, const Corner& q) {  // (hypot is 10x slower)
+        const double dx = double(p.x - q.x), dy = double(p.y - q.y);
+        return std::sqrt(dx * dx + dy * dy) / double(kSubpixelScale);
+    };
+    const double ab = length(a, b), bc = length(b, c), ca = length(c, a);
+    const double longest = ab > bc ? (ab > ca ? ab : ca) : (bc > ca ? bc : ca);
+    verdict.snappedInterpolation = !(exactArea2 > 0) || snappedArea2 / longest < kMinExactAltitude;
+    return verdict;
+}
 
 // The vertex stage's output in indexed form: triangles refer to projected vertices (shared by
 // the unclipped triangles of a mesh; clipping appends its own vertices).

@@ -169,7 +169,9 @@ int FuzzJobs(const std::optional<int>& jobs) {
 }
 
 // The faults the SIMD renderer can be run with to see the fuzzer catch them (the tests plant
-// more, in the kernel's code; these two are switches of the real renderer).
+// more, in the kernel's code; these are switches of the real renderer).
+constexpr const char* kPlantedFaults = "tie-break | tile-span-end | polygon-half-pixel | snap-truncate | snap-lane-swap";
+
 SimdFaults ParsePlantedFault(const std::string& name) {
     SimdFaults faults;
     if (name.empty()) return faults;
@@ -179,8 +181,12 @@ SimdFaults ParsePlantedFault(const std::string& name) {
         faults.tileSpanEnd = true;
     else if (name == "polygon-half-pixel")
         faults.polygonHalfPixel = true;
+    else if (name == "snap-truncate")
+        faults.vertexProjection = simd::kVertexProjectionFaultTruncate;
+    else if (name == "snap-lane-swap")
+        faults.vertexProjection = simd::kVertexProjectionFaultLaneSwap;
     else
-        throw InputError("--plant-fault: '" + name + "' is not one of tie-break | tile-span-end | polygon-half-pixel");
+        throw InputError("--plant-fault: '" + name + "' is not one of " + std::string(kPlantedFaults));
     return faults;
 }
 
@@ -351,8 +357,8 @@ int RunCommandLine(int argc, char** argv) {
     crossCmd->add_option("--benchmarks", cross.benchmarks,
                          "benchmarks/run.sh's output folder, linked from the report if it exists (default out/bench)");
     crossCmd->add_option("--plant-fault", crossFault,
-                         "run the SIMD renderer with a known fault, to see the report show it: tie-break | "
-                         "tile-span-end | polygon-half-pixel");
+                         std::string("run the SIMD renderer with a known fault, to see the report show it: ") +
+                             kPlantedFaults);
     crossCmd->add_option("--shard", crossShard,
                          "I/N: check the suite's scenes i with i % N == I (and that part of the fuzz campaign); "
                          "auto: from a Slurm job array; auto/N: from a Kubernetes Indexed Job");
@@ -408,7 +414,7 @@ int RunCommandLine(int argc, char** argv) {
                         "cases for any number");
     fuzzCmd->add_option(
         "--plant-fault", fuzz.plantFault,
-        "run the SIMD renderer with a known fault, to see it caught: tie-break | tile-span-end | polygon-half-pixel");
+        std::string("run the SIMD renderer with a known fault, to see it caught: ") + kPlantedFaults);
 
     CLI::App* archsCmd = app.add_subcommand("archs", "list the SIMD targets compiled in and which this CPU runs");
     archsCmd->add_option("--kernel", kernels, kernelHelp);

@@ -775,6 +775,16 @@ bool HasClosedMesh(const Scene& scene) {
     return false;
 }
 
+// The front-end oracle: the frame's triangles and set-up as the vectorised front end made them
+// against the shared scalar stage's, bit for bit.
+FuzzFailure CheckFrontEnd(const simd::Renderer& renderer, const char* target, FuzzStats* stats) {
+    std::size_t compared = 0;
+    if (const std::string d = renderer.CompareFrontEndWithScalar(&compared); !d.empty())
+        return {"vectorised front end differs from the shared scalar stage", target, d};
+    if (stats) stats->frontEndTriangles += compared;
+    return {};
+}
+
 }  // namespace
 
 void (*gOnTarget)(const char* target) = nullptr;
@@ -831,6 +841,7 @@ FuzzFailure CheckCase(const Scene& scene, const std::vector<simd::Target>& targe
         simd::Renderer renderer(scene, t, simd::FrameFormat::kFloat, shadowGeometry, faults);
         renderer.GuardRowPadding(true);
         renderer.RenderFrame();
+        if (FuzzFailure f = CheckFrontEnd(renderer, name, stats); f.Failed()) return f;
         if (const std::string outside = renderer.PaddingViolation(); !outside.empty())
             return {"kernel wrote outside its spans (row padding)", name, outside};
         const Image img = renderer.ToImage();
@@ -869,6 +880,7 @@ FuzzFailure CheckCase(const Scene& scene, const std::vector<simd::Target>& targe
         two.UsePool(pool);
         for (int frame = 1; frame <= 2; ++frame) {
             two.RenderFrame();
+            if (FuzzFailure f = CheckFrontEnd(two, simd::Info(targets.front()).name, stats); f.Failed()) return f;
             const Image img = two.ToImage();
             if (!SameBits(img.rgb, first.rgb) || !SameBits(img.triangle, first.triangle) ||
                 !SameBits(img.depth, first.depth))
@@ -1034,7 +1046,9 @@ std::vector<std::string> FuzzReport::SummaryLines() const {
     std::ostringstream shared;
     shared << "shared stage vs the independent projection: " << stats.sharedStageTriangles << " triangles, "
            << stats.sharedStageVertices << " vertices checked, " << stats.sharedStageAmbiguous
-           << " within rounding of a decision (counted, not checked)";
+           << " within rounding of a decision (counted, not checked); vectorised front end vs the shared scalar "
+              "stage and set-up, bit for bit: "
+           << stats.frontEndTriangles << " screen triangles";
     lines.push_back(shared.str());
     if (!stats.polygons.empty()) {
         const auto count = [&](const char* k) { return stats.polygons.count(k) ? stats.polygons.at(k) : 0; };
@@ -1101,7 +1115,8 @@ nlohmann::json FuzzSummaryJson(const FuzzOptions& options, const FuzzReport& rep
                     {"multi_tile_cases", st.multiTileCases},
                     {"closed_mesh_cases", st.closedMeshCases},
                     {"shared_stage_triangles", st.sharedStageTriangles},
-                    {"shared_stage_vertices", st.sharedStageVertices}};
+                    {"shared_stage_vertices", st.sharedStageVertices},
+                    {"front_end_triangles", st.frontEndTriangles}};
     j["shadow_cases"] = st.shadowCases;
     j["polygons"] = st.polygons;
     j["max_error_over_bound"] = st.maxErrorOverBound;
@@ -1239,6 +1254,7 @@ nlohmann::json FuzzStatsJson(const FuzzStats& s) {
             {"shared_stage_vertices", s.sharedStageVertices},
             {"shared_stage_triangles", s.sharedStageTriangles},
             {"shared_stage_ambiguous", s.sharedStageAmbiguous},
+            {"front_end_triangles", s.frontEndTriangles},
             {"shadow_cases", s.shadowCases},
             {"polygons", s.polygons},
             {"max_error_over_bound", s.maxErrorOverBound}};
@@ -1255,6 +1271,7 @@ FuzzStats FuzzStatsFromJson(const nlohmann::json& j) {
     s.multiTileCases = j.at("multi_tile_cases"), s.closedMeshCases = j.at("closed_mesh_cases");
     s.sharedStageVertices = j.at("shared_stage_vertices"), s.sharedStageTriangles = j.at("shared_stage_triangles");
     s.sharedStageAmbiguous = j.at("shared_stage_ambiguous");
+    s.frontEndTriangles = j.value("front_end_triangles", std::size_t{0});  // (absent in older summaries)
     s.shadowCases = j.at("shadow_cases").get<std::map<std::string, std::size_t>>();
     s.polygons = j.at("polygons").get<std::map<std::string, std::size_t>>();
     s.maxErrorOverBound = j.at("max_error_over_bound").get<std::map<std::string, double>>();
@@ -1274,7 +1291,7 @@ void FuzzStats::Add(const FuzzStats& o) {
     depthDecidedByKernel += o.depthDecidedByKernel, depthKernelTies += o.depthKernelTies;
     rgba8Frames += o.rgba8Frames, multiTileCases += o.multiTileCases, closedMeshCases += o.closedMeshCases;
     sharedStageVertices += o.sharedStageVertices, sharedStageTriangles += o.sharedStageTriangles;
-    sharedStageAmbiguous += o.sharedStageAmbiguous;
+    sharedStageAmbiguous += o.sharedStageAmbiguous, frontEndTriangles += o.frontEndTriangles;
     for (const auto& [method, n] : o.shadowCases) shadowCases[method] += n;
     for (const auto& [what, n] : o.polygons) polygons[what] += n;
     for (const auto& [target, worst] : o.maxErrorOverBound) {

@@ -56,6 +56,9 @@ struct FuzzStats {
     std::size_t closedMeshCases = 0;
     // The shared stage against the independent projection (shared_stage_check.h).
     std::size_t sharedStageVertices = 0, sharedStageTriangles = 0, sharedStageAmbiguous = 0;
+    // Screen triangles of the vectorised front end compared bit for bit with the shared scalar
+    // stage's and set-up (Renderer::CompareFrontEndWithScalar), every target and frame.
+    std::size_t frontEndTriangles = 0;
     // Two-thread frames in which the pool's helper thread drew at all (on a busy machine the
     // caller may draw the whole frame).
     std::size_t twoThreadHelperCases = 0;

@@ -26,6 +26,7 @@ void BinTriangles(const ScreenGeometry& geometry, int width, int height, int til
 // Its two parts: the tile columns [0, 1) and rows [2, 3) that triangle t's covered-sample
 // bounding box touches (per triangle, so in parallel), and the counting sort of bins.bounds.
 std::array<int, 4> TileBounds(const ScreenGeometry& geometry, std::size_t t, int width, int height, int tileSize);
+std::array<int, 4> TileBounds(const std::array<const ScreenVertex*, 3>& v, int width, int height, int tileSize);
 void SortIntoBins(int tilesX, int tilesY, Bins& bins);
 
 }  // namespace slr::simd

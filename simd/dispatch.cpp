@@ -36,6 +36,10 @@ struct VertexLightingEntry {
     static void Call(const KernelParams& p, const VertexLightingInput& in) { VertexLightingKernel{}(Arch{}, p, in); }
 };
 template <class Arch>
+struct VertexProjectionEntry {
+    static void Call(const VertexProjectionInput& in) { VertexProjectionKernel{}(Arch{}, in); }
+};
+template <class Arch>
 struct ResolveEntry {
     static void Call(const ResolveInput& in) { ResolveKernel{}(Arch{}, in); }
 };
@@ -181,6 +185,10 @@ SpanFunction GetSpanFunction(Target target) {
 // A library provides the span kernel; the stages around it are slr's best target's.
 ResolveFunction GetResolveFunction(Target target) {
     return EntryFor<ResolveEntry>(Info(target).library ? BestTarget() : target);
+}
+
+VertexProjectionFunction GetVertexProjectionFunction(Target target) {
+    return EntryFor<VertexProjectionEntry>(Info(target).library ? BestTarget() : target);
 }
 
 VertexLightingFunction GetVertexLightingFunction(Target target) {

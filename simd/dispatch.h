@@ -57,6 +57,11 @@ ResolveFunction GetResolveFunction(Target target);
 using VertexLightingFunction = void (*)(const KernelParams&, const VertexLightingInput&);
 VertexLightingFunction GetVertexLightingFunction(Target target);
 
+// The vertex stage's per-vertex part on one target (VertexProjectionKernel); throws as
+// GetSpanFunction. A library target's: slr's best target's.
+using VertexProjectionFunction = void (*)(const VertexProjectionInput&);
+VertexProjectionFunction GetVertexProjectionFunction(Target target);
+
 // The kernel's pow(x, n) on one target (count a multiple of 16), for tests; slr's own only.
 using PowFunction = void (*)(const float* x, float n, float* out, int count);
 PowFunction GetPowFunction(Target target);

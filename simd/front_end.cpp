@@ -1,50 +1,156 @@
 // SPDX-License-Identifier: MIT
-// The front end: the vertex stage, triangle set-up and each tile's triangle count, by chunks.
+// The front end: the vectorised vertex stage, triangle set-up and each tile's triangle count,
+// by chunks; its comparison with the shared scalar stage.
 #include <chrono>
+#include <cstddef>
+#include <cstring>
+#include <sstream>
 
 #include "simd/renderer_state.h"
 
 namespace slr::simd {
 
-// The vertex stage, triangle set-up and binning on every worker, by chunks of the world's
-// triangles, one per thread, in order: a chunk's screen triangles are the one-thread stage's,
-// in order, and the frame numbers them chunk after chunk, so that any split gives the same
-// frame. Each thread runs its own chunk into its own screen geometry (WorkerPool::RunOwned: or
-// another's, not yet started when it is done), sets up the chunk it made (its vertices still
-// in its cache) and counts its triangles per tile; the counts give every chunk its places in
-// the bins, and the thread that set a chunk up writes them. The screen geometry never leaves
-// its thread.
+static_assert(kVertexProjectionSubpixels == kSubpixelScale);
+
+namespace {
+
+// Every world vertex of the chunk's range projected by the target's VertexProjectionKernel.
+void ProjectVertices(RendererState& state, std::size_t begin, std::size_t end) {
+    ProjectedVertices& p = state.projected;
+    VertexProjectionInput in;
+    in.x = p.px.data() + begin, in.y = p.py.data() + begin, in.z = p.pz.data() + begin;
+    in.count = int(end - begin);
+    for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 4; ++r) in.viewProjection[4 * c + r] = state.camera.viewProjection[c][r];
+    for (int k = 0; k < 3; ++k) in.eye[k] = state.camera.eye[k], in.forward[k] = state.camera.forward[k];
+    in.width = double(state.camera.width), in.height = double(state.camera.height);
+    in.guard = GuardBandNdc(state.camera);
+    in.fault = state.vertexProjectionFault;
+    in.out = p.vertices.data() + begin;
+    state.projectVertices(in);
+}
+
+// World triangle t's screen triangles appended to part.kept: one from the projected vertices,
+// or, where a corner needs clipping, whatever the shared stage makes of it.
+void AssembleTriangle(RendererState& state, const VertexStageRunner::Job& job, VertexStageRunner& stage,
+                      FrontEnd::PartialGeometry& part, VertexStageStats& counts, std::size_t t) {
+    const ProjectedVertex* p = state.projected.vertices.data();
+    const auto& v = state.world.triangles[t].v;
+    const ProjectedVertex &a = p[v[0]], &b = p[v[1]], &c = p[v[2]];
+    if ((a.needsClipping | b.needsClipping | c.needsClipping) != 0) {
+        if (!part.clipping) stage.Start(job, part.clipped, &counts), part.clipping = true;
+        const std::size_t before = part.clipped.size();
+        stage.Append(t, t + 1);
+        for (std::size_t k = before; k < part.clipped.size(); ++k) {
+            const ScreenGeometry::Triangle& clipped = part.clipped.triangles[k];
+            part.kept.push_back(
+                {{std::uint32_t(k), 0, 0}, clipped.source, clipped.backFacing, clipped.snappedInterpolation, true});
+        }
+        return;
+    }
+    const TriangleVerdict verdict =
+        JudgeTriangle(a, b, c, job.cull, state.camera.width, state.camera.height, job.rejectBeyondFar);
+    switch (verdict.fate) {
+        case TriangleVerdict::Fate::kDegenerate:
+            ++counts.degenerate;
+            return;
+        case TriangleVerdict::Fate::kCulled:
+            ++counts.culledBack;
+            return;
+        case TriangleVerdict::Fate::kOutside:
+            ++counts.outside;
+            return;
+        case TriangleVerdict::Fate::kKept:
+            break;
+    }
+    const std::array<std::uint32_t, 3> order = verdict.swap12 ? std::array<std::uint32_t, 3>{v[0], v[2], v[1]} : v;
+    part.kept.push_back({order, std::uint32_t(t), verdict.backFacing, verdict.snappedInterpolation, false});
+}
+
+// World vertex i as the shared stage projects it for a triangle of the given side (its
+// ScreenVertex: the projection, and the varyings the stage carries: position, normal, colour).
+void ProjectedScreenVertex(const RendererState& state, const VertexColours& colours, std::uint32_t i, bool back,
+                           ScreenVertex& s) {
+    const ProjectedVertex& p = state.projected.vertices[i];
+    s.x = p.x, s.y = p.y, s.sx = p.sx, s.sy = p.sy, s.zWin = p.zWin, s.q = p.q, s.viewDepth = p.viewDepth;
+    const Vec3& position = state.world.positions[i];
+    const Vec3& normal = state.world.normals[i];
+    const std::vector<Vec3>* colour = back && colours.back ? colours.back : colours.front;
+    for (int k = 0; k < 3; ++k) {
+        s.varyings[std::size_t(kVaryingPosition + k)] = position[k];
+        s.varyings[std::size_t(kVaryingNormal + k)] = normal[k];
+        s.varyings[std::size_t(kVaryingColour + k)] = colour ? (*colour)[i][k] : 0.0;
+    }
+}
+
+// A kept triangle's corners: copies of the projected vertices, or pointers into the clipped geometry.
+std::array<const ScreenVertex*, 3> CornersOf(const RendererState& state, const VertexColours& colours,
+                                             const FrontEnd::PartialGeometry& part, const KeptTriangle& kept,
+                                             Corners& scratch) {
+    if (kept.clipped) {
+        const auto& v = part.clipped.triangles[kept.v[0]].v;
+        return {&part.clipped.vertices[v[0]], &part.clipped.vertices[v[1]], &part.clipped.vertices[v[2]]};
+    }
+    for (std::size_t k = 0; k < 3; ++k) ProjectedScreenVertex(state, colours, kept.v[k], kept.backFacing, scratch[k]);
+    return {&scratch[0], &scratch[1], &scratch[2]};
+}
+
+}  // namespace
+
+// The per-scene planes of the vectorised vertex stage (RendererState's constructor).
+void MakeProjectionPlanes(RendererState& state) {
+    ProjectedVertices& p = state.projected;
+    const std::size_t n = state.world.positions.size(), padded = n + kRowPadding;
+    for (auto* plane : {&p.px, &p.py, &p.pz}) plane->assign(padded, 0.0);
+    for (std::size_t i = 0; i < n; ++i)
+        p.px[i] = state.world.positions[i].x, p.py[i] = state.world.positions[i].y, p.pz[i] = state.world.positions[i].z;
+    p.vertices.assign(n, ProjectedVertex{});
+}
+
+// The front end on every worker, by chunks of the world's vertices and triangles, one per
+// thread, in order. First each thread projects its chunk's vertices (the vectorised vertex
+// stage). Then it assembles its chunk's triangles (JudgeTriangle: the shared stage's decisions
+// on the projected vertices; a triangle that needs clipping goes through the shared stage)
+// into its own list (WorkerPool::RunOwned: or another's, not yet started when it is done): a
+// chunk's triangles are the one-thread stage's, in order, and the frame numbers them chunk after
+// chunk, so that any split gives the same frame. The thread that assembled a chunk sets it up
+// (its records still in its cache) and counts its triangles per tile; the counts give every
+// chunk its places in the bins, and the thread that set a chunk up writes them.
 void RunFrontEnd(RendererState& state, const VertexColours& colours) {
     const std::size_t workers = std::size_t(state.threads), chunks = state.frontEnd.chunks.size();
     const std::size_t tiles = std::size_t(state.tilesX) * std::size_t(state.tilesY);
     const bool perspective = state.params.perspectiveInterpolation && state.camera.perspective;
+    state.pool->RunOwned(state.frontEnd.ownChunks, [&](int, const WorkerPool::NextItem& next) {
+        for (std::uint32_t c; next(c);) {
+            const Clock::time_point start = Clock::now();
+            FrontEndChunk& chunk = state.frontEnd.chunks[c];
+            ProjectVertices(state, chunk.vertexBegin, chunk.vertexEnd);
+            chunk.lightMilliseconds += Milliseconds(Clock::now() - start);
+        }
+    });
     state.frontEnd.partialGeometry.resize(workers);
     std::vector<VertexStageStats> partialStats(workers);
     for (auto& list : state.frontEnd.madeChunks) list.clear();
     state.pool->RunOwned(state.frontEnd.ownChunks, [&](int w, const WorkerPool::NextItem& next) {
         const std::size_t i = std::size_t(w);
         VertexStageStats counts;  // on this thread's stack: adjacent counters would share a cache line
-        ScreenGeometry& part = state.frontEnd.partialGeometry[i].geometry;
+        FrontEnd::PartialGeometry& part = state.frontEnd.partialGeometry[i];
+        part.kept.clear();
+        part.clipping = false;
         std::vector<std::uint32_t>& made = state.frontEnd.madeChunks[i];
         VertexStageRunner& stage = state.frontEnd.vertexStages[i];
         const VertexStageRunner::Job job{state.camera, state.world, state.scene.render.cull, colours};
-        if (workers == 1) {  // the whole mesh: its vertices transformed up front, in order
-            stage.Run(job, part, &counts);
-            state.frontEnd.chunks[0].localBegin = 0, state.frontEnd.chunks[0].localEnd = part.size();
-            made.push_back(0);
-        } else {
-            // Chunks one after another into this thread's geometry, each timed (BalanceChunks).
-            stage.Start(job, part, &counts);
-            for (std::uint32_t c; next(c);) {
-                const Clock::time_point start = Clock::now();
-                FrontEndChunk& chunk = state.frontEnd.chunks[c];
-                chunk.localBegin = part.size();
-                chunk.madeBy = i;
-                made.push_back(c);
-                stage.Append(chunk.worldBegin, chunk.worldEnd);
-                chunk.localEnd = part.size();
-                chunk.milliseconds = Milliseconds(Clock::now() - start);
-            }
+        // Chunks one after another into this thread's list, each timed (BalanceChunks).
+        for (std::uint32_t c; next(c);) {
+            const Clock::time_point start = Clock::now();
+            FrontEndChunk& chunk = state.frontEnd.chunks[c];
+            chunk.localBegin = part.kept.size();
+            chunk.madeBy = i;
+            made.push_back(c);
+            for (std::size_t t = chunk.worldBegin; t < chunk.worldEnd; ++t)
+                AssembleTriangle(state, job, stage, part, counts, t);
+            chunk.localEnd = part.kept.size();
+            chunk.milliseconds = Milliseconds(Clock::now() - start);
         }
         partialStats[i] = counts;
     });
@@ -63,17 +169,23 @@ void RunFrontEnd(RendererState& state, const VertexColours& colours) {
     state.frontEnd.tileCounts.resize(chunks * state.frontEnd.tileStride);
     for (auto& list : state.frontEnd.setUpChunks) list.clear();
     state.pool->RunOwned(state.frontEnd.madeChunks, [&](int w, const WorkerPool::NextItem& next) {
+        Corners scratch;
         for (std::uint32_t c; next(c);) {
             const Clock::time_point start = Clock::now();
             FrontEndChunk& chunk = state.frontEnd.chunks[c];
             chunk.setUpBy = std::size_t(w);
             state.frontEnd.setUpChunks[std::size_t(w)].push_back(c);
-            const ScreenGeometry& part = state.frontEnd.partialGeometry[chunk.madeBy].geometry;
+            const FrontEnd::PartialGeometry& part = state.frontEnd.partialGeometry[chunk.madeBy];
             std::uint32_t* count = &state.frontEnd.tileCounts[c * state.frontEnd.tileStride];
             std::fill(count, count + tiles, 0u);
             for (std::size_t k = chunk.localBegin, t = chunk.first; k < chunk.localEnd; ++k, ++t) {
-                SetUpTriangle(state, part, k, t, perspective);
-                state.bins.bounds[t] = TileBounds(part, k, state.scene.width, state.scene.height, state.tileSize);
+                const KeptTriangle& kept = part.kept[k];
+                const std::array<const ScreenVertex*, 3> v = CornersOf(state, colours, part, kept, scratch);
+                state.setUp.sources[t] = kept.source;
+                SetUpTriangle(state, v, kept.source, kept.snappedInterpolation, std::uint32_t(t), perspective,
+                              state.setUp.constants[t], state.setUp.walks[t],
+                              state.setUp.pieces.empty() ? nullptr : &state.setUp.pieces[t]);
+                state.bins.bounds[t] = TileBounds(v, state.scene.width, state.scene.height, state.tileSize);
             }
             // (A loop of its own: inside the one above it slowed the set-up by more than it took.)
             const std::size_t end = chunk.first + (chunk.localEnd - chunk.localBegin);
@@ -106,6 +218,90 @@ void RunFrontEnd(RendererState& state, const VertexColours& colours) {
         }
     });
     state.stats.tileTriangles = state.bins.tris.size();
+}
+
+namespace {
+
+std::string Bits(double v) {
+    std::ostringstream s;
+    s.precision(17);
+    s << v;
+    return s.str();
+}
+
+// The first field in which two screen vertices differ, bit for bit; empty if none.
+std::string VertexDifference(const ScreenVertex& a, const ScreenVertex& b) {
+    auto differ = [](double p, double q) { return std::memcmp(&p, &q, sizeof p) != 0; };
+    if (a.x != b.x || a.y != b.y)
+        return "snapped position (" + std::to_string(a.x) + ", " + std::to_string(a.y) + ") vs (" +
+               std::to_string(b.x) + ", " + std::to_string(b.y) + ")";
+    const std::pair<const char*, std::pair<double, double>> fields[] = {{"sx", {a.sx, b.sx}},
+                                                                        {"sy", {a.sy, b.sy}},
+                                                                        {"window depth", {a.zWin, b.zWin}},
+                                                                        {"1/w", {a.q, b.q}},
+                                                                        {"view depth", {a.viewDepth, b.viewDepth}}};
+    for (const auto& [name, values] : fields)
+        if (differ(values.first, values.second))
+            return std::string(name) + " " + Bits(values.first) + " vs " + Bits(values.second);
+    for (std::size_t k = 0; k < a.varyings.size(); ++k)
+        if (differ(a.varyings[k], b.varyings[k]))
+            return "varying " + std::to_string(k) + " " + Bits(a.varyings[k]) + " vs " + Bits(b.varyings[k]);
+    return {};
+}
+
+}  // namespace
+
+std::string CompareFrontEndWithScalar(const RendererState& state, const VertexColours& colours,
+                                      std::size_t* triangles) {
+    const ScreenGeometry scalar = RunVertexStageIndexed(state.camera, state.world, state.scene.render.cull, colours);
+    if (triangles) *triangles = scalar.size();
+    if (scalar.size() != state.stats.screenTriangles)
+        return "the vectorised front end kept " + std::to_string(state.stats.screenTriangles) +
+               " triangles, the shared scalar stage " + std::to_string(scalar.size());
+    const bool perspective = state.params.perspectiveInterpolation && state.camera.perspective;
+    Corners scratch;
+    for (const FrontEndChunk& chunk : state.frontEnd.chunks) {
+        const FrontEnd::PartialGeometry& part = state.frontEnd.partialGeometry[chunk.madeBy];
+        for (std::size_t k = chunk.localBegin, t = chunk.first; k < chunk.localEnd; ++k, ++t) {
+            const KeptTriangle& kept = part.kept[k];
+            const ScreenTriangle expected = scalar.Get(t);
+            const std::string where = "screen triangle " + std::to_string(t) + " (world triangle " +
+                                      std::to_string(expected.source) + ")";
+            if (kept.source != expected.source || kept.backFacing != expected.backFacing ||
+                kept.snappedInterpolation != expected.snappedInterpolation)
+                return where + ": the vectorised front end made world triangle " + std::to_string(kept.source) +
+                       (kept.backFacing ? ", back" : ", front") +
+                       (kept.snappedInterpolation ? ", snapped interpolation" : "") + "; the scalar stage " +
+                       (expected.backFacing ? "back" : "front") +
+                       (expected.snappedInterpolation ? ", snapped interpolation" : "");
+            const std::array<const ScreenVertex*, 3> v = CornersOf(state, colours, part, kept, scratch);
+            for (std::size_t c = 0; c < 3; ++c)
+                if (const std::string d = VertexDifference(*v[c], expected.v[c]); !d.empty())
+                    return where + " corner " + std::to_string(c) + ": " + d;
+            // The set-up the frame used against the set-up of the scalar stage's triangle.
+            TriangleConstants constants{};
+            TriangleWalk walk{};
+            PolygonPiece piece;
+            SetUpTriangle(state, {&expected.v[0], &expected.v[1], &expected.v[2]}, expected.source,
+                          expected.snappedInterpolation, std::uint32_t(t), perspective, constants, walk,
+                          state.setUp.pieces.empty() ? nullptr : &piece, SpanWalker::Division::kInteger);
+            const TriangleConstants& made = state.setUp.constants[t];
+            if (std::memcmp(&constants, &made, offsetof(TriangleConstants, receiver)) != 0 ||
+                constants.receiver != made.receiver)
+                return where + ": kernel constants differ from the scalar set-up's";
+            if (std::memcmp(&walk.edges, &state.setUp.walks[t].edges, sizeof walk.edges) != 0)
+                return where + ": edge set-up differs from the scalar set-up's";
+            if (std::memcmp(&walk, &state.setUp.walks[t], sizeof walk) != 0)
+                return where + ": barycentric set-up differs from the scalar set-up's";
+            if (!state.setUp.pieces.empty() && (piece.polygon != state.setUp.pieces[t].polygon ||
+                                                std::memcmp(&piece.z0, &state.setUp.pieces[t].z0, 3 * sizeof(double))))
+                return where + ": polygon piece differs from the scalar set-up's";
+            const std::array<int, 4> bounds =
+                TileBounds(scalar, t, state.scene.width, state.scene.height, state.tileSize);
+            if (bounds != state.bins.bounds[t]) return where + ": tile bounds differ from the scalar binning's";
+        }
+    }
+    return {};
 }
 
 }  // namespace slr::simd

@@ -31,6 +31,7 @@ RendererState::RendererState(const Scene& sceneToRender, Target kernelTarget, Fr
       kernel(GetSpanFunction(kernelTarget)),
       resolve(GetResolveFunction(kernelTarget)),
       lightVertices(GetVertexLightingFunction(kernelTarget)),
+      projectVertices(GetVertexProjectionFunction(kernelTarget)),
       world(BuildWorldGeometry(scene)),
       camera(MakeCameraTransform(scene.camera, scene.width, scene.height)),
       maskCamera(MakeCameraTransform(
@@ -42,6 +43,7 @@ RendererState::RendererState(const Scene& sceneToRender, Target kernelTarget, Fr
           scene.width, scene.height)),
       shadows(scene.render.shadows.method != ShadowMethod::kNone ? std::move(shadowGeometry) : nullptr) {
     frame.format = format;
+    MakeProjectionPlanes(*this);
     const std::vector<LightSample> kernelOrder = KernelLightOrder(scene);
     const std::size_t n = kernelOrder.size();
     lightData.assign(7 * n, 0.0f);
@@ -144,21 +146,26 @@ Renderer::Renderer(const Scene& scene, Target target, FrameFormat format, std::s
     state.invertedTieBreak = faults.invertedTieBreak;
     state.tileSpanEndFault = faults.tileSpanEnd;
     state.polygonHalfPixelFault = faults.polygonHalfPixel;
+    state.vertexProjectionFault = faults.vertexProjection;
 }
 
 Renderer::~Renderer() = default;
 Renderer::Renderer(Renderer&&) noexcept = default;
 
+namespace {
+// The frame's Gouraud vertex colours (LightVertices' planes), or none.
+VertexColours FrameColours(RendererState& state) {
+    if (state.params.shading != KernelShading::kGouraud) return {};
+    return {&state.front, state.params.twoSided ? &state.back : nullptr};
+}
+}  // namespace
+
 void Renderer::RunFrontEnd(RenderStats* stats) {
     RendererState& state = *state_;
     state.stats = RenderStats{};
     if (state.threads > 1) AlternateSetUps(state);
-    VertexColours colours;
-    if (state.params.shading == KernelShading::kGouraud) {
-        std::vector<Vec3>* back = state.params.twoSided ? &state.back : nullptr;
-        LightVertices(state, state.front, back);
-        colours = {&state.front, back};
-    }
+    const VertexColours colours = FrameColours(state);
+    if (colours.front) LightVertices(state, state.front, state.params.twoSided ? &state.back : nullptr);
     if (!state.world.polygons.empty()) ScanPolygons(state, colours);
     simd::RunFrontEnd(state, colours);  // vertex stage, set-up, binning
     if (stats) *stats = state.stats;
@@ -200,6 +207,9 @@ std::uint64_t Renderer::HelperRuns() const {
     return state_->pool->participation().helperRuns - state_->helperRunsBefore;
 }
 Image Renderer::ToImage() const { return simd::ToImage(*state_); }
+std::string Renderer::CompareFrontEndWithScalar(std::size_t* triangles) const {
+    return simd::CompareFrontEndWithScalar(*state_, FrameColours(*state_), triangles);
+}
 std::vector<Renderer::DepthCandidate> Renderer::DepthCandidates(int i, int j) const {
     return simd::DepthCandidates(*state_, i, j);
 }

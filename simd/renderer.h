@@ -66,6 +66,9 @@ public:
         bool invertedTieBreak = false;
         bool tileSpanEnd = false;
         bool polygonHalfPixel = false;  // scanned polygons' spans start half a pixel early
+        // The vectorised vertex stage's snapping (kVertexProjectionFault*: truncation, two
+        // lanes exchanged).
+        int vertexProjection = kVertexProjectionFaultNone;
     };
     Renderer(const Scene& scene, Target target, FrameFormat format, const Faults& faults);
     Renderer(const Scene& scene, Target target, FrameFormat format, std::shared_ptr<const ShadowGeometry> shadows,
@@ -109,6 +112,13 @@ public:
     // How often the pool's helpers took part in this renderer's parallel stages so far (a busy
     // machine may leave the caller to do a frame alone: WorkerPool::RunAvailable).
     std::uint64_t HelperRuns() const;
+
+    // The front-end oracle, after a frame: the frame's screen triangles as the vectorised front
+    // end made them (snapped and exact positions, depths, 1/w, varyings, facing, order) and
+    // their kernel constants, edge and barycentric set-up and tile bounds, against the shared
+    // scalar vertex stage's triangles (RunVertexStageIndexed) set up by the scalar path, bit for
+    // bit. Empty if they agree, else the first difference; triangles: how many were compared.
+    std::string CompareFrontEndWithScalar(std::size_t* triangles = nullptr) const;
 
     // For the depth-test oracle, after a one-thread RenderFrame: every triangle of the frame
     // that covers pixel (i, j) and the depth its depth test compared there, computed by the

@@ -2,7 +2,7 @@
 // The SIMD renderer's state and its stages, private to simd/. A frame runs the stages in the
 // order of Renderer::RenderFrame; each lives in a file of its own:
 //   vertex_lighting.cpp  Gouraud's vertex colours
-//   front_end.cpp        the vertex stage, triangle set-up and tile counts, by chunks
+//   front_end.cpp        the vectorised vertex stage, triangle set-up and tile counts, by chunks
 //   triangle_setup.cpp   one triangle's kernel constants and edge walk; its spans in a tile
 //   binning.cpp          triangles into tiles (counting sort, submission order kept)
 //   shadow_passes.cpp    shadow geometry to screen; per tile stencil volumes, projected masks
@@ -99,6 +99,22 @@ struct TriangleWalk {
     float db1, db2;
 };
 
+// A triangle the front end kept, in the frame's order: unclipped, its corners are world vertices
+// (as ProjectedVertices has them; ordered as ScreenTriangle's, lit for its side); clipped, v[0]
+// is its triangle in the thread's clipped geometry (the shared stage's).
+struct KeptTriangle {
+    std::array<std::uint32_t, 3> v;
+    std::uint32_t source;  // world triangle
+    bool backFacing, snappedInterpolation, clipped;
+};
+
+// Every world vertex as the vectorised vertex stage projected it (VertexProjectionKernel), per
+// frame; the positions it reads, per scene (planes padded by a batch).
+struct ProjectedVertices {
+    std::vector<double> px, py, pz;  // world positions
+    std::vector<ProjectedVertex> vertices;
+};
+
 // The front end's chunks are timed, to balance them to each thread's pace (BalanceChunks).
 using Clock = std::chrono::steady_clock;
 inline double Milliseconds(Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); }
@@ -124,11 +140,14 @@ struct FrontEnd {
     TilePlane<std::uint32_t> tileCounts;
     std::size_t tileStride = 0;
     std::vector<std::uint32_t> perWorker;  // LayOutBins' tally
-    // Per thread: the screen geometry of its range of triangles, which only its own set-up
-    // reads. On cache lines of their own: every vertex appended moves the end of a vector, and
-    // two threads' vector headers side by side would share a line.
+    // Per thread: the triangles it kept of its chunks, which only its own set-up reads, and
+    // the screen geometry the shared stage made of the triangles it clipped. On cache lines of
+    // their own: every triangle appended moves the end of a vector, and two threads' vector
+    // headers side by side would share a line.
     struct alignas(64) PartialGeometry {
-        ScreenGeometry geometry;
+        std::vector<KeptTriangle> kept;
+        ScreenGeometry clipped;
+        bool clipping = false;  // the thread's vertex stage started this frame (for clipped triangles)
     };
     std::vector<PartialGeometry> partialGeometry;
     std::vector<VertexStageRunner> vertexStages;  // one per thread
@@ -185,6 +204,7 @@ struct RendererState {
     SpanFunction kernel;
     ResolveFunction resolve;
     VertexLightingFunction lightVertices;
+    VertexProjectionFunction projectVertices;
     bool invertedTieBreak = false, tileSpanEndFault = false;  // planted faults (Renderer::Faults)
     bool polygonHalfPixelFault = false;
     Renderer::StencilCounting stencilCounting = Renderer::StencilCounting::kZFail;
@@ -200,6 +220,8 @@ struct RendererState {
     std::vector<float> lightData;  // SoA backing store of params.lights
     std::vector<MaterialConstants> materials;
     VertexLightingPlanes vertexLighting;  // Gouraud only
+    int vertexProjectionFault = kVertexProjectionFaultNone;  // a planted fault (Renderer::Faults)
+    ProjectedVertices projected;
     std::shared_ptr<const ShadowGeometry> shadows;
     int tileSize = kDefaultTileSize;
     std::ptrdiff_t tileStride = kDefaultTileSize + 2 * kRowPadding;
@@ -234,10 +256,22 @@ struct RendererState {
 // vertex_lighting.cpp
 void LightVertices(RendererState& state, std::vector<Vec3>& front, std::vector<Vec3>* back);
 // front_end.cpp
+void MakeProjectionPlanes(RendererState& state);
 void RunFrontEnd(RendererState& state, const VertexColours& colours);
+using Corners = std::array<ScreenVertex, 3>;
+// Renderer::CompareFrontEndWithScalar, with the frame's vertex colours.
+std::string CompareFrontEndWithScalar(const RendererState& state, const VertexColours& colours,
+                                      std::size_t* triangles);
 // triangle_setup.cpp
+void PrepareWalk(const std::array<const ScreenVertex*, 3>& v, bool snappedInterpolation, bool invertedTieBreak,
+                 TriangleWalk& walk, SpanWalker::Division division);
 TriangleWalk PrepareWalk(const ScreenGeometry& g, std::uint32_t t, bool invertedTieBreak);
-void SetUpTriangle(RendererState& state, const ScreenGeometry& g, std::size_t local, std::size_t t, bool perspective);
+// One screen triangle's kernel constants, walk and polygon piece (piece null: no scanned
+// polygons in the frame); the frame's divisions are kDoubleWhereExact, the oracle's kInteger.
+void SetUpTriangle(const RendererState& state, const std::array<const ScreenVertex*, 3>& v, std::uint32_t source,
+                   bool snappedInterpolation, std::uint32_t t, bool perspective, TriangleConstants& constants,
+                   TriangleWalk& walk, PolygonPiece* piece,
+                   SpanWalker::Division division = SpanWalker::Division::kDoubleWhereExact);
 // The triangle's spans within the tile, with barycentrics, into scratch.spans; their number.
 // Span `span` (tile coordinates, the tile's corner at x0, y0) of piece t of a scanned polygon,
 // re-expressed for the kernel: `out`, holding t's constants, gets the textbook's start values

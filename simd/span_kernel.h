@@ -214,6 +214,38 @@ struct FaultyVertexLightingKernel {
     void operator()(Arch, const KernelParams& params, const VertexLightingInput& in) const;
 };
 
+// Scope: the vertex stage's per-vertex part for world vertices [0, count) (core/vertex_stage.h:
+// clip coordinates by the view-projection matrix, the near-plane and guard-band test, division,
+// the viewport, snapping to 1/kVertexProjectionSubpixels pixel by round-half-even), in double,
+// bit for bit as the shared scalar stage projects a vertex. Positions as structure of arrays,
+// readable a batch past count; writes exactly count records. A vertex with needsClipping set
+// has the other fields undefined: the scalar stage clips its triangles.
+inline constexpr int kVertexProjectionSubpixels = 256;  // = kSubpixelScale (vertex_stage.h)
+enum : int {
+    kVertexProjectionFaultNone = 0,
+    kVertexProjectionFaultTruncate = 1,  // planted: snapping truncates toward zero
+    kVertexProjectionFaultLaneSwap = 2,  // planted: lanes 0 and 1 of every batch's snapped x, y exchanged
+};
+// One projected vertex on one cache line: a triangle's set-up reads its corners' whole.
+struct alignas(64) ProjectedVertex {
+    std::int64_t x, y;  // snapped, Fixed.8 (ScreenVertex's)
+    double sx, sy, zWin, q, viewDepth;
+    std::int64_t needsClipping;  // 1: beyond the near plane or the guard band
+};
+struct VertexProjectionInput {
+    const double *x = nullptr, *y = nullptr, *z = nullptr;
+    int count = 0;
+    double viewProjection[16] = {};  // column-major, as GLM's
+    double eye[3] = {}, forward[3] = {};
+    double width = 1, height = 1, guard = 1;  // the image in pixels, the guard band in NDC
+    int fault = kVertexProjectionFaultNone;
+    ProjectedVertex* out = nullptr;
+};
+struct VertexProjectionKernel {
+    template <class Arch>
+    void operator()(Arch, const VertexProjectionInput& in) const;
+};
+
 // Scope: one tile's planes (FrameView layout) into the frame: the background where no triangle
 // was drawn (id == kNoTriangle), as float RGB + depth + ids, or as RGBA8 (channels clamped to
 // [0, 1], times 255, rounded half up; alpha 255) + depth. Full batches to the rows' ends:
@@ -244,7 +276,8 @@ struct ResolveKernel {
                                                               std::int32_t*, std::int32_t*, int) const;             \
     EXT template void ResolveKernel::operator()<ARCH>(ARCH, const ResolveInput&) const;                             \
     EXT template void VertexLightingKernel::operator()<ARCH>(ARCH, const KernelParams&, const VertexLightingInput&) \
-        const;
+        const;                                                                                                      \
+    EXT template void VertexProjectionKernel::operator()<ARCH>(ARCH, const VertexProjectionInput&) const;
 
 // The targets compiled in (simd/arch/: x86-64 or AArch64, the build's processor).
 #if defined(__aarch64__)

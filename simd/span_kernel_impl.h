@@ -15,6 +15,7 @@
 #include "simd/kernel/shade.h"
 #include "simd/kernel/vector_math.h"
 #include "simd/kernel/vertex_lighting.h"
+#include "simd/kernel/vertex_projection.h"
 #include "simd/span_kernel.h"
 
 namespace slr::simd {

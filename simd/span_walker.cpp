@@ -8,8 +8,8 @@ namespace {
 constexpr std::int64_t kOne = 256, kHalf = 128;  // one pixel and half a pixel in Fixed.8
 constexpr std::int64_t kNeverBinds = std::int64_t(1) << 62;
 
-// floor(a / b) for b > 0, as quotient and a remainder in [0, b).
-void FloorDivMod(std::int64_t a, std::int64_t b, std::int64_t& q, std::int64_t& r) {
+// floor(a / b) for b > 0, as quotient and a remainder in [0, b), by int64 division.
+void FloorDivModInteger(std::int64_t a, std::int64_t b, std::int64_t& q, std::int64_t& r) {
     q = a / b;
     r = a % b;
     if (r < 0) {
@@ -18,16 +18,30 @@ void FloorDivMod(std::int64_t a, std::int64_t b, std::int64_t& q, std::int64_t& 
     }
 }
 
-std::int64_t FloorDiv(std::int64_t a, std::int64_t b) {
-    std::int64_t q, r;
-    FloorDivMod(a, b, q, r);
-    return q;
+// The same through a double quotient where that is exact, which is many times faster than an
+// int64 division. For |a|, b < 2^53 both convert exactly and a / b is correctly rounded:
+// |fl(a/b) - a/b| <= 2^-53 |a| / b < 1 / b, while a non-integer a/b is at least 1 / b from
+// every integer, so no integer lies between a/b and fl(a/b) (an integer quotient is exact):
+// floor(fl(a/b)) = floor(a/b). Truncation and a step down below zero take the floor (std::floor
+// is a library call on baseline x86-64); the remainder then follows exactly in int64.
+constexpr std::int64_t kExactInDouble = std::int64_t(1) << 53;
+void FloorDivMod(std::int64_t a, std::int64_t b, std::int64_t& q, std::int64_t& r) {
+    if (a <= -kExactInDouble || a >= kExactInDouble || b >= kExactInDouble) return FloorDivModInteger(a, b, q, r);
+    const double quotient = double(a) / double(b);
+    q = std::int64_t(quotient);
+    q -= double(q) > quotient;
+    r = a - q * b;
 }
 
-}  // namespace
-
-SpanWalker::Setup SpanWalker::Prepare(const std::array<const ScreenVertex*, 3>& v, bool invertedTieBreak) {
-    Setup s;
+template <void (*kDivMod)(std::int64_t, std::int64_t, std::int64_t&, std::int64_t&)>
+void PrepareWith(const std::array<const ScreenVertex*, 3>& v, bool invertedTieBreak, SpanWalker::Setup& s) {
+    using Setup = SpanWalker::Setup;
+    auto floorDiv = [](std::int64_t a, std::int64_t b) {
+        std::int64_t q, r;
+        kDivMod(a, b, q, r);
+        return q;
+    };
+    s = Setup{};
     std::int64_t minY = v[0]->y, maxY = v[0]->y;
     for (const ScreenVertex* p : v) {
         minY = std::min(minY, p->y);
@@ -35,8 +49,8 @@ SpanWalker::Setup SpanWalker::Prepare(const std::array<const ScreenVertex*, 3>& 
     }
     s.area2 = (v[1]->x - v[0]->x) * (v[2]->y - v[0]->y) - (v[2]->x - v[0]->x) * (v[1]->y - v[0]->y);
     // First row whose sample line y = 256 j + 128 is at or below minY, last at or above maxY.
-    s.firstRow = FloorDiv(minY - kHalf + kOne - 1, kOne);
-    s.endRow = s.area2 == 0 ? s.firstRow : FloorDiv(maxY - kHalf, kOne) + 1;
+    s.firstRow = floorDiv(minY - kHalf + kOne - 1, kOne);
+    s.endRow = s.area2 == 0 ? s.firstRow : floorDiv(maxY - kHalf, kOne) + 1;
     for (int k = 0; k < 3; ++k) {
         const ScreenVertex& a = *v[k];
         const ScreenVertex& b = *v[(k + 1) % 3];
@@ -50,15 +64,25 @@ SpanWalker::Setup SpanWalker::Prepare(const std::array<const ScreenVertex*, 3>& 
         if (e.dy == 0) {
             // E = dx (ys - y0) >= t with ys = 256 j + 128 and t in {0, 1}: for dx > 0,
             // ys - y0 >= ceil(t / dx) = t; for dx < 0, ys - y0 <= floor(-t / |dx|) = -t.
-            if (e.dx > 0) s.firstRow = std::max(s.firstRow, FloorDiv(e.y0 - kHalf + e.threshold + kOne - 1, kOne));
-            if (e.dx < 0) s.endRow = std::min(s.endRow, FloorDiv(e.y0 - kHalf - e.threshold, kOne) + 1);
+            if (e.dx > 0) s.firstRow = std::max(s.firstRow, floorDiv(e.y0 - kHalf + e.threshold + kOne - 1, kOne));
+            if (e.dx < 0) s.endRow = std::min(s.endRow, floorDiv(e.y0 - kHalf - e.threshold, kOne) + 1);
             continue;
         }
         // The bound's numerator grows by 256 dx per row (SpanWalker's constructor).
         e.den = kOne * (e.dy > 0 ? e.dy : -e.dy);
-        FloorDivMod(kOne * e.dx, e.den, e.stepQuotient, e.stepRemainder);
+        kDivMod(kOne * e.dx, e.den, e.stepQuotient, e.stepRemainder);
     }
-    return s;
+}
+
+
+}  // namespace
+
+void SpanWalker::Prepare(const std::array<const ScreenVertex*, 3>& v, Setup& setup, bool invertedTieBreak,
+                         Division division) {
+    if (division == Division::kInteger)
+        PrepareWith<FloorDivModInteger>(v, invertedTieBreak, setup);
+    else
+        PrepareWith<FloorDivMod>(v, invertedTieBreak, setup);
 }
 
 SpanWalker::SpanWalker(const Setup& setup, int x0, int x1, int y0, int y1)

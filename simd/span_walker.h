@@ -32,7 +32,16 @@ public:
     };
     // invertedTieBreak plants a fault for the fuzzer's tests: samples on an edge go to the
     // right/bottom triangle.
-    static Setup Prepare(const std::array<const ScreenVertex*, 3>& v, bool invertedTieBreak = false);
+    // How its floor divisions are done: by int64 division (the definition, for the front-end
+    // oracle), or through a double quotient where that is exact (the frame's: span_walker.cpp).
+    enum class Division { kInteger, kDoubleWhereExact };
+    static void Prepare(const std::array<const ScreenVertex*, 3>& v, Setup& setup, bool invertedTieBreak = false,
+                        Division division = Division::kDoubleWhereExact);
+    static Setup Prepare(const std::array<const ScreenVertex*, 3>& v, bool invertedTieBreak = false) {
+        Setup setup;
+        Prepare(v, setup, invertedTieBreak);
+        return setup;
+    }
 
     SpanWalker(const ScreenTriangle& tri, int width, int height) : SpanWalker(tri, 0, width, 0, height) {}
     // Only the samples of pixels [x0, x1) x [y0, y1) (a tile).

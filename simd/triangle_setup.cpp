@@ -4,28 +4,25 @@
 
 namespace slr::simd {
 
-// The frame's triangle t, triangle `local` of geometry g: its kernel constants and walk set-up
-// (independent of every other triangle).
-void SetUpTriangle(RendererState& state, const ScreenGeometry& g, std::size_t local, std::size_t t, bool perspective) {
-    state.setUp.walks[t] = PrepareWalk(g, std::uint32_t(local), state.invertedTieBreak);
-    const auto& tri = g.triangles[local];
-    state.setUp.sources[t] = tri.source;
-    const auto& source = state.world.triangles[tri.source];
-    TriangleConstants& tc = state.setUp.constants[t];
-    tc.id = std::uint32_t(t);
-    tc.material = source.material;
-    tc.receiver = source.receiver;
-    for (int k = 0; k < 3; ++k) tc.faceNormal[k] = float(source.faceNormal[k]);
+void SetUpTriangle(const RendererState& state, const std::array<const ScreenVertex*, 3>& v, std::uint32_t source,
+                   bool snappedInterpolation, std::uint32_t t, bool perspective, TriangleConstants& tc,
+                   TriangleWalk& walk, PolygonPiece* piece, SpanWalker::Division division) {
+    PrepareWalk(v, snappedInterpolation, state.invertedTieBreak, walk, division);
+    const auto& world = state.world.triangles[source];
+    tc.id = t;
+    tc.material = world.material;
+    tc.receiver = world.receiver;
+    for (int k = 0; k < 3; ++k) tc.faceNormal[k] = float(world.faceNormal[k]);
     // Per-vertex slot values in double; the kernel gets a0 and the differences in float. Only
     // the slots this shading reads (the others keep the 0 they were created with).
     const int first = FirstVaryingSlot(state.params.shading), end = EndVaryingSlot(state.params.shading);
     double values[3][kNumSlots];
-    for (int v = 0; v < 3; ++v) {
-        const ScreenVertex& sv = g.vertices[tri.v[v]];
+    for (int k = 0; k < 3; ++k) {
+        const ScreenVertex& sv = *v[std::size_t(k)];
         const double weight = perspective ? sv.q : 1.0;
-        values[v][kSlotZ] = sv.zWin;
-        values[v][kSlotQ] = sv.q;
-        for (int s = first; s < end; ++s) values[v][s] = sv.varyings[std::size_t(s - kSlotFirstVarying)] * weight;
+        values[k][kSlotZ] = sv.zWin;
+        values[k][kSlotQ] = sv.q;
+        for (int s = first; s < end; ++s) values[k][s] = sv.varyings[std::size_t(s - kSlotFirstVarying)] * weight;
     }
     auto store = [&](int s) {
         tc.a0[s] = float(values[0][s]);
@@ -35,14 +32,13 @@ void SetUpTriangle(RendererState& state, const ScreenGeometry& g, std::size_t lo
     store(kSlotZ);
     store(kSlotQ);
     for (int s = first; s < end; ++s) store(s);
-    if (!state.setUp.pieces.empty()) {
-        PolygonPiece& piece = state.setUp.pieces[t];
-        piece = PolygonPiece{};
-        if (ScannedPolygonOf(state.world, state.polygons, tri.source)) {
-            piece.polygon = source.polygon;
-            piece.z0 = values[0][kSlotZ];
-            piece.dz1 = values[1][kSlotZ] - values[0][kSlotZ];
-            piece.dz2 = values[2][kSlotZ] - values[0][kSlotZ];
+    if (piece) {
+        *piece = PolygonPiece{};
+        if (ScannedPolygonOf(state.world, state.polygons, source)) {
+            piece->polygon = world.polygon;
+            piece->z0 = values[0][kSlotZ];
+            piece->dz1 = values[1][kSlotZ] - values[0][kSlotZ];
+            piece->dz2 = values[2][kSlotZ] - values[0][kSlotZ];
         }
     }
 }
@@ -101,13 +97,11 @@ void PolygonSpanConstants(const RendererState& state, std::uint32_t t, int x0, i
     span.b1 = 0, span.b2 = 0, span.db1 = 1, span.db2 = 0;
 }
 
-TriangleWalk PrepareWalk(const ScreenGeometry& g, std::uint32_t t, bool invertedTieBreak) {
-    const ScreenGeometry::Triangle& tri = g.triangles[t];
-    const std::array<const ScreenVertex*, 3> v = {&g.vertices[tri.v[0]], &g.vertices[tri.v[1]], &g.vertices[tri.v[2]]};
-    TriangleWalk w;
-    w.edges = SpanWalker::Prepare(v, invertedTieBreak);
+void PrepareWalk(const std::array<const ScreenVertex*, 3>& v, bool snappedInterpolation, bool invertedTieBreak,
+                 TriangleWalk& w, SpanWalker::Division division) {
+    SpanWalker::Prepare(v, w.edges, invertedTieBreak, division);
     std::array<std::array<double, 2>, 3> p;
-    for (int k = 0; k < 3; ++k) p[k] = InterpolationPoint(*v[k], tri.snappedInterpolation);
+    for (int k = 0; k < 3; ++k) p[std::size_t(k)] = InterpolationPoint(*v[std::size_t(k)], snappedInterpolation);
     w.p0x = p[0][0];
     w.p0y = p[0][1];
     w.ex1 = p[1][0] - p[0][0], w.ey1 = p[1][1] - p[0][1];
@@ -115,6 +109,13 @@ TriangleWalk PrepareWalk(const ScreenGeometry& g, std::uint32_t t, bool inverted
     w.invArea = 1.0 / (w.ex1 * w.ey2 - w.ex2 * w.ey1);
     w.db1 = float(w.ey2 * w.invArea);
     w.db2 = float(-w.ey1 * w.invArea);
+}
+
+TriangleWalk PrepareWalk(const ScreenGeometry& g, std::uint32_t t, bool invertedTieBreak) {
+    const ScreenGeometry::Triangle& tri = g.triangles[t];
+    TriangleWalk w;
+    PrepareWalk({&g.vertices[tri.v[0]], &g.vertices[tri.v[1]], &g.vertices[tri.v[2]]}, tri.snappedInterpolation,
+                invertedTieBreak, w, SpanWalker::Division::kDoubleWhereExact);
     return w;
 }
 

@@ -54,6 +54,21 @@ struct Int {
     friend Mask operator==(Int a, Int b) { return {a.v == b.v}; }
 };
 
+struct Double {
+    static constexpr std::size_t size = 1;
+    double v;
+    Double() = default;
+    Double(double x) : v(x) {}
+    static Double load_unaligned(const double* p) { return {*p}; }
+    void store_unaligned(double* p) const { *p = v; }
+    friend Double operator+(Double a, Double b) { return {a.v + b.v}; }
+    friend Double operator-(Double a, Double b) { return {a.v - b.v}; }
+    friend Double operator*(Double a, Double b) { return {a.v * b.v}; }
+    friend Double operator/(Double a, Double b) { return {a.v / b.v}; }
+    friend Mask operator>=(Double a, Double b) { return {a.v >= b.v}; }
+    friend Mask operator<=(Double a, Double b) { return {a.v <= b.v}; }
+};
+
 }  // namespace
 
 namespace detail {
@@ -98,6 +113,17 @@ struct Lanes<ScalarArch> {
     }
     static void Stream(float* p, F v) { *p = v.v; }
     static void StreamFence() {}
+};
+template <>
+struct DoubleLanes<ScalarArch> {
+    using D = Double;
+    // (Only a vertex inside the guard band is used; any other gets 0, not an undefined cast.)
+    static void StoreRounded(std::int64_t* out, D v) {
+        *out = std::fabs(v.v) < 0x1p51 ? static_cast<std::int64_t>(std::nearbyint(v.v)) : 0;
+    }
+    static D Trunc(D v) { return {std::trunc(v.v)}; }
+    static D Abs(D v) { return {std::fabs(v.v)}; }
+    static D Select(Mask m, D a, D b) { return m.v ? a : b; }
 };
 }  // namespace detail
 
