@@ -122,12 +122,15 @@ TriangleVerdict JudgeTriangle(const Corner& v0, const Corner& v1, const Corner& 
     // interpolation triangle (error_budget.h step 1 relies on it).
     const double exactArea2 = (b.sx - a.sx) * (c.sy - a.sy) - (c.sx - a.sx) * (b.sy - a.sy);
     const double snappedArea2 = double(area2 < 0 ? -area2 : area2) / double(kSubpixelScale * kSubpixelScale);
-    auto length = [](const Corner& p, const Corner& q) {  // (hypot is 10x slower)
+    // The longest edge: the root of the largest square (the correctly rounded root is monotonic,
+    // so this is the largest of the three roots, with one root instead of three; hypot is 10x
+    // slower), over 256 (exact).
+    auto square = [](const Corner& p, const Corner& q) {
         const double dx = double(p.x - q.x), dy = double(p.y - q.y);
-        return std::sqrt(dx * dx + dy * dy) / double(kSubpixelScale);
+        return dx * dx + dy * dy;
     };
-    const double ab = length(a, b), bc = length(b, c), ca = length(c, a);
-    const double longest = ab > bc ? (ab > ca ? ab : ca) : (bc > ca ? bc : ca);
+    const double ab = square(a, b), bc = square(b, c), ca = square(c, a);
+    const double longest = std::sqrt(ab > bc ? (ab > ca ? ab : ca) : (bc > ca ? bc : ca)) / double(kSubpixelScale);
     verdict.snappedInterpolation = !(exactArea2 > 0) || snappedArea2 / longest < kMinExactAltitude;
     return verdict;
 }

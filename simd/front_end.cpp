@@ -17,14 +17,9 @@ namespace {
 // Every world vertex of the chunk's range projected by the target's VertexProjectionKernel.
 void ProjectVertices(RendererState& state, std::size_t begin, std::size_t end) {
     ProjectedVertices& p = state.projected;
-    VertexProjectionInput in;
+    VertexProjectionInput in = VertexProjectionFor(state.camera);
     in.x = p.px.data() + begin, in.y = p.py.data() + begin, in.z = p.pz.data() + begin;
     in.count = int(end - begin);
-    for (int c = 0; c < 4; ++c)
-        for (int r = 0; r < 4; ++r) in.viewProjection[4 * c + r] = state.camera.viewProjection[c][r];
-    for (int k = 0; k < 3; ++k) in.eye[k] = state.camera.eye[k], in.forward[k] = state.camera.forward[k];
-    in.width = double(state.camera.width), in.height = double(state.camera.height);
-    in.guard = GuardBandNdc(state.camera);
     in.fault = state.vertexProjectionFault;
     in.out = p.vertices.data() + begin;
     state.projectVertices(in);
@@ -73,13 +68,16 @@ void ProjectedScreenVertex(const RendererState& state, const VertexColours& colo
                            ScreenVertex& s) {
     const ProjectedVertex& p = state.projected.vertices[i];
     s.x = p.x, s.y = p.y, s.sx = p.sx, s.sy = p.sy, s.zWin = p.zWin, s.q = p.q, s.viewDepth = p.viewDepth;
-    const Vec3& position = state.world.positions[i];
-    const Vec3& normal = state.world.normals[i];
-    const std::vector<Vec3>* colour = back && colours.back ? colours.back : colours.front;
-    for (int k = 0; k < 3; ++k) {
-        s.varyings[std::size_t(kVaryingPosition + k)] = position[k];
-        s.varyings[std::size_t(kVaryingNormal + k)] = normal[k];
-        s.varyings[std::size_t(kVaryingColour + k)] = colour ? (*colour)[i][k] : 0.0;
+    // (Only the varyings this shading's set-up reads: SetUpTriangle's slots.)
+    const int first = FirstVaryingSlot(state.params.shading) - kSlotFirstVarying;
+    const int end = EndVaryingSlot(state.params.shading) - kSlotFirstVarying;
+    if (first <= kVaryingPosition && kVaryingPosition < end)
+        for (int k = 0; k < 3; ++k) s.varyings[std::size_t(kVaryingPosition + k)] = state.world.positions[i][k];
+    if (first <= kVaryingNormal && kVaryingNormal < end)
+        for (int k = 0; k < 3; ++k) s.varyings[std::size_t(kVaryingNormal + k)] = state.world.normals[i][k];
+    if (first <= kVaryingColour && kVaryingColour < end) {
+        const std::vector<Vec3>* colour = back && colours.back ? colours.back : colours.front;
+        for (int k = 0; k < 3; ++k) s.varyings[std::size_t(kVaryingColour + k)] = colour ? (*colour)[i][k] : 0.0;
     }
 }
 
@@ -96,6 +94,16 @@ std::array<const ScreenVertex*, 3> CornersOf(const RendererState& state, const V
 }
 
 }  // namespace
+
+VertexProjectionInput VertexProjectionFor(const CameraTransform& camera) {
+    VertexProjectionInput in;
+    for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 4; ++r) in.viewProjection[4 * c + r] = camera.viewProjection[c][r];
+    for (int k = 0; k < 3; ++k) in.eye[k] = camera.eye[k], in.forward[k] = camera.forward[k];
+    in.width = double(camera.width), in.height = double(camera.height);
+    in.guard = GuardBandNdc(camera);
+    return in;
+}
 
 // The per-scene planes of the vectorised vertex stage (RendererState's constructor).
 void MakeProjectionPlanes(RendererState& state) {
@@ -230,7 +238,8 @@ std::string Bits(double v) {
 }
 
 // The first field in which two screen vertices differ, bit for bit; empty if none.
-std::string VertexDifference(const ScreenVertex& a, const ScreenVertex& b) {
+// varyings: the range the frame's shading reads (the front end fills those only).
+std::string VertexDifference(const ScreenVertex& a, const ScreenVertex& b, std::pair<std::size_t, std::size_t> varyings) {
     auto differ = [](double p, double q) { return std::memcmp(&p, &q, sizeof p) != 0; };
     if (a.x != b.x || a.y != b.y)
         return "snapped position (" + std::to_string(a.x) + ", " + std::to_string(a.y) + ") vs (" +
@@ -243,7 +252,7 @@ std::string VertexDifference(const ScreenVertex& a, const ScreenVertex& b) {
     for (const auto& [name, values] : fields)
         if (differ(values.first, values.second))
             return std::string(name) + " " + Bits(values.first) + " vs " + Bits(values.second);
-    for (std::size_t k = 0; k < a.varyings.size(); ++k)
+    for (std::size_t k = varyings.first; k < varyings.second; ++k)
         if (differ(a.varyings[k], b.varyings[k]))
             return "varying " + std::to_string(k) + " " + Bits(a.varyings[k]) + " vs " + Bits(b.varyings[k]);
     return {};
@@ -259,6 +268,9 @@ std::string CompareFrontEndWithScalar(const RendererState& state, const VertexCo
         return "the vectorised front end kept " + std::to_string(state.stats.screenTriangles) +
                " triangles, the shared scalar stage " + std::to_string(scalar.size());
     const bool perspective = state.params.perspectiveInterpolation && state.camera.perspective;
+    const std::pair<std::size_t, std::size_t> varyings = {
+        std::size_t(FirstVaryingSlot(state.params.shading) - kSlotFirstVarying),
+        std::size_t(EndVaryingSlot(state.params.shading) - kSlotFirstVarying)};
     Corners scratch;
     for (const FrontEndChunk& chunk : state.frontEnd.chunks) {
         const FrontEnd::PartialGeometry& part = state.frontEnd.partialGeometry[chunk.madeBy];
@@ -276,7 +288,7 @@ std::string CompareFrontEndWithScalar(const RendererState& state, const VertexCo
                        (expected.snappedInterpolation ? ", snapped interpolation" : "");
             const std::array<const ScreenVertex*, 3> v = CornersOf(state, colours, part, kept, scratch);
             for (std::size_t c = 0; c < 3; ++c)
-                if (const std::string d = VertexDifference(*v[c], expected.v[c]); !d.empty())
+                if (const std::string d = VertexDifference(*v[c], expected.v[c], varyings); !d.empty())
                     return where + " corner " + std::to_string(c) + ": " + d;
             // The set-up the frame used against the set-up of the scalar stage's triangle.
             TriangleConstants constants{};

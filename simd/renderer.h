@@ -134,6 +134,10 @@ private:
     std::unique_ptr<RendererState> state_;  // simd/renderer_state.h
 };
 
+// The vectorised vertex stage's camera inputs for this camera (positions, count and output
+// left to the caller): what the front end passes its VertexProjectionFunction.
+VertexProjectionInput VertexProjectionFor(const CameraTransform& camera);
+
 // Convenience: one frame.
 Image Render(const Scene& scene, Target target, RenderStats* stats = nullptr);
 // The scene's shadow geometry in the kernel's light order, or null when it has no shadows.

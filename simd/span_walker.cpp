@@ -25,7 +25,7 @@ void FloorDivModInteger(std::int64_t a, std::int64_t b, std::int64_t& q, std::in
 // floor(fl(a/b)) = floor(a/b). Truncation and a step down below zero take the floor (std::floor
 // is a library call on baseline x86-64); the remainder then follows exactly in int64.
 constexpr std::int64_t kExactInDouble = std::int64_t(1) << 53;
-void FloorDivMod(std::int64_t a, std::int64_t b, std::int64_t& q, std::int64_t& r) {
+[[gnu::always_inline]] inline void FloorDivMod(std::int64_t a, std::int64_t b, std::int64_t& q, std::int64_t& r) {
     if (a <= -kExactInDouble || a >= kExactInDouble || b >= kExactInDouble) return FloorDivModInteger(a, b, q, r);
     const double quotient = double(a) / double(b);
     q = std::int64_t(quotient);
@@ -33,12 +33,15 @@ void FloorDivMod(std::int64_t a, std::int64_t b, std::int64_t& q, std::int64_t& 
     r = a - q * b;
 }
 
-template <void (*kDivMod)(std::int64_t, std::int64_t, std::int64_t&, std::int64_t&)>
+// kFast: floor divisions by 256 as arithmetic shifts, the others by FloorDivMod; else all by
+// int64 division.
+template <bool kFast>
 void PrepareWith(const std::array<const ScreenVertex*, 3>& v, bool invertedTieBreak, SpanWalker::Setup& s) {
     using Setup = SpanWalker::Setup;
     auto floorDiv = [](std::int64_t a, std::int64_t b) {
+        if constexpr (kFast) return a >> 8;  // b = kOne (floor: the shift is arithmetic)
         std::int64_t q, r;
-        kDivMod(a, b, q, r);
+        FloorDivModInteger(a, b, q, r);
         return q;
     };
     s = Setup{};
@@ -70,23 +73,25 @@ void PrepareWith(const std::array<const ScreenVertex*, 3>& v, bool invertedTieBr
         }
         // The bound's numerator grows by 256 dx per row (SpanWalker's constructor).
         e.den = kOne * (e.dy > 0 ? e.dy : -e.dy);
-        kDivMod(kOne * e.dx, e.den, e.stepQuotient, e.stepRemainder);
+        if constexpr (kFast)
+            FloorDivMod(kOne * e.dx, e.den, e.stepQuotient, e.stepRemainder);
+        else
+            FloorDivModInteger(kOne * e.dx, e.den, e.stepQuotient, e.stepRemainder);
     }
 }
-
 
 }  // namespace
 
 void SpanWalker::Prepare(const std::array<const ScreenVertex*, 3>& v, Setup& setup, bool invertedTieBreak,
                          Division division) {
     if (division == Division::kInteger)
-        PrepareWith<FloorDivModInteger>(v, invertedTieBreak, setup);
+        PrepareWith<false>(v, invertedTieBreak, setup);
     else
-        PrepareWith<FloorDivMod>(v, invertedTieBreak, setup);
+        PrepareWith<true>(v, invertedTieBreak, setup);
 }
 
 SpanWalker::SpanWalker(const Setup& setup, int x0, int x1, int y0, int y1)
-    : edges_(setup.edges), area2_(setup.area2), xMin_(x0), xMax_(x1 - 1) {
+    : area2_(setup.area2), xMin_(x0), xMax_(x1 - 1) {
     row_ = int(std::clamp<std::int64_t>(setup.firstRow, y0, y1));
     rowEnd_ = int(std::clamp<std::int64_t>(setup.endRow, y0, y1));
     for (auto& b : right_) b = {kNeverBinds, 0, 1, 0, 0};
@@ -110,8 +115,8 @@ SpanWalker::SpanWalker(const Setup& setup, int x0, int x1, int y0, int y1)
     }
 }
 
-std::int64_t SpanWalker::EdgeAt(int k, int x, int y) const {
-    const Setup::Edge& e = edges_[std::size_t(k)];
+std::int64_t SpanWalker::Setup::EdgeAt(int k, int x, int y) const {
+    const Edge& e = edges[std::size_t(k)];
     return e.dx * (std::int64_t(y) * kOne + kHalf - e.y0) - e.dy * (std::int64_t(x) * kOne + kHalf - e.x0);
 }
 

@@ -29,6 +29,8 @@ public:
         std::array<Edge, 3> edges;
         std::int64_t area2 = 0;
         std::int64_t firstRow = 0, endRow = 0;  // rows [first, end) may hold samples
+        // E_k at the centre of pixel (x, y), evaluated directly (for tests).
+        std::int64_t EdgeAt(int k, int x, int y) const;
     };
     // invertedTieBreak plants a fault for the fuzzer's tests: samples on an edge go to the
     // right/bottom triangle.
@@ -71,8 +73,6 @@ public:
     }
 
     std::int64_t Area2() const { return area2_; }
-    // E_k at the centre of pixel (x, y), evaluated directly (for tests).
-    std::int64_t EdgeAt(int k, int x, int y) const;
 
 private:
     // A sloped edge's column bound at the current row, floor(num / den) as quotient and
@@ -89,7 +89,6 @@ private:
         }
     };
     std::array<Bound, 2> right_{}, left_{};  // a triangle has at most two edges of each kind
-    std::array<Setup::Edge, 3> edges_{};
     std::int64_t area2_ = 0;
     std::int64_t xMin_ = 0, xMax_ = 0;  // inclusive pixel bounds
     int row_ = 0, rowEnd_ = 0;

@@ -29,6 +29,7 @@ struct PlantedFault {
     const char* expectedKind = nullptr;  // the oracle that must find it (null: any)
     unsigned vertexLightingFault = 0;    // planted in Gouraud's vertex lighting instead
     bool polygonHalfPixel = false;       // scanned polygons' spans start half a pixel early
+    int vertexProjectionFault = simd::kVertexProjectionFaultNone;  // in the vectorised vertex stage
 };
 
 void PrintTo(const PlantedFault& f, std::ostream* os) { *os << f.name; }
@@ -42,6 +43,7 @@ TEST_P(FuzzFindsPlantedFault, AndReducesIt) {
     faults.invertedTieBreak = fault.invertedTieBreak;
     faults.tileSpanEnd = fault.tileSpanEnd;
     faults.polygonHalfPixel = fault.polygonHalfPixel;
+    faults.vertexProjection = fault.vertexProjectionFault;
     if (fault.truncatingResolve) faults.resolve = FaultyResolve();
     if (fault.vertexLightingFault) faults.vertexLighting = FaultyVertexLighting(fault.vertexLightingFault);
     FuzzOptions o;
@@ -109,7 +111,12 @@ INSTANTIATE_TEST_SUITE_P(
         PlantedFault{"GouraudVertexAttenuation", 0, false, false, false, nullptr, simd::kFaultDropAttenuation},
         PlantedFault{"GouraudVertexLaneMask", 0, false, false, false, nullptr, simd::kFaultLaneMask},
         // Only scanned polygons show it.
-        PlantedFault{"PolygonSpanHalfPixel", 0, false, false, false, nullptr, 0, true}),
+        PlantedFault{"PolygonSpanHalfPixel", 0, false, false, false, nullptr, 0, true},
+        // The vectorised vertex stage: found by the front-end oracle before any pixel is compared.
+        PlantedFault{"SnapTruncates", 0, false, false, false, "vectorised front end differs", 0, false,
+                     simd::kVertexProjectionFaultTruncate},
+        PlantedFault{"SnapLanesExchanged", 0, false, false, false, "vectorised front end differs", 0, false,
+                     simd::kVertexProjectionFaultLaneSwap}),
     [](const auto& param) { return std::string(param.param.name); });
 
 // The shared-stage oracle passes the real vertex stage on generated cases, and finds each kind

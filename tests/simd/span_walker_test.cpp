@@ -20,6 +20,40 @@ ScreenTriangle Oriented(std::int64_t ax, std::int64_t ay, std::int64_t bx, std::
     return t;
 }
 
+// The frame's edge set-up divides through a double quotient where that is exact; it must be
+// the int64 division's, bit for bit: on triangles of every size (to 2^28 subpixels, the guard
+// band's reach), and on edges whose dx is a multiple of dy or one off (exact and nearly exact
+// quotients, of either sign), where a floor taken from a rounded quotient would go wrong.
+TEST(SpanWalker, DoubleQuotientSetUpIsTheIntegerDivisions) {
+    std::mt19937_64 rng(5);
+    std::uniform_int_distribution<int> bits(1, 28);
+    std::size_t compared = 0;
+    for (int n = 0; n < 50000; ++n) {
+        const std::int64_t range = std::int64_t(1) << bits(rng);
+        std::uniform_int_distribution<std::int64_t> coord(-range, range);
+        ScreenTriangle t = Oriented(coord(rng), coord(rng), coord(rng), coord(rng), coord(rng), coord(rng));
+        if (n % 2 == 1) {  // edge 0 -> 1 with dx = m dy + {-1, 0, 1}
+            const std::int64_t dy = coord(rng) / 7 + 1, m = coord(rng) % 1000;
+            std::uniform_int_distribution<int> off(-1, 1);
+            t = Oriented(0, 0, m * dy + off(rng), dy, coord(rng), coord(rng));
+        }
+        const std::array<const ScreenVertex*, 3> v = {&t.v[0], &t.v[1], &t.v[2]};
+        simd::SpanWalker::Setup fast, exact;
+        simd::SpanWalker::Prepare(v, fast, false, simd::SpanWalker::Division::kDoubleWhereExact);
+        simd::SpanWalker::Prepare(v, exact, false, simd::SpanWalker::Division::kInteger);
+        for (int k = 0; k < 3; ++k) {
+            const auto &f = fast.edges[std::size_t(k)], &e = exact.edges[std::size_t(k)];
+            ASSERT_EQ(f.stepQuotient, e.stepQuotient) << "triangle " << n << " edge " << k << ": " << e.dx << "/" << e.dy;
+            ASSERT_EQ(f.stepRemainder, e.stepRemainder) << "triangle " << n << " edge " << k;
+            ASSERT_EQ(f.den, e.den);
+        }
+        ASSERT_EQ(fast.firstRow, exact.firstRow) << "triangle " << n;
+        ASSERT_EQ(fast.endRow, exact.endRow) << "triangle " << n;
+        ++compared;
+    }
+    EXPECT_EQ(compared, 50000u);
+}
+
 TEST(SpanWalker, MatchesTheReferenceCoverageExactly) {
     std::mt19937_64 rng(3);
     const int w = 61, h = 47;
@@ -38,7 +72,8 @@ TEST(SpanWalker, MatchesTheReferenceCoverageExactly) {
             return v;
         };
         const ScreenTriangle t = Oriented(c(), c(), c(), c(), c(), c());
-        simd::SpanWalker walker(t, w, h);
+        const simd::SpanWalker::Setup setup = simd::SpanWalker::Prepare({&t.v[0], &t.v[1], &t.v[2]});
+        simd::SpanWalker walker(setup, 0, w, 0, h);
         if (walker.Area2() == 0) continue;
         ++triangles;
         const auto cov = ref::SetupCoverage(t, h);
@@ -51,13 +86,12 @@ TEST(SpanWalker, MatchesTheReferenceCoverageExactly) {
             got[s.y] = {s.x0, s.x1};
             for (int k = 0; k < 3; ++k) {  // the same edges, from the same vertices
                 const auto& e = cov.edges[k];
-                ASSERT_EQ(walker.EdgeAt(k, s.x0, s.y),
+                ASSERT_EQ(setup.EdgeAt(k, s.x0, s.y),
                           e.Evaluate(ref::SampleCoordinate(s.x0), ref::SampleCoordinate(s.y)));
             }
         }
         // The same triangle walked in tiles (one Setup, several windows, as the renderer walks
         // it): each window's spans are the full ones clipped to it.
-        const simd::SpanWalker::Setup setup = simd::SpanWalker::Prepare({&t.v[0], &t.v[1], &t.v[2]});
         for (int tile = 0; tile < 3; ++tile) {
             std::uniform_int_distribution<int> xs(0, w), ys(0, h);
             int tx0 = xs(rng), tx1 = xs(rng), ty0 = ys(rng), ty1 = ys(rng);
