@@ -356,6 +356,18 @@ Scene GenerateFuzzCase(std::uint64_t seed, std::uint64_t index, int maxTriangles
                 const Vec3 a = r.InBox(1.5), b = r.InBox(1.5);
                 p = {a, b, 0.5 * (a + b) + r.Uniform(1e-4, 1e-2) * r.Unit()};
                 idx = {{0, 1, 2}};
+            } else if (kind == 4 && r.Chance(0.3)) {  // reaching the guard band: just inside or outside it
+                const double band = GuardBandNdc(cam) * 0.5 * std::max(s.width, s.height);  // in pixels
+                for (int k = 0; k < 3; ++k) {
+                    double sx = r.Uniform(0, s.width), sy = r.Uniform(0, s.height);
+                    if (k < 2) {  // two corners off to one side, 0.9 to 1.1 bands from the centre
+                        double& along = r.Chance(0.5) ? sx : sy;
+                        along = (&along == &sx ? 0.5 * s.width : 0.5 * s.height) +
+                                (r.Chance(0.5) ? 1 : -1) * band * r.Uniform(0.9, 1.1);
+                    }
+                    p.push_back(Unproject(cam, sx, sy, r.Uniform(-0.9, 0.99)));
+                }
+                idx = {{0, 1, 2}};
             } else if (kind == 4) {  // huge: far off screen, across the near plane
                 p = {r.InBox(500), r.InBox(500), r.InBox(1)};
                 idx = {{0, 1, 2}};
