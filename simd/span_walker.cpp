@@ -2,6 +2,8 @@
 // Incremental exact edge stepping.
 #include "simd/span_walker.h"
 
+#include <stdexcept>
+
 namespace slr::simd {
 namespace {
 
@@ -33,6 +35,10 @@ constexpr std::int64_t kExactInDouble = std::int64_t(1) << 53;
     r = a - q * b;
 }
 
+// The edges' 32-bit fields hold coordinates below 2^30 in magnitude (the stage keeps them within
+// 2^28.1) and so differences below 2^31.
+bool InEdgeRange(std::int64_t c) { return c > -(std::int64_t(1) << 30) && c < (std::int64_t(1) << 30); }
+
 // kFast: floor divisions by 256 as arithmetic shifts, the others by FloorDivMod; else all by
 // int64 division.
 template <bool kFast>
@@ -58,10 +64,12 @@ void PrepareWith(const std::array<const ScreenVertex*, 3>& v, bool invertedTieBr
         const ScreenVertex& a = *v[k];
         const ScreenVertex& b = *v[(k + 1) % 3];
         Setup::Edge& e = s.edges[std::size_t(k)];
-        e.dx = b.x - a.x;
-        e.dy = b.y - a.y;
-        e.x0 = a.x;
-        e.y0 = a.y;
+        if (!InEdgeRange(a.x) || !InEdgeRange(a.y))
+            throw std::logic_error("span walker: a snapped coordinate beyond the guard band's 2^28.1 subpixels");
+        e.dx = std::int32_t(b.x - a.x);
+        e.dy = std::int32_t(b.y - a.y);
+        e.x0 = std::int32_t(a.x);
+        e.y0 = std::int32_t(a.y);
         const bool topLeft = (e.dy == 0 && e.dx > 0) || e.dy < 0;
         e.threshold = topLeft != invertedTieBreak ? 0 : 1;
         if (e.dy == 0) {
@@ -73,10 +81,13 @@ void PrepareWith(const std::array<const ScreenVertex*, 3>& v, bool invertedTieBr
         }
         // The bound's numerator grows by 256 dx per row (SpanWalker's constructor).
         e.den = kOne * (e.dy > 0 ? e.dy : -e.dy);
+        std::int64_t quotient, remainder;
         if constexpr (kFast)
-            FloorDivMod(kOne * e.dx, e.den, e.stepQuotient, e.stepRemainder);
+            FloorDivMod(kOne * e.dx, e.den, quotient, remainder);
         else
-            FloorDivModInteger(kOne * e.dx, e.den, e.stepQuotient, e.stepRemainder);
+            FloorDivModInteger(kOne * e.dx, e.den, quotient, remainder);
+        e.stepQuotient = std::int32_t(quotient);  // floor(dx / |dy|): |dx| < 2^30
+        e.stepRemainder = remainder;
     }
 }
 
@@ -105,7 +116,7 @@ SpanWalker::SpanWalker(const Setup& setup, int x0, int x1, int y0, int y1)
         // right edge (dy > 0):  i <= floor((c - 128 dy - t) / (256 dy));
         // left edge (dy < 0):   i >= -floor((c + 128 |dy| - t) / (256 |dy|)).
         // Either numerator is c - 128 dy - t.
-        const std::int64_t c = e.dx * (ys - e.y0) + e.dy * e.x0;
+        const std::int64_t c = std::int64_t(e.dx) * (ys - e.y0) + std::int64_t(e.dy) * e.x0;
         const std::int64_t num = c - kHalf * e.dy - e.threshold;
         Bound& b = e.dy > 0 ? right_[std::size_t(rights++)] : left_[std::size_t(lefts++)];
         b.den = e.den;
@@ -117,7 +128,8 @@ SpanWalker::SpanWalker(const Setup& setup, int x0, int x1, int y0, int y1)
 
 std::int64_t SpanWalker::Setup::EdgeAt(int k, int x, int y) const {
     const Edge& e = edges[std::size_t(k)];
-    return e.dx * (std::int64_t(y) * kOne + kHalf - e.y0) - e.dy * (std::int64_t(x) * kOne + kHalf - e.x0);
+    return std::int64_t(e.dx) * (std::int64_t(y) * kOne + kHalf - e.y0) -
+           std::int64_t(e.dy) * (std::int64_t(x) * kOne + kHalf - e.x0);
 }
 
 }  // namespace slr::simd

@@ -20,11 +20,15 @@ namespace slr::simd {
 class SpanWalker {
 public:
     struct Setup {
-        struct Edge {  // from vertex k to vertex k + 1
-            std::int64_t dx = 0, dy = 0, x0 = 0, y0 = 0;
-            std::int64_t threshold = 0;  // 0 on top-left edges, 1 elsewhere
+        // From vertex k to vertex k + 1. In 32 bits where that holds (snapped coordinates stay
+        // within 2^28.1 subpixels, vertex_stage.h; Prepare refuses more), so that a frame's
+        // set-up takes fewer cache lines; every product is taken in int64.
+        struct Edge {
+            std::int32_t dx = 0, dy = 0, x0 = 0, y0 = 0;
+            std::int32_t threshold = 0;  // 0 on top-left edges, 1 elsewhere
             // Sloped edges: the row-to-row step of the column bound floor(num / den).
-            std::int64_t den = 1, stepQuotient = 0, stepRemainder = 0;
+            std::int32_t stepQuotient = 0;
+            std::int64_t den = 1, stepRemainder = 0;
         };
         std::array<Edge, 3> edges;
         std::int64_t area2 = 0;

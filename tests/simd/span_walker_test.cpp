@@ -33,7 +33,7 @@ TEST(SpanWalker, DoubleQuotientSetUpIsTheIntegerDivisions) {
         std::uniform_int_distribution<std::int64_t> coord(-range, range);
         ScreenTriangle t = Oriented(coord(rng), coord(rng), coord(rng), coord(rng), coord(rng), coord(rng));
         if (n % 2 == 1) {  // edge 0 -> 1 with dx = m dy + {-1, 0, 1}
-            const std::int64_t dy = coord(rng) / 7 + 1, m = coord(rng) % 1000;
+            const std::int64_t dy = coord(rng) / 1024 + 1, m = coord(rng) % 1000;  // |m dy| < 2^28
             std::uniform_int_distribution<int> off(-1, 1);
             t = Oriented(0, 0, m * dy + off(rng), dy, coord(rng), coord(rng));
         }
