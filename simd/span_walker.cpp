@@ -8,7 +8,6 @@ namespace slr::simd {
 namespace {
 
 constexpr std::int64_t kOne = 256, kHalf = 128;  // one pixel and half a pixel in Fixed.8
-constexpr std::int64_t kNeverBinds = std::int64_t(1) << 62;
 
 // floor(a / b) for b > 0, as quotient and a remainder in [0, b), by int64 division.
 void FloorDivModInteger(std::int64_t a, std::int64_t b, std::int64_t& q, std::int64_t& r) {
@@ -101,30 +100,63 @@ void SpanWalker::Prepare(const std::array<const ScreenVertex*, 3>& v, Setup& set
         PrepareWith<true>(v, invertedTieBreak, setup);
 }
 
+// Edge e's bound on row `row`. With c = E at x = 0 of the row, dx (ys - y0) + dy x0:
+// right edge (dy > 0):  i <= floor((c - 128 dy - t) / (256 dy));
+// left edge (dy < 0):   i >= -floor((c + 128 |dy| - t) / (256 |dy|)).
+// Either numerator is c - 128 dy - t.
+inline SpanWalker::Bound SpanWalker::BoundAt(const Setup::Edge& e, int row) {
+    const std::int64_t ys = std::int64_t(row) * kOne + kHalf;
+    const std::int64_t c = std::int64_t(e.dx) * (ys - e.y0) + std::int64_t(e.dy) * e.x0;
+    const std::int64_t num = c - kHalf * e.dy - e.threshold;
+    Bound b{0, 0, e.den, e.stepQuotient, e.stepRemainder};
+    FloorDivMod(num, e.den, b.quotient, b.remainder);
+    return b;
+}
+
 SpanWalker::SpanWalker(const Setup& setup, int x0, int x1, int y0, int y1)
     : area2_(setup.area2), xMin_(x0), xMax_(x1 - 1) {
     row_ = int(std::clamp<std::int64_t>(setup.firstRow, y0, y1));
     rowEnd_ = int(std::clamp<std::int64_t>(setup.endRow, y0, y1));
-    for (auto& b : right_) b = {kNeverBinds, 0, 1, 0, 0};
-    for (auto& b : left_) b = {kNeverBinds, 0, 1, 0, 0};
     if (row_ >= rowEnd_) return;
-    const std::int64_t ys = std::int64_t(row_) * kOne + kHalf;
-    int rights = 0, lefts = 0;
-    for (const Setup::Edge& e : setup.edges) {
-        if (e.dy == 0) continue;
-        // With c = E at x = 0 of the row, dx (ys - y0) + dy x0:
-        // right edge (dy > 0):  i <= floor((c - 128 dy - t) / (256 dy));
-        // left edge (dy < 0):   i >= -floor((c + 128 |dy| - t) / (256 |dy|)).
-        // Either numerator is c - 128 dy - t.
-        const std::int64_t c = std::int64_t(e.dx) * (ys - e.y0) + std::int64_t(e.dy) * e.x0;
-        const std::int64_t num = c - kHalf * e.dy - e.threshold;
-        Bound& b = e.dy > 0 ? right_[std::size_t(rights++)] : left_[std::size_t(lefts++)];
-        b.den = e.den;
-        b.stepQuotient = e.stepQuotient;
-        b.stepRemainder = e.stepRemainder;
-        FloorDivMod(num, e.den, b.quotient, b.remainder);
+    // The sloped edges of each side (a non-degenerate triangle has one or two on each).
+    int right[2], left[2], rights = 0, lefts = 0;
+    for (int k = 0; k < 3; ++k) {
+        const std::int32_t dy = setup.edges[std::size_t(k)].dy;
+        if (dy > 0) right[rights++] = k;
+        if (dy < 0) left[lefts++] = k;
     }
+    if (rights == 0 || lefts == 0) {  // (no area: the row range is empty already)
+        rowEnd_ = row_;
+        return;
+    }
+    // A side of two edges k and k + 1 (cyclically) meets at vertex k + 1. Right edges run down:
+    // the first in the cycle is the upper; left edges run up: the second is.
+    auto split = [&](const int (&edges)[2], bool goingDown, Bound& active) {
+        int first = edges[0], second = edges[1];
+        if ((first + 1) % 3 != second) std::swap(first, second);  // edges 2 and 0
+        const Setup::Edge& upper = setup.edges[std::size_t(goingDown ? first : second)];
+        const Setup::Edge& lower = setup.edges[std::size_t(goingDown ? second : first)];
+        const Setup::Edge& meeting = setup.edges[std::size_t(second)];  // starts at the shared vertex
+        // The first row whose sample line is at or below the shared vertex.
+        const int switchRow = int((std::int64_t(meeting.y0) - kHalf + kOne - 1) >> 8);
+        if (switchRow <= row_) {
+            active = BoundAt(lower, row_);
+        } else {
+            active = BoundAt(upper, row_);
+            if (switchRow < rowEnd_) switchRow_ = switchRow, lower_ = lower, lowerIsRight_ = goingDown;
+        }
+    };
+    if (rights == 2)
+        split(right, true, right_);
+    else
+        right_ = BoundAt(setup.edges[std::size_t(right[0])], row_);
+    if (lefts == 2)
+        split(left, false, left_);
+    else
+        left_ = BoundAt(setup.edges[std::size_t(left[0])], row_);
 }
+
+void SpanWalker::SwitchToLowerEdge() { (lowerIsRight_ ? right_ : left_) = BoundAt(lower_, row_); }
 
 std::int64_t SpanWalker::Setup::EdgeAt(int k, int x, int y) const {
     const Edge& e = edges[std::size_t(k)];

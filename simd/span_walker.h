@@ -61,12 +61,11 @@ public:
     // The next row's covered samples [x0, x1); false after the last row.
     bool Next(Span& span) {
         while (row_ < rowEnd_) {
-            std::int64_t lo = xMin_, hi = xMax_;
-            for (const Bound& b : right_) hi = std::min(hi, b.quotient);
-            for (const Bound& b : left_) lo = std::max(lo, -b.quotient);
+            if (row_ == switchRow_) SwitchToLowerEdge();
+            const std::int64_t hi = std::min(xMax_, right_.quotient), lo = std::max(xMin_, -left_.quotient);
             span.y = row_++;
-            for (Bound& b : right_) b.Step();
-            for (Bound& b : left_) b.Step();
+            right_.Step();
+            left_.Step();
             if (lo <= hi) {
                 span.x0 = int(lo);
                 span.x1 = int(hi + 1);
@@ -81,7 +80,7 @@ public:
 private:
     // A sloped edge's column bound at the current row, floor(num / den) as quotient and
     // remainder in [0, den): right edges (dy > 0) bound the span's last column, left edges
-    // (dy < 0) its first as -quotient. Unused slots hold a bound that never binds.
+    // (dy < 0) its first as -quotient.
     struct Bound {
         std::int64_t quotient, remainder, den, stepQuotient, stepRemainder;
         void Step() {
@@ -92,7 +91,17 @@ private:
             quotient += carry;
         }
     };
-    std::array<Bound, 2> right_{}, left_{};  // a triangle has at most two edges of each kind
+    static Bound BoundAt(const Setup::Edge& e, int row);
+    void SwitchToLowerEdge();
+    // One bound per side: a triangle's side with two sloped edges bounds its rows above their
+    // shared vertex by the upper edge and from there on by the lower (on the vertex's own row
+    // both give the same bound, and beyond it the other edge's line lies outside the triangle),
+    // so each row takes one bound per side; the lower edge's bound is computed on its first
+    // row (switchRow_).
+    Bound right_{}, left_{};
+    Setup::Edge lower_{};  // the edge that takes over at switchRow_
+    bool lowerIsRight_ = false;
+    int switchRow_ = -1;
     std::int64_t area2_ = 0;
     std::int64_t xMin_ = 0, xMax_ = 0;  // inclusive pixel bounds
     int row_ = 0, rowEnd_ = 0;
