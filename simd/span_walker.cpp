@@ -26,12 +26,16 @@ void FloorDivModInteger(std::int64_t a, std::int64_t b, std::int64_t& q, std::in
 // floor(fl(a/b)) = floor(a/b). Truncation and a step down below zero take the floor (std::floor
 // is a library call on baseline x86-64); the remainder then follows exactly in int64.
 constexpr std::int64_t kExactInDouble = std::int64_t(1) << 53;
-[[gnu::always_inline]] inline void FloorDivMod(std::int64_t a, std::int64_t b, std::int64_t& q, std::int64_t& r) {
-    if (a <= -kExactInDouble || a >= kExactInDouble || b >= kExactInDouble) return FloorDivModInteger(a, b, q, r);
-    const double quotient = double(a) / double(b);
+// floor(a / b) and the remainder from quotient = fl(a / b), for |a|, b < 2^53.
+[[gnu::always_inline]] inline void FloorFromQuotient(std::int64_t a, std::int64_t b, double quotient, std::int64_t& q,
+                                                     std::int64_t& r) {
     q = std::int64_t(quotient);
     q -= double(q) > quotient;
     r = a - q * b;
+}
+[[gnu::always_inline]] inline void FloorDivMod(std::int64_t a, std::int64_t b, std::int64_t& q, std::int64_t& r) {
+    if (a <= -kExactInDouble || a >= kExactInDouble || b >= kExactInDouble) return FloorDivModInteger(a, b, q, r);
+    FloorFromQuotient(a, b, double(a) / double(b), q, r);
 }
 
 // The edges' 32-bit fields hold coordinates below 2^30 in magnitude (the stage keeps them within
@@ -49,29 +53,41 @@ void PrepareWith(const std::array<const ScreenVertex*, 3>& v, bool invertedTieBr
         FloorDivModInteger(a, b, q, r);
         return q;
     };
-    s = Setup{};
+    std::int64_t dx[3], dy[3];
+    for (int k = 0; k < 3; ++k) {
+        const ScreenVertex& a = *v[std::size_t(k)];
+        const ScreenVertex& b = *v[std::size_t((k + 1) % 3)];
+        if (!InEdgeRange(a.x) || !InEdgeRange(a.y))
+            throw std::logic_error("span walker: a snapped coordinate beyond the guard band's 2^28.1 subpixels");
+        dx[k] = b.x - a.x, dy[k] = b.y - a.y;
+    }
+    // kFast: the three step quotients as three independent divisions, issued together (their
+    // latency once, not three times in a chain); |256 dx|, 256 |dy| < 2^39, so FloorDivMod's
+    // argument holds and the floor follows from the rounded quotient.
+    double quotients[3] = {0, 0, 0};
+    if constexpr (kFast)
+        for (int k = 0; k < 3; ++k)
+            quotients[k] = double(kOne * dx[k]) / double(kOne * (dy[k] > 0 ? dy[k] : dy[k] < 0 ? -dy[k] : 1));
     std::int64_t minY = v[0]->y, maxY = v[0]->y;
     for (const ScreenVertex* p : v) {
         minY = std::min(minY, p->y);
         maxY = std::max(maxY, p->y);
     }
-    s.area2 = (v[1]->x - v[0]->x) * (v[2]->y - v[0]->y) - (v[2]->x - v[0]->x) * (v[1]->y - v[0]->y);
+    s.area2 = dx[0] * (v[2]->y - v[0]->y) - (v[2]->x - v[0]->x) * dy[0];
     // First row whose sample line y = 256 j + 128 is at or below minY, last at or above maxY.
     s.firstRow = floorDiv(minY - kHalf + kOne - 1, kOne);
     s.endRow = s.area2 == 0 ? s.firstRow : floorDiv(maxY - kHalf, kOne) + 1;
     for (int k = 0; k < 3; ++k) {
-        const ScreenVertex& a = *v[k];
-        const ScreenVertex& b = *v[(k + 1) % 3];
+        const ScreenVertex& a = *v[std::size_t(k)];
         Setup::Edge& e = s.edges[std::size_t(k)];
-        if (!InEdgeRange(a.x) || !InEdgeRange(a.y))
-            throw std::logic_error("span walker: a snapped coordinate beyond the guard band's 2^28.1 subpixels");
-        e.dx = std::int32_t(b.x - a.x);
-        e.dy = std::int32_t(b.y - a.y);
+        e.dx = std::int32_t(dx[k]);
+        e.dy = std::int32_t(dy[k]);
         e.x0 = std::int32_t(a.x);
         e.y0 = std::int32_t(a.y);
         const bool topLeft = (e.dy == 0 && e.dx > 0) || e.dy < 0;
         e.threshold = topLeft != invertedTieBreak ? 0 : 1;
         if (e.dy == 0) {
+            e.den = 1, e.stepQuotient = 0, e.stepRemainder = 0;
             // E = dx (ys - y0) >= t with ys = 256 j + 128 and t in {0, 1}: for dx > 0,
             // ys - y0 >= ceil(t / dx) = t; for dx < 0, ys - y0 <= floor(-t / |dx|) = -t.
             if (e.dx > 0) s.firstRow = std::max(s.firstRow, floorDiv(e.y0 - kHalf + e.threshold + kOne - 1, kOne));
@@ -82,10 +98,10 @@ void PrepareWith(const std::array<const ScreenVertex*, 3>& v, bool invertedTieBr
         e.den = kOne * (e.dy > 0 ? e.dy : -e.dy);
         std::int64_t quotient, remainder;
         if constexpr (kFast)
-            FloorDivMod(kOne * e.dx, e.den, quotient, remainder);
+            FloorFromQuotient(kOne * dx[k], e.den, quotients[k], quotient, remainder);
         else
-            FloorDivModInteger(kOne * e.dx, e.den, quotient, remainder);
-        e.stepQuotient = std::int32_t(quotient);  // floor(dx / |dy|): |dx| < 2^30
+            FloorDivModInteger(kOne * dx[k], e.den, quotient, remainder);
+        e.stepQuotient = std::int32_t(quotient);  // floor(dx / |dy|): |dx| < 2^31
         e.stepRemainder = remainder;
     }
 }
