@@ -189,19 +189,7 @@ private:
         const TriangleVerdict verdict =
             JudgeTriangle(out_.vertices[idx[0]], out_.vertices[idx[1]], out_.vertices[idx[2]], cull_, camera_.width,
                           camera_.height, rejectBeyondFar_);
-        switch (verdict.fate) {
-            case TriangleVerdict::Fate::kDegenerate:
-                ++stats_.degenerate;
-                return;
-            case TriangleVerdict::Fate::kCulled:
-                ++stats_.culledBack;
-                return;
-            case TriangleVerdict::Fate::kOutside:
-                ++stats_.outside;
-                return;
-            case TriangleVerdict::Fate::kKept:
-                break;
-        }
+        if (!KeptAndCounted(verdict, stats_)) return;
         if (verdict.backFacing && colours_.back)
             for (std::size_t k = 0; k < 3; ++k) idx[k] = reindex(k, true);
         if (verdict.swap12) std::swap(idx[1], idx[2]);

@@ -104,8 +104,12 @@ TriangleVerdict JudgeTriangle(const Corner& v0, const Corner& v1, const Corner& 
     const Corner& b = verdict.swap12 ? v2 : v1;
     const Corner& c = verdict.swap12 ? v1 : v2;
     // Entirely off screen (no sample row or column inside) or beyond the far plane.
-    auto min3 = [](std::int64_t p, std::int64_t q, std::int64_t r) { return p < q ? (p < r ? p : r) : (q < r ? q : r); };
-    auto max3 = [](std::int64_t p, std::int64_t q, std::int64_t r) { return p > q ? (p > r ? p : r) : (q > r ? q : r); };
+    auto min3 = [](std::int64_t p, std::int64_t q, std::int64_t r) {
+        return p < q ? (p < r ? p : r) : (q < r ? q : r);
+    };
+    auto max3 = [](std::int64_t p, std::int64_t q, std::int64_t r) {
+        return p > q ? (p > r ? p : r) : (q > r ? q : r);
+    };
     const std::int64_t minX = min3(a.x, b.x, c.x), maxX = max3(a.x, b.x, c.x);
     const std::int64_t minY = min3(a.y, b.y, c.y), maxY = max3(a.y, b.y, c.y);
     const std::int64_t half = kSubpixelScale / 2;
@@ -133,6 +137,24 @@ TriangleVerdict JudgeTriangle(const Corner& v0, const Corner& v1, const Corner& 
     const double longest = std::sqrt(ab > bc ? (ab > ca ? ab : ca) : (bc > ca ? bc : ca)) / double(kSubpixelScale);
     verdict.snappedInterpolation = !(exactArea2 > 0) || snappedArea2 / longest < kMinExactAltitude;
     return verdict;
+}
+
+// Whether the verdict keeps the triangle; a dropped one counted in stats by its reason.
+inline bool KeptAndCounted(const TriangleVerdict& verdict, VertexStageStats& stats) {
+    switch (verdict.fate) {
+        case TriangleVerdict::Fate::kDegenerate:
+            ++stats.degenerate;
+            return false;
+        case TriangleVerdict::Fate::kCulled:
+            ++stats.culledBack;
+            return false;
+        case TriangleVerdict::Fate::kOutside:
+            ++stats.outside;
+            return false;
+        case TriangleVerdict::Fate::kKept:
+            break;
+    }
+    return true;
 }
 
 // The vertex stage's output in indexed form: triangles refer to projected vertices (shared by

@@ -170,7 +170,8 @@ int FuzzJobs(const std::optional<int>& jobs) {
 
 // The faults the SIMD renderer can be run with to see the fuzzer catch them (the tests plant
 // more, in the kernel's code; these are switches of the real renderer).
-constexpr const char* kPlantedFaults = "tie-break | tile-span-end | polygon-half-pixel | snap-truncate | snap-lane-swap";
+constexpr const char* kPlantedFaults =
+    "tie-break | tile-span-end | polygon-half-pixel | snap-truncate | snap-lane-swap";
 
 SimdFaults ParsePlantedFault(const std::string& name) {
     SimdFaults faults;
@@ -356,9 +357,9 @@ int RunCommandLine(int argc, char** argv) {
     std::string crossShard = "0/1", crossFault;
     crossCmd->add_option("--benchmarks", cross.benchmarks,
                          "benchmarks/run.sh's output folder, linked from the report if it exists (default out/bench)");
-    crossCmd->add_option("--plant-fault", crossFault,
-                         std::string("run the SIMD renderer with a known fault, to see the report show it: ") +
-                             kPlantedFaults);
+    crossCmd->add_option(
+        "--plant-fault", crossFault,
+        std::string("run the SIMD renderer with a known fault, to see the report show it: ") + kPlantedFaults);
     crossCmd->add_option("--shard", crossShard,
                          "I/N: check the suite's scenes i with i % N == I (and that part of the fuzz campaign); "
                          "auto: from a Slurm job array; auto/N: from a Kubernetes Indexed Job");
@@ -412,9 +413,8 @@ int RunCommandLine(int argc, char** argv) {
     fuzzCmd->add_option("--jobs", fuzz.jobs,
                         "threads checking cases (default: SLURM_CPUS_PER_TASK in a Slurm task, else 1); the same "
                         "cases for any number");
-    fuzzCmd->add_option(
-        "--plant-fault", fuzz.plantFault,
-        std::string("run the SIMD renderer with a known fault, to see it caught: ") + kPlantedFaults);
+    fuzzCmd->add_option("--plant-fault", fuzz.plantFault,
+                        std::string("run the SIMD renderer with a known fault, to see it caught: ") + kPlantedFaults);
 
     CLI::App* archsCmd = app.add_subcommand("archs", "list the SIMD targets compiled in and which this CPU runs");
     archsCmd->add_option("--kernel", kernels, kernelHelp);

@@ -45,19 +45,7 @@ void AssembleTriangle(RendererState& state, const VertexStageRunner::Job& job, V
     }
     const TriangleVerdict verdict =
         JudgeTriangle(a, b, c, job.cull, state.camera.width, state.camera.height, job.rejectBeyondFar);
-    switch (verdict.fate) {
-        case TriangleVerdict::Fate::kDegenerate:
-            ++counts.degenerate;
-            return;
-        case TriangleVerdict::Fate::kCulled:
-            ++counts.culledBack;
-            return;
-        case TriangleVerdict::Fate::kOutside:
-            ++counts.outside;
-            return;
-        case TriangleVerdict::Fate::kKept:
-            break;
-    }
+    if (!KeptAndCounted(verdict, counts)) return;
     const std::array<std::uint32_t, 3> order = verdict.swap12 ? std::array<std::uint32_t, 3>{v[0], v[2], v[1]} : v;
     part.kept.push_back({order, std::uint32_t(t), verdict.backFacing, verdict.snappedInterpolation, false});
 }
@@ -111,7 +99,8 @@ void MakeProjectionPlanes(RendererState& state) {
     const std::size_t n = state.world.positions.size(), padded = n + kRowPadding;
     for (auto* plane : {&p.px, &p.py, &p.pz}) plane->assign(padded, 0.0);
     for (std::size_t i = 0; i < n; ++i)
-        p.px[i] = state.world.positions[i].x, p.py[i] = state.world.positions[i].y, p.pz[i] = state.world.positions[i].z;
+        p.px[i] = state.world.positions[i].x, p.py[i] = state.world.positions[i].y,
+        p.pz[i] = state.world.positions[i].z;
     p.vertices.assign(n, ProjectedVertex{});
 }
 
@@ -239,7 +228,8 @@ std::string Bits(double v) {
 
 // The first field in which two screen vertices differ, bit for bit; empty if none.
 // varyings: the range the frame's shading reads (the front end fills those only).
-std::string VertexDifference(const ScreenVertex& a, const ScreenVertex& b, std::pair<std::size_t, std::size_t> varyings) {
+std::string VertexDifference(const ScreenVertex& a, const ScreenVertex& b,
+                             std::pair<std::size_t, std::size_t> varyings) {
     auto differ = [](double p, double q) { return std::memcmp(&p, &q, sizeof p) != 0; };
     if (a.x != b.x || a.y != b.y)
         return "snapped position (" + std::to_string(a.x) + ", " + std::to_string(a.y) + ") vs (" +
@@ -277,8 +267,8 @@ std::string CompareFrontEndWithScalar(const RendererState& state, const VertexCo
         for (std::size_t k = chunk.localBegin, t = chunk.first; k < chunk.localEnd; ++k, ++t) {
             const KeptTriangle& kept = part.kept[k];
             const ScreenTriangle expected = scalar.Get(t);
-            const std::string where = "screen triangle " + std::to_string(t) + " (world triangle " +
-                                      std::to_string(expected.source) + ")";
+            const std::string where =
+                "screen triangle " + std::to_string(t) + " (world triangle " + std::to_string(expected.source) + ")";
             if (kept.source != expected.source || kept.backFacing != expected.backFacing ||
                 kept.snappedInterpolation != expected.snappedInterpolation)
                 return where + ": the vectorised front end made world triangle " + std::to_string(kept.source) +

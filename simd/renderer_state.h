@@ -219,7 +219,7 @@ struct RendererState {
     KernelParams params;
     std::vector<float> lightData;  // SoA backing store of params.lights
     std::vector<MaterialConstants> materials;
-    VertexLightingPlanes vertexLighting;  // Gouraud only
+    VertexLightingPlanes vertexLighting;                     // Gouraud only
     int vertexProjectionFault = kVertexProjectionFaultNone;  // a planted fault (Renderer::Faults)
     ProjectedVertices projected;
     std::shared_ptr<const ShadowGeometry> shadows;
@@ -260,8 +260,7 @@ void MakeProjectionPlanes(RendererState& state);
 void RunFrontEnd(RendererState& state, const VertexColours& colours);
 using Corners = std::array<ScreenVertex, 3>;
 // Renderer::CompareFrontEndWithScalar, with the frame's vertex colours.
-std::string CompareFrontEndWithScalar(const RendererState& state, const VertexColours& colours,
-                                      std::size_t* triangles);
+std::string CompareFrontEndWithScalar(const RendererState& state, const VertexColours& colours, std::size_t* triangles);
 // triangle_setup.cpp
 void PrepareWalk(const std::array<const ScreenVertex*, 3>& v, bool snappedInterpolation, bool invertedTieBreak,
                  TriangleWalk& walk, SpanWalker::Division division);

@@ -147,7 +147,7 @@ SpanWalker::SpanWalker(const Setup& setup, int x0, int x1, int y0, int y1)
     }
     // A side of two edges k and k + 1 (cyclically) meets at vertex k + 1. Right edges run down:
     // the first in the cycle is the upper; left edges run up: the second is.
-    auto split = [&](const int (&edges)[2], bool goingDown, Bound& active) {
+    auto split = [&](const int(&edges)[2], bool goingDown, Bound& active) {
         int first = edges[0], second = edges[1];
         if ((first + 1) % 3 != second) std::swap(first, second);  // edges 2 and 0
         const Setup::Edge& upper = setup.edges[std::size_t(goingDown ? first : second)];

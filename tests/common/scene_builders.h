@@ -4,9 +4,21 @@
 
 #include <cmath>
 
+#include "core/camera.h"
 #include "core/scene.h"
 
 namespace slr::test {
+
+// An orthographic camera on +z looking down -z, 2 world units high, onto 8 x 8 pixels: world
+// (x, y, 0) lands at pixel ((x + 1) 4, (1 - y) 4), so at subpixel (x + 1) 1024, exactly in double
+// for these coordinates.
+inline CameraTransform OrthoCameraOnto8x8() {
+    Camera c;
+    c.projection = Projection::kOrthographic;
+    c.eye = {0, 0, 5};
+    c.height = 2;
+    return MakeCameraTransform(c, 8, 8);
+}
 
 // A material with the given coefficients (ks grey).
 inline Material MakeMaterial(Vec3 ka, Vec3 kd, double ks, double n) {

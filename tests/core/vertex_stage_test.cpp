@@ -12,19 +12,12 @@
 #include <gtest/gtest.h>
 
 #include "core/camera.h"
+#include "tests/common/scene_builders.h"
 
 namespace slr {
 namespace {
 
-// An orthographic camera on +z looking down -z, 2 world units high, onto 8 x 8 pixels: world
-// (x, y, 0) lands at pixel ((x + 1) 4, (1 - y) 4), exactly in double for these coordinates.
-CameraTransform OrthoCamera() {
-    Camera c;
-    c.projection = Projection::kOrthographic;
-    c.eye = {0, 0, 5};
-    c.height = 2;
-    return MakeCameraTransform(c, 8, 8);
-}
+CameraTransform OrthoCamera() { return test::OrthoCameraOnto8x8(); }
 
 WorldGeometry World(std::vector<Vec3> positions, std::vector<std::array<std::uint32_t, 3>> triangles) {
     WorldGeometry w;

@@ -26,9 +26,9 @@ struct PlantedFault {
     bool invertedTieBreak;
     bool tileSpanEnd = false;
     bool truncatingResolve = false;
-    const char* expectedKind = nullptr;  // the oracle that must find it (null: any)
-    unsigned vertexLightingFault = 0;    // planted in Gouraud's vertex lighting instead
-    bool polygonHalfPixel = false;       // scanned polygons' spans start half a pixel early
+    const char* expectedKind = nullptr;                            // the oracle that must find it (null: any)
+    unsigned vertexLightingFault = 0;                              // planted in Gouraud's vertex lighting instead
+    bool polygonHalfPixel = false;                                 // scanned polygons' spans start half a pixel early
     int vertexProjectionFault = simd::kVertexProjectionFaultNone;  // in the vectorised vertex stage
 };
 

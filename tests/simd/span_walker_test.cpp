@@ -43,7 +43,8 @@ TEST(SpanWalker, DoubleQuotientSetUpIsTheIntegerDivisions) {
         simd::SpanWalker::Prepare(v, exact, false, simd::SpanWalker::Division::kInteger);
         for (int k = 0; k < 3; ++k) {
             const auto &f = fast.edges[std::size_t(k)], &e = exact.edges[std::size_t(k)];
-            ASSERT_EQ(f.stepQuotient, e.stepQuotient) << "triangle " << n << " edge " << k << ": " << e.dx << "/" << e.dy;
+            ASSERT_EQ(f.stepQuotient, e.stepQuotient)
+                << "triangle " << n << " edge " << k << ": " << e.dx << "/" << e.dy;
             ASSERT_EQ(f.stepRemainder, e.stepRemainder) << "triangle " << n << " edge " << k;
             ASSERT_EQ(f.den, e.den);
         }

@@ -13,6 +13,7 @@
 #include "core/camera.h"
 #include "core/vertex_stage.h"
 #include "simd/renderer.h"
+#include "tests/common/scene_builders.h"
 #include "tests/simd/target_param.h"
 
 namespace slr::test {
@@ -30,7 +31,8 @@ std::vector<simd::ProjectedVertex> Project(simd::Target target, const CameraTran
                                            const std::vector<Vec3>& positions,
                                            int fault = simd::kVertexProjectionFaultNone) {
     std::vector<double> x(positions.size() + simd::kRowPadding), y(x.size()), z(x.size());
-    for (std::size_t i = 0; i < positions.size(); ++i) x[i] = positions[i].x, y[i] = positions[i].y, z[i] = positions[i].z;
+    for (std::size_t i = 0; i < positions.size(); ++i)
+        x[i] = positions[i].x, y[i] = positions[i].y, z[i] = positions[i].z;
     std::vector<simd::ProjectedVertex> out(positions.size());
     simd::VertexProjectionInput in = simd::VertexProjectionFor(camera);
     in.x = x.data(), in.y = y.data(), in.z = z.data();
@@ -64,15 +66,7 @@ std::string FirstDifference(const CameraTransform& camera, const std::vector<Vec
     return {};
 }
 
-// An orthographic camera looking down -z, 2 world units high, onto 8 x 8 pixels: world (x, y, 0)
-// lands at pixel ((x + 1) 4, (1 - y) 4), so at subpixel (x + 1) 1024, exactly in double.
-CameraTransform OrthoCamera() {
-    Camera c;
-    c.projection = Projection::kOrthographic;
-    c.eye = {0, 0, 5};
-    c.height = 2;
-    return MakeCameraTransform(c, 8, 8);
-}
+CameraTransform OrthoCamera() { return OrthoCameraOnto8x8(); }
 
 // Points where x lands on subpixel k + 1/2: (x + 1) 1024 = k + 0.5.
 Vec3 AtHalfSubpixel(double k) { return {(k + 0.5) / 1024.0 - 1.0, 0.0, 0.0}; }
@@ -106,7 +100,8 @@ TEST_P(VertexProjection, IsTheSharedStagesProjectionBitForBit) {
     for (int i = 0; i < 4000; ++i) p.push_back({box(rng), box(rng), box(rng)});
     // Near the near plane (0.5 in front of the eye, along -z roughly) and far off to the side
     // (beyond the guard band at a small depth).
-    for (int i = 0; i < 500; ++i) p.push_back(camera.eye + camera.forward * (0.5 + near(rng)) + Vec3(near(rng), near(rng), 0));
+    for (int i = 0; i < 500; ++i)
+        p.push_back(camera.eye + camera.forward * (0.5 + near(rng)) + Vec3(near(rng), near(rng), 0));
     for (int i = 0; i < 500; ++i) p.push_back(camera.eye + camera.forward * 0.6 + Vec3(box(rng) * 1e5, box(rng), 0));
     std::size_t inside = 0;
     const auto got = Project(GetParam(), camera, p);
