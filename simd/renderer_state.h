@@ -276,8 +276,8 @@ void SetUpTriangle(const RendererState& state, const std::array<const ScreenVert
 // re-expressed for the kernel: `out`, holding t's constants, gets the textbook's start values
 // at the span's first sample (a0) and steps per pixel (d1, d2 = 0) in the slots the polygon
 // gives and depth's, and the span counts samples (b1 = 0, db1 = 1, b2 = db2 = 0), so that slot
-// A = a0 + k d1 at its k-th sample.
-void PolygonSpanConstants(const RendererState& state, std::uint32_t t, int x0, int y0, SpanInput& span,
+// A = a0 + k d1 at its k-th sample. False (nothing changed) for a row outside the polygon's rows.
+bool PolygonSpanConstants(const RendererState& state, std::uint32_t t, int x0, int y0, SpanInput& span,
                           TriangleConstants& out);
 // The scanned polygons and their rows for this frame's vertex colours (RenderFrame).
 void ScanPolygons(RendererState& state, const VertexColours& colours);

@@ -126,8 +126,8 @@ void DrawTile(RendererState& state, int tileX, int tileY, TileScratch& s) {
                 TriangleConstants own = state.setUp.constants[t];
                 for (int k = 0; k < n; ++k) {
                     SpanInput span = s.spans[std::size_t(k)];
-                    PolygonSpanConstants(state, t, x0, y0, span, own);
-                    CallSpanKernel(state.kernel, params, own, &span, 1, frame);
+                    const bool scanned = PolygonSpanConstants(state, t, x0, y0, span, own);
+                    CallSpanKernel(state.kernel, params, scanned ? own : state.setUp.constants[t], &span, 1, frame);
                 }
             } else {
                 CallSpanKernel(state.kernel, params, state.setUp.constants[t], s.spans.data(), n, frame);
@@ -180,9 +180,9 @@ std::vector<Renderer::DepthCandidate> DepthCandidates(const RendererState& state
             if (!state.setUp.pieces.empty() && state.setUp.pieces[t].polygon != WorldGeometry::kNoPolygon) {
                 span.y = j - y0;  // (PolygonSpanConstants reads the frame row)
                 TriangleConstants own = state.setUp.constants[t];
-                PolygonSpanConstants(state, t, x0, y0, span, own);
+                const bool scanned = PolygonSpanConstants(state, t, x0, y0, span, own);
                 span.y = 0;
-                CallSpanKernel(state.kernel, params, own, &span, 1, row);
+                CallSpanKernel(state.kernel, params, scanned ? own : state.setUp.constants[t], &span, 1, row);
             } else {
                 CallSpanKernel(state.kernel, params, state.setUp.constants[t], &span, 1, row);
             }

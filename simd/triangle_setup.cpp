@@ -72,11 +72,15 @@ void ScanPolygons(RendererState& state, const VertexColours& colours) {
     }
 }
 
-void PolygonSpanConstants(const RendererState& state, std::uint32_t t, int x0, int y0, SpanInput& span,
+bool PolygonSpanConstants(const RendererState& state, std::uint32_t t, int x0, int y0, SpanInput& span,
                           TriangleConstants& out) {
     const PolygonPiece& piece = state.setUp.pieces[t];
     const PolygonRows& rows = state.polygonRows[std::size_t(piece.polygon)];
     const int frameX = span.x0 + x0, frameY = span.y + y0;
+    // The fan triangle's rows lie within the polygon's, as long as the front end's vertices are
+    // the shared stage's (the front-end oracle's check); where they are not, the span keeps the
+    // triangle's interpolation rather than reading beyond the rows.
+    if (frameY < rows.RowBegin() || frameY >= rows.RowEnd()) return false;
     double start[PolygonRows::kMaxCount], step[PolygonRows::kMaxCount];
     rows.Span(frameY, frameX, start, step);
     if (state.polygonHalfPixelFault)  // (a planted fault: from the pixel's edge, not its centre)
@@ -95,6 +99,7 @@ void PolygonSpanConstants(const RendererState& state, std::uint32_t t, int x0, i
     out.d1[kSlotZ] = float((w.ey2 * piece.dz1 - w.ey1 * piece.dz2) * w.invArea);
     out.d2[kSlotZ] = 0;
     span.b1 = 0, span.b2 = 0, span.db1 = 1, span.db2 = 0;
+    return true;
 }
 
 void PrepareWalk(const std::array<const ScreenVertex*, 3>& v, bool snappedInterpolation, bool invertedTieBreak,
