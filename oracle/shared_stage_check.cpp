@@ -239,6 +239,37 @@ SharedStageResult CheckSharedStage(const Scene& scene, const std::vector<ScreenT
                                            : ": front-facing, the shared stage says back"));
             return result;
         }
+        // Interpolation over the exact positions unless the snapped triangle is a sliver (its
+        // altitude on the longest edge below kMinExactAltitude) or the exact projection is not
+        // oriented as the snapped one (vertex_stage.h): from the snapped integers and this
+        // oracle's own projections (hypot for the edges), undecided within rounding of either test.
+        {
+            const double sign = area2 > 0 ? 1.0 : -1.0;
+            const double exactArea2 =
+                sign * ((pr[1].sx - pr[0].sx) * (pr[2].sy - pr[0].sy) - (pr[2].sx - pr[0].sx) * (pr[1].sy - pr[0].sy));
+            double longest = 0, extent = 0, tolerance = 0;
+            for (int k = 0; k < 3; ++k) {
+                const int n = (k + 1) % 3;
+                longest = std::max(longest, std::hypot(double(x[std::size_t(n)] - x[std::size_t(k)]),
+                                                       double(y[std::size_t(n)] - y[std::size_t(k)])));
+                extent = std::max({extent, std::abs(pr[std::size_t(k)].sx), std::abs(pr[std::size_t(k)].sy)});
+                tolerance = std::max(tolerance, pr[std::size_t(k)].pixelTolerance);
+            }
+            longest /= double(kSubpixelScale);
+            // The exact area's error: each coordinate within its tolerance, products of extents.
+            const double areaTolerance = 8 * tolerance * extent + 8 * kUnitRoundoff * extent * extent;
+            const double altitude =
+                double(area2 > 0 ? area2 : -area2) / double(kSubpixelScale * kSubpixelScale) / longest;
+            if (std::abs(exactArea2) <= areaTolerance || std::abs(altitude - kMinExactAltitude) <= 1e-9) {
+                ++result.ambiguous;
+            } else if (const bool snapped = !(exactArea2 > 0) || altitude < kMinExactAltitude;
+                       t.snappedInterpolation != snapped) {
+                fail(where.str() + (snapped ? ": a sliver (altitude " : ": altitude ") + std::to_string(altitude) +
+                     " px), the shared stage interpolates over its " + (t.snappedInterpolation ? "snapped" : "exact") +
+                     " positions");
+                return result;
+            }
+        }
         // Each screen vertex is one of the world triangle's corners, projected.
         for (int k = 0; k < 3; ++k) {
             const ScreenVertex& sv = t.v[std::size_t(k)];
