@@ -117,7 +117,7 @@ struct RenderSettings {
     ShadowSettings shadows;
     // The SIMD renderer's tile side in pixels (render.tile_size, 8..1024). No image depends on
     // it; it is a setting so that a fuzz case that failed at one size replays at that size.
-    int tileSize = 64;
+    int tileSize = 128;  // = simd::kDefaultTileSize
 };
 
 struct Scene {

@@ -273,8 +273,9 @@ Scene GenerateFuzzCase(std::uint64_t seed, std::uint64_t index, int maxTriangles
         Random r(SplitMix(SplitMix(seed) ^ SplitMix(index * 1000003 + attempt)));
         Scene s;
         // Tiles of 8 to 64 px (24 and 40: no power of two, no multiple of the widest batch), so
-        // that most frames have many tiles; images mostly 64 px, some smaller, some larger.
-        s.render.tileSize = std::array{8, 16, 24, 32, 40, 64}[std::size_t(r.Int(0, 5))];
+        // that most frames have many tiles, and the default 128; images mostly 64 px, some
+        // smaller, some larger.
+        s.render.tileSize = std::array{8, 16, 24, 32, 40, 64, 128}[std::size_t(r.Int(0, 6))];
         const double size = r.Uniform();
         s.width = size < 0.7 ? 64 : size < 0.85 ? r.Int(8, 64) : r.Int(65, 160);
         s.height = size < 0.7 ? 64 : size < 0.85 ? r.Int(8, 64) : r.Int(65, 160);

@@ -37,7 +37,10 @@ enum class FrameFormat { kFloat, kRgba8 };
 // values differ by rounding only (a span's barycentrics are computed at its start in its tile,
 // error_budget.h step 1). The fuzzer varies it so that tile bounds, binning across tiles and
 // tile-local span ends are exercised in every campaign.
-inline constexpr int kDefaultTileSize = 64;
+// 128 by default: each tile row is then 512 bytes of every frame plane, and the resolve's
+// streaming stores reach the memory's full write rate only from runs of about that length
+// (64-pixel rows: two thirds of it; docs/performance.md, 2026-12-21).
+inline constexpr int kDefaultTileSize = 128;
 inline constexpr int kMinTileSize = 8, kMaxTileSize = 1024;
 
 // Scope: renders one scene repeatedly (a benchmark renders many frames): the constructor does

@@ -65,8 +65,8 @@ INSTANTIATE_TEST_SUITE_P(Scenes, BundledScenes,
 TEST(BundledSceneSuite, HoldsItsScenes) { EXPECT_GE(BundledSceneFiles().size(), 17u); }
 
 // The bundled suite at another tile size: 24 px, no power of two and no multiple of the widest
-// batch, so that tiles start and end inside batches; the suite's scenes, one to five tiles wide
-// at 64 px, are 14 to 54 tiles wide. A span's barycentrics are computed in double at its start
+// batch, so that tiles start and end inside batches; the suite's scenes, two to four tiles
+// wide at the default 128 px, are 10 to 20 tiles wide. A span's barycentrics are computed in double at its start
 // in each tile (error_budget.h step 1), so frames of two tile sizes differ by rounding: each is
 // cross-checked against the reference, on every target this CPU runs. The display frame at that
 // size is its float frame quantised.
