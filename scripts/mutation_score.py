@@ -87,9 +87,11 @@ CATALOGUE = [
           "L::ToInt(clamped * B(255.0f) + B(0.5f))", "L::ToInt(clamped * B(255.0f))",
           "the RGBA8 resolve truncates instead of rounding"),
     Fault("resolve_tail_full_batch", "resolve", "simd/kernel/resolve.h",
-          "const int n = std::min(in.cols - i, kLanes - int(lane % std::uintptr_t(kLanes)));",
-          "const int n = std::min(kLanes, kLanes - int(lane % std::uintptr_t(kLanes)));",
+          "if (i < cols) piece(i, cols - i);", "if (i < cols) piece(i, std::integral_constant<int, kLanes>{});",
           "a tile row's last batch written whole, over the next tile's first pixels"),
+    Fault("resolve_head_whole_batch", "resolve", "simd/kernel/resolve.h",
+          "if (i > 0) piece(0, i);", "if (i > 0) piece(0, std::integral_constant<int, kLanes>{});",
+          "a tile row that starts inside a batch has its first piece written as a whole batch"),
     # The span walker.
     Fault("walker_last_row", "walker", "simd/span_walker.cpp",
           "floorDiv(maxY - kHalf, kOne) + 1;", "floorDiv(maxY - kHalf, kOne);",

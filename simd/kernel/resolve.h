@@ -4,6 +4,7 @@
 // only from simd/arch/*.cpp (docs/design.md section 6, "one target per object").
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <type_traits>
@@ -12,8 +13,45 @@
 
 namespace slr::simd {
 
+namespace detail {
+
+// v's first n lanes to p: one streamed store where they are a whole batch at a batch boundary,
+// lane by lane otherwise. A tile whose side is no multiple of the batch starts and ends inside
+// batches, and the pixels beyond its own may be another thread's tile. (n == kLanes is a
+// constant where ForEachFrameBatch knows it, so that the whole batches' loop has no branch.)
+template <class Arch, class V, class N>
+[[gnu::always_inline]] inline void PutLanes(void *p, const V &v, N n) {
+    using L = Lanes<Arch>;
+    using B = typename L::F;
+    B bits;
+    if constexpr (std::is_same_v<V, B>)
+        bits = v;
+    else
+        bits = L::AsFloat(v);
+    if (int(n) == int(B::size)) {
+        L::Stream(static_cast<float *>(p), bits);
+        return;
+    }
+    alignas(64) float lanes[B::size];
+    bits.store_unaligned(lanes);
+    std::memcpy(p, lanes, std::size_t(int(n)) * sizeof(float));
+}
+
+// piece(i, n) over a row's pixels [0, cols) in pieces up to each batch boundary of the frame
+// (firstLane: the row's first pixel's index in its plane): a partial batch where the row starts
+// inside one, the whole batches (n an integral constant), then what is left.
+template <int kLanes, class Piece>
+[[gnu::always_inline]] inline void ForEachFrameBatch(std::uintptr_t firstLane, int cols, const Piece &piece) {
+    int i = std::min(cols, int((std::uintptr_t(kLanes) - firstLane % std::uintptr_t(kLanes)) % std::uintptr_t(kLanes)));
+    if (i > 0) piece(0, i);
+    for (; i + kLanes <= cols; i += kLanes) piece(i, std::integral_constant<int, kLanes>{});
+    if (i < cols) piece(i, cols - i);
+}
+
+}  // namespace detail
+
 template <class Arch>
-void ResolveKernel::operator()(Arch, const ResolveInput& in) const {
+void ResolveKernel::operator()(Arch, const ResolveInput &in) const {
     using L = detail::Lanes<Arch>;
     using B = typename L::F;
     using BI = typename L::I;
@@ -22,75 +60,58 @@ void ResolveKernel::operator()(Arch, const ResolveInput& in) const {
     const BI none(static_cast<std::int32_t>(kResolveNoTriangle));
     const bool rgba8 = in.rgba != nullptr;
     const B bg[3] = {B(in.background[0]), B(in.background[1]), B(in.background[2])};
-    auto to8 = [](const B& v) {  // clamp (NaN to 0), scale, round half up (v >= 0: truncation)
+    auto to8 = [](const B &v) __attribute__((always_inline)) {  // clamp (NaN to 0), scale, round half up
         const B clamped = L::Select(v > B(1.0f), B(1.0f), L::Select(v > B(0.0f), v, B(0.0f)));
-        return L::ToInt(clamped * B(255.0f) + B(0.5f));  // two roundings on every target
+        return L::ToInt(clamped * B(255.0f) + B(0.5f));  // two roundings on every target (v >= 0: truncation)
     };
     const BI bg8 = to8(bg[0]) | (to8(bg[1]) << 8) | (to8(bg[2]) << 16) | BI(std::int32_t(0xFF000000u));
-    // Writes v's first n lanes to p: one streamed store where they are a whole batch at a batch
-    // boundary, lane by lane otherwise. A tile whose side is no multiple of the batch starts
-    // and ends inside batches, and the pixels beyond its own may be another thread's tile.
-    auto put = [](auto* p, const auto& v, int n) {
-        B bits;
-        if constexpr (std::is_same_v<std::decay_t<decltype(v)>, B>)
-            bits = v;
-        else
-            bits = L::AsFloat(v);
-        if (n == kLanes) {
-            L::Stream(reinterpret_cast<float*>(p), bits);
-            return;
-        }
-        alignas(64) float lanes[kLanes];
-        bits.store_unaligned(lanes);
-        std::memcpy(p, lanes, std::size_t(n) * sizeof(float));
-    };
-    // The row's pixels in pieces up to each batch boundary of the frame (every plane has the
-    // z plane's alignment: 64-byte bases, one stride).
-    auto row = [&](std::ptrdiff_t dst, const auto& piece) {
-        for (int i = 0; i < in.cols;) {
-            const auto lane = reinterpret_cast<std::uintptr_t>(in.z + dst + i) / sizeof(float);
-            const int n = std::min(in.cols - i, kLanes - int(lane % std::uintptr_t(kLanes)));
-            piece(i, n);
-            i += n;
-        }
-    };
+    const BI alpha(std::int32_t(0xFF000000u));
+    // Every plane has the z plane's alignment (64-byte bases, one stride).
+    float *const z = in.z, *const r = in.r, *const g = in.g, *const b = in.b;
+    std::uint32_t *const id = in.id, *const rgba = in.rgba;
+    auto firstLane = [&](std::ptrdiff_t dst) { return reinterpret_cast<std::uintptr_t>(z + dst) / sizeof(float); };
     if (in.tile.id == nullptr) {  // nothing drawn: the background, depth 1, no triangle
         const B one(1.0f);
         for (int j = 0; j < in.rows; ++j) {
             const std::ptrdiff_t dst = j * in.frameStride;
-            row(dst, [&](int i, int n) {
-                put(in.z + dst + i, one, n);
-                if (rgba8) {
-                    put(in.rgba + dst + i, bg8, n);
-                } else {
-                    put(in.r + dst + i, bg[0], n);
-                    put(in.g + dst + i, bg[1], n);
-                    put(in.b + dst + i, bg[2], n);
-                    put(in.id + dst + i, none, n);
-                }
-            });
+            detail::ForEachFrameBatch<kLanes>(
+                firstLane(dst), in.cols, [&](int i, auto n) __attribute__((always_inline)) {
+                    detail::PutLanes<Arch>(z + dst + i, one, n);
+                    if (rgba8) {
+                        detail::PutLanes<Arch>(rgba + dst + i, bg8, n);
+                    } else {
+                        detail::PutLanes<Arch>(r + dst + i, bg[0], n);
+                        detail::PutLanes<Arch>(g + dst + i, bg[1], n);
+                        detail::PutLanes<Arch>(b + dst + i, bg[2], n);
+                        detail::PutLanes<Arch>(id + dst + i, none, n);
+                    }
+                });
         }
         L::StreamFence();
         return;
     }
+    const float *const tr = in.tile.r, *const tg = in.tile.g, *const tb = in.tile.b, *const tz = in.tile.z;
+    const auto *const tid = reinterpret_cast<const std::int32_t *>(in.tile.id);
     for (int j = 0; j < in.rows; ++j) {
         const std::ptrdiff_t src = j * in.tile.stride, dst = j * in.frameStride;
-        row(dst, [&](int i, int n) {  // (a tile row has kRowPadding readable pixels past its end)
-            const BI id = BI::load_unaligned(reinterpret_cast<const std::int32_t*>(in.tile.id + src + i));
-            const auto uncovered = L::IntEq(id, none);
-            const B r = B::load_unaligned(in.tile.r + src + i), g = B::load_unaligned(in.tile.g + src + i),
-                    b = B::load_unaligned(in.tile.b + src + i);
-            put(in.z + dst + i, B::load_unaligned(in.tile.z + src + i), n);
-            if (rgba8) {
-                const BI pixel = to8(r) | (to8(g) << 8) | (to8(b) << 16) | BI(std::int32_t(0xFF000000u));
-                put(in.rgba + dst + i, L::Select(uncovered, L::AsFloat(bg8), L::AsFloat(pixel)), n);
-            } else {
-                put(in.r + dst + i, L::Select(uncovered, bg[0], r), n);
-                put(in.g + dst + i, L::Select(uncovered, bg[1], g), n);
-                put(in.b + dst + i, L::Select(uncovered, bg[2], b), n);
-                put(in.id + dst + i, id, n);
-            }
-        });
+        // (a tile row has kRowPadding readable pixels past its end)
+        detail::ForEachFrameBatch<kLanes>(
+            firstLane(dst), in.cols, [&](int i, auto n) __attribute__((always_inline)) {
+                const BI tri = BI::load_unaligned(tid + src + i);
+                const auto uncovered = L::IntEq(tri, none);
+                const B cr = B::load_unaligned(tr + src + i), cg = B::load_unaligned(tg + src + i),
+                        cb = B::load_unaligned(tb + src + i);
+                detail::PutLanes<Arch>(z + dst + i, B::load_unaligned(tz + src + i), n);
+                if (rgba8) {
+                    const BI pixel = to8(cr) | (to8(cg) << 8) | (to8(cb) << 16) | alpha;
+                    detail::PutLanes<Arch>(rgba + dst + i, L::Select(uncovered, L::AsFloat(bg8), L::AsFloat(pixel)), n);
+                } else {
+                    detail::PutLanes<Arch>(r + dst + i, L::Select(uncovered, bg[0], cr), n);
+                    detail::PutLanes<Arch>(g + dst + i, L::Select(uncovered, bg[1], cg), n);
+                    detail::PutLanes<Arch>(b + dst + i, L::Select(uncovered, bg[2], cb), n);
+                    detail::PutLanes<Arch>(id + dst + i, tri, n);
+                }
+            });
     }
     L::StreamFence();  // the frame complete before another thread (or the caller) reads it
 }
