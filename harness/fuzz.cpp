@@ -813,11 +813,12 @@ FuzzFailure CheckCase(const Scene& scene, const std::vector<simd::Target>& targe
     }
     if (stats && HasClosedMesh(scene)) ++stats->closedMeshCases;
     // The shared stage first: every later oracle takes its triangles as given.
-    const SharedStageResult shared = CheckSharedStage(scene, out.triangles);
+    const SharedStageResult shared = CheckSharedStage(scene, out.triangles, &out.stats.vertex);
     if (stats) {
         stats->sharedStageVertices += shared.verticesChecked;
         stats->sharedStageTriangles += shared.trianglesChecked;
         stats->sharedStageAmbiguous += shared.ambiguous;
+        stats->sharedStageExactCounts += shared.countsExact;
     }
     if (!shared.failure.empty())
         return {"shared vertex stage differs from the independent projection", "reference", shared.failure};
@@ -1059,8 +1060,10 @@ std::vector<std::string> FuzzReport::SummaryLines() const {
     std::ostringstream shared;
     shared << "shared stage vs the independent projection: " << stats.sharedStageTriangles << " triangles, "
            << stats.sharedStageVertices << " vertices checked, " << stats.sharedStageAmbiguous
-           << " within rounding of a decision (counted, not checked); vectorised front end vs the shared scalar "
-              "stage and set-up, bit for bit: "
+           << " within rounding of a decision (counted, not checked), dropped-triangle counts equal in "
+           << stats.sharedStageExactCounts
+           << " cases (bounded below in the others); vectorised front end vs the "
+              "shared scalar stage and set-up, bit for bit: "
            << stats.frontEndTriangles << " screen triangles";
     lines.push_back(shared.str());
     if (!stats.polygons.empty()) {
@@ -1267,6 +1270,7 @@ nlohmann::json FuzzStatsJson(const FuzzStats& s) {
             {"shared_stage_vertices", s.sharedStageVertices},
             {"shared_stage_triangles", s.sharedStageTriangles},
             {"shared_stage_ambiguous", s.sharedStageAmbiguous},
+            {"shared_stage_exact_counts", s.sharedStageExactCounts},
             {"front_end_triangles", s.frontEndTriangles},
             {"shadow_cases", s.shadowCases},
             {"polygons", s.polygons},
@@ -1284,7 +1288,8 @@ FuzzStats FuzzStatsFromJson(const nlohmann::json& j) {
     s.multiTileCases = j.at("multi_tile_cases"), s.closedMeshCases = j.at("closed_mesh_cases");
     s.sharedStageVertices = j.at("shared_stage_vertices"), s.sharedStageTriangles = j.at("shared_stage_triangles");
     s.sharedStageAmbiguous = j.at("shared_stage_ambiguous");
-    s.frontEndTriangles = j.value("front_end_triangles", std::size_t{0});  // (absent in older summaries)
+    s.sharedStageExactCounts = j.value("shared_stage_exact_counts", std::size_t{0});  // (absent in older summaries)
+    s.frontEndTriangles = j.value("front_end_triangles", std::size_t{0});             // (absent in older summaries)
     s.shadowCases = j.at("shadow_cases").get<std::map<std::string, std::size_t>>();
     s.polygons = j.at("polygons").get<std::map<std::string, std::size_t>>();
     s.maxErrorOverBound = j.at("max_error_over_bound").get<std::map<std::string, double>>();
@@ -1305,6 +1310,7 @@ void FuzzStats::Add(const FuzzStats& o) {
     rgba8Frames += o.rgba8Frames, multiTileCases += o.multiTileCases, closedMeshCases += o.closedMeshCases;
     sharedStageVertices += o.sharedStageVertices, sharedStageTriangles += o.sharedStageTriangles;
     sharedStageAmbiguous += o.sharedStageAmbiguous, frontEndTriangles += o.frontEndTriangles;
+    sharedStageExactCounts += o.sharedStageExactCounts;
     for (const auto& [method, n] : o.shadowCases) shadowCases[method] += n;
     for (const auto& [what, n] : o.polygons) polygons[what] += n;
     for (const auto& [target, worst] : o.maxErrorOverBound) {

@@ -109,8 +109,10 @@ struct IndependentCamera {
 
 }  // namespace
 
-SharedStageResult CheckSharedStage(const Scene& scene, const std::vector<ScreenTriangle>& triangles) {
+SharedStageResult CheckSharedStage(const Scene& scene, const std::vector<ScreenTriangle>& triangles,
+                                   const VertexStageStats* counts) {
     SharedStageResult result;
+    bool everyTriangleChecked = true;
     const IndependentCamera camera(scene);
     auto fail = [&](const std::string& what) {
         if (result.failure.empty()) result.failure = what;
@@ -179,6 +181,7 @@ SharedStageResult CheckSharedStage(const Scene& scene, const std::vector<ScreenT
             found == bySource.end() ? std::vector<const ScreenTriangle*>{} : found->second;
         if (!unclipped) {
             if (nearAmbiguous) ++result.ambiguous;
+            everyTriangleChecked = false;
             continue;  // clipped: new vertices; the differential check covers what follows
         }
 
@@ -198,6 +201,7 @@ SharedStageResult CheckSharedStage(const Scene& scene, const std::vector<ScreenT
         }
         if (snapAmbiguous) {
             ++result.ambiguous;
+            everyTriangleChecked = false;
             continue;
         }
         const std::int64_t area2 = (x[1] - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[1] - y[0]);
@@ -214,10 +218,18 @@ SharedStageResult CheckSharedStage(const Scene& scene, const std::vector<ScreenT
         }
         if (farAmbiguous) {
             ++result.ambiguous;
+            everyTriangleChecked = false;
             continue;
         }
-        const bool expected =
-            area2 != 0 && !(scene.render.cull == Cull::kBack && backFacing) && !offScreen && !allBeyondFar;
+        // The stage's verdict in its order: no area, then facing, then the screen and far plane.
+        const bool culled = scene.render.cull == Cull::kBack && backFacing;
+        if (area2 == 0)
+            ++result.predicted.degenerate;
+        else if (culled)
+            ++result.predicted.culledBack;
+        else if (offScreen || allBeyondFar)
+            ++result.predicted.outside;
+        const bool expected = area2 != 0 && !culled && !offScreen && !allBeyondFar;
         ++result.trianglesChecked;
         result.checkedSources.push_back(s);
         std::ostringstream where;
@@ -314,6 +326,21 @@ SharedStageResult CheckSharedStage(const Scene& scene, const std::vector<ScreenT
                 return result;
             }
         }
+    }
+    result.countsExact = everyTriangleChecked;
+    if (counts) {
+        auto check = [&](const char* what, std::size_t stage, std::size_t predicted) {
+            if (result.countsExact ? stage == predicted : stage >= predicted) return;
+            std::ostringstream m;
+            m << "the shared stage counted " << stage << " " << what << " triangles, the independent projection "
+              << (result.countsExact ? "" : "at least ") << predicted;
+            fail(m.str());
+        };
+        check("degenerate", counts->degenerate, result.predicted.degenerate);
+        check("culled", counts->culledBack, result.predicted.culledBack);
+        check("off-screen or beyond-far", counts->outside, result.predicted.outside);
+        check("near-clipped", counts->clippedNear, 0);
+        check("guard-clipped", counts->clippedGuard, 0);
     }
     return result;
 }

@@ -24,9 +24,17 @@ struct SharedStageResult {
     // screen's edge): counted, not checked.
     std::size_t ambiguous = 0;
     bool applicable = true;  // false for scenes with objects other than triangle meshes
+    // The dropped triangles' counts this oracle predicts from the triangles it checked, and
+    // whether they are the stage's whole counts (every triangle checked: none clipped or
+    // ambiguous) or lower bounds (a clipped triangle's pieces may add to any of them).
+    VertexStageStats predicted;
+    bool countsExact = false;
 };
 
-// triangles: the shared vertex stage's output for the scene (ref::RenderOutputs::triangles).
-SharedStageResult CheckSharedStage(const Scene& scene, const std::vector<ScreenTriangle>& triangles);
+// triangles: the shared vertex stage's output for the scene (ref::RenderOutputs::triangles);
+// counts: its counts of dropped triangles (RenderStats::vertex), checked against the
+// prediction; null: not checked.
+SharedStageResult CheckSharedStage(const Scene& scene, const std::vector<ScreenTriangle>& triangles,
+                                   const VertexStageStats* counts = nullptr);
 
 }  // namespace slr

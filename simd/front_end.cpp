@@ -1,10 +1,12 @@
 // SPDX-License-Identifier: MIT
 // The front end: the vectorised vertex stage, triangle set-up and each tile's triangle count,
 // by chunks; its comparison with the shared scalar stage.
+#include <array>
 #include <chrono>
 #include <cstddef>
 #include <cstring>
 #include <sstream>
+#include <utility>
 
 #include "simd/renderer_state.h"
 
@@ -252,11 +254,26 @@ std::string VertexDifference(const ScreenVertex& a, const ScreenVertex& b,
 
 std::string CompareFrontEndWithScalar(const RendererState& state, const VertexColours& colours,
                                       std::size_t* triangles) {
-    const ScreenGeometry scalar = RunVertexStageIndexed(state.camera, state.world, state.scene.render.cull, colours);
+    VertexStageStats counts;
+    const ScreenGeometry scalar =
+        RunVertexStageIndexed(state.camera, state.world, state.scene.render.cull, colours, &counts);
     if (triangles) *triangles = scalar.size();
     if (scalar.size() != state.stats.screenTriangles)
         return "the vectorised front end kept " + std::to_string(state.stats.screenTriangles) +
                " triangles, the shared scalar stage " + std::to_string(scalar.size());
+    // The dropped triangles' counts (its threads' counts summed).
+    const VertexStageStats& vectorised = state.stats.vertex;
+    const std::array<std::pair<const char*, std::array<std::size_t, 2>>, 5> pairs{{
+        {"culled", {vectorised.culledBack, counts.culledBack}},
+        {"near-clipped", {vectorised.clippedNear, counts.clippedNear}},
+        {"guard-clipped", {vectorised.clippedGuard, counts.clippedGuard}},
+        {"degenerate", {vectorised.degenerate, counts.degenerate}},
+        {"off-screen or beyond-far", {vectorised.outside, counts.outside}},
+    }};
+    for (const auto& [what, n] : pairs)
+        if (n[0] != n[1])
+            return std::string("the vectorised front end counted ") + std::to_string(n[0]) + " " + what +
+                   " triangles, the shared scalar stage " + std::to_string(n[1]);
     const bool perspective = state.params.perspectiveInterpolation && state.camera.perspective;
     const std::pair<std::size_t, std::size_t> varyings = {
         std::size_t(FirstVaryingSlot(state.params.shading) - kSlotFirstVarying),

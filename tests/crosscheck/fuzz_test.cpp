@@ -121,16 +121,37 @@ INSTANTIATE_TEST_SUITE_P(
 
 // The shared-stage oracle passes the real vertex stage on generated cases, and finds each kind
 // of perturbation of a triangle it checks: a vertex snapped one subpixel off, a wrong facing, a
-// dropped triangle, a window depth off by 1e-6, a vertex's exact projection off by 1e-4 px.
+// dropped triangle, a window depth off by 1e-6, a vertex's exact projection off by 1e-4 px; and
+// in the stage's counts of dropped triangles, one fewer of a kind than it predicts, or, where it
+// checked every triangle, one more of any kind.
 TEST(SharedStageCheck, PassesTheVertexStageAndFindsPerturbations) {
-    std::size_t vertices = 0, perturbed = 0;
+    std::size_t vertices = 0, perturbed = 0, countsPerturbed = 0, exactCases = 0;
     for (std::uint64_t i = 0; i < 200; ++i) {
         const Scene scene = GenerateFuzzCase(11, i);
         ref::RenderOutputs out;
         ref::Render(scene, &out);
-        const SharedStageResult ok = CheckSharedStage(scene, out.triangles);
+        const SharedStageResult ok = CheckSharedStage(scene, out.triangles, &out.stats.vertex);
         ASSERT_TRUE(ok.failure.empty()) << "case " << i << ": " << ok.failure;
         vertices += ok.verticesChecked;
+        exactCases += ok.countsExact;
+        using Field = std::size_t VertexStageStats::*;
+        for (Field f : {&VertexStageStats::culledBack, &VertexStageStats::degenerate, &VertexStageStats::outside,
+                        &VertexStageStats::clippedNear, &VertexStageStats::clippedGuard}) {
+            VertexStageStats counts = out.stats.vertex;
+            if (ok.predicted.*f > 0) {
+                counts.*f = ok.predicted.*f - 1;
+                EXPECT_FALSE(CheckSharedStage(scene, out.triangles, &counts).failure.empty())
+                    << "case " << i << ": a count one short of the prediction";
+                ++countsPerturbed;
+            }
+            if (ok.countsExact) {
+                counts = out.stats.vertex;
+                ++(counts.*f);
+                EXPECT_FALSE(CheckSharedStage(scene, out.triangles, &counts).failure.empty())
+                    << "case " << i << ": an exact count one over";
+                ++countsPerturbed;
+            }
+        }
         std::size_t victim = out.triangles.size();
         for (std::size_t t = 0; t < out.triangles.size() && victim == out.triangles.size(); ++t)
             if (std::find(ok.checkedSources.begin(), ok.checkedSources.end(), out.triangles[t].source) !=
@@ -164,6 +185,8 @@ TEST(SharedStageCheck, PassesTheVertexStageAndFindsPerturbations) {
     }
     EXPECT_GT(vertices, 1000u);
     EXPECT_GT(perturbed, 400u);
+    EXPECT_GT(exactCases, 50u);
+    EXPECT_GT(countsPerturbed, 300u);
 }
 
 // A case that kills the process is not lost: the case being checked is on disk with the commands
