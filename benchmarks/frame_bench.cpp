@@ -19,8 +19,10 @@
 #include "benchmarks/kernel_option.h"
 #include "benchmarks/workloads.h"
 #include "core/geometry.h"
+#include "simd/dispatch.h"
 #include "simd/renderer.h"
 #include "simd/shadows.h"
+#include "simd/span_kernel.h"
 #include "simd/worker_pool.h"
 #include <pthread.h>
 #include <sched.h>
@@ -253,6 +255,46 @@ void BM_ThreadScaling(benchmark::State& state, Scene scene, simd::Target target,
 
 // The shadow set-up a renderer does once per scene: maps rendered from the light, or volumes
 // extruded from silhouettes. Counter: occluder triangles per second.
+// The RGBA8 resolve alone (the best target's ResolveKernel): a 1024² frame (rows as the
+// renderer pads them) written tile by tile from one covered tile's planes, for tiles `side` px
+// a side. Its streaming stores reach the memory's full write rate only in rows of about 512
+// bytes or more, which is why tiles are 128 px by default (simd/renderer.h). Counter: bytes of
+// frame (RGBA8 + depth) per second.
+void BM_Resolve(benchmark::State& state, int side) {
+    constexpr int kSize = 1024;
+    const std::ptrdiff_t frameStride = (kSize + 15) / 16 * 16, tileStride = side + 2 * simd::kRowPadding;
+    struct Plane {  // 64-byte aligned
+        std::vector<std::uint32_t> storage;
+        std::uint32_t* data;
+        Plane(std::size_t n, std::uint32_t fill) : storage(n + 16, fill) {
+            const auto at = reinterpret_cast<std::uintptr_t>(storage.data());
+            data = storage.data() + ((64 - at % 64) % 64) / sizeof(std::uint32_t);
+        }
+        float* AsFloat() { return reinterpret_cast<float*>(data); }
+    };
+    const std::size_t tilePixels = std::size_t(tileStride) * std::size_t(side) + simd::kRowPadding;
+    const std::uint32_t half = 0x3F000000u;  // 0.5f
+    Plane r(tilePixels, half), g(tilePixels, half), b(tilePixels, half), z(tilePixels, half), id(tilePixels, 0);
+    Plane frameRgba(std::size_t(frameStride) * kSize, 0), frameZ(std::size_t(frameStride) * kSize, 0);
+    const simd::ResolveFunction resolve = simd::GetResolveFunction(simd::BestTarget());
+    for (auto _ : state) {
+        for (int y0 = 0; y0 < kSize; y0 += side)
+            for (int x0 = 0; x0 < kSize; x0 += side) {
+                simd::ResolveInput in;
+                in.tile = {r.AsFloat(), g.AsFloat(), b.AsFloat(), z.AsFloat(), id.data, tileStride};
+                in.cols = std::min(side, kSize - x0);
+                in.rows = std::min(side, kSize - y0);
+                const std::ptrdiff_t at = std::ptrdiff_t(y0) * frameStride + x0;
+                in.z = frameZ.AsFloat() + at;
+                in.rgba = frameRgba.data + at;
+                in.frameStride = frameStride;
+                resolve(in);
+            }
+        benchmark::ClobberMemory();
+    }
+    state.SetBytesProcessed(std::int64_t(state.iterations()) * kSize * kSize * 8);
+}
+
 void BM_ShadowSetUp(benchmark::State& state, Scene scene) {
     const WorldGeometry world = BuildWorldGeometry(scene);
     const std::vector<LightSample> lights = ExpandLights(scene.lights);
@@ -288,6 +330,9 @@ int main(int argc, char** argv) {
         {"sphere20kquads", [](Shader s) { return bench::PeerSphere(100, 100, s, true); }},
         {"cow1080p", [](Shader s) { return bench::Cow1080p(s, SLR_SOURCE_DIR); }},
     };
+    for (int side : {32, 64, 128, 256})
+        benchmark::RegisterBenchmark(("BM_Resolve/rgba8/tile:" + std::to_string(side)).c_str(), bench::BM_Resolve, side)
+            ->Unit(benchmark::kMillisecond);
     for (const auto& w : workloads) {
         const std::size_t expected = bench::ExactCoveredPixels(w.make(Shader::kGouraud));
         if (w.name == "sphere20k" || w.name == "sphere100k" || w.name == "cow1080p")
