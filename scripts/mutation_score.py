@@ -92,6 +92,13 @@ CATALOGUE = [
     Fault("resolve_head_whole_batch", "resolve", "simd/kernel/resolve.h",
           "if (i > 0) piece(0, i);", "if (i > 0) piece(0, std::integral_constant<int, kLanes>{});",
           "a tile row that starts inside a batch has its first piece written as a whole batch"),
+    Fault("resolve_whole_batches_skipped", "resolve", "simd/kernel/resolve.h",
+          "for (; i + kLanes <= cols; i += kLanes) piece(i, std::integral_constant<int, kLanes>{});",
+          "for (; i + kLanes <= cols; i += 2 * kLanes) piece(i, std::integral_constant<int, kLanes>{});",
+          "the resolve's loop of whole batches writes every other batch"),
+    Fault("resolve_empty_tile_colour", "resolve", "simd/kernel/resolve.h",
+          "detail::PutLanes<Arch>(rgba + dst + i, bg8, n);", "detail::PutLanes<Arch>(rgba + dst + i, none, n);",
+          "a tile without triangles written to the RGBA8 frame without its background colour"),
     # The span walker.
     Fault("walker_last_row", "walker", "simd/span_walker.cpp",
           "floorDiv(maxY - kHalf, kOne) + 1;", "floorDiv(maxY - kHalf, kOne);",
