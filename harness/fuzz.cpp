@@ -515,9 +515,13 @@ constexpr double kTranslationMaxCoordinate = 10;
 
 // Whether the reference's shadow decision at pixel index k is within rounding of flipping for
 // some light sample: its segment test within kTranslationShadowReach of an occluder's edge or
-// plane. The translation moves points by their rounding, < 2e-14 (above); the reach allows
-// 5e4 times that.
-constexpr double kTranslationShadowReach = 1e-9;
+// plane. The translation moves points by their rounding, < 2e-14 (above), and moves the
+// reference's touching distance kTouchingDistance (|p| + 1) by up to kTouchingDistance |t|
+// < 1e-9 (|t| < 0.94): a surface between the two distances is ignored in one scene and not
+// in the other. The reach covers the larger distance, 1e-9 (|p| + 1 + |t|) < 1.93e-8 with
+// |p| <= sqrt(3) 10, and leaves 1e6 times the points' rounding.
+constexpr double kTranslationShadowReach = 2e-8;
+static_assert(kTranslationShadowReach >= ref::kTouchingDistance * (17.33 + 1 + 0.94));
 bool ShadowAmbiguousAt(const Scene& scene, const ref::RenderOutputs& out, const WorldGeometry& world, std::uint32_t id,
                        std::size_t k) {
     if (!out.shadows || out.samples.empty() || id == kNoTriangle) return false;

@@ -312,10 +312,13 @@ SampleBudget ErrorBudget::Colour(std::uint32_t t, const ref::SampleVaryings& s, 
     Vec3 bound = LightingBound(arithmetic_, s.position, n, v, pErr, nErr, vErr, material, &ambiguous,
                                shadows_ ? vis.data() : nullptr, shadows_ ? visAmbiguity.data() : nullptr);
     if (scene_.render.twoSided && std::abs(glm::dot(n, v)) <= nErr + vErr + 4 * u) {
-        // Step 9: either side may be lit.
+        // Step 9: either side may be lit. Both sides see the same visibility (the segment to
+        // the light starts at the point, whatever its normal), so the sides differ by their
+        // lit terms; the other side's bound allows its uncertain visibility.
         ambiguous = true;
-        const Vec3 here = ref::Illuminate(lighting_, material, s.position, n, v);
-        const Vec3 other = ref::Illuminate(lighting_, material, s.position, -n, v);
+        const double* visibility = shadows_ ? vis.data() : nullptr;
+        const Vec3 here = ref::Illuminate(lighting_, material, s.position, n, v, visibility);
+        const Vec3 other = ref::Illuminate(lighting_, material, s.position, -n, v, visibility);
         const Vec3 otherBound =
             LightingBound(arithmetic_, s.position, -n, v, pErr, nErr, vErr, material, &ambiguous,
                           shadows_ ? vis.data() : nullptr, shadows_ ? visAmbiguity.data() : nullptr);

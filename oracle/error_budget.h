@@ -50,7 +50,8 @@
 //     allowed 2u of itself.
 //  9. Discontinuities: where |N.L| <= its error, the light may be on or off in either renderer,
 //     so its whole term is allowed; where two-sided lighting flips N and |N.V| <= its error,
-//     either side is allowed. Such samples are counted as ambiguous (and still checked against
+//     either side is allowed (each at the sample's visibility, step 13: the segment to a light
+//     does not depend on the normal). Such samples are counted as ambiguous (and still checked against
 //     the widened bound).
 // 10. Gouraud: the vertex colours are lit by the kernel's own lighting function
 //     (simd/kernel/lighting.h, through VertexLightingKernel: the arithmetic of a Phong sample)

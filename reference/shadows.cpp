@@ -392,25 +392,33 @@ void ShadowModel::EvaluateWithAmbiguity(const ShadowQuery& query, double toleran
                                ambiguity ? &ambiguity[l] : nullptr);
             continue;
         }
-        // The segment to the light sample (a directional light: beyond every object). Hits at
-        // t <= 1e-9 are surfaces touching the point (neighbours across an edge).
+        // The segment to the light sample (a directional light: beyond every object).
         const Vec3 dir = light.directional ? light.toLight * (4 * sceneRadius_ + glm::length(query.surface) + 1)
                                            : light.position - query.surface;
+        // Hits within the touching distance of the point are surfaces touching it (neighbours
+        // across an edge), measured in world units at the point's own magnitude: a fraction of
+        // the segment would grow with a directional light's segment, i.e. with the scene's size.
+        const double length = glm::length(dir);
+        const double touching = kTouchingDistance * (glm::length(query.surface) + 1);
+        const double tMin = touching / length, tMax = 1 - 1e-9;
         // The surface does not shadow itself (rounding may graze its own plane).
         const bool volume = method_ == ShadowMethod::kVolume;
         if (!ambiguity) {
-            vis[l] = occluders_->Occluded(query.surface, dir, 1e-9, 1 - 1e-9, query.sourceTriangle) ? 0.0 : 1.0;
+            vis[l] = occluders_->Occluded(query.surface, dir, tMin, tMax, query.sourceTriangle) ? 0.0 : 1.0;
             continue;
         }
         const TriangleBvh::Occlusion occlusion =
-            occluders_->OccludedWithin(query.surface, dir, 1e-9, 1 - 1e-9, tolerance, query.sourceTriangle, volume);
+            occluders_->OccludedWithin(query.surface, dir, tMin, tMax, tolerance, query.sourceTriangle, volume);
         const bool blocked = occlusion.blocked;
         bool uncertain = occlusion.ambiguous;
         vis[l] = blocked ? 0.0 : 1.0;
         // Another surface within the tolerance of the point (a neighbour across an edge, an
         // object touching or piercing the receiver) bounds its shadow there: volumes compare
         // depths at the point, projected polygons end where an occluder meets the receiver.
-        if (!uncertain && (volume || !blocked) && occluders_->NearPoint(query.surface, tolerance, query.sourceTriangle))
+        // The radius also covers the touching distance, so that a surface ignored as touching
+        // is never a confident answer.
+        if (!uncertain && (volume || !blocked) &&
+            occluders_->NearPoint(query.surface, std::max(tolerance, touching), query.sourceTriangle))
             uncertain = true;
         ambiguity[l] = uncertain ? 1.0 : 0.0;
     }

@@ -88,6 +88,15 @@ int CubeFace(const Vec3& d);
 // non-receiver triangles, applied to receiver surfaces only), map (lookup with bias and PCF).
 // Soft shadows come from area lights being their sample grids. Does not: Gouraud (per-light
 // terms are not interpolated; the loader rejects the combination).
+
+// Segment methods ignore hits within kTouchingDistance * (|p| + 1) world units of the point p
+// (surfaces touching it: neighbours across an edge, which rounding may put a hair in front).
+// The point is computed in double from the pixel's ray and its triangle's plane, so it is off
+// by a few units of 2^-53 of the magnitudes involved; 1e-9 leaves a factor of ~1e6 for rays
+// grazing the neighbour, and stays far below what float32 can resolve at the point
+// (2^-24 |p|), which the cross-check's tolerance exceeds.
+constexpr double kTouchingDistance = 1e-9;
+
 class ShadowModel : public LightVisibility {
 public:
     // Null when the scene has no shadows.

@@ -252,6 +252,12 @@ TEST(FuzzGeneration, ShardsPartitionTheCases) {
 //  volume_light_inside_closed_mesh (seed 1, case 11): a point light inside a closed tetrahedron; no triangle
 //  faces the light, so the silhouette volume was empty and the receiver outside it lit.
 // Both came from the closed meshes the generator builds since issue 15.
+//  touching_distance_in_a_huge_scene (seed 45, case 95334, reduced): an occluder 6e-4 over a receiver in a
+//  scene 1.5e5 across; the reference ignored hits within 1e-9 of a directional light's segment, which is
+//  longer than the scene (ref::kTouchingDistance).
+//  two_sided_edge_on_under_volumes, _point_light (seed 45, cases 42772 and 28977, reduced): a two-sided
+//  surface seen edge-on, one side's light shadowed; the budget allowed the other side's colour without
+//  shadows (error_budget.h step 9).
 TEST(FuzzRegressions, FoundCasesPassEveryOracle) {
     std::vector<simd::Target> targets;
     for (const auto& t : simd::Targets())

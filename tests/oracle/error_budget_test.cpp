@@ -9,6 +9,7 @@
 
 #include "../common/scene_builders.h"
 #include "core/vertex_stage.h"
+#include "reference/shadows.h"
 
 namespace slr::simd {
 namespace {
@@ -103,6 +104,40 @@ TEST(ErrorBudget, AGrazingLightAllowsItsWholeTermAndIsAmbiguous) {
         const double whole = scene.lights[0].intensity[c] * (m.kd[c] * 8 * u + m.ks[c] * 49 * u);
         const double expected = 2 * u * ambient + whole + u * (ambient + whole);
         EXPECT_NEAR(b.colour[c], expected, 1e-6 * expected) << "channel " << c;
+    }
+}
+
+// Step 9 with shadows: where two-sided lighting may light either side (N.V = 0 here: the
+// sample's Phong normal is +x, V is +z), the other side's colour is allowed at the point's
+// visibility, which is the same for both sides. Light A (from +x) lights this side and is
+// shadowed by a wall at x = 2; light B (from -x, the same intensity) lights the other side,
+// unshadowed. The reference's colour is the ambient term; the other side's is the ambient term
+// plus B's Lambert term (its specular is pow(R.V = 0, 1) = 0), so the bound must allow
+// Ip kd, plus rounding. Without the visibility both sides would be lit alike and the bound
+// would be rounding only (found by the fuzzer: seed 45, case 42772).
+TEST(ErrorBudget, AnEdgeOnTwoSidedSampleAllowsTheOtherSideAtItsVisibility) {
+    Scene scene = FacingTriangle({-1, 0, 0}, SpecularModel::kPhong, 1);
+    scene.render.shading = Shading::kPhong;
+    scene.render.twoSided = true;
+    scene.render.shadows.method = ShadowMethod::kVolume;
+    Light fromMinusX = scene.lights[0];
+    fromMinusX.direction = {1, 0, 0};
+    scene.lights.push_back(fromMinusX);
+    scene.objects.push_back(test::TrianglesObject({{2, -10, -10}, {2, 10, -10}, {2, 0, 10}}, {{0, 1, 2}}));
+    const WorldGeometry world = BuildWorldGeometry(scene);
+    const std::vector<LightSample> lights = ExpandLights(scene.lights);
+    const std::shared_ptr<const ref::ShadowModel> shadows = ref::ShadowModel::Create(scene, world, lights);
+    const std::vector<ScreenTriangle> screen = Screen(scene);
+    ASSERT_EQ(screen.size(), 1u);  // the wall is seen edge-on: degenerate on screen
+    ref::SampleVaryings sample = CentreSample();
+    sample.normal = {1, 0, 0};
+    const SampleBudget b = ErrorBudget(scene, screen, shadows).Colour(0, sample, 16, 16);
+    EXPECT_TRUE(b.ambiguous);
+    const Material& m = scene.materials[0];
+    for (int c = 0; c < 3; ++c) {
+        const double otherSide = lights[1].intensity[c] * m.kd[c];
+        EXPECT_GE(b.colour[c], otherSide) << "channel " << c;
+        EXPECT_LE(b.colour[c], otherSide * (1 + 1e-5)) << "channel " << c;
     }
 }
 

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "../common/scene_builders.h"
 #include "reference/shadows.h"
 
 namespace slr::ref {
@@ -131,6 +132,40 @@ TEST(TriangleBvh, EveryBoundaryCountsEdgesBehindARobustHit) {
     const auto every = bvh.OccludedWithin(origin, kDown, 0, 1, 0.01, ~0u, /*everyBoundary=*/true);
     EXPECT_TRUE(every.blocked);
     EXPECT_TRUE(every.ambiguous);  // a stencil count would still see the other volume's side
+}
+
+// The shadow test ignores surfaces touching the point (kTouchingDistance): a world distance at
+// the point's magnitude. As a fraction of the segment to the light it grew with a directional
+// light's segment, i.e. with the scene: a triangle 10^6 away made it 3.5e-3, and an occluder
+// 10^-3 above the point no longer shadowed it (found by the fuzzer: seed 45, case 95334).
+TEST(ShadowModel, TouchingIsAWorldDistanceAtThePointWhateverTheScenesSize) {
+    for (const double height : {1e-3, 1e-6, 1e-10}) {
+        Scene scene;
+        scene.render.shadows.method = ShadowMethod::kVolume;
+        Light light;
+        light.type = LightType::kDirectional;
+        light.direction = {0, 0, -1};  // travels down: the light is straight up
+        scene.lights = {light};
+        scene.materials = {test::MakeMaterial({0.1, 0.1, 0.1}, {0.5, 0.5, 0.5}, 0.2, 1)};
+        scene.objects = {
+            test::TrianglesObject({{-1, -1, 0}, {1, -1, 0}, {0, 1, 0}}, {{0, 1, 2}}),  // the receiver
+            test::TrianglesObject({{-0.5, -0.75, height}, {0.5, -0.75, height}, {0, 0.5, height}}, {{0, 1, 2}}),
+            test::TrianglesObject({{1e6, 1e6, 1e6}, {1e6 + 1, 1e6, 1e6}, {1e6, 1e6 + 1, 1e6}}, {{0, 1, 2}})};
+        const WorldGeometry world = BuildWorldGeometry(scene);
+        const std::vector<LightSample> lights = ExpandLights(scene.lights);
+        const auto model = ShadowModel::Create(scene, world, lights);
+        const Vec3 p(0, -0.25, 0);
+        const ShadowQuery query{p, p, {0, 0, 1}, 0, false, 0, 0};
+        double vis = -1, ambiguity = -1;
+        model->Evaluate(query, &vis);
+        const bool touching = height <= kTouchingDistance * (glm::length(p) + 1);
+        EXPECT_EQ(vis, touching ? 1.0 : 0.0) << "occluder at " << height;
+        // With no tolerance, only a touching surface makes the answer uncertain: it is ignored,
+        // and another renderer may well count it.
+        model->EvaluateWithAmbiguity(query, 0, &vis, &ambiguity);
+        EXPECT_EQ(vis, touching ? 1.0 : 0.0) << "occluder at " << height;
+        EXPECT_EQ(ambiguity, touching ? 1.0 : 0.0) << "occluder at " << height;
+    }
 }
 
 }  // namespace
