@@ -40,6 +40,10 @@ struct VertexProjectionEntry {
     static void Call(const VertexProjectionInput& in) { VertexProjectionKernel{}(Arch{}, in); }
 };
 template <class Arch>
+struct TileSpansEntry {
+    static int Call(const TileSpansInput& in) { return TileSpansKernel{}(Arch{}, in); }
+};
+template <class Arch>
 struct ResolveEntry {
     static void Call(const ResolveInput& in) { ResolveKernel{}(Arch{}, in); }
 };
@@ -189,6 +193,10 @@ ResolveFunction GetResolveFunction(Target target) {
 
 VertexProjectionFunction GetVertexProjectionFunction(Target target) {
     return EntryFor<VertexProjectionEntry>(Info(target).library ? BestTarget() : target);
+}
+
+TileSpansFunction GetTileSpansFunction(Target target) {
+    return EntryFor<TileSpansEntry>(Info(target).library ? BestTarget() : target);
 }
 
 VertexLightingFunction GetVertexLightingFunction(Target target) {

@@ -62,6 +62,11 @@ VertexLightingFunction GetVertexLightingFunction(Target target);
 using VertexProjectionFunction = void (*)(const VertexProjectionInput&);
 VertexProjectionFunction GetVertexProjectionFunction(Target target);
 
+// A triangle's spans in a tile on one target (TileSpansKernel); throws as GetSpanFunction. A
+// library target's: slr's best target's.
+using TileSpansFunction = int (*)(const TileSpansInput&);
+TileSpansFunction GetTileSpansFunction(Target target);
+
 // The kernel's pow(x, n) on one target (count a multiple of 16), for tests; slr's own only.
 using PowFunction = void (*)(const float* x, float n, float* out, int count);
 PowFunction GetPowFunction(Target target);

@@ -32,6 +32,7 @@ RendererState::RendererState(const Scene& sceneToRender, Target kernelTarget, Fr
       resolve(GetResolveFunction(kernelTarget)),
       lightVertices(GetVertexLightingFunction(kernelTarget)),
       projectVertices(GetVertexProjectionFunction(kernelTarget)),
+      tileSpans(GetTileSpansFunction(kernelTarget)),
       world(BuildWorldGeometry(scene)),
       camera(MakeCameraTransform(scene.camera, scene.width, scene.height)),
       maskCamera(MakeCameraTransform(

@@ -205,6 +205,7 @@ struct RendererState {
     ResolveFunction resolve;
     VertexLightingFunction lightVertices;
     VertexProjectionFunction projectVertices;
+    TileSpansFunction tileSpans;
     bool invertedTieBreak = false, tileSpanEndFault = false;  // planted faults (Renderer::Faults)
     bool polygonHalfPixelFault = false;
     Renderer::StencilCounting stencilCounting = Renderer::StencilCounting::kZFail;

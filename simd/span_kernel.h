@@ -268,6 +268,37 @@ struct ResolveKernel {
     void operator()(Arch, const ResolveInput& in) const;
 };
 
+// A triangle's edge from vertex k to vertex k + 1 as the span walker keeps it
+// (SpanWalker::Setup::Edge), snapped Fixed.8 coordinates in 32 bits.
+struct SpanEdge {
+    std::int32_t dx = 0, dy = 0, x0 = 0, y0 = 0;
+    std::int32_t threshold = 0;  // 0 on top-left edges, 1 elsewhere
+};
+
+// Scope: one triangle's covered samples in one tile, row by row (TileSpans, triangle_setup.cpp:
+// the same spans as SpanWalker's, bit for bit), on batches of doubles, a row per lane. Each
+// row's bound on each sloped edge is one division: i <= floor(num / den) on a right edge
+// (dy > 0), i >= -floor(num / den) on a left one, num = dx (ys - y0) + dy x0 - 128 dy - t at
+// the sample line ys = 256 j + 128, den = 256 |dy|; the span is the intersection of the
+// three half-planes (horizontal edges bound the rows: [rowBegin, rowEnd)). Exact where every
+// snapped coordinate is below 2^24 in magnitude (the caller's test: SpanWalker::Setup::
+// exactInDouble): then |num| < 2^51 and den < 2^33 are integers in double, and floor of the
+// correctly rounded quotient is the exact floor (span_walker.cpp, FloorDivMod). The
+// barycentrics at each span's start as TileSpans computes them, in the same order.
+struct TileSpansInput {
+    const SpanEdge* edges = nullptr;  // three
+    int rowBegin = 0, rowEnd = 0;     // frame rows
+    int xMin = 0, xMax = 0;           // the tile's frame columns, inclusive
+    int tileX0 = 0, tileY0 = 0;       // spans are written relative to the tile
+    double p0x = 0, p0y = 0, ex1 = 0, ey1 = 0, ex2 = 0, ey2 = 0, invArea = 0;
+    float db1 = 0, db2 = 0;
+    SpanInput* out = nullptr;  // room for rowEnd - rowBegin spans
+};
+struct TileSpansKernel {
+    template <class Arch>
+    int operator()(Arch, const TileSpansInput& in) const;  // the number of spans written
+};
+
 #define SLR_DECLARE_SPAN_KERNEL(EXT, ARCH)                                                                          \
     EXT template void SpanKernel::operator()<ARCH>(ARCH, const KernelParams&, const TriangleConstants&,             \
                                                    const SpanInput*, int, const FrameView&) const;                  \
@@ -277,7 +308,8 @@ struct ResolveKernel {
     EXT template void ResolveKernel::operator()<ARCH>(ARCH, const ResolveInput&) const;                             \
     EXT template void VertexLightingKernel::operator()<ARCH>(ARCH, const KernelParams&, const VertexLightingInput&) \
         const;                                                                                                      \
-    EXT template void VertexProjectionKernel::operator()<ARCH>(ARCH, const VertexProjectionInput&) const;
+    EXT template void VertexProjectionKernel::operator()<ARCH>(ARCH, const VertexProjectionInput&) const;           \
+    EXT template int TileSpansKernel::operator()<ARCH>(ARCH, const TileSpansInput&) const;
 
 // The targets compiled in (simd/arch/: x86-64 or AArch64, the build's processor).
 #if defined(__aarch64__)

@@ -13,6 +13,7 @@
 #include "simd/kernel/lanes.h"
 #include "simd/kernel/resolve.h"
 #include "simd/kernel/shade.h"
+#include "simd/kernel/tile_spans.h"
 #include "simd/kernel/vector_math.h"
 #include "simd/kernel/vertex_lighting.h"
 #include "simd/kernel/vertex_projection.h"

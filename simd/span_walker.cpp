@@ -42,6 +42,9 @@ constexpr std::int64_t kExactInDouble = std::int64_t(1) << 53;
 // 2^28.1) and so differences below 2^31.
 bool InEdgeRange(std::int64_t c) { return c > -(std::int64_t(1) << 30) && c < (std::int64_t(1) << 30); }
 
+// TileSpansKernel's bound on |num| needs coordinates below 2^24 (simd/span_kernel.h).
+bool InExactRange(std::int64_t c) { return c > -(std::int64_t(1) << 24) && c < (std::int64_t(1) << 24); }
+
 // kFast: floor divisions by 256 as arithmetic shifts, the others by FloorDivMod; else all by
 // int64 division.
 template <bool kFast>
@@ -54,20 +57,15 @@ void PrepareWith(const std::array<const ScreenVertex*, 3>& v, bool invertedTieBr
         return q;
     };
     std::int64_t dx[3], dy[3];
+    s.exactInDouble = 1;
     for (int k = 0; k < 3; ++k) {
         const ScreenVertex& a = *v[std::size_t(k)];
         const ScreenVertex& b = *v[std::size_t((k + 1) % 3)];
         if (!InEdgeRange(a.x) || !InEdgeRange(a.y))
             throw std::logic_error("span walker: a snapped coordinate beyond the guard band's 2^28.1 subpixels");
         dx[k] = b.x - a.x, dy[k] = b.y - a.y;
+        s.exactInDouble &= InExactRange(a.x) && InExactRange(a.y) ? 1 : 0;
     }
-    // kFast: the three step quotients as three independent divisions, issued together (their
-    // latency once, not three times in a chain); |256 dx|, 256 |dy| < 2^39, so FloorDivMod's
-    // argument holds and the floor follows from the rounded quotient.
-    double quotients[3] = {0, 0, 0};
-    if constexpr (kFast)
-        for (int k = 0; k < 3; ++k)
-            quotients[k] = double(kOne * dx[k]) / double(kOne * (dy[k] > 0 ? dy[k] : dy[k] < 0 ? -dy[k] : 1));
     std::int64_t minY = v[0]->y, maxY = v[0]->y;
     for (const ScreenVertex* p : v) {
         minY = std::min(minY, p->y);
@@ -87,22 +85,11 @@ void PrepareWith(const std::array<const ScreenVertex*, 3>& v, bool invertedTieBr
         const bool topLeft = (e.dy == 0 && e.dx > 0) || e.dy < 0;
         e.threshold = topLeft != invertedTieBreak ? 0 : 1;
         if (e.dy == 0) {
-            e.den = 1, e.stepQuotient = 0, e.stepRemainder = 0;
             // E = dx (ys - y0) >= t with ys = 256 j + 128 and t in {0, 1}: for dx > 0,
             // ys - y0 >= ceil(t / dx) = t; for dx < 0, ys - y0 <= floor(-t / |dx|) = -t.
             if (e.dx > 0) s.firstRow = std::max(s.firstRow, floorDiv(e.y0 - kHalf + e.threshold + kOne - 1, kOne));
             if (e.dx < 0) s.endRow = std::min(s.endRow, floorDiv(e.y0 - kHalf - e.threshold, kOne) + 1);
-            continue;
         }
-        // The bound's numerator grows by 256 dx per row (SpanWalker's constructor).
-        e.den = kOne * (e.dy > 0 ? e.dy : -e.dy);
-        std::int64_t quotient, remainder;
-        if constexpr (kFast)
-            FloorFromQuotient(kOne * dx[k], e.den, quotients[k], quotient, remainder);
-        else
-            FloorDivModInteger(kOne * dx[k], e.den, quotient, remainder);
-        e.stepQuotient = std::int32_t(quotient);  // floor(dx / |dy|): |dx| < 2^31
-        e.stepRemainder = remainder;
     }
 }
 
@@ -124,8 +111,10 @@ inline SpanWalker::Bound SpanWalker::BoundAt(const Setup::Edge& e, int row) {
     const std::int64_t ys = std::int64_t(row) * kOne + kHalf;
     const std::int64_t c = std::int64_t(e.dx) * (ys - e.y0) + std::int64_t(e.dy) * e.x0;
     const std::int64_t num = c - kHalf * e.dy - e.threshold;
-    Bound b{0, 0, e.den, e.stepQuotient, e.stepRemainder};
-    FloorDivMod(num, e.den, b.quotient, b.remainder);
+    Bound b{0, 0, kOne * (e.dy > 0 ? e.dy : -e.dy), 0, 0};
+    FloorDivMod(num, b.den, b.quotient, b.remainder);
+    // The row-to-row step: the numerator grows by 256 dx per row (|256 dx| < 2^39).
+    FloorDivMod(kOne * e.dx, b.den, b.stepQuotient, b.stepRemainder);
     return b;
 }
 

@@ -7,6 +7,7 @@
 #include <cstdint>
 
 #include "core/vertex_stage.h"
+#include "simd/span_kernel.h"
 
 namespace slr::simd {
 
@@ -16,23 +17,23 @@ namespace slr::simd {
 // row to row (Bresenham's way), so that the cross-check compares two different derivations of
 // the same exact coverage. A horizontal edge bounds rows, not columns: it becomes part of the
 // row range. The per-triangle part (Setup) is computed once for a triangle walked in several
-// tiles; each tile's walk then costs one division per sloped edge and a few adds per row.
+// tiles; each tile's walk then costs two divisions per sloped edge (its bound on the first row
+// and its step) and a few adds per row. (The frame walks triangles of several rows in a tile
+// by TileSpansKernel instead, a division per row and edge on batches of rows.)
 class SpanWalker {
 public:
     struct Setup {
         // From vertex k to vertex k + 1. In 32 bits where that holds (snapped coordinates stay
         // within 2^28.1 subpixels, vertex_stage.h; Prepare refuses more), so that a frame's
         // set-up takes fewer cache lines; every product is taken in int64.
-        struct Edge {
-            std::int32_t dx = 0, dy = 0, x0 = 0, y0 = 0;
-            std::int32_t threshold = 0;  // 0 on top-left edges, 1 elsewhere
-            // Sloped edges: the row-to-row step of the column bound floor(num / den).
-            std::int32_t stepQuotient = 0;
-            std::int64_t den = 1, stepRemainder = 0;
-        };
-        std::array<Edge, 3> edges;
+        // (No padding anywhere: the front-end oracle compares set-ups byte for byte.)
+        using Edge = SpanEdge;
         std::int64_t area2 = 0;
         std::int64_t firstRow = 0, endRow = 0;  // rows [first, end) may hold samples
+        std::array<Edge, 3> edges;
+        // 1 if every corner's coordinates are below 2^24 subpixels in magnitude: the rows'
+        // bounds are exact in double (TileSpansKernel).
+        std::int32_t exactInDouble = 0;
         // E_k at the centre of pixel (x, y), evaluated directly (for tests).
         std::int64_t EdgeAt(int k, int x, int y) const;
     };

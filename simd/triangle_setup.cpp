@@ -1,5 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Triangle set-up: per screen triangle, the kernel's constants and the edge walk; its spans in a tile.
+#include <algorithm>
+
 #include "simd/renderer_state.h"
 
 namespace slr::simd {
@@ -124,19 +126,46 @@ TriangleWalk PrepareWalk(const ScreenGeometry& g, std::uint32_t t, bool inverted
     return w;
 }
 
+// Triangles with fewer rows in the tile are walked by the integer steps: their few rows would
+// leave most of a batch's lanes idle (docs/performance.md, 2026-12-21).
+constexpr int kMinKernelRows = 4;
+
 int TileSpans(const RendererState& state, const TriangleWalk& w, int x0, int x1, int y0, int y1, TileScratch& s) {
-    SpanWalker walker(w.edges, x0, x1, y0, y1);
-    SpanWalker::Span span;
     int n = 0;
-    while (walker.Next(span)) {
-        if (state.tileSpanEndFault && span.x1 == x1 && x1 < state.scene.width) --span.x1;  // (a planted fault)
-        if (span.x1 <= span.x0) continue;
-        // Barycentrics of vertices 1 and 2 over the interpolation positions (vertex_stage.h), in
-        // double at each span start; their per-pixel steps rounded once.
-        const double dx = span.x0 + 0.5 - w.p0x, dy = span.y + 0.5 - w.p0y;
-        const float b1 = float((dx * w.ey2 - dy * w.ex2) * w.invArea);
-        const float b2 = float((w.ex1 * dy - w.ey1 * dx) * w.invArea);
-        s.spans[std::size_t(n++)] = {span.y - y0, span.x0 - x0, span.x1 - x0, b1, b2, w.db1, w.db2};
+    const int rowBegin = int(std::clamp<std::int64_t>(w.edges.firstRow, y0, y1));
+    const int rowEnd = int(std::clamp<std::int64_t>(w.edges.endRow, y0, y1));
+    if (w.edges.exactInDouble && rowEnd - rowBegin >= kMinKernelRows) {
+        // The target's TileSpansKernel: a row per lane, the same spans as the walker's below.
+        TileSpansInput in;
+        in.edges = w.edges.edges.data();
+        in.rowBegin = rowBegin, in.rowEnd = rowEnd;
+        in.xMin = x0, in.xMax = x1 - 1, in.tileX0 = x0, in.tileY0 = y0;
+        in.p0x = w.p0x, in.p0y = w.p0y, in.ex1 = w.ex1, in.ey1 = w.ey1, in.ex2 = w.ex2, in.ey2 = w.ey2;
+        in.invArea = w.invArea, in.db1 = w.db1, in.db2 = w.db2;
+        in.out = s.spans.data();
+        n = state.tileSpans(in);
+    } else {
+        // Coordinates beyond the kernel's exact range (near the guard band), or few rows: the
+        // walker's integer steps.
+        SpanWalker walker(w.edges, x0, x1, y0, y1);
+        SpanWalker::Span span;
+        while (walker.Next(span)) {
+            // Barycentrics of vertices 1 and 2 over the interpolation positions (vertex_stage.h),
+            // in double at each span start; their per-pixel steps rounded once.
+            const double dx = span.x0 + 0.5 - w.p0x, dy = span.y + 0.5 - w.p0y;
+            const float b1 = float((dx * w.ey2 - dy * w.ex2) * w.invArea);
+            const float b2 = float((w.ex1 * dy - w.ey1 * dx) * w.invArea);
+            s.spans[std::size_t(n++)] = {span.y - y0, span.x0 - x0, span.x1 - x0, b1, b2, w.db1, w.db2};
+        }
+    }
+    if (state.tileSpanEndFault) {  // (a planted fault: the span ends a pixel short at the tile's right edge)
+        int kept = 0;
+        for (int k = 0; k < n; ++k) {
+            SpanInput span = s.spans[std::size_t(k)];
+            if (span.x1 == x1 - x0 && x1 < state.scene.width) --span.x1;
+            if (span.x1 > span.x0) s.spans[std::size_t(kept++)] = span;
+        }
+        n = kept;
     }
     return n;
 }

@@ -66,6 +66,7 @@ slr_add_test_binary(slr_tests_simd
   simd/pow_test.cpp
   simd/shadows_test.cpp
   simd/span_walker_test.cpp
+  simd/tile_spans_test.cpp
   simd/vertex_projection_test.cpp
   simd/worker_pool_test.cpp
 )

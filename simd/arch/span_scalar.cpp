@@ -122,6 +122,9 @@ struct DoubleLanes<ScalarArch> {
         *out = std::fabs(v.v) < 0x1p51 ? static_cast<std::int64_t>(std::nearbyint(v.v)) : 0;
     }
     static D Trunc(D v) { return {std::trunc(v.v)}; }
+    static D Floor(D v) { return {std::floor(v.v)}; }
+    static D Min(D a, D b) { return {std::min(a.v, b.v)}; }
+    static D Max(D a, D b) { return {std::max(a.v, b.v)}; }
     static D Abs(D v) { return {std::fabs(v.v)}; }
     static D Select(Mask m, D a, D b) { return m.v ? a : b; }
 };

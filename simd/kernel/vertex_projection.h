@@ -30,6 +30,9 @@ struct DoubleLanes {
         (xsimd::bitwise_cast<I64>(shifted) - I64(std::int64_t(0x4338000000000000))).store_unaligned(out);
     }
     static D Trunc(const D& v) { return xsimd::trunc(v); }
+    static D Floor(const D& v) { return xsimd::floor(v); }
+    static D Min(const D& a, const D& b) { return xsimd::min(a, b); }
+    static D Max(const D& a, const D& b) { return xsimd::max(a, b); }
     static D Abs(const D& v) { return xsimd::abs(v); }
     static D Select(const xsimd::batch_bool<double, Arch>& m, const D& a, const D& b) { return xsimd::select(m, a, b); }
 };
