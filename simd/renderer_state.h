@@ -93,11 +93,6 @@ struct alignas(64) TileScratch {  // (its own cache lines: each thread counts sp
 
 // A triangle's walk set-up, computed once per frame (it is walked in every tile it touches):
 // its edges, and its barycentrics over the interpolation positions.
-struct TriangleWalk {
-    SpanWalker::Setup edges;
-    double p0x, p0y, ex1, ey1, ex2, ey2, invArea;
-    float db1, db2;
-};
 
 // A triangle the front end kept, in the frame's order: unclipped, its corners are world vertices
 // (as ProjectedVertices has them; ordered as ScreenTriangle's, lit for its side); clipped, v[0]

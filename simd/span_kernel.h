@@ -268,11 +268,30 @@ struct ResolveKernel {
     void operator()(Arch, const ResolveInput& in) const;
 };
 
-// A triangle's edge from vertex k to vertex k + 1 as the span walker keeps it
-// (SpanWalker::Setup::Edge), snapped Fixed.8 coordinates in 32 bits.
+// A triangle's edge from vertex k to vertex k + 1 as the span walker keeps it, snapped Fixed.8
+// coordinates in 32 bits (snapped coordinates stay within 2^28.1 subpixels, vertex_stage.h;
+// SpanWalker::Prepare refuses more), so that a frame's set-up takes fewer cache lines; every
+// product is taken in int64.
 struct SpanEdge {
     std::int32_t dx = 0, dy = 0, x0 = 0, y0 = 0;
     std::int32_t threshold = 0;  // 0 on top-left edges, 1 elsewhere
+};
+// A triangle's edges and rows as the span walker prepares them (SpanWalker::Setup). No padding
+// anywhere: the front-end oracle compares set-ups byte for byte.
+struct SpanSetup {
+    std::int64_t area2 = 0;
+    std::int64_t firstRow = 0, endRow = 0;  // rows [first, end) may hold samples
+    SpanEdge edges[3];
+    // 1 if every corner's coordinates are below 2^24 subpixels in magnitude: the rows' bounds
+    // are exact in double (TileSpansKernel).
+    std::int32_t exactInDouble = 0;
+};
+// Per screen triangle, what its walk in any tile needs: the edges, and the barycentrics' set-up
+// over the interpolation positions (p0 and the edge vectors from it, in pixels).
+struct TriangleWalk {
+    SpanSetup edges;
+    double p0x, p0y, ex1, ey1, ex2, ey2, invArea;
+    float db1, db2;  // the barycentrics' change per pixel, rounded once
 };
 
 // Scope: one triangle's covered samples in one tile, row by row (TileSpans, triangle_setup.cpp:
@@ -281,18 +300,16 @@ struct SpanEdge {
 // (dy > 0), i >= -floor(num / den) on a left one, num = dx (ys - y0) + dy x0 - 128 dy - t at
 // the sample line ys = 256 j + 128, den = 256 |dy|; the span is the intersection of the
 // three half-planes (horizontal edges bound the rows: [rowBegin, rowEnd)). Exact where every
-// snapped coordinate is below 2^24 in magnitude (the caller's test: SpanWalker::Setup::
-// exactInDouble): then |num| < 2^51 and den < 2^33 are integers in double, and floor of the
-// correctly rounded quotient is the exact floor (span_walker.cpp, FloorDivMod). The
-// barycentrics at each span's start as TileSpans computes them, in the same order.
+// snapped coordinate is below 2^24 in magnitude (the caller's test: SpanSetup::exactInDouble):
+// then |num| < 2^51 and den < 2^33 are integers in double, and floor of the correctly rounded
+// quotient is the exact floor (span_walker.cpp, FloorDivMod). The barycentrics at each span's
+// start as TileSpans computes them: (x0 + 0.5 - p0x, y + 0.5 - p0y), in the same order.
 struct TileSpansInput {
-    const SpanEdge* edges = nullptr;  // three
-    int rowBegin = 0, rowEnd = 0;     // frame rows
-    int xMin = 0, xMax = 0;           // the tile's frame columns, inclusive
-    int tileX0 = 0, tileY0 = 0;       // spans are written relative to the tile
-    double p0x = 0, p0y = 0, ex1 = 0, ey1 = 0, ex2 = 0, ey2 = 0, invArea = 0;
-    float db1 = 0, db2 = 0;
-    SpanInput* out = nullptr;  // room for rowEnd - rowBegin spans
+    const TriangleWalk* walk = nullptr;
+    int rowBegin = 0, rowEnd = 0;  // frame rows
+    int xMin = 0, xMax = 0;        // the tile's frame columns, inclusive
+    int tileX0 = 0, tileY0 = 0;    // spans are written relative to the tile
+    SpanInput* out = nullptr;      // room for rowEnd - rowBegin spans
 };
 struct TileSpansKernel {
     template <class Arch>

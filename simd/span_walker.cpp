@@ -49,7 +49,6 @@ bool InExactRange(std::int64_t c) { return c > -(std::int64_t(1) << 24) && c < (
 // int64 division.
 template <bool kFast>
 void PrepareWith(const std::array<const ScreenVertex*, 3>& v, bool invertedTieBreak, SpanWalker::Setup& s) {
-    using Setup = SpanWalker::Setup;
     auto floorDiv = [](std::int64_t a, std::int64_t b) {
         if constexpr (kFast) return a >> 8;  // b = kOne (floor: the shift is arithmetic)
         std::int64_t q, r;
@@ -77,7 +76,7 @@ void PrepareWith(const std::array<const ScreenVertex*, 3>& v, bool invertedTieBr
     s.endRow = s.area2 == 0 ? s.firstRow : floorDiv(maxY - kHalf, kOne) + 1;
     for (int k = 0; k < 3; ++k) {
         const ScreenVertex& a = *v[std::size_t(k)];
-        Setup::Edge& e = s.edges[std::size_t(k)];
+        SpanEdge& e = s.edges[k];
         e.dx = std::int32_t(dx[k]);
         e.dy = std::int32_t(dy[k]);
         e.x0 = std::int32_t(a.x);
@@ -107,7 +106,7 @@ void SpanWalker::Prepare(const std::array<const ScreenVertex*, 3>& v, Setup& set
 // right edge (dy > 0):  i <= floor((c - 128 dy - t) / (256 dy));
 // left edge (dy < 0):   i >= -floor((c + 128 |dy| - t) / (256 |dy|)).
 // Either numerator is c - 128 dy - t.
-inline SpanWalker::Bound SpanWalker::BoundAt(const Setup::Edge& e, int row) {
+inline SpanWalker::Bound SpanWalker::BoundAt(const SpanEdge& e, int row) {
     const std::int64_t ys = std::int64_t(row) * kOne + kHalf;
     const std::int64_t c = std::int64_t(e.dx) * (ys - e.y0) + std::int64_t(e.dy) * e.x0;
     const std::int64_t num = c - kHalf * e.dy - e.threshold;
@@ -126,7 +125,7 @@ SpanWalker::SpanWalker(const Setup& setup, int x0, int x1, int y0, int y1)
     // The sloped edges of each side (a non-degenerate triangle has one or two on each).
     int right[2], left[2], rights = 0, lefts = 0;
     for (int k = 0; k < 3; ++k) {
-        const std::int32_t dy = setup.edges[std::size_t(k)].dy;
+        const std::int32_t dy = setup.edges[k].dy;
         if (dy > 0) right[rights++] = k;
         if (dy < 0) left[lefts++] = k;
     }
@@ -139,9 +138,9 @@ SpanWalker::SpanWalker(const Setup& setup, int x0, int x1, int y0, int y1)
     auto split = [&](const int(&edges)[2], bool goingDown, Bound& active) {
         int first = edges[0], second = edges[1];
         if ((first + 1) % 3 != second) std::swap(first, second);  // edges 2 and 0
-        const Setup::Edge& upper = setup.edges[std::size_t(goingDown ? first : second)];
-        const Setup::Edge& lower = setup.edges[std::size_t(goingDown ? second : first)];
-        const Setup::Edge& meeting = setup.edges[std::size_t(second)];  // starts at the shared vertex
+        const SpanEdge& upper = setup.edges[goingDown ? first : second];
+        const SpanEdge& lower = setup.edges[goingDown ? second : first];
+        const SpanEdge& meeting = setup.edges[second];  // starts at the shared vertex
         // The first row whose sample line is at or below the shared vertex.
         const int switchRow = int((std::int64_t(meeting.y0) - kHalf + kOne - 1) >> 8);
         if (switchRow <= row_) {
@@ -154,17 +153,17 @@ SpanWalker::SpanWalker(const Setup& setup, int x0, int x1, int y0, int y1)
     if (rights == 2)
         split(right, true, right_);
     else
-        right_ = BoundAt(setup.edges[std::size_t(right[0])], row_);
+        right_ = BoundAt(setup.edges[right[0]], row_);
     if (lefts == 2)
         split(left, false, left_);
     else
-        left_ = BoundAt(setup.edges[std::size_t(left[0])], row_);
+        left_ = BoundAt(setup.edges[left[0]], row_);
 }
 
 void SpanWalker::SwitchToLowerEdge() { (lowerIsRight_ ? right_ : left_) = BoundAt(lower_, row_); }
 
-std::int64_t SpanWalker::Setup::EdgeAt(int k, int x, int y) const {
-    const Edge& e = edges[std::size_t(k)];
+std::int64_t SpanWalker::EdgeAt(const Setup& setup, int k, int x, int y) {
+    const SpanEdge& e = setup.edges[k];
     return std::int64_t(e.dx) * (std::int64_t(y) * kOne + kHalf - e.y0) -
            std::int64_t(e.dy) * (std::int64_t(x) * kOne + kHalf - e.x0);
 }

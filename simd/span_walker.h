@@ -22,21 +22,9 @@ namespace slr::simd {
 // by TileSpansKernel instead, a division per row and edge on batches of rows.)
 class SpanWalker {
 public:
-    struct Setup {
-        // From vertex k to vertex k + 1. In 32 bits where that holds (snapped coordinates stay
-        // within 2^28.1 subpixels, vertex_stage.h; Prepare refuses more), so that a frame's
-        // set-up takes fewer cache lines; every product is taken in int64.
-        // (No padding anywhere: the front-end oracle compares set-ups byte for byte.)
-        using Edge = SpanEdge;
-        std::int64_t area2 = 0;
-        std::int64_t firstRow = 0, endRow = 0;  // rows [first, end) may hold samples
-        std::array<Edge, 3> edges;
-        // 1 if every corner's coordinates are below 2^24 subpixels in magnitude: the rows'
-        // bounds are exact in double (TileSpansKernel).
-        std::int32_t exactInDouble = 0;
-        // E_k at the centre of pixel (x, y), evaluated directly (for tests).
-        std::int64_t EdgeAt(int k, int x, int y) const;
-    };
+    using Setup = SpanSetup;
+    // E_k of a set-up at the centre of pixel (x, y), evaluated directly (for tests).
+    static std::int64_t EdgeAt(const Setup& setup, int k, int x, int y);
     // invertedTieBreak plants a fault for the fuzzer's tests: samples on an edge go to the
     // right/bottom triangle.
     // How its floor divisions are done: by int64 division (the definition, for the front-end
@@ -92,7 +80,7 @@ private:
             quotient += carry;
         }
     };
-    static Bound BoundAt(const Setup::Edge& e, int row);
+    static Bound BoundAt(const SpanEdge& e, int row);
     void SwitchToLowerEdge();
     // One bound per side: a triangle's side with two sloped edges bounds its rows above their
     // shared vertex by the upper edge and from there on by the lower (on the vertex's own row
@@ -100,7 +88,7 @@ private:
     // so each row takes one bound per side; the lower edge's bound is computed on its first
     // row (switchRow_).
     Bound right_{}, left_{};
-    Setup::Edge lower_{};  // the edge that takes over at switchRow_
+    SpanEdge lower_{};  // the edge that takes over at switchRow_
     bool lowerIsRight_ = false;
     int switchRow_ = -1;
     std::int64_t area2_ = 0;

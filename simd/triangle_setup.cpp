@@ -136,14 +136,7 @@ int TileSpans(const RendererState& state, const TriangleWalk& w, int x0, int x1,
     const int rowEnd = int(std::clamp<std::int64_t>(w.edges.endRow, y0, y1));
     if (w.edges.exactInDouble && rowEnd - rowBegin >= kMinKernelRows) {
         // The target's TileSpansKernel: a row per lane, the same spans as the walker's below.
-        TileSpansInput in;
-        in.edges = w.edges.edges.data();
-        in.rowBegin = rowBegin, in.rowEnd = rowEnd;
-        in.xMin = x0, in.xMax = x1 - 1, in.tileX0 = x0, in.tileY0 = y0;
-        in.p0x = w.p0x, in.p0y = w.p0y, in.ex1 = w.ex1, in.ey1 = w.ey1, in.ex2 = w.ex2, in.ey2 = w.ey2;
-        in.invArea = w.invArea, in.db1 = w.db1, in.db2 = w.db2;
-        in.out = s.spans.data();
-        n = state.tileSpans(in);
+        n = state.tileSpans({&w, rowBegin, rowEnd, x0, x1 - 1, x0, y0, s.spans.data()});
     } else {
         // Coordinates beyond the kernel's exact range (near the guard band), or few rows: the
         // walker's integer steps.

@@ -13,19 +13,22 @@
 namespace slr::simd {
 namespace detail {
 
+// Lane k's offset, k = 0 .. 15 (the widest batch of doubles is 8).
+alignas(64) inline constexpr double kLaneOffsets[16] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15};
+
 template <class Arch>
 int TileSpansT(const TileSpansInput& in) {
     using L = DoubleLanes<Arch>;
     using D = typename L::D;
     constexpr int kLanes = int(D::size);
-    alignas(64) double lane[kLanes], lo[kLanes], hi[kLanes], b1[kLanes], b2[kLanes];
-    for (int k = 0; k < kLanes; ++k) lane[k] = double(k);
+    static_assert(kLanes <= 16);
+    alignas(64) double lo[kLanes], hi[kLanes], b1[kLanes], b2[kLanes];
+    const TriangleWalk& w = *in.walk;
     // The sloped edges: num = dx (ys - y0) + c with c = dy x0 - 128 dy - t (in int64, exact).
     D dx[3], y0[3], c[3], den[3];
     bool right[3];
     int sloped = 0;
-    for (int k = 0; k < 3; ++k) {
-        const SpanEdge& e = in.edges[k];
+    for (const SpanEdge& e : w.edges.edges) {
         if (e.dy == 0) continue;
         dx[sloped] = D(double(e.dx));
         y0[sloped] = D(double(e.y0));
@@ -34,9 +37,9 @@ int TileSpansT(const TileSpansInput& in) {
         right[sloped] = e.dy > 0;
         ++sloped;
     }
-    const D laneRow = D::load_unaligned(lane), xMin = D(double(in.xMin)), xMax = D(double(in.xMax));
-    const D p0x = D(in.p0x), p0y = D(in.p0y), ex1 = D(in.ex1), ey1 = D(in.ey1), ex2 = D(in.ex2), ey2 = D(in.ey2),
-            invArea = D(in.invArea), half = D(0.5);
+    const D laneRow = D::load_unaligned(kLaneOffsets), xMin = D(double(in.xMin)), xMax = D(double(in.xMax));
+    const D p0x = D(w.p0x), p0y = D(w.p0y), ex1 = D(w.ex1), ey1 = D(w.ey1), ex2 = D(w.ex2), ey2 = D(w.ey2),
+            invArea = D(w.invArea), half = D(0.5);
     int n = 0;
     for (int row = in.rowBegin; row < in.rowEnd; row += kLanes) {
         const D j = D(double(row)) + laneRow;
@@ -49,7 +52,6 @@ int TileSpansT(const TileSpansInput& in) {
             else
                 first = L::Max(first, D(0.0) - q);
         }
-        // TileSpans' barycentrics: (x0 + 0.5 - p0x, y + 0.5 - p0y), in its order.
         const D px = first + half - p0x, py = j + half - p0y;
         ((px * ey2 - py * ex2) * invArea).store_unaligned(b1);
         ((ex1 * py - ey1 * px) * invArea).store_unaligned(b2);
@@ -64,8 +66,8 @@ int TileSpansT(const TileSpansInput& in) {
             span.x1 = int(hi[k]) + 1 - in.tileX0;
             span.b1 = float(b1[k]);
             span.b2 = float(b2[k]);
-            span.db1 = in.db1;
-            span.db2 = in.db2;
+            span.db1 = w.db1;
+            span.db2 = w.db2;
         }
     }
     return n;

@@ -81,7 +81,7 @@ TEST(SpanWalker, MatchesTheReferenceCoverageExactly) {
             got[s.y] = {s.x0, s.x1};
             for (int k = 0; k < 3; ++k) {  // the same edges, from the same vertices
                 const auto& e = cov.edges[k];
-                ASSERT_EQ(setup.EdgeAt(k, s.x0, s.y),
+                ASSERT_EQ(simd::SpanWalker::EdgeAt(setup, k, s.x0, s.y),
                           e.Evaluate(ref::SampleCoordinate(s.x0), ref::SampleCoordinate(s.y)));
             }
         }

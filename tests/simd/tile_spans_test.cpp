@@ -18,16 +18,16 @@ namespace {
 class TileSpans : public TargetTest {};
 
 // The walker's spans with the barycentrics as TileSpans computes them beside it.
-std::vector<simd::SpanInput> WalkerSpans(const simd::SpanWalker::Setup& setup, const simd::TileSpansInput& in, int x1,
-                                         int y1) {
+std::vector<simd::SpanInput> WalkerSpans(const simd::TileSpansInput& in, int x1, int y1) {
+    const simd::TriangleWalk& w = *in.walk;
     std::vector<simd::SpanInput> out;
-    simd::SpanWalker walker(setup, in.tileX0, x1, in.tileY0, y1);
+    simd::SpanWalker walker(w.edges, in.tileX0, x1, in.tileY0, y1);
     simd::SpanWalker::Span span;
     while (walker.Next(span)) {
-        const double dx = span.x0 + 0.5 - in.p0x, dy = span.y + 0.5 - in.p0y;
+        const double dx = span.x0 + 0.5 - w.p0x, dy = span.y + 0.5 - w.p0y;
         out.push_back({span.y - in.tileY0, span.x0 - in.tileX0, span.x1 - in.tileX0,
-                       float((dx * in.ey2 - dy * in.ex2) * in.invArea), float((in.ex1 * dy - in.ey1 * dx) * in.invArea),
-                       in.db1, in.db2});
+                       float((dx * w.ey2 - dy * w.ex2) * w.invArea), float((w.ex1 * dy - w.ey1 * dx) * w.invArea),
+                       w.db1, w.db2});
     }
     return out;
 }
@@ -53,23 +53,24 @@ TEST_P(TileSpans, AreTheSpanWalkersBitForBit) {
         const std::int64_t area2 =
             (t.v[1].x - t.v[0].x) * (t.v[2].y - t.v[0].y) - (t.v[2].x - t.v[0].x) * (t.v[1].y - t.v[0].y);
         if (area2 < 0) std::swap(t.v[1], t.v[2]);
-        const simd::SpanWalker::Setup setup = simd::SpanWalker::Prepare({&t.v[0], &t.v[1], &t.v[2]});
+        simd::TriangleWalk w;
+        const simd::SpanSetup& setup = w.edges = simd::SpanWalker::Prepare({&t.v[0], &t.v[1], &t.v[2]});
         ASSERT_TRUE(setup.exactInDouble);
         simd::TileSpansInput in;
-        in.edges = setup.edges.data();
+        in.walk = &w;
         in.tileX0 = tileOrigin(rng), in.tileY0 = tileOrigin(rng);
         const int x1 = in.tileX0 + tileSize(rng), y1 = in.tileY0 + tileSize(rng);
         in.xMin = in.tileX0, in.xMax = x1 - 1;
         in.rowBegin = int(std::clamp<std::int64_t>(setup.firstRow, in.tileY0, y1));
         in.rowEnd = int(std::clamp<std::int64_t>(setup.endRow, in.tileY0, y1));
-        in.p0x = t.v[0].x / 256.0, in.p0y = t.v[0].y / 256.0;
-        in.ex1 = (t.v[1].x - t.v[0].x) / 256.0, in.ey1 = (t.v[1].y - t.v[0].y) / 256.0;
-        in.ex2 = (t.v[2].x - t.v[0].x) / 256.0, in.ey2 = (t.v[2].y - t.v[0].y) / 256.0;
-        in.invArea = 1.0 / (in.ex1 * in.ey2 - in.ex2 * in.ey1);
-        in.db1 = 0.25f, in.db2 = -0.5f;
+        w.p0x = t.v[0].x / 256.0, w.p0y = t.v[0].y / 256.0;
+        w.ex1 = (t.v[1].x - t.v[0].x) / 256.0, w.ey1 = (t.v[1].y - t.v[0].y) / 256.0;
+        w.ex2 = (t.v[2].x - t.v[0].x) / 256.0, w.ey2 = (t.v[2].y - t.v[0].y) / 256.0;
+        w.invArea = 1.0 / (w.ex1 * w.ey2 - w.ex2 * w.ey1);
+        w.db1 = 0.25f, w.db2 = -0.5f;
         std::vector<simd::SpanInput> out(std::size_t(in.rowEnd - in.rowBegin) + 1);
         in.out = out.data();
-        const std::vector<simd::SpanInput> expected = WalkerSpans(setup, in, x1, y1);
+        const std::vector<simd::SpanInput> expected = WalkerSpans(in, x1, y1);
         const int got = kernel(in);
         ASSERT_EQ(got, int(expected.size())) << "triangle " << n;
         for (std::size_t k = 0; k < expected.size(); ++k) {
