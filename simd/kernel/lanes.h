@@ -123,6 +123,27 @@ struct Lanes {
         else
             xsimd::select(xsimd::bool_cast(m), v, I::load_unaligned(p)).store_unaligned(p);
     }
+    // AVX-512 only (PackShortSpans, shade.h): the lanes of `bits` loaded from p, the others
+    // kept from v; v's lanes of m and `bits` stored to p. Masked lanes are neither read nor
+    // written (nor fault).
+#if defined(__AVX512F__)
+    static F LoadLanes(const F& v, std::uint32_t bits, const float* p) {
+        static_assert(kAvx512);
+        return F(_mm512_mask_loadu_ps(v, static_cast<__mmask16>(bits), p));
+    }
+    static I LoadIntLanes(const I& v, std::uint32_t bits, const std::uint32_t* p) {
+        static_assert(kAvx512);
+        return I(_mm512_mask_loadu_epi32(v, static_cast<__mmask16>(bits), p));
+    }
+    static void StoreLanes(float* p, const M& m, std::uint32_t bits, const F& v) {
+        static_assert(kAvx512);
+        _mm512_mask_storeu_ps(p, static_cast<__mmask16>(m) & static_cast<__mmask16>(bits), v);
+    }
+    static void StoreIntLanes(std::uint32_t* p, const M& m, std::uint32_t bits, const I& v) {
+        static_assert(kAvx512);
+        _mm512_mask_storeu_epi32(p, static_cast<__mmask16>(m) & static_cast<__mmask16>(bits), v);
+    }
+#endif
     // A non-temporal store to a batch-aligned address (xsimd 8.1 has none; AArch64's STNP has
     // no intrinsic, so neon64 stores plainly and needs no fence).
     static void Stream(float* p, const F& v) {
