@@ -75,11 +75,13 @@ struct Lanes {
     // xsimd 8.1 emulates the float gather lane by lane (an insert per lane) on AVX2 and
     // AVX-512 alike; the instruction is native on both.
     static constexpr bool kAvx2 = std::is_base_of<xsimd::avx2, Arch>::value && !kAvx512;
-    static F Gather(const float* base, const I& index) {
+    // The lanes of `live` only, where the instruction can skip the others (their values are
+    // unspecified): a dead lane's texel would be fetched for nothing.
+    static F Gather(const float* base, const I& index, const M& live) {
         if constexpr (kAvx512)
-            return F(_mm512_i32gather_ps(index, base, 4));
+            return F(_mm512_mask_i32gather_ps(F(0.0f), live, index, base, 4));
         else if constexpr (kAvx2)
-            return F(_mm256_i32gather_ps(base, index, 4));
+            return F(_mm256_mask_i32gather_ps(F(0.0f), base, index, live, 4));
         else
             return F::gather(base, index);
     }
@@ -247,8 +249,8 @@ struct Lanes<Twin<Arch>> {
     static F Fnma(const F& a, const F& b, const F& c) { return {H::Fnma(a.lo, b.lo, c.lo), H::Fnma(a.hi, b.hi, c.hi)}; }
     static F InvSqrt(const F& x) { return {H::InvSqrt(x.lo), H::InvSqrt(x.hi)}; }
     static F Div(const F& a, const F& b) { return {H::Div(a.lo, b.lo), H::Div(a.hi, b.hi)}; }
-    static F Gather(const float* base, const I& index) {
-        return {H::Gather(base, index.lo), H::Gather(base, index.hi)};
+    static F Gather(const float* base, const I& index, const M& live) {
+        return {H::Gather(base, index.lo, live.lo), H::Gather(base, index.hi, live.hi)};
     }
     static F Abs(const F& x) { return {H::Abs(x.lo), H::Abs(x.hi)}; }
     static I Min(const I& a, const I& b) { return {H::Min(a.lo, b.lo), H::Min(a.hi, b.hi)}; }

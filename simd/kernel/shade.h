@@ -265,7 +265,7 @@ void ShadeSpansT(const KernelParams& params, const TriangleConstants& tri, const
             auto shadowed = [&](int l, const B& attenuation) __attribute__((always_inline)) {
                 // Shadows scale the light's diffuse and specular terms by its visibility.
                 if constexpr (kVisibility == Visibility::kMaps) {
-                    return attenuation * MapVisibility<A>(maps, l, p);
+                    return attenuation * MapVisibility<A>(maps, l, p, pass);
                 } else if constexpr (kVisibility != Visibility::kAlways) {
                     if (planesApply) return attenuation * load(params.visibility[l]);
                 }

@@ -12,10 +12,11 @@ namespace slr::simd::detail {
 
 // The fraction of the (2 pcf + 1)^2 shadow-map taps around P that see light sample l: P in
 // texel space by its face's matrix (X/W, Y/W; depth D), nearest texel, biased compare. A cube
-// map picks each lane's face by the major axis of P - light (as ref::CubeFace).
+// map picks each lane's face by the major axis of P - light (as ref::CubeFace). Lanes outside
+// `live` (not drawn) get unspecified values.
 template <class Arch>
-[[gnu::always_inline]] inline typename Lanes<Arch>::F MapVisibility(const ShadowMaps& maps, int l,
-                                                                    const Vec3B<Arch>& p) {
+[[gnu::always_inline]] inline typename Lanes<Arch>::F MapVisibility(const ShadowMaps& maps, int l, const Vec3B<Arch>& p,
+                                                                    const typename Lanes<Arch>::M& live) {
     using L = Lanes<Arch>;
     using B = typename L::F;
     using BI = typename L::I;
@@ -59,7 +60,7 @@ template <class Arch>
     const BI faceBase = face * BI(maps.size * maps.size);
     auto tapLit = [&](int di, int dj) __attribute__((always_inline)) {
         const BI i = L::Min(L::Max(ci + BI(di), zero), last), j = L::Min(L::Max(cj + BI(dj), zero), last);
-        return depth <= L::Gather(maps.depth, faceBase + j * size + i);
+        return depth <= L::Gather(maps.depth, faceBase + j * size + i, live);
     };
     // Behind the light's camera (w <= 0): not in this map, lit.
     const auto behind = !(w > B(0.0f));
