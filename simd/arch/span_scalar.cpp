@@ -98,7 +98,7 @@ struct Lanes<ScalarArch> {
     static I ToInt(F a) { return {a.v >= -2147483648.0f && a.v < 2147483648.0f ? std::int32_t(a.v) : INT32_MIN}; }
     static F ToFloat(I a) { return {float(a.v)}; }
     static F Select(M m, F a, F b) { return m.v ? a : b; }
-    static F Gather(const float* base, I index, M) { return {base[index.v]}; }
+    static F Gather(const float* base, I index, M) { return {base[index.v]}; }  // (every lane)
     static F Abs(F x) { return {std::fabs(x.v)}; }
     static I Min(I a, I b) { return {std::min(a.v, b.v)}; }
     static I Max(I a, I b) { return {std::max(a.v, b.v)}; }

@@ -75,13 +75,14 @@ struct Lanes {
     // xsimd 8.1 emulates the float gather lane by lane (an insert per lane) on AVX2 and
     // AVX-512 alike; the instruction is native on both.
     static constexpr bool kAvx2 = std::is_base_of<xsimd::avx2, Arch>::value && !kAvx512;
-    // The lanes of `live` only, where the instruction can skip the others (their values are
-    // unspecified): a dead lane's texel would be fetched for nothing.
-    static F Gather(const float* base, const I& index, const M& live) {
+    // The lanes of `live` at least (the others' values are unspecified): AVX-512's gather skips
+    // the others, whose texels would be fetched for nothing. (AVX2's masked form takes its mask
+    // as a vector: more instructions per pixel than the fetches it saves.)
+    static F Gather(const float* base, const I& index, [[maybe_unused]] const M& live) {
         if constexpr (kAvx512)
             return F(_mm512_mask_i32gather_ps(F(0.0f), live, index, base, 4));
         else if constexpr (kAvx2)
-            return F(_mm256_mask_i32gather_ps(F(0.0f), base, index, live, 4));
+            return F(_mm256_i32gather_ps(base, index, 4));
         else
             return F::gather(base, index);
     }
