@@ -262,11 +262,11 @@ void PrepareWalk(const std::array<const ScreenVertex*, 3>& v, bool snappedInterp
                  TriangleWalk& walk, SpanWalker::Division division);
 TriangleWalk PrepareWalk(const ScreenGeometry& g, std::uint32_t t, bool invertedTieBreak);
 // One screen triangle's kernel constants, walk and polygon piece (piece null: no scanned
-// polygons in the frame); the frame's divisions are kDoubleWhereExact, the oracle's kInteger.
+// polygons in the frame); the frame's divisions are kShifts, the oracle's kInteger.
 void SetUpTriangle(const RendererState& state, const std::array<const ScreenVertex*, 3>& v, std::uint32_t source,
                    bool snappedInterpolation, std::uint32_t t, bool perspective, TriangleConstants& constants,
                    TriangleWalk& walk, PolygonPiece* piece,
-                   SpanWalker::Division division = SpanWalker::Division::kDoubleWhereExact);
+                   SpanWalker::Division division = SpanWalker::Division::kShifts);
 // The triangle's spans within the tile, with barycentrics, into scratch.spans; their number.
 // Span `span` (tile coordinates, the tile's corner at x0, y0) of piece t of a scanned polygon,
 // re-expressed for the kernel: `out`, holding t's constants, gets the textbook's start values

@@ -45,8 +45,7 @@ bool InEdgeRange(std::int64_t c) { return c > -(std::int64_t(1) << 30) && c < (s
 // TileSpansKernel's bound on |num| needs coordinates below 2^24 (simd/span_kernel.h).
 bool InExactRange(std::int64_t c) { return c > -(std::int64_t(1) << 24) && c < (std::int64_t(1) << 24); }
 
-// kFast: floor divisions by 256 as arithmetic shifts, the others by FloorDivMod; else all by
-// int64 division.
+// kFast: floor divisions by 256 as arithmetic shifts; else by int64 division.
 template <bool kFast>
 void PrepareWith(const std::array<const ScreenVertex*, 3>& v, bool invertedTieBreak, SpanWalker::Setup& s) {
     auto floorDiv = [](std::int64_t a, std::int64_t b) {

@@ -27,11 +27,11 @@ public:
     static std::int64_t EdgeAt(const Setup& setup, int k, int x, int y);
     // invertedTieBreak plants a fault for the fuzzer's tests: samples on an edge go to the
     // right/bottom triangle.
-    // How its floor divisions are done: by int64 division (the definition, for the front-end
-    // oracle), or through a double quotient where that is exact (the frame's: span_walker.cpp).
-    enum class Division { kInteger, kDoubleWhereExact };
+    // How its floor divisions by 256 are done: by int64 division (the definition, for the
+    // front-end oracle), or as shifts (the frame's).
+    enum class Division { kInteger, kShifts };
     static void Prepare(const std::array<const ScreenVertex*, 3>& v, Setup& setup, bool invertedTieBreak = false,
-                        Division division = Division::kDoubleWhereExact);
+                        Division division = Division::kShifts);
     static Setup Prepare(const std::array<const ScreenVertex*, 3>& v, bool invertedTieBreak = false) {
         Setup setup;
         Prepare(v, setup, invertedTieBreak);

@@ -122,7 +122,7 @@ TriangleWalk PrepareWalk(const ScreenGeometry& g, std::uint32_t t, bool inverted
     const ScreenGeometry::Triangle& tri = g.triangles[t];
     TriangleWalk w;
     PrepareWalk({&g.vertices[tri.v[0]], &g.vertices[tri.v[1]], &g.vertices[tri.v[2]]}, tri.snappedInterpolation,
-                invertedTieBreak, w, SpanWalker::Division::kDoubleWhereExact);
+                invertedTieBreak, w, SpanWalker::Division::kShifts);
     return w;
 }
 

@@ -13,8 +13,13 @@
 namespace slr::simd {
 namespace detail {
 
-// Lane k's offset, k = 0 .. 15 (the widest batch of doubles is 8).
-alignas(64) inline constexpr double kLaneOffsets[16] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15};
+// Lane k's number, k = 0 .. 15 (the widest batch of doubles is 8). A member of a template on
+// Arch: an inline variable would be one symbol shared by every target's object
+// (scripts/check-arch-objects.sh).
+template <class Arch>
+struct DoubleLaneNumbers {
+    alignas(64) static constexpr double kValues[16] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15};
+};
 
 template <class Arch>
 int TileSpansT(const TileSpansInput& in) {
@@ -37,7 +42,8 @@ int TileSpansT(const TileSpansInput& in) {
         right[sloped] = e.dy > 0;
         ++sloped;
     }
-    const D laneRow = D::load_unaligned(kLaneOffsets), xMin = D(double(in.xMin)), xMax = D(double(in.xMax));
+    const D laneRow = D::load_unaligned(DoubleLaneNumbers<Arch>::kValues), xMin = D(double(in.xMin)),
+            xMax = D(double(in.xMax));
     const D p0x = D(w.p0x), p0y = D(w.p0y), ex1 = D(w.ex1), ey1 = D(w.ey1), ex2 = D(w.ex2), ey2 = D(w.ey2),
             invArea = D(w.invArea), half = D(0.5);
     int n = 0;
