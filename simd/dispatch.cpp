@@ -44,6 +44,10 @@ struct TileSpansEntry {
     static int Call(const TileSpansInput& in) { return TileSpansKernel{}(Arch{}, in); }
 };
 template <class Arch>
+struct ClearTileEntry {
+    static void Call(const ClearTileInput& in) { ClearTileKernel{}(Arch{}, in); }
+};
+template <class Arch>
 struct ResolveEntry {
     static void Call(const ResolveInput& in) { ResolveKernel{}(Arch{}, in); }
 };
@@ -189,6 +193,10 @@ SpanFunction GetSpanFunction(Target target) {
 // A library provides the span kernel; the stages around it are slr's best target's.
 ResolveFunction GetResolveFunction(Target target) {
     return EntryFor<ResolveEntry>(Info(target).library ? BestTarget() : target);
+}
+
+ClearTileFunction GetClearTileFunction(Target target) {
+    return EntryFor<ClearTileEntry>(Info(target).library ? BestTarget() : target);
 }
 
 VertexProjectionFunction GetVertexProjectionFunction(Target target) {

@@ -57,6 +57,11 @@ ResolveFunction GetResolveFunction(Target target);
 using VertexLightingFunction = void (*)(const KernelParams&, const VertexLightingInput&);
 VertexLightingFunction GetVertexLightingFunction(Target target);
 
+// A tile's depth and id planes cleared on one target (ClearTileKernel); throws as
+// GetSpanFunction. A library target's: slr's best target's.
+using ClearTileFunction = void (*)(const ClearTileInput&);
+ClearTileFunction GetClearTileFunction(Target target);
+
 // The vertex stage's per-vertex part on one target (VertexProjectionKernel); throws as
 // GetSpanFunction. A library target's: slr's best target's.
 using VertexProjectionFunction = void (*)(const VertexProjectionInput&);

@@ -33,6 +33,7 @@ RendererState::RendererState(const Scene& sceneToRender, Target kernelTarget, Fr
       lightVertices(GetVertexLightingFunction(kernelTarget)),
       projectVertices(GetVertexProjectionFunction(kernelTarget)),
       tileSpans(GetTileSpansFunction(kernelTarget)),
+      clearTile(GetClearTileFunction(kernelTarget)),
       world(BuildWorldGeometry(scene)),
       camera(MakeCameraTransform(scene.camera, scene.width, scene.height)),
       maskCamera(MakeCameraTransform(

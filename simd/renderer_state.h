@@ -201,6 +201,7 @@ struct RendererState {
     VertexLightingFunction lightVertices;
     VertexProjectionFunction projectVertices;
     TileSpansFunction tileSpans;
+    ClearTileFunction clearTile;
     bool invertedTieBreak = false, tileSpanEndFault = false;  // planted faults (Renderer::Faults)
     bool polygonHalfPixelFault = false;
     Renderer::StencilCounting stencilCounting = Renderer::StencilCounting::kZFail;

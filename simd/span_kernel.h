@@ -268,6 +268,20 @@ struct ResolveKernel {
     void operator()(Arch, const ResolveInput& in) const;
 };
 
+// Scope: a tile's depth and id planes (FrameView layout) cleared before its triangles are drawn:
+// depth 1 and no triangle in columns [0, cols) of rows [0, rows); whole batches, so the
+// padding after each row (at least a batch) may be written too.
+struct ClearTileInput {
+    float* z = nullptr;
+    std::uint32_t* id = nullptr;
+    int cols = 0, rows = 0;
+    std::ptrdiff_t stride = 0;  // elements per row
+};
+struct ClearTileKernel {
+    template <class Arch>
+    void operator()(Arch, const ClearTileInput& in) const;
+};
+
 // A triangle's edge from vertex k to vertex k + 1 as the span walker keeps it, snapped Fixed.8
 // coordinates in 32 bits (snapped coordinates stay within 2^28.1 subpixels, vertex_stage.h;
 // SpanWalker::Prepare refuses more), so that a frame's set-up takes fewer cache lines; every
@@ -323,6 +337,7 @@ struct TileSpansKernel {
     EXT template void ArithmeticProbeKernel::operator()<ARCH>(ARCH, const float*, const float*, float*, float*,     \
                                                               std::int32_t*, std::int32_t*, int) const;             \
     EXT template void ResolveKernel::operator()<ARCH>(ARCH, const ResolveInput&) const;                             \
+    EXT template void ClearTileKernel::operator()<ARCH>(ARCH, const ClearTileInput&) const;                         \
     EXT template void VertexLightingKernel::operator()<ARCH>(ARCH, const KernelParams&, const VertexLightingInput&) \
         const;                                                                                                      \
     EXT template void VertexProjectionKernel::operator()<ARCH>(ARCH, const VertexProjectionInput&) const;           \

@@ -100,10 +100,7 @@ void DrawTile(RendererState& state, int tileX, int tileY, TileScratch& s) {
         Resolve(state, x0, y0, cols, rows, nullptr);
         return;
     }
-    for (int j = 0; j < rows; ++j) {
-        std::fill_n(s.z.begin() + j * state.tileStride, cols, 1.0f);
-        std::fill_n(s.id.begin() + j * state.tileStride, cols, kNoTriangle);
-    }
+    state.clearTile({s.z.data(), s.id.data(), cols, rows, state.tileStride});
     if (state.guardPadding) FillPadding(state, cols, rows, s);
     const FrameView frame{s.r.data(), s.g.data(), s.b.data(), s.z.data(), s.id.data(), state.tileStride};
     KernelParams params = state.params;

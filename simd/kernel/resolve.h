@@ -116,4 +116,24 @@ void ResolveKernel::operator()(Arch, const ResolveInput &in) const {
     L::StreamFence();  // the frame complete before another thread (or the caller) reads it
 }
 
+template <class Arch>
+void ClearTileKernel::operator()(Arch, const ClearTileInput &in) const {
+    using L = detail::Lanes<Arch>;
+    using B = typename L::F;
+    using BI = typename L::I;
+    constexpr int kLanes = int(B::size);
+    static_assert(kLanes <= kRowPadding);
+    const B far(1.0f);
+    const BI none(static_cast<std::int32_t>(kResolveNoTriangle));
+    // Whole batches to the row's last pixel: the padding after it holds at least a batch.
+    for (int j = 0; j < in.rows; ++j) {
+        float *const z = in.z + j * in.stride;
+        std::int32_t *const id = reinterpret_cast<std::int32_t *>(in.id + j * in.stride);
+        for (int i = 0; i < in.cols; i += kLanes) {
+            far.store_unaligned(z + i);
+            none.store_unaligned(id + i);
+        }
+    }
+}
+
 }  // namespace slr::simd
