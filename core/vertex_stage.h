@@ -51,8 +51,10 @@ struct ScreenTriangle {
     bool snappedInterpolation = false;
 };
 
-// Where vertex v sits for attribute interpolation, in pixels.
-inline std::array<double, 2> InterpolationPoint(const ScreenVertex& v, bool snapped) {
+// Where vertex v sits for attribute interpolation, in pixels (v: a ScreenVertex, or any
+// corner with its snapped x, y and exact sx, sy).
+template <class Corner>
+std::array<double, 2> InterpolationPoint(const Corner& v, bool snapped) {
     if (snapped) return {double(v.x) / double(kSubpixelScale), double(v.y) / double(kSubpixelScale)};
     return {v.sx, v.sy};
 }

@@ -22,22 +22,7 @@ std::array<int, 4> TileBounds(const ScreenGeometry& g, std::size_t t, int width,
 
 std::array<int, 4> TileBounds(const std::array<const ScreenVertex*, 3>& corners, int width, int height, int tileSize) {
     // The tiles the triangle's covered-sample bounding box touches.
-    const std::int64_t half = kSubpixelScale / 2;
-    auto first = [&](std::int64_t v) {
-        return std::clamp<std::int64_t>((v - half + kSubpixelScale - 1) >> 8, 0, INT32_MAX);
-    };
-    auto last = [&](std::int64_t v) { return std::clamp<std::int64_t>((v - half) >> 8, -1, INT32_MAX); };
-    std::int64_t minX = INT64_MAX, maxX = INT64_MIN, minY = INT64_MAX, maxY = INT64_MIN;
-    for (const ScreenVertex* v : corners) {
-        const ScreenVertex& sv = *v;
-        minX = std::min(minX, sv.x), maxX = std::max(maxX, sv.x);
-        minY = std::min(minY, sv.y), maxY = std::max(maxY, sv.y);
-    }
-    const std::int64_t px0 = first(minX), px1 = std::min<std::int64_t>(last(maxX), width - 1);
-    const std::int64_t py0 = first(minY), py1 = std::min<std::int64_t>(last(maxY), height - 1);
-    if (px0 > px1 || py0 > py1) return {0, 0, 0, 0};
-    // (In int: all four lie in [0, width or height) here, and a 32-bit division is the faster.)
-    return {int(px0) / tileSize, int(px1) / tileSize + 1, int(py0) / tileSize, int(py1) / tileSize + 1};
+    return TileBoundsOf(*corners[0], *corners[1], *corners[2], width, height, tileSize);
 }
 
 void BinTriangles(const ScreenGeometry& g, int width, int height, int tileSize, int tilesX, int tilesY, Bins& bins) {

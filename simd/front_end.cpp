@@ -71,7 +71,9 @@ void ProjectedScreenVertex(const RendererState& state, const VertexColours& colo
     }
 }
 
-// A kept triangle's corners: copies of the projected vertices, or pointers into the clipped geometry.
+// A kept triangle's corners: copies of the projected vertices (as the front-end oracle compares
+// them; the frame's set-up reads them in place, SetUpProjectedTriangle), or pointers into the
+// clipped geometry.
 std::array<const ScreenVertex*, 3> CornersOf(const RendererState& state, const VertexColours& colours,
                                              const FrontEnd::PartialGeometry& part, const KeptTriangle& kept,
                                              Corners& scratch) {
@@ -179,12 +181,21 @@ void RunFrontEnd(RendererState& state, const VertexColours& colours) {
             std::fill(count, count + tiles, 0u);
             for (std::size_t k = chunk.localBegin, t = chunk.first; k < chunk.localEnd; ++k, ++t) {
                 const KeptTriangle& kept = part.kept[k];
-                const std::array<const ScreenVertex*, 3> v = CornersOf(state, colours, part, kept, scratch);
                 state.setUp.sources[t] = kept.source;
-                SetUpTriangle(state, v, kept.source, kept.snappedInterpolation, std::uint32_t(t), perspective,
-                              state.setUp.constants[t], state.setUp.walks[t],
-                              state.setUp.pieces.empty() ? nullptr : &state.setUp.pieces[t]);
-                state.bins.bounds[t] = TileBounds(v, state.scene.width, state.scene.height, state.tileSize);
+                PolygonPiece* piece = state.setUp.pieces.empty() ? nullptr : &state.setUp.pieces[t];
+                if (kept.clipped) {
+                    const std::array<const ScreenVertex*, 3> v = CornersOf(state, colours, part, kept, scratch);
+                    SetUpTriangle(state, v, kept.source, kept.snappedInterpolation, std::uint32_t(t), perspective,
+                                  state.setUp.constants[t], state.setUp.walks[t], piece);
+                    state.bins.bounds[t] = TileBounds(v, state.scene.width, state.scene.height, state.tileSize);
+                } else {  // (the projected vertices read in place)
+                    SetUpProjectedTriangle(state, colours, kept.v, kept.backFacing, kept.source,
+                                           kept.snappedInterpolation, std::uint32_t(t), perspective,
+                                           state.setUp.constants[t], state.setUp.walks[t], piece);
+                    const ProjectedVertex* p = state.projected.vertices.data();
+                    state.bins.bounds[t] = TileBoundsOf(p[kept.v[0]], p[kept.v[1]], p[kept.v[2]], state.scene.width,
+                                                        state.scene.height, state.tileSize);
+                }
             }
             // (A loop of its own: inside the one above it slowed the set-up by more than it took.)
             const std::size_t end = chunk.first + (chunk.localEnd - chunk.localBegin);

@@ -268,6 +268,12 @@ void SetUpTriangle(const RendererState& state, const std::array<const ScreenVert
                    bool snappedInterpolation, std::uint32_t t, bool perspective, TriangleConstants& constants,
                    TriangleWalk& walk, PolygonPiece* piece,
                    SpanWalker::Division division = SpanWalker::Division::kShifts);
+// The same for a triangle of projected vertices (world vertices `corners`, as KeptTriangle has
+// them), read in place: the ScreenVertex the shared stage would make of each is not built.
+void SetUpProjectedTriangle(const RendererState& state, const VertexColours& colours,
+                            const std::array<std::uint32_t, 3>& corners, bool backFacing, std::uint32_t source,
+                            bool snappedInterpolation, std::uint32_t t, bool perspective, TriangleConstants& constants,
+                            TriangleWalk& walk, PolygonPiece* piece);
 // The triangle's spans within the tile, with barycentrics, into scratch.spans; their number.
 // Span `span` (tile coordinates, the tile's corner at x0, y0) of piece t of a scanned polygon,
 // re-expressed for the kernel: `out`, holding t's constants, gets the textbook's start values

@@ -46,8 +46,8 @@ bool InEdgeRange(std::int64_t c) { return c > -(std::int64_t(1) << 30) && c < (s
 bool InExactRange(std::int64_t c) { return c > -(std::int64_t(1) << 24) && c < (std::int64_t(1) << 24); }
 
 // kFast: floor divisions by 256 as arithmetic shifts; else by int64 division.
-template <bool kFast>
-void PrepareWith(const std::array<const ScreenVertex*, 3>& v, bool invertedTieBreak, SpanWalker::Setup& s) {
+template <bool kFast, class Corner>
+void PrepareWith(const std::array<const Corner*, 3>& v, bool invertedTieBreak, SpanWalker::Setup& s) {
     auto floorDiv = [](std::int64_t a, std::int64_t b) {
         if constexpr (kFast) return a >> 8;  // b = kOne (floor: the shift is arithmetic)
         std::int64_t q, r;
@@ -57,15 +57,15 @@ void PrepareWith(const std::array<const ScreenVertex*, 3>& v, bool invertedTieBr
     std::int64_t dx[3], dy[3];
     s.exactInDouble = 1;
     for (int k = 0; k < 3; ++k) {
-        const ScreenVertex& a = *v[std::size_t(k)];
-        const ScreenVertex& b = *v[std::size_t((k + 1) % 3)];
+        const Corner& a = *v[std::size_t(k)];
+        const Corner& b = *v[std::size_t((k + 1) % 3)];
         if (!InEdgeRange(a.x) || !InEdgeRange(a.y))
             throw std::logic_error("span walker: a snapped coordinate beyond the guard band's 2^28.1 subpixels");
         dx[k] = b.x - a.x, dy[k] = b.y - a.y;
         s.exactInDouble &= InExactRange(a.x) && InExactRange(a.y) ? 1 : 0;
     }
     std::int64_t minY = v[0]->y, maxY = v[0]->y;
-    for (const ScreenVertex* p : v) {
+    for (const Corner* p : v) {
         minY = std::min(minY, p->y);
         maxY = std::max(maxY, p->y);
     }
@@ -74,7 +74,7 @@ void PrepareWith(const std::array<const ScreenVertex*, 3>& v, bool invertedTieBr
     s.firstRow = floorDiv(minY - kHalf + kOne - 1, kOne);
     s.endRow = s.area2 == 0 ? s.firstRow : floorDiv(maxY - kHalf, kOne) + 1;
     for (int k = 0; k < 3; ++k) {
-        const ScreenVertex& a = *v[std::size_t(k)];
+        const Corner& a = *v[std::size_t(k)];
         SpanEdge& e = s.edges[k];
         e.dx = std::int32_t(dx[k]);
         e.dy = std::int32_t(dy[k]);
@@ -91,14 +91,25 @@ void PrepareWith(const std::array<const ScreenVertex*, 3>& v, bool invertedTieBr
     }
 }
 
+template <class Corner>
+void PrepareBy(const std::array<const Corner*, 3>& v, SpanWalker::Setup& setup, bool invertedTieBreak,
+               SpanWalker::Division division) {
+    if (division == SpanWalker::Division::kInteger)
+        PrepareWith<false>(v, invertedTieBreak, setup);
+    else
+        PrepareWith<true>(v, invertedTieBreak, setup);
+}
+
 }  // namespace
 
 void SpanWalker::Prepare(const std::array<const ScreenVertex*, 3>& v, Setup& setup, bool invertedTieBreak,
                          Division division) {
-    if (division == Division::kInteger)
-        PrepareWith<false>(v, invertedTieBreak, setup);
-    else
-        PrepareWith<true>(v, invertedTieBreak, setup);
+    PrepareBy(v, setup, invertedTieBreak, division);
+}
+
+void SpanWalker::Prepare(const std::array<const ProjectedVertex*, 3>& v, Setup& setup, bool invertedTieBreak,
+                         Division division) {
+    PrepareBy(v, setup, invertedTieBreak, division);
 }
 
 // Edge e's bound on row `row`. With c = E at x = 0 of the row, dx (ys - y0) + dy x0:

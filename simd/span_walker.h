@@ -32,6 +32,9 @@ public:
     enum class Division { kInteger, kShifts };
     static void Prepare(const std::array<const ScreenVertex*, 3>& v, Setup& setup, bool invertedTieBreak = false,
                         Division division = Division::kShifts);
+    // The same from the vectorised vertex stage's records (their snapped x, y are ScreenVertex's).
+    static void Prepare(const std::array<const ProjectedVertex*, 3>& v, Setup& setup, bool invertedTieBreak,
+                        Division division);
     static Setup Prepare(const std::array<const ScreenVertex*, 3>& v, bool invertedTieBreak = false) {
         Setup setup;
         Prepare(v, setup, invertedTieBreak);

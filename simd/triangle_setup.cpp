@@ -6,26 +6,34 @@
 
 namespace slr::simd {
 
-void SetUpTriangle(const RendererState& state, const std::array<const ScreenVertex*, 3>& v, std::uint32_t source,
-                   bool snappedInterpolation, std::uint32_t t, bool perspective, TriangleConstants& tc,
-                   TriangleWalk& walk, PolygonPiece* piece, SpanWalker::Division division) {
-    PrepareWalk(v, snappedInterpolation, state.invertedTieBreak, walk, division);
+namespace {
+
+template <class Corner>
+void PrepareWalkOf(const std::array<const Corner*, 3>& v, bool snappedInterpolation, bool invertedTieBreak,
+                   TriangleWalk& w, SpanWalker::Division division) {
+    SpanWalker::Prepare(v, w.edges, invertedTieBreak, division);
+    std::array<std::array<double, 2>, 3> p;
+    for (int k = 0; k < 3; ++k) p[std::size_t(k)] = InterpolationPoint(*v[std::size_t(k)], snappedInterpolation);
+    w.p0x = p[0][0];
+    w.p0y = p[0][1];
+    w.ex1 = p[1][0] - p[0][0], w.ey1 = p[1][1] - p[0][1];
+    w.ex2 = p[2][0] - p[0][0], w.ey2 = p[2][1] - p[0][1];
+    w.invArea = 1.0 / (w.ex1 * w.ey2 - w.ex2 * w.ey1);
+    w.db1 = float(w.ey2 * w.invArea);
+    w.db2 = float(-w.ey1 * w.invArea);
+}
+
+// The set-up after the walk, from each corner's slot values in double (values[k][s]: z, q and
+// the varyings this shading reads, premultiplied by q in perspective interpolation); the
+// kernel gets a0 and the differences in float. The other slots keep the 0 they were created
+// with.
+void StoreConstants(const RendererState& state, const double (&values)[3][kNumSlots], std::uint32_t source,
+                    std::uint32_t t, TriangleConstants& tc, PolygonPiece* piece) {
     const auto& world = state.world.triangles[source];
     tc.id = t;
     tc.material = world.material;
     tc.receiver = world.receiver;
     for (int k = 0; k < 3; ++k) tc.faceNormal[k] = float(world.faceNormal[k]);
-    // Per-vertex slot values in double; the kernel gets a0 and the differences in float. Only
-    // the slots this shading reads (the others keep the 0 they were created with).
-    const int first = FirstVaryingSlot(state.params.shading), end = EndVaryingSlot(state.params.shading);
-    double values[3][kNumSlots];
-    for (int k = 0; k < 3; ++k) {
-        const ScreenVertex& sv = *v[std::size_t(k)];
-        const double weight = perspective ? sv.q : 1.0;
-        values[k][kSlotZ] = sv.zWin;
-        values[k][kSlotQ] = sv.q;
-        for (int s = first; s < end; ++s) values[k][s] = sv.varyings[std::size_t(s - kSlotFirstVarying)] * weight;
-    }
     auto store = [&](int s) {
         tc.a0[s] = float(values[0][s]);
         tc.d1[s] = float(values[1][s] - values[0][s]);
@@ -33,6 +41,7 @@ void SetUpTriangle(const RendererState& state, const std::array<const ScreenVert
     };
     store(kSlotZ);
     store(kSlotQ);
+    const int first = FirstVaryingSlot(state.params.shading), end = EndVaryingSlot(state.params.shading);
     for (int s = first; s < end; ++s) store(s);
     if (piece) {
         *piece = PolygonPiece{};
@@ -43,6 +52,54 @@ void SetUpTriangle(const RendererState& state, const std::array<const ScreenVert
             piece->dz2 = values[2][kSlotZ] - values[0][kSlotZ];
         }
     }
+}
+
+}  // namespace
+
+void SetUpTriangle(const RendererState& state, const std::array<const ScreenVertex*, 3>& v, std::uint32_t source,
+                   bool snappedInterpolation, std::uint32_t t, bool perspective, TriangleConstants& tc,
+                   TriangleWalk& walk, PolygonPiece* piece, SpanWalker::Division division) {
+    PrepareWalkOf(v, snappedInterpolation, state.invertedTieBreak, walk, division);
+    const int first = FirstVaryingSlot(state.params.shading), end = EndVaryingSlot(state.params.shading);
+    double values[3][kNumSlots];
+    for (int k = 0; k < 3; ++k) {
+        const ScreenVertex& sv = *v[std::size_t(k)];
+        const double weight = perspective ? sv.q : 1.0;
+        values[k][kSlotZ] = sv.zWin;
+        values[k][kSlotQ] = sv.q;
+        for (int s = first; s < end; ++s) values[k][s] = sv.varyings[std::size_t(s - kSlotFirstVarying)] * weight;
+    }
+    StoreConstants(state, values, source, t, tc, piece);
+}
+
+void SetUpProjectedTriangle(const RendererState& state, const VertexColours& colours,
+                            const std::array<std::uint32_t, 3>& corners, bool backFacing, std::uint32_t source,
+                            bool snappedInterpolation, std::uint32_t t, bool perspective, TriangleConstants& tc,
+                            TriangleWalk& walk, PolygonPiece* piece) {
+    const ProjectedVertex* projected = state.projected.vertices.data();
+    const std::array<const ProjectedVertex*, 3> v{&projected[corners[0]], &projected[corners[1]],
+                                                  &projected[corners[2]]};
+    PrepareWalkOf(v, snappedInterpolation, state.invertedTieBreak, walk, SpanWalker::Division::kShifts);
+    // The varyings the shared stage's ScreenVertex would carry (the world vertex's position,
+    // normal and the side's colour), those this shading reads, in SetUpTriangle's arithmetic.
+    const int first = FirstVaryingSlot(state.params.shading), end = EndVaryingSlot(state.params.shading);
+    const std::vector<Vec3>* colour = backFacing && colours.back ? colours.back : colours.front;
+    auto reads = [&](int slot) { return first <= slot && slot < end; };
+    double values[3][kNumSlots];
+    for (int k = 0; k < 3; ++k) {
+        const ProjectedVertex& p = *v[std::size_t(k)];
+        const std::uint32_t i = corners[std::size_t(k)];
+        const double weight = perspective ? p.q : 1.0;
+        values[k][kSlotZ] = p.zWin;
+        values[k][kSlotQ] = p.q;
+        if (reads(kSlotPosition))
+            for (int c = 0; c < 3; ++c) values[k][kSlotPosition + c] = state.world.positions[i][c] * weight;
+        if (reads(kSlotNormal))
+            for (int c = 0; c < 3; ++c) values[k][kSlotNormal + c] = state.world.normals[i][c] * weight;
+        if (reads(kSlotColour))
+            for (int c = 0; c < 3; ++c) values[k][kSlotColour + c] = (colour ? (*colour)[i][c] : 0.0) * weight;
+    }
+    StoreConstants(state, values, source, t, tc, piece);
 }
 
 void ScanPolygons(RendererState& state, const VertexColours& colours) {
@@ -106,16 +163,7 @@ bool PolygonSpanConstants(const RendererState& state, std::uint32_t t, int x0, i
 
 void PrepareWalk(const std::array<const ScreenVertex*, 3>& v, bool snappedInterpolation, bool invertedTieBreak,
                  TriangleWalk& w, SpanWalker::Division division) {
-    SpanWalker::Prepare(v, w.edges, invertedTieBreak, division);
-    std::array<std::array<double, 2>, 3> p;
-    for (int k = 0; k < 3; ++k) p[std::size_t(k)] = InterpolationPoint(*v[std::size_t(k)], snappedInterpolation);
-    w.p0x = p[0][0];
-    w.p0y = p[0][1];
-    w.ex1 = p[1][0] - p[0][0], w.ey1 = p[1][1] - p[0][1];
-    w.ex2 = p[2][0] - p[0][0], w.ey2 = p[2][1] - p[0][1];
-    w.invArea = 1.0 / (w.ex1 * w.ey2 - w.ex2 * w.ey1);
-    w.db1 = float(w.ey2 * w.invArea);
-    w.db2 = float(-w.ey1 * w.invArea);
+    PrepareWalkOf(v, snappedInterpolation, invertedTieBreak, w, division);
 }
 
 TriangleWalk PrepareWalk(const ScreenGeometry& g, std::uint32_t t, bool invertedTieBreak) {

@@ -61,6 +61,7 @@ endif()
 
 slr_add_test_binary(slr_tests_simd
   simd/agreement_test.cpp
+  simd/binning_test.cpp
   simd/clear_tile_test.cpp
   simd/dispatch_test.cpp
   simd/lanes_test.cpp
