@@ -87,8 +87,8 @@ struct TriangleVerdict {
 };
 inline constexpr double kMinExactAltitude = 0.3;  // pixels; 0.0028 / 0.3 < 0.01
 template <class Corner>
-[[gnu::always_inline]] inline TriangleVerdict JudgeTriangle(const Corner& v0, const Corner& v1, const Corner& v2, Cull cull, int width, int height,
-                              bool rejectBeyondFar) {
+[[gnu::always_inline]] inline TriangleVerdict JudgeTriangle(const Corner& v0, const Corner& v1, const Corner& v2,
+                                                            Cull cull, int width, int height, bool rejectBeyondFar) {
     TriangleVerdict verdict;
     const std::int64_t area2 = (v1.x - v0.x) * (v2.y - v0.y) - (v2.x - v0.x) * (v1.y - v0.y);
     if (area2 == 0) {

@@ -324,10 +324,13 @@ struct TileSpansInput {
     int xMin = 0, xMax = 0;        // the tile's frame columns, inclusive
     int tileX0 = 0, tileY0 = 0;    // spans are written relative to the tile
     SpanInput* out = nullptr;      // room for rowEnd - rowBegin spans
+    // A triangle of fewer rows is left to the caller's walker (returns -1) on targets that
+    // store each span by itself (every target but AVX-512's).
+    int minRows = 0;
 };
 struct TileSpansKernel {
     template <class Arch>
-    int operator()(Arch, const TileSpansInput& in) const;  // the number of spans written
+    int operator()(Arch, const TileSpansInput& in) const;  // the number of spans written, or -1
 };
 
 #define SLR_DECLARE_SPAN_KERNEL(EXT, ARCH)                                                                          \

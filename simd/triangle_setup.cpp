@@ -174,18 +174,22 @@ TriangleWalk PrepareWalk(const ScreenGeometry& g, std::uint32_t t, bool inverted
     return w;
 }
 
-// Triangles with fewer rows in the tile are walked by the integer steps: their few rows would
-// leave most of a batch's lanes idle (docs/performance.md, 2026-12-21).
+// Triangles with fewer rows in the tile are walked by the integer steps where the kernel stores
+// spans one by one: their few rows would leave most of a batch's lanes idle (docs/performance.md,
+// 2026-12-21).
 constexpr int kMinKernelRows = 4;
 
 int TileSpans(const RendererState& state, const TriangleWalk& w, int x0, int x1, int y0, int y1, TileScratch& s) {
     int n = 0;
     const int rowBegin = int(std::clamp<std::int64_t>(w.edges.firstRow, y0, y1));
     const int rowEnd = int(std::clamp<std::int64_t>(w.edges.endRow, y0, y1));
-    if (w.edges.exactInDouble && rowEnd - rowBegin >= kMinKernelRows) {
-        // The target's TileSpansKernel: a row per lane, the same spans as the walker's below.
-        n = state.tileSpans({&w, rowBegin, rowEnd, x0, x1 - 1, x0, y0, s.spans.data()});
-    } else {
+    // The target's TileSpansKernel (a row per lane): the same spans as the walker's below; -1
+    // where it leaves a triangle of few rows to the walker.
+    n = w.edges.exactInDouble
+            ? state.tileSpans({&w, rowBegin, rowEnd, x0, x1 - 1, x0, y0, s.spans.data(), kMinKernelRows})
+            : -1;
+    if (n < 0) {
+        n = 0;
         // Coordinates beyond the kernel's exact range (near the guard band), or few rows: the
         // walker's integer steps.
         SpanWalker walker(w.edges, x0, x1, y0, y1);

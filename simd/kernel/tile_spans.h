@@ -6,6 +6,10 @@
 #pragma once
 
 #include <cstdint>
+#include <type_traits>
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
 
 #include "simd/kernel/vertex_projection.h"
 #include "simd/span_kernel.h"
@@ -21,8 +25,80 @@ struct DoubleLaneNumbers {
     alignas(64) static constexpr double kValues[16] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15};
 };
 
+#if defined(__x86_64__)
+// AVX-512: a batch of rows' spans written in one go. The rows with samples are compressed to
+// the front of each field's lanes, and the fields interleaved into SpanInput's layout (seven
+// 32-bit words per span) by two-source permutations from four vectors: (y | x0), (x1 | b1),
+// (b2 | db1), (db2 | -): word o = 7 s + f of the output is field f of span s.
+template <class Arch>
+struct SpanInterleave {
+    struct Tables {
+        alignas(64) std::int32_t low[4][16] = {}, high[4][16] = {};  // from fields 0-3, 4-6
+        std::uint16_t fromHigh[4] = {};
+    };
+    static constexpr Tables Make() {
+        Tables t;
+        for (int o = 0; o < 64; ++o) {
+            const int span = o / 7, field = o % 7, j = o / 16, l = o % 16;
+            if (span >= 8) continue;
+            if (field < 4) {
+                t.low[j][l] = field * 8 + span;
+            } else {
+                t.high[j][l] = (field - 4) * 8 + span;
+                t.fromHigh[j] = std::uint16_t(t.fromHigh[j] | (1u << l));
+            }
+        }
+        return t;
+    }
+    static constexpr Tables kTables = Make();
+};
+
+// Rows row .. row + rows - 1 (rows <= 8) with their bounds and barycentrics in lanes; returns
+// how many had samples, written from out.
+template <class Arch>
+int StoreSpanBatch(__m512d first, __m512d last, __m512d b1, __m512d b2, int rows, int tileRow, int tileX0, float db1,
+                   float db2, SpanInput* out) {
+    static_assert(sizeof(SpanInput) == 7 * sizeof(std::int32_t));
+    const __mmask8 valid = _mm512_mask_cmp_pd_mask(__mmask8((1u << rows) - 1u), first, last, _CMP_LE_OQ);
+    if (valid == 0) return 0;
+    const int n = __builtin_popcount(valid);
+    const __m256i column0 = _mm256_set1_epi32(tileX0);
+    // (In zmm: the 256-bit compress needs AVX-512VL, which the target does not assume.)
+    auto pack = [valid](__m256i v) {
+        return _mm512_castsi512_si256(_mm512_maskz_compress_epi32(__mmask16(valid), _mm512_castsi256_si512(v)));
+    };
+    const __m256i y = pack(_mm256_add_epi32(_mm256_set1_epi32(tileRow), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)));
+    const __m256i x0 = pack(_mm256_sub_epi32(_mm512_cvttpd_epi32(first), column0));
+    const __m256i x1 =
+        pack(_mm256_sub_epi32(_mm256_add_epi32(_mm512_cvttpd_epi32(last), _mm256_set1_epi32(1)), column0));
+    const __m256i fb1 = pack(_mm256_castps_si256(_mm512_cvtpd_ps(b1)));
+    const __m256i fb2 = pack(_mm256_castps_si256(_mm512_cvtpd_ps(b2)));
+    auto join = [](__m256i lo, __m256i hi) { return _mm512_inserti64x4(_mm512_castsi256_si512(lo), hi, 1); };
+    const __m512i yx0 = join(y, x0), x1b1 = join(x1, fb1);
+    const __m512i b2db1 = join(fb2, _mm256_castps_si256(_mm256_set1_ps(db1)));
+    const __m512i db2Lanes = _mm512_castps_si512(_mm512_set1_ps(db2));
+    const auto& t = SpanInterleave<Arch>::kTables;
+    auto* words = reinterpret_cast<std::int32_t*>(out);
+    const int total = 7 * n;
+    for (int j = 0; j * 16 < total; ++j) {
+        const __m512i low = _mm512_permutex2var_epi32(yx0, _mm512_load_si512(t.low[j]), x1b1);
+        const __m512i high = _mm512_permutex2var_epi32(b2db1, _mm512_load_si512(t.high[j]), db2Lanes);
+        const __m512i v = _mm512_mask_mov_epi32(low, __mmask16(t.fromHigh[j]), high);
+        const int left = total - 16 * j;
+        _mm512_mask_storeu_epi32(words + 16 * j, left >= 16 ? __mmask16(0xFFFF) : __mmask16((1u << left) - 1u), v);
+    }
+    return n;
+}
+#endif
+
 template <class Arch>
 int TileSpansT(const TileSpansInput& in) {
+#if defined(__x86_64__)
+    constexpr bool kBatchStores = std::is_base_of<xsimd::avx512f, Arch>::value;
+#else
+    constexpr bool kBatchStores = false;
+#endif
+    if (!kBatchStores && in.rowEnd - in.rowBegin < in.minRows) return -1;
     using L = DoubleLanes<Arch>;
     using D = typename L::D;
     constexpr int kLanes = int(D::size);
@@ -59,11 +135,19 @@ int TileSpansT(const TileSpansInput& in) {
                 first = L::Max(first, D(0.0) - q);
         }
         const D px = first + half - p0x, py = j + half - p0y;
-        ((px * ey2 - py * ex2) * invArea).store_unaligned(b1);
-        ((ex1 * py - ey1 * px) * invArea).store_unaligned(b2);
+        const D b1Lanes = (px * ey2 - py * ex2) * invArea, b2Lanes = (ex1 * py - ey1 * px) * invArea;
+        const int rows = in.rowEnd - row < kLanes ? in.rowEnd - row : kLanes;
+#if defined(__x86_64__)
+        if constexpr (kBatchStores) {
+            n += StoreSpanBatch<Arch>(first, last, b1Lanes, b2Lanes, rows, row - in.tileY0, in.tileX0, w.db1, w.db2,
+                                      in.out + n);
+            continue;
+        }
+#endif
+        b1Lanes.store_unaligned(b1);
+        b2Lanes.store_unaligned(b2);
         first.store_unaligned(lo);
         last.store_unaligned(hi);
-        const int rows = in.rowEnd - row < kLanes ? in.rowEnd - row : kLanes;
         for (int k = 0; k < rows; ++k) {
             if (lo[k] > hi[k]) continue;
             SpanInput& span = in.out[n++];
