@@ -162,8 +162,7 @@ void RunFrontEnd(RendererState& state, const VertexColours& colours) {
         v.culledBack += p.culledBack, v.clippedNear += p.clippedNear, v.clippedGuard += p.clippedGuard;
         v.degenerate += p.degenerate, v.outside += p.outside;
     }
-    state.setUp.constants.resize(total);
-    state.setUp.walks.resize(total);
+    state.setUp.triangles.resize(total);
     state.setUp.sources.resize(total);
     state.setUp.pieces.resize(state.anyScanned ? total : 0);
     state.bins.bounds.resize(total);
@@ -186,12 +185,12 @@ void RunFrontEnd(RendererState& state, const VertexColours& colours) {
                 if (kept.clipped) {
                     const std::array<const ScreenVertex*, 3> v = CornersOf(state, colours, part, kept, scratch);
                     SetUpTriangle(state, v, kept.source, kept.snappedInterpolation, std::uint32_t(t), perspective,
-                                  state.setUp.constants[t], state.setUp.walks[t], piece);
+                                  state.setUp.triangles[t].constants, state.setUp.triangles[t].walk, piece);
                     state.bins.bounds[t] = TileBounds(v, state.scene.width, state.scene.height, state.tileSize);
                 } else {  // (the projected vertices read in place)
                     SetUpProjectedTriangle(state, colours, kept.v, kept.backFacing, kept.source,
                                            kept.snappedInterpolation, std::uint32_t(t), perspective,
-                                           state.setUp.constants[t], state.setUp.walks[t], piece);
+                                           state.setUp.triangles[t].constants, state.setUp.triangles[t].walk, piece);
                     const ProjectedVertex* p = state.projected.vertices.data();
                     state.bins.bounds[t] = TileBoundsOf(p[kept.v[0]], p[kept.v[1]], p[kept.v[2]], state.scene.width,
                                                         state.scene.height, state.tileSize);
@@ -315,13 +314,13 @@ std::string CompareFrontEndWithScalar(const RendererState& state, const VertexCo
             SetUpTriangle(state, {&expected.v[0], &expected.v[1], &expected.v[2]}, expected.source,
                           expected.snappedInterpolation, std::uint32_t(t), perspective, constants, walk,
                           state.setUp.pieces.empty() ? nullptr : &piece, SpanWalker::Division::kInteger);
-            const TriangleConstants& made = state.setUp.constants[t];
+            const TriangleConstants& made = state.setUp.triangles[t].constants;
             if (std::memcmp(&constants, &made, offsetof(TriangleConstants, receiver)) != 0 ||
                 constants.receiver != made.receiver)
                 return where + ": kernel constants differ from the scalar set-up's";
-            if (std::memcmp(&walk.edges, &state.setUp.walks[t].edges, sizeof walk.edges) != 0)
+            if (std::memcmp(&walk.edges, &state.setUp.triangles[t].walk.edges, sizeof walk.edges) != 0)
                 return where + ": edge set-up differs from the scalar set-up's";
-            if (std::memcmp(&walk, &state.setUp.walks[t], sizeof walk) != 0)
+            if (std::memcmp(&walk, &state.setUp.triangles[t].walk, sizeof walk) != 0)
                 return where + ": barycentric set-up differs from the scalar set-up's";
             if (!state.setUp.pieces.empty() && (piece.polygon != state.setUp.pieces[t].polygon ||
                                                 std::memcmp(&piece.z0, &state.setUp.pieces[t].z0, 3 * sizeof(double))))

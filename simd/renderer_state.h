@@ -165,10 +165,17 @@ struct PolygonPiece {
     double z0 = 0, dz1 = 0, dz2 = 0;  // at vertex 0, and to vertices 1 and 2
 };
 
+// A screen triangle's set-up as the tiles read it, its walk and then its kernel constants, on
+// cache lines of its own: five lines per triangle, where two arrays of the records apart had
+// each record's ends on lines shared with its neighbours (about seven lines read per triangle).
+struct alignas(64) TriangleSetUp {
+    TriangleWalk walk;
+    TriangleConstants constants;
+};
+
 // The triangle set-up of a frame, per screen triangle in the frame's order.
 struct SetUp {
-    std::vector<TriangleConstants> constants;
-    std::vector<TriangleWalk> walks;
+    std::vector<TriangleSetUp> triangles;
     std::vector<std::uint32_t> sources;  // per triangle: its world triangle
     std::vector<PolygonPiece> pieces;    // per triangle, in frames with scanned polygons (else empty)
 };

@@ -36,18 +36,13 @@ void DrawTiles(RendererState& state) {
 }
 
 // A bin's triangles are scattered through the set-up arrays (and a quarter of them, with two
-// threads, were set up on the other core): their walks and constants are fetched this many
+// threads, were set up on the other core): their set-up records are fetched this many
 // triangles ahead (two beat none and four: docs/performance.md, 2026-12-13/14).
 constexpr std::uint32_t kSetUpPrefetchDistance = 2;
 
 void PrefetchSetUp(const RendererState& state, std::uint32_t t) {
-    auto lines = [](const void* object, std::size_t size) {  // every line the object touches
-        const auto* p = static_cast<const char*>(object);
-        for (std::size_t b = 0; b < size; b += 64) __builtin_prefetch(p + b);
-        __builtin_prefetch(p + size - 1);
-    };
-    lines(&state.setUp.walks[t], sizeof(TriangleWalk));
-    lines(&state.setUp.constants[t], sizeof(TriangleConstants));
+    const auto* record = reinterpret_cast<const char*>(&state.setUp.triangles[t]);  // (whole lines)
+    for (std::size_t b = 0; b < sizeof(TriangleSetUp); b += 64) __builtin_prefetch(record + b);
 }
 
 // The pattern of the guarded row padding (as the planes' initial fill: renderer_state.h).
@@ -111,23 +106,24 @@ void DrawTile(RendererState& state, int tileX, int tileY, TileScratch& s) {
         for (std::uint32_t i = state.bins.start[bin]; i < end; ++i) {
             const std::uint32_t t = state.bins.tris[i];
             if (i + kSetUpPrefetchDistance < end) PrefetchSetUp(state, state.bins.tris[i + kSetUpPrefetchDistance]);
-            const int n = TileSpans(state, state.setUp.walks[t], x0, x1, y0, y1, s);
+            const int n = TileSpans(state, state.setUp.triangles[t].walk, x0, x1, y0, y1, s);
             if (n == 0) continue;
             if (state.shadows && state.shadows->method == ShadowMethod::kProjected) {
                 const int plane =
-                    state.setUp.constants[t].receiver ? state.shadows->planeOf[state.setUp.sources[t]] : -1;
+                    state.setUp.triangles[t].constants.receiver ? state.shadows->planeOf[state.setUp.sources[t]] : -1;
                 params.visibility = plane >= 0 ? &s.visPtr[std::size_t(plane) * lights] : nullptr;
             }
             if (!state.setUp.pieces.empty() && state.setUp.pieces[t].polygon != WorldGeometry::kNoPolygon) {
                 // A scanned polygon's piece: each span with its own start values and steps.
-                TriangleConstants own = state.setUp.constants[t];
+                TriangleConstants own = state.setUp.triangles[t].constants;
                 for (int k = 0; k < n; ++k) {
                     SpanInput span = s.spans[std::size_t(k)];
                     const bool scanned = PolygonSpanConstants(state, t, x0, y0, span, own);
-                    CallSpanKernel(state.kernel, params, scanned ? own : state.setUp.constants[t], &span, 1, frame);
+                    CallSpanKernel(state.kernel, params, scanned ? own : state.setUp.triangles[t].constants, &span, 1,
+                                   frame);
                 }
             } else {
-                CallSpanKernel(state.kernel, params, state.setUp.constants[t], s.spans.data(), n, frame);
+                CallSpanKernel(state.kernel, params, state.setUp.triangles[t].constants, s.spans.data(), n, frame);
             }
             if (pass != KernelPass::kDepthOnly) {
                 s.numSpans += std::size_t(n);
@@ -166,7 +162,7 @@ std::vector<Renderer::DepthCandidate> DepthCandidates(const RendererState& state
     params.pass = KernelPass::kDepthOnly;
     for (std::uint32_t k = state.bins.start[bin]; k < state.bins.start[bin + 1]; ++k) {
         const std::uint32_t t = state.bins.tris[k];
-        const int n = TileSpans(state, state.setUp.walks[t], x0, x1, y0, y1, s);
+        const int n = TileSpans(state, state.setUp.triangles[t].walk, x0, x1, y0, y1, s);
         for (int si = 0; si < n; ++si) {
             SpanInput span = s.spans[std::size_t(si)];
             if (span.y != j - y0 || i - x0 < span.x0 || i - x0 >= span.x1) continue;
@@ -176,12 +172,12 @@ std::vector<Renderer::DepthCandidate> DepthCandidates(const RendererState& state
             const FrameView row{nullptr, nullptr, nullptr, z.data(), id.data(), state.tileStride};
             if (!state.setUp.pieces.empty() && state.setUp.pieces[t].polygon != WorldGeometry::kNoPolygon) {
                 span.y = j - y0;  // (PolygonSpanConstants reads the frame row)
-                TriangleConstants own = state.setUp.constants[t];
+                TriangleConstants own = state.setUp.triangles[t].constants;
                 const bool scanned = PolygonSpanConstants(state, t, x0, y0, span, own);
                 span.y = 0;
-                CallSpanKernel(state.kernel, params, scanned ? own : state.setUp.constants[t], &span, 1, row);
+                CallSpanKernel(state.kernel, params, scanned ? own : state.setUp.triangles[t].constants, &span, 1, row);
             } else {
-                CallSpanKernel(state.kernel, params, state.setUp.constants[t], &span, 1, row);
+                CallSpanKernel(state.kernel, params, state.setUp.triangles[t].constants, &span, 1, row);
             }
             out.push_back({t, id[std::size_t(i - x0)] == t ? z[std::size_t(i - x0)] : 1.0f});
         }

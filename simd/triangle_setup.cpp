@@ -151,7 +151,7 @@ bool PolygonSpanConstants(const RendererState& state, std::uint32_t t, int x0, i
         out.d2[s] = 0;
     }
     // Depth: the fan triangle's own plane at the span's first sample, and its step per pixel.
-    const TriangleWalk& w = state.setUp.walks[t];
+    const TriangleWalk& w = state.setUp.triangles[t].walk;
     const double dx = frameX + 0.5 - w.p0x, dy = frameY + 0.5 - w.p0y;
     const double b1 = (dx * w.ey2 - dy * w.ex2) * w.invArea, b2 = (w.ex1 * dy - w.ey1 * dx) * w.invArea;
     out.a0[kSlotZ] = float(piece.z0 + b1 * piece.dz1 + b2 * piece.dz2);
