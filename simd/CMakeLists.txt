@@ -56,6 +56,7 @@ add_library(slr_simd STATIC
   binning.cpp
   dispatch.cpp
   front_end.cpp
+  huge_pages.cpp
   kernel_library.cpp
   renderer.cpp
   shadow_passes.cpp

@@ -26,6 +26,7 @@
 #include "core/polygon_scan.h"
 #include "core/vertex_stage.h"
 #include "simd/binning.h"
+#include "simd/huge_pages.h"
 #include "simd/kernel_abi.h"
 #include "simd/renderer.h"
 #include "simd/shadows.h"
@@ -35,16 +36,18 @@
 
 namespace slr::simd {
 
-// A 64-byte-aligned plane, so that tile rows (64 px apart) start on cache lines. Filled with a
-// pattern no frame writes (as an id, 0xFEFEFEFE is beyond any triangle): a pixel the renderer
-// fails to write reads the same in every run instead of whatever the allocator returned, so a
-// fuzz case that shows it fails the same way while it is reduced.
+// A 64-byte-aligned plane (on huge pages from a megabyte), so that tile rows (64 px apart)
+// start on cache lines. Filled with a pattern no frame writes (as an id, 0xFEFEFEFE is beyond
+// any triangle): a pixel the renderer fails to write reads the same in every run instead of
+// whatever the allocator returned, so a fuzz case that shows it fails the same way while it
+// is reduced.
 template <class T>
 class AlignedPlane {
 public:
     void Resize(std::size_t n) {
         const std::size_t bytes = (n * sizeof(T) + 63) / 64 * 64;
-        data_.reset(static_cast<T*>(std::aligned_alloc(64, bytes)));
+        data_.reset();
+        data_ = std::unique_ptr<T, Free>(static_cast<T*>(AllocateHugePages(bytes)), Free{bytes});
         std::memset(static_cast<void*>(data_.get()), 0xFE, bytes);
         size_ = n;
     }
@@ -56,7 +59,8 @@ public:
 
 private:
     struct Free {
-        void operator()(T* p) const { std::free(p); }
+        std::size_t bytes = 0;
+        void operator()(T* p) const { FreeHugePages(p, bytes); }
     };
     std::unique_ptr<T, Free> data_;
     std::size_t size_ = 0;
@@ -175,7 +179,7 @@ struct alignas(64) TriangleSetUp {
 
 // The triangle set-up of a frame, per screen triangle in the frame's order.
 struct SetUp {
-    std::vector<TriangleSetUp> triangles;
+    std::vector<TriangleSetUp, HugePageAllocator<TriangleSetUp>> triangles;
     std::vector<std::uint32_t> sources;  // per triangle: its world triangle
     std::vector<PolygonPiece> pieces;    // per triangle, in frames with scanned polygons (else empty)
 };

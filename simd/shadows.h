@@ -8,6 +8,7 @@
 
 #include "core/geometry.h"
 #include "reference/shadows.h"
+#include "simd/huge_pages.h"
 #include "simd/span_kernel.h"
 
 namespace slr::simd {
@@ -50,7 +51,8 @@ public:
     ShadowMaps maps;  // kernel view of the storage below
 
 private:
-    std::vector<float> mapDepth_, faceMatrix_, lightPosition_;
+    std::vector<float, HugePageAllocator<float>> mapDepth_;
+    std::vector<float> faceMatrix_, lightPosition_;
     std::vector<int> firstFace_, cube_;
 };
 

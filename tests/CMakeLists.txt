@@ -64,6 +64,7 @@ slr_add_test_binary(slr_tests_simd
   simd/binning_test.cpp
   simd/clear_tile_test.cpp
   simd/dispatch_test.cpp
+  simd/huge_pages_test.cpp
   simd/lanes_test.cpp
   simd/pow_test.cpp
   simd/shadows_test.cpp
