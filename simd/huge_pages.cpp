@@ -14,7 +14,8 @@ std::size_t HugePageRounded(std::size_t bytes) { return (bytes + kHugePage - 1) 
 }  // namespace
 
 // Whole 2 MB pages from mmap (the part of the mapping before the first boundary and after the
-// last page returned at once), so that the kernel can back each with one huge page.
+// last page returned at once), so that the kernel can back each with one huge page. (Kernels
+// from 6.7 on place large anonymous mappings on such boundaries themselves; older ones do not.)
 void* AllocateHugePages(std::size_t bytes) {
     if (bytes < kHugePageMinimum) return ::operator new(bytes, std::align_val_t(64));
     const std::size_t size = HugePageRounded(bytes);
