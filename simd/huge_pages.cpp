@@ -2,6 +2,7 @@
 #include "simd/huge_pages.h"
 
 #include <cstdint>
+#include <limits>
 #include <new>
 
 #include <sys/mman.h>
@@ -18,6 +19,7 @@ std::size_t HugePageRounded(std::size_t bytes) { return (bytes + kHugePage - 1) 
 // from 6.7 on place large anonymous mappings on such boundaries themselves; older ones do not.)
 void* AllocateHugePages(std::size_t bytes) {
     if (bytes < kHugePageMinimum) return ::operator new(bytes, std::align_val_t(64));
+    if (bytes > std::numeric_limits<std::size_t>::max() / 2) throw std::bad_alloc();  // (rounding would wrap)
     const std::size_t size = HugePageRounded(bytes);
     void* mapped = mmap(nullptr, size + kHugePage, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
     if (mapped == MAP_FAILED) throw std::bad_alloc();

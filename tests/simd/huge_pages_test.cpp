@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <cstring>
+#include <new>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -37,6 +38,12 @@ TEST(HugePages, SmallArraysStartOnCacheLines) {
         std::memset(p, 1, bytes);
         FreeHugePages(p, bytes);
     }
+}
+
+// A size whose rounding up to whole pages would wrap past zero is refused, not mapped small.
+TEST(HugePages, ASizeBeyondTheAddressSpaceIsRefused) {
+    EXPECT_THROW(AllocateHugePages(~std::size_t(0)), std::bad_alloc);
+    EXPECT_THROW(AllocateHugePages(~std::size_t(0) - (std::size_t(1) << 20)), std::bad_alloc);
 }
 
 TEST(HugePages, VectorsGrowAndKeepTheirElements) {
