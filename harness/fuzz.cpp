@@ -369,6 +369,20 @@ Scene GenerateFuzzCase(std::uint64_t seed, std::uint64_t index, int maxTriangles
                     p.push_back(Unproject(cam, sx, sy, r.Uniform(-0.9, 0.99)));
                 }
                 idx = {{0, 1, 2}};
+            } else if (kind == 4 && r.Chance(0.3)) {
+                // A diagonal edge from a sample on screen to a corner 2^18.55-2^18.95 pixels
+                // away, through a sample on every row: exact integer quotients at every row, with
+                // corners beyond the 2^24 subpixels where TileSpansKernel's double division is
+                // exact (products above 2^53) but within the guard band. A kernel that took them
+                // would floor some rows' bounds wrongly (tile_spans_exact_range_wide).
+                const double bx = r.Int(0, s.width - 1) + 0.5, by = r.Int(0, s.height - 1) + 0.5;
+                const double u = r.Chance(0.5) ? 1 : -1, v = r.Chance(0.5) ? 1 : -1;
+                const double t = std::round(std::exp2(r.Uniform(18.55, 18.95)));
+                p = {Unproject(cam, bx, by, r.Uniform(-0.9, 0.99)),
+                     Unproject(cam, bx + t * u, by + t * v, r.Uniform(-0.9, 0.99)),
+                     Unproject(cam, HardScreenCoordinate(r, s.width, s.render.tileSize),
+                               HardScreenCoordinate(r, s.height, s.render.tileSize), r.Uniform(-0.9, 0.99))};
+                idx = {{0, 1, 2}};
             } else if (kind == 4) {  // huge: far off screen, across the near plane
                 p = {r.InBox(500), r.InBox(500), r.InBox(1)};
                 idx = {{0, 1, 2}};
