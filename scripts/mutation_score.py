@@ -214,6 +214,10 @@ CATALOGUE = [
           "kSetUpPrefetchDistance]);\n            const int n = TileSpans(state, state.setUp.triangles[t].walk,",
           "kSetUpPrefetchDistance]);\n            const int n = TileSpans(state, state.setUp.triangles[t - (t > 0)].walk,",
           "a binned triangle walked by the set-up record before its own"),
+    Fault("tiles_depth_candidates_neighbour", "tiles", "simd/tiles.cpp",
+          "const int n = TileSpans(state, state.setUp.triangles[t].walk, x0, x1, y0, y1, s);\n        for (int si",
+          "const int n = TileSpans(state, state.setUp.triangles[t - (t > 0)].walk, x0, x1, y0, y1, s);\n        for (int si",
+          "the depth-tie oracle's own depths walked from the record before the triangle's"),
     # (Memory, not pixels: no frame shows it, so its unit test.)
     Fault("huge_pages_rounded_down", "tiles", "simd/huge_pages.cpp",
           "return (bytes + kHugePage - 1) / kHugePage * kHugePage;",
