@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: MIT
 # slr: a cross-checked SIMD reference test harness for the textbook illumination models.
 cmake_minimum_required(VERSION 3.20)
-project(slr VERSION 0.1 LANGUAGES CXX)
+project(slr VERSION 0.2.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -36,3 +36,4 @@ endif()
 if(SLR_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()
+include(cmake/SlrInstall.cmake)

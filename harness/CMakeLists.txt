@@ -7,6 +7,8 @@ add_library(slr_harness STATIC
   fuzz_isolated.cpp
   image_compare.cpp
   image_io.cpp
+  junit.cpp
+  man_page.cpp
   merge.cpp
   mesh_io.cpp
   pov_shadows.cpp

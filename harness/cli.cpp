@@ -18,15 +18,19 @@
 #include "harness/fuzz.h"
 #include "harness/image_compare.h"
 #include "harness/image_io.h"
+#include "harness/junit.h"
+#include "harness/man_page.h"
 #include "harness/merge.h"
 #include "harness/povray.h"
 #include "harness/scene_io.h"
 #include "harness/shards.h"
+#include "harness/summary_file.h"
 #include "oracle/error_budget.h"
 #include "reference/renderer.h"
 #include "simd/dispatch.h"
 #include "simd/kernel_library.h"
 #include "simd/renderer.h"
+#include "slr/kernel_abi.h"
 
 namespace slr {
 namespace {
@@ -146,7 +150,7 @@ struct FuzzCliOptions {
     bool noReduce = false;
     std::size_t stopAfter = 0;
     std::optional<std::uint64_t> onlyCase;
-    std::string save, plantFault;
+    std::string save, plantFault, junit;
     std::optional<int> jobs;
     bool isolate = false, noIsolate = false, kernelLoaded = false;
     double caseTimeout = 60;
@@ -279,6 +283,7 @@ int RunFuzzCommand(const FuzzCliOptions& opt) {
     if (!opt.plantFault.empty())
         std::fprintf(stderr, "fuzz: planted fault %s in the SIMD renderer\n", opt.plantFault.c_str());
     const FuzzReport r = RunFuzz(o);
+    if (!opt.junit.empty()) WriteJunitFile(FuzzSummaryJson(o, r), o.outDir, opt.junit);
     for (const auto& line : r.SummaryLines()) std::printf("%s\n", line.c_str());
     return r.stats.failures == 0 ? kExitPass : kExitFail;
 }
@@ -289,6 +294,8 @@ int RunRender(const RenderOptions& opt) {
     const auto t0 = std::chrono::steady_clock::now();
     Image image;
     std::string what = opt.backend;
+    // --arch names a SIMD target; a wrong one is refused even where the backend would not use it.
+    ParseTargetOption(opt.arch);
     if (opt.backend == "reference") {
         image = ref::Render(scene);
     } else if (opt.backend == "simd") {
@@ -309,11 +316,34 @@ int RunRender(const RenderOptions& opt) {
     return kExitPass;
 }
 
+// `slr help [SUBCOMMAND] [--man]`.
+int RunHelp(const CLI::App& app, const std::string& topic, bool man, const std::string& versionLine) {
+    if (man) {
+        std::fputs(ManPage(app, versionLine).c_str(), stdout);
+        return kExitPass;
+    }
+    const auto commands = app.get_subcommands([](const CLI::App*) { return true; });
+    if (!topic.empty()) {
+        for (const CLI::App* cmd : commands)
+            if (cmd->get_name() == topic) {
+                std::fputs(cmd->help(app.get_name()).c_str(), stdout);
+                return kExitPass;
+            }
+        throw InputError("help: '" + topic + "' is not a subcommand (slr help lists them)");
+    }
+    std::printf("%s\n%s", versionLine.c_str(), app.help().c_str());
+    for (const CLI::App* cmd : commands) std::printf("\n%s", cmd->help(app.get_name()).c_str());
+    return kExitPass;
+}
+
 }  // namespace
 
 int RunCommandLine(int argc, char** argv) {
-    CLI::App app{"slr: a cross-checked SIMD reference test harness for the textbook illumination models"};
+    CLI::App app{"slr: a cross-checked SIMD reference test harness for the textbook illumination models", "slr"};
     app.require_subcommand(1);
+    const std::string versionLine =
+        std::string("slr ") + SLR_VERSION + " (span-kernel ABI " + std::to_string(SLR_KERNEL_ABI_VERSION) + ")";
+    app.set_version_flag("--version", versionLine, "print slr's version and its span-kernel ABI version");
 
     RenderOptions render;
     CLI::App* renderCmd = app.add_subcommand("render", "render a scene file to PNG or EXR");
@@ -360,6 +390,8 @@ int RunCommandLine(int argc, char** argv) {
     crossCmd->add_option(
         "--plant-fault", crossFault,
         std::string("run the SIMD renderer with a known fault, to see the report show it: ") + kPlantedFaults);
+    crossCmd->add_option("--junit", cross.junit,
+                         "also write the verdicts as JUnit XML here: one testcase per scene x target x comparison");
     crossCmd->add_option("--shard", crossShard,
                          "I/N: check the suite's scenes i with i % N == I (and that part of the fuzz campaign); "
                          "auto: from a Slurm job array; auto/N: from a Kubernetes Indexed Job");
@@ -373,6 +405,7 @@ int RunCommandLine(int argc, char** argv) {
         ->required();
     mergeCmd->add_option("-o,--out", merge.out, "folder of the merged summary.json and index.html (default merged)");
     mergeCmd->add_option("--shards", merge.shards, "shards expected (default: as the summaries say)");
+    mergeCmd->add_option("--junit", merge.junit, "also write the merged verdicts as JUnit XML here");
 
     CompareCliOptions cmp;
     CLI::App* compareCmd = app.add_subcommand("compare", "compare two images with a named metric");
@@ -413,14 +446,25 @@ int RunCommandLine(int argc, char** argv) {
     fuzzCmd->add_option("--jobs", fuzz.jobs,
                         "threads checking cases (default: SLURM_CPUS_PER_TASK in a Slurm task, else 1); the same "
                         "cases for any number");
+    fuzzCmd->add_option("--junit", fuzz.junit,
+                        "also write the verdicts as JUnit XML here: one testcase per failure signature, with its "
+                        "repro, and one for the campaign");
     fuzzCmd->add_option("--plant-fault", fuzz.plantFault,
                         std::string("run the SIMD renderer with a known fault, to see it caught: ") + kPlantedFaults);
 
     CLI::App* archsCmd = app.add_subcommand("archs", "list the SIMD targets compiled in and which this CPU runs");
     archsCmd->add_option("--kernel", kernels, kernelHelp);
 
+    std::string helpTopic;
+    bool manPage = false;
+    CLI::App* helpCmd = app.add_subcommand("help", "print the help of every subcommand, or of one");
+    helpCmd->add_option("subcommand", helpTopic, "the subcommand (default: all of them)");
+    helpCmd->add_flag("--man", manPage, "print the manual page (roff) instead, as installed in share/man/man1");
+
     try {
         app.parse(argc, argv);
+    } catch (const CLI::CallForVersion& e) {
+        return app.exit(e);
     } catch (const CLI::CallForHelp& e) {
         return app.exit(e);
     } catch (const CLI::CallForAllHelp& e) {
@@ -430,8 +474,10 @@ int RunCommandLine(int argc, char** argv) {
         return kExitBadInput;
     }
     try {
+        if (helpCmd->parsed()) return RunHelp(app, helpTopic, manPage, versionLine);
         LoadKernels(kernels);
         fuzz.kernelLoaded = !kernels.empty();
+        cross.kernels = kernels;
         if (renderCmd->parsed()) return RunRender(render);
         if (archsCmd->parsed()) return RunArchs();
         if (povCmd->parsed()) return RunPov(pov);

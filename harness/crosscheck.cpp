@@ -17,6 +17,7 @@
 #include "harness/errors.h"
 #include "harness/fuzz.h"
 #include "harness/image_compare.h"
+#include "harness/junit.h"
 #include "harness/pov_shadows.h"
 #include "harness/report.h"
 #include "harness/report_data.h"
@@ -227,8 +228,15 @@ std::vector<std::string> SceneFilesIn(const std::filesystem::path& dir) {
 }  // namespace
 
 std::vector<std::string> BundledScenes() {
-    std::filesystem::path dir = "scenes";
-    if (!std::filesystem::is_directory(dir)) dir = std::filesystem::path(SLR_SOURCE_DIR) / "scenes";
+    // An installed slr's suite (PREFIX/bin/slr -> PREFIX/share/slr/scenes), else a checkout's:
+    // the working folder's scenes/ or the source tree's.
+    std::error_code ec;
+    const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+    std::filesystem::path dir = exe.parent_path().parent_path() / "share" / "slr" / "scenes";
+    if (ec || !std::filesystem::is_directory(dir, ec)) dir = "scenes";
+    if (!std::filesystem::is_directory(dir, ec)) dir = std::filesystem::path(SLR_SOURCE_DIR) / "scenes";
+    if (!std::filesystem::is_directory(dir, ec))
+        throw InputError("crosscheck: no bundled scenes (looked in " + dir.string() + "); name scene files or folders");
     return SceneFilesIn(dir);
 }
 
@@ -280,6 +288,9 @@ nlohmann::json CrosscheckSummaryJson(const CrosscheckOptions& options, const Rep
     j["complete"] = complete;
     j["seconds"] = seconds;
     j["suite_size"] = suite.size();
+    std::string kernelOptions;  // what a one-scene repro needs to load the same targets
+    for (const auto& k : options.kernels) kernelOptions += " --kernel " + k;
+    j["kernel_options"] = kernelOptions;
     nlohmann::json mine = nlohmann::json::array();
     for (std::size_t i : assigned) mine.push_back({{"suite_index", i}, {"path", suite[i]}});
     j["assigned"] = mine;
@@ -332,8 +343,10 @@ int RunCrosscheck(const CrosscheckOptions& options) {
         report.benchmarks = "benchmarks/index.html";
     }
     auto writeSummary = [&](bool complete) {
-        WriteJsonAtomically(options.reportDir + "/summary.json",
-                            CrosscheckSummaryJson(options, report, suite, assigned, Ms(start) / 1000, complete));
+        const nlohmann::json summary =
+            CrosscheckSummaryJson(options, report, suite, assigned, Ms(start) / 1000, complete);
+        WriteJsonAtomically(options.reportDir + "/summary.json", summary);
+        if (complete && !options.junit.empty()) WriteJunitFile(summary, options.reportDir, options.junit);
     };
     writeSummary(false);  // a shard that stops before its first scene still says which it had
 

@@ -24,6 +24,8 @@ struct CrosscheckOptions {
     std::string benchmarks = "out/bench";  // benchmarks/run.sh's output: linked from the report if there
     simd::Renderer::Faults faults;         // planted in the SIMD renderer (to see the report catch them)
     unsigned fuzzSeed = 1;
+    std::string junit;                 // also write the verdicts as JUnit XML here (harness/junit.h)
+    std::vector<std::string> kernels;  // the --kernel libraries loaded (for the repro commands)
 };
 
 // The POV-Ray comparison of one scene: the reference (16-bit) against POV-Ray's render, edge

@@ -11,6 +11,7 @@
 #include <tuple>
 
 #include "harness/errors.h"
+#include "harness/junit.h"
 #include "harness/report.h"
 #include "harness/summary_file.h"
 
@@ -455,6 +456,7 @@ MergeResult MergeShards(const MergeOptions& options) {
 
 int RunMerge(const MergeOptions& options) {
     const MergeResult r = MergeShards(options);
+    if (!options.junit.empty()) WriteJunitFile(r.summary, options.out, options.junit);
     for (const auto& line : r.lines) std::printf("%s\n", line.c_str());
     std::printf("merged summary: %s/summary.json, page: %s/index.html\n", options.out.c_str(), options.out.c_str());
     return r.exitStatus;

@@ -15,6 +15,7 @@ struct MergeOptions {
     std::vector<std::string> dirs;  // each holds a shard's summary.json
     std::string out = "merged";     // summary.json and index.html of the whole campaign
     int shards = 0;                 // shards expected; 0: as the summaries say
+    std::string junit;              // also write the merged verdicts as JUnit XML here (harness/junit.h)
 };
 
 // Exit statuses: every expected shard complete and nothing failed; a failure (a failing case or

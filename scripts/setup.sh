@@ -11,7 +11,9 @@ packages=(cmake make g++ pkg-config
   libhwy-dev                               # the example kernel library in examples/ (Google Highway)
   povray valgrind python3 clang-format    # clang-format: the sources' format is a test
   slurm-wlm munge                          # the campaign scripts' test starts a one-node Slurm cluster
-  chromium chromium-driver python3-selenium)  # the report's test in a real browser
+  chromium chromium-driver python3-selenium  # the report's test in a real browser
+  python3-junitparser                      # --junit's files read back by a real JUnit reader
+  dpkg-dev)                                # cpack -G DEB's dependencies (dpkg-shlibdeps)
 # SLR_SETUP_AARCH64=1 (scripts/test.sh): also what scripts/test-aarch64.sh needs, in the same
 # single `apt-get update`.
 if [ "${SLR_SETUP_AARCH64:-0}" = 1 ]; then

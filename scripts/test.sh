@@ -1,14 +1,19 @@
 #!/usr/bin/env bash
 # The test command: set-up (packages, build), then every test suite with CTest, then the same
 # suites under AddressSanitizer + UndefinedBehaviorSanitizer (skip with SLR_SKIP_ASAN=1); in
-# between, the fuzzer's mutation smoke and the Slurm campaign scripts on a one-node cluster
-# (root only; skip with SLR_SKIP_SLURM=1); last, the neon64 target cross-built for AArch64 and
+# between, the install and the Debian package used by an out-of-tree project, the fuzzer's
+# mutation smoke and the Slurm campaign scripts on a one-node cluster (root only; skip with
+# SLR_SKIP_SLURM=1); last, the neon64 target cross-built for AArch64 and
 # tested under QEMU (skip with SLR_SKIP_AARCH64=1).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 aarch64=$([ "${SLR_SKIP_AARCH64:-0}" != 1 ] && echo 1 || echo 0)
 SLR_SETUP_AARCH64=$aarch64 "$root/scripts/setup.sh" -DSLR_WARNINGS_AS_ERRORS=ON
 ctest --test-dir "$root/build" -j"$(nproc)" --output-on-failure
+# slr as a kernel author's project uses it: installed (a prefix, then the .deb as root; skip the
+# .deb with SLR_SKIP_DEB=1) and found by tests/consumer with find_package(slr).
+echo "== installed: the CMake package and the .deb, used by a kernel author's project"
+"$root/scripts/test-install.sh" "$root/build"
 # Three planted faults (a tile origin, a closed mesh's volume, the shared camera stage) that the
 # fuzzer must find and reduce; the full catalogue: scripts/mutation_score.py, outside CI.
 echo "== mutation smoke: the fuzzer must find three planted faults"

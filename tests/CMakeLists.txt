@@ -43,6 +43,16 @@ add_test(NAME Report.InARealBrowser
                  --scenes ${PROJECT_SOURCE_DIR}/tests/data/report --out ${CMAKE_CURRENT_BINARY_DIR}/report-browser-test)
 set_tests_properties(Report.InARealBrowser PROPERTIES TIMEOUT 300)
 
+# --junit of fuzz, crosscheck and merge, read back with a real JUnit reader (Debian's
+# python3-junitparser); and the command line's help, man page and README saying the same.
+add_test(NAME Cli.JunitFilesReadByJunitparser
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/harness/junit_test.py --slr $<TARGET_FILE:slr>
+                 --scenes ${PROJECT_SOURCE_DIR}/tests/data/report --out ${CMAKE_CURRENT_BINARY_DIR}/junit-test)
+set_tests_properties(Cli.JunitFilesReadByJunitparser PROPERTIES TIMEOUT 300)
+add_test(NAME Cli.HelpManPageAndReadmeAgree
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/harness/cli_docs_test.py --slr $<TARGET_FILE:slr>
+                 --readme ${PROJECT_SOURCE_DIR}/README.md --man ${PROJECT_BINARY_DIR}/slr.1 --version ${PROJECT_VERSION})
+
 # libFuzzer targets (clang only: g++ has no -fsanitize=fuzzer). Configure a separate build with
 #   CXX=clang++ cmake -B build-fuzz -DSLR_BUILD_FUZZERS=ON -DSLR_SANITIZE=ON
 # and see scripts/fuzz-loader.sh.
