@@ -49,6 +49,13 @@ add_test(NAME Cli.JunitFilesReadByJunitparser
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/harness/junit_test.py --slr $<TARGET_FILE:slr>
                  --scenes ${PROJECT_SOURCE_DIR}/tests/data/report --out ${CMAKE_CURRENT_BINARY_DIR}/junit-test)
 set_tests_properties(Cli.JunitFilesReadByJunitparser PROPERTIES TIMEOUT 300)
+# An --arch that names no target is refused (exit 2, one line) even by the reference backend.
+add_test(NAME Cli.UnknownArchRefusedWhateverTheBackend
+         COMMAND sh -c "\"$1\" render \"$2\" -o \"$3\" --backend reference --arch avx1024 2>&1; echo exit $?" sh
+                 $<TARGET_FILE:slr> ${PROJECT_SOURCE_DIR}/scenes/lowpoly_flat.json
+                 ${CMAKE_CURRENT_BINARY_DIR}/unknown-arch.png)
+set_tests_properties(Cli.UnknownArchRefusedWhateverTheBackend PROPERTIES
+  PASS_REGULAR_EXPRESSION "^slr: --arch: 'avx1024' is not one of [^\n]*\nexit 2\n$")
 add_test(NAME Cli.HelpManPageAndReadmeAgree
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/harness/cli_docs_test.py --slr $<TARGET_FILE:slr>
                  --readme ${PROJECT_SOURCE_DIR}/README.md --man ${PROJECT_BINARY_DIR}/slr.1 --version ${PROJECT_VERSION})
