@@ -15,6 +15,7 @@ add_library(slr_harness STATIC
   povray.cpp
   report.cpp
   report_data.cpp
+  report_files.cpp
   scene_io.cpp
   shards.cpp
   summary_file.cpp
@@ -23,7 +24,7 @@ add_library(slr::harness ALIAS slr_harness)
 target_compile_definitions(slr_harness PRIVATE SLR_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SLR_VERSION="${PROJECT_VERSION}")
 target_link_libraries(slr_harness
   PUBLIC slr_oracle
-  PRIVATE nlohmann_json::nlohmann_json CLI11::CLI11 tinyobjloader::tinyobjloader_double)
+  PRIVATE nlohmann_json::nlohmann_json CLI11::CLI11 tinyobjloader::tinyobjloader_double ZLIB::ZLIB)
 if(SLR_WITH_OPENIMAGEIO)
   target_link_libraries(slr_harness PRIVATE OpenImageIO::OpenImageIO)
   target_compile_definitions(slr_harness PRIVATE SLR_WITH_OPENIMAGEIO=1)

@@ -390,6 +390,8 @@ int RunCommandLine(int argc, char** argv) {
     crossCmd->add_option(
         "--plant-fault", crossFault,
         std::string("run the SIMD renderer with a known fault, to see the report show it: ") + kPlantedFaults);
+    crossCmd->add_flag("--exr", cross.exr,
+                       "also keep each scene's reference as a float EXR in the report (not by default: its size)");
     crossCmd->add_option("--junit", cross.junit,
                          "also write the verdicts as JUnit XML here: one testcase per scene x target x comparison");
     crossCmd->add_option("--shard", crossShard,

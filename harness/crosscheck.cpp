@@ -21,6 +21,7 @@
 #include "harness/pov_shadows.h"
 #include "harness/report.h"
 #include "harness/report_data.h"
+#include "harness/report_files.h"
 #include "harness/scene_io.h"
 #include "harness/summary_file.h"
 #include "oracle/error_budget.h"
@@ -349,6 +350,7 @@ int RunCrosscheck(const CrosscheckOptions& options) {
         if (complete && !options.junit.empty()) WriteJunitFile(summary, options.reportDir, options.junit);
     };
     writeSummary(false);  // a shard that stops before its first scene still says which it had
+    ReportFiles files(options.reportDir);
 
     for (std::size_t k = 0; k < assigned.size(); ++k) {
         SceneReport sr;
@@ -373,9 +375,12 @@ int RunCrosscheck(const CrosscheckOptions& options) {
             const Image reference = ref::Render(scene, &out);
             sr.referenceMs = Ms(t0);
             sr.triangles = out.triangles.size();
-            sr.referenceImage = sr.name + "_reference.png";
-            WritePreviewPng(ToRgb(reference), options.reportDir + "/" + sr.referenceImage, true);
-            WriteImage(reference, options.reportDir + "/" + sr.name + "_reference.exr");
+            files.Forget();
+            sr.referenceImage = files.Png(ToRgb(reference), sr.name + "_reference.png", true);
+            if (options.exr) {
+                sr.referenceExr = sr.name + "_reference.exr";
+                WriteImage(reference, options.reportDir + "/" + sr.referenceExr);
+            }
             std::fprintf(stderr, "  reference: %zu triangles, %.1f ms\n", sr.triangles, sr.referenceMs);
 
             // Every SIMD target this CPU runs, against the reference's error budget.
@@ -407,8 +412,7 @@ int RunCrosscheck(const CrosscheckOptions& options) {
                 // A library target's "NAME:TARGET" would read as a URL scheme in the report's links.
                 std::string fileName = t.name;
                 std::replace(fileName.begin(), fileName.end(), ':', '-');
-                tr.image = sr.name + "_simd_" + fileName + ".png";
-                WritePreviewPng(ToRgb(simdImage), options.reportDir + "/" + tr.image, true);
+                tr.image = files.Png(ToRgb(simdImage), sr.name + "_simd_" + fileName + ".png", true);
                 tr.passed = a.Passed();
                 tr.status = tr.passed ? "pass" : "FAIL";
                 tr.maxErrorOverBound = a.maxErrorOverBound;
@@ -420,9 +424,8 @@ int RunCrosscheck(const CrosscheckOptions& options) {
                                               {a.colourFailures, "colour"},
                                               {a.viewDepthFailures, "view depth"}})
                     if (n > 0) tr.decider += (tr.decider.empty() ? "" : ", ") + std::to_string(n) + " " + what + " px";
-                tr.ratioImage = sr.name + "_budget_" + fileName + ".png";
-                WritePreviewPng(LogRatioMap(scene.width, scene.height, ratio), options.reportDir + "/" + tr.ratioImage,
-                                false);
+                tr.ratioImage = files.Png(LogRatioMap(scene.width, scene.height, ratio),
+                                          sr.name + "_budget_" + fileName + ".png", false);
                 frames.emplace_back(t.name, simdImage);
                 std::fprintf(stderr, "  simd %-7s %s, %.1f ms: %s\n", t.name, tr.status.c_str(), tr.ms,
                              tr.summary.c_str());
@@ -452,18 +455,17 @@ int RunCrosscheck(const CrosscheckOptions& options) {
                     scannedShading ? CompareWithPovRay(Triangulated(scene), fanReference, fanOut.triangles, options.pov)
                                    : CompareWithPovRay(scene, reference, out.triangles, options.pov);
                 sr.povMs = Ms(t0);
-                std::ofstream(options.reportDir + "/" + sr.name + ".pov") << pa.povText;
-                sr.povImage = sr.name + "_povray.png";
+                sr.povScene = sr.name + ".pov.gz";
+                files.Gzip(pa.povText, sr.povScene);
                 povImage = pa.pov;
-                WritePreviewPng(pa.pov, options.reportDir + "/" + sr.povImage, true);
+                sr.povImage = files.Png(pa.pov, sr.name + "_povray.png", true);
                 sr.pov = {pa.result.failing,       pa.result.edgePixels, pa.result.edgeMatched,
                           pa.result.edgeUnmatched, pa.result.maxError,   pa.result.Summary()};
                 RgbImage diff = pa.diff;
                 sr.povEdgeRule =
                     "pixels next to another triangle or the background; they may match the reference's "
                     "shading of any of those triangles at the sample (either side of the edge)";
-                sr.povDiffImage = sr.name + "_povray_diff.png";
-                WritePreviewPng(diff, options.reportDir + "/" + sr.povDiffImage, false);
+                sr.povDiffImage = files.Png(diff, sr.name + "_povray_diff.png", false);
                 sr.povShadowEdges = pa.shadowEdgePixels;
                 if (scene.render.shadows.method != ShadowMethod::kNone)
                     sr.povEdgeRule += "; and pixels within POV-Ray's float reach of a shadow boundary (either side)";

@@ -78,6 +78,7 @@ void WritePreviewPng(const RgbImage& image, const std::string& path, bool fromLi
     }
     OIIO::ImageSpec spec(image.width, image.height, 3, OIIO::TypeDesc::UINT8);
     spec.attribute("oiio:ColorSpace", "sRGB");
+    spec.attribute("png:compressionLevel", 9);  // the report keeps hundreds of these
     Write(spec, px.data(), OIIO::TypeDesc::UINT8, path);
 }
 

@@ -71,8 +71,8 @@ std::vector<std::string> SceneReport::Files() const {
     std::vector<std::string> files;
     for (const std::string& f : {referenceImage, povImage, povDiffImage, scanVsFanImage})
         if (!f.empty()) files.push_back(f);
-    if (!referenceImage.empty()) files.push_back(name + "_reference.exr");
-    if (!povImage.empty()) files.push_back(name + ".pov");
+    for (const std::string& f : {referenceExr, povScene})
+        if (!f.empty()) files.push_back(f);
     for (const auto& t : targets) {
         if (!t.ratioImage.empty()) files.push_back(t.ratioImage);
         if (!t.image.empty()) files.push_back(t.image);
@@ -98,28 +98,99 @@ const char* const kReportScript = R"JS(
 "use strict";
 var slrPixels = {};
 (function () {
-  function decode(b64, Type) {
-    if (!b64) return null;
+  // NAME_pixels.js (harness/report_data.h): one zlib stream, inflated by the browser, then each
+  // array un-filtered (its byte planes joined, the sign taken back from the lowest bit, the
+  // channel before's residual and the left + up - up-left prediction added back).
+  function inflate(b64) {
     var bin = atob(b64), bytes = new Uint8Array(bin.length);
     for (var i = 0; i < bin.length; ++i) bytes[i] = bin.charCodeAt(i);
-    return new Type(bytes.buffer);
+    var stream = new Blob([bytes]).stream().pipeThrough(new DecompressionStream("deflate"));
+    return new Response(stream).arrayBuffer().then(function (b) { return new Uint8Array(b); });
   }
-  function half(h) {
-    var e = (h >> 10) & 31, m = h & 1023, s = h & 32768 ? -1 : 1;
-    if (e === 0) return s * m * Math.pow(2, -24);
-    if (e === 31) return m ? NaN : s * Infinity;
-    return s * (1 + m / 1024) * Math.pow(2, e - 15);
+  function unfilter(data, offset, w, h, bytes, predict) {
+    var n = w * h, spatial = new Float64Array(3 * n), out = new Uint32Array(3 * n), plane = new Float64Array(n);
+    var mask = bytes === 4 ? 4294967295 : (1 << (8 * bytes)) - 1;
+    var wrap = function (v) { return bytes === 4 ? v >>> 0 : v & mask; };
+    for (var k = 0; k < 3 * n; ++k) {
+      var z = 0;
+      for (var b = 0; b < bytes; ++b) z += data[offset + b * 3 * n + k] * Math.pow(256, b);
+      var r = z % 2 ? mask - (z - 1) / 2 : z / 2;  // the sign back from the lowest bit
+      spatial[k] = predict && k >= n ? wrap(r + spatial[k - n]) : r;
+    }
+    for (var c = 0; c < 3; ++c) {
+      for (var j = 0; j < h; ++j)
+        for (var i = 0; i < w; ++i) {
+          var p = 0, q = j * w + i;
+          if (predict) {
+            if (i > 0 && j > 0) p = plane[q - 1] + plane[q - w] - plane[q - w - 1];
+            else if (i > 0) p = plane[q - 1];
+            else if (j > 0) p = plane[q - w];
+          }
+          plane[q] = wrap(spatial[c * n + q] + p);
+        }
+      for (var m = 0; m < n; ++m) out[3 * m + c] = plane[m];
+    }
+    return out;
   }
-  var decoded = {};
-  function pixels(name) {
+  var bits = new Uint32Array(1), asFloat = new Float32Array(bits.buffer);
+  function floatOfBits(u) { bits[0] = u >>> 0; return asFloat[0]; }
+  function decodePixels(p, data) {
+    var w = p.width, h = p.height, n = w * h, off = n;
+    var d = {width: w, height: h, classes: data.subarray(0, n), reference: new Float64Array(3 * n), povray: null,
+             bounds: new Float64Array(3 * n), delta: {}, ratio: {}};
+    var ref = unfilter(data, off, w, h, 4, true);
+    off += 12 * n;
+    for (var k = 0; k < 3 * n; ++k) d.reference[k] = (ref[k] | 0) === -2147483648 ? NaN : (ref[k] | 0) / p.millionths;
+    if (p.povray) {
+      var pov = unfilter(data, off, w, h, 2, true);
+      off += 6 * n;
+      d.povray = new Float64Array(3 * n);
+      for (k = 0; k < 3 * n; ++k) d.povray[k] = pov[k] / 65535;
+    }
+    var codes = unfilter(data, off, w, h, 2, true);
+    off += 6 * n;
+    for (k = 0; k < 3 * n; ++k) d.bounds[k] = floatOfBits(codes[k] << (7 - p.boundMantissaBits) << 16) / p.scale;
+    var stored = [], previous = new Uint32Array(3 * n);
+    p.targets.forEach(function (t) {
+      var s = unfilter(data, off, w, h, 2, false), code = new Int32Array(3 * n);
+      off += 6 * n;
+      for (var k = 0; k < 3 * n; ++k) {
+        previous[k] = (s[k] + previous[k]) & 65535;
+        code[k] = previous[k] >= 32768 ? previous[k] - 65536 : previous[k];
+      }
+      stored.push(code);
+    });
+    var escapes = new DataView(data.buffer, data.byteOffset + off);
+    var e = 0;
+    p.targets.forEach(function (t, i) {
+      var delta = new Float64Array(3 * n), ratio = new Float64Array(3 * n), code = stored[i];
+      for (var k = 0; k < 3 * n; ++k) {
+        var b = d.bounds[k];
+        if (code[k] === -32768) {
+          delta[k] = escapes.getFloat32(4 * e++, true);
+          ratio[k] = b > 0 ? delta[k] / b : delta[k] === 0 ? 0 : Infinity;
+        } else {
+          ratio[k] = code[k] / p.ratioScale;
+          delta[k] = ratio[k] * b;
+        }
+      }
+      d.delta[t] = delta;
+      d.ratio[t] = ratio;
+    });
+    return d;
+  }
+  var decoded = {}, decoding = {};
+  // The scene's decoded pixels, or null (then decoding starts, and onReady follows).
+  function pixels(name, onReady) {
     if (decoded[name]) return decoded[name];
     var p = slrPixels[name];
-    if (!p) return null;
-    var d = {width: p.width, height: p.height, scale: p.scale, reference: decode(p.reference, Float32Array),
-             povray: decode(p.povray, Uint16Array), classes: decode(p.classes, Uint8Array),
-             bounds: decode(p.bounds, Uint16Array), differences: {}};
-    for (var t in p.differences) d.differences[t] = decode(p.differences[t], Uint16Array);
-    return (decoded[name] = d);
+    if (!p || decoding[name]) return null;
+    decoding[name] = true;
+    inflate(p.deflated).then(function (data) {
+      decoded[name] = decodePixels(p, data);
+      if (onReady) onReady();
+    }).catch(function (err) { console.error("slr: the pixel data of " + name + ": " + err); });
+    return null;
   }
   var classNames = ["background", "interior", "edge", "ambiguous depth"];
   function three(f) { return [0, 1, 2].map(f).join(" "); }
@@ -161,18 +232,20 @@ var slrPixels = {};
     }
     zoom.addEventListener("change", applyZoom);
     img.addEventListener("load", applyZoom);
+    function ready() { readout.setAttribute("data-ready", "1"); }
     function load() {
-      if (slrPixels[name] || loading) return;
+      if (slrPixels[name]) { pixels(name, ready); return; }
+      if (loading) return;
       loading = true;
       var s = document.createElement("script");
       s.src = v.getAttribute("data-pixels");
-      s.onload = function () { readout.setAttribute("data-ready", "1"); };
+      s.onload = function () { pixels(name, ready); };
       document.body.appendChild(s);
     }
     v.addEventListener("mouseenter", load);
     v.addEventListener("focusin", load);
     img.addEventListener("mousemove", function (e) {
-      var d = pixels(name);
+      var d = decoded[name];
       var x = Math.floor(e.offsetX * img.naturalWidth / img.clientWidth);
       var y = Math.floor(e.offsetY * img.naturalHeight / img.clientHeight);
       if (!d) { load(); readout.querySelector("[data-field=pixel]").textContent = "(" + x + ", " + y + ") loading"; return; }
@@ -182,15 +255,14 @@ var slrPixels = {};
       f("pixel", "(" + x + ", " + y + ")");
       f("class", classNames[d.classes[k]] || "?");
       f("reference", three(function (c) { return d.reference[3 * k + c].toFixed(6); }));
-      f("povray", d.povray ? three(function (c) { return (d.povray[3 * k + c] / 65535).toFixed(5); }) : "not rendered");
-      var bound = [0, 1, 2].map(function (c) { return half(d.bounds[3 * k + c]) / d.scale; });
+      f("povray", d.povray ? three(function (c) { return d.povray[3 * k + c].toFixed(5); }) : "not rendered");
+      var bound = [0, 1, 2].map(function (c) { return d.bounds[3 * k + c]; });
       f("bound", three(function (c) { return bound[c] ? bound[c].toExponential(1) : "-"; }));
-      for (var t in d.differences) {
-        var delta = [0, 1, 2].map(function (c) { return half(d.differences[t][3 * k + c]) / d.scale; });
+      for (var t in d.delta) {
         var worst = 0;
-        for (var c = 0; c < 3; ++c) if (bound[c] > 0) worst = Math.max(worst, Math.abs(delta[c]) / bound[c]);
-        f("delta-" + t, three(function (c) { return signed(delta[c]); }));
-        f("ratio-" + t, d.classes[k] === 0 ? "-" : worst.toPrecision(3));
+        for (var c = 0; c < 3; ++c) if (bound[c] > 0) worst = Math.max(worst, Math.abs(d.ratio[t][3 * k + c]));
+        f("delta-" + t, three(function (c) { return signed(d.delta[t][3 * k + c]); }));
+        f("ratio-" + t, d.classes[k] === 0 ? "-" : worst < 100 ? worst.toFixed(3) : worst.toPrecision(3));
       }
     });
   }
@@ -410,14 +482,22 @@ void WriteReport(const Report& report, const std::string& dir) {
             if (!t.ratioImage.empty())
                 h << "<tr><td>" << Escape(t.target) << " \u2212 ref</td><td data-field=\"delta-" << Escape(t.target)
                   << "\"></td><td data-field=\"ratio-" << Escape(t.target) << "\"></td></tr>";
-        h << "<tr><td colspan=\"3\"><small>linear RGB: the reference in float32, POV-Ray in 16 bits; bounds and "
-             "differences to 2 digits</small></td></tr></table></div>\n";
+        h << "<tr><td colspan=\"3\"><small>linear RGB: the reference to 6 decimals, POV-Ray in 16 bits; bounds and "
+             "differences to 2 digits, error/bound to 0.001</small></td></tr></table></div>\n";
         std::map<std::string, std::vector<std::uint64_t>> histograms;
         for (const auto& t : s.targets)
             if (!t.histogram.empty()) histograms[t.target] = t.histogram;
         if (!histograms.empty())
             h << "<p><small>error/bound of the covered pixels, per target:</small><br>" << HistogramSvg(histograms)
               << "</p>\n";
+        if (!s.povScene.empty() || !s.referenceExr.empty()) {
+            h << "<p><small>files:";
+            if (!s.povScene.empty())
+                h << " <a href=\"" << Escape(s.povScene) << "\">the exported POV-Ray scene</a> (gzip)";
+            if (!s.referenceExr.empty())
+                h << " <a href=\"" << Escape(s.referenceExr) << "\">the reference as float EXR</a>";
+            h << "</small></p>\n";
+        }
         h << "<pre>";
         for (const auto& t : s.targets)
             h << "simd " << Escape(t.target) << ": " << Escape(t.status) << ". " << Escape(t.summary) << "\n";
@@ -476,12 +556,14 @@ nlohmann::json ToJson(const SceneReport& s) {
             {"triangles", s.triangles},
             {"reference_ms", s.referenceMs},
             {"reference_image", s.referenceImage},
+            {"reference_exr", s.referenceExr},
             {"pixel_script", s.pixelScript},
             {"targets", targets},
             {"povray",
              {{"status", s.povStatus},
               {"ms", s.povMs},
               {"image", s.povImage},
+              {"scene", s.povScene},
               {"diff_image", s.povDiffImage},
               {"edge_rule", s.povEdgeRule},
               {"polygon_note", s.povPolygonNote},
@@ -509,6 +591,7 @@ SceneReport SceneReportFromJson(const nlohmann::json& j) {
     Read(j, "triangles", s.triangles);
     Read(j, "reference_ms", s.referenceMs);
     Read(j, "reference_image", s.referenceImage);
+    Read(j, "reference_exr", s.referenceExr);
     Read(j, "pixel_script", s.pixelScript);
     nlohmann::json targets, pov, masks;
     Read(j, "targets", targets);
@@ -531,6 +614,7 @@ SceneReport SceneReportFromJson(const nlohmann::json& j) {
     Read(pov, "status", s.povStatus);
     Read(pov, "ms", s.povMs);
     Read(pov, "image", s.povImage);
+    Read(pov, "scene", s.povScene);
     Read(pov, "diff_image", s.povDiffImage);
     Read(pov, "edge_rule", s.povEdgeRule);
     Read(pov, "polygon_note", s.povPolygonNote);

@@ -41,6 +41,7 @@ struct SceneReport {
     std::size_t triangles = 0;
     double referenceMs = 0, povMs = 0;
     std::string referenceImage, povImage, povDiffImage, povStatus, povEdgeRule;
+    std::string referenceExr, povScene;  // the float reference (with --exr) and the exported .pov.gz, or empty
     PovFigures pov;
     std::size_t povShadowEdges = 0;  // POV-Ray edge pixels for a shadow boundary alone
     // Scenes with scanned Gouraud or Phong polygons: POV-Ray is compared with their fans, and

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "harness/errors.h"
+#include <zlib.h>
 
 namespace slr {
 
@@ -73,11 +74,6 @@ namespace {
 
 std::uint16_t To16(double v) { return std::uint16_t(std::floor(std::clamp(v, 0.0, 1.0) * 65535 + 0.5)); }
 
-template <class T>
-std::string Encode(const std::vector<T>& values) {
-    return Base64(reinterpret_cast<const std::uint8_t*>(values.data()), values.size() * sizeof(T));
-}
-
 std::string JsString(const std::string& s) {
     std::string out = "\"";
     for (char c : s) {
@@ -93,36 +89,231 @@ std::string JsString(const std::string& s) {
 
 }  // namespace
 
+std::uint16_t BFloat16(float value) {
+    std::uint32_t b;
+    std::memcpy(&b, &value, 4);
+    if ((b & 0x7FFFFFFFu) > 0x7F800000u) return std::uint16_t((b >> 16) | 0x40);  // NaN, quiet
+    const std::uint32_t rest = b & 0xFFFFu, half = b >> 16;
+    return std::uint16_t(half + (rest > 0x8000u || (rest == 0x8000u && (half & 1))));  // a carry is right
+}
+
+std::uint16_t BoundCode(float value) {
+    // bfloat16 rounded again to kBoundMantissaBits, its dropped low bits shifted out.
+    constexpr int drop = 7 - kBoundMantissaBits;
+    const std::uint32_t b = BFloat16(value), rest = b & ((1u << drop) - 1), kept = b >> drop;
+    const std::uint32_t mid = drop > 0 ? 1u << (drop - 1) : 1u;
+    if (drop == 0) return std::uint16_t(b);
+    if ((b & 0x7F80u) == 0x7F80u) return std::uint16_t(kept);  // infinity or NaN: no rounding into them
+    return std::uint16_t(kept + (rest > mid || (rest == mid && (kept & 1))));
+}
+
+float FromBoundCode(std::uint16_t code) { return FromBFloat16(std::uint16_t(code << (7 - kBoundMantissaBits))); }
+
+float FromBFloat16(std::uint16_t value) {
+    const std::uint32_t b = std::uint32_t(value) << 16;
+    float f;
+    std::memcpy(&f, &b, 4);
+    return f;
+}
+
+namespace {
+
+std::uint32_t Predicted(const std::vector<std::uint32_t>& plane, int w, int i, int j) {
+    const auto at = [&](int x, int y) { return plane[std::size_t(y) * std::size_t(w) + std::size_t(x)]; };
+    if (i > 0 && j > 0) return at(i - 1, j) + at(i, j - 1) - at(i - 1, j - 1);  // wraps: the inverse wraps alike
+    if (i > 0) return at(i - 1, j);
+    if (j > 0) return at(i, j - 1);
+    return 0;
+}
+
+// A residual of `bytes` bytes as a signed number with its sign in the lowest bit (0, -1, 1,
+// -2... -> 0, 1, 2, 3...), so that small residuals of either sign leave the high byte planes 0.
+std::uint32_t ZigZag(std::uint32_t r, int bytes) {
+    const int bits = 8 * bytes;
+    const std::uint32_t mask = bytes == 4 ? 0xFFFFFFFFu : (1u << bits) - 1;
+    const std::uint32_t negative = (r >> (bits - 1)) & 1;
+    return ((r << 1) ^ (negative ? mask : 0)) & mask;
+}
+
+std::uint32_t UnZigZag(std::uint32_t z, int bytes) {
+    const std::uint32_t mask = bytes == 4 ? 0xFFFFFFFFu : (1u << (8 * bytes)) - 1;
+    return ((z >> 1) ^ (z & 1 ? mask : 0)) & mask;
+}
+
+}  // namespace
+
+// With predict, a channel's residual is also taken less the channel before's at the same
+// pixel: what changes one channel at a shadow's or a light's edge changes the others alike.
+std::vector<std::uint8_t> FilterPlanar(const std::vector<std::uint32_t>& values, int width, int height, int bytes,
+                                       bool predict) {
+    const std::size_t n = std::size_t(width) * std::size_t(height);
+    const std::uint32_t mask = bytes == 4 ? 0xFFFFFFFFu : (1u << (8 * bytes)) - 1;
+    std::vector<std::uint32_t> spatial(3 * n), plane(n);
+    for (int c = 0; c < 3; ++c) {
+        for (std::size_t k = 0; k < n; ++k) plane[k] = values[3 * k + std::size_t(c)];
+        for (int j = 0; j < height; ++j)
+            for (int i = 0; i < width; ++i) {
+                const std::size_t k = std::size_t(j) * std::size_t(width) + std::size_t(i);
+                spatial[std::size_t(c) * n + k] = (plane[k] - (predict ? Predicted(plane, width, i, j) : 0)) & mask;
+            }
+    }
+    std::vector<std::uint8_t> out(3 * n * std::size_t(bytes));
+    for (std::size_t k = 0; k < 3 * n; ++k) {
+        const std::uint32_t r = predict && k >= n ? (spatial[k] - spatial[k - n]) & mask : spatial[k];
+        const std::uint32_t z = ZigZag(r, bytes);
+        for (int b = 0; b < bytes; ++b) out[std::size_t(b) * 3 * n + k] = std::uint8_t(z >> (8 * b));
+    }
+    return out;
+}
+
+std::vector<std::uint32_t> UnfilterPlanar(const std::uint8_t* data, int width, int height, int bytes, bool predict) {
+    const std::size_t n = std::size_t(width) * std::size_t(height);
+    const std::uint32_t mask = bytes == 4 ? 0xFFFFFFFFu : (1u << (8 * bytes)) - 1;
+    std::vector<std::uint32_t> spatial(3 * n), out(3 * n), plane(n);
+    for (std::size_t k = 0; k < 3 * n; ++k) {
+        std::uint32_t z = 0;
+        for (int b = 0; b < bytes; ++b) z |= std::uint32_t(data[std::size_t(b) * 3 * n + k]) << (8 * b);
+        const std::uint32_t r = UnZigZag(z, bytes);
+        spatial[k] = predict && k >= n ? (r + spatial[k - n]) & mask : r;
+    }
+    for (int c = 0; c < 3; ++c) {
+        for (int j = 0; j < height; ++j)
+            for (int i = 0; i < width; ++i) {
+                const std::size_t k = std::size_t(j) * std::size_t(width) + std::size_t(i);
+                plane[k] = (spatial[std::size_t(c) * n + k] + (predict ? Predicted(plane, width, i, j) : 0)) & mask;
+            }
+        for (std::size_t k = 0; k < n; ++k) out[3 * k + std::size_t(c)] = plane[k];
+    }
+    return out;
+}
+
+std::vector<std::uint8_t> Deflate(const std::vector<std::uint8_t>& data) {
+    uLongf size = compressBound(uLong(data.size()));
+    std::vector<std::uint8_t> out(size);
+    if (compress2(out.data(), &size, data.data(), uLong(data.size()), Z_BEST_COMPRESSION) != Z_OK)
+        throw InputError("the report's pixel data: zlib cannot compress it");
+    out.resize(size);
+    return out;
+}
+
+std::vector<std::uint8_t> Inflate(const std::vector<std::uint8_t>& data) {
+    z_stream z{};
+    if (inflateInit(&z) != Z_OK) throw InputError("zlib: cannot start inflating");
+    std::vector<std::uint8_t> out;
+    std::uint8_t chunk[65536];
+    z.next_in = const_cast<Bytef*>(data.data());
+    z.avail_in = uInt(data.size());
+    int status = Z_OK;
+    while (status == Z_OK) {
+        z.next_out = chunk;
+        z.avail_out = sizeof chunk;
+        status = inflate(&z, Z_NO_FLUSH);
+        out.insert(out.end(), chunk, chunk + (sizeof chunk - z.avail_out));
+    }
+    inflateEnd(&z);
+    if (status != Z_STREAM_END) throw InputError("zlib: not a whole zlib stream");
+    return out;
+}
+
+std::vector<std::uint8_t> FromBase64(const std::string& text) {
+    std::vector<std::uint8_t> out;
+    std::uint32_t bits = 0;
+    int count = 0;
+    for (char ch : text) {
+        int v;
+        if (ch >= 'A' && ch <= 'Z')
+            v = ch - 'A';
+        else if (ch >= 'a' && ch <= 'z')
+            v = ch - 'a' + 26;
+        else if (ch >= '0' && ch <= '9')
+            v = ch - '0' + 52;
+        else if (ch == '+')
+            v = 62;
+        else if (ch == '/')
+            v = 63;
+        else if (ch == '=')
+            break;
+        else
+            throw InputError("base64: a character outside the alphabet");
+        bits = bits << 6 | std::uint32_t(v);
+        if ((count += 6) >= 8) {
+            count -= 8;
+            out.push_back(std::uint8_t(bits >> count));
+        }
+    }
+    return out;
+}
+
 void WritePixelScript(const std::string& path, const std::string& name, const Image& reference, const RgbImage& pov,
                       const std::vector<PixelClass>& classes, const std::vector<float>& channelBounds,
                       const std::vector<TargetFrame>& targets) {
-    const std::size_t n = std::size_t(reference.width) * std::size_t(reference.height);
-    std::vector<float> ref(3 * n);
-    std::vector<std::uint16_t> povValues, bounds(3 * n, 0);
-    for (std::size_t k = 0; k < 3 * n; ++k) ref[k] = float(reference.rgb[k]);
-    for (std::size_t k = 0; k < 3 * n && k < channelBounds.size(); ++k)
-        bounds[k] = HalfFloat(float(channelBounds[k] * kPixelScale));
-    if (!pov.rgb.empty()) {
-        povValues.resize(3 * n);
-        for (std::size_t k = 0; k < 3 * n && k < pov.rgb.size(); ++k) povValues[k] = To16(pov.rgb[k]);
+    const int w = reference.width, h = reference.height;
+    const std::size_t n = std::size_t(w) * std::size_t(h);
+    std::vector<std::uint8_t> stream(classes.size());
+    std::memcpy(stream.data(), classes.data(), classes.size());
+    auto append = [&](const std::vector<std::uint32_t>& values, int bytes, bool predict) {
+        const std::vector<std::uint8_t> f = FilterPlanar(values, w, h, bytes, predict);
+        stream.insert(stream.end(), f.begin(), f.end());
+    };
+    std::vector<std::uint32_t> values(3 * n, 0);
+    for (std::size_t k = 0; k < 3 * n; ++k) {
+        const double v = reference.rgb[k] * kMillionths;
+        values[k] = std::uint32_t(
+            std::isnan(v) ? kNotANumber : std::int32_t(std::nearbyint(std::clamp(v, -2147483647.0, 2147483647.0))));
     }
+    append(values, 4, true);
+    if (!pov.rgb.empty()) {
+        std::fill(values.begin(), values.end(), 0);
+        for (std::size_t k = 0; k < 3 * n && k < pov.rgb.size(); ++k) values[k] = To16(pov.rgb[k]);
+        append(values, 2, true);
+    }
+    std::vector<double> bound(3 * n, 0.0);  // as stored: what the page divides by
+    for (std::size_t k = 0; k < 3 * n; ++k) {
+        const std::uint16_t code =
+            k < channelBounds.size() ? BoundCode(float(channelBounds[k] * kPixelScale)) : std::uint16_t(0);
+        values[k] = code;
+        bound[k] = double(FromBoundCode(code)) / kPixelScale;
+    }
+    append(values, 2, true);
+    std::vector<float> escapes;
+    std::vector<std::uint32_t> previous(3 * n, 0);
+    for (const auto& t : targets) {
+        const Image& f = *t.frame;
+        for (std::size_t k = 0; k < 3 * n; ++k) {
+            const bool covered = reference.triangle[k / 3] != kNoTriangle ||
+                                 (k / 3 < f.triangle.size() && f.triangle[k / 3] != kNoTriangle);
+            const double delta = covered && k < f.rgb.size() ? f.rgb[k] - reference.rgb[k] : 0.0;
+            // Against the bound itself, so that the readout's error/bound is the comparison's to
+            // 0.001; the difference it shows is this times the stored bound.
+            const double exactBound = k < channelBounds.size() ? double(channelBounds[k]) : 0.0;
+            const double q = delta / exactBound * kRatioScale;
+            std::int32_t code;
+            if (delta == 0) {
+                code = 0;
+            } else if (exactBound > 0 && bound[k] > 0 && std::isfinite(bound[k]) && std::fabs(q) < 32767.5) {
+                code = std::int32_t(std::nearbyint(q));
+            } else {
+                code = kEscaped;
+                escapes.push_back(float(delta));
+            }
+            // Stored less the previous target's code: targets that agree cost nothing.
+            values[k] = (std::uint32_t(code) - previous[k]) & 0xFFFFu;
+            previous[k] = std::uint32_t(code);
+        }
+        append(values, 2, false);
+    }
+    const std::size_t head = stream.size();
+    stream.resize(head + 4 * escapes.size());
+    if (!escapes.empty()) std::memcpy(stream.data() + head, escapes.data(), 4 * escapes.size());
     std::ostringstream s;
     s << "// Pixel values of " << name << " for the report's readout (harness/report_data.h).\n"
-      << "slrPixels[" << JsString(name) << "] = {width: " << reference.width << ", height: " << reference.height
-      << ", scale: " << kPixelScale << ",\n reference: \"" << Encode(ref)
-      << "\",\n povray: " << (povValues.empty() ? "null" : "\"" + Encode(povValues) + "\"") << ",\n classes: \""
-      << Encode(classes) << "\",\n bounds: \"" << Encode(bounds) << "\",\n differences: {";
-    bool first = true;
-    for (const auto& t : targets) {
-        std::vector<std::uint16_t> half(3 * n, 0);
-        const Image& f = *t.frame;
-        for (std::size_t k = 0; k < 3 * n && k < f.rgb.size(); ++k)
-            if (reference.triangle[k / 3] != kNoTriangle || f.triangle[k / 3] != kNoTriangle)
-                half[k] = HalfFloat(float((double(f.rgb[k]) - double(reference.rgb[k])) * kPixelScale));
-        s << (first ? "" : ",") << "\n  " << JsString(t.target) << ": \"" << Encode(half) << "\"";
-        first = false;
-    }
-    s << "}};\n";
+      << "slrPixels[" << JsString(name) << "] = {version: 2, width: " << w << ", height: " << h
+      << ", scale: " << kPixelScale << ", millionths: " << kMillionths << ", ratioScale: " << kRatioScale
+      << ", boundMantissaBits: " << kBoundMantissaBits << ", povray: " << (pov.rgb.empty() ? "false" : "true")
+      << ", targets: [";
+    for (std::size_t i = 0; i < targets.size(); ++i) s << (i ? ", " : "") << JsString(targets[i].target);
+    const std::vector<std::uint8_t> deflated = Deflate(stream);
+    s << "],\n deflated: \"" << Base64(deflated.data(), deflated.size()) << "\"};\n";
     std::ofstream out(path);
     out << s.str();
     if (!out) throw InputError(path + ": cannot write the pixel data");
@@ -157,8 +348,12 @@ constexpr Stop kStops[] = {{0.0, 0.05, 0.05, 0.30},
                            {0.8, 1.00, 0.90, 0.00},
                            {1.0, 1.00, 1.00, 1.00}};
 
+// t in steps of 1/80, 16 a decade: finer than the eye reads off the ramp, and fewer colours for
+// the map's PNG to store (the stops, multiples of 0.2, stay exact).
+constexpr double kRampSteps = 80;
+
 void LogRamp(double ratio, float* rgb) {
-    const double t = std::clamp((std::log10(ratio) + 4) / 5, 0.0, 1.0);
+    const double t = std::clamp(std::round((std::log10(ratio) + 4) / 5 * kRampSteps) / kRampSteps, 0.0, 1.0);
     for (std::size_t k = 1; k < std::size(kStops); ++k) {
         if (t > kStops[k].t && k + 1 < std::size(kStops)) continue;
         const Stop &a = kStops[k - 1], &b = kStops[k];

@@ -20,17 +20,49 @@ namespace slr {
 enum class PixelClass : std::uint8_t { kBackground = 0, kInterior = 1, kEdge = 2, kAmbiguous = 3 };
 std::vector<PixelClass> ClassifyPixels(const Image& reference, const std::vector<std::size_t>& ambiguousPixels);
 
-// Writes DIR/NAME_pixels.js: slrPixels[NAME] = {width, height, the reference as float32 RGB,
-// POV-Ray as 16-bit linear RGB (or null: not rendered), the class, each channel's error bound,
-// and each target's difference from the reference per channel}, all base64 little-endian.
-// Bounds and differences are IEEE half floats of the value times 2^20 (kPixelScale): 3
-// significant digits from 6e-14 up to 0.0625, where a difference beyond that shows as infinite.
-// That is the size of a 16-bit image per channel, where floats would double it.
+// Writes DIR/NAME_pixels.js: slrPixels[NAME] = {width, height, the targets' names, and one
+// zlib stream (base64) that the page inflates with the browser's DecompressionStream}. The
+// readout shows what the stream holds, no more: it stores each value at the precision the
+// readout prints, so that deflate is left with little noise. In this order, little-endian;
+// "planar" arrays channel by channel, each value less its prediction (left + up - up-left; not
+// for the targets, whose values are noise), byte plane by byte plane:
+//   classes     u8 per pixel (PixelClass)
+//   reference   i32 planar: the reference's colour in millionths (round(v 1e6), the readout's 6
+//               decimals; kNotANumber for NaN), clamped to the int32 range
+//   povray      u16 planar: POV-Ray's 16-bit linear value (only if it rendered the scene)
+//   bounds      u16 planar: each channel's error bound times kPixelScale as a bfloat16 (the
+//               upper half of a float32, rounded to nearest: 8 significant bits, 2-3 digits)
+//   per target  i16 planar: (target - reference) / bound in thousandths (kRatioScale), 0 where
+//               neither has a triangle; kEscaped where the bound is 0 or the ratio beyond
+//               +-32.7, that difference then a float32 in the escapes that follow; each stored
+//               less the previous target's (mod 2^16), so that targets that agree cost nothing
+//   escapes     f32: the escaped differences, target by target in pixel order
+// So the readout's error/bound is the comparison's to 0.001, and a difference is that ratio
+// times the stored bound.
 constexpr double kPixelScale = 1048576.0;
+constexpr double kMillionths = 1e6;
+constexpr double kRatioScale = 1000.0;
+constexpr std::int16_t kEscaped = -32768;
+constexpr std::int32_t kNotANumber = -2147483647 - 1;
 struct TargetFrame {
     std::string target;
     const Image* frame = nullptr;
 };
+std::uint16_t BFloat16(float value);  // round to nearest even; NaN stays NaN
+float FromBFloat16(std::uint16_t value);
+// A bound as stored: a bfloat16 with kBoundMantissaBits of its 7 mantissa bits (rounded to
+// nearest even), shifted down by the bits dropped.
+constexpr int kBoundMantissaBits = 5;
+std::uint16_t BoundCode(float value);
+float FromBoundCode(std::uint16_t code);
+// The planar filter of the stream's arrays (bytes per value 1, 2 or 4; predict: subtract the
+// left + up - up-left prediction, wrapping) and its inverse (the tests'; the page has its own).
+std::vector<std::uint8_t> FilterPlanar(const std::vector<std::uint32_t>& values, int width, int height, int bytes,
+                                       bool predict);
+std::vector<std::uint32_t> UnfilterPlanar(const std::uint8_t* data, int width, int height, int bytes, bool predict);
+// zlib's format (RFC 1950), what DecompressionStream("deflate") reads; and its inverse.
+std::vector<std::uint8_t> Deflate(const std::vector<std::uint8_t>& data);
+std::vector<std::uint8_t> Inflate(const std::vector<std::uint8_t>& data);
 void WritePixelScript(const std::string& path, const std::string& name, const Image& reference, const RgbImage& pov,
                       const std::vector<PixelClass>& classes, const std::vector<float>& channelBounds,
                       const std::vector<TargetFrame>& targets);
@@ -57,6 +89,7 @@ struct TimelinePoint {
 std::string TimelineSvg(const std::vector<TimelinePoint>& timeline);
 
 std::string Base64(const std::uint8_t* data, std::size_t size);
+std::vector<std::uint8_t> FromBase64(const std::string& text);
 std::uint16_t HalfFloat(float value);  // round to nearest even; overflow to infinity
 
 }  // namespace slr

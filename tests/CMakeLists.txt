@@ -42,6 +42,14 @@ add_test(NAME Report.InARealBrowser
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/report/report_browser_test.py --slr $<TARGET_FILE:slr>
                  --scenes ${PROJECT_SOURCE_DIR}/tests/data/report --out ${CMAKE_CURRENT_BINARY_DIR}/report-browser-test)
 set_tests_properties(Report.InARealBrowser PROPERTIES TIMEOUT 300)
+# The bundled suite's report, POV-Ray included, within its size (not under the sanitizers:
+# the size is the same, the run several times slower).
+if(NOT SLR_SANITIZE)
+  add_test(NAME Report.BundledSuiteSmallEnoughToKeep
+           COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/report/report_size_test.py --slr $<TARGET_FILE:slr>
+                   --scenes ${PROJECT_SOURCE_DIR}/scenes --out ${CMAKE_CURRENT_BINARY_DIR}/report-size-test)
+  set_tests_properties(Report.BundledSuiteSmallEnoughToKeep PROPERTIES TIMEOUT 600)
+endif()
 
 # --junit of fuzz, crosscheck and merge, read back with a real JUnit reader (Debian's
 # python3-junitparser); and the command line's help, man page and README saying the same.

@@ -7,12 +7,20 @@ and three spheres wide enough for several tile columns) with a planted fault in 
 renderer that only frames of several tile columns show, opens it from file://, and checks:
 every image loads; one summary row per scene; the "failed" filter shows the failing scene
 alone; the flip control, the arrow keys and a click change the image shown; the readout under
-the pointer shows the hand-computed values; the console has no errors. Saves a screenshot.
+the pointer shows the hand-computed values, and at pixels of every kind (background, edges,
+the planted fault's failing columns, escaped differences) every field equals what this script's
+own decoder of the pixel data (zlib, the planar filter, the codes: harness/report_data.h)
+prints with JavaScript's number formatting; the console has no errors. Saves a screenshot.
 
   report_browser_test.py --slr build/harness/slr --scenes tests/data/report --out build/report-test
 """
 import argparse
+import base64
 import os
+import re
+import struct
+import zlib
+from decimal import ROUND_HALF_UP, Decimal
 import shutil
 import subprocess
 import sys
@@ -41,6 +49,146 @@ def wait_for(predicate, seconds=10):
             return True
         time.sleep(0.05)
     return False
+
+
+# ----- the pixel data, decoded without the page's code, and printed as the page prints it ------
+
+def unfilter(data, off, w, h, nbytes, predict):
+    n = w * h
+    mask = (1 << (8 * nbytes)) - 1
+    spatial = [0] * (3 * n)
+    for k in range(3 * n):
+        z = int.from_bytes(bytes(data[off + b * 3 * n + k] for b in range(nbytes)), "little")
+        r = (z >> 1) ^ (mask if z & 1 else 0)
+        spatial[k] = (r + spatial[k - n]) & mask if predict and k >= n else r
+    out = [0] * (3 * n)
+    for c in range(3):
+        plane = [0] * n
+        for j in range(h):
+            for i in range(w):
+                q = j * w + i
+                p = 0
+                if predict:
+                    if i and j:
+                        p = plane[q - 1] + plane[q - w] - plane[q - w - 1]
+                    elif i:
+                        p = plane[q - 1]
+                    elif j:
+                        p = plane[q - w]
+                plane[q] = (spatial[c * n + q] + p) & mask
+        for m in range(n):
+            out[3 * m + c] = plane[m]
+    return out
+
+
+def decode_pixel_script(path):
+    text = open(path).read()
+    num = lambda key: float(re.search(key + r": ([-0-9.e+]+)", text).group(1))
+    w, h = int(num("width")), int(num("height"))
+    targets = re.findall(r'"([^"]+)"', re.search(r"targets: \[([^\]]*)\]", text).group(1))
+    has_pov = re.search(r"povray: (true|false)", text).group(1) == "true"
+    data = zlib.decompress(base64.b64decode(re.search(r'deflated: "([^"]*)"', text).group(1)))
+    n, off = w * h, w * h
+    d = {"width": w, "height": h, "classes": list(data[:n])}
+    signed32 = lambda u: u - (1 << 32) if u >= 1 << 31 else u
+    d["reference"] = [float("nan") if signed32(u) == -(1 << 31) else signed32(u) / num("millionths")
+                      for u in unfilter(data, off, w, h, 4, True)]
+    off += 12 * n
+    d["povray"] = None
+    if has_pov:
+        d["povray"] = [u / 65535 for u in unfilter(data, off, w, h, 2, True)]
+        off += 6 * n
+    shift = 7 - int(num("boundMantissaBits"))
+    d["bounds"] = [struct.unpack("<f", struct.pack("<I", (c << shift) << 16))[0] / num("scale")
+                   for c in unfilter(data, off, w, h, 2, True)]
+    off += 6 * n
+    codes, previous = [], [0] * (3 * n)
+    for _ in targets:
+        stored = unfilter(data, off, w, h, 2, False)
+        off += 6 * n
+        previous = [(s + p) & 0xFFFF for s, p in zip(stored, previous)]
+        codes.append([c - 65536 if c >= 32768 else c for c in previous])
+    escapes = struct.unpack(f"<{(len(data) - off) // 4}f", data[off:])
+    e = 0
+    d["delta"], d["ratio"] = {}, {}
+    for t, code in zip(targets, codes):
+        delta, ratio = [0.0] * (3 * n), [0.0] * (3 * n)
+        for k in range(3 * n):
+            b = d["bounds"][k]
+            if code[k] == -32768:
+                delta[k] = escapes[e]
+                e += 1
+                ratio[k] = delta[k] / b if b > 0 else (0.0 if delta[k] == 0 else float("inf"))
+            else:
+                ratio[k] = code[k] / num("ratioScale")
+                delta[k] = ratio[k] * b
+        d["delta"][t], d["ratio"][t] = delta, ratio
+    check(e == len(escapes), f"{os.path.basename(path)}: every escaped difference used ({e} of {len(escapes)})")
+    return d
+
+
+def js_fixed(x, f):  # Number.prototype.toFixed: the nearer, a tie to the larger magnitude
+    return f"{Decimal(x).quantize(Decimal(1).scaleb(-f), rounding=ROUND_HALF_UP):.{f}f}"
+
+
+def js_digits(x, p):  # (n, e): p significant digits n of |x| != 0, |x| ~ n 10^(e - p + 1)
+    d = abs(Decimal(x))
+    e = d.adjusted()
+    n = int(d.scaleb(p - 1 - e).quantize(Decimal(1), rounding=ROUND_HALF_UP))
+    if n == 10 ** p:
+        n, e = n // 10, e + 1
+    return n, e
+
+
+def js_exponential(x, f):
+    n, e = js_digits(x, f + 1)
+    s = str(n)
+    return ("-" if x < 0 else "") + s[0] + ("." + s[1:] if f else "") + f"e{'+' if e >= 0 else '-'}{abs(e)}"
+
+
+def js_precision(x, p):
+    if x == 0:
+        return "0" + ("." + "0" * (p - 1) if p > 1 else "")
+    n, e = js_digits(x, p)
+    s, sign = str(n), "-" if x < 0 else ""
+    if e < -6 or e >= p:
+        return sign + s[0] + ("." + s[1:] if p > 1 else "") + f"e{'+' if e >= 0 else '-'}{abs(e)}"
+    if e >= 0:
+        return sign + s[:e + 1] + ("." + s[e + 1:] if e + 1 < p else "")
+    return sign + "0." + "0" * (-e - 1) + s
+
+
+def expected_readout(d, x, y):
+    k = y * d["width"] + x
+    three = lambda f: " ".join(f(c) for c in range(3))
+    out = {"pixel": f"({x}, {y})",
+           "class": ["background", "interior", "edge", "ambiguous depth"][d["classes"][k]],
+           "reference": three(lambda c: js_fixed(d["reference"][3 * k + c], 6)),
+           "povray": three(lambda c: js_fixed(d["povray"][3 * k + c], 5)) if d["povray"] else "not rendered"}
+    bound = [d["bounds"][3 * k + c] for c in range(3)]
+    out["bound"] = three(lambda c: js_exponential(bound[c], 1) if bound[c] else "-")
+    for t in d["delta"]:
+        worst = max([abs(d["ratio"][t][3 * k + c]) for c in range(3) if bound[c] > 0], default=0)
+        delta = [d["delta"][t][3 * k + c] for c in range(3)]
+        out["delta-" + t] = three(lambda c: ("+" if delta[c] > 0 else "\u2212" if delta[c] < 0 else "") +
+                                  ("0" if delta[c] == 0 else js_precision(abs(delta[c]), 2)))
+        out["ratio-" + t] = "-" if d["classes"][k] == 0 else \
+            js_fixed(worst, 3) if worst < 100 else js_precision(worst, 3)
+    return out
+
+
+def interesting_pixels(d):
+    """Pixels of every class, and those with the largest and the escaped differences."""
+    w, h, n = d["width"], d["height"], d["width"] * d["height"]
+    picked = []
+    for cls in range(4):
+        of_class = [k for k in range(n) if d["classes"][k] == cls]
+        picked += of_class[::max(1, len(of_class) // 4)][:4]
+    for t in d["ratio"]:
+        r = d["ratio"][t]
+        picked.append(max(range(n), key=lambda k: max(abs(r[3 * k + c]) for c in range(3))))
+        picked += [k for k in range(n) if any(abs(r[3 * k + c]) == float("inf") for c in range(3))][:2]
+    return sorted({(k % w, k // w) for k in picked})
 
 
 def main():
@@ -116,12 +264,13 @@ def main():
               "a layer button changes the image shown")
         check(wait_for(lambda: driver.execute_script("return arguments[0].complete && arguments[0].naturalWidth > 0",
                                                      view)), "the flipped-to image loads")
-        before = view.get_attribute("src")
+        # (Layers of equal pictures share one file: the layer shown is the image's data-layer.)
+        before = view.get_attribute("data-layer")
         viewer.send_keys(Keys.ARROW_RIGHT)
-        check(view.get_attribute("src") != before, "the right arrow key flips to the next layer")
-        after_key = view.get_attribute("src")
+        check(view.get_attribute("data-layer") != before, "the right arrow key flips to the next layer")
+        after_key = view.get_attribute("data-layer")
         view.click()
-        check(view.get_attribute("src") == before, "a click on the image flips back to the layer before")
+        check(view.get_attribute("data-layer") == before, "a click on the image flips back to the layer before")
         check(after_key != before, "(the layers differ)")
 
         # The readout at known pixels of the ambient-only quad, at zoom 4.
@@ -163,6 +312,36 @@ def main():
               f"the background pixel: {field('reference')} {field('class')} == {expected} background")
         point_at(8, 12)  # the quad's corner: x 8..55, y 12..35
         check(field("class") == "edge", f"the quad's corner pixel is an edge pixel: {field('class')}")
+
+        # Every field of the readout, at pixels of every kind, equals the data decoded here.
+        for scene in ("ambient_quad", "wide_spheres"):
+            viewer = driver.find_element(By.CSS_SELECTOR, f".viewer[data-scene={scene}]")
+            driver.execute_script("arguments[0].scrollIntoView()", viewer)
+            viewer.find_element(By.CSS_SELECTOR, "select.zoom option[value='4']").click()
+            view = viewer.find_element(By.CSS_SELECTOR, "img.view")
+            out = viewer.find_element(By.CSS_SELECTOR, ".readout")
+            data = decode_pixel_script(os.path.join(report, viewer.get_attribute("data-pixels")))
+            check(wait_for(lambda: view.size["width"] == data["width"] * 4), f"{scene} at zoom 4")
+
+            def hover(x, y):
+                ActionChains(driver).move_to_element_with_offset(
+                    view, int((x + 0.5) * 4 - view.size["width"] / 2),
+                    int((y + 0.5) * 4 - view.size["height"] / 2)).perform()
+
+            hover(0, 0)
+            check(wait_for(lambda: out.get_attribute("data-ready") == "1"), f"{scene}'s pixel data decodes")
+            pixels = interesting_pixels(data)
+            mismatches = []
+            for x, y in pixels:
+                hover(x, y)
+                expected = expected_readout(data, x, y)
+                shown = {name: out.find_element(By.CSS_SELECTOR, f"[data-field='{name}']").text for name in expected}
+                mismatches += [(x, y, name, shown[name], want) for name, want in expected.items()
+                               if shown[name] != want]
+            classes = {data["classes"][y * data["width"] + x] for x, y in pixels}
+            check(len(pixels) >= 8 and not mismatches,
+                  f"{scene}: the readout at {len(pixels)} pixels (classes {sorted(classes)}) equals the decoded data "
+                  f"{mismatches[:4]}")
 
         # The plots: a histogram per scene, the fuzz campaign's timeline.
         check(len(driver.find_elements(By.CSS_SELECTOR, "svg.hist")) == 2, "a histogram per scene")
