@@ -5,8 +5,11 @@ find_package(glm CONFIG REQUIRED)            # glm::glm
 find_package(xsimd CONFIG REQUIRED)          # xsimd (no namespace)
 find_package(nlohmann_json CONFIG REQUIRED)  # nlohmann_json::nlohmann_json
 find_package(CLI11 CONFIG REQUIRED)          # CLI11::CLI11
-find_package(ZLIB REQUIRED)                  # ZLIB::ZLIB: the report's pixel data, deflated
 option(SLR_WITH_OPENIMAGEIO "Read, write and compare image files with OpenImageIO (OFF: slr cannot)" ON)
+option(SLR_WITH_ZLIB "Deflate the report's pixel data and .pov files with zlib (OFF: slr cannot write a report)" ON)
+if(SLR_WITH_ZLIB)
+  find_package(ZLIB REQUIRED)                  # ZLIB::ZLIB
+endif()
 option(SLR_TINYOBJLOADER_FROM_HEADER "Compile tinyobjloader from its header, not link its library" OFF)
 if(SLR_TINYOBJLOADER_FROM_HEADER)
   find_path(SLR_TINYOBJLOADER_INCLUDE tiny_obj_loader.h REQUIRED)

@@ -23,9 +23,10 @@ set(xsimd_DIR /usr/lib/x86_64-linux-gnu/cmake/xsimd CACHE PATH "header-only; the
 set(CMAKE_CXX_FLAGS_INIT "-idirafter /usr/include")
 
 # What the cross build leaves out: OpenImageIO (its arm64 package cannot be installed beside the
-# amd64 one), Google Benchmark (not installed for arm64); tinyobjloader is compiled from the
+# amd64 one) and with it the report's zlib, Google Benchmark (not installed for arm64); tinyobjloader is compiled from the
 # host's header (its arm64 package would upgrade the host's libc).
 set(SLR_WITH_OPENIMAGEIO OFF CACHE BOOL "")
+set(SLR_WITH_ZLIB OFF CACHE BOOL "")  # the report it cannot write anyway, without OpenImageIO
 set(SLR_BUILD_BENCHMARKS OFF CACHE BOOL "")
 # The Highway example kernel (examples/): checked natively; the cross build checks slr's own neon64.
 set(SLR_BUILD_EXAMPLES OFF CACHE BOOL "")

@@ -9,7 +9,9 @@
 #include <sstream>
 
 #include "harness/errors.h"
+#if SLR_WITH_ZLIB
 #include <zlib.h>
+#endif
 
 namespace slr {
 
@@ -187,6 +189,7 @@ std::vector<std::uint32_t> UnfilterPlanar(const std::uint8_t* data, int width, i
     return out;
 }
 
+#if SLR_WITH_ZLIB
 std::vector<std::uint8_t> Deflate(const std::vector<std::uint8_t>& data) {
     uLongf size = compressBound(uLong(data.size()));
     std::vector<std::uint8_t> out(size);
@@ -214,6 +217,15 @@ std::vector<std::uint8_t> Inflate(const std::vector<std::uint8_t>& data) {
     if (status != Z_STREAM_END) throw InputError("zlib: not a whole zlib stream");
     return out;
 }
+#else
+std::vector<std::uint8_t> Deflate(const std::vector<std::uint8_t>&) {
+    throw InputError("this slr was built without zlib (SLR_WITH_ZLIB=OFF): it cannot write the report's pixel data");
+}
+
+std::vector<std::uint8_t> Inflate(const std::vector<std::uint8_t>&) {
+    throw InputError("this slr was built without zlib (SLR_WITH_ZLIB=OFF): it cannot read deflated data");
+}
+#endif
 
 std::vector<std::uint8_t> FromBase64(const std::string& text) {
     std::vector<std::uint8_t> out;

@@ -7,7 +7,9 @@
 #include <iterator>
 
 #include "harness/errors.h"
+#if SLR_WITH_ZLIB
 #include <zlib.h>
+#endif
 
 namespace slr {
 
@@ -26,10 +28,15 @@ std::string ReportFiles::Png(const RgbImage& image, const std::string& name, boo
 
 void ReportFiles::Gzip(const std::string& text, const std::string& name) const {
     const std::string path = dir_ + "/" + name;
+#if !SLR_WITH_ZLIB
+    (void)text;
+    throw InputError(path + ": this slr was built without zlib (SLR_WITH_ZLIB=OFF)");
+#else
     gzFile f = gzopen(path.c_str(), "wb9");
     if (!f) throw InputError(path + ": cannot write the file");
     const bool written = text.empty() || gzwrite(f, text.data(), unsigned(text.size())) == int(text.size());
     if (gzclose(f) != Z_OK || !written) throw InputError(path + ": cannot write the file");
+#endif
 }
 
 }  // namespace slr
