@@ -293,7 +293,10 @@ SampleBudget ErrorBudget::Colour(std::uint32_t t, const ref::SampleVaryings& s, 
                 camera_.perspective
                     ? s.viewDepth * 2 * std::tan(glm::radians(scene_.camera.fovYDeg) / 2) / scene_.height
                     : scene_.camera.height / scene_.height;
-            tolerance = kShadowSnapPixels * footprint / std::max(std::abs(glm::dot(n, v)), 1e-3) + 2 * pErr;
+            // The slant is the surface's own (its face normal): a boundary moved on screen moves
+            // along the triangle's plane, whatever the interpolated normal says.
+            tolerance =
+                kShadowSnapPixels * footprint / std::max(std::abs(glm::dot(source.faceNormal, v)), 1e-3) + 2 * pErr;
             if (shadows_->method() == ShadowMethod::kVolume) {
                 // Stencil counting compares a volume face's float depth with the scene's: both
                 // errors, as a distance along the view ray.

@@ -68,7 +68,9 @@
 //     fraction: ambiguous, counted. Segment methods (volume, projected): the SIMD renderer
 //     rasterises volume faces and projected polygons over vertices snapped by <= 1/512 px, so a
 //     shadow boundary moves by <= 1/256 px on screen: kShadowSnapPixels pixel footprints at the
-//     sample, divided by |N.V| for a receiver seen at a slant, plus the position error. Volumes
+//     sample, divided by |F.V| for a receiver seen at a slant (F its face normal: the boundary
+//     moves along the triangle's plane; an interpolated normal may face the eye where the
+//     triangle is edge-on), plus the position error. Volumes
 //     also compare depths: the scene's and a volume face's window-depth errors (a slot over
 //     window depths up to the deepest volume vertex's) as a distance along the view ray; a
 //     point that close to another triangle may count as in its volume or not (NearPoint). Maps:

@@ -258,6 +258,9 @@ TEST(FuzzGeneration, ShardsPartitionTheCases) {
 //  two_sided_edge_on_under_volumes, _point_light (seed 45, cases 42772 and 28977, reduced): a two-sided
 //  surface seen edge-on, one side's light shadowed; the budget allowed the other side's colour without
 //  shadows (error_budget.h step 9).
+//  coincident_pair_edge_under_volumes (seed 53, case 42672, reduced): two coincident triangles, a sliver
+//  seen almost edge-on with vertex normals facing the eye, under stencil volumes; the shadow tolerance was
+//  divided by the interpolated N.V instead of the face's (error_budget.h step 13).
 TEST(FuzzRegressions, FoundCasesPassEveryOracle) {
     std::vector<simd::Target> targets;
     for (const auto& t : simd::Targets())

@@ -9,6 +9,8 @@
 
 #include "../common/scene_builders.h"
 #include "core/vertex_stage.h"
+#include "harness/scene_io.h"
+#include "reference/renderer.h"
 #include "reference/shadows.h"
 
 namespace slr::simd {
@@ -139,6 +141,30 @@ TEST(ErrorBudget, AnEdgeOnTwoSidedSampleAllowsTheOtherSideAtItsVisibility) {
         EXPECT_GE(b.colour[c], otherSide) << "channel " << c;
         EXPECT_LE(b.colour[c], otherSide * (1 + 1e-5)) << "channel " << c;
     }
+}
+
+// Step 13's slant is the triangle's own. The fuzzer's case (seed 53, case 42672): two
+// coincident triangles, a sliver seen almost edge-on (F.V = 0.014) whose vertex normals face
+// the eye; at pixel (31, 65) the stencil volume of one twin starts on the other's surface, so
+// its decision there is within float reach. Divided by the interpolated N.V the tolerance
+// was 4e-4, short of the 9e-4 from the sample's point to the twins; by F.V it reaches them.
+TEST(ErrorBudget, AnEdgeOnSliversShadowToleranceIsItsFacesNotItsNormals) {
+    const Scene scene = LoadSceneFile(std::string(SLR_SOURCE_DIR) +
+                                      "/tests/data/fuzz_regressions/coincident_pair_edge_under_volumes.json");
+    ref::RenderOutputs out;
+    out.wantSamples = true;
+    const Image image = ref::Render(scene, &out);
+    const WorldGeometry world = BuildWorldGeometry(scene);
+    const std::shared_ptr<const ref::ShadowModel> shadows =
+        ref::ShadowModel::Create(scene, world, ExpandLights(scene.lights));
+    const std::size_t idx = image.Index(31, 65);
+    ASSERT_NE(image.triangle[idx], kNoTriangle);
+    const SampleBudget b =
+        ErrorBudget(scene, out.triangles, shadows).Colour(image.triangle[idx], out.samples[idx], 31, 65);
+    EXPECT_TRUE(b.shadowAmbiguous);
+    // The light's whole term is allowed there: the reference lights the sample, and the SIMD
+    // renderer's ambient-only colour (0.0291 in red) must be within the bound.
+    EXPECT_GE(b.colour[0], image.rgb[3 * idx] - 0.0291022);
 }
 
 // A light behind the surface (N.L = -1, far beyond its error) adds nothing: the bound is the
