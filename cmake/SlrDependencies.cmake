@@ -6,6 +6,10 @@ find_package(xsimd CONFIG REQUIRED)          # xsimd (no namespace)
 find_package(nlohmann_json CONFIG REQUIRED)  # nlohmann_json::nlohmann_json
 find_package(CLI11 CONFIG REQUIRED)          # CLI11::CLI11
 option(SLR_WITH_OPENIMAGEIO "Read, write and compare image files with OpenImageIO (OFF: slr cannot)" ON)
+option(SLR_WITH_GL "Hold coverage to Mesa's llvmpipe through EGL (OFF: the GL leg is skipped, with the reason)" ON)
+if(SLR_WITH_GL)
+  find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)  # OpenGL::OpenGL, OpenGL::EGL (GLVND)
+endif()
 option(SLR_WITH_ZLIB "Deflate the report's pixel data and .pov files with zlib (OFF: slr cannot write a report)" ON)
 if(SLR_WITH_ZLIB)
   find_package(ZLIB REQUIRED)                  # ZLIB::ZLIB

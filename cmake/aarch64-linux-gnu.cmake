@@ -26,7 +26,8 @@ set(CMAKE_CXX_FLAGS_INIT "-idirafter /usr/include")
 # amd64 one) and with it the report's zlib, Google Benchmark (not installed for arm64); tinyobjloader is compiled from the
 # host's header (its arm64 package would upgrade the host's libc).
 set(SLR_WITH_OPENIMAGEIO OFF CACHE BOOL "")
-set(SLR_WITH_ZLIB OFF CACHE BOOL "")  # the report it cannot write anyway, without OpenImageIO
+set(SLR_WITH_ZLIB OFF CACHE BOOL "")
+set(SLR_WITH_GL OFF CACHE BOOL "")  # the GL leg is checked natively: llvmpipe is the host's  # the report it cannot write anyway, without OpenImageIO
 set(SLR_BUILD_BENCHMARKS OFF CACHE BOOL "")
 # The Highway example kernel (examples/): checked natively; the cross build checks slr's own neon64.
 set(SLR_BUILD_EXAMPLES OFF CACHE BOOL "")

@@ -5,6 +5,7 @@ add_library(slr_harness STATIC
   crosscheck.cpp
   fuzz.cpp
   fuzz_isolated.cpp
+  gl_raster.cpp
   image_compare.cpp
   image_io.cpp
   junit.cpp
@@ -30,6 +31,12 @@ if(SLR_WITH_OPENIMAGEIO)
   target_compile_definitions(slr_harness PRIVATE SLR_WITH_OPENIMAGEIO=1)
 else()
   target_compile_definitions(slr_harness PRIVATE SLR_WITH_OPENIMAGEIO=0)
+endif()
+if(SLR_WITH_GL)
+  target_link_libraries(slr_harness PRIVATE OpenGL::OpenGL OpenGL::EGL)
+  target_compile_definitions(slr_harness PRIVATE SLR_WITH_GL=1)
+else()
+  target_compile_definitions(slr_harness PRIVATE SLR_WITH_GL=0)
 endif()
 if(SLR_WITH_ZLIB)
   target_link_libraries(slr_harness PRIVATE ZLIB::ZLIB)

@@ -390,6 +390,8 @@ int RunCommandLine(int argc, char** argv) {
     crossCmd->add_option(
         "--plant-fault", crossFault,
         std::string("run the SIMD renderer with a known fault, to see the report show it: ") + kPlantedFaults);
+    bool noGl = false;
+    crossCmd->add_flag("--no-gl", noGl, "skip the GL leg (coverage held to Mesa's llvmpipe through EGL)");
     crossCmd->add_flag("--exr", cross.exr,
                        "also keep each scene's reference as a float EXR in the report (not by default: its size)");
     crossCmd->add_option("--junit", cross.junit,
@@ -485,6 +487,7 @@ int RunCommandLine(int argc, char** argv) {
         if (povCmd->parsed()) return RunPov(pov);
         if (crossCmd->parsed()) {
             cross.povray = !noPov;
+            cross.gl = !noGl;
             cross.faults = ParsePlantedFault(crossFault);
             const Shard shard = ParseShard(crossShard);
             cross.shard = shard.index;

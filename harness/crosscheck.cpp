@@ -16,6 +16,7 @@
 #include "core/geometry.h"
 #include "harness/errors.h"
 #include "harness/fuzz.h"
+#include "harness/gl_raster.h"
 #include "harness/image_compare.h"
 #include "harness/junit.h"
 #include "harness/pov_shadows.h"
@@ -277,6 +278,30 @@ std::vector<std::string> ExpandSceneSuite(const std::vector<std::string>& paths)
 
 namespace {
 
+// The GL leg of one scene: llvmpipe draws the reference's screen triangles; its coverage, ids
+// and depths are held to the reference's sample by sample.
+void CompareCoverageWithGl(const CrosscheckOptions& options, const std::vector<ScreenTriangle>& triangles,
+                           const Image& reference, ReportFiles& files, SceneReport& sr) {
+    if (!options.gl) {
+        sr.glStatus = "skipped: --no-gl";
+        return;
+    }
+    std::string why;
+    GlRasterizer* gl = GlRasterizer::Get(&why);
+    const GlComparison c = gl ? gl->Compare(triangles, reference) : GlComparison{};
+    if (!c.ran) {
+        sr.glStatus = "skipped: " + (gl ? c.skipped : why);
+        std::fprintf(stderr, "  GL %s\n", sr.glStatus.c_str());
+        return;
+    }
+    sr.glStatus = c.Passed() ? "pass" : "FAIL";
+    sr.glSummary = c.Summary();
+    sr.glCompared = c.samplesCompared, sr.glTies = c.ties, sr.glDiffering = c.Differing();
+    sr.glExcluded = c.excludedSamples;
+    sr.glDiffImage = files.Png(GlDifferenceMap(c, reference), sr.name + "_gl_diff.png", false);
+    std::fprintf(stderr, "  GL %s: %s\n", sr.glStatus.c_str(), sr.glSummary.c_str());
+}
+
 // The run's results so far, for `slr merge` (crosscheck.h).
 nlohmann::json CrosscheckSummaryJson(const CrosscheckOptions& options, const Report& report,
                                      const std::vector<std::string>& suite, const std::vector<std::size_t>& assigned,
@@ -382,6 +407,7 @@ int RunCrosscheck(const CrosscheckOptions& options) {
                 WriteImage(reference, options.reportDir + "/" + sr.referenceExr);
             }
             std::fprintf(stderr, "  reference: %zu triangles, %.1f ms\n", sr.triangles, sr.referenceMs);
+            CompareCoverageWithGl(options, out.triangles, reference, files, sr);
 
             // Every SIMD target this CPU runs, against the reference's error budget.
             simd::BoundsByArithmetic bounds(scene, out.triangles, out.shadows);

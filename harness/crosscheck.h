@@ -24,6 +24,7 @@ struct CrosscheckOptions {
     std::string benchmarks = "out/bench";  // benchmarks/run.sh's output: linked from the report if there
     simd::Renderer::Faults faults;         // planted in the SIMD renderer (to see the report catch them)
     unsigned fuzzSeed = 1;
+    bool gl = true;                    // hold coverage to Mesa's llvmpipe (harness/gl_raster.h)
     bool exr = false;                  // also keep each reference as a float EXR (NAME_reference.exr)
     std::string junit;                 // also write the verdicts as JUnit XML here (harness/junit.h)
     std::vector<std::string> kernels;  // the --kernel libraries loaded (for the repro commands)

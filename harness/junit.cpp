@@ -182,6 +182,12 @@ std::vector<TestCase> CrosscheckCases(const nlohmann::json& s) {
         const std::string povStatus = Get<std::string>(pov, "status", "");
         add("povray vs reference", povStatus, Get<double>(pov, "ms", 0), Get<std::string>(pov, "summary", ""),
             povStatus == "FAIL" ? std::to_string(Get<std::uint64_t>(pov, "failing", 0)) + " failing px" : "");
+        const auto gl = Get<nlohmann::json>(scene, "gl", nlohmann::json::object());
+        if (!Get<std::string>(gl, "status", "").empty())
+            add("gl coverage vs reference", Get<std::string>(gl, "status", ""), 0, Get<std::string>(gl, "summary", ""),
+                Get<std::string>(gl, "status", "") == "FAIL"
+                    ? std::to_string(Get<std::uint64_t>(gl, "differing", 0)) + " samples differ"
+                    : "");
         const auto masks = Get<nlohmann::json>(scene, "shadow_masks", nlohmann::json::object());
         if (!Get<std::string>(masks, "status", "").empty())
             add("shadows vs povray's rule", Get<std::string>(masks, "status", ""), 0,

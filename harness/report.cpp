@@ -64,14 +64,14 @@ bool SceneReport::Passed() const {
     if (!error.empty()) return false;
     for (const auto& t : targets)
         if (t.status == "FAIL") return false;
-    return povStatus != "FAIL" && shadowMaskStatus != "FAIL";
+    return povStatus != "FAIL" && shadowMaskStatus != "FAIL" && glStatus != "FAIL";
 }
 
 std::vector<std::string> SceneReport::Files() const {
     std::vector<std::string> files;
     for (const std::string& f : {referenceImage, povImage, povDiffImage, scanVsFanImage})
         if (!f.empty()) files.push_back(f);
-    for (const std::string& f : {referenceExr, povScene})
+    for (const std::string& f : {referenceExr, povScene, glDiffImage})
         if (!f.empty()) files.push_back(f);
     for (const auto& t : targets) {
         if (!t.ratioImage.empty()) files.push_back(t.ratioImage);
@@ -372,7 +372,8 @@ void WriteReport(const Report& report, const std::string& dir) {
     h << "<table id=\"summary\"><tr><th></th><th>scene</th>";
     if (!report.scenes.empty())
         for (const auto& t : report.scenes.front().targets) h << "<th>simd " << Escape(t.target) << "</th>";
-    h << "<th>POV-Ray</th><th>shadows vs POV-Ray's</th><th>reference ms</th><th>fastest simd ms</th><th>POV-Ray ms</th>"
+    h << "<th>POV-Ray</th><th>shadows vs POV-Ray's</th><th>GL coverage (llvmpipe)</th><th>reference ms</th><th>fastest "
+         "simd ms</th><th>POV-Ray ms</th>"
          "</tr>\n";
     // Each time column's bars to its own slowest scene.
     double slowestReference = 1e-9, slowestSimd = 1e-9, slowestPov = 1e-9;
@@ -400,7 +401,7 @@ void WriteReport(const Report& report, const std::string& dir) {
         h << "</td><td><a href=\"#" << Escape(s.name) << "\">" << Escape(s.name) << "</a><br><small>" << s.width << "x"
           << s.height << ", " << s.triangles << " triangles</small></td>";
         if (!s.error.empty()) {
-            h << "<td class=\"fail\" colspan=\"" << s.targets.size() + 2 << "\"><b>error</b> " << Escape(s.error)
+            h << "<td class=\"fail\" colspan=\"" << s.targets.size() + 3 << "\"><b>error</b> " << Escape(s.error)
               << "</td><td colspan=\"3\"></td></tr>\n";
             continue;
         }
@@ -422,6 +423,15 @@ void WriteReport(const Report& report, const std::string& dir) {
         else
             h << "<td class=\"" << ClassOf(s.shadowMaskStatus) << "\" title=\"" << Escape(s.shadowMasks) << "\"><b>"
               << Escape(s.shadowMaskStatus) << "</b></td>";
+        if (s.glStatus.empty()) {
+            h << "<td>-</td>";
+        } else {
+            const bool glRan = s.glStatus == "pass" || s.glStatus == "FAIL";
+            h << "<td class=\"" << ClassOf(s.glStatus) << "\" title=\"" << Escape(glRan ? s.glSummary : s.glStatus)
+              << "\"><b>" << (glRan ? (s.glDiffering == 0 ? "identical" : "FAIL") : "skipped") << "</b>"
+              << (glRan && s.glDiffering > 0 ? " " + std::to_string(s.glDiffering) + " samples differ" : "")
+              << (glRan && s.glTies > 0 ? " <small>(" + std::to_string(s.glTies) + " ties)</small>" : "") << "</td>";
+        }
         h << timeCell(s.referenceMs, slowestReference) << timeCell(fastestTarget(s), slowestSimd)
           << timeCell(s.povMs, slowestPov) << "</tr>\n";
     }
@@ -464,6 +474,7 @@ void WriteReport(const Report& report, const std::string& dir) {
             if (!t.ratioImage.empty()) layers.push_back({"error-" + t.target, "error " + t.target, t.ratioImage});
         if (!s.povDiffImage.empty()) layers.push_back({"povray-diff", "|reference - POV-Ray|", s.povDiffImage});
         if (!s.scanVsFanImage.empty()) layers.push_back({"scan-vs-fan", "|scan - fan|", s.scanVsFanImage});
+        if (!s.glDiffImage.empty()) layers.push_back({"gl-diff", "GL differences", s.glDiffImage});
         h << "<div class=\"viewer\" tabindex=\"0\" data-scene=\"" << Escape(s.name) << "\" data-pixels=\""
           << Escape(s.pixelScript) << "\"><div><div class=\"controls\">";
         for (std::size_t k = 0; k < layers.size(); ++k)
@@ -507,6 +518,9 @@ void WriteReport(const Report& report, const std::string& dir) {
         if (!s.povPolygonNote.empty()) h << "\n" << Escape(s.povPolygonNote);
         if (!s.shadowMaskStatus.empty())
             h << "\nShadow masks: " << Escape(s.shadowMaskStatus) << ". " << Escape(s.shadowMasks);
+        if (!s.glStatus.empty())
+            h << "\nGL coverage: " << Escape(s.glStatus) << (s.glSummary.empty() ? "" : ". " + Escape(s.glSummary))
+              << (s.glDiffImage.empty() ? "" : " (layer: red differs, yellow a depth tie, blue not compared)");
         h << "</pre></section>\n";
     }
     h << "</body></html>\n";
@@ -575,7 +589,15 @@ nlohmann::json ToJson(const SceneReport& s) {
               {"shadow_edge_pixels", s.povShadowEdges},
               {"max_error", s.pov.maxError},
               {"summary", s.pov.summary}}},
-            {"shadow_masks", {{"status", s.shadowMaskStatus}, {"summary", s.shadowMasks}}}};
+            {"shadow_masks", {{"status", s.shadowMaskStatus}, {"summary", s.shadowMasks}}},
+            {"gl",
+             {{"status", s.glStatus},
+              {"summary", s.glSummary},
+              {"diff_image", s.glDiffImage},
+              {"samples_compared", s.glCompared},
+              {"ties", s.glTies},
+              {"differing", s.glDiffering},
+              {"excluded_samples", s.glExcluded}}}};
 }
 
 SceneReport SceneReportFromJson(const nlohmann::json& j) {
@@ -629,6 +651,15 @@ SceneReport SceneReportFromJson(const nlohmann::json& j) {
     Read(j, "shadow_masks", masks);
     Read(masks, "status", s.shadowMaskStatus);
     Read(masks, "summary", s.shadowMasks);
+    if (const auto gl = j.find("gl"); gl != j.end()) {  // (summaries before the GL leg have none)
+        Read(*gl, "status", s.glStatus);
+        Read(*gl, "summary", s.glSummary);
+        Read(*gl, "diff_image", s.glDiffImage);
+        Read(*gl, "samples_compared", s.glCompared);
+        Read(*gl, "ties", s.glTies);
+        Read(*gl, "differing", s.glDiffering);
+        Read(*gl, "excluded_samples", s.glExcluded);
+    }
     return s;
 }
 

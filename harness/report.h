@@ -41,7 +41,11 @@ struct SceneReport {
     std::size_t triangles = 0;
     double referenceMs = 0, povMs = 0;
     std::string referenceImage, povImage, povDiffImage, povStatus, povEdgeRule;
-    std::string referenceExr, povScene;  // the float reference (with --exr) and the exported .pov.gz, or empty
+    std::string referenceExr, povScene;
+    // The GL leg (harness/gl_raster.h): "pass", "FAIL" or "skipped: why"; its figures and layer.
+    std::string glStatus, glSummary, glDiffImage;
+    std::size_t glCompared = 0, glTies = 0, glDiffering = 0,
+                glExcluded = 0;  // the float reference (with --exr) and the exported .pov.gz, or empty
     PovFigures pov;
     std::size_t povShadowEdges = 0;  // POV-Ray edge pixels for a shadow boundary alone
     // Scenes with scanned Gouraud or Phong polygons: POV-Ray is compared with their fans, and

@@ -13,6 +13,7 @@ packages=(cmake make g++ pkg-config
   slurm-wlm munge                          # the campaign scripts' test starts a one-node Slurm cluster
   chromium chromium-driver python3-selenium  # the report's test in a real browser
   python3-junitparser                      # --junit's files read back by a real JUnit reader
+  libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri  # the GL leg: Mesa's llvmpipe through EGL
   dpkg-dev)                                # cpack -G DEB's dependencies (dpkg-shlibdeps)
 # SLR_SETUP_AARCH64=1 (scripts/test.sh): also what scripts/test-aarch64.sh needs, in the same
 # single `apt-get update`.
