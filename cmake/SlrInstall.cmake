@@ -76,5 +76,6 @@ set(CPACK_DEBIAN_PACKAGE_SECTION devel)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "povray")
 # What a kernel author's project builds with (slr_add_kernel_test), and the example's library.
-set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "cmake, g++, libhwy-dev")
+# Mesa's EGL and llvmpipe: the GL leg (skipped, with the reason, without them).
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "cmake, g++, libhwy-dev, libegl-mesa0, libgl1-mesa-dri")
 include(CPack)

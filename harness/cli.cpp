@@ -152,7 +152,7 @@ struct FuzzCliOptions {
     std::optional<std::uint64_t> onlyCase;
     std::string save, plantFault, junit;
     std::optional<int> jobs;
-    bool isolate = false, noIsolate = false, kernelLoaded = false;
+    bool isolate = false, noIsolate = false, kernelLoaded = false, gl = false;
     double caseTimeout = 60;
 };
 
@@ -232,6 +232,7 @@ void LoadKernels(const std::vector<std::string>& libraries) {
 
 int RunFuzzCommand(const FuzzCliOptions& opt) {
     const std::vector<simd::Target> targets = TargetsOption(opt.arch);
+    if (opt.gl) UseGlOracle(true);
     if (!opt.replay.empty()) {
         const Scene scene = LoadSceneFile(opt.replay);
         const std::vector<simd::Target> all = targets.empty() ? DefaultTargets() : targets;
@@ -266,6 +267,7 @@ int RunFuzzCommand(const FuzzCliOptions& opt) {
     if (shard.source != "command line")
         std::fprintf(stderr, "fuzz: shard %d/%d (%s)\n", shard.index, shard.count, shard.source.c_str());
     o.outDir = opt.out;
+    o.gl = opt.gl;
     o.maxTriangles = opt.maxTriangles;
     o.reduce = !opt.noReduce;
     o.stopAfterFailures = opt.stopAfter;
@@ -450,6 +452,8 @@ int RunCommandLine(int argc, char** argv) {
     fuzzCmd->add_option("--jobs", fuzz.jobs,
                         "threads checking cases (default: SLURM_CPUS_PER_TASK in a Slurm task, else 1); the same "
                         "cases for any number");
+    fuzzCmd->add_flag("--gl", fuzz.gl,
+                      "also hold every case's coverage to Mesa's llvmpipe through EGL (one context per process)");
     fuzzCmd->add_option("--junit", fuzz.junit,
                         "also write the verdicts as JUnit XML here: one testcase per failure signature, with its "
                         "repro, and one for the campaign");

@@ -281,14 +281,14 @@ namespace {
 // The GL leg of one scene: llvmpipe draws the reference's screen triangles; its coverage, ids
 // and depths are held to the reference's sample by sample.
 void CompareCoverageWithGl(const CrosscheckOptions& options, const std::vector<ScreenTriangle>& triangles,
-                           const Image& reference, ReportFiles& files, SceneReport& sr) {
+                           const Image& reference, const GlColours& colours, ReportFiles& files, SceneReport& sr) {
     if (!options.gl) {
         sr.glStatus = "skipped: --no-gl";
         return;
     }
     std::string why;
     GlRasterizer* gl = GlRasterizer::Get(&why);
-    const GlComparison c = gl ? gl->Compare(triangles, reference) : GlComparison{};
+    const GlComparison c = gl ? gl->Compare(triangles, reference, colours) : GlComparison{};
     if (!c.ran) {
         sr.glStatus = "skipped: " + (gl ? c.skipped : why);
         std::fprintf(stderr, "  GL %s\n", sr.glStatus.c_str());
@@ -407,7 +407,8 @@ int RunCrosscheck(const CrosscheckOptions& options) {
                 WriteImage(reference, options.reportDir + "/" + sr.referenceExr);
             }
             std::fprintf(stderr, "  reference: %zu triangles, %.1f ms\n", sr.triangles, sr.referenceMs);
-            CompareCoverageWithGl(options, out.triangles, reference, files, sr);
+            CompareCoverageWithGl(options, out.triangles, reference, GlColoursOf(scene, out.stats.polygons.scanned),
+                                  files, sr);
 
             // Every SIMD target this CPU runs, against the reference's error budget.
             simd::BoundsByArithmetic bounds(scene, out.triangles, out.shadows);

@@ -22,6 +22,7 @@
 
 #include "core/geometry.h"
 #include "harness/errors.h"
+#include "harness/gl_raster.h"
 #include "harness/scene_io.h"
 #include "harness/summary_file.h"
 #include "oracle/error_budget.h"
@@ -820,6 +821,20 @@ FuzzFailure CheckFrontEnd(const simd::Renderer& renderer, const char* target, Fu
 
 void (*gOnTarget)(const char* target) = nullptr;
 
+namespace {
+std::atomic<bool> gGlOracle{false};
+}  // namespace
+
+void UseGlOracle(bool on) {
+    if (on) {
+        std::string why;
+        if (!GlRasterizer::Get(&why)) throw InputError("--gl: " + why);
+    }
+    gGlOracle = on;
+}
+
+bool GlOracleInUse() { return gGlOracle; }
+
 FuzzFailure CheckCase(const Scene& scene, const std::vector<simd::Target>& targets, const SimdFaults& faults,
                       Metamorphic metamorphic, FuzzStats* stats) {
     ref::RenderOutputs out;
@@ -862,6 +877,26 @@ FuzzFailure CheckCase(const Scene& scene, const std::vector<simd::Target>& targe
             }
             if (stats) ++stats->polygons["fan_coverage_frames"];
         }
+    }
+    // A conformant rasterizer's coverage: what both renderers share (the fill rule, the sample
+    // rows and positions, the snapped vertices) against llvmpipe's.
+    if (gGlOracle) {
+        std::string why;
+        GlRasterizer* gl = GlRasterizer::Get(&why);
+        const GlComparison g =
+            gl ? gl->Compare(out.triangles, reference, GlColoursOf(scene, out.stats.polygons.scanned)) : GlComparison{};
+        if (!g.ran) return {"GL leg could not draw the case", "llvmpipe", gl ? g.skipped : why};
+        if (stats) {
+            ++stats->gl["cases"];
+            stats->gl["samples"] += g.samplesCompared, stats->gl["ties"] += g.ties;
+            stats->gl["excluded_samples"] += g.excludedSamples;
+            stats->gl["colour_samples"] += g.colourCompared;
+        }
+        if (g.Differing() > 0)
+            return {"GL coverage differs", "llvmpipe",
+                    std::to_string(g.Differing()) + " samples (" + std::to_string(g.coverageDiffers) + " coverage, " +
+                        std::to_string(g.winnerDiffers) + " winner, " + std::to_string(g.depthDiffers) +
+                        " depth); first " + g.firstDifference};
     }
     // Shared by the targets: the bounds, and the SIMD renderer's shadow geometry.
     simd::BoundsByArithmetic bounds(scene, out.triangles, out.shadows);
@@ -1094,6 +1129,13 @@ std::vector<std::string> FuzzReport::SummaryLines() const {
            << " bent by snapping, " << count("fanned_degenerate") << " of no area; " << count("culled") << " culled";
         lines.push_back(pg.str());
     }
+    if (!stats.gl.empty()) {
+        const auto count = [&](const char* k) { return stats.gl.count(k) ? stats.gl.at(k) : 0; };
+        lines.push_back("GL leg (llvmpipe): " + std::to_string(count("cases")) + " cases, " +
+                        std::to_string(count("samples")) + " samples compared, " + std::to_string(count("ties")) +
+                        " depth ties and " + std::to_string(count("excluded_samples")) +
+                        " samples of triangles beyond GL's range counted, not compared");
+    }
     if (!stats.shadowCases.empty()) {
         std::ostringstream sh;
         sh << "cases with shadows:";
@@ -1153,6 +1195,7 @@ nlohmann::json FuzzSummaryJson(const FuzzOptions& options, const FuzzReport& rep
                     {"front_end_triangles", st.frontEndTriangles}};
     j["shadow_cases"] = st.shadowCases;
     j["polygons"] = st.polygons;
+    j["gl"] = st.gl;
     j["max_error_over_bound"] = st.maxErrorOverBound;
     std::vector<std::string> targets;
     for (const auto& t : simd::Targets())
@@ -1292,6 +1335,7 @@ nlohmann::json FuzzStatsJson(const FuzzStats& s) {
             {"front_end_triangles", s.frontEndTriangles},
             {"shadow_cases", s.shadowCases},
             {"polygons", s.polygons},
+            {"gl", s.gl},
             {"max_error_over_bound", s.maxErrorOverBound}};
 }
 
@@ -1310,6 +1354,7 @@ FuzzStats FuzzStatsFromJson(const nlohmann::json& j) {
     s.frontEndTriangles = j.value("front_end_triangles", std::size_t{0});             // (absent in older summaries)
     s.shadowCases = j.at("shadow_cases").get<std::map<std::string, std::size_t>>();
     s.polygons = j.at("polygons").get<std::map<std::string, std::size_t>>();
+    if (j.contains("gl")) s.gl = j.at("gl").get<std::map<std::string, std::size_t>>();
     s.maxErrorOverBound = j.at("max_error_over_bound").get<std::map<std::string, double>>();
     return s;
 }
@@ -1331,6 +1376,7 @@ void FuzzStats::Add(const FuzzStats& o) {
     sharedStageExactCounts += o.sharedStageExactCounts;
     for (const auto& [method, n] : o.shadowCases) shadowCases[method] += n;
     for (const auto& [what, n] : o.polygons) polygons[what] += n;
+    for (const auto& [what, n] : o.gl) gl[what] += n;
     for (const auto& [target, worst] : o.maxErrorOverBound) {
         auto [it, fresh] = maxErrorOverBound.emplace(target, worst);
         if (!fresh) it->second = std::max(it->second, worst);
@@ -1339,6 +1385,7 @@ void FuzzStats::Add(const FuzzStats& o) {
 
 FuzzReport RunFuzz(const FuzzOptions& options) {
     if (options.jobs < 1 || options.jobs > 256) throw InputError("fuzz: --jobs must be in 1..256");
+    if (options.gl) UseGlOracle(true);
     if (options.isolate) return RunFuzzIsolated(options);
     FuzzReport report;
     std::vector<simd::Target> targets = options.targets;
@@ -1446,8 +1493,10 @@ FuzzReport RunFuzz(const FuzzOptions& options) {
                         int steps = 0;
                         const Scene reduced = ReduceCase(scene, failure, targets, options.faults, &steps);
                         SaveSceneFile(reduced, dir + "/reduced.json");
+                        const bool onTarget = failure.target != "reference" && failure.target != "llvmpipe";
                         std::string command = "slr fuzz --replay " + dir + "/reduced.json --arch " +
-                                              (failure.target == "reference" ? std::string("best") : failure.target);
+                                              (onTarget ? failure.target : std::string("best")) +
+                                              (gGlOracle ? " --gl" : "");
                         // A kernel library's target: the library too.
                         if (const auto t = simd::ParseTarget(failure.target); t && simd::Info(*t).library)
                             command += std::string(" --kernel ") + simd::Info(*t).archName;

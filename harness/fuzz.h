@@ -67,9 +67,18 @@ struct FuzzStats {
     // Polygon cases: scanned polygons, those drawn as fans and why, the polygon oracles' counts.
     std::map<std::string, std::size_t> polygons;
     std::map<std::string, double> maxErrorOverBound;  // per target
+    // The GL leg (--gl): cases, samples compared, depth ties and samples of triangles beyond
+    // GL's range (counted, not compared).
+    std::map<std::string, std::size_t> gl;
 
     void Add(const FuzzStats& other);  // counts add up, maxima are taken
 };
+
+// The GL leg as an oracle of every CheckCase in this process (slr fuzz --gl): the case's
+// coverage held to Mesa's llvmpipe (harness/gl_raster.h). Throws InputError, with the reason,
+// where llvmpipe cannot be opened.
+void UseGlOracle(bool on);
+bool GlOracleInUse();
 
 // Runs every oracle on one scene for the given targets; the first failure, or none.
 FuzzFailure CheckCase(const Scene& scene, const std::vector<simd::Target>& targets, const SimdFaults& faults,
@@ -99,6 +108,7 @@ struct FuzzOptions {
     std::optional<std::uint64_t> onlyCase;  // set: only case i (of any shard)
     std::string outDir = "out/fuzz";
     int maxTriangles = 8;
+    bool gl = false;  // the GL leg as an oracle too (UseGlOracle)
     bool reduce = true;
     bool progress = true;
     std::size_t stopAfterFailures = 0;  // > 0: end the campaign after this many failing cases

@@ -290,7 +290,8 @@ FuzzReport RunFuzzIsolated(const FuzzOptions& options) {
                 b.reducedScene = dir + "/reduced.json";
                 for (const auto& o : reduced.objects) b.reducedTriangles += o.mesh.indices.size();
                 b.reducedLights = reduced.lights.size();
-                b.command = "slr fuzz --replay " + dir + "/reduced.json --arch " + target + libraries;
+                b.command = "slr fuzz --replay " + dir + "/reduced.json --arch " + target + libraries +
+                            (GlOracleInUse() ? " --gl" : "");
                 std::ofstream(dir + "/repro.txt") << b.command << "\n";
             } else {
                 b.command = replay;

@@ -208,7 +208,8 @@ MergeResult MergeFuzz(std::vector<ShardSummary>& shards, const MergeOptions& opt
     m["shards"] = count;
     nlohmann::json ambiguous = nlohmann::json::object(), checked = nlohmann::json::object(),
                    shadowCases = nlohmann::json::object(), polygonCounts = nlohmann::json::object(),
-                   worst = nlohmann::json::object(), perShard = nlohmann::json::array();
+                   glCounts = nlohmann::json::object(), worst = nlohmann::json::object(),
+                   perShard = nlohmann::json::array();
     std::uint64_t cases = 0, failing = 0, covered = 0;
     double seconds = 0, rate = 0;
     std::map<std::string, Signature> signatures;
@@ -232,6 +233,7 @@ MergeResult MergeFuzz(std::vector<ShardSummary>& shards, const MergeOptions& opt
         AddCounts(checked, Field<nlohmann::json>(j, "checked", where));
         AddCounts(shadowCases, Field<nlohmann::json>(j, "shadow_cases", where));
         if (j.contains("polygons")) AddCounts(polygonCounts, j["polygons"]);  // (summaries before polygons have none)
+        if (j.contains("gl")) AddCounts(glCounts, j["gl"]);                   // (summaries before the GL leg have none)
         TakeMaxima(worst, Field<nlohmann::json>(j, "max_error_over_bound", where));
         const auto shardFailures = Field<nlohmann::json>(j, "failures", where);
         for (const auto& [sig, f] : shardFailures.items()) {
@@ -266,6 +268,7 @@ MergeResult MergeFuzz(std::vector<ShardSummary>& shards, const MergeOptions& opt
     m["checked"] = checked;
     m["shadow_cases"] = shadowCases;
     m["polygons"] = polygonCounts;
+    m["gl"] = glCounts;
     m["max_error_over_bound"] = worst;
     m["shard_results"] = perShard;
     nlohmann::json failures = nlohmann::json::object();

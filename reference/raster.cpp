@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <limits>
 
+#include "core/fill_rule.h"
+
 namespace slr::ref {
 TriangleCoverage SetupCoverage(const ScreenTriangle& tri, int height) {
     TriangleCoverage cov;
@@ -17,7 +19,7 @@ TriangleCoverage SetupCoverage(const ScreenTriangle& tri, int height) {
         e.y0 = a.y;
         e.dx = b.x - a.x;
         e.dy = b.y - a.y;
-        e.topLeft = (e.dy == 0 && e.dx > 0) || e.dy < 0;
+        e.topLeft = IsTopLeftEdge(e.dx, e.dy);
         minY = std::min(minY, a.y);
         maxY = std::max(maxY, a.y);
     }

@@ -45,6 +45,10 @@ class Fault:
     # Set for a fault in one target's own arithmetic: it only means something in a build
     # that compiles that target, fuzzed with --arch that target (else it is left out, said so).
     target: str = ""
+    # Set for a fault in code both renderers share that only an external rasterizer sees: the
+    # campaign runs with the GL leg (slr fuzz --gl; --no-gl runs it without, to show that
+    # nothing else catches it).
+    gl: bool = False
 
 
 # Ordered by file, so that consecutive builds recompile as little as possible.
@@ -124,9 +128,9 @@ CATALOGUE = [
           "floorDiv(maxY - kHalf, kOne) + 1;", "floorDiv(maxY - kHalf, kOne);",
           "the last sample row of every triangle never walked"),
     Fault("walker_top_left_horizontal", "walker", "simd/span_walker.cpp",
-          "const bool topLeft = (e.dy == 0 && e.dx > 0) || e.dy < 0;",
-          "const bool topLeft = (e.dy == 0 && e.dx < 0) || e.dy < 0;",
-          "the top-left rule takes bottom edges for top edges"),
+          "const bool topLeft = IsTopLeftEdge(e.dx, e.dy);",
+          "const bool topLeft = IsTopLeftEdge(e.dy == 0 ? -e.dx : e.dx, e.dy);",
+          "the SIMD walker's top-left rule takes bottom edges for top edges (the reference keeps the rule)"),
     Fault("walker_bottom_edge_threshold", "walker", "simd/span_walker.cpp",
           "floorDiv(e.y0 - kHalf - e.threshold, kOne) + 1", "floorDiv(e.y0 - kHalf, kOne) + 1",
           "a horizontal bottom edge folded into the rows without its tie-break threshold"),
@@ -418,6 +422,10 @@ CATALOGUE = [
           "worldMesh.positions.push_back(Vec3(m * Vec4(p, 1.0)));",
           "worldMesh.positions.push_back(Vec3(m * Vec4(p, 0.0)));",
           "object transforms lose their translation"),
+    Fault("shared_fill_rule_bottom_edges", "shared stage", "core/fill_rule.h",
+          "return (dy == 0 && dx > 0) || dy < 0;", "return (dy == 0 && dx < 0) || dy < 0;",
+          "the fill rule's horizontal edges: bottom edges own their samples, not top edges (both renderers)",
+          gl=True),
     Fault("shared_half_pixel", "shared stage", "core/vertex_stage.cpp",
           "s.sx = (xNdc * 0.5 + 0.5) * camera.width;", "s.sx = (xNdc * 0.5 + 0.5) * camera.width + 0.5;",
           "screen x half a pixel off"),
@@ -456,7 +464,7 @@ CATALOGUE = [
 
 # The CI smoke: one fault each of the classes the fuzzer could not see before issue 15, in files
 # that rebuild quickly.
-SMOKE = ["tiles_origin_row_from_column", "volume_near_cap_behind", "shared_half_pixel"]
+SMOKE = ["tiles_origin_row_from_column", "volume_near_cap_behind", "shared_half_pixel", "shared_fill_rule_bottom_edges"]
 
 
 def check_applies(src, faults):
@@ -501,6 +509,8 @@ def main():
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--emulator", default="",
                     help="a command that runs the build's binaries, e.g. 'qemu-aarch64 -L /usr/aarch64-linux-gnu'")
+    ap.add_argument("--no-gl", action="store_true",
+                    help="fuzz the GL leg's faults without --gl (to see that no other oracle catches them)")
     ap.add_argument("--list", action="store_true", help="print the catalogue and exit")
     ap.add_argument("--check", action="store_true", help="only check that every fault applies to the code")
     args = ap.parse_args()
@@ -621,7 +631,8 @@ def main():
                 out_dir = os.path.join(args.out, f.id)
                 shutil.rmtree(out_dir, ignore_errors=True)
                 cmd = emulator + [slr, "fuzz", "--seed", str(args.seed), "--cases", str(args.cases), "--out", out_dir,
-                       "--stop-after", "1"] + (["--arch", args.arch] if args.arch else [])
+                       "--stop-after", "1"] + (["--arch", args.arch] if args.arch else []) + \
+                    (["--gl"] if f.gl and not args.no_gl else [])
                 print(f" {build_s:.0f} s; fuzzing ...", end="", flush=True)
                 t1 = time.time()
                 try:

@@ -14,9 +14,10 @@ ctest --test-dir "$root/build" -j"$(nproc)" --output-on-failure
 # .deb with SLR_SKIP_DEB=1) and found by tests/consumer with find_package(slr).
 echo "== installed: the CMake package and the .deb, used by a kernel author's project"
 "$root/scripts/test-install.sh" "$root/build"
-# Three planted faults (a tile origin, a closed mesh's volume, the shared camera stage) that the
-# fuzzer must find and reduce; the full catalogue: scripts/mutation_score.py, outside CI.
-echo "== mutation smoke: the fuzzer must find three planted faults"
+# Four planted faults (a tile origin, a closed mesh's volume, the shared camera stage, the shared
+# fill rule: the GL leg's) that the fuzzer must find and reduce; the full catalogue:
+# scripts/mutation_score.py, outside CI.
+echo "== mutation smoke: the fuzzer must find four planted faults"
 python3 "$root/scripts/mutation_score.py" --in-place --build-dir "$root/build" --only smoke --cases 3000 \
   --out "$root/build/mutants"
 if [ "${SLR_SKIP_SLURM:-0}" != 1 ]; then
@@ -29,8 +30,9 @@ if [ "${SLR_SKIP_SLURM:-0}" != 1 ]; then
 fi
 if [ "${SLR_SKIP_ASAN:-0}" != 1 ]; then
   echo "== the same tests under ASan + UBSan"
+  # Without the GL leg: LeakSanitizer would report Mesa's own allocations as slr's leaks.
   cmake -S "$root" -B "$root/build-asan" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSLR_SANITIZE=ON \
-    -DSLR_BUILD_BENCHMARKS=OFF > /dev/null
+    -DSLR_BUILD_BENCHMARKS=OFF -DSLR_WITH_GL=OFF > /dev/null
   cmake --build "$root/build-asan" -j"$(nproc)"
   ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     ctest --test-dir "$root/build-asan" -j"$(nproc)" --output-on-failure

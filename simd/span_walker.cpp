@@ -4,6 +4,8 @@
 
 #include <stdexcept>
 
+#include "core/fill_rule.h"
+
 namespace slr::simd {
 namespace {
 
@@ -80,7 +82,7 @@ void PrepareWith(const std::array<const Corner*, 3>& v, bool invertedTieBreak, S
         e.dy = std::int32_t(dy[k]);
         e.x0 = std::int32_t(a.x);
         e.y0 = std::int32_t(a.y);
-        const bool topLeft = (e.dy == 0 && e.dx > 0) || e.dy < 0;
+        const bool topLeft = IsTopLeftEdge(e.dx, e.dy);
         e.threshold = topLeft != invertedTieBreak ? 0 : 1;
         if (e.dy == 0) {
             // E = dx (ys - y0) >= t with ys = 256 j + 128 and t in {0, 1}: for dx > 0,

@@ -35,6 +35,15 @@ slr_add_test_binary(slr_tests_harness
   harness/image_compare_test.cpp
   harness/image_io_test.cpp
 )
+# The GL leg against llvmpipe (where slr is built with EGL: not the sanitizer build, whose leak
+# checker would report Mesa's own allocations).
+if(SLR_WITH_GL)
+  target_sources(slr_tests_harness PRIVATE harness/gl_raster_test.cpp)
+  add_test(NAME Fuzz.GlLegShortCampaign
+           COMMAND slr fuzz --seed 3 --cases 2000 --gl --out ${CMAKE_CURRENT_BINARY_DIR}/fuzz-gl)
+  set_tests_properties(Fuzz.GlLegShortCampaign PROPERTIES
+    PASS_REGULAR_EXPRESSION "2000 cases in [^\n]*, 0 failing.*GL leg \\(llvmpipe\\): 2000 cases")
+endif()
 
 # The cross-check report in headless Chromium through Selenium (Debian's chromium,
 # chromium-driver, python3-selenium; /usr/bin/python3, which has the Debian module).
@@ -42,13 +51,14 @@ add_test(NAME Report.InARealBrowser
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/report/report_browser_test.py --slr $<TARGET_FILE:slr>
                  --scenes ${PROJECT_SOURCE_DIR}/tests/data/report --out ${CMAKE_CURRENT_BINARY_DIR}/report-browser-test)
 set_tests_properties(Report.InARealBrowser PROPERTIES TIMEOUT 300)
-# The bundled suite's report, POV-Ray included, within its size (not under the sanitizers:
-# the size is the same, the run several times slower).
-if(NOT SLR_SANITIZE)
-  add_test(NAME Report.BundledSuiteSmallEnoughToKeep
-           COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/report/report_size_test.py --slr $<TARGET_FILE:slr>
-                   --scenes ${PROJECT_SOURCE_DIR}/scenes --out ${CMAKE_CURRENT_BINARY_DIR}/report-size-test)
-  set_tests_properties(Report.BundledSuiteSmallEnoughToKeep PROPERTIES TIMEOUT 600)
+# The main job on the bundled suite, POV-Ray and the GL leg included: every scene passes, its
+# coverage is llvmpipe's, its report within its size (not under the sanitizers: the build has no
+# GL leg, and the run is several times slower).
+if(NOT SLR_SANITIZE AND SLR_WITH_GL)
+  add_test(NAME Crosscheck.BundledSuitePassesWithGlAndKeepsItsSize
+           COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/report/bundled_suite_test.py --slr $<TARGET_FILE:slr>
+                   --scenes ${PROJECT_SOURCE_DIR}/scenes --out ${CMAKE_CURRENT_BINARY_DIR}/bundled-suite-test)
+  set_tests_properties(Crosscheck.BundledSuitePassesWithGlAndKeepsItsSize PROPERTIES TIMEOUT 600)
 endif()
 
 # --junit of fuzz, crosscheck and merge, read back with a real JUnit reader (Debian's

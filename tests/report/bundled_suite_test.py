@@ -1,11 +1,13 @@
 #!/usr/bin/python3
 # SPDX-License-Identifier: MIT
-"""The bundled suite's report is small enough to keep: `slr crosscheck` on scenes/ (with POV-Ray,
-as the main job runs it) writes at most 15 MB, and no scene's pixel script is over 0.5 MB per
-320x240 pixels (docs/report.md, "What the report keeps").
+"""The main job on the bundled suite, as `slr crosscheck` runs it (POV-Ray and the GL leg on):
+every scene passes; every scene's coverage is identical to llvmpipe's, the GL leg run, not
+skipped (the test command installs Mesa's EGL); the report is small enough to keep: at most
+15 MB, no pixel script over 0.5 MB per 320x240 pixels (docs/report.md, "What the report keeps").
 
-  report_size_test.py --slr build/harness/slr --scenes scenes --out build/report-size-test
+  bundled_suite_test.py --slr build/harness/slr --scenes scenes --out build/bundled-suite-test
 """
+import json
 import argparse
 import os
 import re
@@ -29,6 +31,15 @@ def main():
     if run.returncode != 0:
         sys.exit(f"report_size_test: slr crosscheck exited {run.returncode}:\n{run.stderr[-2000:]}")
     failures = []
+    summary = json.load(open(os.path.join(a.out, "summary.json")))
+    compared = ties = 0
+    for scene in summary["scenes"]:
+        gl = scene.get("gl", {})
+        if gl.get("status") != "pass":
+            failures.append(f"{scene['name']}: GL leg {gl.get('status')!r}: {gl.get('summary', '')}")
+        compared += gl.get("samples_compared", 0)
+        ties += gl.get("ties", 0)
+    print(f"GL leg: {len(summary['scenes'])} scenes, {compared} samples compared, identical but {ties} depth ties")
     total = sum(os.path.getsize(os.path.join(d, f)) for d, _, files in os.walk(a.out) for f in files)
     print(f"report: {total / 1e6:.2f} MB in {a.out} (limit {LIMIT_TOTAL / 1e6:.0f} MB)")
     if total > LIMIT_TOTAL:
