@@ -94,13 +94,6 @@ double DepthAt(const Plane& pl, int i, int j) {
     return pl.z0 + pl.dzdx * (i + 0.5 - pl.x0) + pl.dzdy * (j + 0.5 - pl.y0);
 }
 
-// The reference's own depth of t at the sample: over the positions it interpolates with.
-double ExactDepthAt(const ScreenTriangle& t, int i, int j) {
-    std::array<std::array<double, 2>, 3> p{};
-    for (int k = 0; k < 3; ++k) p[std::size_t(k)] = InterpolationPoint(t.v[std::size_t(k)], t.snappedInterpolation);
-    return DepthAt(PlaneOf(p, t), i, j);
-}
-
 }  // namespace
 
 double SnappedDepthAt(const ScreenTriangle& t, int i, int j) { return DepthAt(PlaneOf(Snapped(t), t), i, j); }
@@ -146,6 +139,15 @@ double GlColourBound(const ScreenTriangle& t, int i, int j, int c, bool perspect
 }
 
 namespace {
+
+#if SLR_WITH_GL
+
+// The reference's own depth of t at the sample: over the positions it interpolates with.
+double ExactDepthAt(const ScreenTriangle& t, int i, int j) {
+    std::array<std::array<double, 2>, 3> p{};
+    for (int k = 0; k < 3; ++k) p[std::size_t(k)] = InterpolationPoint(t.v[std::size_t(k)], t.snappedInterpolation);
+    return DepthAt(PlaneOf(p, t), i, j);
+}
 
 // The comparison of GL's ids and depths with the reference's, given what GL drew.
 GlComparison CompareFrames(const std::vector<ScreenTriangle>& triangles, const Image& reference,
@@ -245,8 +247,6 @@ GlComparison CompareFrames(const std::vector<ScreenTriangle>& triangles, const I
         }
     return c;
 }
-
-#if SLR_WITH_GL
 
 const char* const kVertexShader = R"(#version 330 core
 layout(location = 0) in vec3 position;
