@@ -82,6 +82,9 @@ struct Object {
     Mat4 transform{1.0};
     bool receiver = false;  // receives projected shadows
     std::string label;      // e.g. "objects[2]" or the mesh path, for messages
+    // A mesh file's faces of more than three vertices that are not planar or not convex: they
+    // are drawn as their fans of triangles, not scanned as polygons (harness/scene_io.cpp).
+    std::size_t facesFanned = 0;
 };
 
 enum class Shading { kFlat, kGouraud, kPhong };

@@ -292,6 +292,7 @@ int RunFuzzCommand(const FuzzCliOptions& opt) {
 
 int RunRender(const RenderOptions& opt) {
     Scene scene = LoadSceneFile(opt.scene);
+    for (const auto& note : SceneNotes(scene)) std::fprintf(stderr, "slr: note: %s\n", note.c_str());
     ApplyOverrides(scene, opt.overrides);
     const auto t0 = std::chrono::steady_clock::now();
     Image image;

@@ -385,6 +385,7 @@ int RunCrosscheck(const CrosscheckOptions& options) {
         std::fprintf(stderr, "[%zu/%zu] %s\n", k + 1, assigned.size(), sr.name.c_str());
         try {
             const Scene scene = LoadSceneFile(sr.path);
+            for (const auto& note : SceneNotes(scene)) std::fprintf(stderr, "  note: %s\n", note.c_str());
             sr.width = scene.width;
             sr.height = scene.height;
             sr.settings = std::string(Name(scene.render.shading)) + ", " + Name(scene.render.specular) + ", " +
@@ -444,6 +445,8 @@ int RunCrosscheck(const CrosscheckOptions& options) {
                 tr.status = tr.passed ? "pass" : "FAIL";
                 tr.maxErrorOverBound = a.maxErrorOverBound;
                 tr.ambiguous = a.colourAmbiguous + a.depthAmbiguous;
+                tr.shadowFlips = a.shadowFlips;
+                tr.lightingFlips = a.lightingFlips;
                 tr.summary = a.Summary();
                 if (t.library) tr.summary += "; budget from the declared " + simd::ArithmeticOf(t.target).Description();
                 for (const auto& [n, what] : {std::pair{a.coverageMismatches, "coverage"},

@@ -424,11 +424,22 @@ Object ParseObject(const json& v, const std::string& path, const Scene& scene,
     } else {
         obj.mesh = ParseInlineTriangles(v["triangles"], Key(path, "triangles"));
     }
-    // Polygon faces must be what the scan assumes (docs/design.md section 3).
+    // Polygon faces must be what the scan assumes (docs/design.md section 3). A face written
+    // inline is the author's and is refused; a mesh file's face that is not planar or not convex
+    // (scanned quad meshes rarely are planar) or that is degenerate is drawn as its fan, as
+    // every OBJ reader does, and counted.
+    const bool fromFile = Find(v, "mesh") != nullptr;
+    std::vector<MeshPolygon> scanned;
     for (std::size_t i = 0; i < obj.mesh.polygons.size(); ++i) {
         const std::string defect = PolygonDefect(obj.mesh.positions, obj.mesh.polygons[i].v);
-        if (!defect.empty()) Fail(obj.label, "polygon " + std::to_string(i) + " " + defect);
+        if (defect.empty())
+            scanned.push_back(std::move(obj.mesh.polygons[i]));
+        else if (fromFile && obj.mesh.polygons[i].v.size() <= std::size_t(kMaxPolygonVertices))
+            ++obj.facesFanned;
+        else
+            Fail(obj.label, "polygon " + std::to_string(i) + " " + defect);
     }
+    obj.mesh.polygons = std::move(scanned);
 
     const std::string mp = Key(path, "material");
     const std::string material = String(Require(v, "material", path), mp);
@@ -618,6 +629,15 @@ Scene ParseScene(const json& doc, const std::string& baseDir) {
 
 Scene ParseSceneText(const std::string& text, const std::string& baseDir) {
     return ParseScene(ParseJsonStrict(text, "(scene)"), baseDir);
+}
+
+std::vector<std::string> SceneNotes(const Scene& scene) {
+    std::vector<std::string> notes;
+    for (const Object& o : scene.objects)
+        if (o.facesFanned > 0)
+            notes.push_back(o.label + ": " + std::to_string(o.facesFanned) +
+                            " faces are not planar or not convex, drawn as their fans of triangles");
+    return notes;
 }
 
 Scene LoadSceneFile(const std::string& path) {

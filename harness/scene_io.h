@@ -4,6 +4,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json_fwd.hpp>
 
@@ -20,6 +21,9 @@ inline constexpr std::size_t kMaxSceneTriangles = std::size_t{1} << 25;
 Scene ParseScene(const nlohmann::json& document, const std::string& baseDir);
 Scene ParseSceneText(const std::string& text, const std::string& baseDir);
 Scene LoadSceneFile(const std::string& path);
+// What the loader decided for the user that the image shows (e.g. a mesh file's faces drawn as
+// fans because they are not planar): one line each, for the CLI to print as notes.
+std::vector<std::string> SceneNotes(const Scene& scene);
 
 // Writes a scene in format v1 with every object inline (`triangles` with world-independent
 // object-space data, normals, and the transform as a matrix), so that it reloads identically.

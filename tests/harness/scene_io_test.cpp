@@ -110,20 +110,20 @@ TEST(SceneFormat, PolygonsLoadAndRoundTrip) {
     EXPECT_EQ(b.render.polygons, PolygonMode::kTriangulate);
 }
 
-// A mesh file's polygon face is checked like an inline one, and the error names the file.
-TEST(SceneFormat, AMeshFilesBentFaceIsRefused) {
+// A mesh file's polygon face that is not planar is drawn as its fan, as OBJ readers do (scanned
+// quad meshes are rarely planar), and counted in the scene's notes; an inline one is refused
+// (kBadCases: the author wrote it).
+TEST(SceneFormat, AMeshFilesBentFaceIsDrawnAsItsFanAndCounted) {
     json j = ValidScene();
     j["objects"][0] = {{"mesh", "bent_quad.off"}, {"material", "m"}};
-    const std::string dir = std::string(SLR_SOURCE_DIR) + "/tests/data/meshes";
-    try {
-        ParseScene(j, dir);
-        ADD_FAILURE() << "loaded";
-    } catch (const InputError& e) {
-        EXPECT_EQ(
-            std::string(e.what()),
-            "bent_quad.off: polygon 0 is not planar (vertex 0 lies off its plane by 0.0025, more than 1e-6 of its "
-            "size)");
-    }
+    const Scene scene = ParseScene(j, std::string(SLR_SOURCE_DIR) + "/tests/data/meshes");
+    const TriangleMesh& mesh = scene.objects[0].mesh;
+    EXPECT_TRUE(mesh.polygons.empty());
+    EXPECT_EQ(mesh.indices, (std::vector<std::array<std::uint32_t, 3>>{{0, 1, 2}, {0, 2, 3}}));
+    EXPECT_EQ(scene.objects[0].facesFanned, 1u);
+    EXPECT_EQ(SceneNotes(scene), (
+              std::vector<std::string>{
+                  "bent_quad.off: 1 faces are not planar or not convex, drawn as their fans of triangles"}));
 }
 
 struct BadCase {
