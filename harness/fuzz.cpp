@@ -924,6 +924,9 @@ FuzzFailure CheckCase(const Scene& scene, const std::vector<simd::Target>& targe
             stats->colourAmbiguous += a.colourAmbiguous;
             stats->depthAmbiguous += a.depthAmbiguous;
             stats->shadowAmbiguous += a.shadowAmbiguous;
+            stats->shadowFlips += a.shadowFlips;
+            stats->lightingFlips += a.lightingFlips;
+            stats->mostShadowFlipsInCase = std::max(stats->mostShadowFlipsInCase, a.shadowFlips);
             double& worst = stats->maxErrorOverBound[name];
             worst = std::max(worst, a.maxErrorOverBound);
         }
@@ -1098,7 +1101,9 @@ std::vector<std::string> FuzzReport::SummaryLines() const {
     amb << "ambiguous (counted, checked with the widened bound or skipped as ties): " << stats.colourAmbiguous
         << " colour, " << stats.depthAmbiguous << " depth, " << stats.shadowAmbiguous << " shadow, "
         << stats.metamorphicAmbiguous
-        << " metamorphic; translation check not applicable (clipping, coordinates beyond 10, shadow maps): "
+        << " metamorphic; decisions flipped (within the budget's allowance, apart from max error/bound): "
+        << stats.shadowFlips << " shadow samples (at most " << stats.mostShadowFlipsInCase
+        << " in one case on one target), " << stats.lightingFlips << " lighting samples; translation check not applicable (clipping, coordinates beyond 10, shadow maps): "
         << stats.metamorphicSkipped << " cases";
     lines.push_back(amb.str());
     lines.push_back("two-thread frames identical to one-thread frames (first target, two frames each): " +
@@ -1193,6 +1198,8 @@ nlohmann::json FuzzSummaryJson(const FuzzOptions& options, const FuzzReport& rep
                     {"shared_stage_triangles", st.sharedStageTriangles},
                     {"shared_stage_vertices", st.sharedStageVertices},
                     {"front_end_triangles", st.frontEndTriangles}};
+    j["shadow_flips"] = {{"samples", st.shadowFlips}, {"most_in_one_case", st.mostShadowFlipsInCase}};
+    j["lighting_flips"] = st.lightingFlips;
     j["shadow_cases"] = st.shadowCases;
     j["polygons"] = st.polygons;
     j["gl"] = st.gl;
@@ -1319,6 +1326,9 @@ nlohmann::json FuzzStatsJson(const FuzzStats& s) {
             {"colour_ambiguous", s.colourAmbiguous},
             {"depth_ambiguous", s.depthAmbiguous},
             {"shadow_ambiguous", s.shadowAmbiguous},
+            {"shadow_flips", s.shadowFlips},
+            {"most_shadow_flips_in_case", s.mostShadowFlipsInCase},
+            {"lighting_flips", s.lightingFlips},
             {"metamorphic_ambiguous", s.metamorphicAmbiguous},
             {"metamorphic_skipped", s.metamorphicSkipped},
             {"two_thread_cases", s.twoThreadCases},
@@ -1352,6 +1362,9 @@ FuzzStats FuzzStatsFromJson(const nlohmann::json& j) {
     s.sharedStageAmbiguous = j.at("shared_stage_ambiguous");
     s.sharedStageExactCounts = j.value("shared_stage_exact_counts", std::size_t{0});  // (absent in older summaries)
     s.frontEndTriangles = j.value("front_end_triangles", std::size_t{0});             // (absent in older summaries)
+    s.shadowFlips = j.value("shadow_flips", std::size_t{0});                          // (absent in older summaries)
+    s.mostShadowFlipsInCase = j.value("most_shadow_flips_in_case", std::size_t{0});
+    s.lightingFlips = j.value("lighting_flips", std::size_t{0});
     s.shadowCases = j.at("shadow_cases").get<std::map<std::string, std::size_t>>();
     s.polygons = j.at("polygons").get<std::map<std::string, std::size_t>>();
     if (j.contains("gl")) s.gl = j.at("gl").get<std::map<std::string, std::size_t>>();
@@ -1367,6 +1380,7 @@ void DieOfFatalSignals() {
 void FuzzStats::Add(const FuzzStats& o) {
     cases += o.cases, failures += o.failures, covered += o.covered;
     colourAmbiguous += o.colourAmbiguous, depthAmbiguous += o.depthAmbiguous, shadowAmbiguous += o.shadowAmbiguous;
+    shadowFlips += o.shadowFlips, lightingFlips += o.lightingFlips, mostShadowFlipsInCase = std::max(mostShadowFlipsInCase, o.mostShadowFlipsInCase);
     metamorphicAmbiguous += o.metamorphicAmbiguous, metamorphicSkipped += o.metamorphicSkipped;
     twoThreadCases += o.twoThreadCases, twoThreadHelperCases += o.twoThreadHelperCases;
     depthDecidedByKernel += o.depthDecidedByKernel, depthKernelTies += o.depthKernelTies;

@@ -47,6 +47,9 @@ using SimdFaults = simd::Renderer::Faults;
 struct FuzzStats {
     std::size_t cases = 0, failures = 0, covered = 0, colourAmbiguous = 0, depthAmbiguous = 0, shadowAmbiguous = 0,
                 metamorphicAmbiguous = 0, metamorphicSkipped = 0, twoThreadCases = 0;
+    // Decision flips (simd::Agreement::shadowFlips, lightingFlips) over every target, and the
+    // most shadow flips in one case on one target.
+    std::size_t shadowFlips = 0, mostShadowFlipsInCase = 0, lightingFlips = 0;
     // Depth-test outcomes the reference's exact depths could not decide, decided by the SIMD
     // kernel's own depths (the nearer wins; at equal float depths the earlier triangle), and
     // how many of those were exact float ties.

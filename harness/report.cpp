@@ -57,6 +57,7 @@ std::string Fixed(double v, int digits) {
 const char* const kReportCss =
     "body{font-family:sans-serif;margin:1.5em;max-width:1400px}table{border-collapse:collapse}"
     "td,th{border:1px solid #bbb;padding:4px 8px;vertical-align:top}.pass{background:#dfd}.fail{background:#fbb}"
+    ".flips{color:#a40;white-space:nowrap}"
     ".skip{background:#eee}figure{display:inline-block;margin:4px}figcaption{font-size:small}"
     "img{image-rendering:pixelated;max-width:420px}small{color:#333}";
 
@@ -412,6 +413,9 @@ void WriteReport(const Report& report, const std::string& dir) {
               << (skip                 ? ""
                   : !t.decider.empty() ? " " + Escape(t.decider)
                                        : " " + Fixed(t.maxErrorOverBound, 3))
+              << (skip || t.shadowFlips == 0 ? ""
+                                             : " <span class=\"flips\">&middot; " + std::to_string(t.shadowFlips) +
+                                                   (t.shadowFlips == 1 ? " shadow flip" : " shadow flips") + "</span>")
               << "</td>";
         }
         const bool povRan = s.povStatus == "pass" || s.povStatus == "FAIL";
@@ -554,6 +558,8 @@ nlohmann::json ToJson(const SceneReport& s) {
                            {"ms", t.ms},
                            {"max_error_over_bound", t.maxErrorOverBound},
                            {"ambiguous", t.ambiguous},
+                           {"shadow_flips", t.shadowFlips},
+                           {"lighting_flips", t.lightingFlips},
                            {"summary", t.summary},
                            {"decider", t.decider},
                            {"ratio_image", t.ratioImage},
@@ -625,6 +631,8 @@ SceneReport SceneReportFromJson(const nlohmann::json& j) {
         Read(tj, "ms", t.ms);
         Read(tj, "max_error_over_bound", t.maxErrorOverBound);
         Read(tj, "ambiguous", t.ambiguous);
+        t.shadowFlips = tj.value("shadow_flips", std::size_t{0});  // (absent in older summaries)
+        t.lightingFlips = tj.value("lighting_flips", std::size_t{0});
         Read(tj, "summary", t.summary);
         Read(tj, "decider", t.decider);
         Read(tj, "ratio_image", t.ratioImage);

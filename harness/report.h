@@ -21,6 +21,8 @@ struct TargetReport {
     // and depth), its one-line summary.
     double maxErrorOverBound = 0;
     std::size_t ambiguous = 0;
+    // Samples whose shadow or lighting decision differs (simd::Agreement::shadowFlips, ...).
+    std::size_t shadowFlips = 0, lightingFlips = 0;
     std::string summary;
     std::string decider;                   // on failure, what failed ("90 coverage px"); else empty
     std::string ratioImage;                // |simd - reference| / bound heat map (log scale)

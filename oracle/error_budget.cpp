@@ -171,7 +171,8 @@ ErrorBudget::ErrorBudget(const Scene& scene, const std::vector<ScreenTriangle>& 
 
 Vec3 ErrorBudget::LightingBound(const KernelArithmetic& arithmetic, const Vec3& p, const Vec3& n, const Vec3& v,
                                 double pErr, double nErr, double vErr, const Material& material, bool* ambiguous,
-                                const double* vis, const double* visAmbiguity) const {
+                                const double* vis, const double* visAmbiguity, Vec3* shadowFlip,
+                                Vec3* lightingFlip) const {
     const double normalizeRoundoffs = arithmetic.NormalizeRoundoffs();
     Vec3 bound = 2 * u * scene_.ambient * material.ka;
     // Step 8: every light's fma rounds the running sum, which only grows (all terms >= 0), so
@@ -223,6 +224,7 @@ Vec3 ErrorBudget::LightingBound(const KernelArithmetic& arithmetic, const Vec3& 
                 if (ip > 0 && (kd > 0 || ks > 0)) *ambiguous = true;
                 const double whole = ip * (att + attErr) * (kd * (std::abs(nDotL) + nlErr) + ks * specUpper);
                 bound[c] += whole;
+                if (lightingFlip) (*lightingFlip)[c] += whole;
                 total[c] += whole;
             } else if (nDotL > 0) {
                 // Step 13: the term scaled by the visibility, plus its uncertain fraction whole.
@@ -230,6 +232,7 @@ Vec3 ErrorBudget::LightingBound(const KernelArithmetic& arithmetic, const Vec3& 
                 const double termErr =
                     ip * (attErr * (kd * nDotL + ks * spec) + att * (kd * nlErr + ks * specErr)) + 8 * u * term;
                 bound[c] += visible * termErr + uncertain * (term + termErr);
+                if (shadowFlip) (*shadowFlip)[c] += uncertain * (term + termErr);
                 total[c] += visible * term + uncertain * term;
             }
         }
@@ -253,6 +256,7 @@ SampleBudget ErrorBudget::Colour(std::uint32_t t, const ref::SampleVaryings& s, 
             out.colour[c] =
                 tm.gouraudVertexBound[c] + slotError(tm.colourM[c], s.colour[c]) + u * std::abs(s.colour[c]);
         out.ambiguous = tm.gouraudAmbiguous;
+        out.colourWithoutFlips = out.colour;
         return out;
     }
     const auto& source = world_.triangles[screen_[t].source];
@@ -312,8 +316,13 @@ SampleBudget ErrorBudget::Colour(std::uint32_t t, const ref::SampleVaryings& s, 
                                         vis.data(), visAmbiguity.data(), pErr);
         for (double a : visAmbiguity) out.shadowAmbiguous |= a > 0;
     }
+    Vec3 shadowFlip(0), lightingFlip(0);
     Vec3 bound = LightingBound(arithmetic_, s.position, n, v, pErr, nErr, vErr, material, &ambiguous,
-                               shadows_ ? vis.data() : nullptr, shadows_ ? visAmbiguity.data() : nullptr);
+                               shadows_ ? vis.data() : nullptr, shadows_ ? visAmbiguity.data() : nullptr, &shadowFlip,
+                               &lightingFlip);
+    // Without the allowances for a decision taken the other way: a light's visibility (step
+    // 13), its N.L sign or the lit side (step 9).
+    const Vec3 withoutFlip = bound - shadowFlip - lightingFlip;
     if (scene_.render.twoSided && std::abs(glm::dot(n, v)) <= nErr + vErr + 4 * u) {
         // Step 9: either side may be lit. Both sides see the same visibility (the segment to
         // the light starts at the point, whatever its normal), so the sides differ by their
@@ -329,6 +338,7 @@ SampleBudget ErrorBudget::Colour(std::uint32_t t, const ref::SampleVaryings& s, 
     }
     out.ambiguous |= ambiguous;
     for (int c = 0; c < 3; ++c) out.colour[c] = bound[c];
+    out.colourWithoutFlips = withoutFlip;
     return out;
 }
 
@@ -354,8 +364,10 @@ std::string Agreement::Summary() const {
     std::ostringstream s;
     s << covered << " covered pixels: " << colourFailures << " colour, " << coverageMismatches << " coverage, "
       << depthMismatches << " depth, " << viewDepthFailures << " view-depth failures; ambiguous: " << depthAmbiguous
-      << " depth, " << colourAmbiguous << " colour, " << shadowAmbiguous << " shadow; max |error| " << maxAbsError
-      << ", max error/bound " << maxErrorOverBound;
+      << " depth, " << colourAmbiguous << " colour, " << shadowAmbiguous << " shadow; decisions flipped: "
+      << shadowFlips << " shadow, " << lightingFlips << " lighting";
+    if (shadowFlips + lightingFlips > 0) s << " (max |error| " << maxFlipError << ", within the budget's allowance)";
+    s << "; max |error| " << maxAbsError << ", max error/bound " << maxErrorOverBound << " (flips apart)";
     if (!failKind.empty())
         s << "; first failure: " << failKind << " at (" << failX << "," << failY << ") channel " << failChannel
           << " simd " << failSimd << " reference " << failReference << " bound " << failBound;
@@ -472,11 +484,22 @@ Agreement CompareToReference(const Scene& scene, const std::vector<ScreenTriangl
             const SampleBudget& b = bounds.Colour(idx, r, samples[idx], i, j);
             a.colourAmbiguous += b.ambiguous;
             a.shadowAmbiguous += b.shadowAmbiguous;
+            bool flipped = false;
+            double flipError = 0;
+            for (int c = 0; c < 3; ++c) {
+                const double err = std::abs(double(simd.rgb[3 * idx + c]) - reference.rgb[3 * idx + c]);
+                if (err > b.colourWithoutFlips[c] && err <= b.colour[c]) flipped = true;
+                flipError = std::max(flipError, err);
+            }
+            if (flipped) {
+                ++(b.shadowAmbiguous ? a.shadowFlips : a.lightingFlips);
+                a.maxFlipError = std::max(a.maxFlipError, flipError);
+            }
             for (int c = 0; c < 3; ++c) {
                 const double sv = simd.rgb[3 * idx + c], rv = reference.rgb[3 * idx + c];
                 const double err = std::abs(sv - rv);
                 a.maxAbsError = std::max(a.maxAbsError, err);
-                if (b.colour[c] > 0) a.maxErrorOverBound = std::max(a.maxErrorOverBound, err / b.colour[c]);
+                if (b.colour[c] > 0 && !flipped) a.maxErrorOverBound = std::max(a.maxErrorOverBound, err / b.colour[c]);
                 mark(idx, b.colour[c] > 0 ? err / b.colour[c] : (err > 0 ? 2.0 : 0.0));
                 if (!(err <= b.colour[c])) {
                     ++a.colourFailures;

@@ -146,6 +146,11 @@ struct SampleBudget {
     Vec3 colour{0};                // bound on |simd - reference| per channel, linear units
     bool ambiguous = false;        // a discontinuity lies within the error (step 9)
     bool shadowAmbiguous = false;  // a light's visibility lies within the error (step 13)
+    // The bound without the allowances for a decision taken the other way (a light's
+    // visibility, step 13; its N.L sign or the lit side, step 9): a sample whose error is
+    // beyond it (and within colour) took a different decision than the reference's, since
+    // nothing else the budget allows explains that error. = colour where nothing is ambiguous.
+    Vec3 colourWithoutFlips{0};
 };
 
 // Scope: the per-sample bound for one scene and one set of screen triangles.
@@ -176,9 +181,13 @@ private:
         bool gouraudAmbiguous = false;
     };
     // vis and visAmbiguity: per light sample (null: all visible, certain).
+    // shadowFlip and lightingFlip (both or neither), if given, receive the parts of the bound
+    // that allow an uncertain visibility (step 13) and an uncertain N.L sign (step 9) their
+    // whole terms.
     Vec3 LightingBound(const KernelArithmetic& arithmetic, const Vec3& p, const Vec3& n, const Vec3& v, double pErr,
                        double nErr, double vErr, const Material& material, bool* ambiguous, const double* vis = nullptr,
-                       const double* visAmbiguity = nullptr) const;
+                       const double* visAmbiguity = nullptr, Vec3* shadowFlip = nullptr,
+                       Vec3* lightingFlip = nullptr) const;
 
     const Scene& scene_;
     const std::vector<ScreenTriangle>& screen_;
@@ -204,6 +213,13 @@ struct Agreement {
     std::size_t depthMismatches = 0;  // different winners beyond it
     std::size_t colourAmbiguous = 0;  // step 9 samples (checked with the widened bound)
     std::size_t shadowAmbiguous = 0;  // step 13 samples (likewise)
+    // Decision flips: ambiguous samples whose error is beyond the bound without the flip
+    // allowances (SampleBudget::colourWithoutFlips): the SIMD renderer took a light's
+    // visibility (shadow, step 13) or its N.L sign or lit side (lighting, step 9) the other way
+    // from the reference. Within the budget, yet their own class: maxErrorOverBound leaves them
+    // out, so that it reads as the colour budget's use, not as a light switched.
+    std::size_t shadowFlips = 0, lightingFlips = 0;
+    double maxFlipError = 0;  // largest |simd - reference| at a flip
     std::size_t colourFailures = 0;   // a channel beyond its bound
     std::size_t viewDepthFailures = 0;
     double maxAbsError = 0;        // largest |simd - reference| over compared channels

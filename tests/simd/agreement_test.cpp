@@ -294,5 +294,50 @@ TEST(Agreement, DetectsPerturbations) {
     EXPECT_EQ(simd::CompareToReference(scene, out.triangles, reference, out.samples, outside).coverageMismatches, 1u);
 }
 
+// Decision flips are their own class: on the one-light volume scene, an error between a
+// shadow-ambiguous sample's bound without the flip allowance and its whole bound counts as a
+// shadow flip and stays out of max error/bound; the same error where no decision is ambiguous
+// is a colour failure; an error within the no-flip bound is neither and sets max error/bound.
+TEST(Agreement, CountsShadowFlipsApartFromTheColourBudget) {
+    const Scene scene = LoadSceneFile(std::string(SLR_SOURCE_DIR) + "/scenes/shadows_cow_one_light_volume.json");
+    ref::RenderOutputs out;
+    out.wantSamples = true;
+    const Image reference = ref::Render(scene, &out);
+    simd::ReferenceBounds bounds(scene, out.triangles, out.shadows);
+    std::size_t flipAt = reference.rgb.size(), certainAt = reference.rgb.size();
+    for (std::size_t idx = 0; idx < reference.triangle.size(); ++idx) {
+        const std::uint32_t t = reference.triangle[idx];
+        if (t == kNoTriangle) continue;
+        const int i = int(idx % std::size_t(scene.width)), j = int(idx / std::size_t(scene.width));
+        const simd::SampleBudget& b = bounds.Colour(idx, t, out.samples[idx], i, j);
+        if (b.shadowAmbiguous && !b.ambiguous && b.colour.x > 2 * b.colourWithoutFlips.x && flipAt > idx) flipAt = idx;
+        if (!b.shadowAmbiguous && !b.ambiguous && certainAt > idx) certainAt = idx;
+    }
+    ASSERT_LT(flipAt, reference.triangle.size());
+    ASSERT_LT(certainAt, reference.triangle.size());
+    auto at = [&](std::size_t idx) {
+        const int i = int(idx % std::size_t(scene.width)), j = int(idx / std::size_t(scene.width));
+        return bounds.Colour(idx, reference.triangle[idx], out.samples[idx], i, j);
+    };
+    const simd::SampleBudget flip = at(flipAt), certain = at(certainAt);
+    EXPECT_EQ(certain.colour, certain.colourWithoutFlips);  // nothing to flip there
+
+    Image simdFrame = reference;
+    const double flipError = (flip.colour.x + flip.colourWithoutFlips.x) / 2;
+    simdFrame.rgb[3 * flipAt] = float(reference.rgb[3 * flipAt] + flipError);
+    simdFrame.rgb[3 * certainAt] = float(reference.rgb[3 * certainAt] + 0.5 * certain.colour.x);
+    const simd::Agreement a = simd::CompareToReference(scene, out.triangles, reference, out.samples, simdFrame, bounds);
+    EXPECT_TRUE(a.Passed()) << a.Summary();
+    EXPECT_EQ(a.shadowFlips, 1u);
+    EXPECT_EQ(a.lightingFlips, 0u);
+    EXPECT_NEAR(a.maxFlipError, flipError, 1e-6 * flipError + 1e-7);
+    EXPECT_NEAR(a.maxErrorOverBound, 0.5, 0.01);  // the flip's ratio (> 0.5) is left out
+
+    simdFrame.rgb[3 * certainAt] = float(reference.rgb[3 * certainAt] + flipError);
+    const simd::Agreement b = simd::CompareToReference(scene, out.triangles, reference, out.samples, simdFrame, bounds);
+    ASSERT_GT(flipError, certain.colour.x);  // a light's term beside rounding
+    EXPECT_EQ(b.colourFailures, 1u) << b.Summary();
+}
+
 }  // namespace
 }  // namespace slr::test
