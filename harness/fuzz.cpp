@@ -110,7 +110,9 @@ Object TrianglesOf(std::vector<Vec3> positions, std::vector<std::array<std::uint
     if (mode == 0) {
         o.normals = NormalMode::kFace;
     } else if (mode == 1) {
-        o.normals = NormalMode::kAverage;
+        // Averaged by face or by area, chosen without a draw (so that every other draw of a
+        // seed's cases stays where it was): by the vertex count.
+        o.normals = o.mesh.positions.size() % 4 < 2 ? NormalMode::kAverage : NormalMode::kArea;
     } else {  // file normals: perturbed, sometimes strongly (opposite normals interpolate to ~0)
         o.normals = NormalMode::kFile;
         for (std::size_t i = 0; i < o.mesh.positions.size(); ++i)
@@ -188,10 +190,15 @@ void PlaceWithTransform(Random& r, Object& o) {
 // (2k and 2k + 1 across from each other): triangle strips and quad strips both use it.
 std::vector<Vec3> StripPoints(Random& r, int cells) {
     const Vec3 o = r.InBox(1), du = 0.6 * r.Unit(), dv = 0.6 * r.Unit();
+    // Folded in a zigzag across du (each cell stays a parallelogram: planar and convex), so
+    // that the cells meet at an angle and a vertex's averaged normal depends on how each face
+    // is counted (a polygon once, not per fan triangle).
+    const Vec3 across = glm::length(glm::cross(du, dv)) > 1e-3 ? 0.25 * glm::normalize(glm::cross(du, dv)) : Vec3(0);
     std::vector<Vec3> p;
     for (int k = 0; k <= cells; ++k) {
-        p.push_back(o + double(k) * du);
-        p.push_back(o + double(k) * du + dv);
+        const Vec3 fold = double(k % 2) * across;
+        p.push_back(o + double(k) * du + fold);
+        p.push_back(o + double(k) * du + dv + fold);
     }
     return p;
 }
@@ -852,6 +859,8 @@ FuzzFailure CheckCase(const Scene& scene, const std::vector<simd::Target>& targe
         stats->sharedStageTriangles += shared.trianglesChecked;
         stats->sharedStageAmbiguous += shared.ambiguous;
         stats->sharedStageExactCounts += shared.countsExact;
+        stats->sharedStageNormals += shared.normalsChecked;
+        stats->sharedStageAmbiguous += shared.ambiguousNormals;
     }
     if (!shared.failure.empty())
         return {"shared vertex stage differs from the independent projection", "reference", shared.failure};
@@ -1117,7 +1126,8 @@ std::vector<std::string> FuzzReport::SummaryLines() const {
     lines.push_back(more.str());
     std::ostringstream shared;
     shared << "shared stage vs the independent projection: " << stats.sharedStageTriangles << " triangles, "
-           << stats.sharedStageVertices << " vertices checked, " << stats.sharedStageAmbiguous
+           << stats.sharedStageVertices << " vertices and " << stats.sharedStageNormals
+           << " vertex normals (summed from their faces) checked, " << stats.sharedStageAmbiguous
            << " within rounding of a decision (counted, not checked), dropped-triangle counts equal in "
            << stats.sharedStageExactCounts
            << " cases (bounded below in the others); vectorised front end vs the "
@@ -1197,6 +1207,7 @@ nlohmann::json FuzzSummaryJson(const FuzzOptions& options, const FuzzReport& rep
                     {"closed_mesh_cases", st.closedMeshCases},
                     {"shared_stage_triangles", st.sharedStageTriangles},
                     {"shared_stage_vertices", st.sharedStageVertices},
+                    {"shared_stage_normals", st.sharedStageNormals},
                     {"front_end_triangles", st.frontEndTriangles}};
     j["shadow_flips"] = {{"samples", st.shadowFlips}, {"most_in_one_case", st.mostShadowFlipsInCase}};
     j["lighting_flips"] = st.lightingFlips;
@@ -1342,6 +1353,7 @@ nlohmann::json FuzzStatsJson(const FuzzStats& s) {
             {"shared_stage_triangles", s.sharedStageTriangles},
             {"shared_stage_ambiguous", s.sharedStageAmbiguous},
             {"shared_stage_exact_counts", s.sharedStageExactCounts},
+            {"shared_stage_normals", s.sharedStageNormals},
             {"front_end_triangles", s.frontEndTriangles},
             {"shadow_cases", s.shadowCases},
             {"polygons", s.polygons},
@@ -1362,6 +1374,7 @@ FuzzStats FuzzStatsFromJson(const nlohmann::json& j) {
     s.sharedStageAmbiguous = j.at("shared_stage_ambiguous");
     s.sharedStageExactCounts = j.value("shared_stage_exact_counts", std::size_t{0});  // (absent in older summaries)
     s.frontEndTriangles = j.value("front_end_triangles", std::size_t{0});             // (absent in older summaries)
+    s.sharedStageNormals = j.value("shared_stage_normals", std::size_t{0});            // (absent in older summaries)
     s.shadowFlips = j.value("shadow_flips", std::size_t{0});                          // (absent in older summaries)
     s.mostShadowFlipsInCase = j.value("most_shadow_flips_in_case", std::size_t{0});
     s.lightingFlips = j.value("lighting_flips", std::size_t{0});
@@ -1387,6 +1400,7 @@ void FuzzStats::Add(const FuzzStats& o) {
     rgba8Frames += o.rgba8Frames, multiTileCases += o.multiTileCases, closedMeshCases += o.closedMeshCases;
     sharedStageVertices += o.sharedStageVertices, sharedStageTriangles += o.sharedStageTriangles;
     sharedStageAmbiguous += o.sharedStageAmbiguous, frontEndTriangles += o.frontEndTriangles;
+    sharedStageNormals += o.sharedStageNormals;
     sharedStageExactCounts += o.sharedStageExactCounts;
     for (const auto& [method, n] : o.shadowCases) shadowCases[method] += n;
     for (const auto& [what, n] : o.polygons) polygons[what] += n;

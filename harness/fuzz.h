@@ -60,6 +60,7 @@ struct FuzzStats {
     // The shared stage against the independent projection (shared_stage_check.h).
     std::size_t sharedStageVertices = 0, sharedStageTriangles = 0, sharedStageAmbiguous = 0;
     std::size_t sharedStageExactCounts = 0;  // cases whose dropped-triangle counts it predicted exactly
+    std::size_t sharedStageNormals = 0;      // vertex normals checked against their faces
     // Screen triangles of the vectorised front end compared bit for bit with the shared scalar
     // stage's and set-up (Renderer::CompareFrontEndWithScalar), every target and frame.
     std::size_t frontEndTriangles = 0;

@@ -3,7 +3,8 @@
 // differential check cannot see a fault there, since both renderers consume the same triangles.
 // This recomputes each unclipped triangle from the scene file's numbers along a separate path
 // (object transforms applied by hand, the camera's basis and projection from their textbook
-// formulas instead of GLM's matrices) and compares.
+// formulas instead of GLM's matrices, the vertex normals summed from each vertex's faces) and
+// compares.
 #pragma once
 
 #include <cstddef>
@@ -23,6 +24,9 @@ struct SharedStageResult {
     // Within rounding of a decision (a snap at a half grid step, the near or far plane, the
     // screen's edge): counted, not checked.
     std::size_t ambiguous = 0;
+    // Vertex normals checked against the faces around each vertex (or the file's, or the
+    // face's), and those whose sum is within rounding of vanishing: counted, not checked.
+    std::size_t normalsChecked = 0, ambiguousNormals = 0;
     bool applicable = true;  // false for scenes with objects other than triangle meshes
     // The dropped triangles' counts this oracle predicts from the triangles it checked, and
     // whether they are the stage's whole counts (every triangle checked: none clipped or

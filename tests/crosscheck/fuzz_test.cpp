@@ -121,11 +121,12 @@ INSTANTIATE_TEST_SUITE_P(
 
 // The shared-stage oracle passes the real vertex stage on generated cases, and finds each kind
 // of perturbation of a triangle it checks: a vertex snapped one subpixel off, a wrong facing, a
-// dropped triangle, a window depth off by 1e-6, a vertex's exact projection off by 1e-4 px; and
+// dropped triangle, a window depth off by 1e-6, a vertex normal turned by 1e-6, a vertex's exact
+// projection off by 1e-4 px; and
 // in the stage's counts of dropped triangles, one fewer of a kind than it predicts, or, where it
 // checked every triangle, one more of any kind.
 TEST(SharedStageCheck, PassesTheVertexStageAndFindsPerturbations) {
-    std::size_t vertices = 0, perturbed = 0, countsPerturbed = 0, exactCases = 0;
+    std::size_t vertices = 0, normals = 0, perturbed = 0, countsPerturbed = 0, exactCases = 0;
     for (std::uint64_t i = 0; i < 200; ++i) {
         const Scene scene = GenerateFuzzCase(11, i);
         ref::RenderOutputs out;
@@ -133,6 +134,7 @@ TEST(SharedStageCheck, PassesTheVertexStageAndFindsPerturbations) {
         const SharedStageResult ok = CheckSharedStage(scene, out.triangles, &out.stats.vertex);
         ASSERT_TRUE(ok.failure.empty()) << "case " << i << ": " << ok.failure;
         vertices += ok.verticesChecked;
+        normals += ok.normalsChecked;
         exactCases += ok.countsExact;
         using Field = std::size_t VertexStageStats::*;
         for (Field f : {&VertexStageStats::culledBack, &VertexStageStats::degenerate, &VertexStageStats::outside,
@@ -158,7 +160,7 @@ TEST(SharedStageCheck, PassesTheVertexStageAndFindsPerturbations) {
                 ok.checkedSources.end())
                 victim = t;
         if (victim == out.triangles.size()) continue;
-        for (int kind = 0; kind < 5; ++kind) {
+        for (int kind = 0; kind < 6; ++kind) {
             std::vector<ScreenTriangle> t = out.triangles;
             ScreenTriangle& v = t[victim];
             switch (kind) {
@@ -174,6 +176,11 @@ TEST(SharedStageCheck, PassesTheVertexStageAndFindsPerturbations) {
                 case 3:
                     v.v[1].zWin += 1e-6;
                     break;
+                case 4:  // a vertex normal turned by 1e-6 rad about an axis across it
+                    v.v[0].varyings[kVaryingNormal] += 1e-6 * v.v[0].varyings[kVaryingNormal + 1];
+                    v.v[0].varyings[kVaryingNormal + 1] -= 1e-6 * v.v[0].varyings[kVaryingNormal];
+                    v.v[0].varyings[kVaryingNormal + 2] += 1e-6;
+                    break;
                 default:
                     v.v[2].sx += 1e-4;
                     break;
@@ -184,7 +191,8 @@ TEST(SharedStageCheck, PassesTheVertexStageAndFindsPerturbations) {
         }
     }
     EXPECT_GT(vertices, 1000u);
-    EXPECT_GT(perturbed, 400u);
+    EXPECT_GT(normals, vertices / 2);
+    EXPECT_GT(perturbed, 500u);
     EXPECT_GT(exactCases, 50u);
     EXPECT_GT(countsPerturbed, 300u);
 }
