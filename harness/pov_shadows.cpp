@@ -63,7 +63,11 @@ void PovRayShadows::EvaluateWithAmbiguity(const ref::ShadowQuery& query, double 
 bool PovRayShadows::HitBetween(const Vec3& p, std::size_t l, double from, double to, std::uint32_t exclude) const {
     const Vec3 ray = Ray(p, l);
     const double length = glm::length(ray);
-    return all_->Occluded(p, ray, std::max(from / length, 1e-9), std::min(to / length, 1.0), exclude);
+    // Surfaces within the reference's touching distance of p (world units at p's magnitude,
+    // ref::kTouchingDistance) take no part in either; a fraction of the ray instead would grow
+    // with a directional light's long ray and miss hits the reference counts.
+    const double touching = ref::kTouchingDistance * (glm::length(p) + 1);
+    return all_->Occluded(p, ray, std::max(from, touching) / length, std::min(to / length, 1.0), exclude);
 }
 
 bool PovRayShadows::EdgeNearRay(const Vec3& p, std::size_t l, double reach, std::uint32_t exclude) const {

@@ -33,7 +33,8 @@ public:
     // One light sample's visibility at p, and (if asked) whether it is within `tolerance`.
     double Visibility(const Vec3& p, std::size_t l, double tolerance = 0, bool* ambiguous = nullptr) const;
     // Whether a triangle other than `exclude` (the surface p lies on) meets light sample l's ray
-    // from p between distances `from` and `to` (surfaces touching p, at t <= 1e-9, do not).
+    // from p between distances `from` and `to` (surfaces within the reference's touching
+    // distance of p, ref::kTouchingDistance (|p| + 1) world units, do not).
     bool HitBetween(const Vec3& p, std::size_t l, double from, double to, std::uint32_t exclude) const;
     // Whether light sample l's ray from p (POV-Ray's window of it) passes within `reach` of an
     // edge of a triangle other than `exclude`, or meets one whose plane is that near p.

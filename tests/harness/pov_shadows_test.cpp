@@ -53,6 +53,23 @@ TEST(PovRayShadowRule, IgnoresOccludersWithinTheRayTolerance) {
     EXPECT_EQ(PovRayShadows(SquareAt(1), {PointLightAt({0, 1 + 0.5 * t, 0})}).Visibility({0, 0, 0}, 0), 1.0);
 }
 
+// The explanation "within POV-Ray's ray tolerance" counts what the reference counts: a hit
+// beyond the reference's touching distance (1e-9 world units here), however long the ray. A
+// directional light's ray here is about 13 units, so a cut-off at 1e-9 of the ray (as it was)
+// took this occluder at 5e-9 for a touching surface, and the reference's shadow there went
+// unexplained (the real-mesh suite's cow, a crease lit at a grazing angle).
+TEST(PovRayShadowRule, HitsBeyondTheReferencesTouchingDistanceCountWhateverTheRaysLength) {
+    LightSample sun;
+    sun.directional = true;
+    sun.toLight = {0, 1, 0};
+    sun.intensity = Vec3(1);
+    const PovRayShadows pov(SquareAt(5e-9), {sun});
+    ASSERT_GT(pov.RayLength({0, 0, 0}, 0), 5e-9 / 1e-9);
+    EXPECT_TRUE(pov.HitBetween({0, 0, 0}, 0, 0, PovRayShadows::kRayTolerance, 0xFFFFFFFFu));
+    const PovRayShadows touching(SquareAt(0.5e-9), {sun});
+    EXPECT_FALSE(touching.HitBetween({0, 0, 0}, 0, 0, PovRayShadows::kRayTolerance, 0xFFFFFFFFu));
+}
+
 struct Masks {
     ShadowMaskAgreement right, wrongLight;
 };
