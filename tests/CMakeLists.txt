@@ -59,6 +59,12 @@ if(NOT SLR_SANITIZE AND SLR_WITH_GL)
            COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/report/bundled_suite_test.py --slr $<TARGET_FILE:slr>
                    --scenes ${PROJECT_SOURCE_DIR}/scenes --out ${CMAKE_CURRENT_BINARY_DIR}/bundled-suite-test)
   set_tests_properties(Crosscheck.BundledSuitePassesWithGlAndKeepsItsSize PROPERTIES TIMEOUT 600)
+  # The real-mesh suite (public meshes, 48 scenes, about 5 minutes on two cores): not under the
+  # sanitizers for the same reasons and its time.
+  add_test(NAME Crosscheck.RealMeshSuitePassesWithNothingUnexplained
+           COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/report/real_mesh_suite_test.py --slr $<TARGET_FILE:slr>
+                   --scenes ${PROJECT_SOURCE_DIR}/scenes/real_meshes --out ${CMAKE_CURRENT_BINARY_DIR}/real-mesh-suite)
+  set_tests_properties(Crosscheck.RealMeshSuitePassesWithNothingUnexplained PROPERTIES TIMEOUT 1500)
 endif()
 
 # --junit of fuzz, crosscheck and merge, read back with a real JUnit reader (Debian's
