@@ -1112,7 +1112,8 @@ std::vector<std::string> FuzzReport::SummaryLines() const {
         << stats.metamorphicAmbiguous
         << " metamorphic; decisions flipped (within the budget's allowance, apart from max error/bound): "
         << stats.shadowFlips << " shadow samples (at most " << stats.mostShadowFlipsInCase
-        << " in one case on one target), " << stats.lightingFlips << " lighting samples; translation check not applicable (clipping, coordinates beyond 10, shadow maps): "
+        << " in one case on one target), " << stats.lightingFlips
+        << " lighting samples; translation check not applicable (clipping, coordinates beyond 10, shadow maps): "
         << stats.metamorphicSkipped << " cases";
     lines.push_back(amb.str());
     lines.push_back("two-thread frames identical to one-thread frames (first target, two frames each): " +
@@ -1374,7 +1375,7 @@ FuzzStats FuzzStatsFromJson(const nlohmann::json& j) {
     s.sharedStageAmbiguous = j.at("shared_stage_ambiguous");
     s.sharedStageExactCounts = j.value("shared_stage_exact_counts", std::size_t{0});  // (absent in older summaries)
     s.frontEndTriangles = j.value("front_end_triangles", std::size_t{0});             // (absent in older summaries)
-    s.sharedStageNormals = j.value("shared_stage_normals", std::size_t{0});            // (absent in older summaries)
+    s.sharedStageNormals = j.value("shared_stage_normals", std::size_t{0});           // (absent in older summaries)
     s.shadowFlips = j.value("shadow_flips", std::size_t{0});                          // (absent in older summaries)
     s.mostShadowFlipsInCase = j.value("most_shadow_flips_in_case", std::size_t{0});
     s.lightingFlips = j.value("lighting_flips", std::size_t{0});
@@ -1393,7 +1394,8 @@ void DieOfFatalSignals() {
 void FuzzStats::Add(const FuzzStats& o) {
     cases += o.cases, failures += o.failures, covered += o.covered;
     colourAmbiguous += o.colourAmbiguous, depthAmbiguous += o.depthAmbiguous, shadowAmbiguous += o.shadowAmbiguous;
-    shadowFlips += o.shadowFlips, lightingFlips += o.lightingFlips, mostShadowFlipsInCase = std::max(mostShadowFlipsInCase, o.mostShadowFlipsInCase);
+    shadowFlips += o.shadowFlips, lightingFlips += o.lightingFlips,
+        mostShadowFlipsInCase = std::max(mostShadowFlipsInCase, o.mostShadowFlipsInCase);
     metamorphicAmbiguous += o.metamorphicAmbiguous, metamorphicSkipped += o.metamorphicSkipped;
     twoThreadCases += o.twoThreadCases, twoThreadHelperCases += o.twoThreadHelperCases;
     depthDecidedByKernel += o.depthDecidedByKernel, depthKernelTies += o.depthKernelTies;

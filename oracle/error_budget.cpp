@@ -364,8 +364,8 @@ std::string Agreement::Summary() const {
     std::ostringstream s;
     s << covered << " covered pixels: " << colourFailures << " colour, " << coverageMismatches << " coverage, "
       << depthMismatches << " depth, " << viewDepthFailures << " view-depth failures; ambiguous: " << depthAmbiguous
-      << " depth, " << colourAmbiguous << " colour, " << shadowAmbiguous << " shadow; decisions flipped: "
-      << shadowFlips << " shadow, " << lightingFlips << " lighting";
+      << " depth, " << colourAmbiguous << " colour, " << shadowAmbiguous
+      << " shadow; decisions flipped: " << shadowFlips << " shadow, " << lightingFlips << " lighting";
     if (shadowFlips + lightingFlips > 0) s << " (max |error| " << maxFlipError << ", within the budget's allowance)";
     s << "; max |error| " << maxAbsError << ", max error/bound " << maxErrorOverBound << " (flips apart)";
     if (!failKind.empty())

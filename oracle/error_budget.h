@@ -219,8 +219,8 @@ struct Agreement {
     // from the reference. Within the budget, yet their own class: maxErrorOverBound leaves them
     // out, so that it reads as the colour budget's use, not as a light switched.
     std::size_t shadowFlips = 0, lightingFlips = 0;
-    double maxFlipError = 0;  // largest |simd - reference| at a flip
-    std::size_t colourFailures = 0;   // a channel beyond its bound
+    double maxFlipError = 0;         // largest |simd - reference| at a flip
+    std::size_t colourFailures = 0;  // a channel beyond its bound
     std::size_t viewDepthFailures = 0;
     double maxAbsError = 0;        // largest |simd - reference| over compared channels
     double maxErrorOverBound = 0;  // largest |simd - reference| / bound

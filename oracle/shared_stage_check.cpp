@@ -116,7 +116,7 @@ struct IndependentCamera {
 // the same terms in double, each term within a few roundings of the positions' magnitude.
 struct NormalEstimate {
     Vec3 n{0};
-    double tolerance = 0;  // per component, covering both paths' rounding
+    double tolerance = 0;    // per component, covering both paths' rounding
     bool ambiguous = false;  // the sum is within rounding of vanishing (or of the 1e-12 cut-off)
 };
 
@@ -254,8 +254,9 @@ SharedStageResult CheckSharedStage(const Scene& scene, const std::vector<ScreenT
             NormalEstimate face;
             face.n = w.faceNormal;
             const double ep = kRoundings * kUnitRoundoff * objectMagnitude;
-            face.tolerance = 2 * (2 * (4 * ep * (length(e1) + length(e2)) + 8 * kUnitRoundoff * length(e1) *
-                                                                              length(e2)) / len) + 6 * kUnitRoundoff;
+            face.tolerance =
+                2 * (2 * (4 * ep * (length(e1) + length(e2)) + 8 * kUnitRoundoff * length(e1) * length(e2)) / len) +
+                6 * kUnitRoundoff;
             if (scan && polygonOf[ti] >= 0) {
                 const MeshPolygon& poly = o.mesh.polygons[std::size_t(polygonOf[ti])];
                 Vec3 newell(0);
@@ -265,9 +266,11 @@ SharedStageResult CheckSharedStage(const Scene& scene, const std::vector<ScreenT
                 }
                 const double nl = Length(newell);
                 face.n = nl > 0 ? newell / nl : Vec3(0, 0, 1);
-                face.tolerance = 2 * (2 * double(poly.v.size()) *
-                                      (8 * ep * objectMagnitude + 8 * kUnitRoundoff * objectMagnitude * objectMagnitude) /
-                                      std::max(nl, 1e-300)) + 6 * kUnitRoundoff;
+                face.tolerance =
+                    2 * (2 * double(poly.v.size()) *
+                         (8 * ep * objectMagnitude + 8 * kUnitRoundoff * objectMagnitude * objectMagnitude) /
+                         std::max(nl, 1e-300)) +
+                    6 * kUnitRoundoff;
                 face.ambiguous = !(nl > face.tolerance * nl);
             }
             for (int k = 0; k < 3; ++k) {
@@ -457,8 +460,7 @@ SharedStageResult CheckSharedStage(const Scene& scene, const std::vector<ScreenT
                 ++result.ambiguousNormals;
             } else if (!(MaxAbs(normal - faces.n) <= faces.tolerance)) {
                 m << ": vertex normal (" << normal.x << ", " << normal.y << ", " << normal.z << "), its faces say ("
-                  << faces.n.x << ", " << faces.n.y << ", " << faces.n.z << ") within "
-                  << faces.tolerance;
+                  << faces.n.x << ", " << faces.n.y << ", " << faces.n.z << ") within " << faces.tolerance;
                 fail(m.str());
                 return result;
             } else {

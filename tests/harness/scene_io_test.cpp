@@ -121,8 +121,8 @@ TEST(SceneFormat, AMeshFilesBentFaceIsDrawnAsItsFanAndCounted) {
     EXPECT_TRUE(mesh.polygons.empty());
     EXPECT_EQ(mesh.indices, (std::vector<std::array<std::uint32_t, 3>>{{0, 1, 2}, {0, 2, 3}}));
     EXPECT_EQ(scene.objects[0].facesFanned, 1u);
-    EXPECT_EQ(SceneNotes(scene), (
-              std::vector<std::string>{
+    EXPECT_EQ(SceneNotes(scene),
+              (std::vector<std::string>{
                   "bent_quad.off: 1 faces are not planar or not convex, drawn as their fans of triangles"}));
 }
 
