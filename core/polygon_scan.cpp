@@ -106,7 +106,7 @@ void ProjectPolygons(const CameraTransform& camera, const WorldGeometry& world, 
             ++st.notConvex;
             continue;
         }
-        if (sp.backFacing && colours.back)
+        if (sp.backFacing && (colours.back || colours.negateBackNormals))
             for (std::size_t k = 0; k < wp.v.size(); ++k)
                 sp.v[k] = *ProjectWorldVertex(camera, world, colours, wp.v[k], true);
         if (!sp.backFacing) std::reverse(sp.v.begin(), sp.v.end());  // positive inside

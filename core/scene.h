@@ -114,7 +114,12 @@ struct RenderSettings {
     Shading shading = Shading::kPhong;
     SpecularModel specular = SpecularModel::kPhong;
     Interpolation interpolation = Interpolation::kPerspective;
-    bool twoSided = true;  // as POV-Ray does
+    // Two-sided lighting: both sides of a surface are lit. Which side a sample shows is decided
+    // by its triangle's facing (GL's rule: a back face's normals are negated, a front face keeps
+    // its own, render.two_sided "facing", the default), or per sample where N.V < 0 (the
+    // interpolated normal flipped toward the viewer: "normal", POV-Ray's rule).
+    bool twoSided = true;
+    bool twoSidedByNormal = false;
     Cull cull = Cull::kNone;
     PolygonMode polygons = PolygonMode::kScan;
     ShadowSettings shadows;
@@ -122,6 +127,12 @@ struct RenderSettings {
     // it; it is a setting so that a fuzz case that failed at one size replays at that size.
     int tileSize = 128;  // = simd::kDefaultTileSize
 };
+
+// Whether the shared stage negates a back-facing triangle's normals (two_sided "facing"), so
+// that no renderer flips a sample's normal itself.
+inline bool FlipsBackFaces(const RenderSettings& r) { return r.twoSided && !r.twoSidedByNormal; }
+// Whether a renderer flips each sample's normal toward the viewer (two_sided "normal").
+inline bool FlipsPerSample(const RenderSettings& r) { return r.twoSided && r.twoSidedByNormal; }
 
 struct Scene {
     int width = 320, height = 240;

@@ -84,6 +84,8 @@ struct Projector {
         s.viewDepth = c.viewDepth;
         std::copy_n(c.varyings.begin(), kNumVaryings, s.varyings.begin());
         if (back) std::copy_n(c.varyings.begin() + kVaryingBackColour, 3, s.varyings.begin() + kVaryingColour);
+        if (back && colours.negateBackNormals)
+            for (int k = 0; k < 3; ++k) s.varyings[kVaryingNormal + k] = -s.varyings[kVaryingNormal + k];
         return s;
     }
 };
@@ -190,7 +192,7 @@ private:
             JudgeTriangle(out_.vertices[idx[0]], out_.vertices[idx[1]], out_.vertices[idx[2]], cull_, camera_.width,
                           camera_.height, rejectBeyondFar_);
         if (!KeptAndCounted(verdict, stats_)) return;
-        if (verdict.backFacing && colours_.back)
+        if (verdict.backFacing && (colours_.back || colours_.negateBackNormals))
             for (std::size_t k = 0; k < 3; ++k) idx[k] = reindex(k, true);
         if (verdict.swap12) std::swap(idx[1], idx[2]);
         out_.triangles.push_back({idx, source, verdict.backFacing, verdict.snappedInterpolation});

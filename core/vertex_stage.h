@@ -68,6 +68,9 @@ struct VertexStageStats {
 struct VertexColours {
     const std::vector<Vec3>* front = nullptr;
     const std::vector<Vec3>* back = nullptr;
+    // Two-sided "facing" (FlipsBackFaces): a back-facing triangle's vertices carry negated
+    // normals, so that no renderer decides a sample's side itself.
+    bool negateBackNormals = false;
 };
 
 // The guard band in NDC for this camera (kGuardBandNdc above).

@@ -45,7 +45,7 @@ void AddOverrideOptions(CLI::App* cmd, SceneOverrides& o) {
     cmd->add_option("--interpolation", o.interpolation, "override render.interpolation: screen | perspective");
     cmd->add_option("--cull", o.cull, "override render.cull: none | back");
     cmd->add_option("--shadows", o.shadows, "override render.shadows.method: none | projected | map | volume");
-    cmd->add_option("--two-sided", o.twoSided, "override render.two_sided: true | false");
+    cmd->add_option("--two-sided", o.twoSided, "override render.two_sided: facing | normal | false");
     cmd->add_option("--polygons", o.polygons, "override render.polygons: scan | triangulate");
     cmd->add_option("--width", o.width, "override image.width");
     cmd->add_option("--height", o.height, "override image.height");

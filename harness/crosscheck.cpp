@@ -219,6 +219,14 @@ PovAgreement CompareWithPovRay(const Scene& scene, const Image& reference, const
 
 namespace {
 
+// POV-Ray decides the lit side per sample (two_sided "normal"): a "facing" scene is compared
+// with POV-Ray as the reference renders it under that rule. (Gouraud's vertex colours follow
+// the facing under both rules.)
+Scene WithPovSideRule(Scene s) {
+    if (FlipsBackFaces(s.render) && s.render.shading != Shading::kGouraud) s.render.twoSidedByNormal = true;
+    return s;
+}
+
 std::vector<std::string> SceneFilesIn(const std::filesystem::path& dir) {
     std::vector<std::string> out;
     for (const auto& e : std::filesystem::directory_iterator(dir))
@@ -481,16 +489,33 @@ int RunCrosscheck(const CrosscheckOptions& options) {
                     sr.povPolygonNote = ScanVersusFan(reference, fanReference, out.stats.polygons.scanned,
                                                       options.reportDir + "/" + sr.scanVsFanImage);
                 }
-                const PovAgreement pa =
-                    scannedShading ? CompareWithPovRay(Triangulated(scene), fanReference, fanOut.triangles, options.pov)
-                                   : CompareWithPovRay(scene, reference, out.triangles, options.pov);
+                const Scene povScene = WithPovSideRule(scannedShading ? Triangulated(scene) : scene);
+                const Image* povReference = scannedShading ? &fanReference : &reference;
+                const std::vector<ScreenTriangle>* povTriangles = scannedShading ? &fanOut.triangles : &out.triangles;
+                ref::RenderOutputs sideOut;
+                Image sideReference;
+                std::size_t sideSamples = 0;
+                if (povScene.render.twoSidedByNormal != scene.render.twoSidedByNormal) {
+                    sideReference = ref::Render(povScene, &sideOut);
+                    for (std::size_t c = 0; c < sideReference.rgb.size(); c += 3)
+                        sideSamples += !std::equal(sideReference.rgb.begin() + std::ptrdiff_t(c),
+                                                   sideReference.rgb.begin() + std::ptrdiff_t(c + 3),
+                                                   povReference->rgb.begin() + std::ptrdiff_t(c));
+                    povReference = &sideReference;
+                    povTriangles = &sideOut.triangles;
+                }
+                const PovAgreement pa = CompareWithPovRay(povScene, *povReference, *povTriangles, options.pov);
                 sr.povMs = Ms(t0);
                 sr.povScene = sr.name + ".pov.gz";
                 files.Gzip(pa.povText, sr.povScene);
                 povImage = pa.pov;
                 sr.povImage = files.Png(pa.pov, sr.name + "_povray.png", true);
-                sr.pov = {pa.result.failing,       pa.result.edgePixels, pa.result.edgeMatched,
-                          pa.result.edgeUnmatched, pa.result.maxError,   pa.result.Summary()};
+                sr.pov = {pa.result.failing, pa.result.edgePixels, pa.result.edgeMatched, pa.result.edgeUnmatched,
+                          sideSamples,       pa.result.maxError,   pa.result.Summary()};
+                if (povScene.render.twoSidedByNormal != scene.render.twoSidedByNormal)
+                    sr.pov.summary +=
+                        "; compared under POV-Ray's per-sample side rule: " + std::to_string(sideSamples) +
+                        " samples two_sided \"facing\" lights on the other side";
                 RgbImage diff = pa.diff;
                 sr.povEdgeRule =
                     "pixels next to another triangle or the background; they may match the reference's "

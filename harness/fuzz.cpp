@@ -508,6 +508,9 @@ Scene GenerateFuzzCase(std::uint64_t seed, std::uint64_t index, int maxTriangles
                 s.objects.push_back(TrianglesOf(std::move(p), std::move(idx), r, r.Int(0, numMaterials - 1)));
             }
         }
+        // Two-sided by facing (the default) or per sample (POV-Ray's rule): drawn last, so that
+        // every earlier draw of a seed's cases stays where it was.
+        s.render.twoSidedByNormal = s.render.twoSided && r.Chance(0.5);
         if (IsValid(s)) return s;
     }
 }
@@ -552,9 +555,9 @@ bool ShadowAmbiguousAt(const Scene& scene, const ref::RenderOutputs& out, const 
     const ref::SampleVaryings& s = out.samples[k];
     // The shading normal as ref::ShadeSample makes it (face or interpolated, flipped to the viewer).
     const auto& source = world.triangles[out.triangles[id].source];
-    Vec3 normal = source.faceNormal;
+    Vec3 normal = out.triangles[id].backFacing && FlipsBackFaces(scene.render) ? -source.faceNormal : source.faceNormal;
     if (scene.render.shading == Shading::kPhong && glm::length(s.normal) > 0) normal = glm::normalize(s.normal);
-    if (scene.render.twoSided && glm::dot(normal, camera.ViewVector(s.position)) < 0) normal = -normal;
+    if (FlipsPerSample(scene.render) && glm::dot(normal, camera.ViewVector(s.position)) < 0) normal = -normal;
     const ref::ShadowQuery query{s.position,
                                  ref::SurfacePoint(s, scene.render.interpolation, camera, i, j),
                                  normal,

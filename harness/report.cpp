@@ -592,6 +592,7 @@ nlohmann::json ToJson(const SceneReport& s) {
               {"edge_pixels", s.pov.edgePixels},
               {"edge_matched", s.pov.edgeMatched},
               {"edge_unmatched", s.pov.edgeUnmatched},
+              {"side_rule_samples", s.pov.sideRuleSamples},
               {"shadow_edge_pixels", s.povShadowEdges},
               {"max_error", s.pov.maxError},
               {"summary", s.pov.summary}}},
@@ -653,6 +654,7 @@ SceneReport SceneReportFromJson(const nlohmann::json& j) {
     Read(pov, "edge_pixels", s.pov.edgePixels);
     Read(pov, "edge_matched", s.pov.edgeMatched);
     Read(pov, "edge_unmatched", s.pov.edgeUnmatched);
+    s.pov.sideRuleSamples = pov.value("side_rule_samples", std::size_t{0});  // (absent in older summaries)
     Read(pov, "shadow_edge_pixels", s.povShadowEdges);
     Read(pov, "max_error", s.pov.maxError);
     Read(pov, "summary", s.pov.summary);

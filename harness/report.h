@@ -33,6 +33,9 @@ struct TargetReport {
 // The POV-Ray comparison's figures (from CompareResult).
 struct PovFigures {
     std::size_t failing = 0, edgePixels = 0, edgeMatched = 0, edgeUnmatched = 0;
+    // two_sided "facing" scenes: samples the per-sample rule (POV-Ray's) lights on the other
+    // side; POV-Ray is compared with the reference under its rule, these are counted.
+    std::size_t sideRuleSamples = 0;
     double maxError = 0;
     std::string summary;
 };

@@ -469,6 +469,20 @@ Object ParseObject(const json& v, const std::string& path, const Scene& scene,
     return obj;
 }
 
+// render.two_sided: "facing" (or true) | "normal" | false.
+void ParseTwoSided(const json& v, const std::string& path, RenderSettings& r) {
+    if (v.is_boolean()) {
+        r.twoSided = v.get<bool>(), r.twoSidedByNormal = false;
+        return;
+    }
+    if (v.is_string() && (v.get<std::string>() == "facing" || v.get<std::string>() == "normal")) {
+        r.twoSided = true, r.twoSidedByNormal = v.get<std::string>() == "normal";
+        return;
+    }
+    Fail(path, std::string("expected \"facing\", \"normal\" or false, found ") +
+                   (v.is_string() ? "'" + v.get<std::string>() + "'" : std::string(v.type_name())));
+}
+
 void ParseRender(const json& v, RenderSettings& r) {
     const std::string path = "render";
     ExpectObject(v, path);
@@ -480,7 +494,7 @@ void ParseRender(const json& v, RenderSettings& r) {
     if (const json* s = Find(v, "specular")) r.specular = Choice(*s, Key(path, "specular"), kSpeculars);
     if (const json* s = Find(v, "interpolation"))
         r.interpolation = Choice(*s, Key(path, "interpolation"), kInterpolations);
-    if (const json* s = Find(v, "two_sided")) r.twoSided = Boolean(*s, Key(path, "two_sided"));
+    if (const json* s = Find(v, "two_sided")) ParseTwoSided(*s, Key(path, "two_sided"), r);
     if (const json* s = Find(v, "cull")) r.cull = Choice(*s, Key(path, "cull"), kCulls);
     if (const json* s = Find(v, "shadows")) {
         const std::string sp = Key(path, "shadows");
@@ -742,9 +756,12 @@ json SceneToJson(const Scene& scene) {
         shadows["slope_bias"] = r.shadows.slopeBias;
         shadows["pcf"] = r.shadows.pcf;
     }
-    doc["render"] = {
-        {"shading", Name(r.shading)}, {"specular", Name(r.specular)}, {"interpolation", Name(r.interpolation)},
-        {"two_sided", r.twoSided},    {"cull", Name(r.cull)},         {"shadows", shadows}};
+    doc["render"] = {{"shading", Name(r.shading)},
+                     {"specular", Name(r.specular)},
+                     {"interpolation", Name(r.interpolation)},
+                     {"two_sided", r.twoSided ? json(r.twoSidedByNormal ? "normal" : "facing") : json(false)},
+                     {"cull", Name(r.cull)},
+                     {"shadows", shadows}};
     if (r.polygons != RenderSettings{}.polygons) doc["render"]["polygons"] = Name(r.polygons);
     if (r.tileSize != RenderSettings{}.tileSize) doc["render"]["tile_size"] = r.tileSize;
     return doc;
@@ -764,7 +781,15 @@ void ApplyOverrides(Scene& scene, const SceneOverrides& o) {
         scene.render.interpolation = Choice(json(*o.interpolation), "--interpolation", kInterpolations);
     if (o.cull) scene.render.cull = Choice(json(*o.cull), "--cull", kCulls);
     if (o.shadows) scene.render.shadows.method = Choice(json(*o.shadows), "--shadows", kShadowMethods);
-    if (o.twoSided) scene.render.twoSided = *o.twoSided;
+    if (o.twoSided) {
+        if (*o.twoSided == "false") {
+            scene.render.twoSided = false;
+        } else if (*o.twoSided == "facing" || *o.twoSided == "true" || *o.twoSided == "normal") {
+            scene.render.twoSided = true, scene.render.twoSidedByNormal = *o.twoSided == "normal";
+        } else {
+            throw InputError("--two-sided: expected facing, normal or false, found '" + *o.twoSided + "'");
+        }
+    }
     if (o.polygons) scene.render.polygons = Choice(json(*o.polygons), "--polygons", kPolygonModes);
     if (o.tileSize) scene.render.tileSize = Integer(json(*o.tileSize), "--tile-size", 8, 1024);
     if (o.width) scene.width = Integer(json(*o.width), "--width", 1, kMaxImageSide);

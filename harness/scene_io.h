@@ -33,7 +33,7 @@ void SaveSceneFile(const Scene& scene, const std::string& path);
 // One-run overrides of render.* and image.* from the command line (README.md).
 struct SceneOverrides {
     std::optional<std::string> shading, specular, interpolation, cull, shadows, polygons;
-    std::optional<bool> twoSided;
+    std::optional<std::string> twoSided;  // facing | normal | false
     std::optional<int> width, height, tileSize;
 };
 void ApplyOverrides(Scene& scene, const SceneOverrides& overrides);

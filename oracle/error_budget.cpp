@@ -120,6 +120,7 @@ ErrorBudget::ErrorBudget(const Scene& scene, const std::vector<ScreenTriangle>& 
             ref::LightVertices(world_, ctx, &front, scene.render.twoSided ? &back : nullptr);
             colours = {&front, scene.render.twoSided ? &back : nullptr};
         }
+        colours.negateBackNormals = FlipsBackFaces(scene.render);
         polygons = ProjectPolygons(camera_, world_, scene.render.cull, colours);
     }
 
@@ -265,7 +266,8 @@ SampleBudget ErrorBudget::Colour(std::uint32_t t, const ref::SampleVaryings& s, 
     for (int k = 0; k < 3; ++k) pErrV[k] = slotError(tm.positionM[k], s.position[k]);
     const double pErr = glm::length(pErrV);
 
-    Vec3 n = source.faceNormal;
+    // Two-sided "facing": a back face's normals are negated (its interpolated normal already is).
+    Vec3 n = screen_[t].backFacing && FlipsBackFaces(scene_.render) ? -source.faceNormal : source.faceNormal;
     double nErr = 2 * u;
     if (scene_.render.shading == Shading::kPhong) {
         Vec3 niErrV;
@@ -287,7 +289,7 @@ SampleBudget ErrorBudget::Colour(std::uint32_t t, const ref::SampleVaryings& s, 
                arithmetic_.NormalizeRoundoffs() * u;
     }
     bool ambiguous = false;
-    if (scene_.render.twoSided && glm::dot(n, v) < 0) n = -n;
+    if (FlipsPerSample(scene_.render) && glm::dot(n, v) < 0) n = -n;
     std::vector<double> vis, visAmbiguity;
     if (shadows_) {
         // Step 13's tolerance: a world distance for segment tests, a relative one for maps.
@@ -323,7 +325,7 @@ SampleBudget ErrorBudget::Colour(std::uint32_t t, const ref::SampleVaryings& s, 
     // Without the allowances for a decision taken the other way: a light's visibility (step
     // 13), its N.L sign or the lit side (step 9).
     const Vec3 withoutFlip = bound - shadowFlip - lightingFlip;
-    if (scene_.render.twoSided && std::abs(glm::dot(n, v)) <= nErr + vErr + 4 * u) {
+    if (FlipsPerSample(scene_.render) && std::abs(glm::dot(n, v)) <= nErr + vErr + 4 * u) {
         // Step 9: either side may be lit. Both sides see the same visibility (the segment to
         // the light starts at the point, whatever its normal), so the sides differ by their
         // lit terms; the other side's bound allows its uncertain visibility.

@@ -456,11 +456,13 @@ SharedStageResult CheckSharedStage(const Scene& scene, const std::vector<ScreenT
             const NormalEstimate& faces = w.normal[std::size_t(corner)];
             const Vec3 normal(sv.varyings[kVaryingNormal], sv.varyings[kVaryingNormal + 1],
                               sv.varyings[kVaryingNormal + 2]);
+            // Two-sided "facing": a back face carries its vertices' normals negated.
+            const Vec3 sided = backFacing && FlipsBackFaces(scene.render) ? -faces.n : faces.n;
             if (faces.ambiguous) {
                 ++result.ambiguousNormals;
-            } else if (!(MaxAbs(normal - faces.n) <= faces.tolerance)) {
+            } else if (!(MaxAbs(normal - sided) <= faces.tolerance)) {
                 m << ": vertex normal (" << normal.x << ", " << normal.y << ", " << normal.z << "), its faces say ("
-                  << faces.n.x << ", " << faces.n.y << ", " << faces.n.z << ") within " << faces.tolerance;
+                  << sided.x << ", " << sided.y << ", " << sided.z << ") within " << faces.tolerance;
                 fail(m.str());
                 return result;
             } else {

@@ -13,6 +13,8 @@ ShadingContext MakeShadingContext(const Scene& scene, const CameraTransform& cam
     ctx.shading = scene.render.shading;
     ctx.interpolation = scene.render.interpolation;
     ctx.twoSided = scene.render.twoSided;
+    ctx.sidePerSample = FlipsPerSample(scene.render);
+    ctx.backFacesFlipped = FlipsBackFaces(scene.render);
     ctx.lighting = {scene.ambient, &lights, scene.render.specular};
     ctx.materials = &scene.materials;
     ctx.camera = &camera;
@@ -46,7 +48,7 @@ Vec3 ShadeSample(const SampleVaryings& s, const SpanSetup& span, const ShadingCo
         if (len > 0) normal = s.normal / len;
     }
     const Vec3 view = ctx.camera->ViewVector(s.position);
-    if (ctx.twoSided && glm::dot(normal, view) < 0) normal = -normal;
+    if (ctx.sidePerSample && glm::dot(normal, view) < 0) normal = -normal;
     const Material& material = (*ctx.materials)[span.material];
     if (!ctx.visibility) return Illuminate(ctx.lighting, material, s.position, normal, view);
     std::vector<double> vis(ctx.lighting.lights->size());
@@ -81,7 +83,7 @@ Vec3 ShadeTriangleAt(const ScreenTriangle& tri, const WorldGeometry::Triangle& s
     std::array<double, kNumInterpolants> values;
     for (int k = 0; k < kNumInterpolants; ++k) values[k] = walker.DirectValue(k, i, j);
     SpanSetup span;
-    span.faceNormal = source.faceNormal;
+    span.faceNormal = tri.backFacing && ctx.backFacesFlipped ? -source.faceNormal : source.faceNormal;
     span.material = source.material;
     span.source = tri.source;
     span.receiver = source.receiver;
@@ -121,6 +123,7 @@ Image Render(const Scene& scene, RenderOutputs* outputs, const LightVisibility* 
         LightVertices(world, ctx, &front, ctx.twoSided ? &back : nullptr);
         colours = {&front, ctx.twoSided ? &back : nullptr};
     }
+    colours.negateBackNormals = ctx.backFacesFlipped;
     out.triangles = RunVertexStage(camera, world, scene.render.cull, colours, &st.vertex);
     out.polygons = ProjectPolygons(camera, world, scene.render.cull, colours, &st.polygons);
     std::vector<PolygonRows> polygonRows(out.polygons.size());
@@ -150,7 +153,7 @@ Image Render(const Scene& scene, RenderOutputs* outputs, const LightVisibility* 
         ScanlineWalker walker(tri, ctx.interpolation, scene.width, scene.height);
         SpanSetup span;
         span.triangle = static_cast<std::uint32_t>(t);
-        span.faceNormal = source.faceNormal;
+        span.faceNormal = tri.backFacing && ctx.backFacesFlipped ? -source.faceNormal : source.faceNormal;
         span.material = source.material;
         span.source = tri.source;
         span.receiver = source.receiver;

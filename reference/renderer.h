@@ -42,7 +42,9 @@ class ShadowModel;
 struct ShadingContext {
     Shading shading = Shading::kPhong;
     Interpolation interpolation = Interpolation::kPerspective;
-    bool twoSided = true;
+    bool twoSided = true;          // both sides lit (Gouraud lights the vertices for both)
+    bool sidePerSample = false;    // two_sided "normal": a sample's normal flipped toward the viewer
+    bool backFacesFlipped = true;  // two_sided "facing": a back face shows its back (negated normals)
     LightingModel lighting;
     const std::vector<Material>* materials = nullptr;
     const CameraTransform* camera = nullptr;

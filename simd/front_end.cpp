@@ -64,7 +64,9 @@ void ProjectedScreenVertex(const RendererState& state, const VertexColours& colo
     if (first <= kVaryingPosition && kVaryingPosition < end)
         for (int k = 0; k < 3; ++k) s.varyings[std::size_t(kVaryingPosition + k)] = state.world.positions[i][k];
     if (first <= kVaryingNormal && kVaryingNormal < end)
-        for (int k = 0; k < 3; ++k) s.varyings[std::size_t(kVaryingNormal + k)] = state.world.normals[i][k];
+        for (int k = 0; k < 3; ++k)
+            s.varyings[std::size_t(kVaryingNormal + k)] =
+                back && colours.negateBackNormals ? -state.world.normals[i][k] : state.world.normals[i][k];
     if (first <= kVaryingColour && kVaryingColour < end) {
         const std::vector<Vec3>* colour = back && colours.back ? colours.back : colours.front;
         for (int k = 0; k < 3; ++k) s.varyings[std::size_t(kVaryingColour + k)] = colour ? (*colour)[i][k] : 0.0;
@@ -184,8 +186,9 @@ void RunFrontEnd(RendererState& state, const VertexColours& colours) {
                 PolygonPiece* piece = state.setUp.pieces.empty() ? nullptr : &state.setUp.pieces[t];
                 if (kept.clipped) {
                     const std::array<const ScreenVertex*, 3> v = CornersOf(state, colours, part, kept, scratch);
-                    SetUpTriangle(state, v, kept.source, kept.snappedInterpolation, std::uint32_t(t), perspective,
-                                  state.setUp.triangles[t].constants, state.setUp.triangles[t].walk, piece);
+                    SetUpTriangle(state, v, kept.source, kept.backFacing, kept.snappedInterpolation, std::uint32_t(t),
+                                  perspective, state.setUp.triangles[t].constants, state.setUp.triangles[t].walk,
+                                  piece);
                     state.bins.bounds[t] = TileBounds(v, state.scene.width, state.scene.height, state.tileSize);
                 } else {  // (the projected vertices read in place)
                     SetUpProjectedTriangle(state, colours, kept.v, kept.backFacing, kept.source,
@@ -311,7 +314,7 @@ std::string CompareFrontEndWithScalar(const RendererState& state, const VertexCo
             TriangleConstants constants{};
             TriangleWalk walk{};
             PolygonPiece piece;
-            SetUpTriangle(state, {&expected.v[0], &expected.v[1], &expected.v[2]}, expected.source,
+            SetUpTriangle(state, {&expected.v[0], &expected.v[1], &expected.v[2]}, expected.source, expected.backFacing,
                           expected.snappedInterpolation, std::uint32_t(t), perspective, constants, walk,
                           state.setUp.pieces.empty() ? nullptr : &piece, SpanWalker::Division::kInteger);
             const TriangleConstants& made = state.setUp.triangles[t].constants;

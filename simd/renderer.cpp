@@ -85,13 +85,15 @@ RendererState::RendererState(const Scene& sceneToRender, Target kernelTarget, Fr
     params.perspectiveCamera = camera.perspective;
     params.perspectiveInterpolation = scene.render.interpolation == Interpolation::kPerspective;
     params.blinn = scene.render.specular == SpecularModel::kBlinn;
-    params.twoSided = scene.render.twoSided;
+    // The kernel flips a sample's normal only under the per-sample rule; under "facing" the
+    // shared stage has negated back faces' normals (VertexColours::negateBackNormals).
+    params.twoSided = FlipsPerSample(scene.render);
     for (int k = 0; k < 3; ++k) {
         params.eye[k] = float(camera.eye[k]);
         params.viewVector[k] = float(-camera.forward[k]);
     }
 
-    if (params.shading == KernelShading::kGouraud) vertexLighting = VertexLightingPlanes(world, params.twoSided);
+    if (params.shading == KernelShading::kGouraud) vertexLighting = VertexLightingPlanes(world, scene.render.twoSided);
     frame.stride = (std::size_t(scene.width) + 15) / 16 * 16;
     const std::size_t pixels = frame.stride * std::size_t(scene.height);
     frame.z.Resize(pixels);
@@ -157,8 +159,12 @@ Renderer::Renderer(Renderer&&) noexcept = default;
 namespace {
 // The frame's Gouraud vertex colours (LightVertices' planes), or none.
 VertexColours FrameColours(RendererState& state) {
-    if (state.params.shading != KernelShading::kGouraud) return {};
-    return {&state.front, state.params.twoSided ? &state.back : nullptr};
+    VertexColours colours;
+    colours.negateBackNormals = FlipsBackFaces(state.scene.render);
+    if (state.params.shading != KernelShading::kGouraud) return colours;
+    colours.front = &state.front;
+    colours.back = state.scene.render.twoSided ? &state.back : nullptr;
+    return colours;
 }
 }  // namespace
 
@@ -167,7 +173,7 @@ void Renderer::RunFrontEnd(RenderStats* stats) {
     state.stats = RenderStats{};
     if (state.threads > 1) AlternateSetUps(state);
     const VertexColours colours = FrameColours(state);
-    if (colours.front) LightVertices(state, state.front, state.params.twoSided ? &state.back : nullptr);
+    if (colours.front) LightVertices(state, state.front, state.scene.render.twoSided ? &state.back : nullptr);
     if (!state.world.polygons.empty()) ScanPolygons(state, colours);
     simd::RunFrontEnd(state, colours);  // vertex stage, set-up, binning
     if (stats) *stats = state.stats;

@@ -276,8 +276,8 @@ TriangleWalk PrepareWalk(const ScreenGeometry& g, std::uint32_t t, bool inverted
 // One screen triangle's kernel constants, walk and polygon piece (piece null: no scanned
 // polygons in the frame); the frame's divisions are kShifts, the oracle's kInteger.
 void SetUpTriangle(const RendererState& state, const std::array<const ScreenVertex*, 3>& v, std::uint32_t source,
-                   bool snappedInterpolation, std::uint32_t t, bool perspective, TriangleConstants& constants,
-                   TriangleWalk& walk, PolygonPiece* piece,
+                   bool backFacing, bool snappedInterpolation, std::uint32_t t, bool perspective,
+                   TriangleConstants& constants, TriangleWalk& walk, PolygonPiece* piece,
                    SpanWalker::Division division = SpanWalker::Division::kShifts);
 // The same for a triangle of projected vertices (world vertices `corners`, as KeptTriangle has
 // them), read in place: the ScreenVertex the shared stage would make of each is not built.

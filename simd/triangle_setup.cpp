@@ -28,12 +28,14 @@ void PrepareWalkOf(const std::array<const Corner*, 3>& v, bool snappedInterpolat
 // kernel gets a0 and the differences in float. The other slots keep the 0 they were created
 // with.
 void StoreConstants(const RendererState& state, const double (&values)[3][kNumSlots], std::uint32_t source,
-                    std::uint32_t t, TriangleConstants& tc, PolygonPiece* piece) {
+                    bool backFacing, std::uint32_t t, TriangleConstants& tc, PolygonPiece* piece) {
     const auto& world = state.world.triangles[source];
     tc.id = t;
     tc.material = world.material;
     tc.receiver = world.receiver;
-    for (int k = 0; k < 3; ++k) tc.faceNormal[k] = float(world.faceNormal[k]);
+    // Two-sided "facing": a back face is lit on its back (its vertex normals are negated already).
+    const double side = backFacing && FlipsBackFaces(state.scene.render) ? -1.0 : 1.0;
+    for (int k = 0; k < 3; ++k) tc.faceNormal[k] = float(side * world.faceNormal[k]);
     auto store = [&](int s) {
         tc.a0[s] = float(values[0][s]);
         tc.d1[s] = float(values[1][s] - values[0][s]);
@@ -57,7 +59,7 @@ void StoreConstants(const RendererState& state, const double (&values)[3][kNumSl
 }  // namespace
 
 void SetUpTriangle(const RendererState& state, const std::array<const ScreenVertex*, 3>& v, std::uint32_t source,
-                   bool snappedInterpolation, std::uint32_t t, bool perspective, TriangleConstants& tc,
+                   bool backFacing, bool snappedInterpolation, std::uint32_t t, bool perspective, TriangleConstants& tc,
                    TriangleWalk& walk, PolygonPiece* piece, SpanWalker::Division division) {
     PrepareWalkOf(v, snappedInterpolation, state.invertedTieBreak, walk, division);
     const int first = FirstVaryingSlot(state.params.shading), end = EndVaryingSlot(state.params.shading);
@@ -69,7 +71,7 @@ void SetUpTriangle(const RendererState& state, const std::array<const ScreenVert
         values[k][kSlotQ] = sv.q;
         for (int s = first; s < end; ++s) values[k][s] = sv.varyings[std::size_t(s - kSlotFirstVarying)] * weight;
     }
-    StoreConstants(state, values, source, t, tc, piece);
+    StoreConstants(state, values, source, backFacing, t, tc, piece);
 }
 
 void SetUpProjectedTriangle(const RendererState& state, const VertexColours& colours,
@@ -90,16 +92,17 @@ void SetUpProjectedTriangle(const RendererState& state, const VertexColours& col
         const ProjectedVertex& p = *v[std::size_t(k)];
         const std::uint32_t i = corners[std::size_t(k)];
         const double weight = perspective ? p.q : 1.0;
+        const double normalWeight = backFacing && FlipsBackFaces(state.scene.render) ? -weight : weight;
         values[k][kSlotZ] = p.zWin;
         values[k][kSlotQ] = p.q;
         if (reads(kSlotPosition))
             for (int c = 0; c < 3; ++c) values[k][kSlotPosition + c] = state.world.positions[i][c] * weight;
         if (reads(kSlotNormal))
-            for (int c = 0; c < 3; ++c) values[k][kSlotNormal + c] = state.world.normals[i][c] * weight;
+            for (int c = 0; c < 3; ++c) values[k][kSlotNormal + c] = state.world.normals[i][c] * normalWeight;
         if (reads(kSlotColour))
             for (int c = 0; c < 3; ++c) values[k][kSlotColour + c] = (colour ? (*colour)[i][c] : 0.0) * weight;
     }
-    StoreConstants(state, values, source, t, tc, piece);
+    StoreConstants(state, values, source, backFacing, t, tc, piece);
 }
 
 void ScanPolygons(RendererState& state, const VertexColours& colours) {

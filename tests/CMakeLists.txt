@@ -16,6 +16,7 @@ slr_add_test_binary(slr_tests_reference
   reference/scanline_test.cpp
   reference/segment_test.cpp
   reference/shadow_map_test.cpp
+  reference/two_sided_test.cpp
 )
 slr_add_test_binary(slr_tests_core
   core/geometry_test.cpp

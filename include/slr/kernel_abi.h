@@ -30,7 +30,8 @@
  * Shading: V = normalize(eye - P) for a perspective camera, params.view_vector otherwise;
  *   flat lights the face normal at the interpolated position, Gouraud interpolates the
  *   colour slots (lit at the vertices by slr), Phong normalizes the interpolated normal; with
- *   params.two_sided the side facing the viewer is lit (N flipped when N.V < 0).
+ *   params.two_sided the side facing the viewer is lit (N flipped when N.V < 0: the scene's
+ *   two_sided "normal"; under "facing" slr passes false and has negated back faces' normals).
  *   Colour = ambient + sum over lights of visibility * att * I * (kd max(N.L, 0) +
  *   ks pow(max(R.V, 0), n)) where N.L > 0 (Blinn: N.H for R.V), att = 1/(r + l) for a point
  *   light with l = attenuation > 0, else 1. L is the light's direction (directional) or

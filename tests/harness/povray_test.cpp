@@ -109,6 +109,7 @@ Scene RuleScene() {
     l.position = {2, 3, 3};
     l.intensity = {0.8, 0.8, 0.7};
     s.lights = {l};
+    s.render.twoSidedByNormal = true;  // POV-Ray's side rule (crosscheck compares "facing" scenes under it)
     return s;
 }
 

@@ -301,7 +301,7 @@ const BadCase kBadCases[] = {
     {"ShadingValue", [](json& j) { j["render"]["shading"] = "toon"; },
      "render.shading: 'toon' is not one of flat | gouraud | phong"},
     {"TwoSidedString", [](json& j) { j["render"]["two_sided"] = "yes"; },
-     "render.two_sided: expected true or false, found string"},
+     "render.two_sided: expected \"facing\", \"normal\" or false, found 'yes'"},
     {"MapSizeWithVolume", [](json& j) { j["render"]["shadows"]["method"] = "volume"; },
      "render.shadows.bias: unknown key"},
     {"SlopeBiasNegative", [](json& j) { j["render"]["shadows"]["slope_bias"] = -0.5; },

@@ -121,6 +121,7 @@ TEST(ErrorBudget, AnEdgeOnTwoSidedSampleAllowsTheOtherSideAtItsVisibility) {
     Scene scene = FacingTriangle({-1, 0, 0}, SpecularModel::kPhong, 1);
     scene.render.shading = Shading::kPhong;
     scene.render.twoSided = true;
+    scene.render.twoSidedByNormal = true;  // the per-sample rule (step 9's other side)
     scene.render.shadows.method = ShadowMethod::kVolume;
     Light fromMinusX = scene.lights[0];
     fromMinusX.direction = {1, 0, 0};
