@@ -197,7 +197,7 @@ Vec3 ErrorBudget::LightingBound(const KernelArithmetic& arithmetic, const Vec3& 
             if (light.attenuation > 0) {
                 const double rErr = dErr + normalizeRoundoffs * u * r;
                 att = 1 / (r + light.attenuation);
-                attErr = att * att * (rErr + u * (r + light.attenuation)) + u * att;
+                attErr = att * att * (rErr + u * (r + light.attenuation)) + arithmetic.divisionError * u * att;
             }
         }
         const double nDotL = glm::dot(n, toLight);

@@ -43,7 +43,8 @@
 //     tests/simd/pow_test.cpp on every target (PowRelativeBound); the base error dx adds
 //     (x + dx)^n - x^n (n >= 1, convex); results below 2^-126 are within 2^-125 absolute
 //     (flushed to 0 by exp2, gradual underflow in the products).
-//  7. Attenuation 1/(r + l): att^2 (r_err + u (r + l)) + u att; r_err <= P_err + 6u r.
+//  7. Attenuation 1/(r + l): att^2 (r_err + u (r + l)) + D u att (the division, step 3's D);
+//     r_err <= P_err + 6u r.
 //  8. Accumulation: each lit light's fma rounds the running sum, which only grows (every term
 //     is >= 0), so it adds u of the final colour; inputs (kd, ks, Ip) are rounded once: 8u of
 //     a light's term itself; the ambient term Ia ka, made in double and rounded once, is

@@ -243,7 +243,11 @@ SharedStageResult CheckSharedStage(const Scene& scene, const std::vector<ScreenT
             // degenerate (rounding noise) and dropped, which renumbers those after them.
             auto length = [](const Vec3& v) { return std::sqrt(v.x * v.x + v.y * v.y + v.z * v.z); };
             const double threshold = 1e-12 * length(e1) * length(e2);
-            if (std::abs(len - threshold) <= 1e-6 * threshold) {
+            // The cross product's rounding, both paths (positions within ep of each other,
+            // the products and sums): near the cut-off it is most of the length itself.
+            const double ep = kRoundings * kUnitRoundoff * objectMagnitude;
+            const double crossError = 4 * ep * (length(e1) + length(e2)) + 8 * kUnitRoundoff * length(e1) * length(e2);
+            if (std::abs(len - threshold) <= crossError + 1e-6 * threshold) {
                 result.applicable = false;  // the numbering itself is within rounding
                 return result;
             }
@@ -253,10 +257,7 @@ SharedStageResult CheckSharedStage(const Scene& scene, const std::vector<ScreenT
             // The face's own normal: the triangle's, or in scan mode its polygon's Newell normal.
             NormalEstimate face;
             face.n = w.faceNormal;
-            const double ep = kRoundings * kUnitRoundoff * objectMagnitude;
-            face.tolerance =
-                2 * (2 * (4 * ep * (length(e1) + length(e2)) + 8 * kUnitRoundoff * length(e1) * length(e2)) / len) +
-                6 * kUnitRoundoff;
+            face.tolerance = 2 * (2 * crossError / len) + 6 * kUnitRoundoff;
             if (scan && polygonOf[ti] >= 0) {
                 const MeshPolygon& poly = o.mesh.polygons[std::size_t(polygonOf[ti])];
                 Vec3 newell(0);

@@ -167,6 +167,12 @@ add_test(NAME Format.SourcesFollowClangFormat
 enable_language(C)
 add_library(slr_faulty_kernel SHARED kernel_abi/faulty_kernel_library.cpp $<TARGET_OBJECTS:slr_faulty_spans>)
 target_link_libraries(slr_faulty_kernel PRIVATE slr_options xsimd)
+# slr's kernel at its declared errors (SSE2 lanes: x86 only), against which a shrunk budget fails.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  add_library(slr_perturbed_kernel SHARED kernel_abi/perturbed_kernel_library.cpp)
+  target_link_libraries(slr_perturbed_kernel PRIVATE slr_options xsimd)
+  set_property(SOURCE kernel_abi/perturbed_kernel_library.cpp APPEND PROPERTY COMPILE_OPTIONS ${SLR_KERNEL_DEBUG_OPTIONS})
+endif()
 set(SLR_MALFORMED_KERNELS version no_entry no_targets twice none_runs)
 set(_kind 1)
 foreach(malformed ${SLR_MALFORMED_KERNELS})
@@ -182,6 +188,10 @@ target_compile_options(slr_misbehaving_kernel PRIVATE -std=c99 -Wall -Wextra -We
 slr_add_test_binary(slr_tests_kernel_abi kernel_abi/kernel_library_test.cpp)
 add_dependencies(slr_tests_kernel_abi slr_misbehaving_kernel)
 add_dependencies(slr_tests_kernel_abi slr_kernel slr_faulty_kernel)
+if(TARGET slr_perturbed_kernel)
+  add_dependencies(slr_tests_kernel_abi slr_perturbed_kernel)
+  target_compile_definitions(slr_tests_kernel_abi PRIVATE SLR_PERTURBED_KERNEL_LIBRARY="$<TARGET_FILE:slr_perturbed_kernel>")
+endif()
 target_compile_definitions(slr_tests_kernel_abi PRIVATE
   SLR_OWN_KERNEL_LIBRARY="$<TARGET_FILE:slr_kernel>" SLR_FAULTY_KERNEL_LIBRARY="$<TARGET_FILE:slr_faulty_kernel>"
   SLR_MALFORMED_KERNEL_DIR="$<TARGET_FILE_DIR:slr_malformed_version>"

@@ -269,6 +269,10 @@ TEST(FuzzGeneration, ShardsPartitionTheCases) {
 //  coincident_pair_edge_under_volumes (seed 53, case 42672, reduced): two coincident triangles, a sliver
 //  seen almost edge-on with vertex normals facing the eye, under stencil volumes; the shadow tolerance was
 //  divided by the interpolated N.V instead of the face's (error_budget.h step 13).
+//  near_degenerate_world_triangle (seed 90, case 236774, reduced): a sliver whose cross product lies within
+//  its own rounding of the 1e-12 cut-off for "no area"; the world stage dropped it, the shared-stage oracle
+//  kept it (its window of doubt was 1e-6 of the cut-off, not the cross product's rounding) and predicted a
+//  degenerate count the stage never made.
 TEST(FuzzRegressions, FoundCasesPassEveryOracle) {
     std::vector<simd::Target> targets;
     for (const auto& t : simd::Targets())

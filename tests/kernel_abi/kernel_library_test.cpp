@@ -122,6 +122,27 @@ TEST(KernelLibrary, PlantedFaultInALoadedKernelIsCaughtAndReduced) {
     }
 }
 
+#ifdef SLR_PERTURBED_KERNEL_LIBRARY
+// slr's kernel with every division and inverse square root at the error it declares
+// (tests/kernel_abi/perturbed_kernel_library.cpp) stays within the budget derived from that
+// declaration. The catalogue's budget-shrink faults (a roundoff term of the normalisation or of
+// perspective interpolation dropped) survive campaigns of slr's own kernels and must fail here.
+TEST(PerturbedKernel, PassesTheBudgetAtItsDeclaredErrors) {
+    simd::LoadKernelLibrary(SLR_PERTURBED_KERNEL_LIBRARY);
+    FuzzOptions o;
+    o.seed = 31;
+    o.cases = 3000;
+    o.stopAfterFailures = 1;
+    o.targets = {LibraryTarget("perturbed:sse2")};
+    o.outDir = (std::filesystem::temp_directory_path() / "slr-perturbed-kernel").string();
+    std::filesystem::remove_all(o.outDir);
+    o.progress = false;
+    const FuzzReport report = RunFuzz(o);
+    EXPECT_EQ(report.stats.failures, 0u) << (report.buckets.empty() ? "" : report.buckets.begin()->first);
+    std::filesystem::remove_all(o.outDir);
+}
+#endif
+
 std::string Malformed(const char* kind) {
     return std::string(SLR_MALFORMED_KERNEL_DIR) + "/libslr_malformed_" + kind + ".so";
 }
