@@ -669,6 +669,23 @@ FuzzFailure MetamorphicCheck(const Scene& scene, const Image& reference, const r
         // counted) but never further; a triangle at a decision's edge (degenerate, culled, off
         // screen within rounding) may come or go (skipped, counted).
         bool sameSnap = mout.triangles.size() == out.triangles.size();
+        // A triangle seen edge-on may face the other way after the translation, its corners
+        // then in the other order: only where a grid step of each vertex (the most rounding
+        // moves one) can take its snapped area through 0.
+        for (std::size_t i = 0; sameSnap && i < out.triangles.size(); ++i) {
+            if (out.triangles[i].backFacing == mout.triangles[i].backFacing) continue;
+            const auto& v = out.triangles[i].v;
+            const std::int64_t area2 = (v[1].x - v[0].x) * (v[2].y - v[0].y) - (v[2].x - v[0].x) * (v[1].y - v[0].y);
+            std::int64_t reach = 0;  // |d area2| for one grid step of every vertex
+            for (int k = 0; k < 3; ++k)
+                reach += std::abs(v[(k + 1) % 3].x - v[(k + 2) % 3].x) + std::abs(v[(k + 1) % 3].y - v[(k + 2) % 3].y);
+            if (std::abs(area2) > reach) {
+                f.kind = "translated scene projects elsewhere";
+                f.detail = "screen triangle " + std::to_string(i) + " faces the other way";
+                return f;
+            }
+            sameSnap = false;
+        }
         for (std::size_t i = 0; sameSnap && i < out.triangles.size(); ++i)
             for (int k = 0; k < 3; ++k) {
                 const std::int64_t dx = out.triangles[i].v[k].x - mout.triangles[i].v[k].x,

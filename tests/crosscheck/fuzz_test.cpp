@@ -273,6 +273,10 @@ TEST(FuzzGeneration, ShardsPartitionTheCases) {
 //  its own rounding of the 1e-12 cut-off for "no area"; the world stage dropped it, the shared-stage oracle
 //  kept it (its window of doubt was 1e-6 of the cut-off, not the cross product's rounding) and predicted a
 //  degenerate count the stage never made.
+//  translated_edge_on_triangle_faces_the_other_way (seed 90, case 729032, reduced): a triangle seen edge-on
+//  whose snapped area went through 0 under the translation check's move: it faced the other way, its corners
+//  in the other order, and the check compared corner 1 with corner 2 (now counted, where a grid step of each
+//  vertex reaches the area's sign).
 TEST(FuzzRegressions, FoundCasesPassEveryOracle) {
     std::vector<simd::Target> targets;
     for (const auto& t : simd::Targets())
