@@ -79,7 +79,14 @@ struct IndependentCamera {
             const double zNdc = a - b / depth;
             r.zWin = zNdc * 0.5 + 0.5;
             r.q = 1 / depth;
-            r.zTolerance = kRoundings * kUnitRoundoff * ((a + b / std::abs(depth)) + b / (depth * depth) * magnitude);
+            // The stage's z_clip = a depth - b sums products of up to a x magnitude, and its
+            // w = depth; z_ndc = z_clip / w is off by those errors over |w| (a point far to the
+            // side of the view axis cancels a large magnitude down to a small depth), plus
+            // |z_ndc| times w's relative error. This path's b / depth adds b / depth^2 times
+            // depth's error (magnitude).
+            const double cancellation = magnitude / std::abs(depth);
+            r.zTolerance = kRoundings * kUnitRoundoff *
+                           (a + (a + std::abs(zNdc)) * cancellation + b / std::abs(depth) * (1 + cancellation));
             r.relativeTolerance = kRoundings * kUnitRoundoff * magnitude / std::abs(depth);
         } else {
             scaleY = 1 / halfHeight;
@@ -450,7 +457,8 @@ SharedStageResult CheckSharedStage(const Scene& scene, const std::vector<ScreenT
                 return result;
             }
             if (!(std::abs(sv.zWin - v.zWin) <= v.zTolerance)) {
-                m << ": window depth " << sv.zWin << ", the camera says " << v.zWin << " within " << v.zTolerance;
+                m << ": window depth " << sv.zWin << ", the camera says " << v.zWin << ": they differ by "
+                  << std::abs(sv.zWin - v.zWin) << ", beyond " << v.zTolerance;
                 fail(m.str());
                 return result;
             }

@@ -277,6 +277,10 @@ TEST(FuzzGeneration, ShardsPartitionTheCases) {
 //  whose snapped area went through 0 under the translation check's move: it faced the other way, its corners
 //  in the other order, and the check compared corner 1 with corner 2 (now counted, where a grid step of each
 //  vertex reaches the area's sign).
+//  window_depth_of_a_vertex_far_off_axis (seed 91, case 71758, reduced): a vertex 6e4 from the eye
+//  but only 228 deep, beyond the far plane; the stage's z_clip cancels terms of a x 6e4 down to
+//  a x 228, and the shared-stage oracle's depth tolerance had no term for that cancellation
+//  (magnitude / depth), only for the point's distance along the view axis.
 TEST(FuzzRegressions, FoundCasesPassEveryOracle) {
     std::vector<simd::Target> targets;
     for (const auto& t : simd::Targets())
