@@ -133,6 +133,11 @@ struct RenderSettings {
 inline bool FlipsBackFaces(const RenderSettings& r) { return r.twoSided && !r.twoSidedByNormal; }
 // Whether a renderer flips each sample's normal toward the viewer (two_sided "normal").
 inline bool FlipsPerSample(const RenderSettings& r) { return r.twoSided && r.twoSidedByNormal; }
+// Gouraud with shadows: each light's term is lit at the vertices and interpolated apart, so
+// that its visibility can scale it per sample (docs/design.md section 4).
+inline bool GouraudLightTerms(const RenderSettings& r) {
+    return r.shading == Shading::kGouraud && r.shadows.method != ShadowMethod::kNone;
+}
 
 struct Scene {
     int width = 320, height = 240;

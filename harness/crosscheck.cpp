@@ -222,6 +222,11 @@ namespace {
 // POV-Ray decides the lit side per sample (two_sided "normal"): a "facing" scene is compared
 // with POV-Ray as the reference renders it under that rule. (Gouraud's vertex colours follow
 // the facing under both rules.)
+Scene WithoutShadows(Scene s) {
+    s.render.shadows = ShadowSettings{};
+    return s;
+}
+
 Scene WithPovSideRule(Scene s) {
     if (FlipsBackFaces(s.render) && s.render.shading != Shading::kGouraud) s.render.twoSidedByNormal = true;
     return s;
@@ -481,17 +486,28 @@ int RunCrosscheck(const CrosscheckOptions& options) {
                 // POV-Ray interpolates each triangle: scanned Gouraud or Phong polygons are compared
                 // as their fans, and the scan's own difference from the fan is reported beside.
                 const bool scannedShading = out.stats.polygons.scanned > 0 && scene.render.shading != Shading::kFlat;
+                // Gouraud with shadows: POV-Ray's form of Gouraud (the vertex colours as its
+                // pigment) has no per-light terms to shadow, so its colours are compared with the
+                // reference's unshadowed, and its shadows in the shadow masks.
+                const bool unshadowed = GouraudLightTerms(scene.render);
+                const Scene colourScene = unshadowed ? WithoutShadows(scene) : scene;
+                ref::RenderOutputs plainOut;
+                Image plainReference;
+                if (unshadowed) plainReference = ref::Render(colourScene, &plainOut);
+                const Image& colourReference = unshadowed ? plainReference : reference;
+                const ref::RenderOutputs& colourOut = unshadowed ? plainOut : out;
                 ref::RenderOutputs fanOut;
                 Image fanReference;
                 if (scannedShading) {
-                    fanReference = ref::Render(Triangulated(scene), &fanOut);
+                    fanReference = ref::Render(Triangulated(colourScene), &fanOut);
                     sr.scanVsFanImage = sr.name + "_scan_vs_fan.png";
-                    sr.povPolygonNote = ScanVersusFan(reference, fanReference, out.stats.polygons.scanned,
+                    sr.povPolygonNote = ScanVersusFan(colourReference, fanReference, out.stats.polygons.scanned,
                                                       options.reportDir + "/" + sr.scanVsFanImage);
                 }
-                const Scene povScene = WithPovSideRule(scannedShading ? Triangulated(scene) : scene);
-                const Image* povReference = scannedShading ? &fanReference : &reference;
-                const std::vector<ScreenTriangle>* povTriangles = scannedShading ? &fanOut.triangles : &out.triangles;
+                const Scene povScene = WithPovSideRule(scannedShading ? Triangulated(colourScene) : colourScene);
+                const Image* povReference = scannedShading ? &fanReference : &colourReference;
+                const std::vector<ScreenTriangle>* povTriangles =
+                    scannedShading ? &fanOut.triangles : &colourOut.triangles;
                 ref::RenderOutputs sideOut;
                 Image sideReference;
                 std::size_t sideSamples = 0;
@@ -516,6 +532,10 @@ int RunCrosscheck(const CrosscheckOptions& options) {
                     sr.pov.summary +=
                         "; compared under POV-Ray's per-sample side rule: " + std::to_string(sideSamples) +
                         " samples two_sided \"facing\" lights on the other side";
+                if (unshadowed)
+                    sr.pov.summary +=
+                        "; Gouraud with shadows: colours compared unshadowed (POV-Ray's Gouraud has no per-light "
+                        "terms to shadow), the shadows in the shadow masks";
                 RgbImage diff = pa.diff;
                 sr.povEdgeRule =
                     "pixels next to another triangle or the background; they may match the reference's "

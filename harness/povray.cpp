@@ -112,7 +112,10 @@ std::string ExportPov(const Scene& scene, int channel) {
     std::ostringstream pov;
     pov << "// Exported by slr from its own world-space triangles; see docs/design.md section 5 of slr.\n"
         << "#version 3.7;\n"
-        << "global_settings { assumed_gamma 1.0 ambient_light rgb " << Vec(gouraud ? Vec3(1) : scene.ambient) << " }\n"
+        // adc_bailout 0: POV-Ray skips a texture whose weight is below adc_bailout (1/255 by
+        // default), and Gouraud's vertex textures weigh less than that near a triangle's edge.
+        << "global_settings { assumed_gamma 1.0 adc_bailout 0 ambient_light rgb "
+        << Vec(gouraud ? Vec3(1) : scene.ambient) << " }\n"
         << "background { rgb " << Vec(scene.background) << " }\n";
 
     // Camera: explicit vectors, used verbatim by POV-Ray; rays through pixel centres.

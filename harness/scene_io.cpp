@@ -584,10 +584,6 @@ json ParseJsonStrict(const std::string& text, const std::string& name) {
 void CheckShadows(const Scene& scene, const std::string& where) {
     const ShadowSettings& sh = scene.render.shadows;
     if (sh.method == ShadowMethod::kNone) return;
-    if (scene.render.shading == Shading::kGouraud)
-        Fail(where, std::string("'") + Name(sh.method) +
-                        "' needs flat or phong shading (Gouraud interpolates whole vertex intensities, so a light's "
-                        "visibility has no term to scale)");
     if (sh.method == ShadowMethod::kProjected &&
         std::none_of(scene.objects.begin(), scene.objects.end(), [](const Object& o) { return o.receiver; }))
         Fail(where, "'projected' needs at least one quad with \"receiver\": true");

@@ -3,6 +3,7 @@
 # budget (a derived bound per pixel and channel) and the shared-stage checks.
 add_library(slr_oracle STATIC
   error_budget.cpp
+  gouraud_budget.cpp
   shared_stage_check.cpp
   polygon_check.cpp
 )

@@ -111,12 +111,17 @@ ErrorBudget::ErrorBudget(const Scene& scene, const std::vector<ScreenTriangle>& 
 
     // Scanned polygons (step 2b), as the renderers drew them: with the reference's vertex
     // colours for Gouraud (the colour slot's magnitude).
+    gouraudLightTerms_ = gouraud && scene.render.shadows.method != ShadowMethod::kNone;
     std::vector<ScreenPolygon> polygons;
     if (!world_.polygons.empty()) {
         std::vector<Vec3> front, back;
         VertexColours colours;
-        if (gouraud) {
-            ref::ShadingContext ctx = ref::MakeShadingContext(scene, camera_, lights_);
+        ref::GouraudTerms terms;
+        const ref::ShadingContext ctx = ref::MakeShadingContext(scene, camera_, lights_);
+        if (gouraudLightTerms_) {
+            terms = ref::LightVertexTerms(world_, ctx);
+            colours = terms.Ambient(scene.render.twoSided, FlipsBackFaces(scene.render));
+        } else if (gouraud) {
             ref::LightVertices(world_, ctx, &front, scene.render.twoSided ? &back : nullptr);
             colours = {&front, scene.render.twoSided ? &back : nullptr};
         }
@@ -162,109 +167,165 @@ ErrorBudget::ErrorBudget(const Scene& scene, const std::vector<ScreenTriangle>& 
                 polygon ? world_.polygons[std::size_t(source.polygon)].v
                         : std::vector<std::uint32_t>(source.v.begin(), source.v.end());
             for (auto v : corners) {
-                const Vec3& b = tri.backFacing && scene.render.twoSided ? vertexBoundBack[v] : vertexBoundFront[v];
+                // With shadows the colour slot holds the ambient term alone (step 8's 2u).
+                const Vec3 b = gouraudLightTerms_
+                                   ? 2 * u * scene.ambient * scene.materials[std::size_t(world_.vertexMaterial[v])].ka
+                               : tri.backFacing && scene.render.twoSided ? vertexBoundBack[v]
+                                                                         : vertexBoundFront[v];
                 for (int c = 0; c < 3; ++c) tm.gouraudVertexBound[c] = std::max(tm.gouraudVertexBound[c], b[c]);
                 tm.gouraudAmbiguous |= vertexAmbiguous[v] != 0;
             }
         }
     }
+    if (gouraudLightTerms_) ModelGouraudLightTerms(polygons);
+}
+
+ErrorBudget::TermBound ErrorBudget::LightTermBound(const KernelArithmetic& arithmetic, const LightSample& light,
+                                                   const Vec3& p, const Vec3& n, const Vec3& v, double pErr,
+                                                   double nErr, double vErr, const Material& material) const {
+    TermBound out;
+    const double normalizeRoundoffs = arithmetic.NormalizeRoundoffs();
+    const double nDotV = glm::dot(n, v);
+    const double nvErr = nErr + vErr + 4 * u;
+    Vec3 toLight = light.toLight;
+    double lErr = 2 * u, att = 1, attErr = 0;
+    if (!light.directional) {
+        const Vec3 d = light.position - p;
+        const double r = glm::length(d);
+        if (r == 0) return out;
+        toLight = d / r;
+        const double dErr = pErr + u * (2 * glm::length(light.position) + glm::length(p));
+        lErr = std::min(2.0, 2 * dErr / r + normalizeRoundoffs * u);
+        if (light.attenuation > 0) {
+            const double rErr = dErr + normalizeRoundoffs * u * r;
+            att = 1 / (r + light.attenuation);
+            attErr = att * att * (rErr + u * (r + light.attenuation)) + arithmetic.divisionError * u * att;
+        }
+    }
+    const double nDotL = glm::dot(n, toLight);
+    const double nlErr = nErr + lErr + 4 * u;
+    double base, baseErr;
+    if (scene_.render.specular == SpecularModel::kPhong) {
+        base = 2 * nDotL * nDotV - glm::dot(toLight, v);
+        baseErr = 2 * nlErr + 2 * nvErr + (lErr + vErr + 4 * u) + 9 * u;
+    } else {
+        const Vec3 h = toLight + v;
+        const double len = glm::length(h);
+        base = len > 0 ? glm::dot(n, h) / len : 0.0;
+        baseErr = len > 1e-6 ? nErr + 2 * (lErr + vErr + 2 * u) / len + 15 * u : 2.0;
+    }
+    const double spec = PowUpper(base, material.n);
+    const double specUpper = PowUpper(std::max(base, 0.0) + baseErr, material.n);
+    const double powRel = arithmetic.PowRelative(base, float(material.n));
+    // Results below float's smallest normal (2^-126): within 2^-125 (step 6).
+    const double specErr = std::min(specUpper - spec + powRel * spec + 0x1p-125, 1.1);
+    out.counted = nDotL > 0 || std::abs(nDotL) <= nlErr;
+    out.signAmbiguous = std::abs(nDotL) <= nlErr;
+    for (int c = 0; c < 3; ++c) {
+        const double ip = light.intensity[c], kd = material.kd[c], ks = material.ks[c];
+        if (out.signAmbiguous) {
+            // Step 9: the light may be on or off; allow the whole term.
+            if (ip > 0 && (kd > 0 || ks > 0)) out.ambiguous = true;
+            out.whole[c] = ip * (att + attErr) * (kd * (std::abs(nDotL) + nlErr) + ks * specUpper);
+        } else if (nDotL > 0) {
+            out.term[c] = att * ip * (kd * nDotL + ks * spec);
+            out.termErr[c] =
+                ip * (attErr * (kd * nDotL + ks * spec) + att * (kd * nlErr + ks * specErr)) + 8 * u * out.term[c];
+        }
+    }
+    return out;
 }
 
 Vec3 ErrorBudget::LightingBound(const KernelArithmetic& arithmetic, const Vec3& p, const Vec3& n, const Vec3& v,
                                 double pErr, double nErr, double vErr, const Material& material, bool* ambiguous,
                                 const double* vis, const double* visAmbiguity, Vec3* shadowFlip,
                                 Vec3* lightingFlip) const {
-    const double normalizeRoundoffs = arithmetic.NormalizeRoundoffs();
     Vec3 bound = 2 * u * scene_.ambient * material.ka;
     // Step 8: every light's fma rounds the running sum, which only grows (all terms >= 0), so
     // each lit light adds u of the final colour.
     Vec3 total = scene_.ambient * material.ka;
     int accumulated = 0;
-    const double nDotV = glm::dot(n, v);
-    const double nvErr = nErr + vErr + 4 * u;
     for (std::size_t li = 0; li < lights_.size(); ++li) {
-        const LightSample& light = lights_[li];
         const double visible = vis ? vis[li] : 1.0, uncertain = visAmbiguity ? visAmbiguity[li] : 0.0;
-        Vec3 toLight = light.toLight;
-        double lErr = 2 * u, att = 1, attErr = 0;
-        if (!light.directional) {
-            const Vec3 d = light.position - p;
-            const double r = glm::length(d);
-            if (r == 0) continue;
-            toLight = d / r;
-            const double dErr = pErr + u * (2 * glm::length(light.position) + glm::length(p));
-            lErr = std::min(2.0, 2 * dErr / r + normalizeRoundoffs * u);
-            if (light.attenuation > 0) {
-                const double rErr = dErr + normalizeRoundoffs * u * r;
-                att = 1 / (r + light.attenuation);
-                attErr = att * att * (rErr + u * (r + light.attenuation)) + arithmetic.divisionError * u * att;
-            }
-        }
-        const double nDotL = glm::dot(n, toLight);
-        const double nlErr = nErr + lErr + 4 * u;
-        double base, baseErr;
-        if (scene_.render.specular == SpecularModel::kPhong) {
-            base = 2 * nDotL * nDotV - glm::dot(toLight, v);
-            baseErr = 2 * nlErr + 2 * nvErr + (lErr + vErr + 4 * u) + 9 * u;
-        } else {
-            const Vec3 h = toLight + v;
-            const double len = glm::length(h);
-            base = len > 0 ? glm::dot(n, h) / len : 0.0;
-            baseErr = len > 1e-6 ? nErr + 2 * (lErr + vErr + 2 * u) / len + 15 * u : 2.0;
-        }
-        const double spec = PowUpper(base, material.n);
-        const double specUpper = PowUpper(std::max(base, 0.0) + baseErr, material.n);
-        const double powRel = arithmetic.PowRelative(base, float(material.n));
-        // Results below float's smallest normal (2^-126): within 2^-125 (step 6).
-        const double specErr = std::min(specUpper - spec + powRel * spec + 0x1p-125, 1.1);
-        if (nDotL > 0 || std::abs(nDotL) <= nlErr) ++accumulated;
-        for (int c = 0; c < 3; ++c) {
-            const double ip = light.intensity[c], kd = material.kd[c], ks = material.ks[c];
-            if (std::abs(nDotL) <= nlErr) {
-                // Step 9: the light may be on or off; allow the whole term.
-                if (ip > 0 && (kd > 0 || ks > 0)) *ambiguous = true;
-                const double whole = ip * (att + attErr) * (kd * (std::abs(nDotL) + nlErr) + ks * specUpper);
-                bound[c] += whole;
-                if (lightingFlip) (*lightingFlip)[c] += whole;
-                total[c] += whole;
-            } else if (nDotL > 0) {
-                // Step 13: the term scaled by the visibility, plus its uncertain fraction whole.
-                const double term = att * ip * (kd * nDotL + ks * spec);
-                const double termErr =
-                    ip * (attErr * (kd * nDotL + ks * spec) + att * (kd * nlErr + ks * specErr)) + 8 * u * term;
-                bound[c] += visible * termErr + uncertain * (term + termErr);
-                if (shadowFlip) (*shadowFlip)[c] += uncertain * (term + termErr);
-                total[c] += visible * term + uncertain * term;
-            }
-        }
+        const TermBound t = LightTermBound(arithmetic, lights_[li], p, n, v, pErr, nErr, vErr, material);
+        if (t.counted) ++accumulated;
+        *ambiguous |= t.ambiguous;
+        bound += t.whole;
+        if (lightingFlip) *lightingFlip += t.whole;
+        total += t.whole;
+        // Step 13: the term scaled by the visibility, plus its uncertain fraction whole.
+        bound += visible * t.termErr + uncertain * (t.term + t.termErr);
+        if (shadowFlip) *shadowFlip += uncertain * (t.term + t.termErr);
+        total += visible * t.term + uncertain * t.term;
     }
     for (int c = 0; c < 3; ++c) bound[c] += accumulated * u * total[c];
     return bound;
+}
+
+double ErrorBudget::SlotError(const TriangleModel& tm, double m, double value, double q) const {
+    if (!perspectiveInterpolation_) return kInterpolationRoundoffs * u * m;
+    return kInterpolationRoundoffs * u * m / q +
+           std::abs(value) * (kInterpolationRoundoffs * u * tm.qMagnitude / q + (arithmetic_.divisionError + 1) * u);
+}
+
+void ErrorBudget::Visibility(std::uint32_t t, const ref::SampleVaryings& s, int i, int j, double pErr, const Vec3& n,
+                             const Vec3& v, std::vector<double>& vis, std::vector<double>& visAmbiguity,
+                             SampleBudget& out) const {
+    const auto& source = world_.triangles[screen_[t].source];
+    // Step 13's tolerance: a world distance for segment tests, a relative one for maps.
+    double tolerance = kMapTolerance + (arithmetic_.divisionError - 1) * u;
+    if (shadows_->method() != ShadowMethod::kMap) {
+        const double footprint =
+            camera_.perspective ? s.viewDepth * 2 * std::tan(glm::radians(scene_.camera.fovYDeg) / 2) / scene_.height
+                                : scene_.camera.height / scene_.height;
+        // The slant is the surface's own (its face normal): a boundary moved on screen moves
+        // along the triangle's plane, whatever the interpolated normal says.
+        tolerance = kShadowSnapPixels * footprint / std::max(std::abs(glm::dot(source.faceNormal, v)), 1e-3) + 2 * pErr;
+        if (shadows_->method() == ShadowMethod::kVolume) {
+            // Stencil counting compares a volume face's float depth with the scene's: both
+            // errors, as a distance along the view ray.
+            const double spread = ViewDepthSpread(s.viewDepth, triangles_[t].zError + volumeZError_);
+            tolerance += camera_.perspective ? spread * glm::length(s.position - camera_.eye) / s.viewDepth : spread;
+        }
+    }
+    vis.resize(lights_.size());
+    visAmbiguity.resize(lights_.size());
+    const Vec3 surface = ref::SurfacePoint(s, scene_.render.interpolation, camera_, i, j);
+    shadows_->EvaluateWithAmbiguity({s.position, surface, n, screen_[t].source, source.receiver, i, j}, tolerance,
+                                    vis.data(), visAmbiguity.data(), pErr);
+    for (double a : visAmbiguity) out.shadowAmbiguous |= a > 0;
 }
 
 SampleBudget ErrorBudget::Colour(std::uint32_t t, const ref::SampleVaryings& s, int i, int j) const {
     const TriangleModel& tm = triangles_[t];
     SampleBudget out;
     const double q = camera_.perspective ? 1.0 / s.viewDepth : 1.0;
-    auto slotError = [&](double m, double value) {
-        if (!perspectiveInterpolation_) return kInterpolationRoundoffs * u * m;
-        return kInterpolationRoundoffs * u * m / q +
-               std::abs(value) *
-                   (kInterpolationRoundoffs * u * tm.qMagnitude / q + (arithmetic_.divisionError + 1) * u);
-    };
-    if (scene_.render.shading == Shading::kGouraud) {
-        for (int c = 0; c < 3; ++c)
-            out.colour[c] =
-                tm.gouraudVertexBound[c] + slotError(tm.colourM[c], s.colour[c]) + u * std::abs(s.colour[c]);
-        out.ambiguous = tm.gouraudAmbiguous;
-        out.colourWithoutFlips = out.colour;
-        return out;
-    }
-    const auto& source = world_.triangles[screen_[t].source];
-    const Material& material = scene_.materials[std::size_t(source.material)];
+    auto slotError = [&](double m, double value) { return SlotError(tm, m, value, q); };
     Vec3 pErrV;
     for (int k = 0; k < 3; ++k) pErrV[k] = slotError(tm.positionM[k], s.position[k]);
     const double pErr = glm::length(pErrV);
+    Vec3 v = camera_.ViewVector(s.position);
+    double vErr = 2 * u;
+    if (camera_.perspective) {
+        const double dist = glm::length(camera_.eye - s.position);
+        vErr = 2 * (pErr + u * (glm::length(camera_.eye) + glm::length(s.position))) / dist +
+               arithmetic_.NormalizeRoundoffs() * u;
+    }
+    if (scene_.render.shading == Shading::kGouraud) {
+        if (!gouraudLightTerms_) {
+            for (int c = 0; c < 3; ++c)
+                out.colour[c] =
+                    tm.gouraudVertexBound[c] + slotError(tm.colourM[c], s.colour[c]) + u * std::abs(s.colour[c]);
+            out.ambiguous = tm.gouraudAmbiguous;
+            out.colourWithoutFlips = out.colour;
+            return out;
+        }
+        std::vector<double> vis, visAmbiguity;
+        Visibility(t, s, i, j, pErr, s.normal, v, vis, visAmbiguity, out);
+        return GouraudWithShadows(t, s, q, vis, visAmbiguity, out);
+    }
+    const auto& source = world_.triangles[screen_[t].source];
+    const Material& material = scene_.materials[std::size_t(source.material)];
 
     // Two-sided "facing": a back face's normals are negated (its interpolated normal already is).
     Vec3 n = screen_[t].backFacing && FlipsBackFaces(scene_.render) ? -source.faceNormal : source.faceNormal;
@@ -281,43 +342,10 @@ SampleBudget ErrorBudget::Colour(std::uint32_t t, const ref::SampleVaryings& s, 
             out.ambiguous = true;
         }
     }
-    Vec3 v = camera_.ViewVector(s.position);
-    double vErr = 2 * u;
-    if (camera_.perspective) {
-        const double dist = glm::length(camera_.eye - s.position);
-        vErr = 2 * (pErr + u * (glm::length(camera_.eye) + glm::length(s.position))) / dist +
-               arithmetic_.NormalizeRoundoffs() * u;
-    }
     bool ambiguous = false;
     if (FlipsPerSample(scene_.render) && glm::dot(n, v) < 0) n = -n;
     std::vector<double> vis, visAmbiguity;
-    if (shadows_) {
-        // Step 13's tolerance: a world distance for segment tests, a relative one for maps.
-        double tolerance = kMapTolerance + (arithmetic_.divisionError - 1) * u;
-        if (shadows_->method() != ShadowMethod::kMap) {
-            const double footprint =
-                camera_.perspective
-                    ? s.viewDepth * 2 * std::tan(glm::radians(scene_.camera.fovYDeg) / 2) / scene_.height
-                    : scene_.camera.height / scene_.height;
-            // The slant is the surface's own (its face normal): a boundary moved on screen moves
-            // along the triangle's plane, whatever the interpolated normal says.
-            tolerance =
-                kShadowSnapPixels * footprint / std::max(std::abs(glm::dot(source.faceNormal, v)), 1e-3) + 2 * pErr;
-            if (shadows_->method() == ShadowMethod::kVolume) {
-                // Stencil counting compares a volume face's float depth with the scene's: both
-                // errors, as a distance along the view ray.
-                const double spread = ViewDepthSpread(s.viewDepth, triangles_[t].zError + volumeZError_);
-                tolerance +=
-                    camera_.perspective ? spread * glm::length(s.position - camera_.eye) / s.viewDepth : spread;
-            }
-        }
-        vis.resize(lights_.size());
-        visAmbiguity.resize(lights_.size());
-        const Vec3 surface = ref::SurfacePoint(s, scene_.render.interpolation, camera_, i, j);
-        shadows_->EvaluateWithAmbiguity({s.position, surface, n, screen_[t].source, source.receiver, i, j}, tolerance,
-                                        vis.data(), visAmbiguity.data(), pErr);
-        for (double a : visAmbiguity) out.shadowAmbiguous |= a > 0;
-    }
+    if (shadows_) Visibility(t, s, i, j, pErr, n, v, vis, visAmbiguity, out);
     Vec3 shadowFlip(0), lightingFlip(0);
     Vec3 bound = LightingBound(arithmetic_, s.position, n, v, pErr, nErr, vErr, material, &ambiguous,
                                shadows_ ? vis.data() : nullptr, shadows_ ? visAmbiguity.data() : nullptr, &shadowFlip,

@@ -181,6 +181,29 @@ private:
         double gouraudVertexBound[3] = {0, 0, 0};                 // worst vertex colour bound, per channel
         bool gouraudAmbiguous = false;
     };
+    // Step 2/3's bound on a slot of magnitude m (premultiplied) whose value is `value`, at q.
+    double SlotError(const TriangleModel& tm, double m, double value, double q) const;
+    // Step 13: the reference's visibility of each light sample at the sample, and the fraction
+    // of it within float32 reach of flipping (sets out.shadowAmbiguous).
+    void Visibility(std::uint32_t t, const ref::SampleVaryings& s, int i, int j, double pErr, const Vec3& n,
+                    const Vec3& v, std::vector<double>& vis, std::vector<double>& visAmbiguity,
+                    SampleBudget& out) const;
+    // Gouraud with shadows (step 10b, oracle/gouraud_budget.cpp): the model of each light's
+    // interpolated term, made once, and a sample's bound.
+    void ModelGouraudLightTerms(const std::vector<ScreenPolygon>& polygons);
+    SampleBudget GouraudWithShadows(std::uint32_t t, const ref::SampleVaryings& s, double q,
+                                    const std::vector<double>& vis, const std::vector<double>& visAmbiguity,
+                                    SampleBudget out) const;
+    // One light sample's term at a point (steps 4-7, 9): its value and bound where N.L is
+    // surely > 0; where the sign of N.L is within its error, the whole term the light may add.
+    struct TermBound {
+        Vec3 term{0}, termErr{0}, whole{0};
+        bool counted = false;        // it may add to the sum (step 8's count)
+        bool signAmbiguous = false;  // N.L within its error (step 9)
+        bool ambiguous = false;      // ... and the term is not 0
+    };
+    TermBound LightTermBound(const KernelArithmetic& arithmetic, const LightSample& light, const Vec3& p, const Vec3& n,
+                             const Vec3& v, double pErr, double nErr, double vErr, const Material& material) const;
     // vis and visAmbiguity: per light sample (null: all visible, certain).
     // shadowFlip and lightingFlip (both or neither), if given, receive the parts of the bound
     // that allow an uncertain visibility (step 13) and an uncertain N.L sign (step 9) their
@@ -201,6 +224,10 @@ private:
     std::shared_ptr<const ref::ShadowModel> shadows_;
     KernelArithmetic arithmetic_;
     double volumeZError_ = 0;  // window-depth error of a shadow-volume face (step 13)
+    // Gouraud with shadows: per triangle and light sample (ExpandLights' order), per channel,
+    // the worst vertex bound of the light's term and the term's slot magnitude.
+    bool gouraudLightTerms_ = false;
+    std::vector<double> lightVertexBound_, lightM_;
 };
 
 // The outcome of comparing a SIMD frame with the reference frame of the same scene.

@@ -49,6 +49,9 @@ struct ShadingContext {
     const std::vector<Material>* materials = nullptr;
     const CameraTransform* camera = nullptr;
     const LightVisibility* visibility = nullptr;  // null: every light fully visible
+    // Gouraud with shadows (visibility set): each light sample's term is interpolated apart
+    // (SpanSetup::lightStart) and scaled by its visibility per sample.
+    bool gouraudLightTerms = false;
 };
 
 // The shading context of a scene for this camera and light samples (which it points to: they
@@ -60,14 +63,19 @@ ShadingContext MakeShadingContext(const Scene& scene, const CameraTransform& cam
 struct SampleVaryings {
     Vec3 position, normal, colour;
     double viewDepth;
+    // Gouraud with shadows (only in RenderOutputs::samples): each light sample's interpolated
+    // term (ExpandLights' order); colour is then the ambient term.
+    std::vector<Vec3> lightColours;
 };
 SampleVaryings RecoverVaryings(const std::array<double, kNumInterpolants>& values, Interpolation interpolation);
 // The surface point of ShadowQuery for a sample at pixel (i, j).
 Vec3 SurfacePoint(const SampleVaryings& s, Interpolation interpolation, const CameraTransform& camera, int i, int j);
 
 // The colour of one sample from its varyings: the per-pixel part of flat and Phong shading, or
-// the interpolated colour for Gouraud.
-Vec3 ShadeSample(const SampleVaryings& s, const SpanSetup& span, const ShadingContext& ctx, int i, int j);
+// the interpolated colour for Gouraud (with shadows: the ambient term s.colour plus each light
+// sample's interpolated term lightColours[l], scaled by its visibility).
+Vec3 ShadeSample(const SampleVaryings& s, const SpanSetup& span, const ShadingContext& ctx, int i, int j,
+                 const Vec3* lightColours = nullptr);
 
 // Scope: depth-tests and shades samples x0 .. x1-1 of row y, walking the interpolants
 // incrementally; writes colour, view depth and triangle id where the test passes (strictly
@@ -79,7 +87,8 @@ void ShadeSpan(const SpanSetup& span, const ShadingContext& ctx, Image& image, s
 
 // The reference's colour of triangle `tri` at the centre of pixel (i, j), whether or not the
 // triangle covers that sample (its interpolants' planes extended): the "other side of the edge"
-// that position-tolerant comparisons accept.
+// that position-tolerant comparisons accept. Not for Gouraud with shadows (its light terms are
+// other triangles': callers compare such scenes unshadowed).
 Vec3 ShadeTriangleAt(const ScreenTriangle& tri, const WorldGeometry::Triangle& source, const ShadingContext& ctx,
                      int width, int height, int i, int j);
 
@@ -95,6 +104,24 @@ struct RenderStats {
 void LightVertices(const WorldGeometry& world, const ShadingContext& ctx, std::vector<Vec3>* front,
                    std::vector<Vec3>* back);
 
+// Gouraud with shadows: the vertex colours split into the ambient term and each light sample's
+// diffuse + specular term (their sum is LightVertices' colour), front and back lit.
+struct GouraudTerms {
+    std::vector<Vec3> ambientFront, ambientBack;  // per world vertex
+    std::vector<std::vector<Vec3>> front, back;   // [light sample][world vertex]
+    VertexColours Ambient(bool twoSided, bool negateBackNormals) const;
+    VertexColours Light(std::size_t l, bool twoSided, bool negateBackNormals) const;
+};
+GouraudTerms LightVertexTerms(const WorldGeometry& world, const ShadingContext& ctx);
+
+// Each light sample's term as the vertex stage interpolates it: the stage run with that term
+// as the vertex colours. The stage is deterministic, so triangle t of each list is
+// `triangles[t]` with only its colour varying differing (checked: a std::logic_error if not).
+std::vector<std::vector<ScreenTriangle>> LightTermTriangles(const CameraTransform& camera, const WorldGeometry& world,
+                                                            Cull cull, const GouraudTerms& terms, bool twoSided,
+                                                            bool negateBackNormals,
+                                                            const std::vector<ScreenTriangle>& triangles);
+
 // What a render can hand back besides the image.
 struct RenderOutputs {
     RenderStats stats;
@@ -102,6 +129,8 @@ struct RenderOutputs {
     std::vector<ScreenPolygon> polygons;    // per world polygon: scanned, or why its fan is drawn
     std::vector<SampleVaryings> samples;    // per pixel, where covered (only if wantSamples)
     bool wantSamples = false;
+    // Gouraud with shadows: each light sample's screen triangles (LightTermTriangles).
+    std::vector<std::vector<ScreenTriangle>> lightTriangles;
     std::shared_ptr<const ShadowModel> shadows;  // the scene's shadow model, if it has shadows
 };
 

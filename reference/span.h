@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdint>
+#include <vector>
 
 #include "core/image.h"
 #include "core/vertex_stage.h"
@@ -37,6 +38,10 @@ struct SpanSetup {
     // depth * q and q (start, step) for the view depth written out.
     bool polygonPiece = false;
     std::array<double, 2> planeDepthQ{}, planeQ{};
+    // Gouraud with shadows: per light sample, its own colour term (times q in perspective
+    // interpolation) at x0 and its step, walked like the other interpolants; the colour
+    // interpolant then holds the ambient term alone.
+    std::vector<Vec3> lightStart, lightStep;
 };
 
 }  // namespace slr

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstring>
 #include <sstream>
+#include <stdexcept>
 #include <utility>
 
 #include "simd/renderer_state.h"
@@ -35,9 +36,27 @@ void AssembleTriangle(RendererState& state, const VertexStageRunner::Job& job, V
     const auto& v = state.world.triangles[t].v;
     const ProjectedVertex &a = p[v[0]], &b = p[v[1]], &c = p[v[2]];
     if ((a.needsClipping | b.needsClipping | c.needsClipping) != 0) {
-        if (!part.clipping) stage.Start(job, part.clipped, &counts), part.clipping = true;
+        const bool lightTerms = GouraudLightTerms(state.params);
+        if (!part.clipping) {
+            stage.Start(job, part.clipped, &counts), part.clipping = true;
+            // Gouraud with shadows: the same triangles clipped with each light's term as the
+            // colours, for their clipped corners' terms (counted once, by the stage above).
+            const std::size_t lights = lightTerms ? state.lightFront.size() : 0;
+            part.lightClipped.resize(lights);
+            part.lightStages.resize(lights);
+            part.lightCounts.resize(lights);
+            for (std::size_t l = 0; l < lights; ++l)
+                part.lightStages[l].Start(
+                    {job.camera, job.world, job.cull, LightColours(state, l), job.rejectBeyondFar},
+                    part.lightClipped[l], &part.lightCounts[l]);
+        }
         const std::size_t before = part.clipped.size();
         stage.Append(t, t + 1);
+        for (std::size_t l = 0; l < part.lightStages.size(); ++l) {
+            part.lightStages[l].Append(t, t + 1);
+            if (part.lightClipped[l].size() != part.clipped.size())
+                throw std::logic_error("front end: a light term's clipping made other triangles");
+        }
         for (std::size_t k = before; k < part.clipped.size(); ++k) {
             const ScreenGeometry::Triangle& clipped = part.clipped.triangles[k];
             part.kept.push_back(
@@ -59,8 +78,8 @@ void ProjectedScreenVertex(const RendererState& state, const VertexColours& colo
     const ProjectedVertex& p = state.projected.vertices[i];
     s.x = p.x, s.y = p.y, s.sx = p.sx, s.sy = p.sy, s.zWin = p.zWin, s.q = p.q, s.viewDepth = p.viewDepth;
     // (Only the varyings this shading's set-up reads: SetUpTriangle's slots.)
-    const int first = FirstVaryingSlot(state.params.shading) - kSlotFirstVarying;
-    const int end = EndVaryingSlot(state.params.shading) - kSlotFirstVarying;
+    const int first = FirstSetUpSlot(state.params) - kSlotFirstVarying;
+    const int end = EndSetUpSlot(state.params) - kSlotFirstVarying;
     if (first <= kVaryingPosition && kVaryingPosition < end)
         for (int k = 0; k < 3; ++k) s.varyings[std::size_t(kVaryingPosition + k)] = state.world.positions[i][k];
     if (first <= kVaryingNormal && kVaryingNormal < end)
@@ -140,6 +159,7 @@ void RunFrontEnd(RendererState& state, const VertexColours& colours) {
         FrontEnd::PartialGeometry& part = state.frontEnd.partialGeometry[i];
         part.kept.clear();
         part.clipping = false;
+        part.lightStages.clear();
         std::vector<std::uint32_t>& made = state.frontEnd.madeChunks[i];
         VertexStageRunner& stage = state.frontEnd.vertexStages[i];
         const VertexStageRunner::Job job{state.camera, state.world, state.scene.render.cull, colours};
@@ -167,6 +187,8 @@ void RunFrontEnd(RendererState& state, const VertexColours& colours) {
     state.setUp.triangles.resize(total);
     state.setUp.sources.resize(total);
     state.setUp.pieces.resize(state.anyScanned ? total : 0);
+    const std::size_t lightFloats = GouraudLightTerms(state.params) ? kLightColourFloats * state.lightFront.size() : 0;
+    state.setUp.lightColours.resize(total * lightFloats);
     state.bins.bounds.resize(total);
     state.frontEnd.tileCounts.resize(chunks * state.frontEnd.tileStride);
     for (auto& list : state.frontEnd.setUpChunks) list.clear();
@@ -190,10 +212,20 @@ void RunFrontEnd(RendererState& state, const VertexColours& colours) {
                                   perspective, state.setUp.triangles[t].constants, state.setUp.triangles[t].walk,
                                   piece);
                     state.bins.bounds[t] = TileBounds(v, state.scene.width, state.scene.height, state.tileSize);
+                    if (lightFloats > 0) {
+                        float* out = &state.setUp.lightColours[t * lightFloats];
+                        SetUpClippedLightColours(state, part, kept.v[0], perspective, out);
+                        state.setUp.triangles[t].constants.lightColours = out;
+                    }
                 } else {  // (the projected vertices read in place)
                     SetUpProjectedTriangle(state, colours, kept.v, kept.backFacing, kept.source,
                                            kept.snappedInterpolation, std::uint32_t(t), perspective,
                                            state.setUp.triangles[t].constants, state.setUp.triangles[t].walk, piece);
+                    if (lightFloats > 0) {
+                        float* out = &state.setUp.lightColours[t * lightFloats];
+                        SetUpProjectedLightColours(state, kept.v, kept.backFacing, perspective, out);
+                        state.setUp.triangles[t].constants.lightColours = out;
+                    }
                     const ProjectedVertex* p = state.projected.vertices.data();
                     state.bins.bounds[t] = TileBoundsOf(p[kept.v[0]], p[kept.v[1]], p[kept.v[2]], state.scene.width,
                                                         state.scene.height, state.tileSize);
@@ -288,9 +320,8 @@ std::string CompareFrontEndWithScalar(const RendererState& state, const VertexCo
             return std::string("the vectorised front end counted ") + std::to_string(n[0]) + " " + what +
                    " triangles, the shared scalar stage " + std::to_string(n[1]);
     const bool perspective = state.params.perspectiveInterpolation && state.camera.perspective;
-    const std::pair<std::size_t, std::size_t> varyings = {
-        std::size_t(FirstVaryingSlot(state.params.shading) - kSlotFirstVarying),
-        std::size_t(EndVaryingSlot(state.params.shading) - kSlotFirstVarying)};
+    const std::pair<std::size_t, std::size_t> varyings = {std::size_t(FirstSetUpSlot(state.params) - kSlotFirstVarying),
+                                                          std::size_t(EndSetUpSlot(state.params) - kSlotFirstVarying)};
     Corners scratch;
     for (const FrontEndChunk& chunk : state.frontEnd.chunks) {
         const FrontEnd::PartialGeometry& part = state.frontEnd.partialGeometry[chunk.madeBy];

@@ -91,6 +91,8 @@ SLR_ABI_SAME_FIELD(TriangleConstants, faceNormal, slr_triangle, face_normal);
 SLR_ABI_SAME_FIELD(TriangleConstants, id, slr_triangle, id);
 SLR_ABI_SAME_FIELD(TriangleConstants, material, slr_triangle, material);
 SLR_ABI_SAME_FIELD(TriangleConstants, receiver, slr_triangle, receiver);
+SLR_ABI_SAME_FIELD(TriangleConstants, lightColours, slr_triangle, light_colours);
+static_assert(kLightColourFloats == 9);
 
 SLR_ABI_SAME_TYPE(SpanInput, slr_span);
 SLR_ABI_SAME_FIELD(SpanInput, y, slr_span, y);

@@ -173,7 +173,10 @@ void Renderer::RunFrontEnd(RenderStats* stats) {
     state.stats = RenderStats{};
     if (state.threads > 1) AlternateSetUps(state);
     const VertexColours colours = FrameColours(state);
-    if (colours.front) LightVertices(state, state.front, state.scene.render.twoSided ? &state.back : nullptr);
+    if (colours.front && GouraudLightTerms(state.params))
+        LightVertexTerms(state);  // the ambient term as the colours, each light's apart
+    else if (colours.front)
+        LightVertices(state, state.front, state.scene.render.twoSided ? &state.back : nullptr);
     if (!state.world.polygons.empty()) ScanPolygons(state, colours);
     simd::RunFrontEnd(state, colours);  // vertex stage, set-up, binning
     if (stats) *stats = state.stats;

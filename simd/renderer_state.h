@@ -93,6 +93,7 @@ struct alignas(64) TileScratch {  // (its own cache lines: each thread counts sp
     std::vector<TilePlane<float>> vis;  // shadow visibility (volume: per light; projected: per plane and light)
     std::vector<const float*> visPtr;
     TilePlane<std::int16_t> stencil;
+    std::vector<float> polygonLightColours;  // a scanned polygon's span: its light terms (Gouraud)
 };
 
 // A triangle's walk set-up, computed once per frame (it is walked in every tile it touches):
@@ -147,6 +148,11 @@ struct FrontEnd {
         std::vector<KeptTriangle> kept;
         ScreenGeometry clipped;
         bool clipping = false;  // the thread's vertex stage started this frame (for clipped triangles)
+        // Gouraud with shadows: per light sample, the same triangles clipped with that light's
+        // term as the colours (the stage is deterministic: triangle k of each is clipped's k).
+        std::vector<ScreenGeometry> lightClipped;
+        std::vector<VertexStageRunner> lightStages;
+        std::vector<VertexStageStats> lightCounts;  // (not the frame's: the stage above counts)
     };
     std::vector<PartialGeometry> partialGeometry;
     std::vector<VertexStageRunner> vertexStages;  // one per thread
@@ -182,6 +188,9 @@ struct SetUp {
     std::vector<TriangleSetUp, HugePageAllocator<TriangleSetUp>> triangles;
     std::vector<std::uint32_t> sources;  // per triangle: its world triangle
     std::vector<PolygonPiece> pieces;    // per triangle, in frames with scanned polygons (else empty)
+    // Gouraud with shadows: per triangle, kLightColourFloats per light sample (its constants'
+    // lightColours point here); else empty.
+    std::vector<float> lightColours;
 };
 
 // Gouraud's vertex inputs as the kernel reads them (float, structure of arrays, padded by a
@@ -236,7 +245,13 @@ struct RendererState {
     int tilesX = 0, tilesY = 0;
 
     // Per frame (kept from frame to frame for their memory).
-    std::vector<Vec3> front, back;         // Gouraud's vertex colours
+    std::vector<Vec3> front, back;  // Gouraud's vertex colours (with shadows: the ambient term)
+    // Gouraud with shadows: per light sample (kernel order), its term at each world vertex.
+    std::vector<std::vector<Vec3>> lightFront, lightBack;
+    std::vector<MaterialConstants> materialsWithoutAmbient;  // (for lighting one term alone)
+    // and each light's scanned polygons and rows (3 colour values), per light sample.
+    std::vector<std::vector<ScreenPolygon>> lightPolygons;
+    std::vector<std::vector<PolygonRows>> lightPolygonRows;
     std::vector<ScreenPolygon> polygons;   // per world polygon (ProjectPolygons)
     std::vector<PolygonRows> polygonRows;  // per scanned polygon: its rows, over polygonSlots
     std::array<int, kNumSlots> polygonSlots{};
@@ -263,6 +278,10 @@ struct RendererState {
 
 // vertex_lighting.cpp
 void LightVertices(RendererState& state, std::vector<Vec3>& front, std::vector<Vec3>* back);
+// Gouraud with shadows: front/back get the ambient term, lightFront/lightBack each light's.
+void LightVertexTerms(RendererState& state);
+// The vertex colours of light sample l's term (as FrameColours' for the whole colour).
+VertexColours LightColours(const RendererState& state, std::size_t l);
 // front_end.cpp
 void MakeProjectionPlanes(RendererState& state);
 void RunFrontEnd(RendererState& state, const VertexColours& colours);
@@ -285,14 +304,23 @@ void SetUpProjectedTriangle(const RendererState& state, const VertexColours& col
                             const std::array<std::uint32_t, 3>& corners, bool backFacing, std::uint32_t source,
                             bool snappedInterpolation, std::uint32_t t, bool perspective, TriangleConstants& constants,
                             TriangleWalk& walk, PolygonPiece* piece);
+// Gouraud with shadows: a triangle's light terms (kLightColourFloats per light sample) into
+// out, from its world vertices' terms (unclipped) or from the thread's per-light clipped
+// geometry (triangle `clipped` of part.lightClipped[l]).
+void SetUpProjectedLightColours(const RendererState& state, const std::array<std::uint32_t, 3>& corners,
+                                bool backFacing, bool perspective, float* out);
+void SetUpClippedLightColours(const RendererState& state, const FrontEnd::PartialGeometry& part, std::uint32_t clipped,
+                              bool perspective, float* out);
 // The triangle's spans within the tile, with barycentrics, into scratch.spans; their number.
 // Span `span` (tile coordinates, the tile's corner at x0, y0) of piece t of a scanned polygon,
 // re-expressed for the kernel: `out`, holding t's constants, gets the textbook's start values
 // at the span's first sample (a0) and steps per pixel (d1, d2 = 0) in the slots the polygon
 // gives and depth's, and the span counts samples (b1 = 0, db1 = 1, b2 = db2 = 0), so that slot
 // A = a0 + k d1 at its k-th sample. False (nothing changed) for a row outside the polygon's rows.
+// With Gouraud's light terms, lightScratch (kLightColourFloats per light sample) receives
+// theirs and out.lightColours points to it.
 bool PolygonSpanConstants(const RendererState& state, std::uint32_t t, int x0, int y0, SpanInput& span,
-                          TriangleConstants& out);
+                          TriangleConstants& out, float* lightScratch);
 // The scanned polygons and their rows for this frame's vertex colours (RenderFrame).
 void ScanPolygons(RendererState& state, const VertexColours& colours);
 

@@ -46,6 +46,12 @@ constexpr int EndVaryingSlot(KernelShading s) {
                                        : kSlotColour + 3;
 }
 
+// Gouraud with shadows: each light sample's term is interpolated apart, 9 floats per light
+// sample (kernel order) at TriangleConstants::lightColours + kLightColourFloats l: a0 r g b,
+// d1 r g b, d2 r g b (times q in perspective interpolation, as the slots); the colour slot then
+// holds the ambient term alone.
+inline constexpr int kLightColourFloats = 9;
+
 // Scope: one screen triangle, as the kernel interpolates it: a value at vertex 0 and its
 // differences to vertices 1 and 2, per slot; A(p) = a0 + b1(p) d1 + b2(p) d2 with barycentrics
 // b1, b2 from the exact integer edge functions.
@@ -57,6 +63,7 @@ struct TriangleConstants {
     std::uint32_t id = 0;
     int material = 0;
     bool receiver = false;
+    const float* lightColours = nullptr;  // Gouraud with shadows (kLightColourFloats), else null
 };
 
 // One row's covered samples [x0, x1) of a triangle, and the barycentrics of vertices 1 and 2 at
@@ -122,6 +129,18 @@ struct KernelParams {
     LightTable lights;
     const MaterialConstants* materials = nullptr;
 };
+
+// The varying slots the set-up fills for a frame: the shading's, and for Gouraud with shadow
+// maps the position as well (where the lookup is made).
+inline int FirstSetUpSlot(const KernelParams& p) {
+    return p.shading == KernelShading::kGouraud && p.shadows == KernelShadows::kMaps ? int(kSlotPosition)
+                                                                                     : FirstVaryingSlot(p.shading);
+}
+inline int EndSetUpSlot(const KernelParams& p) { return EndVaryingSlot(p.shading); }
+// Whether the frame's triangles carry TriangleConstants::lightColours.
+inline bool GouraudLightTerms(const KernelParams& p) {
+    return p.shading == KernelShading::kGouraud && p.shadows != KernelShadows::kNone;
+}
 
 // Planar float framebuffer rows. Every row has at least (batch size - 1) floats of padding
 // after the last pixel, so that a full batch starting at any pixel of the row stays inside it.

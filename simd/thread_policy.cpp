@@ -93,6 +93,8 @@ void ConfigureThreads(RendererState& state) {
         s.visPtr.clear();
         for (const auto& v : s.vis) s.visPtr.push_back(v.data());
         s.stencil.assign(state.shadows && state.shadows->method == ShadowMethod::kVolume ? tile : 0, 0);
+        const std::size_t lights = std::size_t(state.params.lights.numDirectional + state.params.lights.numPoint);
+        s.polygonLightColours.assign(GouraudLightTerms(state.params) ? lights * kLightColourFloats : 0, 0.0f);
     }
 }
 

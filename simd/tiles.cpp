@@ -118,7 +118,8 @@ void DrawTile(RendererState& state, int tileX, int tileY, TileScratch& s) {
                 TriangleConstants own = state.setUp.triangles[t].constants;
                 for (int k = 0; k < n; ++k) {
                     SpanInput span = s.spans[std::size_t(k)];
-                    const bool scanned = PolygonSpanConstants(state, t, x0, y0, span, own);
+                    const bool scanned =
+                        PolygonSpanConstants(state, t, x0, y0, span, own, s.polygonLightColours.data());
                     CallSpanKernel(state.kernel, params, scanned ? own : state.setUp.triangles[t].constants, &span, 1,
                                    frame);
                 }
@@ -173,7 +174,7 @@ std::vector<Renderer::DepthCandidate> DepthCandidates(const RendererState& state
             if (!state.setUp.pieces.empty() && state.setUp.pieces[t].polygon != WorldGeometry::kNoPolygon) {
                 span.y = j - y0;  // (PolygonSpanConstants reads the frame row)
                 TriangleConstants own = state.setUp.triangles[t].constants;
-                const bool scanned = PolygonSpanConstants(state, t, x0, y0, span, own);
+                const bool scanned = PolygonSpanConstants(state, t, x0, y0, span, own, nullptr);
                 span.y = 0;
                 CallSpanKernel(state.kernel, params, scanned ? own : state.setUp.triangles[t].constants, &span, 1, row);
             } else {

@@ -43,7 +43,7 @@ void StoreConstants(const RendererState& state, const double (&values)[3][kNumSl
     };
     store(kSlotZ);
     store(kSlotQ);
-    const int first = FirstVaryingSlot(state.params.shading), end = EndVaryingSlot(state.params.shading);
+    const int first = FirstSetUpSlot(state.params), end = EndSetUpSlot(state.params);
     for (int s = first; s < end; ++s) store(s);
     if (piece) {
         *piece = PolygonPiece{};
@@ -62,7 +62,7 @@ void SetUpTriangle(const RendererState& state, const std::array<const ScreenVert
                    bool backFacing, bool snappedInterpolation, std::uint32_t t, bool perspective, TriangleConstants& tc,
                    TriangleWalk& walk, PolygonPiece* piece, SpanWalker::Division division) {
     PrepareWalkOf(v, snappedInterpolation, state.invertedTieBreak, walk, division);
-    const int first = FirstVaryingSlot(state.params.shading), end = EndVaryingSlot(state.params.shading);
+    const int first = FirstSetUpSlot(state.params), end = EndSetUpSlot(state.params);
     double values[3][kNumSlots];
     for (int k = 0; k < 3; ++k) {
         const ScreenVertex& sv = *v[std::size_t(k)];
@@ -84,7 +84,7 @@ void SetUpProjectedTriangle(const RendererState& state, const VertexColours& col
     PrepareWalkOf(v, snappedInterpolation, state.invertedTieBreak, walk, SpanWalker::Division::kShifts);
     // The varyings the shared stage's ScreenVertex would carry (the world vertex's position,
     // normal and the side's colour), those this shading reads, in SetUpTriangle's arithmetic.
-    const int first = FirstVaryingSlot(state.params.shading), end = EndVaryingSlot(state.params.shading);
+    const int first = FirstSetUpSlot(state.params), end = EndSetUpSlot(state.params);
     const std::vector<Vec3>* colour = backFacing && colours.back ? colours.back : colours.front;
     auto reads = [&](int slot) { return first <= slot && slot < end; };
     double values[3][kNumSlots];
@@ -105,6 +105,51 @@ void SetUpProjectedTriangle(const RendererState& state, const VertexColours& col
     StoreConstants(state, values, source, backFacing, t, tc, piece);
 }
 
+namespace {
+
+// Light l's term at corner k is colour(l, k), times weight[k]: its a0 and differences made in
+// double and rounded once, as StoreConstants does a slot's.
+template <class Colour>
+void StoreLightColours(std::size_t lights, const double (&weight)[3], const Colour& colour, float* out) {
+    for (std::size_t l = 0; l < lights; ++l) {
+        const Vec3 c0 = colour(l, 0) * weight[0], c1 = colour(l, 1) * weight[1], c2 = colour(l, 2) * weight[2];
+        float* o = out + kLightColourFloats * l;
+        for (int c = 0; c < 3; ++c) {
+            o[c] = float(c0[c]);
+            o[3 + c] = float(c1[c] - c0[c]);
+            o[6 + c] = float(c2[c] - c0[c]);
+        }
+    }
+}
+
+}  // namespace
+
+void SetUpProjectedLightColours(const RendererState& state, const std::array<std::uint32_t, 3>& corners,
+                                bool backFacing, bool perspective, float* out) {
+    const bool back = backFacing && state.scene.render.twoSided;
+    const auto& terms = back ? state.lightBack : state.lightFront;
+    double weight[3];
+    for (int k = 0; k < 3; ++k) weight[k] = perspective ? state.projected.vertices[corners[std::size_t(k)]].q : 1.0;
+    StoreLightColours(
+        terms.size(), weight, [&](std::size_t l, int k) { return terms[l][corners[std::size_t(k)]]; }, out);
+}
+
+void SetUpClippedLightColours(const RendererState& state, const FrontEnd::PartialGeometry& part, std::uint32_t clipped,
+                              bool perspective, float* out) {
+    double weight[3];
+    const auto& main = part.clipped.triangles[clipped].v;
+    for (int k = 0; k < 3; ++k) weight[k] = perspective ? part.clipped.vertices[main[std::size_t(k)]].q : 1.0;
+    StoreLightColours(
+        part.lightClipped.size(), weight,
+        [&](std::size_t l, int k) {
+            const ScreenGeometry& g = part.lightClipped[l];
+            const ScreenVertex& v = g.vertices[g.triangles[clipped].v[std::size_t(k)]];
+            return Vec3(v.varyings[kVaryingColour], v.varyings[kVaryingColour + 1], v.varyings[kVaryingColour + 2]);
+        },
+        out);
+    (void)state;
+}
+
 void ScanPolygons(RendererState& state, const VertexColours& colours) {
     PolygonStats& stats = state.stats.polygons;
     ProjectPolygons(state.camera, state.world, state.scene.render.cull, colours, state.polygons, &stats);
@@ -112,7 +157,7 @@ void ScanPolygons(RendererState& state, const VertexColours& colours) {
     state.polygonRows.resize(state.polygons.size());
     const bool perspective = state.params.perspectiveInterpolation && state.camera.perspective;
     // The slots the polygon gives (1/w and the varyings this shading reads), in this order.
-    const int first = FirstVaryingSlot(state.params.shading), end = EndVaryingSlot(state.params.shading);
+    const int first = FirstSetUpSlot(state.params), end = EndSetUpSlot(state.params);
     state.numPolygonSlots = 0;
     state.polygonSlots[std::size_t(state.numPolygonSlots++)] = kSlotQ;
     for (int s = first; s < end; ++s) state.polygonSlots[std::size_t(state.numPolygonSlots++)] = s;
@@ -132,10 +177,31 @@ void ScanPolygons(RendererState& state, const VertexColours& colours) {
         }
         state.polygonRows[p].Walk(polygon, values, state.numPolygonSlots, state.scene.height);
     }
+    // Gouraud with shadows: each light's term scanned like the colour (its own rows).
+    const std::size_t lights = GouraudLightTerms(state.params) ? state.lightFront.size() : 0;
+    state.lightPolygons.resize(lights);
+    state.lightPolygonRows.resize(lights);
+    for (std::size_t l = 0; l < lights; ++l) {
+        ProjectPolygons(state.camera, state.world, state.scene.render.cull, LightColours(state, l),
+                        state.lightPolygons[l]);
+        state.lightPolygonRows[l].resize(state.polygons.size());
+        for (std::size_t p = 0; p < state.polygons.size(); ++p) {
+            if (state.polygons[p].fate != ScreenPolygon::Fate::kScanned) continue;
+            const ScreenPolygon& polygon = state.lightPolygons[l][p];
+            double values[kMaxPolygonVertices * 3];
+            for (std::size_t v = 0; v < polygon.v.size(); ++v) {
+                const ScreenVertex& sv = polygon.v[v];
+                const double weight = perspective ? sv.q : 1.0;
+                for (int c = 0; c < 3; ++c)
+                    values[3 * v + std::size_t(c)] = sv.varyings[std::size_t(kVaryingColour + c)] * weight;
+            }
+            state.lightPolygonRows[l][p].Walk(polygon, values, 3, state.scene.height);
+        }
+    }
 }
 
 bool PolygonSpanConstants(const RendererState& state, std::uint32_t t, int x0, int y0, SpanInput& span,
-                          TriangleConstants& out) {
+                          TriangleConstants& out, float* lightScratch) {
     const PolygonPiece& piece = state.setUp.pieces[t];
     const PolygonRows& rows = state.polygonRows[std::size_t(piece.polygon)];
     const int frameX = span.x0 + x0, frameY = span.y + y0;
@@ -152,6 +218,14 @@ bool PolygonSpanConstants(const RendererState& state, std::uint32_t t, int x0, i
         out.a0[s] = float(start[k]);
         out.d1[s] = float(step[k]);
         out.d2[s] = 0;
+    }
+    if (lightScratch && !state.lightPolygonRows.empty()) {
+        for (std::size_t l = 0; l < state.lightPolygonRows.size(); ++l) {
+            state.lightPolygonRows[l][std::size_t(piece.polygon)].Span(frameY, frameX, start, step);
+            float* o = lightScratch + kLightColourFloats * l;
+            for (int c = 0; c < 3; ++c) o[c] = float(start[c]), o[3 + c] = float(step[c]), o[6 + c] = 0;
+        }
+        out.lightColours = lightScratch;
     }
     // Depth: the fan triangle's own plane at the span's first sample, and its step per pixel.
     const TriangleWalk& w = state.setUp.triangles[t].walk;

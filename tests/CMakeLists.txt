@@ -212,7 +212,7 @@ set_tests_properties(KernelCli.PlantedFaultFoundWithARepro PROPERTIES
   PASS_REGULAR_EXPRESSION "1 failing.*--arch faulty:span-end --kernel [^ ]*libslr_faulty_kernel.so")
 add_test(NAME KernelCli.MalformedLibraryRefused COMMAND slr archs --kernel $<TARGET_FILE:slr_malformed_version>)
 set_tests_properties(KernelCli.MalformedLibraryRefused PROPERTIES
-  PASS_REGULAR_EXPRESSION "slr: --kernel [^ ]*libslr_malformed_version.so: built for kernel ABI version 2, this slr has version 1")
+  PASS_REGULAR_EXPRESSION "slr: --kernel [^ ]*libslr_malformed_version.so: built for kernel ABI version 3, this slr has version 2")
 # The Highway example (examples/): fuzzed on every target Highway compiles for here, beside
 # slr's own; its copy with a planted fault (1/(r^2 + l) attenuation) found and reduced.
 if(TARGET slr_hwy_kernel)

@@ -158,6 +158,27 @@ void Shade(const slr_kernel_params* params, const slr_triangle* tri, const slr_s
             V r, g, b;
             if (params->shading == SLR_SHADING_GOURAUD) {
                 r = varying(SLR_SLOT_COLOUR), g = varying(SLR_SLOT_COLOUR + 1), b = varying(SLR_SLOT_COLOUR + 2);
+                if (tri->light_colours != nullptr) {  // with shadows: the ambient term, then each light's apart
+                    const Vec3 p{varying(SLR_SLOT_POSITION), varying(SLR_SLOT_POSITION + 1),
+                                 varying(SLR_SLOT_POSITION + 2)};
+                    const int numLights = lights.num_directional + lights.num_point;
+                    for (int l = 0; l < numLights; ++l) {
+                        const float* c = tri->light_colours + 9 * l;
+                        auto term = [&](int k) {
+                            const V v = hn::MulAdd(b1, hn::Set(d, c[3 + k]),
+                                                   hn::MulAdd(b2, hn::Set(d, c[6 + k]), hn::Set(d, c[k])));
+                            return perspective ? hn::Mul(v, w) : v;
+                        };
+                        V visible = hn::Set(d, 1.0f);
+                        if (params->shadows == SLR_SHADOWS_MAPS)
+                            visible = MapVisibility(d, params->maps, l, p);
+                        else if (params->shadows == SLR_SHADOWS_PLANES && planesApply && params->visibility != nullptr)
+                            visible = hn::LoadU(d, params->visibility[l] + row + k);
+                        r = hn::MulAdd(visible, term(0), r);
+                        g = hn::MulAdd(visible, term(1), g);
+                        b = hn::MulAdd(visible, term(2), b);
+                    }
+                }
             } else {
                 const Vec3 p{varying(SLR_SLOT_POSITION), varying(SLR_SLOT_POSITION + 1),
                              varying(SLR_SLOT_POSITION + 2)};

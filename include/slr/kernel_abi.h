@@ -1,6 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * slr's span-kernel ABI, version 1: the one file a kernel author needs.
+ * slr's span-kernel ABI, version 2: the one file a kernel author needs. (Version 2 added
+ * Gouraud with shadows: slr_triangle.light_colours.)
  *
  * A span kernel shades the samples of one triangle's spans in one tile: depth test,
  * interpolation, the lighting model (ambient + Lambert + Phong R.V or Blinn N.H, many lights,
@@ -39,7 +40,11 @@
  * Shadows: SLR_SHADOWS_PLANES: visibility[l][y * stride + x] per light, applied to every
  *   triangle, or only to tri.receiver triangles when params.receivers_only (visibility null:
  *   this triangle is not in shadow); SLR_SHADOWS_MAPS: the shadow-map lookup described at
- *   slr_shadow_maps.
+ *   slr_shadow_maps (at the interpolated position slots, which slr fills for Gouraud too).
+ *   Gouraud with shadows: the colour slots hold the ambient term alone and each light sample
+ *   l's diffuse + specular term is interpolated apart, from the 9 floats at
+ *   tri.light_colours + 9 l (a0 r g b, d1 r g b, d2 r g b; times q like the slots):
+ *   colour = A_colour + sum over l of visibility_l * A_l (visibility 1 without it).
  *
  * Memory: tile rows start on 64-byte boundaries, frame.stride elements apart; every row has at
  * least SLR_ROW_PADDING readable and writable elements after the tile's last pixel. A kernel
@@ -59,7 +64,7 @@
 extern "C" {
 #endif
 
-#define SLR_KERNEL_ABI_VERSION 1u
+#define SLR_KERNEL_ABI_VERSION 2u
 
 /* Interpolant slots of slr_triangle. */
 enum {
@@ -136,6 +141,8 @@ typedef struct slr_triangle {
     uint32_t id;          /* written to the id plane */
     int32_t material;     /* index into params.materials */
     bool receiver;        /* receives projected shadows */
+    /* Gouraud with shadows: 9 floats per light sample (see Shadows above); otherwise null. */
+    const float* light_colours;
 } slr_triangle;
 
 /* Row y's covered samples [x0, x1) (tile coordinates; exact, never empty), and the

@@ -237,6 +237,42 @@ void ShadeSpansT(const KernelParams& params, const TriangleConstants& tri, const
             r = varying(kSlotColour);
             g = varying(kSlotColour + 1);
             b = varying(kSlotColour + 2);
+            if constexpr (kVisibility != Visibility::kAlways) {
+                // With shadows the colour slots hold the ambient term; each light sample's term
+                // is interpolated apart (as a slot: a0 + b1 d1 + b2 d2) and scaled by its
+                // visibility, so a sample in a light's shadow keeps the others and the ambient.
+                auto interpolated = [&](const float* c, int k) __attribute__((always_inline)) {
+                    const B v = L::Fma(b1, B(c[3 + k]), L::Fma(b2, B(c[6 + k]), B(c[k])));
+                    if constexpr (kPerspectiveInterpolation)
+                        return v * w;
+                    else
+                        return v;
+                };
+                [[maybe_unused]] Vec3B<A> p;
+                if constexpr (kVisibility == Visibility::kMaps) {  // (the set-up fills the position slots)
+                    auto position = [&](int s) {
+                        const B v = L::Fma(b1, B(tri.d1[s]), L::Fma(b2, B(tri.d2[s]), B(tri.a0[s])));
+                        if constexpr (kPerspectiveInterpolation)
+                            return v * w;
+                        else
+                            return v;
+                    };
+                    p = {position(kSlotPosition), position(kSlotPosition + 1), position(kSlotPosition + 2)};
+                }
+                const int numLights = lights.numDirectional + lights.numPoint;
+                for (int l = 0; l < numLights; ++l) {
+                    const float* c = tri.lightColours + kLightColourFloats * l;
+                    B visible(1.0f);
+                    if constexpr (kVisibility == Visibility::kMaps) {
+                        visible = MapVisibility<A>(maps, l, p, pass);
+                    } else {
+                        if (planesApply) visible = load(params.visibility[l]);
+                    }
+                    r = L::Fma(visible, interpolated(c, 0), r);
+                    g = L::Fma(visible, interpolated(c, 1), g);
+                    b = L::Fma(visible, interpolated(c, 2), b);
+                }
+            }
         } else {
             const Vec3B<A> p{varying(kSlotPosition), varying(kSlotPosition + 1), varying(kSlotPosition + 2)};
             const Vec3B<A> face{B(tri.faceNormal[0]), B(tri.faceNormal[1]), B(tri.faceNormal[2])};
@@ -354,10 +390,8 @@ void Shade(const KernelParams& params, const TriangleConstants& tri, const SpanI
         case KernelShading::kFlat:
             SelectVisibility<Arch, KernelShading::kFlat, kFaults>(params, tri, spans, numSpans, frame);
             break;
-        case KernelShading::kGouraud:  // Gouraud has no shadows (the loader rejects them:
-                                       // docs/design.md section 4)
-            SelectInterpolation<Arch, KernelShading::kGouraud, Visibility::kAlways, kFaults>(params, tri, spans,
-                                                                                             numSpans, frame);
+        case KernelShading::kGouraud:
+            SelectVisibility<Arch, KernelShading::kGouraud, kFaults>(params, tri, spans, numSpans, frame);
             break;
         case KernelShading::kPhong:
             SelectVisibility<Arch, KernelShading::kPhong, kFaults>(params, tri, spans, numSpans, frame);

@@ -311,9 +311,6 @@ const BadCase kBadCases[] = {
     {"SlopeBiasString", [](json& j) { j["render"]["shadows"]["slope_bias"] = "1"; },
      "render.shadows.slope_bias: expected a number, found string"},
     {"PcfRange", [](json& j) { j["render"]["shadows"]["pcf"] = 17; }, "render.shadows.pcf: must be in 0..16"},
-    {"ShadowsWithGouraud", [](json& j) { j["render"]["shading"] = "gouraud"; },
-     "render.shadows.method: 'map' needs flat or phong shading (Gouraud interpolates whole vertex intensities, so a "
-     "light's visibility has no term to scale)"},
     {"ShadowMapTooLarge", [](json& j) { j["render"]["shadows"]["map_size"] = 16384; },
      // 6 faces (point light) + 1 (directional) + 2x2 area samples x 6 = 31.
      "render.shadows.map_size: 31 map faces of 16384^2 texels exceed the limit of 2^28 texels (1 GiB); lower map_size "
@@ -420,13 +417,10 @@ TEST(Overrides, ApplyAndValidate) {
     } catch (const InputError& e) {
         EXPECT_EQ(std::string(e.what()), "--shading: 'wrong' is not one of flat | gouraud | phong");
     }
-    o.shading = "gouraud";  // the scene has shadow maps: Gouraud has no per-light term to shadow
-    try {
-        ApplyOverrides(s, o);
-        FAIL();
-    } catch (const InputError& e) {
-        EXPECT_NE(std::string(e.what()).find("'map' needs flat or phong shading"), std::string::npos) << e.what();
-    }
+    o.shading = "gouraud";  // the scene has shadow maps: Gouraud shadows them per light term
+    ApplyOverrides(s, o);
+    EXPECT_EQ(s.render.shading, Shading::kGouraud);
+    EXPECT_EQ(s.render.shadows.method, ShadowMethod::kMap);
 }
 
 }  // namespace

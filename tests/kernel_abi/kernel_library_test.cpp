@@ -161,7 +161,7 @@ TEST(KernelLibrary, MalformedLibrariesAreRefusedWithOneLineNamingTheFault) {
     const struct {
         std::string path, says;
     } cases[] = {
-        {Malformed("version"), "built for kernel ABI version 2, this slr has version 1"},
+        {Malformed("version"), "built for kernel ABI version 3, this slr has version 2"},
         {Malformed("no_entry"), "its shade entry not_exported_shade is not exported"},
         {Malformed("no_targets"), "lists no targets"},
         {Malformed("twice"), "target 'one' is listed twice"},

@@ -44,7 +44,7 @@ std::vector<ScreenTriangle> Screen(const Scene& scene) {
                           Cull::kNone, {});
 }
 
-ref::SampleVaryings CentreSample() { return {Vec3(0, -0.25, 0), Vec3(0, 0, 1), Vec3(0), 5}; }
+ref::SampleVaryings CentreSample() { return {Vec3(0, -0.25, 0), Vec3(0, 0, 1), Vec3(0), 5, {}}; }
 
 // Steps 4-8 with L = N = V: every dot product is 1 and every input's error is known.
 //   errors of the unit vectors (step 4): flat N and directional L rounded once, 2u each;
