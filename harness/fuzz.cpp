@@ -454,9 +454,9 @@ Scene GenerateFuzzCase(std::uint64_t seed, std::uint64_t index, int maxTriangles
         rs.cull = r.Chance(0.2) ? Cull::kBack : Cull::kNone;
         rs.polygons = r.Chance(0.85) ? PolygonMode::kScan : PolygonMode::kTriangulate;
 
-        // Shadows (not with Gouraud: docs/design.md section 4), on a receiver quad under the scene and
+        // Shadows (under Gouraud too: each light's term apart), on a receiver quad under the scene and
         // among the triangles themselves.
-        if (rs.shading != Shading::kGouraud && r.Chance(0.4)) {
+        if (r.Chance(0.4)) {
             ShadowSettings& sh = rs.shadows;
             sh.method = std::array{ShadowMethod::kProjected, ShadowMethod::kMap,
                                    ShadowMethod::kVolume}[std::size_t(r.Int(0, 2))];

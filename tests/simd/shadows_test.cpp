@@ -181,6 +181,66 @@ TEST_P(ShadowOutline, MapsMissOnlyWithinATexelOfTheOutline) {
 }
 SLR_INSTANTIATE_FOR_ALL_TARGETS(ShadowOutline);
 
+// Gouraud with shadows. A second directional light (intensity 0.5, travelling along
+// (0, -1, 1.5)) makes the square cast [-0.5, 0.5] x [1, 2] as well. The ground's vertex terms are
+// constant (face normals, directional lights, no highlight), so each ground sample's colour is
+// known in advance: ka Ia + kd N.L (vis_A 1 + vis_B 0.5), N.L = 1 / |travel| for both lights: a
+// sample in one light's shadow keeps the ambient term and the other light.
+class GouraudShadows : public TargetTest {};
+
+TEST_P(GouraudShadows, ASampleInALightsShadowKeepsTheAmbientAndTheOtherLight) {
+    const Vec3 travelB{0, -1, 1.5};
+    const double nDotL = 1 / glm::length(kLightTravel);
+    const Outline a = OutlineOf(2.0);
+    auto inB = [](double x, double z) { return std::abs(x) < 0.5 && z > 1 && z < 2; };
+    auto distanceB = [](double x, double z) { return BoxDistance(x, z, -0.5, 0.5, 1, 2); };
+    for (ShadowMethod method : {ShadowMethod::kVolume, ShadowMethod::kProjected, ShadowMethod::kMap}) {
+        Scene s = OutlineScene(method);
+        s.render.shading = Shading::kGouraud;
+        s.render.shadows.bias = method == ShadowMethod::kMap ? 0.05 : 0.0;
+        s.objects.push_back(Rectangle(-0.5, 0.5, -0.5, 0.5, 1));
+        Light b;
+        b.type = LightType::kDirectional;
+        b.direction = travelB;
+        b.intensity = Vec3(0.5);
+        s.lights.push_back(b);
+        // Maps miss within a texel of an outline (ShadowOutline.MapsMiss...: 0.058 units);
+        // the exact methods nowhere.
+        const double slack = method == ShadowMethod::kMap ? 0.058 : 0.0;
+        ref::RenderOutputs out;
+        out.wantSamples = true;
+        const Image reference = ref::Render(s, &out);
+        const Image frame = simd::Render(s, GetParam());
+        const std::string what = method == ShadowMethod::kVolume      ? "volume"
+                                 : method == ShadowMethod::kProjected ? "projected"
+                                                                      : "map";
+        int lit = 0, shadowedA = 0, shadowedB = 0;
+        for (int j = 0; j < s.height; ++j)
+            for (int i = 0; i < s.width; ++i) {
+                const Vec3 p = GroundPoint(s, i, j);
+                if (a.hidden(p.x, p.z) || a.distance(p.x, p.z) <= slack || distanceB(p.x, p.z) <= slack) continue;
+                const double visA = a.inShadow(p.x, p.z) ? 0 : 1, visB = inB(p.x, p.z) ? 0 : 1;
+                const double expected = 0.2 + 0.6 * nDotL * (visA + 0.5 * visB);
+                lit += visA + visB == 2, shadowedA += visA == 0, shadowedB += visB == 0;
+                // The reference in double: a few roundings of terms below 1.
+                EXPECT_NEAR(reference.Colour(i, j).g, expected, 1e-14) << what << " reference at " << i << ", " << j;
+                // The kernel in float: the ambient term, two terms and two fma sums, each
+                // rounded once, all below 0.54: 5 x 2^-24 x 0.54 < 2e-7.
+                EXPECT_NEAR(frame.Colour(i, j).g, expected, 2e-7) << what << " simd at " << i << ", " << j;
+            }
+        // Each light's whole shadow (32 x 32 pixels) less the slack's band round it, and light
+        // around.
+        const int inner = 32 - 2 * int(std::ceil(slack / kPixel));
+        EXPECT_GE(shadowedA, inner * inner) << what;
+        EXPECT_GE(shadowedB, inner * inner) << what;
+        EXPECT_GT(lit, 4000) << what;
+        const simd::Agreement agreement =
+            simd::CompareToReference(s, out.triangles, reference, out.samples, frame, nullptr, out.shadows);
+        EXPECT_TRUE(agreement.Passed()) << what << ": " << agreement.Summary();
+    }
+}
+SLR_INSTANTIATE_FOR_ALL_TARGETS(GouraudShadows);
+
 // Acne and peter-panning. A plane in a shadow map stores the depth at texel centres; a point
 // elsewhere in the texel is deeper or shallower by the depth gradient tan(theta) times its
 // offset, at most tan(theta) * texel * sqrt(2) / 2 (the offset's component along the gradient
