@@ -870,6 +870,7 @@ FuzzFailure CheckCase(const Scene& scene, const std::vector<simd::Target>& targe
     if (stats && scene.render.shadows.method != ShadowMethod::kNone) {
         const ShadowMethod m = scene.render.shadows.method;
         ++stats->shadowCases[m == ShadowMethod::kProjected ? "projected" : m == ShadowMethod::kMap ? "map" : "volume"];
+        if (GouraudLightTerms(scene.render)) ++stats->shadowCases[kGouraudShadowCases];
     }
     if (stats && HasClosedMesh(scene)) ++stats->closedMeshCases;
     // The shared stage first: every later oracle takes its triangles as given.
@@ -1175,7 +1176,10 @@ std::vector<std::string> FuzzReport::SummaryLines() const {
     if (!stats.shadowCases.empty()) {
         std::ostringstream sh;
         sh << "cases with shadows:";
-        for (const auto& [method, n] : stats.shadowCases) sh << " " << method << " " << n;
+        for (const auto& [method, n] : stats.shadowCases)
+            if (method != kGouraudShadowCases) sh << " " << method << " " << n;
+        if (const auto g = stats.shadowCases.find(kGouraudShadowCases); g != stats.shadowCases.end())
+            sh << "; of them with Gouraud shading (each light's term shadowed apart) " << g->second;
         lines.push_back(sh.str());
     }
     for (const auto& [target, worst] : stats.maxErrorOverBound) {

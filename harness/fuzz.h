@@ -44,6 +44,9 @@ struct FuzzFailure {
 // default).
 using SimdFaults = simd::Renderer::Faults;
 
+// FuzzStats::shadowCases' count of the shadowed cases with Gouraud shading.
+inline constexpr const char* kGouraudShadowCases = "gouraud";
+
 struct FuzzStats {
     std::size_t cases = 0, failures = 0, covered = 0, colourAmbiguous = 0, depthAmbiguous = 0, shadowAmbiguous = 0,
                 metamorphicAmbiguous = 0, metamorphicSkipped = 0, twoThreadCases = 0;
@@ -67,7 +70,7 @@ struct FuzzStats {
     // Two-thread frames in which the pool's helper thread drew at all (on a busy machine the
     // caller may draw the whole frame).
     std::size_t twoThreadHelperCases = 0;
-    std::map<std::string, std::size_t> shadowCases;  // by render.shadows.method
+    std::map<std::string, std::size_t> shadowCases;  // by render.shadows.method, and kGouraudShadowCases
     // Polygon cases: scanned polygons, those drawn as fans and why, the polygon oracles' counts.
     std::map<std::string, std::size_t> polygons;
     std::map<std::string, double> maxErrorOverBound;  // per target

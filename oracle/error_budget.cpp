@@ -16,11 +16,9 @@ namespace {
 
 constexpr double u = kFloatUnitRoundoff;
 
-double PowUpper(double x, double n) {
-    // Spec of base x can be at most ~(1 + small)^n in float; cap so that a hopeless base error
-    // gives "anything up to the full highlight" rather than infinity.
-    return x <= 0 ? 0.0 : std::min(std::pow(x, n), 1.1);
-}
+// x^n for x > 0 (else 0), at most `cap`: the largest highlight the kernel can compute, so that
+// a hopeless base error allows the whole highlight rather than infinity.
+double PowUpper(double x, double n, double cap) { return x <= 0 ? 0.0 : std::min(std::pow(x, n), cap); }
 
 }  // namespace
 
@@ -212,13 +210,21 @@ ErrorBudget::TermBound ErrorBudget::LightTermBound(const KernelArithmetic& arith
         const Vec3 h = toLight + v;
         const double len = glm::length(h);
         base = len > 0 ? glm::dot(n, h) / len : 0.0;
-        baseErr = len > 1e-6 ? nErr + 2 * (lErr + vErr + 2 * u) / len + 15 * u : 2.0;
+        // (E + 6)u: the inverse square root of |L + V|^2 within E u, its dot product and sum 6u.
+        baseErr = len > 1e-6 ? nErr + 2 * (lErr + vErr + 2 * u) / len + (arithmetic.invSqrtError + 6) * u : 2.0;
     }
-    const double spec = PowUpper(base, material.n);
-    const double specUpper = PowUpper(std::max(base, 0.0) + baseErr, material.n);
+    // The kernel's base is made of vectors each within lambda = normalizeRoundoffs u of unit
+    // length (step 4): R.V = (1 + l)(1 + v)((1 + n)^2 2 (N.L)(N.V) - L.V) <= 1 + 6 lambda to
+    // first order (|2 (N.L)(N.V)| <= 2), N.H <= 1 + 2 lambda, and their roundings (step 5) below
+    // 16u: at most that however large the base's error, so the highlight at most that to the n,
+    // times pow's own error.
+    const double baseMax = 1 + 6 * normalizeRoundoffs * u + 16 * u;
     const double powRel = arithmetic.PowRelative(base, float(material.n));
+    const double specCap = std::pow(baseMax, material.n) * (1 + arithmetic.PowRelative(1, float(material.n)));
+    const double spec = PowUpper(base, material.n, specCap);
+    const double specUpper = PowUpper(std::max(base, 0.0) + baseErr, material.n, specCap);
     // Results below float's smallest normal (2^-126): within 2^-125 (step 6).
-    const double specErr = std::min(specUpper - spec + powRel * spec + 0x1p-125, 1.1);
+    const double specErr = std::min(specUpper - spec + powRel * spec + 0x1p-125, specCap);
     out.counted = nDotL > 0 || std::abs(nDotL) <= nlErr;
     out.signAmbiguous = std::abs(nDotL) <= nlErr;
     for (int c = 0; c < 3; ++c) {

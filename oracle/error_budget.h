@@ -33,7 +33,8 @@
 //     r = r^2 * invsqrt(r^2) has relative error <= kNormalizeRoundoffs u as well.
 //  5. Dot products of unit vectors: |err(a.b)| <= |a_err| + |b_err| + 4u.
 //     R.V = 2 (N.L)(N.V) - L.V: 2 err(N.L) + 2 err(N.V) + err(L.V) + 9u.
-//     N.H = N.(L+V) * invsqrt(|L+V|^2): err(N) + 2 (err(L) + err(V) + 2u) / |L+V| + 15u.
+//     N.H = N.(L+V) * invsqrt(|L+V|^2): err(N) + 2 (err(L) + err(V) + 2u) / |L+V| + (E + 6)u
+//     (the inverse square root's E u, 15u in all for slr's E = 9).
 //  6. pow(x, n), 0 for x <= 0 (slr's kernel; another declares its own slope and constant,
 //     KernelArithmetic). Integer n (PowIntegerExponent) by binary exponentiation: each
 //     product adds u to its factors' relative errors and x^n expands to n - 1 products, so
@@ -59,6 +60,13 @@
 //     from exact inputs rounded once to float (position u |P|, normal 2u, V as step 4), so
 //     each vertex's bound is steps 4-9 at that vertex; the pixel bound is the worst of the
 //     source triangle's vertex bounds plus step 2/3 for the interpolated colour.
+// 10b. Gouraud with shadows: the ambient term and each light sample's term are slots of their
+//     own (each lit at the vertices by slr's vertex lighting given that light alone: steps 4-9
+//     for the one light, plus u for the fma that adds it to 0). A sample's colour is
+//     A_ambient + sum over l of vis_l A_l, each A within its worst vertex bound plus step 2/3;
+//     vis_l the reference's where certain (a plane's 0 or 1 exactly, a PCF fraction within the
+//     division's D u) and the whole term for its uncertain fraction (step 13); each fma into
+//     the running sum adds u of the final colour (step 8). oracle/gouraud_budget.cpp.
 // 11. Depth: window depth z is a slot (step 2); two triangles whose exact depths at a sample
 //     differ by less than the sum of their bounds may win in either order: ambiguous, counted.
 // 12. View depth (EXR Z) is derived from the stored window depth, inverting the projection's

@@ -54,7 +54,7 @@ METHODS = [
     # a map for an open one, whose volumes are one per triangle and light sample.
     ("soft", None),
 ]
-SHADINGS = ["phong", "flat"]
+SHADINGS = ["phong", "flat", "gouraud"]
 LIGHT_ORDER = ["point", "directional", "area"]
 
 
@@ -139,7 +139,7 @@ def main():
                 shadows = {"method": "volume"} if closed else dict(METHODS[1][1])
             else:
                 light = LIGHT_ORDER[(i + j) % 2]  # point or directional, alternating
-            shading = SHADINGS[(i + j) % len(SHADINGS)]
+            shading = SHADINGS[(2 * i + j) % len(SHADINGS)]  # every mesh meets all three
             specular = "blinn" if (i + j) % 3 else "phong"
             with open(os.path.join(OUT, f"{name}_{method}.json"), "w") as f:
                 # Per-triangle volumes of an open mesh cost a light each: one light there.

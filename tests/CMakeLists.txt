@@ -167,11 +167,21 @@ add_test(NAME Format.SourcesFollowClangFormat
 enable_language(C)
 add_library(slr_faulty_kernel SHARED kernel_abi/faulty_kernel_library.cpp $<TARGET_OBJECTS:slr_faulty_spans>)
 target_link_libraries(slr_faulty_kernel PRIVATE slr_options xsimd)
-# slr's kernel at its declared errors (SSE2 lanes: x86 only), against which a shrunk budget fails.
+# slr's kernel at its declared errors (SSE2 lanes: x86 only): at slr's own (division 1u, 1/sqrt
+# 9u), and at 6144u for one of them (its terms then dominate the budget, which it nearly
+# reaches), against which a budget shrunk by that term fails.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
-  add_library(slr_perturbed_kernel SHARED kernel_abi/perturbed_kernel_library.cpp)
-  target_link_libraries(slr_perturbed_kernel PRIVATE slr_options xsimd)
   set_property(SOURCE kernel_abi/perturbed_kernel_library.cpp APPEND PROPERTY COMPILE_OPTIONS ${SLR_KERNEL_DEBUG_OPTIONS})
+  foreach(_variant "perturbed:1:9" "perturbed_division:6144:9" "perturbed_inv_sqrt:1:6144")
+    string(REPLACE ":" ";" variant "${_variant}")
+    list(GET variant 0 _name)
+    list(GET variant 1 _division)
+    list(GET variant 2 _inv_sqrt)
+    add_library(slr_${_name}_kernel SHARED kernel_abi/perturbed_kernel_library.cpp)
+    target_link_libraries(slr_${_name}_kernel PRIVATE slr_options xsimd)
+    target_compile_definitions(slr_${_name}_kernel PRIVATE SLR_PERTURBED_NAME="${_name}"
+      SLR_PERTURBED_DIVISION=${_division} SLR_PERTURBED_INV_SQRT=${_inv_sqrt})
+  endforeach()
 endif()
 set(SLR_MALFORMED_KERNELS version no_entry no_targets twice none_runs)
 set(_kind 1)
@@ -189,8 +199,10 @@ slr_add_test_binary(slr_tests_kernel_abi kernel_abi/kernel_library_test.cpp)
 add_dependencies(slr_tests_kernel_abi slr_misbehaving_kernel)
 add_dependencies(slr_tests_kernel_abi slr_kernel slr_faulty_kernel)
 if(TARGET slr_perturbed_kernel)
-  add_dependencies(slr_tests_kernel_abi slr_perturbed_kernel)
-  target_compile_definitions(slr_tests_kernel_abi PRIVATE SLR_PERTURBED_KERNEL_LIBRARY="$<TARGET_FILE:slr_perturbed_kernel>")
+  add_dependencies(slr_tests_kernel_abi slr_perturbed_kernel slr_perturbed_division_kernel slr_perturbed_inv_sqrt_kernel)
+  target_compile_definitions(slr_tests_kernel_abi PRIVATE SLR_PERTURBED_KERNEL_LIBRARY="$<TARGET_FILE:slr_perturbed_kernel>"
+    SLR_PERTURBED_DIVISION_KERNEL_LIBRARY="$<TARGET_FILE:slr_perturbed_division_kernel>"
+    SLR_PERTURBED_INV_SQRT_KERNEL_LIBRARY="$<TARGET_FILE:slr_perturbed_inv_sqrt_kernel>")
 endif()
 target_compile_definitions(slr_tests_kernel_abi PRIVATE
   SLR_OWN_KERNEL_LIBRARY="$<TARGET_FILE:slr_kernel>" SLR_FAULTY_KERNEL_LIBRARY="$<TARGET_FILE:slr_faulty_kernel>"

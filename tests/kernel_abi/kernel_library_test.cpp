@@ -125,21 +125,49 @@ TEST(KernelLibrary, PlantedFaultInALoadedKernelIsCaughtAndReduced) {
 #ifdef SLR_PERTURBED_KERNEL_LIBRARY
 // slr's kernel with every division and inverse square root at the error it declares
 // (tests/kernel_abi/perturbed_kernel_library.cpp) stays within the budget derived from that
-// declaration. The catalogue's budget-shrink faults (a roundoff term of the normalisation or of
-// perspective interpolation dropped) survive campaigns of slr's own kernels and must fail here.
-TEST(PerturbedKernel, PassesTheBudgetAtItsDeclaredErrors) {
-    simd::LoadKernelLibrary(SLR_PERTURBED_KERNEL_LIBRARY);
+// declaration: at slr's own declared errors, and at 6144u for the division or the inverse
+// square root, where that operation's terms dominate the budget and the kernel comes within a
+// few thousandths of it. A budget that drops one of those terms fails there (the catalogue's
+// budget_*_dropped faults), where campaigns of slr's own kernels, which never use their
+// declared errors to the full, pass it.
+struct PerturbedCampaign {
+    std::size_t failures = 0;
+    double maxErrorOverBound = 0;
+    std::string firstFailure;
+};
+PerturbedCampaign RunPerturbed(const char* library, const std::string& target) {
+    simd::LoadKernelLibrary(library);
     FuzzOptions o;
     o.seed = 31;
     o.cases = 3000;
     o.stopAfterFailures = 1;
-    o.targets = {LibraryTarget("perturbed:sse2")};
-    o.outDir = (std::filesystem::temp_directory_path() / "slr-perturbed-kernel").string();
+    o.targets = {LibraryTarget(target)};
+    o.outDir = (std::filesystem::temp_directory_path() / ("slr-" + target.substr(0, target.find(':')))).string();
     std::filesystem::remove_all(o.outDir);
     o.progress = false;
     const FuzzReport report = RunFuzz(o);
-    EXPECT_EQ(report.stats.failures, 0u) << (report.buckets.empty() ? "" : report.buckets.begin()->first);
     std::filesystem::remove_all(o.outDir);
+    PerturbedCampaign c{report.stats.failures, 0, report.buckets.empty() ? "" : report.buckets.begin()->first};
+    for (const auto& [name, worst] : report.stats.maxErrorOverBound)
+        c.maxErrorOverBound = std::max(c.maxErrorOverBound, worst);
+    return c;
+}
+
+TEST(PerturbedKernel, PassesTheBudgetAtItsDeclaredErrors) {
+    const PerturbedCampaign c = RunPerturbed(SLR_PERTURBED_KERNEL_LIBRARY, "perturbed:sse2");
+    EXPECT_EQ(c.failures, 0u) << c.firstFailure;
+}
+
+TEST(PerturbedKernel, AtALargeDeclaredDivisionErrorNearlyReachesItsBudget) {
+    const PerturbedCampaign c = RunPerturbed(SLR_PERTURBED_DIVISION_KERNEL_LIBRARY, "perturbed_division:sse2");
+    EXPECT_EQ(c.failures, 0u) << c.firstFailure;
+    EXPECT_GT(c.maxErrorOverBound, 0.9);  // the division's terms are what the kernel spends
+}
+
+TEST(PerturbedKernel, AtALargeDeclaredInverseSquareRootErrorNearlyReachesItsBudget) {
+    const PerturbedCampaign c = RunPerturbed(SLR_PERTURBED_INV_SQRT_KERNEL_LIBRARY, "perturbed_inv_sqrt:sse2");
+    EXPECT_EQ(c.failures, 0u) << c.firstFailure;
+    EXPECT_GT(c.maxErrorOverBound, 0.9);
 }
 #endif
 
