@@ -818,6 +818,49 @@ FuzzFailure CheckDepthOutcomes(const Scene& scene, const simd::Renderer& rendere
     return {};
 }
 
+// Shadow volumes: at the samples whose shadow decision the reference left open
+// (a.shadowAmbiguousPixels), the frame's colour is the reference's shaded with the
+// visibilities the renderer's own volumes give under the stencil rule
+// (Renderer::VolumeVisibility, from its own float depths), within the budget without any
+// shadow allowance. A decision its volumes do not make (a depth compare loosened by an ulp, a
+// count's sign) fails here, where the budget's allowance of either decision passes it.
+FuzzFailure CheckStencilDecisions(const Scene& scene, const simd::Renderer& renderer, const Image& img,
+                                  const Image& reference, const ref::RenderOutputs& out,
+                                  const simd::ErrorBudget& budget, const simd::Agreement& a, const char* target,
+                                  FuzzStats* stats) {
+    if (scene.render.shadows.method != ShadowMethod::kVolume || a.shadowAmbiguousPixels.empty()) return {};
+    // ExpandLights' order from the kernel's (the directional samples first, each kind in order).
+    const std::vector<LightSample> samples = ExpandLights(scene.lights);
+    std::vector<std::size_t> kernelIndex(samples.size());
+    std::size_t next = 0;
+    for (int pass = 0; pass < 2; ++pass)
+        for (std::size_t l = 0; l < samples.size(); ++l)
+            if (samples[l].directional == (pass == 0)) kernelIndex[l] = next++;
+    for (std::size_t p : a.shadowAmbiguousPixels) {
+        if (img.triangle[p] != reference.triangle[p]) continue;  // (another surface: the depth oracle's)
+        const int i = int(p % std::size_t(scene.width)), j = int(p / std::size_t(scene.width));
+        const std::vector<float> decided = renderer.VolumeVisibility(i, j);
+        if (decided.size() != samples.size()) return {};
+        std::vector<double> vis(samples.size());
+        for (std::size_t l = 0; l < samples.size(); ++l) vis[l] = decided[kernelIndex[l]];
+        Vec3 expected(0);
+        const simd::SampleBudget b = budget.Colour(reference.triangle[p], out.samples[p], i, j, &vis, &expected);
+        if (stats) ++stats->stencilDecided;
+        for (int c = 0; c < 3; ++c) {
+            const double got = img.rgb[3 * p + std::size_t(c)];
+            if (!(std::abs(got - expected[c]) <= b.colour[c])) {
+                std::ostringstream d;
+                d << PixelName(scene, p) << " channel " << c << ": simd " << got << ", the reference under the "
+                  << "stencil's decisions (visibility";
+                for (double v : vis) d << " " << v;
+                d << ") " << expected[c] << " within " << b.colour[c];
+                return {"shadow decision its own volumes do not make", target, d.str()};
+            }
+        }
+    }
+    return {};
+}
+
 // An object every edge of which (by position: seams count as shared) is shared by two faces.
 bool HasClosedMesh(const Scene& scene) {
     for (const Object& o : scene.objects) {
@@ -962,6 +1005,10 @@ FuzzFailure CheckCase(const Scene& scene, const std::vector<simd::Target>& targe
         }
         if (!a.Passed()) return {a.failKind, name, PixelDetail(a)};
         if (FuzzFailure f = CheckDepthOutcomes(scene, renderer, img, a, name, stats); f.Failed()) return f;
+        if (FuzzFailure f = CheckStencilDecisions(scene, renderer, img, reference, out,
+                                                  bounds.For(simd::ArithmeticOf(t)).Budget(), a, name, stats);
+            f.Failed())
+            return f;
         // The display frame of the same scene on the same target.
         simd::Renderer display(scene, t, simd::FrameFormat::kRgba8, shadowGeometry, faults);
         display.RenderFrame();
@@ -1143,7 +1190,8 @@ std::vector<std::string> FuzzReport::SummaryLines() const {
     std::ostringstream more;
     more << "depth outcomes the exact depths left open, decided by the kernel's own depths: "
          << stats.depthDecidedByKernel << " (" << stats.depthKernelTies
-         << " exact float ties); RGBA8 frames checked: " << stats.rgba8Frames
+         << " exact float ties); shadow-ambiguous volume samples checked under the stencil's own decisions: "
+         << stats.stencilDecided << "; RGBA8 frames checked: " << stats.rgba8Frames
          << "; cases with several tiles: " << stats.multiTileCases << ", with a closed mesh: " << stats.closedMeshCases;
     lines.push_back(more.str());
     std::ostringstream shared;
@@ -1227,6 +1275,7 @@ nlohmann::json FuzzSummaryJson(const FuzzOptions& options, const FuzzReport& rep
                     {"two_thread_cases_with_helper", st.twoThreadHelperCases},
                     {"depth_decided_by_kernel", st.depthDecidedByKernel},
                     {"depth_kernel_ties", st.depthKernelTies},
+                    {"stencil_decided", st.stencilDecided},
                     {"rgba8_frames", st.rgba8Frames},
                     {"multi_tile_cases", st.multiTileCases},
                     {"closed_mesh_cases", st.closedMeshCases},
@@ -1371,6 +1420,7 @@ nlohmann::json FuzzStatsJson(const FuzzStats& s) {
             {"two_thread_helper_cases", s.twoThreadHelperCases},
             {"depth_decided_by_kernel", s.depthDecidedByKernel},
             {"depth_kernel_ties", s.depthKernelTies},
+            {"stencil_decided", s.stencilDecided},
             {"rgba8_frames", s.rgba8Frames},
             {"multi_tile_cases", s.multiTileCases},
             {"closed_mesh_cases", s.closedMeshCases},
@@ -1394,6 +1444,7 @@ FuzzStats FuzzStatsFromJson(const nlohmann::json& j) {
     s.metamorphicSkipped = j.at("metamorphic_skipped"), s.twoThreadCases = j.at("two_thread_cases");
     s.twoThreadHelperCases = j.at("two_thread_helper_cases"), s.depthDecidedByKernel = j.at("depth_decided_by_kernel");
     s.depthKernelTies = j.at("depth_kernel_ties"), s.rgba8Frames = j.at("rgba8_frames");
+    s.stencilDecided = j.value("stencil_decided", std::size_t{0});  // (absent in older summaries)
     s.multiTileCases = j.at("multi_tile_cases"), s.closedMeshCases = j.at("closed_mesh_cases");
     s.sharedStageVertices = j.at("shared_stage_vertices"), s.sharedStageTriangles = j.at("shared_stage_triangles");
     s.sharedStageAmbiguous = j.at("shared_stage_ambiguous");
@@ -1423,6 +1474,7 @@ void FuzzStats::Add(const FuzzStats& o) {
     metamorphicAmbiguous += o.metamorphicAmbiguous, metamorphicSkipped += o.metamorphicSkipped;
     twoThreadCases += o.twoThreadCases, twoThreadHelperCases += o.twoThreadHelperCases;
     depthDecidedByKernel += o.depthDecidedByKernel, depthKernelTies += o.depthKernelTies;
+    stencilDecided += o.stencilDecided;
     rgba8Frames += o.rgba8Frames, multiTileCases += o.multiTileCases, closedMeshCases += o.closedMeshCases;
     sharedStageVertices += o.sharedStageVertices, sharedStageTriangles += o.sharedStageTriangles;
     sharedStageAmbiguous += o.sharedStageAmbiguous, frontEndTriangles += o.frontEndTriangles;

@@ -57,6 +57,8 @@ struct FuzzStats {
     // kernel's own depths (the nearer wins; at equal float depths the earlier triangle), and
     // how many of those were exact float ties.
     std::size_t depthDecidedByKernel = 0, depthKernelTies = 0;
+    // Shadow-ambiguous samples of volume scenes checked under the renderer's own stencil decisions.
+    std::size_t stencilDecided = 0;
     std::size_t rgba8Frames = 0;     // RGBA8 frames checked against the float frame quantised
     std::size_t multiTileCases = 0;  // cases whose frame has more than one tile
     std::size_t closedMeshCases = 0;

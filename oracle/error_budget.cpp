@@ -302,7 +302,8 @@ void ErrorBudget::Visibility(std::uint32_t t, const ref::SampleVaryings& s, int 
     for (double a : visAmbiguity) out.shadowAmbiguous |= a > 0;
 }
 
-SampleBudget ErrorBudget::Colour(std::uint32_t t, const ref::SampleVaryings& s, int i, int j) const {
+SampleBudget ErrorBudget::Colour(std::uint32_t t, const ref::SampleVaryings& s, int i, int j,
+                                 const std::vector<double>* decided, Vec3* expected) const {
     const TriangleModel& tm = triangles_[t];
     SampleBudget out;
     const double q = camera_.perspective ? 1.0 / s.viewDepth : 1.0;
@@ -327,7 +328,15 @@ SampleBudget ErrorBudget::Colour(std::uint32_t t, const ref::SampleVaryings& s, 
             return out;
         }
         std::vector<double> vis, visAmbiguity;
-        Visibility(t, s, i, j, pErr, s.normal, v, vis, visAmbiguity, out);
+        if (decided) {
+            vis = *decided, visAmbiguity.assign(vis.size(), 0.0);
+            if (expected) {
+                *expected = s.colour;
+                for (std::size_t l = 0; l < vis.size(); ++l) *expected += vis[l] * s.lightColours[l];
+            }
+        } else {
+            Visibility(t, s, i, j, pErr, s.normal, v, vis, visAmbiguity, out);
+        }
         return GouraudWithShadows(t, s, q, vis, visAmbiguity, out);
     }
     const auto& source = world_.triangles[screen_[t].source];
@@ -351,7 +360,12 @@ SampleBudget ErrorBudget::Colour(std::uint32_t t, const ref::SampleVaryings& s, 
     bool ambiguous = false;
     if (FlipsPerSample(scene_.render) && glm::dot(n, v) < 0) n = -n;
     std::vector<double> vis, visAmbiguity;
-    if (shadows_) Visibility(t, s, i, j, pErr, n, v, vis, visAmbiguity, out);
+    if (decided) {
+        vis = *decided, visAmbiguity.assign(vis.size(), 0.0);
+        if (expected) *expected = ref::Illuminate(lighting_, material, s.position, n, v, vis.data());
+    } else if (shadows_) {
+        Visibility(t, s, i, j, pErr, n, v, vis, visAmbiguity, out);
+    }
     Vec3 shadowFlip(0), lightingFlip(0);
     Vec3 bound = LightingBound(arithmetic_, s.position, n, v, pErr, nErr, vErr, material, &ambiguous,
                                shadows_ ? vis.data() : nullptr, shadows_ ? visAmbiguity.data() : nullptr, &shadowFlip,
@@ -520,6 +534,7 @@ Agreement CompareToReference(const Scene& scene, const std::vector<ScreenTriangl
             const SampleBudget& b = bounds.Colour(idx, r, samples[idx], i, j);
             a.colourAmbiguous += b.ambiguous;
             a.shadowAmbiguous += b.shadowAmbiguous;
+            if (b.shadowAmbiguous) a.shadowAmbiguousPixels.push_back(idx);
             bool flipped = false;
             double flipError = 0;
             for (int c = 0; c < 3; ++c) {

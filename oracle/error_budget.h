@@ -171,7 +171,11 @@ public:
                 std::shared_ptr<const ref::ShadowModel> shadows = nullptr, KernelArithmetic arithmetic = {});
 
     // Bound for the sample of triangle `t` at pixel (i, j), where the reference computed `s`.
-    SampleBudget Colour(std::uint32_t t, const ref::SampleVaryings& s, int i = 0, int j = 0) const;
+    // decided: each light sample's visibility (ExpandLights' order) as the SIMD renderer must
+    // have taken it, instead of the reference's with its uncertainty (the stencil oracle);
+    // expected then receives the reference's colour at the sample under those visibilities.
+    SampleBudget Colour(std::uint32_t t, const ref::SampleVaryings& s, int i = 0, int j = 0,
+                        const std::vector<double>* decided = nullptr, Vec3* expected = nullptr) const;
     // Bound on |z_simd - z| of triangle t's window depth at any of its samples.
     double WindowDepth(std::uint32_t t) const { return triangles_[t].zError; }
     // Bound on the view depth error (EXR Z) at a sample of triangle t with view depth d.
@@ -246,9 +250,10 @@ struct Agreement {
     // Where (pixel indices): a caller with the SIMD renderer's own depths there decides them
     // exactly (the fuzzer's depth-test oracle).
     std::vector<std::size_t> depthAmbiguousPixels;
-    std::size_t depthMismatches = 0;  // different winners beyond it
-    std::size_t colourAmbiguous = 0;  // step 9 samples (checked with the widened bound)
-    std::size_t shadowAmbiguous = 0;  // step 13 samples (likewise)
+    std::vector<std::size_t> shadowAmbiguousPixels;  // likewise, for the stencil oracle
+    std::size_t depthMismatches = 0;                 // different winners beyond it
+    std::size_t colourAmbiguous = 0;                 // step 9 samples (checked with the widened bound)
+    std::size_t shadowAmbiguous = 0;                 // step 13 samples (likewise)
     // Decision flips: ambiguous samples whose error is beyond the bound without the flip
     // allowances (SampleBudget::colourWithoutFlips): the SIMD renderer took a light's
     // visibility (shadow, step 13) or its N.L sign or lit side (lighting, step 9) the other way

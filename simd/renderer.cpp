@@ -185,6 +185,7 @@ void Renderer::RunFrontEnd(RenderStats* stats) {
 void Renderer::RenderFrame(RenderStats* stats) {
     RunFrontEnd();
     RendererState& state = *state_;
+    state.stencilOracle.clear();
     ProjectShadowGeometry(state);
     DrawTiles(state);
     if (stats) *stats = state.stats;
@@ -224,6 +225,7 @@ std::string Renderer::CompareFrontEndWithScalar(std::size_t* triangles) const {
 std::vector<Renderer::DepthCandidate> Renderer::DepthCandidates(int i, int j) const {
     return simd::DepthCandidates(*state_, i, j);
 }
+std::vector<float> Renderer::VolumeVisibility(int i, int j) const { return simd::VolumeVisibility(*state_, i, j); }
 
 Image Render(const Scene& scene, Target target, const Renderer::Faults& faults) {
     Renderer renderer(scene, target, FrameFormat::kFloat, faults);

@@ -133,6 +133,15 @@ public:
     };
     std::vector<DepthCandidate> DepthCandidates(int i, int j) const;
 
+    // For the stencil oracle, after a float-frame RenderFrame of a scene with shadow volumes
+    // (z-fail counting): each light sample's visibility (kernel order) at pixel (i, j) as the
+    // stencil rule decides it from this frame's own float depths: of the light's volume faces
+    // covering the sample, those failing the depth test against the stored depth (not nearer)
+    // count +1 facing away, -1 facing the camera, and a count of 0 is lit; the faces of the
+    // visible surface's own volume count by their role (a triangle's own: not at all; a lit
+    // near cap: as lying just on the light's side of it). Empty for other scenes.
+    std::vector<float> VolumeVisibility(int i, int j) const;
+
 private:
     std::unique_ptr<RendererState> state_;  // simd/renderer_state.h
 };

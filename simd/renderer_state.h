@@ -16,6 +16,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <new>
@@ -268,6 +269,8 @@ struct RendererState {
     std::vector<Bins> shadowBins;
     RenderStats stats;
     FramePlanes frame;
+    // Renderer::VolumeVisibility's stencil counts per tile (per light, per sample), this frame's.
+    mutable std::map<std::size_t, std::vector<int>> stencilOracle;
 
     // Threads.
     std::vector<TileScratch> scratch;  // one per thread
@@ -337,6 +340,7 @@ void DrawTiles(RendererState& state);
 void DrawTile(RendererState& state, int tileX, int tileY, TileScratch& scratch);
 void Resolve(RendererState& state, int x0, int y0, int cols, int rows, TileScratch* scratch);
 std::vector<Renderer::DepthCandidate> DepthCandidates(const RendererState& state, int i, int j);
+std::vector<float> VolumeVisibility(const RendererState& state, int i, int j);
 Image ToImage(const RendererState& state);
 // thread_policy.cpp
 void ConfigureThreads(RendererState& state);

@@ -186,6 +186,73 @@ std::vector<Renderer::DepthCandidate> DepthCandidates(const RendererState& state
     return out;
 }
 
+// The stencil rule re-applied, written from GL's z-fail counting rather than from the pass
+// (StencilVolumes): the depth test a volume face fails is "not nearer than the stored depth",
+// in the float the pass interpolates the face's depth in. A tile's decisions at once (the
+// oracle asks for many samples of a tile), kept until the next frame.
+std::vector<float> VolumeVisibility(const RendererState& state, int i, int j) {
+    if (!state.shadows || state.shadows->method != ShadowMethod::kVolume || state.frame.format != FrameFormat::kFloat ||
+        state.stencilCounting != Renderer::StencilCounting::kZFail)
+        return {};
+    const std::size_t lights = state.shadowScreen.size();
+    if (i < 0 || j < 0 || i >= state.scene.width || j >= state.scene.height) return std::vector<float>(lights, 1.0f);
+    const int tileX = i / state.tileSize, tileY = j / state.tileSize;
+    const int x0 = tileX * state.tileSize, y0 = tileY * state.tileSize;
+    const int x1 = std::min(x0 + state.tileSize, state.scene.width),
+              y1 = std::min(y0 + state.tileSize, state.scene.height);
+    const int cols = x1 - x0, rows = y1 - y0;
+    const std::size_t bin = std::size_t(tileY) * std::size_t(state.tilesX) + std::size_t(tileX);
+    std::vector<int>& counts = state.stencilOracle[bin];  // per light, per tile sample
+    if (counts.empty()) {
+        counts.assign(lights * std::size_t(cols) * std::size_t(rows), 0);
+        TileScratch s;
+        s.spans.resize(std::size_t(state.tileSize));
+        for (std::size_t l = 0; l < lights; ++l) {
+            const ScreenGeometry& g = state.shadowScreen[l];
+            const Bins& bins = state.shadowBins[l];
+            int* count = &counts[l * std::size_t(cols) * std::size_t(rows)];
+            for (std::uint32_t k = bins.start[bin]; k < bins.start[bin + 1]; ++k) {
+                const std::uint32_t v = bins.tris[k];
+                const ScreenGeometry::Triangle& face = g.triangles[v];
+                const int away = face.backFacing ? 1 : -1;  // +1 facing away from the camera
+                const VolumeRole role = state.shadows->role[l][face.source];
+                const std::uint32_t occluder = state.shadows->occluder[l][face.source];
+                const double z0 = g.vertices[face.v[0]].zWin;
+                const float a0 = float(z0), d1 = float(g.vertices[face.v[1]].zWin - z0),
+                            d2 = float(g.vertices[face.v[2]].zWin - z0);
+                const int n = TileSpans(state, PrepareWalk(g, v, false), x0, x1, y0, y1, s);
+                for (int si = 0; si < n; ++si) {
+                    const SpanInput& span = s.spans[std::size_t(si)];
+                    for (int x = span.x0; x < span.x1; ++x) {
+                        const std::size_t at = std::size_t(span.y + y0) * state.frame.stride + std::size_t(x + x0);
+                        const std::uint32_t surface = state.frame.id[at];
+                        if (surface == kNoTriangle) continue;
+                        int& c = count[std::size_t(span.y) * std::size_t(cols) + std::size_t(x)];
+                        if (state.setUp.sources[surface] == occluder && role != VolumeRole::kMeshOther) {
+                            // The surface's own volume: its triangle's casts nothing on it; a
+                            // lit near cap lies just on the light's side: behind the surface
+                            // from outside the volume (the cap faces the camera), in front from
+                            // inside.
+                            if (role != VolumeRole::kTriangle && !face.backFacing) c += away;
+                            continue;
+                        }
+                        const float t = float(x - span.x0);
+                        const float b1 = span.b1 + t * span.db1, b2 = span.b2 + t * span.db2;
+                        const float depth = a0 + b1 * d1 + b2 * d2;
+                        const bool nearer = depth < state.frame.z[at];
+                        if (!nearer) c += away;
+                    }
+                }
+            }
+        }
+    }
+    std::vector<float> visibility(lights);
+    const std::size_t sample = std::size_t(j - y0) * std::size_t(cols) + std::size_t(i - x0);
+    for (std::size_t l = 0; l < lights; ++l)
+        visibility[l] = counts[l * std::size_t(cols) * std::size_t(rows) + sample] == 0 ? 1.0f : 0.0f;
+    return visibility;
+}
+
 static_assert(kResolveNoTriangle == kNoTriangle);
 
 // The tile into the frame by the target's ResolveKernel (vector wide: it runs once per pixel);
