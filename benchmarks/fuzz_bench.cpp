@@ -3,7 +3,7 @@
 // target this CPU runs, as `slr fuzz` does. Counter: cases per second.
 #include <benchmark/benchmark.h>
 
-#include "harness/fuzz.h"
+#include "harness/fuzz/fuzz.h"
 
 namespace slr::bench {
 namespace {

@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "core/geometry.h"
-#include "harness/scene_io.h"
+#include "harness/io/scene_io.h"
 #include "reference/raster.h"
 
 namespace slr::bench {

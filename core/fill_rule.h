@@ -6,7 +6,7 @@
 // edge functions positive inside), so a top edge has dy == 0, dx > 0 and a left edge dy < 0.
 // Two triangles sharing an edge see it in opposite directions: exactly one owns its samples.
 // Shared code is what the renderers cannot check against each other; the GL leg
-// (harness/gl_raster.h) holds it to llvmpipe's rule.
+// (harness/gl/gl_raster.h) holds it to llvmpipe's rule.
 #pragma once
 
 #include <cstdint>

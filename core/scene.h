@@ -83,7 +83,7 @@ struct Object {
     bool receiver = false;  // receives projected shadows
     std::string label;      // e.g. "objects[2]" or the mesh path, for messages
     // A mesh file's faces of more than three vertices that are not planar or not convex: they
-    // are drawn as their fans of triangles, not scanned as polygons (harness/scene_io.cpp).
+    // are drawn as their fans of triangles, not scanned as polygons (harness/io/scene_io.cpp).
     std::size_t facesFanned = 0;
 };
 

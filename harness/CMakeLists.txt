@@ -1,25 +1,33 @@
 # SPDX-License-Identifier: MIT
 # slr_harness: scene I/O, image I/O and comparison, POV-Ray, fuzzer, report; and the `slr` CLI.
 add_library(slr_harness STATIC
-  cli.cpp
-  crosscheck.cpp
-  fuzz.cpp
-  fuzz_isolated.cpp
-  gl_raster.cpp
-  image_compare.cpp
-  image_io.cpp
-  junit.cpp
-  man_page.cpp
-  merge.cpp
-  mesh_io.cpp
-  pov_shadows.cpp
-  povray.cpp
-  report.cpp
-  report_data.cpp
-  report_files.cpp
-  scene_io.cpp
-  shards.cpp
-  summary_file.cpp
+  # io/: scene files, meshes, images and their comparison.
+  io/scene_io.cpp
+  io/mesh_io.cpp
+  io/image_io.cpp
+  io/image_compare.cpp
+  # povray/: the scene as POV-Ray renders it, the runs, the shadow masks.
+  povray/povray.cpp
+  povray/pov_shadows.cpp
+  # gl/: Mesa's llvmpipe as the coverage oracle.
+  gl/gl_raster.cpp
+  # crosscheck/: the main job, every bundled scene through every renderer.
+  crosscheck/crosscheck.cpp
+  # fuzz/: generate -> check -> reduce -> record; isolated children for foreign kernels.
+  fuzz/fuzz.cpp
+  fuzz/isolated.cpp
+  # campaign/: shards of one campaign and their merge.
+  campaign/shards.cpp
+  campaign/merge.cpp
+  # report/: the HTML report, its data, JUnit, summary files.
+  report/report.cpp
+  report/report_data.cpp
+  report/report_files.cpp
+  report/junit.cpp
+  report/summary_file.cpp
+  # cli/: the `slr` command line and its man page.
+  cli/cli.cpp
+  cli/man_page.cpp
 )
 add_library(slr::harness ALIAS slr_harness)
 target_compile_definitions(slr_harness PRIVATE SLR_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SLR_VERSION="${PROJECT_VERSION}")
@@ -46,5 +54,5 @@ else()
 endif()
 target_link_libraries(slr_harness PUBLIC nlohmann_json::nlohmann_json)
 
-add_executable(slr main.cpp)
+add_executable(slr cli/main.cpp)
 target_link_libraries(slr PRIVATE slr_harness)

@@ -45,7 +45,7 @@ LIGHTS = {
 }
 FILL = {"type": "point", "position": [-3.5, 3.0, 1.0], "intensity": [0.25, 0.28, 0.34], "attenuation": 2.0}
 # The methods; map: bias 0.05 is above the ground's acne threshold sqrt(2)(pcf + 1/2) texel tan(theta)
-# at 1024 texels (harness/pov_shadows.h), small beside the lifts and thin parts.
+# at 1024 texels (harness/povray/pov_shadows.h), small beside the lifts and thin parts.
 METHODS = [
     ("projected", {"method": "projected"}),
     ("map", {"method": "map", "map_size": 1024, "bias": 0.05, "pcf": 1}),

@@ -27,7 +27,7 @@ KEY_LIGHT = {"type": "point", "position": [2.2, 4.0, 2.0], "intensity": [0.95, 0
 SHADOWS = {
     "projected": {"method": "projected"},
     # bias 0.05: above the ground's derived acne threshold sqrt(2)(pcf + 1/2) texel tan(theta)
-    # (harness/pov_shadows.h) at 1024 texels, small beside the cow's 0.6 leg height.
+    # (harness/povray/pov_shadows.h) at 1024 texels, small beside the cow's 0.6 leg height.
     "map": {"method": "map", "map_size": 1024, "bias": 0.05, "pcf": 1},
     "volume": {"method": "volume"},
 }

@@ -169,8 +169,10 @@ add_library(slr_faulty_kernel SHARED kernel_abi/faulty_kernel_library.cpp $<TARG
 target_link_libraries(slr_faulty_kernel PRIVATE slr_options xsimd)
 # slr's kernel at its declared errors (SSE2 lanes: x86 only): at slr's own (division 1u, 1/sqrt
 # 9u), and at 6144u for one of them (its terms then dominate the budget, which it nearly
-# reaches), against which a budget shrunk by that term fails.
-if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+# reaches), against which a budget shrunk by that term fails. Not in the sanitizer build: they
+# check the budget's arithmetic, which the release build's run checks alike, and their campaigns
+# were half of that build's test time.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND NOT SLR_SANITIZE)
   set_property(SOURCE kernel_abi/perturbed_kernel_library.cpp APPEND PROPERTY COMPILE_OPTIONS ${SLR_KERNEL_DEBUG_OPTIONS})
   foreach(_variant "perturbed:1:9" "perturbed_division:6144:9" "perturbed_inv_sqrt:1:6144")
     string(REPLACE ":" ";" variant "${_variant}")

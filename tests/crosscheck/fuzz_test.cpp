@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // The fuzzer's proof: planted faults are found within a bounded number of cases and reduced to
 // at most 3 triangles and 1 light; generation is reproducible; sharding splits without overlap.
-#include "harness/fuzz.h"
+#include "harness/fuzz/fuzz.h"
 
 #include <csignal>
 #include <cstdlib>
@@ -11,7 +11,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "harness/scene_io.h"
+#include "harness/io/scene_io.h"
 #include "oracle/shared_stage_check.h"
 #include "reference/renderer.h"
 #include "simd/renderer.h"

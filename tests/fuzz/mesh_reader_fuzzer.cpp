@@ -6,7 +6,7 @@
 #include <string>
 
 #include "harness/errors.h"
-#include "harness/mesh_io.h"
+#include "harness/io/mesh_io.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     if (size == 0) return 0;

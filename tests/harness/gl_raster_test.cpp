@@ -5,7 +5,7 @@
 // made with the other rule for horizontal edges differs at exactly their samples; a triangle
 // beyond GL's unclipped range is counted, not compared; a depth order within float reach is a
 // counted tie. llvmpipe must be there (the test command installs it): a missing driver fails.
-#include "harness/gl_raster.h"
+#include "harness/gl/gl_raster.h"
 
 #include <algorithm>
 #include <array>

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // The four comparison metrics on small images whose differences are known, and the 16-bit
 // quantisation that POV-Ray's output is compared with.
-#include "harness/image_compare.h"
+#include "harness/io/image_compare.h"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Image files: 16-bit PNG written and read back exactly (linear and sRGB), float EXR, the
 // clip to [0, 1], a clear error for an unknown extension, and the sRGB transfer function.
-#include "harness/image_io.h"
+#include "harness/io/image_io.h"
 
 #include <cmath>
 #include <filesystem>

@@ -2,7 +2,7 @@
 // slr merge: shards of a campaign combined equal the campaign run whole; a failing, crashed,
 // missing or stopped shard is reported, never dropped; summaries that do not belong together
 // are refused.
-#include "harness/merge.h"
+#include "harness/campaign/merge.h"
 
 #include <filesystem>
 #include <fstream>
@@ -11,10 +11,10 @@
 
 #include <gtest/gtest.h>
 
-#include "harness/crosscheck.h"
+#include "harness/crosscheck/crosscheck.h"
 #include "harness/errors.h"
-#include "harness/fuzz.h"
-#include "harness/summary_file.h"
+#include "harness/fuzz/fuzz.h"
+#include "harness/report/summary_file.h"
 
 namespace slr::test {
 namespace {

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // OFF and OBJ readers: valid variants load, each malformed file gives its file:line error.
-#include "harness/mesh_io.h"
+#include "harness/io/mesh_io.h"
 
 #include <gtest/gtest.h>
 

@@ -2,13 +2,13 @@
 // POV-Ray's shadow rule (PovRayShadows) at points with known answers, and the per-sample
 // comparison of a scene's shadow method with it (CompareShadowMasks), which must explain every
 // difference on the bundled scenes and fail when the rule is given the wrong light.
-#include "harness/pov_shadows.h"
+#include "harness/povray/pov_shadows.h"
 
 #include <string>
 
 #include <gtest/gtest.h>
 
-#include "harness/scene_io.h"
+#include "harness/io/scene_io.h"
 #include "reference/renderer.h"
 #include "tests/common/scene_builders.h"
 

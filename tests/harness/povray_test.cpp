@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // POV-Ray: the runner's failure modes, and one scene per POV-Ray rule of docs/design.md section 5 whose POV-Ray
 // render must match the reference on interior pixels within 2/65535.
-#include "harness/povray.h"
+#include "harness/povray/povray.h"
 
 #include <chrono>
 #include <cstdlib>
@@ -14,7 +14,7 @@
 #include <gtest/gtest.h>
 
 #include "core/geometry.h"
-#include "harness/crosscheck.h"
+#include "harness/crosscheck/crosscheck.h"
 #include "harness/errors.h"
 #include "reference/renderer.h"
 #include "tests/common/scene_builders.h"

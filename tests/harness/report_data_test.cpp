@@ -3,7 +3,7 @@
 // pixel script's filter and zlib stream undone, a pixel script read back and checked against
 // the frames it was made from, the histogram's bins at their edges, the log heat map's stops,
 // the readout's pixel classes on a hand-made frame.
-#include "harness/report_data.h"
+#include "harness/report/report_data.h"
 
 #include <cmath>
 #include <cstring>

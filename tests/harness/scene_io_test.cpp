@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // Scene format v1: every malformed input gives its documented one-line error.
-#include "harness/scene_io.h"
+#include "harness/io/scene_io.h"
 
 #include <fstream>
 #include <functional>

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // --shard: I/N from the command line, auto from a Slurm job array (honouring its first ID and
 // step), auto/N from a Kubernetes Indexed Job; a one-line error for anything else.
-#include "harness/shards.h"
+#include "harness/campaign/shards.h"
 
 #include <map>
 #include <string>

@@ -17,8 +17,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "harness/fuzz.h"
-#include "harness/scene_io.h"
+#include "harness/fuzz/fuzz.h"
+#include "harness/io/scene_io.h"
 #include "oracle/error_budget.h"
 #include "simd/dispatch.h"
 #include "simd/renderer.h"

@@ -9,7 +9,7 @@
 
 #include "../common/scene_builders.h"
 #include "core/vertex_stage.h"
-#include "harness/scene_io.h"
+#include "harness/io/scene_io.h"
 #include "reference/renderer.h"
 #include "reference/shadows.h"
 

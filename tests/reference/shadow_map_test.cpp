@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-#include "harness/scene_io.h"
+#include "harness/io/scene_io.h"
 #include "reference/renderer.h"
 #include "tests/common/scene_builders.h"
 

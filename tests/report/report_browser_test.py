@@ -9,7 +9,7 @@ every image loads; one summary row per scene; the "failed" filter shows the fail
 alone; the flip control, the arrow keys and a click change the image shown; the readout under
 the pointer shows the hand-computed values, and at pixels of every kind (background, edges,
 the planted fault's failing columns, escaped differences) every field equals what this script's
-own decoder of the pixel data (zlib, the planar filter, the codes: harness/report_data.h)
+own decoder of the pixel data (zlib, the planar filter, the codes: harness/report/report_data.h)
 prints with JavaScript's number formatting; the console has no errors. Saves a screenshot.
 
   report_browser_test.py --slr build/harness/slr --scenes tests/data/report --out build/report-test

@@ -10,7 +10,7 @@
 
 #include <gtest/gtest.h>
 
-#include "harness/scene_io.h"
+#include "harness/io/scene_io.h"
 #include "oracle/error_budget.h"
 #include "reference/renderer.h"
 #include "simd/renderer.h"

@@ -1,5 +1,0 @@
-// SPDX-License-Identifier: MIT
-// Entry point of the `slr` executable.
-#include "harness/cli.h"
-
-int main(int argc, char** argv) { return slr::RunCommandLine(argc, argv); }
