@@ -14,7 +14,13 @@ add_library(slr_harness STATIC
   # crosscheck/: the main job, every bundled scene through every renderer.
   crosscheck/crosscheck.cpp
   # fuzz/: generate -> check -> reduce -> record; isolated children for foreign kernels.
-  fuzz/fuzz.cpp
+  fuzz/random_shapes.cpp
+  fuzz/generate.cpp
+  fuzz/check_case.cpp
+  fuzz/reduce.cpp
+  fuzz/summary.cpp
+  fuzz/crash_recorder.cpp
+  fuzz/run.cpp
   fuzz/isolated.cpp
   # campaign/: shards of one campaign and their merge.
   campaign/shards.cpp

@@ -331,11 +331,11 @@ CATALOGUE = [
           "a helper joins a job the caller has closed (and may have finished)"),
     # The fuzzer's own oracles: a lenient oracle passes every correct renderer, so it is the
     # oracle's test (a planted renderer fault it must name) that has to fail.
-    Fault("oracle_depth_outcomes_lenient", "oracle", "harness/fuzz/fuzz.cpp",
+    Fault("oracle_depth_outcomes_lenient", "oracle", "oracle/frame_checks.cpp",
           "        if (img.triangle[p] != expected) {", "        if (false) {",
           "the kernel-depth decision of ambiguous pixels accepts any winner",
           test="Faults/FuzzFindsPlantedFault.AndReducesIt/DepthTieToLater"),
-    Fault("oracle_rgba8_lenient", "oracle", "harness/fuzz/fuzz.cpp",
+    Fault("oracle_rgba8_lenient", "oracle", "harness/fuzz/check_case.cpp",
           "if (FuzzFailure f = CheckDisplayFrame(scene, img, display.ToImage(), name); f.Failed()) return f;",
           "(void)CheckDisplayFrame;",
           "the RGBA8 display frame never compared with the float frame",
@@ -388,7 +388,7 @@ CATALOGUE = [
           "if (ip > 0 && (kd > 0 || ks > 0)) out.ambiguous = true;", "if (ip < 0) out.ambiguous = true;",
           "step 9 stops counting a grazing light's samples as ambiguous",
           test="ErrorBudget.AGrazingLightAllowsItsWholeTermAndIsAmbiguous", binary="slr_tests_oracle"),
-    Fault("reducer_compacts_blindly", "harness", "harness/fuzz/fuzz.cpp",
+    Fault("reducer_compacts_blindly", "harness", "harness/fuzz/reduce.cpp",
           "if (stillFails(compact)) cur = std::move(compact);", "cur = std::move(compact);",
           "the reducer drops unused vertices even when the case then passes (the repro on disk passes)",
           test="Faults/FuzzFindsPlantedFault.AndReducesIt/GouraudVertexLaneMask"),
@@ -398,13 +398,13 @@ CATALOGUE = [
           test="ShadowMasks.PeterPanningOfTheSlopeBiasIsExplained", binary="slr_tests_harness"),
     # The harness's own paths that no renderer fault reaches: the campaign's threads, the merge
     # of shards, the report's data, the loader's error places. Each names the test that sees it.
-    Fault("jobs_stats_lose_covered", "harness", "harness/fuzz/fuzz.cpp",
+    Fault("jobs_stats_lose_covered", "harness", "oracle/verdict.cpp",
           "cases += o.cases, failures += o.failures, covered += o.covered;",
           "cases += o.cases, failures += o.failures;",
           "--jobs: the checking threads' covered-sample counts lost when added up",
           test="Merge.TheCampaignCountsWhatItsCasesCount",
           binary="slr_tests_harness"),
-    Fault("jobs_claim_skips_cases", "harness", "harness/fuzz/fuzz.cpp",
+    Fault("jobs_claim_skips_cases", "harness", "harness/fuzz/run.cpp",
           "        ++claimed;", "        claimed += 2;",
           "--jobs: the shard's case counter skips every other case",
           test="Merge.FourFuzzShardsEqualTheCampaignRunWhole", binary="slr_tests_harness"),

@@ -156,9 +156,7 @@ Renderer::Renderer(const Scene& scene, Target target, FrameFormat format, std::s
 Renderer::~Renderer() = default;
 Renderer::Renderer(Renderer&&) noexcept = default;
 
-namespace {
-// The frame's Gouraud vertex colours (LightVertices' planes), or none.
-VertexColours FrameColours(RendererState& state) {
+VertexColours FrameColours(const RendererState& state) {
     VertexColours colours;
     colours.negateBackNormals = FlipsBackFaces(state.scene.render);
     if (state.params.shading != KernelShading::kGouraud) return colours;
@@ -166,7 +164,6 @@ VertexColours FrameColours(RendererState& state) {
     colours.back = state.scene.render.twoSided ? &state.back : nullptr;
     return colours;
 }
-}  // namespace
 
 void Renderer::RunFrontEnd(RenderStats* stats) {
     RendererState& state = *state_;
@@ -219,9 +216,7 @@ std::uint64_t Renderer::HelperRuns() const {
     return state_->pool->participation().helperRuns - state_->helperRunsBefore;
 }
 Image Renderer::ToImage() const { return simd::ToImage(*state_); }
-std::string Renderer::CompareFrontEndWithScalar(std::size_t* triangles) const {
-    return simd::CompareFrontEndWithScalar(*state_, FrameColours(*state_), triangles);
-}
+const RendererState& Renderer::State() const { return *state_; }
 std::vector<Renderer::DepthCandidate> Renderer::DepthCandidates(int i, int j) const {
     return simd::DepthCandidates(*state_, i, j);
 }

@@ -116,12 +116,8 @@ public:
     // machine may leave the caller to do a frame alone: WorkerPool::RunAvailable).
     std::uint64_t HelperRuns() const;
 
-    // The front-end oracle, after a frame: the frame's screen triangles as the vectorised front
-    // end made them (snapped and exact positions, depths, 1/w, varyings, facing, order) and
-    // their kernel constants, edge and barycentric set-up and tile bounds, against the shared
-    // scalar vertex stage's triangles (RunVertexStageIndexed) set up by the scalar path, bit for
-    // bit. Empty if they agree, else the first difference; triangles: how many were compared.
-    std::string CompareFrontEndWithScalar(std::size_t* triangles = nullptr) const;
+    // For the oracles (oracle/front_end_check.h): the last frame's stage outputs, read only.
+    const RendererState& State() const;
 
     // For the depth-test oracle, after a one-thread RenderFrame: every triangle of the frame
     // that covers pixel (i, j) and the depth its depth test compared there, computed by the

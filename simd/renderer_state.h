@@ -289,8 +289,14 @@ VertexColours LightColours(const RendererState& state, std::size_t l);
 void MakeProjectionPlanes(RendererState& state);
 void RunFrontEnd(RendererState& state, const VertexColours& colours);
 using Corners = std::array<ScreenVertex, 3>;
-// Renderer::CompareFrontEndWithScalar, with the frame's vertex colours.
-std::string CompareFrontEndWithScalar(const RendererState& state, const VertexColours& colours, std::size_t* triangles);
+// A kept triangle's corners: copies of the projected vertices into scratch, or pointers into the
+// clipped geometry.
+std::array<const ScreenVertex*, 3> CornersOf(const RendererState& state, const VertexColours& colours,
+                                             const FrontEnd::PartialGeometry& part, const KeptTriangle& kept,
+                                             Corners& scratch);
+// renderer.cpp
+// The frame's Gouraud vertex colours (LightVertices' planes), or none.
+VertexColours FrameColours(const RendererState& state);
 // triangle_setup.cpp
 void PrepareWalk(const std::array<const ScreenVertex*, 3>& v, bool snappedInterpolation, bool invertedTieBreak,
                  TriangleWalk& walk, SpanWalker::Division division);

@@ -74,7 +74,7 @@ std::string ReadSmallFile(const std::filesystem::path& p) {
     return text;
 }
 
-// A failing case's own account (fuzz.cpp writes it beside the case's scene.json).
+// A failing case's own account (harness/fuzz/run.cpp writes it beside the case's scene.json).
 std::string FailureText(const std::string& caseDir, const std::string& outDir) {
     if (caseDir.empty()) return "";
     std::string text = ReadSmallFile(std::filesystem::path(caseDir) / "failure.txt");
