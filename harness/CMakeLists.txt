@@ -3,6 +3,8 @@
 add_library(slr_harness STATIC
   # io/: scene files, meshes, images and their comparison.
   io/scene_io.cpp
+  io/scene_fields.cpp
+  io/scene_write.cpp
   io/mesh_io.cpp
   io/image_io.cpp
   io/image_compare.cpp
@@ -27,6 +29,7 @@ add_library(slr_harness STATIC
   campaign/merge.cpp
   # report/: the HTML report, its data, JUnit, summary files.
   report/report.cpp
+  report/report_json.cpp
   report/report_data.cpp
   report/report_files.cpp
   report/junit.cpp
@@ -36,6 +39,13 @@ add_library(slr_harness STATIC
   cli/man_page.cpp
 )
 add_library(slr::harness ALIAS slr_harness)
+# The report page's style and script, written as files, embedded as strings.
+set(_assets ${CMAKE_CURRENT_SOURCE_DIR}/report/assets)
+file(READ ${_assets}/page.css SLR_REPORT_PAGE_CSS)
+file(READ ${_assets}/report.js SLR_REPORT_SCRIPT)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_assets}/page.css ${_assets}/report.js)
+configure_file(${_assets}/report_assets.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/harness/report/report_assets.h @ONLY)
+target_include_directories(slr_harness PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_compile_definitions(slr_harness PRIVATE SLR_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SLR_VERSION="${PROJECT_VERSION}")
 target_link_libraries(slr_harness
   PUBLIC slr_oracle

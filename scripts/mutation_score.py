@@ -441,7 +441,7 @@ CATALOGUE = [
           "const double q = delta / bound[k] * kRatioScale;",
           "the readout's error/bound taken against the rounded bound it stores, not the comparison's",
           test="ReportData.PixelScriptReadBack", binary="slr_tests_harness"),
-    Fault("loader_overflow_column", "harness", "harness/io/scene_io.cpp",
+    Fault("loader_overflow_column", "harness", "harness/io/scene_fields.cpp",
           "const std::size_t column = lineStart == std::string::npos ? end : end - lineStart - 1;",
           "const std::size_t column = lineStart == std::string::npos ? end : end - lineStart;",
           "a number out of range placed one column off",

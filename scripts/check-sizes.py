@@ -1,0 +1,66 @@
+#!/usr/bin/env python3
+"""No product source over 500 lines, no function over 120: the limits that keep each file one
+concept and each function one step (docs/design.md). Functions are found as clang-format lays
+them out: a definition's body opens at the end of a line and closes with a '}' at the column its
+first line starts in; namespaces are not indented, so every free function and out-of-line member
+starts at column 0, and a class's inline members at its indentation."""
+import argparse
+import re
+import subprocess
+import sys
+
+MAX_FILE_LINES = 500
+MAX_FUNCTION_LINES = 120
+PRODUCT_DIRS = ("core", "reference", "simd", "oracle", "harness", "include")
+# A line that opens a function body: a parameter list's close, qualifiers, then '{'.
+OPENS_FUNCTION = re.compile(r"^(\s*)(?!(?:namespace|struct|class|union|enum|extern|if|for|while|switch|do|else)\b)"
+                            r"[^;{}]*\)\s*(?:const\s*)?(?:noexcept\s*)?(?:override\s*)?(?:->\s*[^{]+)?\{\s*$")
+
+
+def long_functions(lines):
+    """(first line number, length, signature) of every function longer than the limit."""
+    found = []
+    for start, line in enumerate(lines):
+        m = OPENS_FUNCTION.match(line)
+        if not m or "=" in line.split("(")[0] or line.strip().startswith(("}", "[")):
+            continue
+        indent = m.group(1)
+        # The signature may start on earlier lines (wrapped parameters): back up to its first line.
+        first = start
+        while first > 0 and lines[first - 1].startswith(indent + " ") and not lines[first - 1].strip().endswith((";", "}", "{")):
+            first -= 1
+        for end in range(start + 1, len(lines)):
+            if lines[end].startswith(indent + "}") and not lines[end].startswith(indent + "} "):
+                length = end - first + 1
+                if length > MAX_FUNCTION_LINES:
+                    found.append((first + 1, length, lines[first].strip()))
+                break
+    return found
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--root", default=".")
+    args = parser.parse_args()
+    files = subprocess.check_output(["git", "-C", args.root, "ls-files", *PRODUCT_DIRS], text=True).split()
+    problems = []
+    for path in files:
+        if not path.endswith((".h", ".cpp", ".c")):
+            continue
+        with open(f"{args.root}/{path}") as f:
+            lines = f.read().split("\n")
+        if len(lines) - 1 > MAX_FILE_LINES:
+            problems.append(f"{path}: {len(lines) - 1} lines (at most {MAX_FILE_LINES})")
+        for first, length, signature in long_functions(lines):
+            problems.append(f"{path}:{first}: a function of {length} lines (at most {MAX_FUNCTION_LINES}): {signature}")
+    for p in problems:
+        print(p)
+    if problems:
+        print(f"check-sizes: {len(problems)} over the limits", file=sys.stderr)
+        return 1
+    print(f"check-sizes: {len(files)} files within {MAX_FILE_LINES} lines, functions within {MAX_FUNCTION_LINES}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
