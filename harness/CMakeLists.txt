@@ -36,6 +36,7 @@ add_library(slr_harness STATIC
   report/summary_file.cpp
   # cli/: the `slr` command line and its man page.
   cli/cli.cpp
+  cli/commands.cpp
   cli/man_page.cpp
 )
 add_library(slr::harness ALIAS slr_harness)
