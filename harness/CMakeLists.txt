@@ -15,6 +15,8 @@ add_library(slr_harness STATIC
   gl/gl_raster.cpp
   # crosscheck/: the main job, every bundled scene through every renderer.
   crosscheck/crosscheck.cpp
+  crosscheck/scene_check.cpp
+  crosscheck/pov_compare.cpp
   # fuzz/: generate -> check -> reduce -> record; isolated children for foreign kernels.
   fuzz/random_shapes.cpp
   fuzz/generate.cpp

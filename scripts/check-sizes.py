@@ -12,28 +12,35 @@ import sys
 MAX_FILE_LINES = 500
 MAX_FUNCTION_LINES = 120
 PRODUCT_DIRS = ("core", "reference", "simd", "oracle", "harness", "include")
-# A line that opens a function body: a parameter list's close, qualifiers, then '{'.
-OPENS_FUNCTION = re.compile(r"^(\s*)(?!(?:namespace|struct|class|union|enum|extern|if|for|while|switch|do|else)\b)"
-                            r"[^;{}]*\)\s*(?:const\s*)?(?:noexcept\s*)?(?:override\s*)?(?:->\s*[^{]+)?\{\s*$")
+# The last line of a function's signature: a parameter list's close, qualifiers, then '{'.
+ENDS_SIGNATURE = re.compile(r"\)\s*(?:const\s*)?(?:noexcept\s*)?(?:override\s*)?(?:->\s*[^{]+)?\{\s*$")
+NOT_A_FUNCTION = re.compile(r"^\s*(?:namespace|struct|class|union|enum|extern|if|for|while|switch|do|else|return|case)\b"
+                            r"|^\s*[}\[]|=|^\s*(?://|#)")
 
 
 def long_functions(lines):
     """(first line number, length, signature) of every function longer than the limit."""
     found = []
     for start, line in enumerate(lines):
-        m = OPENS_FUNCTION.match(line)
-        if not m or "=" in line.split("(")[0] or line.strip().startswith(("}", "[")):
+        if not ENDS_SIGNATURE.search(line):
             continue
-        indent = m.group(1)
-        # The signature may start on earlier lines (wrapped parameters): back up to its first line.
+        # The signature's first line: back up over its wrapped parameters (lines that do not end
+        # a statement, a block or a comment).
         first = start
-        while first > 0 and lines[first - 1].startswith(indent + " ") and not lines[first - 1].strip().endswith((";", "}", "{")):
+        while first > 0:
+            prev = lines[first - 1].rstrip()
+            if not prev or prev.endswith((";", "{", "}", ":")) or prev.lstrip().startswith(("//", "#", "template")):
+                break
             first -= 1
+        head = lines[first]
+        if NOT_A_FUNCTION.search(head.split("(")[0]) or "(" not in "".join(lines[first:start + 1]):
+            continue
+        indent = head[: len(head) - len(head.lstrip())]
         for end in range(start + 1, len(lines)):
             if lines[end].startswith(indent + "}") and not lines[end].startswith(indent + "} "):
                 length = end - first + 1
                 if length > MAX_FUNCTION_LINES:
-                    found.append((first + 1, length, lines[first].strip()))
+                    found.append((first + 1, length, head.strip()))
                 break
     return found
 

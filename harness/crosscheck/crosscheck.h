@@ -41,6 +41,9 @@ struct PovAgreement {
     std::size_t shadowEdgePixels = 0;  // edge pixels for a shadow boundary alone
 };
 // reference and triangles: the reference renderer's image of the scene and its vertex stage output.
+// The scanned frame against its fans' frame: where they differ (the direction of interpolation,
+// the textbook's third weakness), as a note and a picture of |scan - fan| written to `picture`.
+std::string ScanVersusFan(const Image& scanned, const Image& fan, std::size_t polygons, const std::string& picture);
 PovAgreement CompareWithPovRay(const Scene& scene, const Image& reference, const std::vector<ScreenTriangle>& triangles,
                                const PovRunOptions& options);
 

@@ -129,6 +129,126 @@ bool CrashesInChild(const Scene& scene, simd::Target target, const SimdFaults& f
     return !end.hung && end.signalled && end.signal == signal;
 }
 
+// In the child: `batch` cases of the shard from its case `claimed` on, checked by RunFuzz, each
+// case's start, targets and end said as events on the pipe.
+[[noreturn]] void CheckBatchInChild(const FuzzOptions& options, const std::vector<simd::Target>& targets,
+                                    std::uint64_t claimed, std::uint64_t batch, double elapsedSeconds,
+                                    std::size_t failuresSoFar, const int fds[2]) {
+    close(fds[0]);
+    gEventFd = fds[1];
+    gOnTarget = SayTarget;
+    DieOfFatalSignals();
+    FuzzOptions child = options;
+    child.isolate = false;
+    child.targets = targets;
+    child.firstClaim = options.firstClaim + claimed;
+    child.cases = options.onlyCase ? std::optional<std::uint64_t>() : std::optional<std::uint64_t>(batch);
+    if (options.seconds) child.seconds = std::max(0.0, *options.seconds - elapsedSeconds);
+    if (options.stopAfterFailures > 0) child.stopAfterFailures = options.stopAfterFailures - failuresSoFar;
+    child.progress = false;
+    child.writeSummary = false;
+    child.onEvent = WriteEvent;
+    try {
+        RunFuzz(child);
+    } catch (const std::exception& e) {
+        WriteEvent({{"error", e.what()}});
+        _exit(3);
+    }
+    _exit(0);
+}
+
+// What a batch's child said so far: the case it is on and the target it draws, an error, the
+// cases done (their stats and failures added to the report as they end).
+struct BatchEvents {
+    std::optional<std::uint64_t> current;
+    std::string currentTarget, error;
+    std::uint64_t done = 0;
+    template <class Tick>
+    void On(const nlohmann::json& e, FuzzReport& report, Tick& tick) {
+        if (e.contains("start")) {
+            current = e["start"].get<std::uint64_t>();
+            currentTarget.clear();
+        } else if (e.contains("target")) {
+            currentTarget = e["target"].get<std::string>();
+        } else if (e.contains("error")) {
+            error = e["error"].get<std::string>();
+        } else if (e.contains("done")) {
+            current.reset();
+            ++done;
+            report.stats.Add(FuzzStatsFromJson(e["stats"]));
+            if (e.contains("failure")) {
+                ++report.stats.failures;
+                const auto& f = e["failure"];
+                FuzzReport::Bucket& b = report.buckets[f["signature"].get<std::string>()];
+                if (b.count++ == 0) {
+                    b.firstCase = e["done"].get<std::uint64_t>();
+                    b.firstCaseDir = f["dir"].get<std::string>();
+                }
+                if (f.contains("reduced") && b.reducedScene.empty()) {
+                    b.reducedScene = f["reduced"]["scene"].get<std::string>();
+                    b.reducedTriangles = f["reduced"]["triangles"].get<std::size_t>();
+                    b.reducedLights = f["reduced"]["lights"].get<std::size_t>();
+                    b.command = f["reduced"]["command"].get<std::string>();
+                }
+            }
+            tick();
+        }
+    }
+};
+
+// A case whose child died (or hung and was killed) on `target`: counted, written to disk before
+// anything else, and a crash reduced in children of its own while it still crashes.
+void RecordKilledCase(const FuzzOptions& options, std::uint64_t index, const ChildEnd& end, const std::string& target,
+                      const std::string& libraries, FuzzReport& report) {
+    ++report.stats.cases;
+    ++report.stats.failures;
+    std::ostringstream kind;
+    if (end.hung)
+        kind << "kernel hung (over " << options.caseTimeout << " s)";
+    else
+        kind << "kernel crashed (signal " << end.signal << ", " << strsignal(end.signal) << ")";
+    const std::string signature = kind.str() + " / " + target;
+    // Written to disk before anything else happens.
+    const Scene scene = GenerateFuzzCase(options.seed, index, options.maxTriangles);
+    const std::string dir = options.outDir + "/" + BucketDirName(signature) + "/case-" + std::to_string(options.seed) +
+                            "-" + std::to_string(index);
+    std::filesystem::create_directories(dir);
+    SaveSceneFile(scene, dir + "/scene.json");
+    std::error_code ec;
+    std::filesystem::rename(options.outDir + "/crashed-case.txt", dir + "/crash-record.txt", ec);
+    const std::string replay = "slr fuzz --replay " + dir + "/scene.json --arch " + target + libraries;
+    std::ofstream(dir + "/failure.txt") << signature << "\n"
+                                        << "the checking process " << (end.hung ? "was killed" : "died")
+                                        << " drawing case " << index << " on " << target << "\nseed " << options.seed
+                                        << " case " << index << "\nagain: " << replay << "\n";
+    FuzzReport::Bucket& b = report.buckets[signature];
+    if (b.count++ == 0) {
+        b.firstCase = index;
+        b.firstCaseDir = dir;
+        const auto t = simd::ParseTarget(target);
+        // A crash is reduced while a child checking the smaller scene still dies of the same
+        // signal; a hang is not (each try would take the whole timeout).
+        if (options.reduce && !end.hung && t) {
+            int steps = 0;
+            const Scene reduced = ReduceCaseWhile(
+                scene,
+                [&](const Scene& candidate) {
+                    return CrashesInChild(candidate, *t, options.faults, end.signal, options.caseTimeout);
+                },
+                &steps);
+            SaveSceneFile(reduced, dir + "/reduced.json");
+            b.reducedScene = dir + "/reduced.json";
+            for (const auto& o : reduced.objects) b.reducedTriangles += o.mesh.indices.size();
+            b.reducedLights = reduced.lights.size();
+            b.command = "slr fuzz --replay " + dir + "/reduced.json --arch " + target + libraries +
+                        (GlOracleInUse() ? " --gl" : "");
+            std::ofstream(dir + "/repro.txt") << b.command << "\n";
+        } else {
+            b.command = replay;
+        }
+    }
+}
+
 }  // namespace
 
 FuzzReport RunFuzzIsolated(const FuzzOptions& options) {
@@ -177,64 +297,14 @@ FuzzReport RunFuzzIsolated(const FuzzOptions& options) {
         if (pipe(fds) != 0) throw InputError(std::string("fuzz: cannot make a pipe: ") + std::strerror(errno));
         const pid_t pid = fork();
         if (pid < 0) throw InputError(std::string("fuzz: cannot start a checking process: ") + std::strerror(errno));
-        if (pid == 0) {
-            close(fds[0]);
-            gEventFd = fds[1];
-            gOnTarget = SayTarget;
-            DieOfFatalSignals();
-            FuzzOptions child = options;
-            child.isolate = false;
-            child.targets = targets;
-            child.firstClaim = options.firstClaim + claimed;
-            child.cases = options.onlyCase ? std::optional<std::uint64_t>() : std::optional<std::uint64_t>(batch);
-            if (options.seconds) child.seconds = std::max(0.0, *options.seconds - elapsed());
-            if (options.stopAfterFailures > 0)
-                child.stopAfterFailures = options.stopAfterFailures - report.stats.failures;
-            child.progress = false;
-            child.writeSummary = false;
-            child.onEvent = WriteEvent;
-            try {
-                RunFuzz(child);
-            } catch (const std::exception& e) {
-                WriteEvent({{"error", e.what()}});
-                _exit(3);
-            }
-            _exit(0);
-        }
+        if (pid == 0) CheckBatchInChild(options, targets, claimed, batch, elapsed(), report.stats.failures, fds);
         close(fds[1]);
-        std::optional<std::uint64_t> current;  // the case the child is on
-        std::string currentTarget, error;
-        std::uint64_t done = 0;
-        const ChildEnd end = Supervise(pid, fds[0], options.caseTimeout, [&](const nlohmann::json& e) {
-            if (e.contains("start")) {
-                current = e["start"].get<std::uint64_t>();
-                currentTarget.clear();
-            } else if (e.contains("target")) {
-                currentTarget = e["target"].get<std::string>();
-            } else if (e.contains("error")) {
-                error = e["error"].get<std::string>();
-            } else if (e.contains("done")) {
-                current.reset();
-                ++done;
-                report.stats.Add(FuzzStatsFromJson(e["stats"]));
-                if (e.contains("failure")) {
-                    ++report.stats.failures;
-                    const auto& f = e["failure"];
-                    FuzzReport::Bucket& b = report.buckets[f["signature"].get<std::string>()];
-                    if (b.count++ == 0) {
-                        b.firstCase = e["done"].get<std::uint64_t>();
-                        b.firstCaseDir = f["dir"].get<std::string>();
-                    }
-                    if (f.contains("reduced") && b.reducedScene.empty()) {
-                        b.reducedScene = f["reduced"]["scene"].get<std::string>();
-                        b.reducedTriangles = f["reduced"]["triangles"].get<std::size_t>();
-                        b.reducedLights = f["reduced"]["lights"].get<std::size_t>();
-                        b.command = f["reduced"]["command"].get<std::string>();
-                    }
-                }
-                tick();
-            }
-        });
+        BatchEvents events;
+        const ChildEnd end =
+            Supervise(pid, fds[0], options.caseTimeout, [&](const nlohmann::json& e) { events.On(e, report, tick); });
+        const std::optional<std::uint64_t>& current = events.current;
+        const std::string &currentTarget = events.currentTarget, &error = events.error;
+        const std::uint64_t done = events.done;
         claimed += done;
         if (!end.signalled && !end.hung) {
             if (end.status == 3) throw InputError(error.empty() ? "fuzz: a checking process failed" : error);
@@ -249,54 +319,7 @@ FuzzReport RunFuzzIsolated(const FuzzOptions& options) {
                              " between cases (not in a kernel under test)");
         const std::uint64_t index = *current;
         ++claimed;
-        ++report.stats.cases;
-        ++report.stats.failures;
-        std::ostringstream kind;
-        if (end.hung)
-            kind << "kernel hung (over " << options.caseTimeout << " s)";
-        else
-            kind << "kernel crashed (signal " << end.signal << ", " << strsignal(end.signal) << ")";
-        const std::string target = currentTarget.empty() ? "reference" : currentTarget;
-        const std::string signature = kind.str() + " / " + target;
-        // Written to disk before anything else happens.
-        const Scene scene = GenerateFuzzCase(options.seed, index, options.maxTriangles);
-        const std::string dir = options.outDir + "/" + BucketDirName(signature) + "/case-" +
-                                std::to_string(options.seed) + "-" + std::to_string(index);
-        std::filesystem::create_directories(dir);
-        SaveSceneFile(scene, dir + "/scene.json");
-        std::error_code ec;
-        std::filesystem::rename(options.outDir + "/crashed-case.txt", dir + "/crash-record.txt", ec);
-        const std::string replay = "slr fuzz --replay " + dir + "/scene.json --arch " + target + libraries;
-        std::ofstream(dir + "/failure.txt")
-            << signature << "\n"
-            << "the checking process " << (end.hung ? "was killed" : "died") << " drawing case " << index << " on "
-            << target << "\nseed " << options.seed << " case " << index << "\nagain: " << replay << "\n";
-        FuzzReport::Bucket& b = report.buckets[signature];
-        if (b.count++ == 0) {
-            b.firstCase = index;
-            b.firstCaseDir = dir;
-            const auto t = simd::ParseTarget(target);
-            // A crash is reduced while a child checking the smaller scene still dies of the same
-            // signal; a hang is not (each try would take the whole timeout).
-            if (options.reduce && !end.hung && t) {
-                int steps = 0;
-                const Scene reduced = ReduceCaseWhile(
-                    scene,
-                    [&](const Scene& candidate) {
-                        return CrashesInChild(candidate, *t, options.faults, end.signal, options.caseTimeout);
-                    },
-                    &steps);
-                SaveSceneFile(reduced, dir + "/reduced.json");
-                b.reducedScene = dir + "/reduced.json";
-                for (const auto& o : reduced.objects) b.reducedTriangles += o.mesh.indices.size();
-                b.reducedLights = reduced.lights.size();
-                b.command = "slr fuzz --replay " + dir + "/reduced.json --arch " + target + libraries +
-                            (GlOracleInUse() ? " --gl" : "");
-                std::ofstream(dir + "/repro.txt") << b.command << "\n";
-            } else {
-                b.command = replay;
-            }
-        }
+        RecordKilledCase(options, index, end, currentTarget.empty() ? "reference" : currentTarget, libraries, report);
         lastProgress = -1;  // a summary with the crash in it at once
         tick();
     }

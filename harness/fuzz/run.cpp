@@ -23,6 +23,76 @@
 
 namespace slr {
 
+namespace {
+
+// " --arch A,B --kernel LIB": the campaign's targets on a command line.
+std::string TargetArguments(const std::vector<simd::Target>& targets) {
+    std::string targetArgs, libraries;
+    for (simd::Target t : targets) {
+        targetArgs += (targetArgs.empty() ? " --arch " : ",") + std::string(simd::Info(t).name);
+        const std::string library = std::string(" --kernel ") + simd::Info(t).archName;
+        if (simd::Info(t).library && libraries.find(library) == std::string::npos) libraries += library;
+    }
+    return targetArgs + libraries;
+}
+
+// OUT/SIGNATURE/case-SEED-INDEX/ with the case's scene.json and failure.txt; its path.
+std::string WriteFailingCase(const FuzzOptions& options, std::uint64_t index, const Scene& scene,
+                             const FuzzFailure& failure) {
+    std::string bucketName = failure.Signature();
+    for (char& ch : bucketName)
+        if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+    const std::string dir =
+        options.outDir + "/" + bucketName + "/case-" + std::to_string(options.seed) + "-" + std::to_string(index);
+    std::filesystem::create_directories(dir);
+    SaveSceneFile(scene, dir + "/scene.json");
+    std::ofstream(dir + "/failure.txt") << failure.Signature() << "\n"
+                                        << failure.detail << "\nseed " << options.seed << " case " << index << "\n";
+    return dir;
+}
+
+// The case reduced into dir/reduced.json, and the command that replays it (dir/repro.txt).
+std::string ReduceFailingCase(const FuzzOptions& options, const std::vector<simd::Target>& targets,
+                              const std::string& dir, const Scene& scene, const FuzzFailure& failure, Scene& reduced) {
+    int steps = 0;
+    reduced = ReduceCase(scene, failure, targets, options.faults, &steps);
+    SaveSceneFile(reduced, dir + "/reduced.json");
+    const bool onTarget = failure.target != "reference" && failure.target != "llvmpipe";
+    std::string command = "slr fuzz --replay " + dir + "/reduced.json --arch " +
+                          (onTarget ? failure.target : std::string("best")) + (GlOracleInUse() ? " --gl" : "");
+    // A kernel library's target: the library too.
+    if (const auto t = simd::ParseTarget(failure.target); t && simd::Info(*t).library)
+        command += std::string(" --kernel ") + simd::Info(*t).archName;
+    std::ofstream(dir + "/repro.txt") << command << "\n";
+    return command;
+}
+
+// The event an isolated campaign's child says when a case is done (FuzzOptions::onEvent): said
+// from the destructor, after the case's failure is on disk and reduced.
+struct CaseDoneEvent {
+    const FuzzOptions& options;
+    std::uint64_t index;
+    const FuzzStats& stats;
+    const FuzzFailure& failure;
+    const FuzzReport& report;
+    ~CaseDoneEvent() {
+        if (!options.onEvent) return;
+        nlohmann::json e{{"done", index}, {"stats", FuzzStatsJson(stats)}};
+        if (failure.Failed()) {
+            const FuzzReport::Bucket& b = report.buckets.at(failure.Signature());
+            e["failure"] = {{"signature", failure.Signature()}, {"dir", b.firstCaseDir}};
+            if (b.firstCase == index && !b.reducedScene.empty())
+                e["failure"]["reduced"] = {{"scene", b.reducedScene},
+                                           {"triangles", b.reducedTriangles},
+                                           {"lights", b.reducedLights},
+                                           {"command", b.command}};
+        }
+        options.onEvent(e);
+    }
+};
+
+}  // namespace
+
 FuzzReport RunFuzz(const FuzzOptions& options) {
     if (options.jobs < 1 || options.jobs > 256) throw InputError("fuzz: --jobs must be in 1..256");
     if (options.gl) UseGlOracle(true);
@@ -37,13 +107,7 @@ FuzzReport RunFuzz(const FuzzOptions& options) {
     double lastProgress = 0;
     const bool tty = isatty(2) != 0;  // a terminal gets one updating line, a log file one per second
     CrashRecorder crashes(options.outDir);
-    std::string targetArgs, libraries;  // " --arch A,B --kernel LIB": the campaign's targets on a command line
-    for (simd::Target t : targets) {
-        targetArgs += (targetArgs.empty() ? " --arch " : ",") + std::string(simd::Info(t).name);
-        const std::string library = std::string(" --kernel ") + simd::Info(t).archName;
-        if (simd::Info(t).library && libraries.find(library) == std::string::npos) libraries += library;
-    }
-    targetArgs += libraries;
+    const std::string targetArgs = TargetArguments(targets);
 
     // The shard's cases are handed out in order from one counter; each checking thread adds its
     // results under the lock. With --cases N the same N cases are checked for any --jobs.
@@ -90,57 +154,19 @@ FuzzReport RunFuzz(const FuzzOptions& options) {
             std::unique_lock<std::mutex> hold(lock);
             report.stats.Add(stats);
             // Said when the case is done, after its failure is on disk and reduced.
-            struct Done {
-                const FuzzOptions& options;
-                std::uint64_t index;
-                const FuzzStats& stats;
-                const FuzzFailure& failure;
-                const FuzzReport& report;
-                ~Done() {
-                    if (!options.onEvent) return;
-                    nlohmann::json e{{"done", index}, {"stats", FuzzStatsJson(stats)}};
-                    if (failure.Failed()) {
-                        const FuzzReport::Bucket& b = report.buckets.at(failure.Signature());
-                        e["failure"] = {{"signature", failure.Signature()}, {"dir", b.firstCaseDir}};
-                        if (b.firstCase == index && !b.reducedScene.empty())
-                            e["failure"]["reduced"] = {{"scene", b.reducedScene},
-                                                       {"triangles", b.reducedTriangles},
-                                                       {"lights", b.reducedLights},
-                                                       {"command", b.command}};
-                    }
-                    options.onEvent(e);
-                }
-            } done{options, index, stats, failure, report};
+            const CaseDoneEvent done{options, index, stats, failure, report};
             if (failure.Failed()) {
                 ++report.stats.failures;
                 // Written to disk before anything else happens.
-                std::string bucketName = failure.Signature();
-                for (char& ch : bucketName)
-                    if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
-                const std::string dir = options.outDir + "/" + bucketName + "/case-" + std::to_string(options.seed) +
-                                        "-" + std::to_string(index);
-                std::filesystem::create_directories(dir);
-                SaveSceneFile(scene, dir + "/scene.json");
-                std::ofstream(dir + "/failure.txt")
-                    << failure.Signature() << "\n"
-                    << failure.detail << "\nseed " << options.seed << " case " << index << "\n";
+                const std::string dir = WriteFailingCase(options, index, scene, failure);
                 FuzzReport::Bucket& b = report.buckets[failure.Signature()];
                 if (b.count++ == 0) {
                     b.firstCase = index;
                     b.firstCaseDir = dir;
                     if (options.reduce) {
                         hold.unlock();  // the other threads go on checking meanwhile
-                        int steps = 0;
-                        const Scene reduced = ReduceCase(scene, failure, targets, options.faults, &steps);
-                        SaveSceneFile(reduced, dir + "/reduced.json");
-                        const bool onTarget = failure.target != "reference" && failure.target != "llvmpipe";
-                        std::string command = "slr fuzz --replay " + dir + "/reduced.json --arch " +
-                                              (onTarget ? failure.target : std::string("best")) +
-                                              (GlOracleInUse() ? " --gl" : "");
-                        // A kernel library's target: the library too.
-                        if (const auto t = simd::ParseTarget(failure.target); t && simd::Info(*t).library)
-                            command += std::string(" --kernel ") + simd::Info(*t).archName;
-                        std::ofstream(dir + "/repro.txt") << command << "\n";
+                        Scene reduced;
+                        const std::string command = ReduceFailingCase(options, targets, dir, scene, failure, reduced);
                         hold.lock();
                         FuzzReport::Bucket& r = report.buckets[failure.Signature()];
                         r.reducedScene = dir + "/reduced.json";
