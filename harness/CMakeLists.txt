@@ -13,6 +13,7 @@ add_library(slr_harness STATIC
   povray/pov_shadows.cpp
   # gl/: Mesa's llvmpipe as the coverage oracle.
   gl/gl_raster.cpp
+  gl/egl_llvmpipe.cpp
   # crosscheck/: the main job, every bundled scene through every renderer.
   crosscheck/crosscheck.cpp
   crosscheck/scene_check.cpp

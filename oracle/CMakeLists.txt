@@ -4,8 +4,10 @@
 # frame checks beyond the budget, the metamorphic checks, and their verdict.
 add_library(slr_oracle STATIC
   error_budget.cpp
+  agreement.cpp
   gouraud_budget.cpp
   shared_stage_check.cpp
+  independent_geometry.cpp
   polygon_check.cpp
   frame_checks.cpp
   front_end_check.cpp

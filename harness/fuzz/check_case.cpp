@@ -54,23 +54,10 @@ bool HasClosedMesh(const Scene& scene) {
     return false;
 }
 
-}  // namespace
-
-void UseGlOracle(bool on) {
-    if (on) {
-        std::string why;
-        if (!GlRasterizer::Get(&why)) throw InputError("--gl: " + why);
-    }
-    gGlOracle = on;
-}
-
-bool GlOracleInUse() { return gGlOracle; }
-
-FuzzFailure CheckCase(const Scene& scene, const std::vector<simd::Target>& targets, const SimdFaults& faults,
-                      Metamorphic metamorphic, FuzzStats* stats) {
-    ref::RenderOutputs out;
-    out.wantSamples = true;
-    const Image reference = ref::Render(scene, &out);
+// The oracles of the shared stages, before any SIMD frame: the shared vertex stage against the
+// independent projection, scanned polygons' rows and coverage, and the GL leg's coverage.
+FuzzFailure CheckSharedStages(const Scene& scene, const Image& reference, const ref::RenderOutputs& out,
+                              FuzzStats* stats) {
     if (stats && scene.render.shadows.method != ShadowMethod::kNone) {
         const ShadowMethod m = scene.render.shadows.method;
         ++stats->shadowCases[m == ShadowMethod::kProjected ? "projected" : m == ShadowMethod::kMap ? "map" : "volume"];
@@ -132,71 +119,110 @@ FuzzFailure CheckCase(const Scene& scene, const std::vector<simd::Target>& targe
                         std::to_string(g.winnerDiffers) + " winner, " + std::to_string(g.depthDiffers) +
                         " depth); first " + g.firstDifference};
     }
+    return {};
+}
+
+// One target's frames: the front end, the row padding, the budget comparison, the depth and
+// stencil decisions the reference left open, and the display frame. first: the float frame.
+FuzzFailure CheckTarget(const Scene& scene, simd::Target t, bool firstTarget, const Image& reference,
+                        const ref::RenderOutputs& out, simd::BoundsByArithmetic& bounds,
+                        const std::shared_ptr<const simd::ShadowGeometry>& shadowGeometry, const SimdFaults& faults,
+                        Image& first, FuzzStats* stats) {
+    const char* name = simd::Info(t).name;
+    if (gOnTarget) gOnTarget(name);
+    simd::Renderer renderer(scene, t, simd::FrameFormat::kFloat, shadowGeometry, faults);
+    renderer.GuardRowPadding(true);
+    renderer.RenderFrame();
+    if (FuzzFailure f = CheckFrontEnd(renderer, name, stats); f.Failed()) return f;
+    if (const std::string outside = renderer.PaddingViolation(); !outside.empty())
+        return {"kernel wrote outside its spans (row padding)", name, outside};
+    const Image img = renderer.ToImage();
+    if (stats && firstTarget && renderer.tileSize() < std::max(scene.width, scene.height)) ++stats->multiTileCases;
+    if (firstTarget) first = img;
+    if (const std::ptrdiff_t p = FirstNonFinite(img); p >= 0)
+        return {"non-finite colour or depth", name, PixelName(scene, std::size_t(p))};
+    const simd::Agreement a =
+        simd::CompareToReference(scene, out.triangles, reference, out.samples, img, bounds.For(simd::ArithmeticOf(t)));
+    if (stats) {
+        stats->covered += a.covered;
+        stats->colourAmbiguous += a.colourAmbiguous;
+        stats->depthAmbiguous += a.depthAmbiguous;
+        stats->shadowAmbiguous += a.shadowAmbiguous;
+        stats->shadowFlips += a.shadowFlips;
+        stats->lightingFlips += a.lightingFlips;
+        stats->mostShadowFlipsInCase = std::max(stats->mostShadowFlipsInCase, a.shadowFlips);
+        double& worst = stats->maxErrorOverBound[name];
+        worst = std::max(worst, a.maxErrorOverBound);
+    }
+    if (!a.Passed()) return {a.failKind, name, PixelDetail(a)};
+    if (FuzzFailure f = CheckDepthOutcomes(scene, renderer, img, a, name, stats); f.Failed()) return f;
+    if (FuzzFailure f = CheckStencilDecisions(scene, renderer, img, reference, out,
+                                              bounds.For(simd::ArithmeticOf(t)).Budget(), a, name, stats);
+        f.Failed())
+        return f;
+    // The display frame of the same scene on the same target.
+    simd::Renderer display(scene, t, simd::FrameFormat::kRgba8, shadowGeometry, faults);
+    display.RenderFrame();
+    if (FuzzFailure f = CheckDisplayFrame(scene, img, display.ToImage(), name); f.Failed()) return f;
+    if (stats) ++stats->rgba8Frames;
+    return {};
+}
+
+// The first target's frame drawn on two threads, twice (the second frame draws from the
+// renderer's other set of set-up data), is its one-thread frame bit for bit.
+FuzzFailure CheckTwoThreads(const Scene& scene, simd::Target target, const Image& first,
+                            const std::shared_ptr<const simd::ShadowGeometry>& shadowGeometry, const SimdFaults& faults,
+                            FuzzStats* stats) {
+    // One pool for every case: its helper stays awake from case to case (a new thread per
+    // case would rarely start before the caller had drawn the frame alone).
+    // (One per checking thread: a pool serves one frame at a time.)
+    thread_local const auto pool = std::make_shared<simd::WorkerPool>(2);
+    pool->RunAvailable([](int) {});  // wakes the helper while the renderer is set up
+    simd::Renderer two(scene, target, simd::FrameFormat::kFloat, shadowGeometry, faults);
+    two.UsePool(pool);
+    for (int frame = 1; frame <= 2; ++frame) {
+        two.RenderFrame();
+        if (FuzzFailure f = CheckFrontEnd(two, simd::Info(target).name, stats); f.Failed()) return f;
+        const Image img = two.ToImage();
+        if (!SameBits(img.rgb, first.rgb) || !SameBits(img.triangle, first.triangle) ||
+            !SameBits(img.depth, first.depth))
+            return {"two threads drew another frame than one", simd::Info(target).name,
+                    "frame " + std::to_string(frame) + " of a two-thread renderer"};
+    }
+    if (stats) ++stats->twoThreadCases, stats->twoThreadHelperCases += two.HelperRuns() > 0;
+    return {};
+}
+
+}  // namespace
+
+void UseGlOracle(bool on) {
+    if (on) {
+        std::string why;
+        if (!GlRasterizer::Get(&why)) throw InputError("--gl: " + why);
+    }
+    gGlOracle = on;
+}
+
+bool GlOracleInUse() { return gGlOracle; }
+
+FuzzFailure CheckCase(const Scene& scene, const std::vector<simd::Target>& targets, const SimdFaults& faults,
+                      Metamorphic metamorphic, FuzzStats* stats) {
+    ref::RenderOutputs out;
+    out.wantSamples = true;
+    const Image reference = ref::Render(scene, &out);
+    if (FuzzFailure f = CheckSharedStages(scene, reference, out, stats); f.Failed()) return f;
     // Shared by the targets: the bounds, and the SIMD renderer's shadow geometry.
     simd::BoundsByArithmetic bounds(scene, out.triangles, out.shadows);
     const auto shadowGeometry = simd::BuildShadowGeometry(scene);
     Image first;  // the first target's one-thread frame
-    for (simd::Target t : targets) {
-        const char* name = simd::Info(t).name;
-        if (gOnTarget) gOnTarget(name);
-        simd::Renderer renderer(scene, t, simd::FrameFormat::kFloat, shadowGeometry, faults);
-        renderer.GuardRowPadding(true);
-        renderer.RenderFrame();
-        if (FuzzFailure f = CheckFrontEnd(renderer, name, stats); f.Failed()) return f;
-        if (const std::string outside = renderer.PaddingViolation(); !outside.empty())
-            return {"kernel wrote outside its spans (row padding)", name, outside};
-        const Image img = renderer.ToImage();
-        if (stats && t == targets.front() && renderer.tileSize() < std::max(scene.width, scene.height))
-            ++stats->multiTileCases;
-        if (t == targets.front()) first = img;
-        if (const std::ptrdiff_t p = FirstNonFinite(img); p >= 0)
-            return {"non-finite colour or depth", name, PixelName(scene, std::size_t(p))};
-        const simd::Agreement a = simd::CompareToReference(scene, out.triangles, reference, out.samples, img,
-                                                           bounds.For(simd::ArithmeticOf(t)));
-        if (stats) {
-            stats->covered += a.covered;
-            stats->colourAmbiguous += a.colourAmbiguous;
-            stats->depthAmbiguous += a.depthAmbiguous;
-            stats->shadowAmbiguous += a.shadowAmbiguous;
-            stats->shadowFlips += a.shadowFlips;
-            stats->lightingFlips += a.lightingFlips;
-            stats->mostShadowFlipsInCase = std::max(stats->mostShadowFlipsInCase, a.shadowFlips);
-            double& worst = stats->maxErrorOverBound[name];
-            worst = std::max(worst, a.maxErrorOverBound);
-        }
-        if (!a.Passed()) return {a.failKind, name, PixelDetail(a)};
-        if (FuzzFailure f = CheckDepthOutcomes(scene, renderer, img, a, name, stats); f.Failed()) return f;
-        if (FuzzFailure f = CheckStencilDecisions(scene, renderer, img, reference, out,
-                                                  bounds.For(simd::ArithmeticOf(t)).Budget(), a, name, stats);
+    for (simd::Target t : targets)
+        if (FuzzFailure f = CheckTarget(scene, t, t == targets.front(), reference, out, bounds, shadowGeometry, faults,
+                                        first, stats);
             f.Failed())
             return f;
-        // The display frame of the same scene on the same target.
-        simd::Renderer display(scene, t, simd::FrameFormat::kRgba8, shadowGeometry, faults);
-        display.RenderFrame();
-        if (FuzzFailure f = CheckDisplayFrame(scene, img, display.ToImage(), name); f.Failed()) return f;
-        if (stats) ++stats->rgba8Frames;
-    }
-    // Threads: the first target's frame drawn on two threads, twice (the second frame draws from
-    // the renderer's other set of set-up data), is its one-thread frame bit for bit.
-    if (!targets.empty()) {
-        // One pool for every case: its helper stays awake from case to case (a new thread per
-        // case would rarely start before the caller had drawn the frame alone).
-        // (One per checking thread: a pool serves one frame at a time.)
-        thread_local const auto pool = std::make_shared<simd::WorkerPool>(2);
-        pool->RunAvailable([](int) {});  // wakes the helper while the renderer is set up
-        simd::Renderer two(scene, targets.front(), simd::FrameFormat::kFloat, shadowGeometry, faults);
-        two.UsePool(pool);
-        for (int frame = 1; frame <= 2; ++frame) {
-            two.RenderFrame();
-            if (FuzzFailure f = CheckFrontEnd(two, simd::Info(targets.front()).name, stats); f.Failed()) return f;
-            const Image img = two.ToImage();
-            if (!SameBits(img.rgb, first.rgb) || !SameBits(img.triangle, first.triangle) ||
-                !SameBits(img.depth, first.depth))
-                return {"two threads drew another frame than one", simd::Info(targets.front()).name,
-                        "frame " + std::to_string(frame) + " of a two-thread renderer"};
-        }
-        if (stats) ++stats->twoThreadCases, stats->twoThreadHelperCases += two.HelperRuns() > 0;
-    }
+    if (!targets.empty())
+        if (FuzzFailure f = CheckTwoThreads(scene, targets.front(), first, shadowGeometry, faults, stats); f.Failed())
+            return f;
     for (int which = 0; which < 3; ++which) {
         if (metamorphic != Metamorphic::kAll && int(metamorphic) != which) continue;
         FuzzFailure f = MetamorphicCheck(scene, reference, out, which, stats);
