@@ -186,6 +186,36 @@ std::vector<std::vector<ScreenTriangle>> LightTermTriangles(const CameraTransfor
     return out;
 }
 
+namespace {
+
+// The rows of each scanned polygon (the textbook's scan: values along its edges, steps along
+// each span) of its interpolants, and of each light term's colour.
+void ScanPolygonRows(const std::vector<ScreenPolygon>& polygons,
+                     const std::vector<std::vector<ScreenPolygon>>& lightPolygons, Interpolation interpolation,
+                     int height, std::vector<PolygonRows>& polygonRows,
+                     std::vector<std::vector<PolygonRows>>& lightRows) {
+    for (std::size_t p = 0; p < polygons.size(); ++p) {
+        if (polygons[p].fate != ScreenPolygon::Fate::kScanned) continue;
+        std::vector<double> values;
+        for (const ScreenVertex& v : polygons[p].v) {
+            const auto i = VertexInterpolants(v, interpolation);
+            values.insert(values.end(), i.begin(), i.end());
+        }
+        polygonRows[p] = PolygonRows(polygons[p], values, kNumInterpolants, height);
+        for (const std::vector<ScreenPolygon>& lp : lightPolygons) {
+            std::vector<double> colour;
+            for (const ScreenVertex& v : lp[p].v) {
+                const auto i = VertexInterpolants(v, interpolation);
+                colour.insert(colour.end(), i.begin() + kInterpVaryings + kVaryingColour,
+                              i.begin() + kInterpVaryings + kVaryingColour + 3);
+            }
+            lightRows[p].emplace_back(lp[p], colour, 3, height);
+        }
+    }
+}
+
+}  // namespace
+
 Image Render(const Scene& scene, RenderOutputs* outputs, const LightVisibility* visibility) {
     RenderOutputs local;
     RenderOutputs& out = outputs ? *outputs : local;
@@ -225,24 +255,7 @@ Image Render(const Scene& scene, RenderOutputs* outputs, const LightVisibility* 
     // A scanned polygon's rows: its interpolants, and each light term's colour (3 values).
     std::vector<PolygonRows> polygonRows(out.polygons.size());
     std::vector<std::vector<PolygonRows>> lightRows(out.polygons.size());
-    for (std::size_t p = 0; p < out.polygons.size(); ++p) {
-        if (out.polygons[p].fate != ScreenPolygon::Fate::kScanned) continue;
-        std::vector<double> values;
-        for (const ScreenVertex& v : out.polygons[p].v) {
-            const auto i = VertexInterpolants(v, ctx.interpolation);
-            values.insert(values.end(), i.begin(), i.end());
-        }
-        polygonRows[p] = PolygonRows(out.polygons[p], values, kNumInterpolants, scene.height);
-        for (const std::vector<ScreenPolygon>& lp : lightPolygons) {
-            std::vector<double> colour;
-            for (const ScreenVertex& v : lp[p].v) {
-                const auto i = VertexInterpolants(v, ctx.interpolation);
-                colour.insert(colour.end(), i.begin() + kInterpVaryings + kVaryingColour,
-                              i.begin() + kInterpVaryings + kVaryingColour + 3);
-            }
-            lightRows[p].emplace_back(lp[p], colour, 3, scene.height);
-        }
-    }
+    ScanPolygonRows(out.polygons, lightPolygons, ctx.interpolation, scene.height, polygonRows, lightRows);
     const std::vector<ScreenTriangle>& triangles = out.triangles;
     std::vector<SampleVaryings>* samples = nullptr;
     if (out.wantSamples) {

@@ -48,8 +48,10 @@ def long_functions(lines):
 def main():
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--root", default=".")
+    parser.add_argument("files", nargs="*", help="these files (under --root) instead of the product's sources")
     args = parser.parse_args()
-    files = subprocess.check_output(["git", "-C", args.root, "ls-files", *PRODUCT_DIRS], text=True).split()
+    files = args.files or subprocess.check_output(["git", "-C", args.root, "ls-files", *PRODUCT_DIRS],
+                                                  text=True).split()
     problems = []
     for path in files:
         if not path.endswith((".h", ".cpp", ".c")):

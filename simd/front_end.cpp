@@ -129,61 +129,14 @@ void MakeProjectionPlanes(RendererState& state) {
     p.vertices.assign(n, ProjectedVertex{});
 }
 
-// The front end on every worker, by chunks of the world's vertices and triangles, one per
-// thread, in order. First each thread projects its chunk's vertices (the vectorised vertex
-// stage). Then it assembles its chunk's triangles (JudgeTriangle: the shared stage's decisions
-// on the projected vertices; a triangle that needs clipping goes through the shared stage)
-// into its own list (WorkerPool::RunOwned: or another's, not yet started when it is done): a
-// chunk's triangles are the one-thread stage's, in order, and the frame numbers them chunk after
-// chunk, so that any split gives the same frame. The thread that assembled a chunk sets it up
-// (its records still in its cache) and counts its triangles per tile; the counts give every
-// chunk its places in the bins, and the thread that set a chunk up writes them.
-void RunFrontEnd(RendererState& state, const VertexColours& colours) {
-    const std::size_t workers = std::size_t(state.threads), chunks = state.frontEnd.chunks.size();
+namespace {
+
+// Each chunk's triangles set up (kernel constants, walk, polygon piece, light terms, tile bounds)
+// by one thread, which counts them per tile; total: the frame's triangles.
+void SetUpChunks(RendererState& state, const VertexColours& colours, std::size_t total) {
+    const std::size_t chunks = state.frontEnd.chunks.size();
     const std::size_t tiles = std::size_t(state.tilesX) * std::size_t(state.tilesY);
     const bool perspective = state.params.perspectiveInterpolation && state.camera.perspective;
-    state.pool->RunOwned(state.frontEnd.ownChunks, [&](int, const WorkerPool::NextItem& next) {
-        for (std::uint32_t c; next(c);) {
-            const Clock::time_point start = Clock::now();
-            FrontEndChunk& chunk = state.frontEnd.chunks[c];
-            ProjectVertices(state, chunk.vertexBegin, chunk.vertexEnd);
-            chunk.lightMilliseconds += Milliseconds(Clock::now() - start);
-        }
-    });
-    state.frontEnd.partialGeometry.resize(workers);
-    std::vector<VertexStageStats> partialStats(workers);
-    for (auto& list : state.frontEnd.madeChunks) list.clear();
-    state.pool->RunOwned(state.frontEnd.ownChunks, [&](int w, const WorkerPool::NextItem& next) {
-        const std::size_t i = std::size_t(w);
-        VertexStageStats counts;  // on this thread's stack: adjacent counters would share a cache line
-        FrontEnd::PartialGeometry& part = state.frontEnd.partialGeometry[i];
-        part.kept.clear();
-        part.clipping = false;
-        part.lightStages.clear();
-        std::vector<std::uint32_t>& made = state.frontEnd.madeChunks[i];
-        VertexStageRunner& stage = state.frontEnd.vertexStages[i];
-        const VertexStageRunner::Job job{state.camera, state.world, state.scene.render.cull, colours};
-        // Chunks one after another into this thread's list, each timed (BalanceChunks).
-        for (std::uint32_t c; next(c);) {
-            const Clock::time_point start = Clock::now();
-            FrontEndChunk& chunk = state.frontEnd.chunks[c];
-            chunk.localBegin = part.kept.size();
-            chunk.madeBy = i;
-            made.push_back(c);
-            for (std::size_t t = chunk.worldBegin; t < chunk.worldEnd; ++t)
-                AssembleTriangle(state, job, stage, part, counts, t);
-            chunk.localEnd = part.kept.size();
-            chunk.milliseconds = Milliseconds(Clock::now() - start);
-        }
-        partialStats[i] = counts;
-    });
-    std::size_t total = 0;
-    for (FrontEndChunk& chunk : state.frontEnd.chunks) chunk.first = total, total += chunk.localEnd - chunk.localBegin;
-    for (const VertexStageStats& p : partialStats) {
-        VertexStageStats& v = state.stats.vertex;
-        v.culledBack += p.culledBack, v.clippedNear += p.clippedNear, v.clippedGuard += p.clippedGuard;
-        v.degenerate += p.degenerate, v.outside += p.outside;
-    }
     state.setUp.triangles.resize(total);
     state.setUp.sources.resize(total);
     state.setUp.pieces.resize(state.anyScanned ? total : 0);
@@ -242,6 +195,64 @@ void RunFrontEnd(RendererState& state, const VertexColours& colours) {
             chunk.milliseconds += Milliseconds(Clock::now() - start);
         }
     });
+}
+
+}  // namespace
+
+// The front end on every worker, by chunks of the world's vertices and triangles, one per
+// thread, in order. First each thread projects its chunk's vertices (the vectorised vertex
+// stage). Then it assembles its chunk's triangles (JudgeTriangle: the shared stage's decisions
+// on the projected vertices; a triangle that needs clipping goes through the shared stage)
+// into its own list (WorkerPool::RunOwned: or another's, not yet started when it is done): a
+// chunk's triangles are the one-thread stage's, in order, and the frame numbers them chunk after
+// chunk, so that any split gives the same frame. The thread that assembled a chunk sets it up
+// (its records still in its cache) and counts its triangles per tile; the counts give every
+// chunk its places in the bins, and the thread that set a chunk up writes them.
+void RunFrontEnd(RendererState& state, const VertexColours& colours) {
+    const std::size_t workers = std::size_t(state.threads);
+    state.pool->RunOwned(state.frontEnd.ownChunks, [&](int, const WorkerPool::NextItem& next) {
+        for (std::uint32_t c; next(c);) {
+            const Clock::time_point start = Clock::now();
+            FrontEndChunk& chunk = state.frontEnd.chunks[c];
+            ProjectVertices(state, chunk.vertexBegin, chunk.vertexEnd);
+            chunk.lightMilliseconds += Milliseconds(Clock::now() - start);
+        }
+    });
+    state.frontEnd.partialGeometry.resize(workers);
+    std::vector<VertexStageStats> partialStats(workers);
+    for (auto& list : state.frontEnd.madeChunks) list.clear();
+    state.pool->RunOwned(state.frontEnd.ownChunks, [&](int w, const WorkerPool::NextItem& next) {
+        const std::size_t i = std::size_t(w);
+        VertexStageStats counts;  // on this thread's stack: adjacent counters would share a cache line
+        FrontEnd::PartialGeometry& part = state.frontEnd.partialGeometry[i];
+        part.kept.clear();
+        part.clipping = false;
+        part.lightStages.clear();
+        std::vector<std::uint32_t>& made = state.frontEnd.madeChunks[i];
+        VertexStageRunner& stage = state.frontEnd.vertexStages[i];
+        const VertexStageRunner::Job job{state.camera, state.world, state.scene.render.cull, colours};
+        // Chunks one after another into this thread's list, each timed (BalanceChunks).
+        for (std::uint32_t c; next(c);) {
+            const Clock::time_point start = Clock::now();
+            FrontEndChunk& chunk = state.frontEnd.chunks[c];
+            chunk.localBegin = part.kept.size();
+            chunk.madeBy = i;
+            made.push_back(c);
+            for (std::size_t t = chunk.worldBegin; t < chunk.worldEnd; ++t)
+                AssembleTriangle(state, job, stage, part, counts, t);
+            chunk.localEnd = part.kept.size();
+            chunk.milliseconds = Milliseconds(Clock::now() - start);
+        }
+        partialStats[i] = counts;
+    });
+    std::size_t total = 0;
+    for (FrontEndChunk& chunk : state.frontEnd.chunks) chunk.first = total, total += chunk.localEnd - chunk.localBegin;
+    for (const VertexStageStats& p : partialStats) {
+        VertexStageStats& v = state.stats.vertex;
+        v.culledBack += p.culledBack, v.clippedNear += p.clippedNear, v.clippedGuard += p.clippedGuard;
+        v.degenerate += p.degenerate, v.outside += p.outside;
+    }
+    SetUpChunks(state, colours, total);
     if (workers > 1) BalanceChunks(state);
     state.stats.screenTriangles = total;
     LayOutBins(state);

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <stdexcept>
 
 #include "core/clip.h"
 
@@ -149,182 +150,198 @@ double MaxVolumeWindowDepth(const Scene& scene, const WorldGeometry& world, cons
     return (deepest - n) / (f - n);
 }
 
-ShadowGeometry::ShadowGeometry(const Scene& scene, const WorldGeometry& world, const std::vector<LightSample>& lights)
+ShadowGeometry::ShadowGeometry(const Scene& scene, const WorldGeometry& world, const std::vector<LightSample>& lights,
+                               const std::vector<ref::ShadowMap>* builtMaps)
     : method(scene.render.shadows.method) {
-    if (method == ShadowMethod::kNone) return;
+    if (method == ShadowMethod::kVolume) BuildVolumes(world, lights);
+    if (method == ShadowMethod::kProjected) BuildProjected(scene, world, lights);
+    if (method == ShadowMethod::kMap) BuildMaps(scene, world, lights, builtMaps);
+}
 
-    if (method == ShadowMethod::kVolume) {
-        const MeshTopology topology(world);
-        for (const LightSample& l : lights) {
-            const VolumeExtrusion extrusion(world, l);
-            // A closed mesh around a point light shadows everything outside it, but none of its
-            // triangles faces the light, so the silhouette volume would be empty: such a mesh
-            // takes one volume per triangle instead (exact for any mesh and light).
-            std::vector<char> aroundLight(topology.closed.size(), 0);
-            if (!l.directional) {
-                std::vector<double> solidAngle(topology.closed.size(), 0.0);
-                for (const auto& tri : world.triangles)
-                    solidAngle[std::size_t(tri.object)] +=
-                        SignedSolidAngle(world.positions[tri.v[0]] - l.position, world.positions[tri.v[1]] - l.position,
-                                         world.positions[tri.v[2]] - l.position);
-                // The winding number is 4 pi solid angle inside a closed surface, 0 outside.
-                for (std::size_t o = 0; o < aroundLight.size(); ++o)
-                    aroundLight[o] = std::abs(solidAngle[o]) > 2 * std::acos(-1.0);
-            }
-            Volume v;
-            for (std::uint32_t t = 0; t < world.triangles.size(); ++t) {
-                const auto& tri = world.triangles[t];
-                const Vec3& a0 = world.positions[tri.v[0]];
-                const Vec3 toLight = l.directional ? l.toLight : l.position - a0;
-                const bool facesLight = glm::dot(tri.faceNormal, toLight) > 0;
-                const bool closed = topology.closed[std::size_t(tri.object)] && !aroundLight[std::size_t(tri.object)];
-                // A closed mesh: one volume, the light-facing triangles and their silhouette.
-                if (closed && !facesLight) continue;
-                Vec3 corner[3] = {a0, world.positions[tri.v[1]], world.positions[tri.v[2]]};
-                // Orient the near cap toward the light, so that every face points outwards.
-                if (!facesLight) std::swap(corner[1], corner[2]);
-                Vec3 far[3];
-                for (int k = 0; k < 3; ++k) far[k] = extrusion.Away(corner[k]);
-                const VolumeRole cap = closed ? VolumeRole::kMeshNearCap : VolumeRole::kTriangle;
-                const VolumeRole rest = closed ? VolumeRole::kMeshOther : VolumeRole::kTriangle;
-                v.Add(corner[0], corner[1], corner[2], t, cap);  // near cap
-                v.Add(far[0], far[2], far[1], t, rest);          // far cap
-                for (int k = 0; k < 3; ++k) {
-                    const int k1 = (k + 1) % 3;
-                    if (closed) {
-                        const std::uint32_t n = topology.Neighbour(t, k);
-                        const auto& other = world.triangles[n];
-                        const Vec3 toLightN = l.directional ? l.toLight : l.position - world.positions[other.v[0]];
-                        if (glm::dot(other.faceNormal, toLightN) > 0) continue;  // not a silhouette edge
-                    }
-                    v.Add(corner[k], far[k], far[k1], t, rest);  // side quad (p, p', q', q)
-                    v.Add(corner[k], far[k1], corner[k1], t, rest);
-                }
-            }
-            volumes.push_back(std::move(v.geometry));
-            occluder.push_back(std::move(v.occluder));
-            role.push_back(std::move(v.role));
+// Per light sample the volumes of its occluders: a closed mesh's silhouette and caps, any other
+// triangle's own.
+void ShadowGeometry::BuildVolumes(const WorldGeometry& world, const std::vector<LightSample>& lights) {
+    const MeshTopology topology(world);
+    for (const LightSample& l : lights) {
+        const VolumeExtrusion extrusion(world, l);
+        // A closed mesh around a point light shadows everything outside it, but none of its
+        // triangles faces the light, so the silhouette volume would be empty: such a mesh
+        // takes one volume per triangle instead (exact for any mesh and light).
+        std::vector<char> aroundLight(topology.closed.size(), 0);
+        if (!l.directional) {
+            std::vector<double> solidAngle(topology.closed.size(), 0.0);
+            for (const auto& tri : world.triangles)
+                solidAngle[std::size_t(tri.object)] +=
+                    SignedSolidAngle(world.positions[tri.v[0]] - l.position, world.positions[tri.v[1]] - l.position,
+                                     world.positions[tri.v[2]] - l.position);
+            // The winding number is 4 pi solid angle inside a closed surface, 0 outside.
+            for (std::size_t o = 0; o < aroundLight.size(); ++o)
+                aroundLight[o] = std::abs(solidAngle[o]) > 2 * std::acos(-1.0);
         }
-    } else if (method == ShadowMethod::kProjected) {
-        // Receiver planes, one per receiver object, with the receiver's bounding rectangle in
-        // the plane (the shadow polygons are clipped to it).
-        struct Plane {
-            Vec3 n;
-            double d;
-            Vec3 t1, t2;
-            double lo1 = std::numeric_limits<double>::infinity(), hi1 = -lo1, lo2 = lo1, hi2 = -lo1;
-        };
-        std::vector<Plane> planes;
-        std::vector<int> objectPlane(scene.objects.size(), -1);
-        planeOf.assign(world.triangles.size(), -1);
-        for (std::size_t t = 0; t < world.triangles.size(); ++t) {
+        Volume v;
+        for (std::uint32_t t = 0; t < world.triangles.size(); ++t) {
             const auto& tri = world.triangles[t];
-            if (!tri.receiver) continue;
-            int& k = objectPlane[std::size_t(tri.object)];
-            if (k < 0) {
-                k = int(planes.size());
-                Plane p{tri.faceNormal, glm::dot(tri.faceNormal, world.positions[tri.v[0]]), {}, {}};
-                const Vec3 other = std::abs(p.n.x) < 0.6 ? Vec3(1, 0, 0) : Vec3(0, 1, 0);
-                p.t1 = glm::normalize(glm::cross(p.n, other));
-                p.t2 = glm::cross(p.n, p.t1);
-                planes.push_back(p);
-            }
-            planeOf[t] = k;
-            Plane& p = planes[std::size_t(k)];
-            for (auto v : tri.v) {
-                const double a = glm::dot(p.t1, world.positions[v]), b = glm::dot(p.t2, world.positions[v]);
-                p.lo1 = std::min(p.lo1, a), p.hi1 = std::max(p.hi1, a);
-                p.lo2 = std::min(p.lo2, b), p.hi2 = std::max(p.hi2, b);
-            }
-        }
-        numPlanes = int(planes.size());
-        for (const LightSample& l : lights) {
-            WorldGeometry g;
-            std::vector<std::uint32_t> tags;
-            for (int k = 0; k < numPlanes; ++k) {
-                const Plane& plane = planes[std::size_t(k)];
-                Vec3 n = plane.n;
-                double d = plane.d;
-                // The side of the plane the light is on.
-                const double side = l.directional ? glm::dot(n, l.toLight) : glm::dot(n, l.position) - d;
-                if (side == 0) continue;
-                if (side < 0) n = -n, d = -d;
-                const double lightHeight = l.directional ? 0 : glm::dot(n, l.position) - d;
-                // The receiver's rectangle, a little wider (the mask only applies on receivers).
-                const double m1 = 1e-3 * (plane.hi1 - plane.lo1) + 1e-9, m2 = 1e-3 * (plane.hi2 - plane.lo2) + 1e-9;
-                const Vec4 bounds[4] = {Vec4(plane.t1, -(plane.lo1 - m1)), Vec4(-plane.t1, plane.hi1 + m1),
-                                        Vec4(plane.t2, -(plane.lo2 - m2)), Vec4(-plane.t2, plane.hi2 + m2)};
-                for (std::uint32_t t = 0; t < world.triangles.size(); ++t) {
-                    if (world.triangles[t].receiver) continue;
-                    const auto& tri = world.triangles[t];
-                    std::vector<Vec4> poly;
-                    for (auto v : tri.v) poly.emplace_back(world.positions[v], 1.0);
-                    // Keep the part between the plane and the light.
-                    poly = ClipPolygon(poly, Vec4(n, -d));
-                    if (!l.directional) poly = ClipPolygon(poly, Vec4(-n, d + lightHeight));
-                    if (poly.size() < 3) continue;
-                    // Project from the light onto the plane, homogeneously: a point at the
-                    // light's height goes to infinity (w = 0), and the rectangle bounds it.
-                    for (Vec4& p : poly) {
-                        const Vec3 x(p);
-                        const double h = glm::dot(n, x) - d;
-                        if (l.directional) {
-                            p = Vec4(x - l.toLight * (h / glm::dot(n, l.toLight)), 1.0);
-                        } else {
-                            p = Vec4(lightHeight * x - h * l.position, lightHeight - h);
-                        }
-                    }
-                    for (const Vec4& b : bounds) poly = ClipPolygon(poly, b);
-                    if (poly.size() < 3) continue;
-                    std::vector<Vec3> flat;
-                    for (const Vec4& p : poly)
-                        if (p.w > 0) flat.push_back(Vec3(p) / p.w);
-                    if (flat.size() != poly.size()) continue;  // not bounded: numerically degenerate
-                    for (std::size_t i = 1; i + 1 < flat.size(); ++i)
-                        AddTriangle(g, flat[0], flat[i], flat[i + 1], std::uint32_t(k), &tags);
+            const Vec3& a0 = world.positions[tri.v[0]];
+            const Vec3 toLight = l.directional ? l.toLight : l.position - a0;
+            const bool facesLight = glm::dot(tri.faceNormal, toLight) > 0;
+            const bool closed = topology.closed[std::size_t(tri.object)] && !aroundLight[std::size_t(tri.object)];
+            // A closed mesh: one volume, the light-facing triangles and their silhouette.
+            if (closed && !facesLight) continue;
+            Vec3 corner[3] = {a0, world.positions[tri.v[1]], world.positions[tri.v[2]]};
+            // Orient the near cap toward the light, so that every face points outwards.
+            if (!facesLight) std::swap(corner[1], corner[2]);
+            Vec3 far[3];
+            for (int k = 0; k < 3; ++k) far[k] = extrusion.Away(corner[k]);
+            const VolumeRole cap = closed ? VolumeRole::kMeshNearCap : VolumeRole::kTriangle;
+            const VolumeRole rest = closed ? VolumeRole::kMeshOther : VolumeRole::kTriangle;
+            v.Add(corner[0], corner[1], corner[2], t, cap);  // near cap
+            v.Add(far[0], far[2], far[1], t, rest);          // far cap
+            for (int k = 0; k < 3; ++k) {
+                const int k1 = (k + 1) % 3;
+                if (closed) {
+                    const std::uint32_t n = topology.Neighbour(t, k);
+                    const auto& other = world.triangles[n];
+                    const Vec3 toLightN = l.directional ? l.toLight : l.position - world.positions[other.v[0]];
+                    if (glm::dot(other.faceNormal, toLightN) > 0) continue;  // not a silhouette edge
                 }
-            }
-            projected.push_back(std::move(g));
-            projectedPlane.emplace_back(tags.begin(), tags.end());
-        }
-    } else {  // maps
-        const int size = scene.render.shadows.mapSize;
-        std::vector<ref::ShadowMap> built;
-        std::size_t texels = 0;
-        for (const LightSample& l : lights) {
-            built.push_back(
-                ref::BuildShadowMap(world, l, size, scene.render.shadows.slopeBias, scene.render.shadows.pcf));
-            texels += built.back().faces.size() * std::size_t(size) * std::size_t(size);
-        }
-        mapDepth_.reserve(texels);  // one copy of each face, no regrowth
-        for (std::size_t li = 0; li < lights.size(); ++li) {
-            const LightSample& l = lights[li];
-            const ref::ShadowMap& map = built[li];
-            firstFace_.push_back(int(faceMatrix_.size() / 16));
-            cube_.push_back(map.cube ? 1 : 0);
-            for (int k = 0; k < 3; ++k) lightPosition_.push_back(float(l.position[k]));
-            for (const ref::ShadowMapFace& face : map.faces) {
-                // Texel space: X/W, Y/W (pixel units, y down), and the view depth D.
-                const Mat4& vp = face.camera.viewProjection;  // GLM: vp[col][row]
-                auto row = [&](int r) { return Vec4(vp[0][r], vp[1][r], vp[2][r], vp[3][r]); };
-                const Vec4 x = double(size) * (0.5 * row(0) + 0.5 * row(3));
-                const Vec4 y = double(size) * (0.5 * row(3) - 0.5 * row(1));
-                const Vec4 w = row(3);
-                const Vec4 dd(face.camera.forward, -glm::dot(face.camera.forward, face.camera.eye));
-                for (const Vec4& r : {x, y, w, dd})
-                    for (int k = 0; k < 4; ++k) faceMatrix_.push_back(float(r[k]));
-                mapDepth_.insert(mapDepth_.end(), face.depth.begin(), face.depth.end());
+                v.Add(corner[k], far[k], far[k1], t, rest);  // side quad (p, p', q', q)
+                v.Add(corner[k], far[k1], corner[k1], t, rest);
             }
         }
-        maps.size = size;
-        maps.bias = float(scene.render.shadows.bias);
-        maps.pcf = scene.render.shadows.pcf;
-        maps.depth = mapDepth_.data();
-        maps.faceMatrix = faceMatrix_.data();
-        maps.firstFace = firstFace_.data();
-        maps.cube = cube_.data();
-        maps.lightPosition = lightPosition_.data();
+        volumes.push_back(std::move(v.geometry));
+        occluder.push_back(std::move(v.occluder));
+        role.push_back(std::move(v.role));
     }
+}
+
+// Per light sample the occluders projected onto each receiver plane, clipped to the receiver.
+void ShadowGeometry::BuildProjected(const Scene& scene, const WorldGeometry& world,
+                                    const std::vector<LightSample>& lights) {
+    // Receiver planes, one per receiver object, with the receiver's bounding rectangle in
+    // the plane (the shadow polygons are clipped to it).
+    struct Plane {
+        Vec3 n;
+        double d;
+        Vec3 t1, t2;
+        double lo1 = std::numeric_limits<double>::infinity(), hi1 = -lo1, lo2 = lo1, hi2 = -lo1;
+    };
+    std::vector<Plane> planes;
+    std::vector<int> objectPlane(scene.objects.size(), -1);
+    planeOf.assign(world.triangles.size(), -1);
+    for (std::size_t t = 0; t < world.triangles.size(); ++t) {
+        const auto& tri = world.triangles[t];
+        if (!tri.receiver) continue;
+        int& k = objectPlane[std::size_t(tri.object)];
+        if (k < 0) {
+            k = int(planes.size());
+            Plane p{tri.faceNormal, glm::dot(tri.faceNormal, world.positions[tri.v[0]]), {}, {}};
+            const Vec3 other = std::abs(p.n.x) < 0.6 ? Vec3(1, 0, 0) : Vec3(0, 1, 0);
+            p.t1 = glm::normalize(glm::cross(p.n, other));
+            p.t2 = glm::cross(p.n, p.t1);
+            planes.push_back(p);
+        }
+        planeOf[t] = k;
+        Plane& p = planes[std::size_t(k)];
+        for (auto v : tri.v) {
+            const double a = glm::dot(p.t1, world.positions[v]), b = glm::dot(p.t2, world.positions[v]);
+            p.lo1 = std::min(p.lo1, a), p.hi1 = std::max(p.hi1, a);
+            p.lo2 = std::min(p.lo2, b), p.hi2 = std::max(p.hi2, b);
+        }
+    }
+    numPlanes = int(planes.size());
+    for (const LightSample& l : lights) {
+        WorldGeometry g;
+        std::vector<std::uint32_t> tags;
+        for (int k = 0; k < numPlanes; ++k) {
+            const Plane& plane = planes[std::size_t(k)];
+            Vec3 n = plane.n;
+            double d = plane.d;
+            // The side of the plane the light is on.
+            const double side = l.directional ? glm::dot(n, l.toLight) : glm::dot(n, l.position) - d;
+            if (side == 0) continue;
+            if (side < 0) n = -n, d = -d;
+            const double lightHeight = l.directional ? 0 : glm::dot(n, l.position) - d;
+            // The receiver's rectangle, a little wider (the mask only applies on receivers).
+            const double m1 = 1e-3 * (plane.hi1 - plane.lo1) + 1e-9, m2 = 1e-3 * (plane.hi2 - plane.lo2) + 1e-9;
+            const Vec4 bounds[4] = {Vec4(plane.t1, -(plane.lo1 - m1)), Vec4(-plane.t1, plane.hi1 + m1),
+                                    Vec4(plane.t2, -(plane.lo2 - m2)), Vec4(-plane.t2, plane.hi2 + m2)};
+            for (std::uint32_t t = 0; t < world.triangles.size(); ++t) {
+                if (world.triangles[t].receiver) continue;
+                const auto& tri = world.triangles[t];
+                std::vector<Vec4> poly;
+                for (auto v : tri.v) poly.emplace_back(world.positions[v], 1.0);
+                // Keep the part between the plane and the light.
+                poly = ClipPolygon(poly, Vec4(n, -d));
+                if (!l.directional) poly = ClipPolygon(poly, Vec4(-n, d + lightHeight));
+                if (poly.size() < 3) continue;
+                // Project from the light onto the plane, homogeneously: a point at the
+                // light's height goes to infinity (w = 0), and the rectangle bounds it.
+                for (Vec4& p : poly) {
+                    const Vec3 x(p);
+                    const double h = glm::dot(n, x) - d;
+                    if (l.directional) {
+                        p = Vec4(x - l.toLight * (h / glm::dot(n, l.toLight)), 1.0);
+                    } else {
+                        p = Vec4(lightHeight * x - h * l.position, lightHeight - h);
+                    }
+                }
+                for (const Vec4& b : bounds) poly = ClipPolygon(poly, b);
+                if (poly.size() < 3) continue;
+                std::vector<Vec3> flat;
+                for (const Vec4& p : poly)
+                    if (p.w > 0) flat.push_back(Vec3(p) / p.w);
+                if (flat.size() != poly.size()) continue;  // not bounded: numerically degenerate
+                for (std::size_t i = 1; i + 1 < flat.size(); ++i)
+                    AddTriangle(g, flat[0], flat[i], flat[i + 1], std::uint32_t(k), &tags);
+            }
+        }
+        projected.push_back(std::move(g));
+        projectedPlane.emplace_back(tags.begin(), tags.end());
+    }
+}
+
+// The shared shadow maps (ref::BuildShadowMap, or those given, built for the same scene and
+// lights) in the kernel's layout: per face its texel-space matrix and depths.
+void ShadowGeometry::BuildMaps(const Scene& scene, const WorldGeometry& world, const std::vector<LightSample>& lights,
+                               const std::vector<ref::ShadowMap>* builtMaps) {
+    const int size = scene.render.shadows.mapSize;
+    std::vector<ref::ShadowMap> own;
+    if (!builtMaps)
+        for (const LightSample& l : lights)
+            own.push_back(
+                ref::BuildShadowMap(world, l, size, scene.render.shadows.slopeBias, scene.render.shadows.pcf));
+    const std::vector<ref::ShadowMap>& built = builtMaps ? *builtMaps : own;
+    if (built.size() != lights.size()) throw std::logic_error("ShadowGeometry: a shadow map per light sample");
+    std::size_t texels = 0;
+    for (const ref::ShadowMap& map : built) texels += map.faces.size() * std::size_t(size) * std::size_t(size);
+    mapDepth_.reserve(texels);  // one copy of each face, no regrowth
+    for (std::size_t li = 0; li < lights.size(); ++li) {
+        const LightSample& l = lights[li];
+        const ref::ShadowMap& map = built[li];
+        firstFace_.push_back(int(faceMatrix_.size() / 16));
+        cube_.push_back(map.cube ? 1 : 0);
+        for (int k = 0; k < 3; ++k) lightPosition_.push_back(float(l.position[k]));
+        for (const ref::ShadowMapFace& face : map.faces) {
+            // Texel space: X/W, Y/W (pixel units, y down), and the view depth D.
+            const Mat4& vp = face.camera.viewProjection;  // GLM: vp[col][row]
+            auto row = [&](int r) { return Vec4(vp[0][r], vp[1][r], vp[2][r], vp[3][r]); };
+            const Vec4 x = double(size) * (0.5 * row(0) + 0.5 * row(3));
+            const Vec4 y = double(size) * (0.5 * row(3) - 0.5 * row(1));
+            const Vec4 w = row(3);
+            const Vec4 dd(face.camera.forward, -glm::dot(face.camera.forward, face.camera.eye));
+            for (const Vec4& r : {x, y, w, dd})
+                for (int k = 0; k < 4; ++k) faceMatrix_.push_back(float(r[k]));
+            mapDepth_.insert(mapDepth_.end(), face.depth.begin(), face.depth.end());
+        }
+    }
+    maps.size = size;
+    maps.bias = float(scene.render.shadows.bias);
+    maps.pcf = scene.render.shadows.pcf;
+    maps.depth = mapDepth_.data();
+    maps.faceMatrix = faceMatrix_.data();
+    maps.firstFace = firstFace_.data();
+    maps.cube = cube_.data();
+    maps.lightPosition = lightPosition_.data();
 }
 
 }  // namespace slr::simd

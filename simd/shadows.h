@@ -38,7 +38,10 @@ enum class VolumeRole : std::uint8_t { kTriangle, kMeshNearCap, kMeshOther };
 // Does not: rasterise (the renderer does, per frame, through the shared vertex stage).
 class ShadowGeometry {
 public:
-    ShadowGeometry(const Scene& scene, const WorldGeometry& world, const std::vector<LightSample>& lights);
+    // maps: the scene's shadow maps already built (the reference's: ref::ShadowModel::Maps), one
+    // per light sample in `lights`' order; null: built here.
+    ShadowGeometry(const Scene& scene, const WorldGeometry& world, const std::vector<LightSample>& lights,
+                   const std::vector<ref::ShadowMap>* maps = nullptr);
 
     ShadowMethod method = ShadowMethod::kNone;
     std::vector<WorldGeometry> volumes;                // per light sample
@@ -51,6 +54,11 @@ public:
     ShadowMaps maps;  // kernel view of the storage below
 
 private:
+    void BuildVolumes(const WorldGeometry& world, const std::vector<LightSample>& lights);
+    void BuildProjected(const Scene& scene, const WorldGeometry& world, const std::vector<LightSample>& lights);
+    void BuildMaps(const Scene& scene, const WorldGeometry& world, const std::vector<LightSample>& lights,
+                   const std::vector<ref::ShadowMap>* builtMaps);
+
     std::vector<float, HugePageAllocator<float>> mapDepth_;
     std::vector<float> faceMatrix_, lightPosition_;
     std::vector<int> firstFace_, cube_;

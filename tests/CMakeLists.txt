@@ -159,6 +159,11 @@ file(GLOB_RECURSE SLR_FORMATTED_SOURCES CONFIGURE_DEPENDS
      ${PROJECT_SOURCE_DIR}/benchmarks/*.h ${PROJECT_SOURCE_DIR}/benchmarks/*.cpp
      ${PROJECT_SOURCE_DIR}/include/*.h ${PROJECT_SOURCE_DIR}/tests/*.c ${PROJECT_SOURCE_DIR}/examples/*.h
      ${PROJECT_SOURCE_DIR}/examples/*.cpp ${PROJECT_SOURCE_DIR}/examples/*.c)
+# Each product source one concept, each function one step: at most 500 lines a file, 120 a
+# function (scripts/check-sizes.py: how functions are found).
+add_test(NAME Style.FilesAndFunctionsWithinTheirSizes
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check-sizes.py --root ${PROJECT_SOURCE_DIR})
+add_test(NAME Style.SizeCheckFindsWhatIsOver COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/style/check_sizes_test.py)
 add_test(NAME Format.SourcesFollowClangFormat
          COMMAND ${SLR_CLANG_FORMAT} --dry-run -Werror --style=file ${SLR_FORMATTED_SOURCES})
 
