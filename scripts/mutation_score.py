@@ -610,6 +610,30 @@ def copy_tree(dest):
             shutil.copy2(src, target)
 
 
+def markdown_table(faults, score_path):
+    """The catalogue as a Markdown table (docs/fuzzing.md holds it between its markers), with a
+    run's verdicts (score.json) where given."""
+    verdicts = {}
+    if score_path:
+        with open(score_path) as fh:
+            for r in json.load(fh)["results"]:
+                found = f" after {r['first_case'] + 1} cases" if r.get("first_case") is not None else ""
+                verdicts[r["id"]] = r["verdict"] + found
+    cells = lambda row: "| " + " | ".join(c.replace("|", "\\|") for c in row) + " |"
+    header = ["fault", "stage", "file", "what it breaks", "caught by"] + (["verdict"] if score_path else [])
+    lines = [cells(header), "|" + "---|" * len(header)]
+    for f in faults:
+        by = f"`{f.test}`" if f.test else ("`slr fuzz --gl`" if f.gl else "`slr fuzz`")
+        if f.target:
+            by += f" on {f.target}"
+        row = [f"`{f.id}`", f.stage, f"`{f.path}`", f.what, by]
+        if score_path:
+            row.append(verdicts.get(f.id, "not run"))
+        lines.append(cells(row))
+    return "\n".join(lines)
+
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--only", help="comma-separated fault ids (default: all)")
@@ -626,6 +650,9 @@ def main():
                     help="fuzz the GL leg's faults without --gl (to see that no other oracle catches them)")
     ap.add_argument("--list", action="store_true", help="print the catalogue and exit")
     ap.add_argument("--check", action="store_true", help="only check that every fault applies to the code")
+    ap.add_argument("--table", nargs="?", const="", metavar="SCORE",
+                    help="print the catalogue as docs/fuzzing.md's Markdown table, with a run's verdicts from "
+                         "its score.json if given, and exit")
     args = ap.parse_args()
 
     faults = CATALOGUE
@@ -636,6 +663,9 @@ def main():
             print(f"mutation_score: unknown fault id(s): {', '.join(unknown)} (see --list)", file=sys.stderr)
             return 2
         faults = [f for f in CATALOGUE if f.id in wanted]
+    if args.table is not None:
+        print(markdown_table(faults, args.table))
+        return 0
     if args.list:
         for f in faults:
             print(f"{f.id:32} {f.stage:13} {f.path:28} {f.what}")

@@ -78,7 +78,7 @@ set(SLR_SIMD_ARCH_OBJECTS "$<TARGET_OBJECTS:slr_simd_arch>" PARENT_SCOPE)
 
 # The renderer's stages at -O3 (with the baseline SSE2, so they stay safe on any x86-64 CPU):
 # g++ 12's -O2 leaves the tile clears and stencil loops scalar, and frames of few, large
-# triangles are then measurably slower (docs/performance.md, "-O3 for the stages").
+# triangles are then measurably slower (docs/performance-log.md, "-O3 for the stages").
 set_source_files_properties(binning.cpp front_end.cpp renderer.cpp shadow_passes.cpp span_walker.cpp thread_policy.cpp tiles.cpp
                             triangle_setup.cpp vertex_lighting.cpp PROPERTIES COMPILE_OPTIONS "-O3")
 

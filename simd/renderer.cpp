@@ -19,9 +19,19 @@ std::vector<LightSample> KernelLightOrder(const Scene& scene) {
     return order;
 }
 
-std::shared_ptr<const ShadowGeometry> BuildShadowGeometry(const Scene& scene) {
+std::shared_ptr<const ShadowGeometry> BuildShadowGeometry(const Scene& scene, const ref::ShadowModel* reference) {
     if (scene.render.shadows.method == ShadowMethod::kNone) return nullptr;
-    return std::make_shared<const ShadowGeometry>(scene, BuildWorldGeometry(scene), KernelLightOrder(scene));
+    if (!reference || scene.render.shadows.method != ShadowMethod::kMap)
+        return std::make_shared<const ShadowGeometry>(scene, BuildWorldGeometry(scene), KernelLightOrder(scene));
+    // The reference's maps (ExpandLights' order) in the kernel's light order.
+    const std::vector<LightSample> samples = ExpandLights(scene.lights);
+    const std::vector<ref::ShadowMap>& maps = reference->Maps();
+    if (maps.size() != samples.size()) throw std::logic_error("BuildShadowGeometry: the reference's maps");
+    std::vector<const ref::ShadowMap*> ordered;
+    for (int pass = 0; pass < 2; ++pass)
+        for (std::size_t l = 0; l < samples.size(); ++l)
+            if (samples[l].directional == (pass == 0)) ordered.push_back(&maps[l]);
+    return std::make_shared<const ShadowGeometry>(scene, BuildWorldGeometry(scene), KernelLightOrder(scene), &ordered);
 }
 
 RendererState::RendererState(const Scene& sceneToRender, Target kernelTarget, FrameFormat format,

@@ -39,7 +39,7 @@ enum class FrameFormat { kFloat, kRgba8 };
 // tile-local span ends are exercised in every campaign.
 // 128 by default: each tile row is then 512 bytes of every frame plane, and the resolve's
 // streaming stores reach the memory's full write rate only from runs of about that length
-// (64-pixel rows: two thirds of it; docs/performance.md, 2026-12-21).
+// (64-pixel rows: two thirds of it; docs/performance-log.md, 2026-12-21).
 inline constexpr int kDefaultTileSize = 128;
 inline constexpr int kMinTileSize = 8, kMaxTileSize = 1024;
 
@@ -149,7 +149,10 @@ VertexProjectionInput VertexProjectionFor(const CameraTransform& camera);
 // Convenience: one frame.
 Image Render(const Scene& scene, Target target, RenderStats* stats = nullptr);
 // The scene's shadow geometry in the kernel's light order, or null when it has no shadows.
-std::shared_ptr<const ShadowGeometry> BuildShadowGeometry(const Scene& scene);
+// reference: the reference's shadow model of the same scene, whose shadow maps are then used
+// rather than built again (the same maps: both renderers look up one map).
+std::shared_ptr<const ShadowGeometry> BuildShadowGeometry(const Scene& scene,
+                                                          const ref::ShadowModel* reference = nullptr);
 Image Render(const Scene& scene, Target target, std::shared_ptr<const ShadowGeometry> shadows);
 Image Render(const Scene& scene, Target target, const Renderer::Faults& faults);
 

@@ -151,7 +151,7 @@ double MaxVolumeWindowDepth(const Scene& scene, const WorldGeometry& world, cons
 }
 
 ShadowGeometry::ShadowGeometry(const Scene& scene, const WorldGeometry& world, const std::vector<LightSample>& lights,
-                               const std::vector<ref::ShadowMap>* builtMaps)
+                               const std::vector<const ref::ShadowMap*>* builtMaps)
     : method(scene.render.shadows.method) {
     if (method == ShadowMethod::kVolume) BuildVolumes(world, lights);
     if (method == ShadowMethod::kProjected) BuildProjected(scene, world, lights);
@@ -303,21 +303,27 @@ void ShadowGeometry::BuildProjected(const Scene& scene, const WorldGeometry& wor
 // The shared shadow maps (ref::BuildShadowMap, or those given, built for the same scene and
 // lights) in the kernel's layout: per face its texel-space matrix and depths.
 void ShadowGeometry::BuildMaps(const Scene& scene, const WorldGeometry& world, const std::vector<LightSample>& lights,
-                               const std::vector<ref::ShadowMap>* builtMaps) {
+                               const std::vector<const ref::ShadowMap*>* builtMaps) {
     const int size = scene.render.shadows.mapSize;
     std::vector<ref::ShadowMap> own;
-    if (!builtMaps)
-        for (const LightSample& l : lights)
+    std::vector<const ref::ShadowMap*> built;
+    if (builtMaps) {
+        built = *builtMaps;
+    } else {
+        own.reserve(lights.size());
+        for (const LightSample& l : lights) {
             own.push_back(
                 ref::BuildShadowMap(world, l, size, scene.render.shadows.slopeBias, scene.render.shadows.pcf));
-    const std::vector<ref::ShadowMap>& built = builtMaps ? *builtMaps : own;
+            built.push_back(&own.back());
+        }
+    }
     if (built.size() != lights.size()) throw std::logic_error("ShadowGeometry: a shadow map per light sample");
     std::size_t texels = 0;
-    for (const ref::ShadowMap& map : built) texels += map.faces.size() * std::size_t(size) * std::size_t(size);
+    for (const ref::ShadowMap* map : built) texels += map->faces.size() * std::size_t(size) * std::size_t(size);
     mapDepth_.reserve(texels);  // one copy of each face, no regrowth
     for (std::size_t li = 0; li < lights.size(); ++li) {
         const LightSample& l = lights[li];
-        const ref::ShadowMap& map = built[li];
+        const ref::ShadowMap& map = *built[li];
         firstFace_.push_back(int(faceMatrix_.size() / 16));
         cube_.push_back(map.cube ? 1 : 0);
         for (int k = 0; k < 3; ++k) lightPosition_.push_back(float(l.position[k]));

@@ -41,7 +41,7 @@ public:
     // maps: the scene's shadow maps already built (the reference's: ref::ShadowModel::Maps), one
     // per light sample in `lights`' order; null: built here.
     ShadowGeometry(const Scene& scene, const WorldGeometry& world, const std::vector<LightSample>& lights,
-                   const std::vector<ref::ShadowMap>* maps = nullptr);
+                   const std::vector<const ref::ShadowMap*>* maps = nullptr);
 
     ShadowMethod method = ShadowMethod::kNone;
     std::vector<WorldGeometry> volumes;                // per light sample
@@ -57,7 +57,7 @@ private:
     void BuildVolumes(const WorldGeometry& world, const std::vector<LightSample>& lights);
     void BuildProjected(const Scene& scene, const WorldGeometry& world, const std::vector<LightSample>& lights);
     void BuildMaps(const Scene& scene, const WorldGeometry& world, const std::vector<LightSample>& lights,
-                   const std::vector<ref::ShadowMap>* builtMaps);
+                   const std::vector<const ref::ShadowMap*>* builtMaps);
 
     std::vector<float, HugePageAllocator<float>> mapDepth_;
     std::vector<float> faceMatrix_, lightPosition_;

@@ -55,7 +55,7 @@ void SplitChunks(RendererState& state) {
 
 // With several threads, the set-up of the frame before last: the other core read part of last
 // frame's (the tiles it drew or helped with), and rewriting those lines would first take them
-// back; by now they have mostly left its cache (docs/performance.md, "alternating set-ups").
+// back; by now they have mostly left its cache (docs/performance-log.md, "alternating set-ups").
 void AlternateSetUps(RendererState& state) {
     std::swap(state.setUp, state.spareSetUp);
     std::swap(state.bins.bounds, state.spareBounds);

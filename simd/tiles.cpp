@@ -37,7 +37,7 @@ void DrawTiles(RendererState& state) {
 
 // A bin's triangles are scattered through the set-up arrays (and a quarter of them, with two
 // threads, were set up on the other core): their set-up records are fetched this many
-// triangles ahead (two beat none and four: docs/performance.md, 2026-12-13/14).
+// triangles ahead (two beat none and four: docs/performance-log.md, 2026-12-13/14).
 constexpr std::uint32_t kSetUpPrefetchDistance = 2;
 
 void PrefetchSetUp(const RendererState& state, std::uint32_t t) {

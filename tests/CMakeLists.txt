@@ -163,6 +163,8 @@ file(GLOB_RECURSE SLR_FORMATTED_SOURCES CONFIGURE_DEPENDS
 # function (scripts/check-sizes.py: how functions are found).
 add_test(NAME Style.FilesAndFunctionsWithinTheirSizes
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check-sizes.py --root ${PROJECT_SOURCE_DIR})
+add_test(NAME Docs.FuzzingMutationTableIsTheCatalogue
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/style/mutation_table_test.py)
 add_test(NAME Style.SizeCheckFindsWhatIsOver COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/style/check_sizes_test.py)
 add_test(NAME Format.SourcesFollowClangFormat
          COMMAND ${SLR_CLANG_FORMAT} --dry-run -Werror --style=file ${SLR_FORMATTED_SOURCES})

@@ -213,7 +213,7 @@ FuzzFailure CheckCase(const Scene& scene, const std::vector<simd::Target>& targe
     if (FuzzFailure f = CheckSharedStages(scene, reference, out, stats); f.Failed()) return f;
     // Shared by the targets: the bounds, and the SIMD renderer's shadow geometry.
     simd::BoundsByArithmetic bounds(scene, out.triangles, out.shadows);
-    const auto shadowGeometry = simd::BuildShadowGeometry(scene);
+    const auto shadowGeometry = simd::BuildShadowGeometry(scene, out.shadows.get());
     Image first;  // the first target's one-thread frame
     for (simd::Target t : targets)
         if (FuzzFailure f = CheckTarget(scene, t, t == targets.front(), reference, out, bounds, shadowGeometry, faults,
