@@ -22,6 +22,7 @@ add_library(slr_harness STATIC
   fuzz/random_shapes.cpp
   fuzz/generate.cpp
   fuzz/check_case.cpp
+  fuzz/planted_faults.cpp
   fuzz/reduce.cpp
   fuzz/summary.cpp
   fuzz/crash_recorder.cpp

@@ -23,7 +23,6 @@ void ProjectVertices(RendererState& state, std::size_t begin, std::size_t end) {
     VertexProjectionInput in = VertexProjectionFor(state.camera);
     in.x = p.px.data() + begin, in.y = p.py.data() + begin, in.z = p.pz.data() + begin;
     in.count = int(end - begin);
-    in.fault = state.vertexProjectionFault;
     in.out = p.vertices.data() + begin;
     state.projectVertices(in);
 }

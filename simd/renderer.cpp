@@ -44,6 +44,9 @@ RendererState::RendererState(const Scene& sceneToRender, Target kernelTarget, Fr
       projectVertices(GetVertexProjectionFunction(kernelTarget)),
       tileSpans(GetTileSpansFunction(kernelTarget)),
       clearTile(GetClearTileFunction(kernelTarget)),
+      triangleSpans(&TileSpans),
+      shadowSpans(&TileSpans),
+      polygonSpan(&PolygonSpanConstants),
       world(BuildWorldGeometry(scene)),
       camera(MakeCameraTransform(scene.camera, scene.width, scene.height)),
       maskCamera(MakeCameraTransform(
@@ -147,20 +150,20 @@ Renderer::Renderer(const Scene& scene, Target target, FrameFormat format, std::s
 Renderer::Renderer(const Scene& scene, Target target, FrameFormat format)
     : Renderer(scene, target, format, BuildShadowGeometry(scene)) {}
 
-Renderer::Renderer(const Scene& scene, Target target, FrameFormat format, const Faults& faults)
-    : Renderer(scene, target, format, BuildShadowGeometry(scene), faults) {}
+Renderer::Renderer(const Scene& scene, Target target, FrameFormat format, const Stages& stages)
+    : Renderer(scene, target, format, BuildShadowGeometry(scene), stages) {}
 
 Renderer::Renderer(const Scene& scene, Target target, FrameFormat format, std::shared_ptr<const ShadowGeometry> shadows,
-                   const Faults& faults)
+                   const Stages& stages)
     : Renderer(scene, target, format, std::move(shadows)) {
     RendererState& state = *state_;
-    if (faults.kernel) state.kernel = faults.kernel;
-    if (faults.resolve) state.resolve = faults.resolve;
-    if (faults.vertexLighting) state.lightVertices = faults.vertexLighting;
-    state.invertedTieBreak = faults.invertedTieBreak;
-    state.tileSpanEndFault = faults.tileSpanEnd;
-    state.polygonHalfPixelFault = faults.polygonHalfPixel;
-    state.vertexProjectionFault = faults.vertexProjection;
+    if (stages.kernel) state.kernel = stages.kernel;
+    if (stages.resolve) state.resolve = stages.resolve;
+    if (stages.vertexLighting) state.lightVertices = stages.vertexLighting;
+    if (stages.vertexProjection) state.projectVertices = stages.vertexProjection;
+    if (stages.triangleSpans) state.triangleSpans = stages.triangleSpans;
+    if (stages.shadowSpans) state.shadowSpans = stages.shadowSpans;
+    if (stages.polygonSpan) state.polygonSpan = stages.polygonSpan;
 }
 
 Renderer::~Renderer() = default;
@@ -232,8 +235,8 @@ std::vector<Renderer::DepthCandidate> Renderer::DepthCandidates(int i, int j) co
 }
 std::vector<float> Renderer::VolumeVisibility(int i, int j) const { return simd::VolumeVisibility(*state_, i, j); }
 
-Image Render(const Scene& scene, Target target, const Renderer::Faults& faults) {
-    Renderer renderer(scene, target, FrameFormat::kFloat, faults);
+Image Render(const Scene& scene, Target target, const Renderer::Stages& stages) {
+    Renderer renderer(scene, target, FrameFormat::kFloat, stages);
     renderer.RenderFrame();
     return renderer.ToImage();
 }

@@ -50,6 +50,15 @@ inline constexpr int kMinTileSize = 8, kMaxTileSize = 1024;
 // lookups in the kernel), resolve into the frame. The kernel target is fixed at construction:
 // dispatch happens once.
 struct RendererState;
+struct TileScratch;
+
+// A triangle's covered samples in one tile as spans (TileSpans, triangle_setup.cpp), and a
+// scanned polygon's span constants (PolygonSpanConstants): the stages below the kernel that a
+// renderer may be given in place of its own.
+using TileSpansOfFunction = int (*)(const RendererState& state, const TriangleWalk& walk, int x0, int x1, int y0,
+                                    int y1, TileScratch& scratch);
+using PolygonSpanFunction = bool (*)(const RendererState& state, std::uint32_t t, int x0, int y0, SpanInput& span,
+                                     TriangleConstants& out, float* lightScratch);
 
 class Renderer {
 public:
@@ -58,24 +67,21 @@ public:
     // of the same scene: it does not depend on the target. Null: the scene has no shadows.
     Renderer(const Scene& scene, Target target, FrameFormat format, std::shared_ptr<const ShadowGeometry> shadows);
 
-    // Test hooks for the fuzzer's proof: another kernel entry (a FaultySpanKernel), resolve or
-    // vertex lighting,
-    // the span walker's inverted tie-break, and tile spans that stop one sample short of a tile's
-    // right edge inside the frame (a fault only frames of several tile columns can show).
-    struct Faults {
+    // Stage functions this renderer calls in place of its target's own (null: its own). The one
+    // seam through which the fuzzer's proofs plant faults (harness/fuzz/planted_faults.h): a
+    // frame runs the same code with or without them, only through other functions.
+    struct Stages {
         SpanFunction kernel = nullptr;
         ResolveFunction resolve = nullptr;
         VertexLightingFunction vertexLighting = nullptr;
-        bool invertedTieBreak = false;
-        bool tileSpanEnd = false;
-        bool polygonHalfPixel = false;  // scanned polygons' spans start half a pixel early
-        // The vectorised vertex stage's snapping (kVertexProjectionFault*: truncation, two
-        // lanes exchanged).
-        int vertexProjection = kVertexProjectionFaultNone;
+        VertexProjectionFunction vertexProjection = nullptr;
+        TileSpansOfFunction triangleSpans = nullptr;  // the scene's triangles' spans in a tile
+        TileSpansOfFunction shadowSpans = nullptr;    // shadow volumes' and projected shadows' spans
+        PolygonSpanFunction polygonSpan = nullptr;
     };
-    Renderer(const Scene& scene, Target target, FrameFormat format, const Faults& faults);
+    Renderer(const Scene& scene, Target target, FrameFormat format, const Stages& stages);
     Renderer(const Scene& scene, Target target, FrameFormat format, std::shared_ptr<const ShadowGeometry> shadows,
-             const Faults& faults);
+             const Stages& stages);
     ~Renderer();
     Renderer(Renderer&&) noexcept;
 
@@ -154,6 +160,6 @@ Image Render(const Scene& scene, Target target, RenderStats* stats = nullptr);
 std::shared_ptr<const ShadowGeometry> BuildShadowGeometry(const Scene& scene,
                                                           const ref::ShadowModel* reference = nullptr);
 Image Render(const Scene& scene, Target target, std::shared_ptr<const ShadowGeometry> shadows);
-Image Render(const Scene& scene, Target target, const Renderer::Faults& faults);
+Image Render(const Scene& scene, Target target, const Renderer::Stages& stages);
 
 }  // namespace slr::simd

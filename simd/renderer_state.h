@@ -223,8 +223,10 @@ struct RendererState {
     VertexProjectionFunction projectVertices;
     TileSpansFunction tileSpans;
     ClearTileFunction clearTile;
-    bool invertedTieBreak = false, tileSpanEndFault = false;  // planted faults (Renderer::Faults)
-    bool polygonHalfPixelFault = false;
+    // The stages below the kernel that Renderer::Stages may replace: a triangle's spans in a tile,
+    // a shadow triangle's, a scanned polygon's span constants.
+    TileSpansOfFunction triangleSpans, shadowSpans;
+    PolygonSpanFunction polygonSpan;
     Renderer::StencilCounting stencilCounting = Renderer::StencilCounting::kZFail;
     // GuardRowPadding: each tile's rows past its last pixel filled with kPaddingCanary before its
     // spans are drawn and checked after; the first change found (a kernel wrote outside its spans).
@@ -237,8 +239,7 @@ struct RendererState {
     KernelParams params;
     std::vector<float> lightData;  // SoA backing store of params.lights
     std::vector<MaterialConstants> materials;
-    VertexLightingPlanes vertexLighting;                     // Gouraud only
-    int vertexProjectionFault = kVertexProjectionFaultNone;  // a planted fault (Renderer::Faults)
+    VertexLightingPlanes vertexLighting;  // Gouraud only
     ProjectedVertices projected;
     std::shared_ptr<const ShadowGeometry> shadows;
     int tileSize = kDefaultTileSize;
@@ -298,9 +299,9 @@ std::array<const ScreenVertex*, 3> CornersOf(const RendererState& state, const V
 // The frame's Gouraud vertex colours (LightVertices' planes), or none.
 VertexColours FrameColours(const RendererState& state);
 // triangle_setup.cpp
-void PrepareWalk(const std::array<const ScreenVertex*, 3>& v, bool snappedInterpolation, bool invertedTieBreak,
-                 TriangleWalk& walk, SpanWalker::Division division);
-TriangleWalk PrepareWalk(const ScreenGeometry& g, std::uint32_t t, bool invertedTieBreak);
+void PrepareWalk(const std::array<const ScreenVertex*, 3>& v, bool snappedInterpolation, TriangleWalk& walk,
+                 SpanWalker::Division division);
+TriangleWalk PrepareWalk(const ScreenGeometry& g, std::uint32_t t);
 // One screen triangle's kernel constants, walk and polygon piece (piece null: no scanned
 // polygons in the frame); the frame's divisions are kShifts, the oracle's kInteger.
 void SetUpTriangle(const RendererState& state, const std::array<const ScreenVertex*, 3>& v, std::uint32_t source,

@@ -47,7 +47,7 @@ void StencilVolumes(const RendererState& state, std::size_t bin, int x0, int x1,
             const ScreenGeometry::Triangle& tri = g.triangles[v];
             const std::uint32_t occluder = state.shadows->occluder[l][tri.source];
             const VolumeRole role = state.shadows->role[l][tri.source];
-            const int n = TileSpans(state, PrepareWalk(g, v, false), x0, x1, y0, y1, s);
+            const int n = state.shadowSpans(state, PrepareWalk(g, v), x0, x1, y0, y1, s);
             const double z0 = g.vertices[tri.v[0]].zWin;
             const float a0 = float(z0), d1 = float(g.vertices[tri.v[1]].zWin - z0),
                         d2 = float(g.vertices[tri.v[2]].zWin - z0);
@@ -97,7 +97,7 @@ void ProjectedMasks(const RendererState& state, std::size_t bin, int x0, int x1,
             const std::uint32_t t = bins.tris[k];
             const int plane = state.shadows->projectedPlane[l][state.shadowScreen[l].triangles[t].source];
             TilePlane<float>& vis = s.vis[std::size_t(plane) * lights + l];
-            const int n = TileSpans(state, PrepareWalk(state.shadowScreen[l], t, false), x0, x1, y0, y1, s);
+            const int n = state.shadowSpans(state, PrepareWalk(state.shadowScreen[l], t), x0, x1, y0, y1, s);
             for (int si = 0; si < n; ++si) {
                 const SpanInput& sp = s.spans[std::size_t(si)];
                 std::fill_n(vis.begin() +

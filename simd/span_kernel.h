@@ -240,11 +240,6 @@ struct FaultyVertexLightingKernel {
 // readable a batch past count; writes exactly count records. A vertex with needsClipping set
 // has the other fields undefined: the scalar stage clips its triangles.
 inline constexpr int kVertexProjectionSubpixels = 256;  // = kSubpixelScale (vertex_stage.h)
-enum : int {
-    kVertexProjectionFaultNone = 0,
-    kVertexProjectionFaultTruncate = 1,  // planted: snapping truncates toward zero
-    kVertexProjectionFaultLaneSwap = 2,  // planted: lanes 0 and 1 of every batch's snapped x, y exchanged
-};
 // One projected vertex on one cache line: a triangle's set-up reads its corners' whole.
 struct alignas(64) ProjectedVertex {
     std::int64_t x, y;  // snapped, Fixed.8 (ScreenVertex's)
@@ -257,7 +252,6 @@ struct VertexProjectionInput {
     double viewProjection[16] = {};  // column-major, as GLM's
     double eye[3] = {}, forward[3] = {};
     double width = 1, height = 1, guard = 1;  // the image in pixels, the guard band in NDC
-    int fault = kVertexProjectionFaultNone;
     ProjectedVertex* out = nullptr;
 };
 struct VertexProjectionKernel {

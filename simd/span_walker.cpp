@@ -49,7 +49,7 @@ bool InExactRange(std::int64_t c) { return c > -(std::int64_t(1) << 24) && c < (
 
 // kFast: floor divisions by 256 as arithmetic shifts; else by int64 division.
 template <bool kFast, class Corner>
-void PrepareWith(const std::array<const Corner*, 3>& v, bool invertedTieBreak, SpanWalker::Setup& s) {
+void PrepareWith(const std::array<const Corner*, 3>& v, SpanWalker::Setup& s) {
     auto floorDiv = [](std::int64_t a, std::int64_t b) {
         if constexpr (kFast) return a >> 8;  // b = kOne (floor: the shift is arithmetic)
         std::int64_t q, r;
@@ -83,7 +83,7 @@ void PrepareWith(const std::array<const Corner*, 3>& v, bool invertedTieBreak, S
         e.x0 = std::int32_t(a.x);
         e.y0 = std::int32_t(a.y);
         const bool topLeft = IsTopLeftEdge(e.dx, e.dy);
-        e.threshold = topLeft != invertedTieBreak ? 0 : 1;
+        e.threshold = topLeft ? 0 : 1;
         if (e.dy == 0) {
             // E = dx (ys - y0) >= t with ys = 256 j + 128 and t in {0, 1}: for dx > 0,
             // ys - y0 >= ceil(t / dx) = t; for dx < 0, ys - y0 <= floor(-t / |dx|) = -t.
@@ -94,24 +94,21 @@ void PrepareWith(const std::array<const Corner*, 3>& v, bool invertedTieBreak, S
 }
 
 template <class Corner>
-void PrepareBy(const std::array<const Corner*, 3>& v, SpanWalker::Setup& setup, bool invertedTieBreak,
-               SpanWalker::Division division) {
+void PrepareBy(const std::array<const Corner*, 3>& v, SpanWalker::Setup& setup, SpanWalker::Division division) {
     if (division == SpanWalker::Division::kInteger)
-        PrepareWith<false>(v, invertedTieBreak, setup);
+        PrepareWith<false>(v, setup);
     else
-        PrepareWith<true>(v, invertedTieBreak, setup);
+        PrepareWith<true>(v, setup);
 }
 
 }  // namespace
 
-void SpanWalker::Prepare(const std::array<const ScreenVertex*, 3>& v, Setup& setup, bool invertedTieBreak,
-                         Division division) {
-    PrepareBy(v, setup, invertedTieBreak, division);
+void SpanWalker::Prepare(const std::array<const ScreenVertex*, 3>& v, Setup& setup, Division division) {
+    PrepareBy(v, setup, division);
 }
 
-void SpanWalker::Prepare(const std::array<const ProjectedVertex*, 3>& v, Setup& setup, bool invertedTieBreak,
-                         Division division) {
-    PrepareBy(v, setup, invertedTieBreak, division);
+void SpanWalker::Prepare(const std::array<const ProjectedVertex*, 3>& v, Setup& setup, Division division) {
+    PrepareBy(v, setup, division);
 }
 
 // Edge e's bound on row `row`. With c = E at x = 0 of the row, dx (ys - y0) + dy x0:

@@ -25,26 +25,23 @@ public:
     using Setup = SpanSetup;
     // E_k of a set-up at the centre of pixel (x, y), evaluated directly (for tests).
     static std::int64_t EdgeAt(const Setup& setup, int k, int x, int y);
-    // invertedTieBreak plants a fault for the fuzzer's tests: samples on an edge go to the
-    // right/bottom triangle.
     // How its floor divisions by 256 are done: by int64 division (the definition, for the
     // front-end oracle), or as shifts (the frame's).
     enum class Division { kInteger, kShifts };
-    static void Prepare(const std::array<const ScreenVertex*, 3>& v, Setup& setup, bool invertedTieBreak = false,
+    static void Prepare(const std::array<const ScreenVertex*, 3>& v, Setup& setup,
                         Division division = Division::kShifts);
     // The same from the vectorised vertex stage's records (their snapped x, y are ScreenVertex's).
-    static void Prepare(const std::array<const ProjectedVertex*, 3>& v, Setup& setup, bool invertedTieBreak,
-                        Division division);
-    static Setup Prepare(const std::array<const ScreenVertex*, 3>& v, bool invertedTieBreak = false) {
+    static void Prepare(const std::array<const ProjectedVertex*, 3>& v, Setup& setup, Division division);
+    static Setup Prepare(const std::array<const ScreenVertex*, 3>& v) {
         Setup setup;
-        Prepare(v, setup, invertedTieBreak);
+        Prepare(v, setup);
         return setup;
     }
 
     SpanWalker(const ScreenTriangle& tri, int width, int height) : SpanWalker(tri, 0, width, 0, height) {}
     // Only the samples of pixels [x0, x1) x [y0, y1) (a tile).
-    SpanWalker(const ScreenTriangle& tri, int x0, int x1, int y0, int y1, bool invertedTieBreak = false)
-        : SpanWalker(Prepare({&tri.v[0], &tri.v[1], &tri.v[2]}, invertedTieBreak), x0, x1, y0, y1) {}
+    SpanWalker(const ScreenTriangle& tri, int x0, int x1, int y0, int y1)
+        : SpanWalker(Prepare({&tri.v[0], &tri.v[1], &tri.v[2]}), x0, x1, y0, y1) {}
     SpanWalker(const Setup& setup, int x0, int x1, int y0, int y1);
 
     struct Span {

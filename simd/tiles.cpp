@@ -106,7 +106,7 @@ void DrawTile(RendererState& state, int tileX, int tileY, TileScratch& s) {
         for (std::uint32_t i = state.bins.start[bin]; i < end; ++i) {
             const std::uint32_t t = state.bins.tris[i];
             if (i + kSetUpPrefetchDistance < end) PrefetchSetUp(state, state.bins.tris[i + kSetUpPrefetchDistance]);
-            const int n = TileSpans(state, state.setUp.triangles[t].walk, x0, x1, y0, y1, s);
+            const int n = state.triangleSpans(state, state.setUp.triangles[t].walk, x0, x1, y0, y1, s);
             if (n == 0) continue;
             if (state.shadows && state.shadows->method == ShadowMethod::kProjected) {
                 const int plane =
@@ -118,8 +118,7 @@ void DrawTile(RendererState& state, int tileX, int tileY, TileScratch& s) {
                 TriangleConstants own = state.setUp.triangles[t].constants;
                 for (int k = 0; k < n; ++k) {
                     SpanInput span = s.spans[std::size_t(k)];
-                    const bool scanned =
-                        PolygonSpanConstants(state, t, x0, y0, span, own, s.polygonLightColours.data());
+                    const bool scanned = state.polygonSpan(state, t, x0, y0, span, own, s.polygonLightColours.data());
                     CallSpanKernel(state.kernel, params, scanned ? own : state.setUp.triangles[t].constants, &span, 1,
                                    frame);
                 }
@@ -163,7 +162,7 @@ std::vector<Renderer::DepthCandidate> DepthCandidates(const RendererState& state
     params.pass = KernelPass::kDepthOnly;
     for (std::uint32_t k = state.bins.start[bin]; k < state.bins.start[bin + 1]; ++k) {
         const std::uint32_t t = state.bins.tris[k];
-        const int n = TileSpans(state, state.setUp.triangles[t].walk, x0, x1, y0, y1, s);
+        const int n = state.triangleSpans(state, state.setUp.triangles[t].walk, x0, x1, y0, y1, s);
         for (int si = 0; si < n; ++si) {
             SpanInput span = s.spans[std::size_t(si)];
             if (span.y != j - y0 || i - x0 < span.x0 || i - x0 >= span.x1) continue;
@@ -174,7 +173,7 @@ std::vector<Renderer::DepthCandidate> DepthCandidates(const RendererState& state
             if (!state.setUp.pieces.empty() && state.setUp.pieces[t].polygon != WorldGeometry::kNoPolygon) {
                 span.y = j - y0;  // (PolygonSpanConstants reads the frame row)
                 TriangleConstants own = state.setUp.triangles[t].constants;
-                const bool scanned = PolygonSpanConstants(state, t, x0, y0, span, own, nullptr);
+                const bool scanned = state.polygonSpan(state, t, x0, y0, span, own, nullptr);
                 span.y = 0;
                 CallSpanKernel(state.kernel, params, scanned ? own : state.setUp.triangles[t].constants, &span, 1, row);
             } else {
@@ -220,7 +219,7 @@ std::vector<float> VolumeVisibility(const RendererState& state, int i, int j) {
                 const double z0 = g.vertices[face.v[0]].zWin;
                 const float a0 = float(z0), d1 = float(g.vertices[face.v[1]].zWin - z0),
                             d2 = float(g.vertices[face.v[2]].zWin - z0);
-                const int n = TileSpans(state, PrepareWalk(g, v, false), x0, x1, y0, y1, s);
+                const int n = state.shadowSpans(state, PrepareWalk(g, v), x0, x1, y0, y1, s);
                 for (int si = 0; si < n; ++si) {
                     const SpanInput& span = s.spans[std::size_t(si)];
                     for (int x = span.x0; x < span.x1; ++x) {

@@ -9,9 +9,9 @@ namespace slr::simd {
 namespace {
 
 template <class Corner>
-void PrepareWalkOf(const std::array<const Corner*, 3>& v, bool snappedInterpolation, bool invertedTieBreak,
-                   TriangleWalk& w, SpanWalker::Division division) {
-    SpanWalker::Prepare(v, w.edges, invertedTieBreak, division);
+void PrepareWalkOf(const std::array<const Corner*, 3>& v, bool snappedInterpolation, TriangleWalk& w,
+                   SpanWalker::Division division) {
+    SpanWalker::Prepare(v, w.edges, division);
     std::array<std::array<double, 2>, 3> p;
     for (int k = 0; k < 3; ++k) p[std::size_t(k)] = InterpolationPoint(*v[std::size_t(k)], snappedInterpolation);
     w.p0x = p[0][0];
@@ -61,7 +61,7 @@ void StoreConstants(const RendererState& state, const double (&values)[3][kNumSl
 void SetUpTriangle(const RendererState& state, const std::array<const ScreenVertex*, 3>& v, std::uint32_t source,
                    bool backFacing, bool snappedInterpolation, std::uint32_t t, bool perspective, TriangleConstants& tc,
                    TriangleWalk& walk, PolygonPiece* piece, SpanWalker::Division division) {
-    PrepareWalkOf(v, snappedInterpolation, state.invertedTieBreak, walk, division);
+    PrepareWalkOf(v, snappedInterpolation, walk, division);
     const int first = FirstSetUpSlot(state.params), end = EndSetUpSlot(state.params);
     double values[3][kNumSlots];
     for (int k = 0; k < 3; ++k) {
@@ -81,7 +81,7 @@ void SetUpProjectedTriangle(const RendererState& state, const VertexColours& col
     const ProjectedVertex* projected = state.projected.vertices.data();
     const std::array<const ProjectedVertex*, 3> v{&projected[corners[0]], &projected[corners[1]],
                                                   &projected[corners[2]]};
-    PrepareWalkOf(v, snappedInterpolation, state.invertedTieBreak, walk, SpanWalker::Division::kShifts);
+    PrepareWalkOf(v, snappedInterpolation, walk, SpanWalker::Division::kShifts);
     // The varyings the shared stage's ScreenVertex would carry (the world vertex's position,
     // normal and the side's colour), those this shading reads, in SetUpTriangle's arithmetic.
     const int first = FirstSetUpSlot(state.params), end = EndSetUpSlot(state.params);
@@ -211,8 +211,6 @@ bool PolygonSpanConstants(const RendererState& state, std::uint32_t t, int x0, i
     if (frameY < rows.RowBegin() || frameY >= rows.RowEnd()) return false;
     double start[PolygonRows::kMaxCount], step[PolygonRows::kMaxCount];
     rows.Span(frameY, frameX, start, step);
-    if (state.polygonHalfPixelFault)  // (a planted fault: from the pixel's edge, not its centre)
-        for (int k = 0; k < state.numPolygonSlots; ++k) start[k] -= 0.5 * step[k];
     for (int k = 0; k < state.numPolygonSlots; ++k) {
         const int s = state.polygonSlots[std::size_t(k)];
         out.a0[s] = float(start[k]);
@@ -238,16 +236,16 @@ bool PolygonSpanConstants(const RendererState& state, std::uint32_t t, int x0, i
     return true;
 }
 
-void PrepareWalk(const std::array<const ScreenVertex*, 3>& v, bool snappedInterpolation, bool invertedTieBreak,
-                 TriangleWalk& w, SpanWalker::Division division) {
-    PrepareWalkOf(v, snappedInterpolation, invertedTieBreak, w, division);
+void PrepareWalk(const std::array<const ScreenVertex*, 3>& v, bool snappedInterpolation, TriangleWalk& w,
+                 SpanWalker::Division division) {
+    PrepareWalkOf(v, snappedInterpolation, w, division);
 }
 
-TriangleWalk PrepareWalk(const ScreenGeometry& g, std::uint32_t t, bool invertedTieBreak) {
+TriangleWalk PrepareWalk(const ScreenGeometry& g, std::uint32_t t) {
     const ScreenGeometry::Triangle& tri = g.triangles[t];
     TriangleWalk w;
-    PrepareWalk({&g.vertices[tri.v[0]], &g.vertices[tri.v[1]], &g.vertices[tri.v[2]]}, tri.snappedInterpolation,
-                invertedTieBreak, w, SpanWalker::Division::kShifts);
+    PrepareWalk({&g.vertices[tri.v[0]], &g.vertices[tri.v[1]], &g.vertices[tri.v[2]]}, tri.snappedInterpolation, w,
+                SpanWalker::Division::kShifts);
     return w;
 }
 
@@ -279,15 +277,6 @@ int TileSpans(const RendererState& state, const TriangleWalk& w, int x0, int x1,
             const float b2 = float((w.ex1 * dy - w.ey1 * dx) * w.invArea);
             s.spans[std::size_t(n++)] = {span.y - y0, span.x0 - x0, span.x1 - x0, b1, b2, w.db1, w.db2};
         }
-    }
-    if (state.tileSpanEndFault) {  // (a planted fault: the span ends a pixel short at the tile's right edge)
-        int kept = 0;
-        for (int k = 0; k < n; ++k) {
-            SpanInput span = s.spans[std::size_t(k)];
-            if (span.x1 == x1 - x0 && x1 < state.scene.width) --span.x1;
-            if (span.x1 > span.x0) s.spans[std::size_t(kept++)] = span;
-        }
-        n = kept;
     }
     return n;
 }

@@ -257,7 +257,7 @@ int RunCommandLine(int argc, char** argv) {
         if (crossCmd->parsed()) {
             cross.povray = !crossCli.noPov;
             cross.gl = !crossCli.noGl;
-            cross.faults = ParsePlantedFault(crossCli.fault);
+            cross.faults = PlantedFault(crossCli.fault);
             const Shard shard = ParseShard(crossCli.shard);
             cross.shard = shard.index;
             cross.shards = shard.count;

@@ -18,6 +18,7 @@
 #include "harness/crosscheck/crosscheck.h"
 #include "harness/errors.h"
 #include "harness/fuzz/fuzz.h"
+#include "harness/fuzz/planted_faults.h"
 #include "harness/io/image_compare.h"
 #include "harness/io/image_io.h"
 #include "harness/io/scene_io.h"
@@ -127,24 +128,6 @@ int FuzzJobs(const std::optional<int>& jobs) {
 
 }  // namespace
 
-SimdFaults ParsePlantedFault(const std::string& name) {
-    SimdFaults faults;
-    if (name.empty()) return faults;
-    if (name == "tie-break")
-        faults.invertedTieBreak = true;
-    else if (name == "tile-span-end")
-        faults.tileSpanEnd = true;
-    else if (name == "polygon-half-pixel")
-        faults.polygonHalfPixel = true;
-    else if (name == "snap-truncate")
-        faults.vertexProjection = simd::kVertexProjectionFaultTruncate;
-    else if (name == "snap-lane-swap")
-        faults.vertexProjection = simd::kVertexProjectionFaultLaneSwap;
-    else
-        throw InputError("--plant-fault: '" + name + "' is not one of " + std::string(kPlantedFaults));
-    return faults;
-}
-
 namespace {
 
 // --arch A[,B...]: the targets named; none: the default of the command.
@@ -195,7 +178,7 @@ int RunFuzzCommand(const FuzzCliOptions& opt) {
         const Scene scene = LoadSceneFile(opt.replay);
         const std::vector<simd::Target> all = targets.empty() ? DefaultTargets() : targets;
         FuzzStats stats;
-        const FuzzFailure f = CheckCase(scene, all, ParsePlantedFault(opt.plantFault), Metamorphic::kAll, &stats);
+        const FuzzFailure f = CheckCase(scene, all, PlantedFault(opt.plantFault), Metamorphic::kAll, &stats);
         if (!f.Failed()) {
             std::printf("%s: passes every oracle\n", opt.replay.c_str());
             return kExitPass;
@@ -239,7 +222,7 @@ int RunFuzzCommand(const FuzzCliOptions& opt) {
     }
     if (!(opt.caseTimeout > 0)) throw InputError("--case-timeout: must be > 0 seconds");
     o.caseTimeout = opt.caseTimeout;
-    o.faults = ParsePlantedFault(opt.plantFault);
+    o.faults = PlantedFault(opt.plantFault);
     if (!opt.plantFault.empty())
         std::fprintf(stderr, "fuzz: planted fault %s in the SIMD renderer\n", opt.plantFault.c_str());
     const FuzzReport r = RunFuzz(o);

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "harness/fuzz/fuzz.h"
+#include "harness/fuzz/planted_faults.h"
 #include "harness/io/scene_io.h"
 
 namespace slr::cli {
@@ -16,11 +17,6 @@ namespace slr::cli {
 constexpr int kExitPass = 0;
 constexpr int kExitFail = 1;
 constexpr int kExitBadInput = 2;
-
-// The faults the SIMD renderer can be run with to see the fuzzer catch them (the tests plant
-// more, in the kernel's code; these are switches of the real renderer).
-inline constexpr const char* kPlantedFaults =
-    "tie-break | tile-span-end | polygon-half-pixel | snap-truncate | snap-lane-swap";
 
 struct RenderOptions {
     std::string scene, output, backend = "reference", arch = "best";
@@ -61,8 +57,6 @@ int RunPov(const PovOptions& opt);
 int RunCompare(const CompareCliOptions& opt);
 int RunFuzzCommand(const FuzzCliOptions& opt);
 int RunArchs();
-// --plant-fault NAME: one of kPlantedFaults; empty: none.
-SimdFaults ParsePlantedFault(const std::string& name);
 // --kernel LIB.so (any number): each library's targets added to Targets().
 void LoadKernels(const std::vector<std::string>& libraries);
 

@@ -28,9 +28,9 @@ namespace slr {
 // usually with a receiver quad under the scene).
 Scene GenerateFuzzCase(std::uint64_t seed, std::uint64_t index, int maxTriangles = 8);
 
-// The SIMD renderer under test is the real one, with the planted faults of a test (none by
-// default).
-using SimdFaults = simd::Renderer::Faults;
+// The SIMD renderer under test is the real one, with the stage functions of a planted fault
+// swapped in (harness/fuzz/planted_faults.h; none by default).
+using SimdFaults = simd::Renderer::Stages;
 
 // The GL leg as an oracle of every CheckCase in this process (slr fuzz --gl): the case's
 // coverage held to Mesa's llvmpipe (harness/gl/gl_raster.h). Throws InputError, with the reason,

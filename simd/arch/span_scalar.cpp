@@ -121,7 +121,6 @@ struct DoubleLanes<ScalarArch> {
     static void StoreRounded(std::int64_t* out, D v) {
         *out = std::fabs(v.v) < 0x1p51 ? static_cast<std::int64_t>(std::nearbyint(v.v)) : 0;
     }
-    static D Trunc(D v) { return {std::trunc(v.v)}; }
     static D Floor(D v) { return {std::floor(v.v)}; }
     static D Min(D a, D b) { return {std::min(a.v, b.v)}; }
     static D Max(D a, D b) { return {std::max(a.v, b.v)}; }

@@ -29,7 +29,6 @@ struct DoubleLanes {
         const D shifted = v + D(6755399441055744.0);
         (xsimd::bitwise_cast<I64>(shifted) - I64(std::int64_t(0x4338000000000000))).store_unaligned(out);
     }
-    static D Trunc(const D& v) { return xsimd::trunc(v); }
     static D Floor(const D& v) { return xsimd::floor(v); }
     static D Min(const D& a, const D& b) { return xsimd::min(a, b); }
     static D Max(const D& a, const D& b) { return xsimd::max(a, b); }
@@ -37,7 +36,7 @@ struct DoubleLanes {
     static D Select(const xsimd::batch_bool<double, Arch>& m, const D& a, const D& b) { return xsimd::select(m, a, b); }
 };
 
-template <class Arch, int kFault>
+template <class Arch>
 void ProjectVerticesT(const VertexProjectionInput& in) {
     using L = DoubleLanes<Arch>;
     using D = typename L::D;
@@ -66,12 +65,8 @@ void ProjectVerticesT(const VertexProjectionInput& in) {
         const D xNdc = cx * invW, yNdc = cy * invW, zNdc = cz * invW;
         const D sx = (xNdc * half + half) * width;
         const D sy = (half - yNdc * half) * height;
-        D snapX = sx * scale, snapY = sy * scale;
-        if constexpr (kFault == kVertexProjectionFaultTruncate) snapX = L::Trunc(snapX), snapY = L::Trunc(snapY);
-        L::StoreRounded(ints[0], snapX);
-        L::StoreRounded(ints[1], snapY);
-        if constexpr (kFault == kVertexProjectionFaultLaneSwap && kLanes > 1)
-            std::swap(ints[0][0], ints[0][1]), std::swap(ints[1][0], ints[1][1]);
+        L::StoreRounded(ints[0], sx * scale);
+        L::StoreRounded(ints[1], sy * scale);
         L::StoreRounded(ints[2], L::Select(inside, D(0.0), D(1.0)));
         sx.store_unaligned(lanes[0]);
         sy.store_unaligned(lanes[1]);
@@ -90,14 +85,7 @@ void ProjectVerticesT(const VertexProjectionInput& in) {
 
 template <class Arch>
 void VertexProjectionKernel::operator()(Arch, const VertexProjectionInput& in) const {
-    switch (in.fault) {
-        case kVertexProjectionFaultTruncate:
-            return detail::ProjectVerticesT<Arch, kVertexProjectionFaultTruncate>(in);
-        case kVertexProjectionFaultLaneSwap:
-            return detail::ProjectVerticesT<Arch, kVertexProjectionFaultLaneSwap>(in);
-        default:
-            return detail::ProjectVerticesT<Arch, kVertexProjectionFaultNone>(in);
-    }
+    detail::ProjectVerticesT<Arch>(in);
 }
 
 }  // namespace slr::simd

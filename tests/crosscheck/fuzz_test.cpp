@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "harness/fuzz/planted_faults.h"
 #include "harness/io/scene_io.h"
 #include "oracle/shared_stage_check.h"
 #include "reference/renderer.h"
@@ -20,30 +21,23 @@
 namespace slr::test {
 namespace {
 
-struct PlantedFault {
+struct Planted {
     const char* name;
     unsigned kernelFault;
-    bool invertedTieBreak;
-    bool tileSpanEnd = false;
+    const char* stageFault = "";  // one of PlantedFault's (harness/fuzz/planted_faults.h)
     bool truncatingResolve = false;
-    const char* expectedKind = nullptr;                            // the oracle that must find it (null: any)
-    unsigned vertexLightingFault = 0;                              // planted in Gouraud's vertex lighting instead
-    bool polygonHalfPixel = false;                                 // scanned polygons' spans start half a pixel early
-    int vertexProjectionFault = simd::kVertexProjectionFaultNone;  // in the vectorised vertex stage
+    const char* expectedKind = nullptr;  // the oracle that must find it (null: any)
+    unsigned vertexLightingFault = 0;    // planted in Gouraud's vertex lighting instead
 };
 
-void PrintTo(const PlantedFault& f, std::ostream* os) { *os << f.name; }
+void PrintTo(const Planted& f, std::ostream* os) { *os << f.name; }
 
-class FuzzFindsPlantedFault : public ::testing::TestWithParam<PlantedFault> {};
+class FuzzFindsPlantedFault : public ::testing::TestWithParam<Planted> {};
 
 TEST_P(FuzzFindsPlantedFault, AndReducesIt) {
-    const PlantedFault fault = GetParam();
-    simd::Renderer::Faults faults;
+    const Planted fault = GetParam();
+    simd::Renderer::Stages faults = PlantedFault(fault.stageFault);
     faults.kernel = fault.kernelFault ? FaultyKernel(fault.kernelFault) : nullptr;
-    faults.invertedTieBreak = fault.invertedTieBreak;
-    faults.tileSpanEnd = fault.tileSpanEnd;
-    faults.polygonHalfPixel = fault.polygonHalfPixel;
-    faults.vertexProjection = fault.vertexProjectionFault;
     if (fault.truncatingResolve) faults.resolve = FaultyResolve();
     if (fault.vertexLightingFault) faults.vertexLighting = FaultyVertexLighting(fault.vertexLightingFault);
     FuzzOptions o;
@@ -96,27 +90,24 @@ TEST_P(FuzzFindsPlantedFault, AndReducesIt) {
 
 INSTANTIATE_TEST_SUITE_P(
     Faults, FuzzFindsPlantedFault,
-    ::testing::Values(
-        PlantedFault{"TieBreak", 0, true}, PlantedFault{"DroppedAttenuation", simd::kFaultDropAttenuation, false},
-        PlantedFault{"SpanEndOffByOne", simd::kFaultSpanEnd, false},
-        PlantedFault{"MissingRenormalisation", simd::kFaultNoRenormalize, false},
-        PlantedFault{"WrongLaneMask", simd::kFaultLaneMask, false},
-        // Exact ties: coincident triangles whose float depths
-        // are equal (the reference calls them ambiguous).
-        PlantedFault{"DepthTieToLater", simd::kFaultDepthTie, false, false, false,
-                     "depth tie not won by the earlier triangle"},
-        // Only frames of several tile columns show it.
-        PlantedFault{"TileSpanEnd", 0, false, true},
-        PlantedFault{"TruncatingResolve", 0, false, false, true, "RGBA8 frame is not the float frame quantised"},
-        PlantedFault{"GouraudVertexAttenuation", 0, false, false, false, nullptr, simd::kFaultDropAttenuation},
-        PlantedFault{"GouraudVertexLaneMask", 0, false, false, false, nullptr, simd::kFaultLaneMask},
-        // Only scanned polygons show it.
-        PlantedFault{"PolygonSpanHalfPixel", 0, false, false, false, nullptr, 0, true},
-        // The vectorised vertex stage: found by the front-end oracle before any pixel is compared.
-        PlantedFault{"SnapTruncates", 0, false, false, false, "vectorised front end differs", 0, false,
-                     simd::kVertexProjectionFaultTruncate},
-        PlantedFault{"SnapLanesExchanged", 0, false, false, false, "vectorised front end differs", 0, false,
-                     simd::kVertexProjectionFaultLaneSwap}),
+    ::testing::Values(Planted{"TieBreak", 0, "tie-break"}, Planted{"DroppedAttenuation", simd::kFaultDropAttenuation},
+                      Planted{"SpanEndOffByOne", simd::kFaultSpanEnd},
+                      Planted{"MissingRenormalisation", simd::kFaultNoRenormalize},
+                      Planted{"WrongLaneMask", simd::kFaultLaneMask},
+                      // Exact ties: coincident triangles whose float depths
+                      // are equal (the reference calls them ambiguous).
+                      Planted{"DepthTieToLater", simd::kFaultDepthTie, "", false,
+                              "depth tie not won by the earlier triangle"},
+                      // Only frames of several tile columns show it.
+                      Planted{"TileSpanEnd", 0, "tile-span-end"},
+                      Planted{"TruncatingResolve", 0, "", true, "RGBA8 frame is not the float frame quantised"},
+                      Planted{"GouraudVertexAttenuation", 0, "", false, nullptr, simd::kFaultDropAttenuation},
+                      Planted{"GouraudVertexLaneMask", 0, "", false, nullptr, simd::kFaultLaneMask},
+                      // Only scanned polygons show it.
+                      Planted{"PolygonSpanHalfPixel", 0, "polygon-half-pixel"},
+                      // The vectorised vertex stage: found by the front-end oracle before any pixel is compared.
+                      Planted{"SnapTruncates", 0, "snap-truncate", false, "vectorised front end differs"},
+                      Planted{"SnapLanesExchanged", 0, "snap-lane-swap", false, "vectorised front end differs"}),
     [](const auto& param) { return std::string(param.param.name); });
 
 // The shared-stage oracle passes the real vertex stage on generated cases, and finds each kind

@@ -14,6 +14,7 @@
 #include "harness/crosscheck/crosscheck.h"
 #include "harness/errors.h"
 #include "harness/fuzz/fuzz.h"
+#include "harness/fuzz/planted_faults.h"
 #include "harness/report/summary_file.h"
 
 namespace slr::test {
@@ -132,8 +133,7 @@ TEST_F(Merge, TheCampaignCountsWhatItsCasesCount) {
 }
 
 TEST_F(Merge, AFaultInOneShardIsReportedWithItsRepro) {
-    SimdFaults fault;
-    fault.tileSpanEnd = true;
+    const SimdFaults fault = PlantedFault("tile-span-end");
     Fuzz("shard0", 0, 3, 5);
     const FuzzReport bad = Fuzz("shard1", 1, 3, 5, fault);
     Fuzz("shard2", 2, 3, 5);

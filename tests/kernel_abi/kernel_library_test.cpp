@@ -86,7 +86,7 @@ TEST(KernelLibrary, FramesThroughTheLibraryAreTheBuiltInTargetsBitForBit) {
             if (!simd::Info(own).available) continue;
             const simd::Target lib = LibraryTarget(std::string("slr:") + simd::Info(own).name);
             for (auto format : {simd::FrameFormat::kFloat, simd::FrameFormat::kRgba8}) {
-                simd::Renderer::Faults sameStages;
+                simd::Renderer::Stages sameStages;
                 sameStages.vertexLighting = simd::GetVertexLightingFunction(lib);
                 simd::Renderer a(scene, own, format, sameStages), b(scene, lib, format);
                 a.RenderFrame();

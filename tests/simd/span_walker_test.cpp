@@ -34,8 +34,8 @@ TEST(SpanWalker, FastSetUpIsTheIntegerDivisions) {
         const ScreenTriangle t = Oriented(coord(rng), coord(rng), coord(rng), coord(rng), coord(rng), coord(rng));
         const std::array<const ScreenVertex*, 3> v = {&t.v[0], &t.v[1], &t.v[2]};
         simd::SpanWalker::Setup fast, exact;
-        simd::SpanWalker::Prepare(v, fast, false, simd::SpanWalker::Division::kShifts);
-        simd::SpanWalker::Prepare(v, exact, false, simd::SpanWalker::Division::kInteger);
+        simd::SpanWalker::Prepare(v, fast, simd::SpanWalker::Division::kShifts);
+        simd::SpanWalker::Prepare(v, exact, simd::SpanWalker::Division::kInteger);
         ASSERT_EQ(std::memcmp(&fast, &exact, sizeof fast), 0) << "triangle " << n;
         // Below 2^24 subpixels exactly: the kernel's range (simd/span_kernel.h).
         bool below = true;

@@ -12,6 +12,7 @@
 
 #include "core/camera.h"
 #include "core/vertex_stage.h"
+#include "harness/fuzz/planted_faults.h"
 #include "simd/renderer.h"
 #include "tests/common/scene_builders.h"
 #include "tests/simd/target_param.h"
@@ -27,9 +28,8 @@ WorldGeometry WorldOf(const std::vector<Vec3>& positions) {
     return w;
 }
 
-std::vector<simd::ProjectedVertex> Project(simd::Target target, const CameraTransform& camera,
-                                           const std::vector<Vec3>& positions,
-                                           int fault = simd::kVertexProjectionFaultNone) {
+std::vector<simd::ProjectedVertex> Project(simd::VertexProjectionFunction project, const CameraTransform& camera,
+                                           const std::vector<Vec3>& positions) {
     std::vector<double> x(positions.size() + simd::kRowPadding), y(x.size()), z(x.size());
     for (std::size_t i = 0; i < positions.size(); ++i)
         x[i] = positions[i].x, y[i] = positions[i].y, z[i] = positions[i].z;
@@ -37,10 +37,14 @@ std::vector<simd::ProjectedVertex> Project(simd::Target target, const CameraTran
     simd::VertexProjectionInput in = simd::VertexProjectionFor(camera);
     in.x = x.data(), in.y = y.data(), in.z = z.data();
     in.count = int(positions.size());
-    in.fault = fault;
     in.out = out.data();
-    simd::GetVertexProjectionFunction(target)(in);
+    project(in);
     return out;
+}
+
+std::vector<simd::ProjectedVertex> Project(simd::Target target, const CameraTransform& camera,
+                                           const std::vector<Vec3>& positions) {
+    return Project(simd::GetVertexProjectionFunction(target), camera, positions);
 }
 
 bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
@@ -110,13 +114,14 @@ TEST_P(VertexProjection, IsTheSharedStagesProjectionBitForBit) {
     EXPECT_LT(inside, p.size() - 500u);  // and the rest is clipped: both kinds were compared
 }
 
-TEST_P(VertexProjection, EachPlantedFaultChangesTheResult) {
+// The planted faults of the vertex stage (harness/fuzz/planted_faults.h) change what this file's
+// comparison checks: otherwise the fuzzer's proof with them would prove nothing.
+TEST(VertexProjectionFaults, EachPlantedFaultChangesTheResult) {
     const std::vector<Vec3> p = {AtHalfSubpixel(3), AtHalfSubpixel(6), AtHalfSubpixel(9), AtHalfSubpixel(12)};
-    const auto truncated = Project(GetParam(), OrthoCamera(), p, simd::kVertexProjectionFaultTruncate);
+    const auto truncated = Project(planted::TruncatingProjection, OrthoCamera(), p);
     EXPECT_EQ(truncated[0].x, 3);  // 3.5 truncated, not rounded to 4
     EXPECT_NE(FirstDifference(OrthoCamera(), p, truncated), "");
-    const auto swapped = Project(GetParam(), OrthoCamera(), p, simd::kVertexProjectionFaultLaneSwap);
-    if (GetParam() == simd::Target::kScalar) GTEST_SKIP() << "one lane: nothing to exchange";
+    const auto swapped = Project(planted::LaneSwappedProjection, OrthoCamera(), p);
     EXPECT_EQ(swapped[0].x, 6);  // vertex 1's
     EXPECT_NE(FirstDifference(OrthoCamera(), p, swapped), "");
 }
