@@ -42,7 +42,7 @@ Vec3 SurfacePoint(const SampleVaryings& s, Interpolation interpolation, const Ca
     return camera.PointAtViewDepth(i + 0.5, j + 0.5, s.viewDepth);
 }
 
-Vec3 ShadeSample(const SampleVaryings& s, const SpanSetup& span, const ShadingContext& ctx, int i, int j,
+Vec3 ShadeSample(const SampleVaryings& s, const ScanSpan& span, const ShadingContext& ctx, int i, int j,
                  const Vec3* lightColours) {
     if (ctx.shading == Shading::kGouraud) {
         if (!ctx.gouraudLightTerms) return s.colour;
@@ -70,7 +70,7 @@ Vec3 ShadeSample(const SampleVaryings& s, const SpanSetup& span, const ShadingCo
     return Illuminate(ctx.lighting, material, s.position, normal, view, vis.data());
 }
 
-void ShadeSpan(const SpanSetup& span, const ShadingContext& ctx, Image& image, std::vector<double>& zBuffer,
+void ShadeSpan(const ScanSpan& span, const ShadingContext& ctx, Image& image, std::vector<double>& zBuffer,
                std::vector<SampleVaryings>* samples) {
     std::array<double, kNumInterpolants> values = span.start;
     std::array<double, 2> plane = {span.planeDepthQ[0], span.planeQ[0]};  // (polygon pieces)
@@ -104,7 +104,7 @@ Vec3 ShadeTriangleAt(const ScreenTriangle& tri, const WorldGeometry::Triangle& s
     const ScanlineWalker walker(tri, ctx.interpolation, width, height);
     std::array<double, kNumInterpolants> values;
     for (int k = 0; k < kNumInterpolants; ++k) values[k] = walker.DirectValue(k, i, j);
-    SpanSetup span;
+    ScanSpan span;
     span.faceNormal = tri.backFacing && ctx.backFacesFlipped ? -source.faceNormal : source.faceNormal;
     span.material = source.material;
     span.source = tri.source;
@@ -275,7 +275,7 @@ Image Render(const Scene& scene, RenderOutputs* outputs, const LightVisibility* 
         std::vector<ScanlineWalker> lightWalkers;
         for (const auto& lt : out.lightTriangles)
             lightWalkers.emplace_back(lt[t], ctx.interpolation, scene.width, scene.height);
-        SpanSetup span, lightSpan;
+        ScanSpan span, lightSpan;
         span.lightStart.resize(lightWalkers.size());
         span.lightStep.resize(lightWalkers.size());
         span.triangle = static_cast<std::uint32_t>(t);

@@ -50,7 +50,7 @@ struct ShadingContext {
     const CameraTransform* camera = nullptr;
     const LightVisibility* visibility = nullptr;  // null: every light fully visible
     // Gouraud with shadows (visibility set): each light sample's term is interpolated apart
-    // (SpanSetup::lightStart) and scaled by its visibility per sample.
+    // (ScanSpan::lightStart) and scaled by its visibility per sample.
     bool gouraudLightTerms = false;
 };
 
@@ -74,7 +74,7 @@ Vec3 SurfacePoint(const SampleVaryings& s, Interpolation interpolation, const Ca
 // The colour of one sample from its varyings: the per-pixel part of flat and Phong shading, or
 // the interpolated colour for Gouraud (with shadows: the ambient term s.colour plus each light
 // sample's interpolated term lightColours[l], scaled by its visibility).
-Vec3 ShadeSample(const SampleVaryings& s, const SpanSetup& span, const ShadingContext& ctx, int i, int j,
+Vec3 ShadeSample(const SampleVaryings& s, const ScanSpan& span, const ShadingContext& ctx, int i, int j,
                  const Vec3* lightColours = nullptr);
 
 // Scope: depth-tests and shades samples x0 .. x1-1 of row y, walking the interpolants
@@ -82,7 +82,7 @@ Vec3 ShadeSample(const SampleVaryings& s, const SpanSetup& span, const ShadingCo
 // nearer than zBuffer, which holds window depths, cleared to 1 = far).
 // samples, if given, receives the varyings of every sample that passes (the harness's record
 // of what the reference computed, for the SIMD error budget).
-void ShadeSpan(const SpanSetup& span, const ShadingContext& ctx, Image& image, std::vector<double>& zBuffer,
+void ShadeSpan(const ScanSpan& span, const ShadingContext& ctx, Image& image, std::vector<double>& zBuffer,
                std::vector<SampleVaryings>* samples = nullptr);
 
 // The reference's colour of triangle `tri` at the centre of pixel (i, j), whether or not the

@@ -70,7 +70,7 @@ void ScanlineWalker::Advance(EdgeWalker& e, int row) {
     }
 }
 
-bool ScanlineWalker::Next(SpanSetup& span) {
+bool ScanlineWalker::Next(ScanSpan& span) {
     while (row_ < coverage_.rowEnd) {
         const int j = row_++;
         const Span s = CoveredSpan(coverage_, j, width_);

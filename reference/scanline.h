@@ -22,7 +22,7 @@ public:
     ScanlineWalker(const ScreenTriangle& tri, Interpolation interpolation, int width, int height);
 
     // Fills the next non-empty span; false when the triangle is done.
-    bool Next(SpanSetup& span);
+    bool Next(ScanSpan& span);
 
     // The plane-equation value of interpolant k at the centre of pixel (i, j): the direct
     // evaluation that the incremental walk must agree with (to rounding).

@@ -25,7 +25,7 @@ enum Interpolant : int {
 // Scope: everything a span shader needs for samples x0 .. x1-1 of row y: the interpolants at
 // the centre of pixel x0 and their change per pixel step in x. The reference walks it
 // incrementally (I(x+1) = I(x) + dI); the SIMD kernel evaluates start + k*step per lane.
-struct SpanSetup {
+struct ScanSpan {
     int y = 0, x0 = 0, x1 = 0;
     std::array<double, kNumInterpolants> start{}, step{};
     std::uint32_t triangle = kNoTriangle;  // the id written where the depth test passes

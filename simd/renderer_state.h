@@ -185,7 +185,7 @@ struct alignas(64) TriangleSetUp {
 };
 
 // The triangle set-up of a frame, per screen triangle in the frame's order.
-struct SetUp {
+struct FrameSetUp {
     std::vector<TriangleSetUp, HugePageAllocator<TriangleSetUp>> triangles;
     std::vector<std::uint32_t> sources;  // per triangle: its world triangle
     std::vector<PolygonPiece> pieces;    // per triangle, in frames with scanned polygons (else empty)
@@ -260,9 +260,9 @@ struct RendererState {
     int numPolygonSlots = 0;
     bool anyScanned = false;
     FrontEnd frontEnd;
-    SetUp setUp;
+    FrameSetUp setUp;
     // With several threads, two set-ups alternate frame by frame (AlternateSetUps): the other.
-    SetUp spareSetUp;
+    FrameSetUp spareSetUp;
     std::vector<std::array<int, 4>> spareBounds;
     Bins bins;
     TileSchedule schedule;

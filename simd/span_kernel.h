@@ -303,9 +303,9 @@ struct SpanEdge {
     std::int32_t dx = 0, dy = 0, x0 = 0, y0 = 0;
     std::int32_t threshold = 0;  // 0 on top-left edges, 1 elsewhere
 };
-// A triangle's edges and rows as the span walker prepares them (SpanWalker::Setup). No padding
+// A triangle's edges and rows as the span walker prepares them (EdgeSetup). No padding
 // anywhere: the front-end oracle compares set-ups byte for byte.
-struct SpanSetup {
+struct EdgeSetup {
     std::int64_t area2 = 0;
     std::int64_t firstRow = 0, endRow = 0;  // rows [first, end) may hold samples
     SpanEdge edges[3];
@@ -316,7 +316,7 @@ struct SpanSetup {
 // Per screen triangle, what its walk in any tile needs: the edges, and the barycentrics' set-up
 // over the interpolation positions (p0 and the edge vectors from it, in pixels).
 struct TriangleWalk {
-    SpanSetup edges;
+    EdgeSetup edges;
     double p0x, p0y, ex1, ey1, ex2, ey2, invArea;
     float db1, db2;  // the barycentrics' change per pixel, rounded once
 };
@@ -327,7 +327,7 @@ struct TriangleWalk {
 // (dy > 0), i >= -floor(num / den) on a left one, num = dx (ys - y0) + dy x0 - 128 dy - t at
 // the sample line ys = 256 j + 128, den = 256 |dy|; the span is the intersection of the
 // three half-planes (horizontal edges bound the rows: [rowBegin, rowEnd)). Exact where every
-// snapped coordinate is below 2^24 in magnitude (the caller's test: SpanSetup::exactInDouble):
+// snapped coordinate is below 2^24 in magnitude (the caller's test: EdgeSetup::exactInDouble):
 // then |num| < 2^51 and den < 2^33 are integers in double, and floor of the correctly rounded
 // quotient is the exact floor (span_walker.cpp, FloorDivMod). The barycentrics at each span's
 // start as TileSpans computes them: (x0 + 0.5 - p0x, y + 0.5 - p0y), in the same order.

@@ -49,7 +49,7 @@ bool InExactRange(std::int64_t c) { return c > -(std::int64_t(1) << 24) && c < (
 
 // kFast: floor divisions by 256 as arithmetic shifts; else by int64 division.
 template <bool kFast, class Corner>
-void PrepareWith(const std::array<const Corner*, 3>& v, SpanWalker::Setup& s) {
+void SetUpEdges(const std::array<const Corner*, 3>& v, EdgeSetup& s) {
     auto floorDiv = [](std::int64_t a, std::int64_t b) {
         if constexpr (kFast) return a >> 8;  // b = kOne (floor: the shift is arithmetic)
         std::int64_t q, r;
@@ -94,21 +94,21 @@ void PrepareWith(const std::array<const Corner*, 3>& v, SpanWalker::Setup& s) {
 }
 
 template <class Corner>
-void PrepareBy(const std::array<const Corner*, 3>& v, SpanWalker::Setup& setup, SpanWalker::Division division) {
+void SetUpEdgesBy(const std::array<const Corner*, 3>& v, EdgeSetup& setup, SpanWalker::Division division) {
     if (division == SpanWalker::Division::kInteger)
-        PrepareWith<false>(v, setup);
+        SetUpEdges<false>(v, setup);
     else
-        PrepareWith<true>(v, setup);
+        SetUpEdges<true>(v, setup);
 }
 
 }  // namespace
 
-void SpanWalker::Prepare(const std::array<const ScreenVertex*, 3>& v, Setup& setup, Division division) {
-    PrepareBy(v, setup, division);
+void SpanWalker::Prepare(const std::array<const ScreenVertex*, 3>& v, EdgeSetup& setup, Division division) {
+    SetUpEdgesBy(v, setup, division);
 }
 
-void SpanWalker::Prepare(const std::array<const ProjectedVertex*, 3>& v, Setup& setup, Division division) {
-    PrepareBy(v, setup, division);
+void SpanWalker::Prepare(const std::array<const ProjectedVertex*, 3>& v, EdgeSetup& setup, Division division) {
+    SetUpEdgesBy(v, setup, division);
 }
 
 // Edge e's bound on row `row`. With c = E at x = 0 of the row, dx (ys - y0) + dy x0:
@@ -126,7 +126,7 @@ inline SpanWalker::Bound SpanWalker::BoundAt(const SpanEdge& e, int row) {
     return b;
 }
 
-SpanWalker::SpanWalker(const Setup& setup, int x0, int x1, int y0, int y1)
+SpanWalker::SpanWalker(const EdgeSetup& setup, int x0, int x1, int y0, int y1)
     : area2_(setup.area2), xMin_(x0), xMax_(x1 - 1) {
     row_ = int(std::clamp<std::int64_t>(setup.firstRow, y0, y1));
     rowEnd_ = int(std::clamp<std::int64_t>(setup.endRow, y0, y1));
@@ -171,7 +171,7 @@ SpanWalker::SpanWalker(const Setup& setup, int x0, int x1, int y0, int y1)
 
 void SpanWalker::SwitchToLowerEdge() { (lowerIsRight_ ? right_ : left_) = BoundAt(lower_, row_); }
 
-std::int64_t SpanWalker::EdgeAt(const Setup& setup, int k, int x, int y) {
+std::int64_t SpanWalker::EdgeAt(const EdgeSetup& setup, int k, int x, int y) {
     const SpanEdge& e = setup.edges[k];
     return std::int64_t(e.dx) * (std::int64_t(y) * kOne + kHalf - e.y0) -
            std::int64_t(e.dy) * (std::int64_t(x) * kOne + kHalf - e.x0);

@@ -16,24 +16,23 @@ namespace slr::simd {
 // per row, each sloped edge keeps its span bound as quotient and remainder and steps both from
 // row to row (Bresenham's way), so that the cross-check compares two different derivations of
 // the same exact coverage. A horizontal edge bounds rows, not columns: it becomes part of the
-// row range. The per-triangle part (Setup) is computed once for a triangle walked in several
+// row range. The per-triangle part (EdgeSetup) is computed once for a triangle walked in several
 // tiles; each tile's walk then costs two divisions per sloped edge (its bound on the first row
 // and its step) and a few adds per row. (The frame walks triangles of several rows in a tile
 // by TileSpansKernel instead, a division per row and edge on batches of rows.)
 class SpanWalker {
 public:
-    using Setup = SpanSetup;
     // E_k of a set-up at the centre of pixel (x, y), evaluated directly (for tests).
-    static std::int64_t EdgeAt(const Setup& setup, int k, int x, int y);
+    static std::int64_t EdgeAt(const EdgeSetup& setup, int k, int x, int y);
     // How its floor divisions by 256 are done: by int64 division (the definition, for the
     // front-end oracle), or as shifts (the frame's).
     enum class Division { kInteger, kShifts };
-    static void Prepare(const std::array<const ScreenVertex*, 3>& v, Setup& setup,
+    static void Prepare(const std::array<const ScreenVertex*, 3>& v, EdgeSetup& setup,
                         Division division = Division::kShifts);
     // The same from the vectorised vertex stage's records (their snapped x, y are ScreenVertex's).
-    static void Prepare(const std::array<const ProjectedVertex*, 3>& v, Setup& setup, Division division);
-    static Setup Prepare(const std::array<const ScreenVertex*, 3>& v) {
-        Setup setup;
+    static void Prepare(const std::array<const ProjectedVertex*, 3>& v, EdgeSetup& setup, Division division);
+    static EdgeSetup Prepare(const std::array<const ScreenVertex*, 3>& v) {
+        EdgeSetup setup;
         Prepare(v, setup);
         return setup;
     }
@@ -42,7 +41,7 @@ public:
     // Only the samples of pixels [x0, x1) x [y0, y1) (a tile).
     SpanWalker(const ScreenTriangle& tri, int x0, int x1, int y0, int y1)
         : SpanWalker(Prepare({&tri.v[0], &tri.v[1], &tri.v[2]}), x0, x1, y0, y1) {}
-    SpanWalker(const Setup& setup, int x0, int x1, int y0, int y1);
+    SpanWalker(const EdgeSetup& setup, int x0, int x1, int y0, int y1);
 
     struct Span {
         int y, x0, x1;

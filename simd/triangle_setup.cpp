@@ -9,7 +9,7 @@ namespace slr::simd {
 namespace {
 
 template <class Corner>
-void PrepareWalkOf(const std::array<const Corner*, 3>& v, bool snappedInterpolation, TriangleWalk& w,
+void WalkOfCorners(const std::array<const Corner*, 3>& v, bool snappedInterpolation, TriangleWalk& w,
                    SpanWalker::Division division) {
     SpanWalker::Prepare(v, w.edges, division);
     std::array<std::array<double, 2>, 3> p;
@@ -61,7 +61,7 @@ void StoreConstants(const RendererState& state, const double (&values)[3][kNumSl
 void SetUpTriangle(const RendererState& state, const std::array<const ScreenVertex*, 3>& v, std::uint32_t source,
                    bool backFacing, bool snappedInterpolation, std::uint32_t t, bool perspective, TriangleConstants& tc,
                    TriangleWalk& walk, PolygonPiece* piece, SpanWalker::Division division) {
-    PrepareWalkOf(v, snappedInterpolation, walk, division);
+    WalkOfCorners(v, snappedInterpolation, walk, division);
     const int first = FirstSetUpSlot(state.params), end = EndSetUpSlot(state.params);
     double values[3][kNumSlots];
     for (int k = 0; k < 3; ++k) {
@@ -81,7 +81,7 @@ void SetUpProjectedTriangle(const RendererState& state, const VertexColours& col
     const ProjectedVertex* projected = state.projected.vertices.data();
     const std::array<const ProjectedVertex*, 3> v{&projected[corners[0]], &projected[corners[1]],
                                                   &projected[corners[2]]};
-    PrepareWalkOf(v, snappedInterpolation, walk, SpanWalker::Division::kShifts);
+    WalkOfCorners(v, snappedInterpolation, walk, SpanWalker::Division::kShifts);
     // The varyings the shared stage's ScreenVertex would carry (the world vertex's position,
     // normal and the side's colour), those this shading reads, in SetUpTriangle's arithmetic.
     const int first = FirstSetUpSlot(state.params), end = EndSetUpSlot(state.params);
@@ -238,7 +238,7 @@ bool PolygonSpanConstants(const RendererState& state, std::uint32_t t, int x0, i
 
 void PrepareWalk(const std::array<const ScreenVertex*, 3>& v, bool snappedInterpolation, TriangleWalk& w,
                  SpanWalker::Division division) {
-    PrepareWalkOf(v, snappedInterpolation, w, division);
+    WalkOfCorners(v, snappedInterpolation, w, division);
 }
 
 TriangleWalk PrepareWalk(const ScreenGeometry& g, std::uint32_t t) {

@@ -21,7 +21,7 @@ int InvertedTieBreakSpans(const simd::RendererState& state, const simd::Triangle
     // The walk as SpanWalker::Prepare makes it with each edge's threshold the other way: the
     // thresholds, and the rows that horizontal edges bound with them.
     simd::TriangleWalk w = walk;
-    simd::SpanSetup& s = w.edges;
+    simd::EdgeSetup& s = w.edges;
     std::int64_t minY = s.edges[0].y0, maxY = s.edges[0].y0;
     for (const simd::SpanEdge& e : s.edges)
         minY = std::min<std::int64_t>(minY, e.y0), maxY = std::max<std::int64_t>(maxY, e.y0);

@@ -48,7 +48,7 @@ TEST(ScanlineWalk, IncrementalAgreesWithDirectEvaluation) {
         ASSERT_EQ(tris.size(), 1u);
         ref::ScanlineWalker walker(tris[0], interp, s.width, s.height);
         ref::ScanlineWalker direct(tris[0], interp, s.width, s.height);
-        SpanSetup span;
+        ScanSpan span;
         std::size_t samples = 0;
         while (walker.Next(span)) {
             std::array<double, kNumInterpolants> v = span.start;
@@ -107,7 +107,7 @@ TEST(Interpolation, PerspectiveCorrectPositionsLieOnTheTriangle) {
     ref::ScanlineWalker walker(tris[0], Interpolation::kPerspective, s.width, s.height);
     const Vec3 n = world.triangles[0].faceNormal;
     const double d = glm::dot(n, world.positions[0]);
-    SpanSetup span;
+    ScanSpan span;
     double worst = 0;
     while (walker.Next(span)) {
         std::array<double, kNumInterpolants> v = span.start;

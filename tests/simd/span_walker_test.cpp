@@ -33,7 +33,7 @@ TEST(SpanWalker, FastSetUpIsTheIntegerDivisions) {
         std::uniform_int_distribution<std::int64_t> coord(-range, range);
         const ScreenTriangle t = Oriented(coord(rng), coord(rng), coord(rng), coord(rng), coord(rng), coord(rng));
         const std::array<const ScreenVertex*, 3> v = {&t.v[0], &t.v[1], &t.v[2]};
-        simd::SpanWalker::Setup fast, exact;
+        simd::EdgeSetup fast, exact;
         simd::SpanWalker::Prepare(v, fast, simd::SpanWalker::Division::kShifts);
         simd::SpanWalker::Prepare(v, exact, simd::SpanWalker::Division::kInteger);
         ASSERT_EQ(std::memcmp(&fast, &exact, sizeof fast), 0) << "triangle " << n;
@@ -67,7 +67,7 @@ TEST(SpanWalker, MatchesTheReferenceCoverageExactly) {
             return v;
         };
         const ScreenTriangle t = Oriented(c(), c(), c(), c(), c(), c());
-        const simd::SpanWalker::Setup setup = simd::SpanWalker::Prepare({&t.v[0], &t.v[1], &t.v[2]});
+        const simd::EdgeSetup setup = simd::SpanWalker::Prepare({&t.v[0], &t.v[1], &t.v[2]});
         simd::SpanWalker walker(setup, 0, w, 0, h);
         if (walker.Area2() == 0) continue;
         ++triangles;
@@ -85,7 +85,7 @@ TEST(SpanWalker, MatchesTheReferenceCoverageExactly) {
                           e.Evaluate(ref::SampleCoordinate(s.x0), ref::SampleCoordinate(s.y)));
             }
         }
-        // The same triangle walked in tiles (one Setup, several windows, as the renderer walks
+        // The same triangle walked in tiles (one EdgeSetup, several windows, as the renderer walks
         // it): each window's spans are the full ones clipped to it.
         for (int tile = 0; tile < 3; ++tile) {
             std::uniform_int_distribution<int> xs(0, w), ys(0, h);

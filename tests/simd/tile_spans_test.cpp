@@ -54,7 +54,7 @@ TEST_P(TileSpans, AreTheSpanWalkersBitForBit) {
             (t.v[1].x - t.v[0].x) * (t.v[2].y - t.v[0].y) - (t.v[2].x - t.v[0].x) * (t.v[1].y - t.v[0].y);
         if (area2 < 0) std::swap(t.v[1], t.v[2]);
         simd::TriangleWalk w;
-        const simd::SpanSetup& setup = w.edges = simd::SpanWalker::Prepare({&t.v[0], &t.v[1], &t.v[2]});
+        const simd::EdgeSetup& setup = w.edges = simd::SpanWalker::Prepare({&t.v[0], &t.v[1], &t.v[2]});
         ASSERT_TRUE(setup.exactInDouble);
         simd::TileSpansInput in;
         in.walk = &w;
