@@ -22,7 +22,7 @@ struct CrosscheckOptions {
     PovRunOptions pov;
     double fuzzSeconds = 20;               // the short fuzz campaign; 0 skips it
     std::string benchmarks = "out/bench";  // benchmarks/run.sh's output: linked from the report if there
-    simd::Renderer::Stages faults;        // planted in the SIMD renderer (to see the report catch them)
+    simd::Renderer::Stages faults;         // planted in the SIMD renderer (to see the report catch them)
     unsigned fuzzSeed = 1;
     bool gl = true;                    // hold coverage to Mesa's llvmpipe (harness/gl/gl_raster.h)
     bool exr = false;                  // also keep each reference as a float EXR (NAME_reference.exr)
