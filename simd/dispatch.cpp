@@ -11,69 +11,36 @@
 namespace slr::simd {
 namespace {
 
-// Each kernel's entry point for one Arch (a class template, so that EntryFor can pick the
-// instantiation per target). The span kernel's is the C ABI's, as a library's would be.
+// The span kernel's entry for one Arch is the C ABI's, as a library's would be.
 template <class Arch>
-struct SpanEntry {
-    static void Call(const slr_kernel_params* p, const slr_triangle* t, const slr_span* s, std::int32_t n,
-                     const slr_frame* f) {
-        SpanKernel{}(Arch{}, FromAbi(p), FromAbi(t), FromAbi(s), n, FromAbi(f));
-    }
-};
-template <class Arch>
-struct PowEntry {
-    static void Call(const float* x, float n, float* out, int count) { PowKernel{}(Arch{}, x, n, out, count); }
-};
-template <class Arch>
-struct ArithmeticProbeEntry {
-    static void Call(const float* a, const float* b, float* quotient, float* invSqrt, std::int32_t* floored,
-                     std::int32_t* truncated, int count) {
-        ArithmeticProbeKernel{}(Arch{}, a, b, quotient, invSqrt, floored, truncated, count);
-    }
-};
-template <class Arch>
-struct VertexLightingEntry {
-    static void Call(const KernelParams& p, const VertexLightingInput& in) { VertexLightingKernel{}(Arch{}, p, in); }
-};
-template <class Arch>
-struct VertexProjectionEntry {
-    static void Call(const VertexProjectionInput& in) { VertexProjectionKernel{}(Arch{}, in); }
-};
-template <class Arch>
-struct TileSpansEntry {
-    static int Call(const TileSpansInput& in) { return TileSpansKernel{}(Arch{}, in); }
-};
-template <class Arch>
-struct ClearTileEntry {
-    static void Call(const ClearTileInput& in) { ClearTileKernel{}(Arch{}, in); }
-};
-template <class Arch>
-struct ResolveEntry {
-    static void Call(const ResolveInput& in) { ResolveKernel{}(Arch{}, in); }
-};
+void SpanEntry(const slr_kernel_params* p, const slr_triangle* t, const slr_span* s, std::int32_t n,
+               const slr_frame* f) {
+    TargetKernels<Arch>::Span(FromAbi(p), FromAbi(t), FromAbi(s), n, FromAbi(f));
+}
 
-// Entry<Arch>::Call for the target's Arch; throws std::runtime_error if this CPU cannot run it.
-template <template <class> class Entry>
-auto EntryFor(Target target) -> decltype(&Entry<ScalarArch>::Call) {
+// pick(Arch{}) for the target's Arch (an entry point of TargetKernels<Arch>); throws
+// std::runtime_error if this CPU cannot run it.
+template <class Pick>
+auto EntryFor(Target target, Pick pick) -> decltype(pick(ScalarArch{})) {
     if (!Info(target).available)
         throw std::runtime_error(std::string("this CPU cannot run the ") + Info(target).name + " target");
     if (Info(target).library) throw std::logic_error(std::string(Info(target).name) + ": a library's target");
     switch (target) {
 #if defined(__aarch64__)
         case Target::kNeon64:
-            return &Entry<xsimd::neon64>::Call;
+            return pick(xsimd::neon64{});
 #else
         case Target::kAvx512:
-            return &Entry<xsimd::avx512bw>::Call;
+            return pick(xsimd::avx512bw{});
         case Target::kAvx2:
-            return &Entry<xsimd::fma3<xsimd::avx2> >::Call;
+            return pick(xsimd::fma3<xsimd::avx2>{});
         case Target::kSse42:
-            return &Entry<xsimd::sse4_2>::Call;
+            return pick(xsimd::sse4_2{});
         case Target::kSse2:
-            return &Entry<xsimd::sse2>::Call;
+            return pick(xsimd::sse2{});
 #endif
         case Target::kScalar:
-            return &Entry<ScalarArch>::Call;
+            return pick(ScalarArch{});
         default:
             break;  // not compiled in: Info() has thrown already
     }
@@ -187,32 +154,41 @@ SpanFunction GetSpanFunction(Target target) {
             throw std::runtime_error(std::string("this CPU cannot run the ") + Info(target).name + " target");
         return TheRegistry().libraryShade[std::size_t(int(target) - int(Target::kFirstLibrary))];
     }
-    return EntryFor<SpanEntry>(target);
+    return EntryFor(target, [](auto a) { return &SpanEntry<decltype(a)>; });
 }
 
 // A library provides the span kernel; the stages around it are slr's best target's.
 ResolveFunction GetResolveFunction(Target target) {
-    return EntryFor<ResolveEntry>(Info(target).library ? BestTarget() : target);
+    return EntryFor(Info(target).library ? BestTarget() : target,
+                    [](auto a) { return &TargetKernels<decltype(a)>::Resolve; });
 }
 
 ClearTileFunction GetClearTileFunction(Target target) {
-    return EntryFor<ClearTileEntry>(Info(target).library ? BestTarget() : target);
+    return EntryFor(Info(target).library ? BestTarget() : target,
+                    [](auto a) { return &TargetKernels<decltype(a)>::ClearTile; });
 }
 
 VertexProjectionFunction GetVertexProjectionFunction(Target target) {
-    return EntryFor<VertexProjectionEntry>(Info(target).library ? BestTarget() : target);
+    return EntryFor(Info(target).library ? BestTarget() : target,
+                    [](auto a) { return &TargetKernels<decltype(a)>::VertexProjection; });
 }
 
 TileSpansFunction GetTileSpansFunction(Target target) {
-    return EntryFor<TileSpansEntry>(Info(target).library ? BestTarget() : target);
+    return EntryFor(Info(target).library ? BestTarget() : target,
+                    [](auto a) { return &TargetKernels<decltype(a)>::TileSpans; });
 }
 
 VertexLightingFunction GetVertexLightingFunction(Target target) {
-    return EntryFor<VertexLightingEntry>(Info(target).library ? BestTarget() : target);
+    return EntryFor(Info(target).library ? BestTarget() : target,
+                    [](auto a) { return &TargetKernels<decltype(a)>::VertexLighting; });
 }
 
-PowFunction GetPowFunction(Target target) { return EntryFor<PowEntry>(target); }
+PowFunction GetPowFunction(Target target) {
+    return EntryFor(target, [](auto a) { return &TargetKernels<decltype(a)>::Pow; });
+}
 
-ArithmeticProbeFunction GetArithmeticProbeFunction(Target target) { return EntryFor<ArithmeticProbeEntry>(target); }
+ArithmeticProbeFunction GetArithmeticProbeFunction(Target target) {
+    return EntryFor(target, [](auto a) { return &TargetKernels<decltype(a)>::ArithmeticProbe; });
+}
 
 }  // namespace slr::simd

@@ -15,7 +15,7 @@ using slr::simd::FromAbi;
 
 template <class Arch>
 void Shade(const slr_kernel_params* p, const slr_triangle* t, const slr_span* s, std::int32_t n, const slr_frame* f) {
-    slr::simd::SpanKernel{}(Arch{}, FromAbi(p), FromAbi(t), FromAbi(s), n, FromAbi(f));
+    slr::simd::TargetKernels<Arch>::Span(FromAbi(p), FromAbi(t), FromAbi(s), n, FromAbi(f));
 }
 
 }  // namespace

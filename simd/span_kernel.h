@@ -346,28 +346,32 @@ struct TileSpansKernel {
     int operator()(Arch, const TileSpansInput& in) const;  // the number of spans written, or -1
 };
 
-#define SLR_DECLARE_SPAN_KERNEL(EXT, ARCH)                                                                          \
-    EXT template void SpanKernel::operator()<ARCH>(ARCH, const KernelParams&, const TriangleConstants&,             \
-                                                   const SpanInput*, int, const FrameView&) const;                  \
-    EXT template void PowKernel::operator()<ARCH>(ARCH, const float*, float, float*, int) const;                    \
-    EXT template void ArithmeticProbeKernel::operator()<ARCH>(ARCH, const float*, const float*, float*, float*,     \
-                                                              std::int32_t*, std::int32_t*, int) const;             \
-    EXT template void ResolveKernel::operator()<ARCH>(ARCH, const ResolveInput&) const;                             \
-    EXT template void ClearTileKernel::operator()<ARCH>(ARCH, const ClearTileInput&) const;                         \
-    EXT template void VertexLightingKernel::operator()<ARCH>(ARCH, const KernelParams&, const VertexLightingInput&) \
-        const;                                                                                                      \
-    EXT template void VertexProjectionKernel::operator()<ARCH>(ARCH, const VertexProjectionInput&) const;           \
-    EXT template int TileSpansKernel::operator()<ARCH>(ARCH, const TileSpansInput&) const;
+// Every kernel of one target behind plain functions. Each arch file (simd/arch/) instantiates it
+// in one line, with that target's ISA flags; dispatch.cpp and kernel_export.cpp take their entry
+// points from it, and no other translation unit instantiates a kernel for slr's targets.
+template <class Arch>
+struct TargetKernels {
+    static void Span(const KernelParams& params, const TriangleConstants& tri, const SpanInput* spans, int numSpans,
+                     const FrameView& frame);
+    static void Pow(const float* x, float n, float* out, int count);
+    static void ArithmeticProbe(const float* a, const float* b, float* quotient, float* invSqrt, std::int32_t* floored,
+                                std::int32_t* truncated, int count);
+    static void Resolve(const ResolveInput& in);
+    static void ClearTile(const ClearTileInput& in);
+    static void VertexLighting(const KernelParams& params, const VertexLightingInput& in);
+    static void VertexProjection(const VertexProjectionInput& in);
+    static int TileSpans(const TileSpansInput& in);  // the number of spans written, or -1
+};
 
 // The targets compiled in (simd/arch/: x86-64 or AArch64, the build's processor).
 #if defined(__aarch64__)
-SLR_DECLARE_SPAN_KERNEL(extern, xsimd::neon64)
+extern template struct TargetKernels<xsimd::neon64>;
 #else
-SLR_DECLARE_SPAN_KERNEL(extern, xsimd::avx512bw)
-SLR_DECLARE_SPAN_KERNEL(extern, xsimd::fma3<xsimd::avx2>)
-SLR_DECLARE_SPAN_KERNEL(extern, xsimd::sse4_2)
-SLR_DECLARE_SPAN_KERNEL(extern, xsimd::sse2)
+extern template struct TargetKernels<xsimd::avx512bw>;
+extern template struct TargetKernels<xsimd::fma3<xsimd::avx2> >;
+extern template struct TargetKernels<xsimd::sse4_2>;
+extern template struct TargetKernels<xsimd::sse2>;
 #endif
-SLR_DECLARE_SPAN_KERNEL(extern, ScalarArch)
+extern template struct TargetKernels<ScalarArch>;
 
 }  // namespace slr::simd

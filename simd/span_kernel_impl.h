@@ -50,6 +50,41 @@ void SpanKernel::operator()(Arch, const KernelParams& params, const TriangleCons
     detail::Shade<Arch, kFaultNone>(params, tri, spans, numSpans, frame);
 }
 
+template <class Arch>
+void TargetKernels<Arch>::Span(const KernelParams& params, const TriangleConstants& tri, const SpanInput* spans,
+                               int numSpans, const FrameView& frame) {
+    SpanKernel{}(Arch{}, params, tri, spans, numSpans, frame);
+}
+template <class Arch>
+void TargetKernels<Arch>::Pow(const float* x, float n, float* out, int count) {
+    PowKernel{}(Arch{}, x, n, out, count);
+}
+template <class Arch>
+void TargetKernels<Arch>::ArithmeticProbe(const float* a, const float* b, float* quotient, float* invSqrt,
+                                          std::int32_t* floored, std::int32_t* truncated, int count) {
+    ArithmeticProbeKernel{}(Arch{}, a, b, quotient, invSqrt, floored, truncated, count);
+}
+template <class Arch>
+void TargetKernels<Arch>::Resolve(const ResolveInput& in) {
+    ResolveKernel{}(Arch{}, in);
+}
+template <class Arch>
+void TargetKernels<Arch>::ClearTile(const ClearTileInput& in) {
+    ClearTileKernel{}(Arch{}, in);
+}
+template <class Arch>
+void TargetKernels<Arch>::VertexLighting(const KernelParams& params, const VertexLightingInput& in) {
+    VertexLightingKernel{}(Arch{}, params, in);
+}
+template <class Arch>
+void TargetKernels<Arch>::VertexProjection(const VertexProjectionInput& in) {
+    VertexProjectionKernel{}(Arch{}, in);
+}
+template <class Arch>
+int TargetKernels<Arch>::TileSpans(const TileSpansInput& in) {
+    return TileSpansKernel{}(Arch{}, in);
+}
+
 template <unsigned kFaults>
 template <class Arch>
 void FaultySpanKernel<kFaults>::operator()(Arch, const KernelParams& params, const TriangleConstants& tri,

@@ -3,5 +3,5 @@
 #include "simd/span_kernel_impl.h"
 
 namespace slr::simd {
-SLR_DECLARE_SPAN_KERNEL(, xsimd::fma3<xsimd::avx2>)
+template struct TargetKernels<xsimd::fma3<xsimd::avx2>>;
 }  // namespace slr::simd

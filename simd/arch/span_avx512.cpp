@@ -3,5 +3,5 @@
 #include "simd/span_kernel_impl.h"
 
 namespace slr::simd {
-SLR_DECLARE_SPAN_KERNEL(, xsimd::avx512bw)
+template struct TargetKernels<xsimd::avx512bw>;
 }  // namespace slr::simd

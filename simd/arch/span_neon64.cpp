@@ -3,5 +3,5 @@
 #include "simd/span_kernel_impl.h"
 
 namespace slr::simd {
-SLR_DECLARE_SPAN_KERNEL(, xsimd::neon64)
+template struct TargetKernels<xsimd::neon64>;
 }  // namespace slr::simd

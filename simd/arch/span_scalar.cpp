@@ -129,6 +129,6 @@ struct DoubleLanes<ScalarArch> {
 };
 }  // namespace detail
 
-SLR_DECLARE_SPAN_KERNEL(, ScalarArch)
+template struct TargetKernels<ScalarArch>;
 
 }  // namespace slr::simd

@@ -3,5 +3,5 @@
 #include "simd/span_kernel_impl.h"
 
 namespace slr::simd {
-SLR_DECLARE_SPAN_KERNEL(, xsimd::sse4_2)
+template struct TargetKernels<xsimd::sse4_2>;
 }  // namespace slr::simd

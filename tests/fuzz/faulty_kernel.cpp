@@ -51,7 +51,7 @@ simd::VertexLightingFunction FaultyVertexLighting(unsigned fault) {
 // The tile resolve with the display frame's rounding planted wrong: channels truncated
 // (v * 255) instead of rounded (v * 255 + 0.5). Only the RGBA8 frame differs.
 static void TruncatingResolve(const simd::ResolveInput& in) {
-    simd::ResolveKernel{}(FaultArch{}, in);
+    simd::TargetKernels<FaultArch>::Resolve(in);
     if (in.rgba == nullptr || in.tile.id == nullptr) return;
     for (int j = 0; j < in.rows; ++j)
         for (int i = 0; i < in.cols; ++i) {
