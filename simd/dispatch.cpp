@@ -190,5 +190,8 @@ PowFunction GetPowFunction(Target target) {
 ArithmeticProbeFunction GetArithmeticProbeFunction(Target target) {
     return EntryFor(target, [](auto a) { return &TargetKernels<decltype(a)>::ArithmeticProbe; });
 }
+LanesProbeFunction GetLanesProbeFunction(Target target) {
+    return EntryFor(target, [](auto a) { return &TargetKernels<decltype(a)>::LanesProbe; });
+}
 
 }  // namespace slr::simd

@@ -81,6 +81,9 @@ PowFunction GetPowFunction(Target target);
 using ArithmeticProbeFunction = void (*)(const float* a, const float* b, float* quotient, float* invSqrt,
                                          std::int32_t* floored, std::int32_t* truncated, int count);
 ArithmeticProbeFunction GetArithmeticProbeFunction(Target target);
+// Every other Lanes operation on one target (LanesProbeKernel), for the tests.
+using LanesProbeFunction = void (*)(const LanesProbeInput& in);
+LanesProbeFunction GetLanesProbeFunction(Target target);
 
 // For simd/kernel_library.cpp: adds a library's target (name and archName copied) with its
 // span kernel, after every target so far; returns its number.

@@ -207,6 +207,34 @@ struct ArithmeticProbeKernel {
                     std::int32_t* truncated, int count) const;
 };
 
+// Test entry: every other operation of Lanes<Arch> (simd/kernel/lanes.h) lane by lane over count
+// values (a multiple of 16), so that each is checked against its definition on every target
+// (tests/simd/lanes_test.cpp). mask: the mask operand's lanes (nonzero: set). The outputs
+// `stored`, `storedInt` and `storedLanes` are filled by the caller first: only the operation's
+// lanes may change. `streamed` is 64-byte aligned. AVX-512 only: loadedLanes (a's lanes of
+// `bits`, -1 elsewhere) and storedLanes (a's lanes of mask and `bits`).
+struct LanesProbeInput {
+    int count = 0;
+    const float *a = nullptr, *b = nullptr, *c = nullptr;
+    const std::int32_t *ia = nullptr, *ib = nullptr, *mask = nullptr;
+    const std::int32_t* index = nullptr;  // into table, for the gather
+    const float* table = nullptr;
+    std::uint32_t bits = 0;
+    float *fma = nullptr, *fms = nullptr, *fnma = nullptr, *gathered = nullptr, *abs = nullptr, *select = nullptr;
+    float *toFloat = nullptr, *bitsRoundTrip = nullptr, *intEq = nullptr;
+    std::int32_t *min = nullptr, *max = nullptr, *asInt = nullptr;
+    std::int32_t* none = nullptr;        // per batch of the target: 1 if no lane of mask is set
+    std::int32_t* batchLanes = nullptr;  // the target's lanes per batch
+    float* stored = nullptr;
+    std::int32_t* storedInt = nullptr;
+    float* streamed = nullptr;
+    float *loadedLanes = nullptr, *storedLanes = nullptr;
+};
+struct LanesProbeKernel {
+    template <class Arch>
+    void operator()(Arch, const LanesProbeInput& in) const;
+};
+
 // Scope: Gouraud's vertex colours, lit by the span kernel's own lighting function (the same
 // arithmetic as a Phong sample's: error_budget.h step 10), from float positions and unit normals
 // (structure of arrays), each vertex with its material; front lit with N, back with -N (when
@@ -361,6 +389,7 @@ struct TargetKernels {
     static void VertexLighting(const KernelParams& params, const VertexLightingInput& in);
     static void VertexProjection(const VertexProjectionInput& in);
     static int TileSpans(const TileSpansInput& in);  // the number of spans written, or -1
+    static void LanesProbe(const LanesProbeInput& in);
 };
 
 // The targets compiled in (simd/arch/: x86-64 or AArch64, the build's processor).

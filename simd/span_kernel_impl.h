@@ -45,6 +45,43 @@ void ArithmeticProbeKernel::operator()(Arch, const float* a, const float* b, flo
 }
 
 template <class Arch>
+void LanesProbeKernel::operator()(Arch, const LanesProbeInput& in) const {
+    using L = detail::Lanes<Arch>;
+    using F = typename L::F;
+    using I = typename L::I;
+    constexpr int kLanes = int(F::size);
+    *in.batchLanes = kLanes;
+    for (int i = 0, batch = 0; i < in.count; i += kLanes, ++batch) {
+        const F a = F::load_unaligned(in.a + i), b = F::load_unaligned(in.b + i), c = F::load_unaligned(in.c + i);
+        const I ia = I::load_unaligned(in.ia + i), ib = I::load_unaligned(in.ib + i);
+        const auto m = !L::IntEq(I::load_unaligned(in.mask + i), I(0));
+        L::Fma(a, b, c).store_unaligned(in.fma + i);
+        L::Fms(a, b, c).store_unaligned(in.fms + i);
+        L::Fnma(a, b, c).store_unaligned(in.fnma + i);
+        L::Gather(in.table, I::load_unaligned(in.index + i), m).store_unaligned(in.gathered + i);
+        L::Abs(a).store_unaligned(in.abs + i);
+        L::Min(ia, ib).store_unaligned(in.min + i);
+        L::Max(ia, ib).store_unaligned(in.max + i);
+        L::Select(L::IntEq(ia, ib), F(1.0f), F(0.0f)).store_unaligned(in.intEq + i);
+        L::AsInt(a).store_unaligned(in.asInt + i);
+        L::AsFloat(L::AsInt(a)).store_unaligned(in.bitsRoundTrip + i);
+        L::ToFloat(ia).store_unaligned(in.toFloat + i);
+        L::Select(m, a, b).store_unaligned(in.select + i);
+        in.none[batch] = L::None(m) ? 1 : 0;
+        L::Store(in.stored + i, m, a);
+        L::StoreInt(in.storedInt + i, m, ia);
+        L::Stream(in.streamed + i, a);
+#if defined(__AVX512F__)
+        if constexpr (L::kAvx512) {
+            L::LoadLanes(F(-1.0f), in.bits, in.a + i).store_unaligned(in.loadedLanes + i);
+            L::StoreLanes(in.storedLanes + i, m, in.bits, a);
+        }
+#endif
+    }
+    L::StreamFence();
+}
+
+template <class Arch>
 void SpanKernel::operator()(Arch, const KernelParams& params, const TriangleConstants& tri, const SpanInput* spans,
                             int numSpans, const FrameView& frame) const {
     detail::Shade<Arch, kFaultNone>(params, tri, spans, numSpans, frame);
@@ -83,6 +120,10 @@ void TargetKernels<Arch>::VertexProjection(const VertexProjectionInput& in) {
 template <class Arch>
 int TargetKernels<Arch>::TileSpans(const TileSpansInput& in) {
     return TileSpansKernel{}(Arch{}, in);
+}
+template <class Arch>
+void TargetKernels<Arch>::LanesProbe(const LanesProbeInput& in) {
+    LanesProbeKernel{}(Arch{}, in);
 }
 
 template <unsigned kFaults>
