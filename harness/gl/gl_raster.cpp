@@ -138,9 +138,9 @@ double GlColourBound(const ScreenTriangle& t, int i, int j, int c, bool perspect
            std::abs(colour) * (PlaneTolerance(t, q, i, j) / std::abs(d) + 2 * kU) + std::abs(colour - referenceColour);
 }
 
-namespace {
-
 #if SLR_WITH_GL
+
+namespace {
 
 // The reference's own depth of t at the sample: over the positions it interpolates with.
 double ExactDepthAt(const ScreenTriangle& t, int i, int j) {
