@@ -248,6 +248,12 @@ CATALOGUE = [
           "const double normalWeight = backFacing && FlipsBackFaces(state.scene.render) ? -weight : weight;",
           "const double normalWeight = weight;",
           "two_sided facing: a back face's projected corners keep their normals (Phong)"),
+    # The reference's shadow maps handed to the SIMD shadow geometry (the fuzzer's one world):
+    # reordered into the kernel's light order (directional samples first).
+    Fault("shared_maps_reference_order", "shadows", "simd/renderer.cpp",
+          "if (samples[l].directional == (pass == 0)) ordered.push_back(&maps[l]);",
+          "if (pass == 0) ordered.push_back(&maps[l]);",
+          "the reference's shadow maps handed on in its own light order, not the kernel's"),
     Fault("facing_kernel_flips_per_sample", "set-up", "simd/renderer.cpp",
           "params.twoSided = FlipsPerSample(scene.render);", "params.twoSided = scene.render.twoSided;",
           "two_sided facing: the kernel still flips each sample's normal toward the viewer"),
